@@ -1,0 +1,10 @@
+# Dependencies point one way (see docs/architecture.md):
+#   core <- geometry <- network ; core <- estimation ; core <- mobility
+#   estimation, mobility <- sim ; all <- config
+add_subdirectory(core)
+add_subdirectory(geometry)
+add_subdirectory(network)
+add_subdirectory(estimation)
+add_subdirectory(mobility)
+add_subdirectory(sim)
+# add_subdirectory(config)

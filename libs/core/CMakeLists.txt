@@ -1,0 +1,3 @@
+uavrelay_library(core
+  SOURCES src/rng.cpp
+  PUBLIC_DEPS Eigen3::Eigen)

@@ -1,0 +1,3 @@
+uavrelay_library(network
+  SOURCES src/connectivity.cpp src/disk_graph.cpp src/bounds.cpp
+  PUBLIC_DEPS uavrelay::geometry Eigen3::Eigen)

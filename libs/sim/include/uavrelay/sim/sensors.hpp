@@ -1,0 +1,22 @@
+#pragma once
+// Simulated tracker sensors: GNSS position and velocity, IMU acceleration, each with
+// independent zero-mean Gaussian noise per axis (the measurement model of eq. 4 and
+// eq. 11). Truth comes from mobility (ENU plane at a constant altitude).
+#include "uavrelay/core/rng.hpp"
+#include "uavrelay/estimation/filter_bank.hpp"
+#include "uavrelay/mobility/scenario.hpp"
+
+namespace uavrelay::sim {
+
+struct SensorSettings {
+  estimation::NoiseSettings noise;  ///< true sensor noise (1-sigma per axis)
+  double altitude_m = 0.0;          ///< constant flight altitude (ENU z)
+};
+
+/// One noisy telemetry sample of a tracker's true state. Draw order: position x, y,
+/// z, velocity x, y, z, acceleration x, y, z.
+[[nodiscard]] estimation::TelemetrySample sense(const mobility::TrackerState& truth,
+                                                mobility::UavId id, double stamp_s,
+                                                const SensorSettings& settings, Rng& rng);
+
+}  // namespace uavrelay::sim

@@ -1,0 +1,28 @@
+include(Catch)
+
+add_library(uavrelay_catch_main OBJECT catch_main.cpp)
+target_link_libraries(uavrelay_catch_main PUBLIC Catch2::Catch2)
+
+# uavrelay_test(NAME LIBS... SOURCES...): one Catch2 executable per library folder;
+# every TEST_CASE becomes its own ctest entry.
+function(uavrelay_test name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS" ${ARGN})
+  add_executable(test_${name} ${ARG_SOURCES} $<TARGET_OBJECTS:uavrelay_catch_main>)
+  target_link_libraries(test_${name} PRIVATE Catch2::Catch2 ${ARG_DEPS})
+  target_include_directories(test_${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
+  uavrelay_set_warnings(test_${name})
+  target_compile_definitions(test_${name} PRIVATE
+    UAVRELAY_SOURCE_DIR="${PROJECT_SOURCE_DIR}" UAVRELAY_BINARY_DIR="${PROJECT_BINARY_DIR}")
+  catch_discover_tests(test_${name} TEST_PREFIX "${name}: " PROPERTIES TIMEOUT 300)
+endfunction()
+
+uavrelay_test(core SOURCES core/test_rng.cpp DEPS uavrelay::core)
+uavrelay_test(geometry SOURCES geometry/test_link_probability.cpp DEPS uavrelay::geometry Boost::boost)
+uavrelay_test(network SOURCES network/test_connectivity.cpp network/test_disk_graph.cpp network/test_bounds.cpp
+  DEPS uavrelay::network)
+uavrelay_test(estimation SOURCES estimation/test_kalman.cpp estimation/test_filter_bank.cpp
+  DEPS uavrelay::estimation)
+uavrelay_test(sim SOURCES sim/test_estimator_montecarlo.cpp sim/test_sensors.cpp
+  DEPS uavrelay::sim Boost::boost)
+uavrelay_test(mobility SOURCES mobility/test_relay.cpp mobility/test_scenario.cpp mobility/test_flight_log.cpp
+  DEPS uavrelay::mobility)

@@ -1,0 +1,85 @@
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <limits>
+
+#include "uavrelay/estimation/filter_bank.hpp"
+
+using namespace uavrelay::estimation;
+
+namespace {
+TelemetrySample sample(UavId id, double t, double x) {
+  TelemetrySample s;
+  s.id = id;
+  s.stamp_s = t;
+  s.position_m = Vec3(x, 0, 0);
+  s.velocity_mps = Vec3(10, 0, 0);
+  return s;
+}
+}  // namespace
+
+TEST_CASE("bank initializes per id and fuses in order", "[estimation][bank]") {
+  FilterBank bank(FilterBankSettings{});
+  REQUIRE(bank.ingest(sample(1, 0.0, 0.0)) == SampleVerdict::kInitialized);
+  REQUIRE(bank.ingest(sample(2, 0.0, 100.0)) == SampleVerdict::kInitialized);
+  REQUIRE(bank.ingest(sample(1, 2.0, 20.0)) == SampleVerdict::kFused);
+  REQUIRE(bank.ids() == std::set<UavId>{1, 2});
+  REQUIRE(bank.filter(1)->estimate().position_m().x() == Approx(20.0).margin(1.0));
+  REQUIRE(bank.filter(3) == nullptr);
+  REQUIRE(bank.counters().accepted_count() == 3);
+  REQUIRE(bank.counters().rejected() == 0);
+}
+
+TEST_CASE("bad samples are rejected, counted and never touch a filter", "[estimation][bank]") {
+  FilterBankSettings settings;
+  settings.roster = std::set<UavId>{1, 2};
+  FilterBank bank(settings);
+  REQUIRE(bank.ingest(sample(1, 0.0, 0.0)) == SampleVerdict::kInitialized);
+  REQUIRE(bank.ingest(sample(1, 2.0, 20.0)) == SampleVerdict::kFused);
+  const Estimate before = bank.filter(1)->estimate();
+
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const double inf = std::numeric_limits<double>::infinity();
+  TelemetrySample s = sample(1, 4.0, 40.0);
+  s.position_m.y() = nan;
+  REQUIRE(bank.ingest(s) == SampleVerdict::kRejectedNonFinite);
+  s = sample(1, 4.0, 40.0);
+  s.accel_mps2.z() = inf;
+  REQUIRE(bank.ingest(s) == SampleVerdict::kRejectedNonFinite);
+  REQUIRE(bank.ingest(sample(1, nan, 40.0)) == SampleVerdict::kRejectedNonFinite);
+  s = sample(1, 4.0, 40.0);
+  s.velocity_mps.x() = 5000.0;
+  REQUIRE(bank.ingest(s) == SampleVerdict::kRejectedImplausible);
+  REQUIRE(bank.ingest(sample(1, 4.0, 1.0e9)) == SampleVerdict::kRejectedImplausible);
+  REQUIRE(bank.ingest(sample(1, 2.0, 20.0)) == SampleVerdict::kRejectedDuplicate);
+  REQUIRE(bank.ingest(sample(1, 1.0, 10.0)) == SampleVerdict::kRejectedOutOfOrder);
+  REQUIRE(bank.ingest(sample(9, 1.0, 10.0)) == SampleVerdict::kRejectedUnknownId);
+
+  const Estimate after = bank.filter(1)->estimate();
+  REQUIRE(after.x == before.x);
+  REQUIRE(after.P == before.P);
+  REQUIRE(*bank.last_stamp_s(1) == 2.0);
+  REQUIRE(bank.filter(9) == nullptr);
+
+  const SampleCounters& c = bank.counters();
+  REQUIRE(c.count(SampleVerdict::kRejectedNonFinite) == 3);
+  REQUIRE(c.count(SampleVerdict::kRejectedImplausible) == 2);
+  REQUIRE(c.count(SampleVerdict::kRejectedDuplicate) == 1);
+  REQUIRE(c.count(SampleVerdict::kRejectedOutOfOrder) == 1);
+  REQUIRE(c.count(SampleVerdict::kRejectedUnknownId) == 1);
+  REQUIRE(c.rejected() == 8);
+  REQUIRE(bank.counters(1).rejected() == 7);
+  REQUIRE(bank.counters(9).rejected() == 1);
+  // A good sample afterwards is fused normally.
+  REQUIRE(bank.ingest(sample(1, 4.0, 40.0)) == SampleVerdict::kFused);
+  REQUIRE(to_string(SampleVerdict::kRejectedOutOfOrder) == "rejected_out_of_order");
+}
+
+TEST_CASE("estimate_at predicts forward from the last fused sample", "[estimation][bank]") {
+  FilterBank bank(FilterBankSettings{});
+  (void)bank.ingest(sample(1, 0.0, 0.0));
+  const auto e = bank.estimate_at(1, 8.0);
+  REQUIRE(e.has_value());
+  REQUIRE(e->position_m().x() == Approx(80.0));
+  REQUIRE(e->P.trace() > bank.filter(1)->estimate().P.trace());
+  REQUIRE_FALSE(bank.estimate_at(2, 8.0).has_value());
+}

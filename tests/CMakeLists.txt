@@ -26,3 +26,4 @@ uavrelay_test(sim SOURCES sim/test_estimator_montecarlo.cpp sim/test_sensors.cpp
   DEPS uavrelay::sim Boost::boost)
 uavrelay_test(mobility SOURCES mobility/test_relay.cpp mobility/test_scenario.cpp mobility/test_flight_log.cpp
   DEPS uavrelay::mobility)
+uavrelay_test(config SOURCES config/test_scenario_config.cpp DEPS uavrelay::config)

@@ -1,0 +1,4 @@
+uavrelay_library(config
+  SOURCES src/yaml_reader.cpp src/scenario_config.cpp
+  PUBLIC_DEPS uavrelay::sim uavrelay::mobility uavrelay::estimation
+  PRIVATE_DEPS yaml-cpp)

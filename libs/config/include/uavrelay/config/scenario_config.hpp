@@ -1,0 +1,71 @@
+#pragma once
+// Scenario and experiment files (YAML) turned into plain settings structs. The
+// structs carry defaults with units in their names; the loaders validate every
+// value and report the first problem as a ConfigError (file:line:column and key).
+// Schema and defaults: docs/configuration.md.
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "uavrelay/config/error.hpp"
+#include "uavrelay/estimation/kalman.hpp"
+#include "uavrelay/mobility/relay.hpp"
+#include "uavrelay/mobility/scenario.hpp"
+#include "uavrelay/sim/sensors.hpp"
+
+namespace uavrelay::config {
+
+enum class TrajectorySource { kPublished, kFleet, kRandom, kFlightLog };
+
+struct ScenarioConfig {
+  std::string file;  ///< where it was loaded from ("" for defaults)
+  TrajectorySource source = TrajectorySource::kPublished;
+  std::vector<int> published{1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15, 16, 17, 18, 19, 20};
+  std::uint64_t seed = mobility::kPublishedSeed;
+  double step_s = 2.0;
+  int steps = 5120;
+  // source: fleet
+  std::vector<mobility::TrackerSpec> trackers;
+  int turn_interval_steps = 64;
+  // source: random (scenarios 1..random_scenarios, each its own seed)
+  mobility::RandomFleetOptions random;
+  int random_scenarios = 1;
+  // source: flight_log (resolved relative to the file)
+  std::string flight_log_path;
+
+  std::vector<double> ranges_m{50000.0, 100000.0, 150000.0, 200000.0};
+  sim::SensorSettings sensors;        ///< true sensor noise
+  estimation::KalmanModel filter;     ///< what the relay's filters assume
+  mobility::ControlSet controls;      ///< relay control set (default: the paper's 9)
+  double relay_start_heading_rad = 0.7853981633974483;  ///< 45 deg (authors' code)
+  double uncertainty_k_s = 10.0;      ///< r_i = k |v_i| (paper-notes §2)
+};
+
+/// The trajectories a scenario config describes, one per scenario, named by id.
+[[nodiscard]] std::vector<mobility::Trajectory> build_trajectories(const ScenarioConfig& config);
+
+/// Loads a scenario file. Throws ConfigError.
+[[nodiscard]] ScenarioConfig load_scenario(const std::string& path);
+/// Parses scenario YAML text; `file` names it in errors. Throws ConfigError.
+[[nodiscard]] ScenarioConfig parse_scenario(const std::string& yaml, const std::string& file);
+
+/// Algorithm names accepted in experiment files and on command lines.
+[[nodiscard]] const std::vector<std::string>& known_algorithms();
+
+struct ExperimentConfig {
+  std::string file;
+  ScenarioConfig scenario;
+  std::vector<std::string> algorithms{"center-of-mass", "single-hop", "nearest-point", "midpoint",
+                                      "hybrid"};
+  std::vector<int> horizons{1, 4};
+  std::string preset = "online";  ///< online | paper
+  int jobs = 1;
+};
+
+/// Loads an experiment file: an `experiment:` section and either an inline
+/// `scenario:` section (same keys as a scenario file) or `experiment.scenario_file`.
+[[nodiscard]] ExperimentConfig load_experiment(const std::string& path);
+[[nodiscard]] ExperimentConfig parse_experiment(const std::string& yaml, const std::string& file);
+
+}  // namespace uavrelay::config

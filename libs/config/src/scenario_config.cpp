@@ -1,0 +1,317 @@
+#include "uavrelay/config/scenario_config.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <numbers>
+
+#include "uavrelay/mobility/flight_log.hpp"
+#include "yaml_reader.hpp"
+
+namespace uavrelay::config {
+namespace {
+
+using detail::MapReader;
+using detail::Node;
+
+constexpr double kDeg = std::numbers::pi / 180.0;
+
+double positive(const Node& n, bool allow_zero = false) {
+  const double v = n.as_double();
+  if (!std::isfinite(v) || v < 0.0 || (!allow_zero && v == 0.0)) {
+    n.fail(allow_zero ? "must be >= 0" : "must be > 0");
+  }
+  return v;
+}
+
+double finite(const Node& n) {
+  const double v = n.as_double();
+  if (!std::isfinite(v)) n.fail("must be finite");
+  return v;
+}
+
+int int_at_least(const Node& n, long long min) {
+  const long long v = n.as_int();
+  if (v < min) n.fail("must be >= " + std::to_string(min));
+  if (v > 1000000000LL) n.fail("is too large");
+  return static_cast<int>(v);
+}
+
+std::vector<double> angles_deg(const Node& n) {
+  std::vector<double> out;
+  const auto items = n.elements();
+  if (items.empty()) n.fail("must not be empty");
+  for (const Node& e : items) out.push_back(finite(e) * kDeg);
+  return out;
+}
+
+std::vector<double> positives(const Node& n) {
+  std::vector<double> out;
+  const auto items = n.elements();
+  if (items.empty()) n.fail("must not be empty");
+  for (const Node& e : items) out.push_back(positive(e));
+  return out;
+}
+
+void read_noise(Node n, estimation::NoiseSettings& noise) {
+  MapReader m(n);
+  if (auto v = m.at("position_sigma_m"); v.defined()) noise.position_sigma_m = positive(v, true);
+  if (auto v = m.at("velocity_sigma_mps"); v.defined()) noise.velocity_sigma_mps = positive(v, true);
+  if (auto v = m.at("accel_sigma_mps2"); v.defined()) noise.accel_sigma_mps2 = positive(v, true);
+  m.done();
+}
+
+mobility::TrackerSpec read_tracker(const Node& n) {
+  MapReader m(n);
+  mobility::TrackerSpec t;
+  const Node id = m.required("id");
+  const long long idv = id.as_int();
+  if (idv < 0 || idv > 0xFFFFFFFFLL) id.fail("must be in [0, 2^32)");
+  t.id = static_cast<mobility::UavId>(idv);
+  const Node start = m.required("start_m");
+  const auto xy = start.as_doubles();
+  if (xy.size() != 2 || !std::isfinite(xy[0]) || !std::isfinite(xy[1])) start.fail("expected [x_m, y_m]");
+  t.start_m = mobility::Vec2(xy[0], xy[1]);
+  t.heading_rad = finite(m.required("heading_deg")) * kDeg;
+  t.speed_mps = positive(m.required("speed_mps"), true);
+  t.turn_set_rad = {-15.0 * kDeg, 0.0, 15.0 * kDeg};
+  if (auto v = m.at("turn_set_deg"); v.defined()) t.turn_set_rad = angles_deg(v);
+  m.done();
+  return t;
+}
+
+void read_scenario_section(MapReader& top, ScenarioConfig& c) {
+  MapReader s(top.at("scenario"));
+  if (auto v = s.at("source"); v.defined()) {
+    const std::string src = v.as_string();
+    if (src == "published") c.source = TrajectorySource::kPublished;
+    else if (src == "fleet") c.source = TrajectorySource::kFleet;
+    else if (src == "random") c.source = TrajectorySource::kRandom;
+    else if (src == "flight_log") c.source = TrajectorySource::kFlightLog;
+    else v.fail("must be one of published, fleet, random, flight_log; got '" + src + "'");
+  }
+  if (auto v = s.at("published"); v.defined()) {
+    if (v.is_scalar() && v.as_string() == "all") {
+      // keep the default 1..20
+    } else {
+      c.published.clear();
+      for (const Node& e : v.elements()) {
+        const long long k = e.as_int();
+        if (k < 1 || k > mobility::kPublishedScenarioCount) e.fail("published scenario ids are 1..20");
+        c.published.push_back(static_cast<int>(k));
+      }
+      if (c.published.empty()) v.fail("must not be empty");
+    }
+  }
+  if (auto v = s.at("seed"); v.defined()) {
+    const long long seed = v.as_int();
+    if (seed < 0) v.fail("must be >= 0");
+    c.seed = static_cast<std::uint64_t>(seed);
+  }
+  if (auto v = s.at("step_s"); v.defined()) c.step_s = positive(v);
+  if (auto v = s.at("steps"); v.defined()) c.steps = int_at_least(v, 1);
+  if (auto v = s.at("turn_interval_steps"); v.defined()) c.turn_interval_steps = int_at_least(v, 1);
+  if (auto v = s.at("trackers"); v.defined()) {
+    for (const Node& e : v.elements()) c.trackers.push_back(read_tracker(e));
+    for (std::size_t i = 0; i < c.trackers.size(); ++i) {
+      for (std::size_t j = 0; j < i; ++j) {
+        if (c.trackers[i].id == c.trackers[j].id) v.elements()[i].fail("duplicate tracker id");
+      }
+    }
+  }
+  if (auto v = s.at("random"); v.defined()) {
+    MapReader r(v);
+    if (auto w = r.at("trackers"); w.defined()) c.random.trackers = int_at_least(w, 1);
+    if (auto w = r.at("scenarios"); w.defined()) c.random_scenarios = int_at_least(w, 1);
+    if (auto w = r.at("start_radius_m"); w.defined()) c.random.start_radius_m = positive(w, true);
+    if (auto w = r.at("speeds_mps"); w.defined()) c.random.speeds_mps = positives(w);
+    if (auto w = r.at("turn_set_deg"); w.defined()) c.random.turn_set_rad = angles_deg(w);
+    r.done();
+  }
+  if (auto v = s.at("flight_log"); v.defined()) {
+    std::filesystem::path p(v.as_string());
+    if (p.is_relative() && !c.file.empty()) p = std::filesystem::path(c.file).parent_path() / p;
+    c.flight_log_path = p.string();
+  }
+  // Cross-field checks, reported at the section.
+  const Node section = s.node();
+  if (c.source == TrajectorySource::kFleet && c.trackers.empty()) {
+    (c.trackers.empty() && s.has("trackers") ? s.at("trackers") : section)
+        .fail("source 'fleet' needs at least one tracker under scenario.trackers");
+  }
+  if (c.source == TrajectorySource::kFlightLog && c.flight_log_path.empty()) {
+    section.fail("source 'flight_log' needs scenario.flight_log");
+  }
+  s.done();
+}
+
+void read_common_sections(MapReader& top, ScenarioConfig& c) {
+  read_scenario_section(top, c);
+  {
+    MapReader n(top.at("network"));
+    if (auto v = n.at("ranges_km"); v.defined()) {
+      c.ranges_m.clear();
+      for (const Node& e : v.elements()) c.ranges_m.push_back(positive(e) * 1000.0);
+      if (c.ranges_m.empty()) v.fail("must not be empty");
+    }
+    if (auto v = n.at("uncertainty_k_s"); v.defined()) c.uncertainty_k_s = positive(v, true);
+    n.done();
+  }
+  {
+    MapReader e(top.at("estimation"));
+    if (auto v = e.at("sensor_noise"); v.defined()) read_noise(v, c.sensors.noise);
+    if (auto v = e.at("filter_noise"); v.defined()) read_noise(v, c.filter.noise);
+    if (auto v = e.at("process_noise"); v.defined()) {
+      const std::string q = v.as_string();
+      if (q == "discrete-white-acceleration") {
+        c.filter.process_noise = estimation::ProcessNoise::kDiscreteWhiteAcceleration;
+      } else if (q == "paper-eq6") {
+        c.filter.process_noise = estimation::ProcessNoise::kPaperEq6Diagonal;
+      } else {
+        v.fail("must be discrete-white-acceleration or paper-eq6; got '" + q + "'");
+      }
+    }
+    if (auto v = e.at("altitude_m"); v.defined()) c.sensors.altitude_m = finite(v);
+    e.done();
+  }
+  {
+    MapReader r(top.at("relay"));
+    if (auto v = r.at("speeds_mps"); v.defined()) c.controls.speeds_mps = positives(v);
+    if (auto v = r.at("turns_deg"); v.defined()) {
+      c.controls.turns_rad = angles_deg(v);
+      for (std::size_t i = 0; i < c.controls.turns_rad.size(); ++i) {
+        if (std::abs(c.controls.turns_rad[i]) >= std::numbers::pi) {
+          v.elements()[i].fail("a turn must be within (-180, 180) deg");
+        }
+      }
+    }
+    if (auto v = r.at("start_heading_deg"); v.defined()) c.relay_start_heading_rad = finite(v) * kDeg;
+    r.done();
+  }
+}
+
+Node load_root(const std::string& yaml, const std::string& file) {
+  Node root = detail::parse_root(yaml, file);
+  if (root.defined() && !root.is_map()) root.fail("the file must hold a map of sections");
+  return root;
+}
+
+}  // namespace
+
+ScenarioConfig parse_scenario(const std::string& yaml, const std::string& file) {
+  ScenarioConfig c;
+  c.file = file;
+  Node root = load_root(yaml, file);
+  MapReader top(root);
+  read_common_sections(top, c);
+  top.done();
+  return c;
+}
+
+ScenarioConfig load_scenario(const std::string& path) {
+  return parse_scenario(detail::read_file(path), path);
+}
+
+const std::vector<std::string>& known_algorithms() {
+  static const std::vector<std::string> names{"center-of-mass", "single-hop", "nearest-point",
+                                              "midpoint", "hybrid"};
+  return names;
+}
+
+ExperimentConfig parse_experiment(const std::string& yaml, const std::string& file) {
+  ExperimentConfig x;
+  x.file = file;
+  x.scenario.file = file;
+  Node root = load_root(yaml, file);
+  MapReader top(root);
+  MapReader e(top.at("experiment"));
+  if (auto v = e.at("scenario_file"); v.defined()) {
+    std::filesystem::path p(v.as_string());
+    if (p.is_relative()) p = std::filesystem::path(file).parent_path() / p;
+    for (const char* section : {"scenario", "network", "estimation", "relay"}) {
+      if (top.has(section)) {
+        top.at(section).fail("give either experiment.scenario_file or inline sections, not both");
+      }
+    }
+    x.scenario = load_scenario(p.string());
+  } else {
+    read_common_sections(top, x.scenario);
+  }
+  if (auto v = e.at("algorithms"); v.defined()) {
+    x.algorithms.clear();
+    for (const Node& a : v.elements()) {
+      const std::string name = a.as_string();
+      const auto& known = known_algorithms();
+      if (std::find(known.begin(), known.end(), name) == known.end()) {
+        std::string list;
+        for (const auto& k : known) list += (list.empty() ? "" : ", ") + k;
+        a.fail("unknown algorithm '" + name + "' (known: " + list + ")");
+      }
+      x.algorithms.push_back(name);
+    }
+    if (x.algorithms.empty()) v.fail("must not be empty");
+  }
+  if (auto v = e.at("horizons"); v.defined()) {
+    x.horizons.clear();
+    for (const Node& h : v.elements()) x.horizons.push_back(int_at_least(h, 1));
+    if (x.horizons.empty()) v.fail("must not be empty");
+  }
+  if (auto v = e.at("preset"); v.defined()) {
+    x.preset = v.as_string();
+    if (x.preset != "online" && x.preset != "paper") v.fail("must be online or paper");
+  }
+  if (auto v = e.at("jobs"); v.defined()) x.jobs = int_at_least(v, 1);
+  e.done();
+  top.done();
+  return x;
+}
+
+ExperimentConfig load_experiment(const std::string& path) {
+  return parse_experiment(detail::read_file(path), path);
+}
+
+std::vector<mobility::Trajectory> build_trajectories(const ScenarioConfig& c) {
+  std::vector<mobility::Trajectory> out;
+  switch (c.source) {
+    case TrajectorySource::kPublished:
+      for (int k : c.published) {
+        mobility::FleetSpec spec = mobility::published_scenario(k, c.seed);
+        spec.steps = c.steps;
+        spec.step_s = c.step_s;
+        out.push_back(mobility::generate_trajectory(spec));
+      }
+      break;
+    case TrajectorySource::kFleet: {
+      mobility::FleetSpec spec;
+      spec.name = "1";
+      spec.trackers = c.trackers;
+      spec.turn_interval_steps = c.turn_interval_steps;
+      spec.step_s = c.step_s;
+      spec.steps = c.steps;
+      spec.seed = c.seed;
+      out.push_back(mobility::generate_trajectory(spec));
+      break;
+    }
+    case TrajectorySource::kRandom:
+      for (int k = 1; k <= c.random_scenarios; ++k) {
+        mobility::RandomFleetOptions o = c.random;
+        o.step_s = c.step_s;
+        o.steps = c.steps;
+        o.turn_interval_steps = c.turn_interval_steps;
+        mobility::FleetSpec spec = mobility::random_fleet(o, derive_seed(c.seed, static_cast<std::uint64_t>(k)));
+        spec.name = std::to_string(k);
+        out.push_back(mobility::generate_trajectory(spec));
+      }
+      break;
+    case TrajectorySource::kFlightLog: {
+      mobility::Trajectory t = mobility::load_flight_log(c.flight_log_path, c.step_s);
+      t.name = std::filesystem::path(c.flight_log_path).stem().string();
+      std::replace(t.name.begin(), t.name.end(), '_', '-');  // ids never hold '_'
+      out.push_back(std::move(t));
+      break;
+    }
+  }
+  return out;
+}
+
+}  // namespace uavrelay::config

@@ -1,0 +1,125 @@
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <filesystem>
+#include <string>
+
+#include "uavrelay/config/scenario_config.hpp"
+
+using namespace uavrelay::config;
+using Catch::Contains;
+
+namespace {
+std::string where(const std::string& yaml) {
+  try {
+    (void)parse_scenario(yaml, "s.yaml");
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  return "no error";
+}
+std::string where_experiment(const std::string& yaml) {
+  try {
+    (void)parse_experiment(yaml, "x.yaml");
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  return "no error";
+}
+}  // namespace
+
+TEST_CASE("an empty scenario file gives the published defaults", "[config]") {
+  const ScenarioConfig c = parse_scenario("", "empty.yaml");
+  REQUIRE(c.source == TrajectorySource::kPublished);
+  REQUIRE(c.published.size() == 20);
+  REQUIRE(c.ranges_m == std::vector<double>{50000, 100000, 150000, 200000});
+  REQUIRE(c.controls.controls().size() == 9);
+  REQUIRE(c.steps == 5120);
+  REQUIRE(c.step_s == 2.0);
+}
+
+TEST_CASE("values and units are read", "[config]") {
+  const ScenarioConfig c = parse_scenario(R"(
+scenario:
+  source: fleet
+  steps: 100
+  trackers:
+    - {id: 7, start_m: [1, 2], heading_deg: 90, speed_mps: 20, turn_set_deg: [0, 30]}
+network:
+  ranges_km: [1.5]
+relay:
+  turns_deg: [-10, 10]
+estimation:
+  process_noise: paper-eq6
+  filter_noise: {position_sigma_m: 30}
+)", "s.yaml");
+  REQUIRE(c.source == TrajectorySource::kFleet);
+  REQUIRE(c.trackers.at(0).id == 7);
+  REQUIRE(c.trackers[0].heading_rad == Approx(M_PI / 2));
+  REQUIRE(c.trackers[0].turn_set_rad[1] == Approx(M_PI / 6));
+  REQUIRE(c.ranges_m == std::vector<double>{1500.0});
+  REQUIRE(c.controls.turns_rad.size() == 2);
+  REQUIRE(c.filter.process_noise == uavrelay::estimation::ProcessNoise::kPaperEq6Diagonal);
+  REQUIRE(c.filter.noise.position_sigma_m == 30.0);
+  REQUIRE(c.filter.noise.velocity_sigma_mps == 0.3);  // default kept
+  const auto t = build_trajectories(c);
+  REQUIRE(t.size() == 1);
+  REQUIRE(t[0].steps() == 100);
+  REQUIRE(t[0].ids == std::vector<uavrelay::mobility::UavId>{7});
+}
+
+TEST_CASE("errors name file, line, column and key", "[config][errors]") {
+  // Unknown key.
+  REQUIRE_THAT(where("scenario:\n  stpes: 3\n"), Contains("s.yaml:2:3: scenario.stpes: unknown key"));
+  REQUIRE_THAT(where("netwrk: {}\n"), Contains("s.yaml:1:1: netwrk: unknown key"));
+  // Wrong type.
+  REQUIRE_THAT(where("scenario:\n  steps: many\n"), Contains("s.yaml:2:10: scenario.steps: expected an integer"));
+  REQUIRE_THAT(where("network:\n  ranges_km: 5\n"), Contains("s.yaml:2:14: network.ranges_km: expected a list"));
+  // Out of range.
+  REQUIRE_THAT(where("network:\n  ranges_km: [50, -1]\n"), Contains("s.yaml:2:19: network.ranges_km[1]: must be > 0"));
+  REQUIRE_THAT(where("relay:\n  speeds_mps: []\n"), Contains("s.yaml:2:15: relay.speeds_mps: must not be empty"));
+  REQUIRE_THAT(where("relay:\n  turns_deg: []\n"), Contains("relay.turns_deg: must not be empty"));
+  REQUIRE_THAT(where("scenario:\n  step_s: 0\n"), Contains("s.yaml:2:11: scenario.step_s: must be > 0"));
+  REQUIRE_THAT(where("scenario:\n  step_s: -2\n"), Contains("scenario.step_s: must be > 0"));
+  REQUIRE_THAT(where("scenario:\n  source: fleet\n"), Contains("s.yaml:2:3: scenario: source 'fleet' needs at least one tracker"));
+  REQUIRE_THAT(where("scenario:\n  source: fleet\n  trackers: []\n"), Contains("scenario.trackers: source 'fleet' needs"));
+  REQUIRE_THAT(where("scenario:\n  published: [0]\n"), Contains("s.yaml:2:15: scenario.published[0]: published scenario ids are 1..20"));
+  REQUIRE_THAT(where("scenario:\n  source: fleet\n  trackers:\n    - {id: 1, heading_deg: 0, speed_mps: 3}\n"),
+               Contains("s.yaml:4:7: scenario.trackers[0].start_m: required key is missing"));
+  REQUIRE_THAT(where("scenario: [1, 2\n"), Contains("s.yaml:") && Contains("YAML syntax error"));
+  REQUIRE_THAT(where("estimation:\n  process_noise: exact\n"), Contains("estimation.process_noise: must be"));
+}
+
+TEST_CASE("experiment files validate algorithms, horizons and presets", "[config][errors]") {
+  const ExperimentConfig x = parse_experiment("experiment:\n  algorithms: [hybrid]\n  horizons: [1, 8]\n", "x.yaml");
+  REQUIRE(x.algorithms == std::vector<std::string>{"hybrid"});
+  REQUIRE(x.horizons == std::vector<int>{1, 8});
+  REQUIRE(x.scenario.published.size() == 20);
+  REQUIRE_THAT(where_experiment("experiment:\n  horizons: [0]\n"), Contains("x.yaml:2:14: experiment.horizons[0]: must be >= 1"));
+  REQUIRE_THAT(where_experiment("experiment:\n  algorithms: [greedy]\n"), Contains("experiment.algorithms[0]: unknown algorithm 'greedy'"));
+  REQUIRE_THAT(where_experiment("experiment:\n  preset: fast\n"), Contains("experiment.preset: must be online or paper"));
+  REQUIRE_THAT(where_experiment("experiment:\n  jobs: 1\nextra: 2\n"), Contains("x.yaml:3:1: extra: unknown key"));
+}
+
+TEST_CASE("shipped configs load and build trajectories", "[config]") {
+  const std::string root = UAVRELAY_SOURCE_DIR;
+  const ScenarioConfig pub = load_scenario(root + "/configs/scenarios/published.yaml");
+  REQUIRE(pub.published.size() == 20);
+  const ScenarioConfig eight = load_scenario(root + "/configs/scenarios/eight-trackers.yaml");
+  REQUIRE(eight.random.trackers == 8);
+  ScenarioConfig small = eight;
+  small.steps = 10;
+  const auto t = build_trajectories(small);
+  REQUIRE(t.size() == 5);
+  REQUIRE(t[0].trackers() == 8);
+  const ScenarioConfig fleet = load_scenario(root + "/configs/scenarios/fleet-example.yaml");
+  REQUIRE(build_trajectories(fleet).at(0).trackers() == 4);
+  const ScenarioConfig log = load_scenario(root + "/configs/scenarios/flight-log-example.yaml");
+  const auto lt = build_trajectories(log);
+  REQUIRE(lt.at(0).steps() == 121);
+  REQUIRE(lt[0].name == "example");
+  const ExperimentConfig paper = load_experiment(root + "/configs/experiments/paper.yaml");
+  REQUIRE(paper.algorithms.size() == 5);
+  REQUIRE(paper.horizons == std::vector<int>{1, 4});
+  REQUIRE(paper.scenario.published.size() == 20);
+  REQUIRE_THROWS_WITH(load_scenario(root + "/configs/none.yaml"), Contains("none.yaml:0:0: cannot open file"));
+}

@@ -27,3 +27,5 @@ uavrelay_test(sim SOURCES sim/test_estimator_montecarlo.cpp sim/test_sensors.cpp
 uavrelay_test(mobility SOURCES mobility/test_relay.cpp mobility/test_scenario.cpp mobility/test_flight_log.cpp
   DEPS uavrelay::mobility)
 uavrelay_test(config SOURCES config/test_scenario_config.cpp DEPS uavrelay::config)
+uavrelay_test(tools SOURCES tools/test_cli.cpp DEPS uavrelay::config uavrelay::network)
+add_dependencies(test_tools uavrelay-bounds uavrelay-estimator)

@@ -1,0 +1,17 @@
+# Plot scripts travel with the binaries: <bin>/../share/uavrelay/plot.
+file(GLOB UAVRELAY_PLOT_SCRIPTS ${PROJECT_SOURCE_DIR}/scripts/plot/*.py)
+file(COPY ${UAVRELAY_PLOT_SCRIPTS} DESTINATION ${CMAKE_BINARY_DIR}/share/uavrelay/plot)
+
+uavrelay_library(toolkit
+  SOURCES common/src/cli.cpp common/src/plot.cpp
+  PUBLIC_DEPS CLI11::CLI11)
+target_include_directories(uavrelay_toolkit PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/common/include)
+target_link_libraries(uavrelay_toolkit PRIVATE uavrelay::config uavrelay::mobility)
+
+uavrelay_executable(uavrelay-bounds SOURCES bounds/main.cpp
+  DEPS uavrelay::toolkit uavrelay::config uavrelay::network fmt::fmt)
+uavrelay_executable(uavrelay-estimator SOURCES estimator/main.cpp
+  DEPS uavrelay::toolkit uavrelay::config uavrelay::sim fmt::fmt)
+
+install(TARGETS uavrelay-bounds uavrelay-estimator RUNTIME DESTINATION bin)
+install(FILES ${UAVRELAY_PLOT_SCRIPTS} DESTINATION share/uavrelay/plot)

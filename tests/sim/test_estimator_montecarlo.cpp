@@ -33,8 +33,8 @@ TEST_CASE("filter is consistent: mean NEES inside the 95% chi-square interval",
   INFO("mean NEES at the last step " << r.mean_nees.back() << " interval [" << lo << ", " << hi << "]");
   REQUIRE(r.mean_nees.back() > lo);
   REQUIRE(r.mean_nees.back() < hi);
-  // Steady state is reached and beats the raw GNSS error (sqrt(3) * 3 m in 3-D).
-  REQUIRE(r.rmse_position_m.back() < 3.0 * std::sqrt(3.0));
+  // The filter beats the raw GNSS error (sqrt(2) * 3 m horizontally).
+  REQUIRE(r.rmse_position_m.back() < 3.0 * std::sqrt(2.0));
 }
 
 TEST_CASE("a filter that assumes 10x the true noise fails the NEES test", "[sim][estimation][nees]") {

@@ -30,8 +30,8 @@ EstimatorMonteCarloResult run_estimator_montecarlo(const mobility::Trajectory& t
         err << est.x(0) - x.position_m.x(), est.x(1) - x.position_m.y(),
             est.x(2) - settings.sensors.altitude_m, est.x(3) - x.velocity_mps.x(),
             est.x(4) - x.velocity_mps.y(), est.x(5);
-        se_p[k] += err.head<3>().squaredNorm();
-        se_v[k] += err.tail<3>().squaredNorm();
+        se_p[k] += err.head<2>().squaredNorm();          // horizontal (ENU x-y)
+        se_v[k] += err.segment<2>(3).squaredNorm();
         nees[k] += err.dot(est.P.llt().solve(err));
       }
     }

@@ -22,8 +22,8 @@ struct EstimatorMonteCarloSettings {
 
 struct EstimatorMonteCarloResult {
   std::vector<double> t_s;
-  std::vector<double> rmse_position_m;    ///< over runs and trackers, 3-D error
-  std::vector<double> rmse_velocity_mps;  ///< over runs and trackers, 3-D error
+  std::vector<double> rmse_position_m;    ///< over runs and trackers, horizontal (x-y) error
+  std::vector<double> rmse_velocity_mps;  ///< over runs and trackers, horizontal (x-y) error
   std::vector<double> mean_nees;          ///< mean over runs and trackers of e^T P^-1 e (6 dof)
   int runs = 0;
   int trackers = 0;

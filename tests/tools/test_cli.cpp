@@ -1,0 +1,92 @@
+// The command-line tools as a person runs them: output format, exit codes, errors.
+#include <sys/wait.h>
+
+#include <catch2/catch.hpp>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include "uavrelay/config/scenario_config.hpp"
+#include "uavrelay/network/bounds.hpp"
+
+using Catch::Contains;
+
+namespace {
+struct Run {
+  int code;
+  std::string out;
+};
+Run run(const std::string& args) {
+  const std::string cmd = std::string(UAVRELAY_BINARY_DIR) + "/bin/" + args + " 2>&1";
+  FILE* p = popen(cmd.c_str(), "r");
+  REQUIRE(p != nullptr);
+  std::string out;
+  char buf[4096];
+  while (std::size_t n = fread(buf, 1, sizeof buf, p)) out.append(buf, n);
+  const int status = pclose(p);
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+}
+std::string temp_file(const std::string& name, const std::string& text) {
+  const auto dir = std::filesystem::temp_directory_path() / "uavrelay-cli-test";
+  std::filesystem::create_directories(dir);
+  const auto path = (dir / name).string();
+  std::ofstream(path) << text;
+  return path;
+}
+}  // namespace
+
+TEST_CASE("uavrelay-bounds csv equals a direct recomputation", "[tools][bounds]") {
+  const Run r = run("uavrelay-bounds --format csv --scenarios 3,7 --ranges-km 50,100");
+  REQUIRE(r.code == 0);
+  std::istringstream in(r.out);
+  std::string header;
+  std::getline(in, header);
+  REQUIRE(header == "scenario,range_m,steps,single_hop_feasible_steps,multi_hop_feasible_steps");
+  for (int s : {3, 7}) {
+    const auto traj = uavrelay::mobility::generate_trajectory(uavrelay::mobility::published_scenario(s));
+    for (double km : {50.0, 100.0}) {
+      const auto b = uavrelay::network::lifetime_bound(traj.positions(), km * 1000);
+      std::string line;
+      std::getline(in, line);
+      REQUIRE(line == std::to_string(s) + "," + std::to_string(static_cast<int>(km * 1000)) + "," +
+                          std::to_string(b.steps) + "," + std::to_string(b.single_hop_feasible_steps) +
+                          "," + std::to_string(b.multi_hop_feasible_steps));
+    }
+  }
+}
+
+TEST_CASE("uavrelay-bounds reads a flight log: one step per row per tracker", "[tools][bounds]") {
+  const Run r = run("uavrelay-bounds --format csv --ranges-km 1 --trajectory " +
+                    std::string(UAVRELAY_SOURCE_DIR) + "/configs/flight-logs/example.csv");
+  REQUIRE(r.code == 0);
+  REQUIRE_THAT(r.out, Contains("range_m,steps,single_hop_feasible_steps,multi_hop_feasible_steps\n1000,121,"));
+}
+
+TEST_CASE("tools exit 2 on usage and config errors, 0 on --help", "[tools]") {
+  REQUIRE(run("uavrelay-bounds --help").code == 0);
+  REQUIRE(run("uavrelay-estimator --help").code == 0);
+  REQUIRE(run("uavrelay-bounds --ranges-km -5").code == 2);
+  REQUIRE(run("uavrelay-bounds --no-such-flag").code == 2);
+  const Run bad = run("uavrelay-bounds " + temp_file("bad.yaml", "network:\n  ranges_km: [10, -1]\n"));
+  REQUIRE(bad.code == 2);
+  REQUIRE_THAT(bad.out, Contains("bad.yaml:2:19: network.ranges_km[1]: must be > 0"));
+  const Run log = run("uavrelay-bounds --trajectory " + temp_file("bad.csv", "t_s,id,x_m,y_m\n0,1,0,0\n2,1,x,0\n"));
+  REQUIRE(log.code == 2);
+  REQUIRE_THAT(log.out, Contains("bad.csv:3:3"));
+}
+
+TEST_CASE("uavrelay-estimator writes the RMSE CSV", "[tools][estimator]") {
+  const auto dir = std::filesystem::temp_directory_path() / "uavrelay-est-test";
+  const Run r = run("uavrelay-estimator --runs 3 --steps 40 --no-plot --out " + dir.string());
+  REQUIRE(r.code == 0);
+  REQUIRE_THAT(r.out, Contains("steady-state RMSE"));
+  std::ifstream f(dir / "estimator_rmse.csv");
+  std::string header;
+  std::getline(f, header);
+  REQUIRE(header == "step,t_s,rmse_position_m,rmse_velocity_mps,mean_nees");
+  int rows = 0;
+  for (std::string line; std::getline(f, line);) ++rows;
+  REQUIRE(rows == 40);
+}

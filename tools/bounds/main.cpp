@@ -1,0 +1,117 @@
+// uavrelay-bounds: the theoretical maximum network lifetime (paper Section VI) of a
+// scenario set or of a recorded flight log, per communication range.
+#include <fmt/format.h>
+
+#include <cmath>
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include "uavrelay/config/scenario_config.hpp"
+#include "uavrelay/network/bounds.hpp"
+#include "uavrelay/tools/cli.hpp"
+
+using namespace uavrelay;
+
+int main(int argc, char** argv) {
+  CLI::App app{
+      "Maximum single-hop and multi-hop network lifetime (paper Section VI) per range.\n"
+      "Without arguments: the 20 published scenarios at 50, 100, 150 and 200 km.",
+      "uavrelay-bounds"};
+  std::string scenario_file;
+  std::string trajectory_file;
+  std::vector<double> ranges_km;
+  std::vector<int> scenarios;
+  std::string format = "table";
+  double step_s = 0.0;
+  app.add_option("scenario", scenario_file, "scenario YAML file (default: the published set)")
+      ->check(CLI::ExistingFile);
+  app.add_option("--trajectory", trajectory_file,
+                 "flight log CSV (t_s,id,x_m,y_m[,vx_mps,vy_mps]) instead of generated scenarios")
+      ->check(CLI::ExistingFile);
+  app.add_option("--ranges-km", ranges_km, "communication ranges in km, comma-separated")
+      ->delimiter(',')
+      ->check(tools::kPositive);
+  app.add_option("--scenarios", scenarios, "published scenario ids to use (comma-separated)")
+      ->delimiter(',')
+      ->check(CLI::Range(1, 20));
+  app.add_option("--step-s", step_s, "resampling step for --trajectory (default 2 s)")
+      ->check(tools::kPositive);
+  app.add_option("--format", format, "table (for people) or csv (for machines)")
+      ->check(CLI::IsMember({"table", "csv"}));
+
+  return tools::run_cli(app, argc, argv, [&] {
+    config::ScenarioConfig cfg =
+        scenario_file.empty() ? config::ScenarioConfig{} : config::load_scenario(scenario_file);
+    if (!trajectory_file.empty()) {
+      cfg.source = config::TrajectorySource::kFlightLog;
+      cfg.flight_log_path = trajectory_file;
+    }
+    if (step_s > 0.0) cfg.step_s = step_s;
+    if (!scenarios.empty()) {
+      if (cfg.source != config::TrajectorySource::kPublished) {
+        throw CLI::ValidationError("--scenarios", "applies to the published scenario set only");
+      }
+      cfg.published = scenarios;
+    }
+    if (!ranges_km.empty()) {
+      cfg.ranges_m.clear();
+      for (double r : ranges_km) cfg.ranges_m.push_back(r * 1000.0);
+    }
+    const std::vector<mobility::Trajectory> trajs = config::build_trajectories(cfg);
+    const bool several = trajs.size() > 1;
+
+    struct Row {
+      std::string scenario;
+      double range_m;
+      network::LifetimeBound b;
+      double step_s;
+    };
+    std::vector<Row> rows;
+    for (std::size_t s = 0; s < trajs.size(); ++s) {
+      const auto positions = trajs[s].positions();
+      for (double r : cfg.ranges_m) {
+        rows.push_back({trajs[s].name, r, network::lifetime_bound(positions, r), trajs[s].step_s});
+      }
+      if (tools::stderr_is_tty()) {
+        std::cerr << fmt::format("\rscenario {}/{}", s + 1, trajs.size()) << std::flush;
+      }
+    }
+    if (tools::stderr_is_tty()) std::cerr << "\r" << std::string(30, ' ') << "\r";
+
+    if (format == "csv") {
+      std::cout << (several ? "scenario," : "")
+                << "range_m,steps,single_hop_feasible_steps,multi_hop_feasible_steps\n";
+      for (const Row& row : rows) {
+        if (several) std::cout << row.scenario << ",";
+        std::cout << fmt::format("{},{},{},{}\n", row.range_m, row.b.steps,
+                                 row.b.single_hop_feasible_steps, row.b.multi_hop_feasible_steps);
+      }
+      return tools::kExitOk;
+    }
+    std::cout << fmt::format("Maximum network lifetime (paper Section VI), {} scenario(s)", trajs.size())
+              << (several ? ", mean over scenarios" : "") << "\n\n";
+    std::cout << fmt::format("{:>9}  {:>7}  {:>10} {:>8} {:>7}  {:>10} {:>8} {:>7}\n", "range_km",
+                             "steps", "single_st", "min", "%run", "multi_st", "min", "%run");
+    for (double r : cfg.ranges_m) {
+      double steps = 0, single = 0, multi = 0, minutes_per_step = 0;
+      int n = 0;
+      for (const Row& row : rows) {
+        if (row.range_m != r) continue;
+        steps += static_cast<double>(row.b.steps);
+        single += static_cast<double>(row.b.single_hop_feasible_steps);
+        multi += static_cast<double>(row.b.multi_hop_feasible_steps);
+        minutes_per_step = row.step_s / 60.0;
+        ++n;
+      }
+      steps /= n;
+      single /= n;
+      multi /= n;
+      std::cout << fmt::format("{:>9g}  {:>7.0f}  {:>10.1f} {:>8.1f} {:>6.1f}%  {:>10.1f} {:>8.1f} {:>6.1f}%\n",
+                               r / 1000.0, steps, single, single * minutes_per_step,
+                               100.0 * single / steps, multi, multi * minutes_per_step,
+                               100.0 * multi / steps);
+    }
+    return tools::kExitOk;
+  });
+}

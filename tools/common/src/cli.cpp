@@ -1,0 +1,39 @@
+#include "uavrelay/tools/cli.hpp"
+
+#include <unistd.h>
+
+#include <cstdio>
+#include <iostream>
+
+#include "uavrelay/config/error.hpp"
+#include "uavrelay/mobility/flight_log.hpp"
+
+namespace uavrelay::tools {
+
+int run_cli(CLI::App& app, int argc, char** argv, const std::function<int()>& body) {
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);  // prints help or the error
+    return code == 0 ? kExitOk : kExitUsage;
+  }
+  try {
+    return body();
+  } catch (const config::ConfigError& e) {
+    std::cerr << app.get_name() << ": " << e.what() << "\n";
+    return kExitUsage;
+  } catch (const mobility::FlightLogError& e) {
+    std::cerr << app.get_name() << ": " << e.what() << "\n";
+    return kExitUsage;
+  } catch (const CLI::Error& e) {
+    std::cerr << app.get_name() << ": " << e.what() << "\n";
+    return kExitUsage;
+  } catch (const std::exception& e) {
+    std::cerr << app.get_name() << ": error: " << e.what() << "\n";
+    return kExitFailure;
+  }
+}
+
+bool stderr_is_tty() { return isatty(fileno(stderr)) != 0; }
+
+}  // namespace uavrelay::tools

@@ -155,6 +155,12 @@ TEST_CASE("tracker link probability is accurate to 1e-9 against adaptive quadrat
     INFO("R=" << R << " d=" << d << " ri=" << ri << " rj=" << rj);
     REQUIRE(std::abs(p - tracker_reference(R, d, ri, rj)) <= 1e-9);
   }
+  // The paper's regime: R = 100 km, r = 250..350 m, d across the partial-overlap band.
+  for (double d = 100000.0 - 650.0; d <= 100000.0 + 650.0; d += 50.0) {
+    INFO("paper regime d=" << d);
+    REQUIRE(std::abs(tracker_link_probability_ordered(1e5, d, 350.0, 250.0) -
+                     tracker_reference(1e5, d, 350.0, 250.0)) <= 1e-9);
+  }
 }
 
 TEST_CASE("link probabilities stay accurate when R >> r (the paper's regime)", "[geometry][relay]") {

@@ -60,12 +60,14 @@ void KalmanFilter::update(const Vec3& position_m, const Vec3& velocity_mps) {
   State z;
   z << position_m, velocity_mps;
   const Cov R = model_.measurement_covariance();
-  // H = I6 (eq. 11): S = P + R, K = P S^-1.
+  // H = I6 (eq. 11): S = P + R, K = P S^-1. The posterior (I - K) P equals
+  // P S^-1 R = K R, and R is diagonal, so it is a column scaling of K; the mean of
+  // it and its transpose keeps P exactly symmetric.
   const Cov S = estimate_.P + R;
-  const Cov K = S.llt().solve(estimate_.P).transpose();  // P S^-1, with P and S symmetric
+  const Cov K = S.llt().solve(estimate_.P).transpose();  // (S^-1 P)^T = P S^-1
   estimate_.x += K * (z - estimate_.x);
-  const Cov IK = Cov::Identity() - K;
-  estimate_.P = IK * estimate_.P * IK.transpose() + K * R * K.transpose();
+  const Cov KR = K * R.diagonal().asDiagonal();
+  estimate_.P = 0.5 * (KR + KR.transpose());
 }
 
 Estimate propagate(const Estimate& e, const KalmanModel& model, int steps, double step_s) {

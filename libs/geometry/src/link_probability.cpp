@@ -77,18 +77,45 @@ double distance_density(double x, double d, double r_j) {
   return 2.0 * x / (kPi * r_j * r_j) * half_angle(x, r_j, d);
 }
 
-using Rule = boost::math::quadrature::gauss<double, 30>;
+// Nodes and weights of the clustered rule: Gauss-Legendre t_k, w_k on [-1, 1] mapped
+// by x = mid + half sin(pi t / 2), so node k sits at mid + half s_k with weight
+// half * c_k, c_k = w_k (pi / 2) cos(pi t_k / 2). Computed once.
+constexpr unsigned kRulePoints = 20;
+struct ClusteredRule {
+  std::array<double, kRulePoints> s{};
+  std::array<double, kRulePoints> c{};
+  ClusteredRule() {
+    using Rule = boost::math::quadrature::gauss<double, kRulePoints>;
+    const auto& t = Rule::abscissa();
+    const auto& w = Rule::weights();
+    unsigned k = 0;
+    for (unsigned i = 0; i < t.size(); ++i) {
+      for (double sign : {1.0, -1.0}) {
+        if (t[i] == 0.0 && sign < 0.0) continue;
+        s[k] = std::sin(0.5 * kPi * sign * t[i]);
+        c[k] = w[i] * 0.5 * kPi * std::cos(0.5 * kPi * t[i]);
+        ++k;
+      }
+    }
+  }
+};
 
-// Integral of g over [a, b] after x = a + (b - a)(1 + sin(pi t / 2)) / 2, t in [-1, 1].
+// Integral of g over [a, b] after x = a + (b - a)(1 + sin(pi t / 2)) / 2, t in [-1, 1]:
+// the Jacobian vanishes at both ends, which removes square-root endpoint singularities.
 template <class G>
 double integrate_clustered(G&& g, double a, double b) {
+  static const ClusteredRule rule;
   const double half = 0.5 * (b - a);
   const double mid = 0.5 * (a + b);
-  return Rule::integrate([&](double t) {
-    const double s = std::sin(0.5 * kPi * t);
-    const double jac = half * 0.5 * kPi * std::cos(0.5 * kPi * t);
-    return g(mid + half * s) * jac;
-  });
+  double sum = 0.0;
+  for (unsigned k = 0; k < kRulePoints; ++k) sum += rule.c[k] * g(mid + half * rule.s[k]);
+  return half * sum;
+}
+
+// P(|c_i - P| <= x) for P uniform on disk j: the lens of radii x and r_j over the disk.
+double distance_cdf(double x, double d, double r_j) {
+  if (x <= 0.0) return 0.0;
+  return std::min(1.0, lens_area_unchecked(x, r_j, d) / (kPi * r_j * r_j));
 }
 
 }  // namespace
@@ -125,18 +152,27 @@ double tracker_link_probability_ordered(double R_m, double d_m, double r_i_m, do
 
   const double a = std::max(0.0, d - rj);
   const double b = d + rj;
-  // Kinks: where rho changes branch (|R - r_i|, R + r_i) and where the density
-  // changes branch (r_j - d, inside the support only when d < r_j).
-  std::array<double, 5> cuts{a, std::abs(R - ri), R + ri, rj - d, b};
-  std::sort(cuts.begin(), cuts.end());
+  // rho(R, r_i, x) is constant outside [|R - r_i|, R + r_i]: 1 (or R^2 / r_i^2 when
+  // r_i > R) below, 0 above. There the integral is that constant times a difference
+  // of the distance CDF, exactly; only the middle piece needs quadrature. It is split
+  // where the density changes branch (x = r_j - d, inside only when d < r_j).
+  const double lo_kink = std::abs(R - ri);
+  const double hi_kink = R + ri;
+  const double inner_rho = ri > R ? (R * R) / (ri * ri) : 1.0;
   double total = 0.0;
-  const auto integrand = [&](double x) { return rho_unchecked(R, ri, x) * distance_density(x, d, rj); };
-  for (std::size_t k = 0; k + 1 < cuts.size(); ++k) {
-    const double lo = std::max(cuts[k], a);
-    const double hi = std::min(cuts[k + 1], b);
-    if (hi <= lo) continue;
-    if (lo >= R + ri) continue;  // rho is identically 0 beyond R + r_i
-    total += integrate_clustered(integrand, lo, hi);
+  if (a < lo_kink) {
+    total += inner_rho * (distance_cdf(std::min(b, lo_kink), d, rj) - distance_cdf(a, d, rj));
+  }
+  const double qa = std::max(a, lo_kink);
+  const double qb = std::min(b, hi_kink);
+  if (qb > qa) {
+    const auto integrand = [&](double x) { return rho_unchecked(R, ri, x) * distance_density(x, d, rj); };
+    const double split = rj - d;
+    if (split > qa && split < qb) {
+      total += integrate_clustered(integrand, qa, split) + integrate_clustered(integrand, split, qb);
+    } else {
+      total += integrate_clustered(integrand, qa, qb);
+    }
   }
   return std::clamp(total, 0.0, 1.0);
 }

@@ -29,10 +29,12 @@ using Vec2 = Eigen::Vector2d;
 ///   p_ij = integral over x of rho(R, r_i, x) f(x; d_ij, r_j) dx,
 /// where f is the density of the distance from c_i to a uniform point of disk j
 /// (eq. 26, arccos argument clamped; 2x/r_j^2 where the circle of radius x lies
-/// inside disk j). The integral is split at every kink of the integrand and each
-/// piece is integrated by a 30-point Gauss-Legendre rule after the substitution
+/// inside disk j). Where rho is constant (x <= |R - r_i| or x >= R + r_i) the integral
+/// is that constant times a difference of the distance CDF, itself a lens area over
+/// pi r_j^2, so it is exact; the rest is split where the density changes branch and
+/// integrated by a 20-point Gauss-Legendre rule after the substitution
 /// x = a + (b - a)(1 + sin(pi t / 2)) / 2, which removes the square-root endpoint
-/// singularities: absolute error below 1e-9 (tested against adaptive quadrature
+/// singularities: absolute error below 1e-9 (tested against tanh-sinh quadrature
 /// and Monte Carlo). Exactly symmetric: the pair is put in a canonical order before
 /// integrating. Zero radii reduce to eq. 22 or to a step at R.
 [[nodiscard]] double tracker_link_probability(double R_m, const Vec2& c_i, double r_i_m,

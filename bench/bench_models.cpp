@@ -1,0 +1,90 @@
+// Micro-benchmarks of the paper's models. Run on one core:
+//   taskset -c 0 build/release/bin/uavrelay-bench --benchmark_repetitions=5
+// Figures and the machine are recorded in docs/performance.md.
+#include <benchmark/benchmark.h>
+
+#include <Eigen/Core>
+
+#include "uavrelay/core/rng.hpp"
+#include "uavrelay/estimation/kalman.hpp"
+#include "uavrelay/geometry/link_probability.hpp"
+#include "uavrelay/network/bounds.hpp"
+#include "uavrelay/network/connectivity.hpp"
+
+using namespace uavrelay;
+
+static void BM_ConnectivityProbability(benchmark::State& state) {
+  const int n = static_cast<int>(state.range(0));
+  Rng rng(1);
+  Eigen::MatrixXd p = Eigen::MatrixXd::Zero(n, n);
+  for (int a = 0; a < n; ++a)
+    for (int b = a + 1; b < n; ++b) p(a, b) = p(b, a) = rng.uniform(0.05, 0.95);
+  for (auto _ : state) benchmark::DoNotOptimize(network::connectivity_probability(p));
+  state.SetLabel(std::to_string(n) + " nodes, all edges fractional");
+}
+BENCHMARK(BM_ConnectivityProbability)->Arg(4)->Arg(8)->Arg(12)->Arg(16)->Unit(benchmark::kMicrosecond);
+
+static void BM_ConnectivityProbabilityBinary(benchmark::State& state) {
+  const int n = static_cast<int>(state.range(0));
+  Rng rng(2);
+  Eigen::MatrixXd p = Eigen::MatrixXd::Zero(n, n);
+  for (int a = 0; a < n; ++a)
+    for (int b = a + 1; b < n; ++b) p(a, b) = p(b, a) = rng.uniform01() < 0.3 ? 1.0 : 0.0;
+  for (auto _ : state) benchmark::DoNotOptimize(network::connectivity_probability(p));
+}
+BENCHMARK(BM_ConnectivityProbabilityBinary)->Arg(4)->Arg(16);
+
+static void BM_RelayLinkProbability(benchmark::State& state) {
+  // The paper's regime near the range limit, where the lens formula is evaluated.
+  double d = 99800.0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(geometry::relay_link_probability(100000.0, 300.0, d));
+    d = d < 100200.0 ? d + 1.0 : 99800.0;
+  }
+}
+BENCHMARK(BM_RelayLinkProbability);
+
+static void BM_TrackerLinkProbability(benchmark::State& state) {
+  // Partial overlap (the quadrature path): R = 100 km, r = 350 m and 250 m.
+  const geometry::Vec2 ci(0, 0);
+  double d = 99600.0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(geometry::tracker_link_probability(100000.0, ci, 350.0, geometry::Vec2(d, 0), 250.0));
+    d = d < 100400.0 ? d + 1.0 : 99600.0;
+  }
+  state.SetLabel("partial overlap, quadrature");
+}
+BENCHMARK(BM_TrackerLinkProbability);
+
+static void BM_TrackerLinkProbabilityTrivial(benchmark::State& state) {
+  const geometry::Vec2 ci(0, 0), cj(50000, 0);
+  for (auto _ : state) benchmark::DoNotOptimize(geometry::tracker_link_probability(100000.0, ci, 350.0, cj, 250.0));
+  state.SetLabel("certainly connected");
+}
+BENCHMARK(BM_TrackerLinkProbabilityTrivial);
+
+static void BM_KalmanPredictUpdate(benchmark::State& state) {
+  estimation::KalmanFilter kf(estimation::KalmanModel{});
+  kf.initialize(estimation::Vec3(0, 0, 0), estimation::Vec3(30, 0, 0));
+  Rng rng(3);
+  estimation::Vec3 p(0, 0, 0);
+  const estimation::Vec3 v(30, 0, 0);
+  for (auto _ : state) {
+    p.x() += 60.0;
+    kf.predict(2.0, estimation::Vec3::Zero());
+    kf.update(p + estimation::Vec3(rng.normal(), rng.normal(), 0.0), v);
+    benchmark::DoNotOptimize(kf.estimate().x.data());
+  }
+}
+BENCHMARK(BM_KalmanPredictUpdate);
+
+static void BM_MultiHopFeasible(benchmark::State& state) {
+  const int n = static_cast<int>(state.range(0));
+  Rng rng(4);
+  std::vector<network::Vec2> pts;
+  for (int i = 0; i < n; ++i) pts.emplace_back(rng.uniform(0, 3e5), rng.uniform(0, 3e5));
+  for (auto _ : state) benchmark::DoNotOptimize(network::multi_hop_feasible(pts, 1e5));
+}
+BENCHMARK(BM_MultiHopFeasible)->Arg(3)->Arg(8)->Arg(16);
+
+BENCHMARK_MAIN();

@@ -2,17 +2,14 @@
 #include <filesystem>
 #include <fstream>
 
+#include "temp_file.hpp"
 #include "uavrelay/mobility/flight_log.hpp"
 
 using namespace uavrelay::mobility;
 
 namespace {
 std::string write_log(const std::string& name, const std::string& text) {
-  const auto dir = std::filesystem::temp_directory_path() / "uavrelay-flightlog-test";
-  std::filesystem::create_directories(dir);
-  const auto path = (dir / name).string();
-  std::ofstream(path) << text;
-  return path;
+  return uavrelay::test::temp_file("uavrelay-flightlog-test", name, text);
 }
 }  // namespace
 

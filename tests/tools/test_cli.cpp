@@ -8,6 +8,7 @@
 #include <sstream>
 #include <string>
 
+#include "temp_file.hpp"
 #include "uavrelay/config/scenario_config.hpp"
 #include "uavrelay/network/bounds.hpp"
 
@@ -29,11 +30,7 @@ Run run(const std::string& args) {
   return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
 }
 std::string temp_file(const std::string& name, const std::string& text) {
-  const auto dir = std::filesystem::temp_directory_path() / "uavrelay-cli-test";
-  std::filesystem::create_directories(dir);
-  const auto path = (dir / name).string();
-  std::ofstream(path) << text;
-  return path;
+  return uavrelay::test::temp_file("uavrelay-cli-test", name, text);
 }
 }  // namespace
 

@@ -19,16 +19,14 @@ int run_cli(CLI::App& app, int argc, char** argv, const std::function<int()>& bo
   }
   try {
     return body();
-  } catch (const config::ConfigError& e) {
-    std::cerr << app.get_name() << ": " << e.what() << "\n";
-    return kExitUsage;
-  } catch (const mobility::FlightLogError& e) {
-    std::cerr << app.get_name() << ": " << e.what() << "\n";
-    return kExitUsage;
-  } catch (const CLI::Error& e) {
-    std::cerr << app.get_name() << ": " << e.what() << "\n";
-    return kExitUsage;
   } catch (const std::exception& e) {
+    // Bad input files and option combinations are usage errors (exit 2).
+    if (dynamic_cast<const config::ConfigError*>(&e) != nullptr ||
+        dynamic_cast<const mobility::FlightLogError*>(&e) != nullptr ||
+        dynamic_cast<const CLI::Error*>(&e) != nullptr) {
+      std::cerr << app.get_name() << ": " << e.what() << "\n";
+      return kExitUsage;
+    }
     std::cerr << app.get_name() << ": error: " << e.what() << "\n";
     return kExitFailure;
   }

@@ -1,3 +1,6 @@
+// Boost 1.74 tanh_sinh mis-handles its own left-endpoint branch in a BOOST_ASSERT
+// (position is overwritten by the else branch), which fires in debug builds only.
+#define BOOST_DISABLE_ASSERTS
 #include <boost/math/quadrature/tanh_sinh.hpp>
 #include <catch2/catch.hpp>
 #include <algorithm>
@@ -51,7 +54,10 @@ double tracker_reference(double R, double d, double ri, double rj) {
   std::sort(cuts.begin(), cuts.end());
   double total = 0.0;
   for (std::size_t k = 0; k + 1 < cuts.size(); ++k) {
-    if (cuts[k + 1] > cuts[k]) total += ts.integrate(integrand, cuts[k], cuts[k + 1], 1e-13);
+    // Pieces shrunk by 1e-13 of their width: Boost's debug assertions reject nodes
+    // that round onto an endpoint; the integrand is bounded, so the loss is < 1e-12.
+    const double w = cuts[k + 1] - cuts[k];
+    if (w > 0) total += ts.integrate(integrand, cuts[k] + 1e-13 * w, cuts[k + 1] - 1e-13 * w, 1e-13);
   }
   return total;
 }

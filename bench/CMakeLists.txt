@@ -1,2 +1,3 @@
-uavrelay_executable(uavrelay-bench SOURCES bench_models.cpp
-  DEPS uavrelay::network uavrelay::geometry uavrelay::estimation uavrelay::core benchmark::benchmark)
+uavrelay_executable(uavrelay-bench SOURCES bench_models.cpp bench_planning.cpp
+  DEPS uavrelay::planning uavrelay::network uavrelay::geometry uavrelay::estimation uavrelay::core
+       benchmark::benchmark)

@@ -29,3 +29,4 @@ uavrelay_test(mobility SOURCES mobility/test_relay.cpp mobility/test_scenario.cp
 uavrelay_test(config SOURCES config/test_scenario_config.cpp DEPS uavrelay::config)
 uavrelay_test(tools SOURCES tools/test_cli.cpp DEPS uavrelay::config uavrelay::network)
 add_dependencies(test_tools uavrelay-bounds uavrelay-estimator)
+uavrelay_test(planning SOURCES planning/test_planner.cpp DEPS uavrelay::planning)

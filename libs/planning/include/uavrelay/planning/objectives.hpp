@@ -1,0 +1,95 @@
+#pragma once
+// Objectives of the relay planner (paper Sections IV-V): a Lagrange term per
+// horizon step (eq. 17: the probability that the network is connected) and a Mayer
+// term at the horizon's end (eq. 18: a small distance penalty). One interface, one
+// class per objective, so a new objective is a new class.
+#include <Eigen/Core>
+#include <memory>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace uavrelay::planning {
+
+using Vec2 = Eigen::Vector2d;
+
+/// Predicted trackers over the horizon: for tau = 1..F the centre (estimate) and the
+/// uncertainty radius r_i = k |v_i| of every tracker (paper-notes §2).
+struct HorizonPrediction {
+  std::vector<std::vector<Vec2>> centers_m;   ///< [tau - 1][tracker]
+  std::vector<std::vector<double>> radii_m;   ///< [tau - 1][tracker]
+  [[nodiscard]] int steps() const { return static_cast<int>(centers_m.size()); }
+  /// Throws std::invalid_argument unless both tables are F x N with N >= 1,
+  /// finite centres and radii >= 0.
+  void validate() const;
+};
+
+/// Contract: prepare() is called once per plan with the prediction; stage() and
+/// terminal() are then pure functions of the relay position. stage() is in [0, 1];
+/// terminal() <= 0.
+class Objective {
+ public:
+  virtual ~Objective() = default;
+  [[nodiscard]] virtual std::string_view name() const = 0;
+  virtual void prepare(const HorizonPrediction& prediction, double range_m) = 0;
+  /// Lagrange term at horizon step tau (1-based): connection probability.
+  [[nodiscard]] virtual double stage(int tau, const Vec2& relay_m) const = 0;
+  /// Mayer term at the last step.
+  [[nodiscard]] virtual double terminal(const Vec2& relay_m) const = 0;
+};
+
+/// Small weight of the distance terms, per metre (eq. 24; the authors use 1e-12).
+inline constexpr double kDefaultEpsilonPerM = 1e-12;
+
+/// Single-hop (eq. 23-25): prod_i rho_i - eps max_i d_i at the last step.
+class SingleHopObjective final : public Objective {
+ public:
+  explicit SingleHopObjective(double epsilon_per_m = kDefaultEpsilonPerM) : eps_(epsilon_per_m) {}
+  std::string_view name() const override { return "single-hop"; }
+  void prepare(const HorizonPrediction& prediction, double range_m) override;
+  double stage(int tau, const Vec2& relay_m) const override;
+  double terminal(const Vec2& relay_m) const override;
+
+ private:
+  double eps_;
+  double range_m_ = 0.0;
+  const HorizonPrediction* pred_ = nullptr;
+};
+
+/// Which Mayer term a multi-hop objective uses (eq. 29 / eq. 33).
+enum class MultiHopTerminal { kNearestPoint, kMidpoint };
+
+/// Multi-hop (eq. 26-28, 30, 34): probability that the graph of relay and trackers
+/// is connected (exact, network::connectivity_probability), tracker-tracker link
+/// probabilities computed once per horizon step in prepare(). S1 = the tracker with
+/// the largest nearest-neighbour distance at the last step (paper-notes §7).
+class MultiHopObjective final : public Objective {
+ public:
+  explicit MultiHopObjective(MultiHopTerminal terminal, double epsilon_per_m = kDefaultEpsilonPerM)
+      : kind_(terminal), eps_(epsilon_per_m) {}
+  std::string_view name() const override {
+    return kind_ == MultiHopTerminal::kNearestPoint ? "nearest-point" : "midpoint";
+  }
+  void prepare(const HorizonPrediction& prediction, double range_m) override;
+  double stage(int tau, const Vec2& relay_m) const override;
+  double terminal(const Vec2& relay_m) const override;
+  /// Index of the S1 tracker at the last step (after prepare()).
+  [[nodiscard]] std::size_t s1() const { return s1_; }
+
+ private:
+  MultiHopTerminal kind_;
+  double eps_;
+  double range_m_ = 0.0;
+  const HorizonPrediction* pred_ = nullptr;
+  std::vector<Eigen::MatrixXd> tracker_links_;  ///< per tau: (N+1)x(N+1), row/col 0 = relay
+  std::size_t s1_ = 0;
+  Vec2 s2_mean_ = Vec2::Zero();
+};
+
+/// Largest nearest-neighbour distance (paper-notes §7); 0 for a single tracker.
+[[nodiscard]] std::size_t furthest_tracker(const std::vector<Vec2>& centers_m);
+
+/// Centre of mass of the tracker estimates (the paper's baseline).
+[[nodiscard]] Vec2 center_of_mass(const std::vector<Vec2>& centers_m);
+
+}  // namespace uavrelay::planning

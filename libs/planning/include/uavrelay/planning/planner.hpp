@@ -1,0 +1,48 @@
+#pragma once
+// Receding-horizon discrete optimal control (eq. 19): choose the control sequence
+// u_1..u_F from the relay's control set that maximises
+//   J = sum_{tau=1..F} stage(tau, p_tau) + terminal(p_F),
+// where p_tau follows the relay kinematics (eq. 13-16). The caller flies the first
+// control and plans again next step.
+#include <vector>
+
+#include "uavrelay/mobility/relay.hpp"
+#include "uavrelay/planning/objectives.hpp"
+
+namespace uavrelay::planning {
+
+enum class PlanStatus {
+  kExactSolution,  ///< the optimum over all |U|^F sequences
+};
+
+struct PlanResult {
+  PlanStatus status = PlanStatus::kExactSolution;
+  double objective_value = 0.0;            ///< J of the chosen sequence
+  double predicted_connectivity = 0.0;     ///< stage(1) of the chosen first move
+  std::vector<mobility::RelayControl> controls;   ///< u_1..u_F
+  std::vector<mobility::RelayState> waypoints;    ///< p_1..p_F
+  long nodes_expanded = 0;                 ///< search tree nodes evaluated
+};
+
+struct PlannerSettings {
+  double range_m = 100000.0;
+  double step_s = 2.0;
+  mobility::ControlSet controls;
+  bool branch_and_bound = true;  ///< prune with sum(stage) <= steps left; same result
+};
+
+/// Exact search of the |U|^F prefix tree, depth first in control order; a sequence
+/// replaces the incumbent only when strictly better, so ties go to the first in
+/// lexicographic control order (deterministic). Branch and bound prunes a subtree
+/// when its value so far plus the steps left (stage <= 1, terminal <= 0) cannot beat
+/// the incumbent, which never changes the result.
+[[nodiscard]] PlanResult plan(const mobility::RelayState& start, Objective& objective,
+                              const HorizonPrediction& prediction, const PlannerSettings& settings);
+
+/// Hybrid (paper Sec. V-B, paper-notes §8): the single-hop plan when its optimum has a
+/// positive summed product of rho_i, else the midpoint plan. `used_single_hop` tells which.
+[[nodiscard]] PlanResult plan_hybrid(const mobility::RelayState& start,
+                                     const HorizonPrediction& prediction,
+                                     const PlannerSettings& settings, bool& used_single_hop);
+
+}  // namespace uavrelay::planning

@@ -7,11 +7,11 @@
 using uavrelay::Rng;
 
 TEST_CASE("same seed gives the same draws, different seeds differ", "[rng]") {
-  Rng a(42), b(42), c(43);
+  Rng a(42), b(42);
   for (int i = 0; i < 100; ++i) {
-    const double x = a.normal();
-    REQUIRE(x == b.normal());
-    (void)c;
+    REQUIRE(a.normal() == b.normal());
+    REQUIRE(a.uniform01() == b.uniform01());
+    REQUIRE(a.index(7) == b.index(7));
   }
   Rng d(42), e(43);
   int same = 0;

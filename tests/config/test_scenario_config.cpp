@@ -9,22 +9,18 @@ using namespace uavrelay::config;
 using Catch::Contains;
 
 namespace {
-std::string where(const std::string& yaml) {
+// The ConfigError message a parser gives for `yaml`, or "no error".
+template <class Parse>
+std::string error_of(Parse parse, const std::string& yaml, const std::string& file) {
   try {
-    (void)parse_scenario(yaml, "s.yaml");
+    (void)parse(yaml, file);
   } catch (const ConfigError& e) {
     return e.what();
   }
   return "no error";
 }
-std::string where_experiment(const std::string& yaml) {
-  try {
-    (void)parse_experiment(yaml, "x.yaml");
-  } catch (const ConfigError& e) {
-    return e.what();
-  }
-  return "no error";
-}
+std::string where(const std::string& yaml) { return error_of(parse_scenario, yaml, "s.yaml"); }
+std::string where_experiment(const std::string& yaml) { return error_of(parse_experiment, yaml, "x.yaml"); }
 }  // namespace
 
 TEST_CASE("an empty scenario file gives the published defaults", "[config]") {

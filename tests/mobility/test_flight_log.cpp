@@ -47,6 +47,8 @@ TEST_CASE("flight log is interpolated linearly onto the common span", "[mobility
 TEST_CASE("bad flight logs name file, line and column", "[mobility][flightlog]") {
   REQUIRE_THROWS_WITH(load_flight_log(write_log("missing.csv", "t_s,id,x_m\n0,1,0\n")),
                       Catch::Contains("missing.csv:1:1") && Catch::Contains("y_m"));
+  REQUIRE_THROWS_WITH(load_flight_log(write_log("missing2.csv", "# log\n# v1\nt_s,id,x_m\n0,1,0\n")),
+                      Catch::Contains("missing2.csv:3:1") && Catch::Contains("y_m"));
   REQUIRE_THROWS_WITH(load_flight_log(write_log("badnum.csv", "t_s,id,x_m,y_m\n0,1,0,0\n2,1,abc,0\n")),
                       Catch::Contains("badnum.csv:3:3"));
   REQUIRE_THROWS_WITH(load_flight_log(write_log("order.csv", "t_s,id,x_m,y_m\n0,1,0,0\n2,1,1,0\n2,1,2,0\n")),

@@ -119,7 +119,9 @@ TEST_CASE("branch and bound prunes without changing the plan", "[planning]") {
   const PlanResult pruned = plan({}, b, pred, s);
   REQUIRE(full.nodes_expanded == 9 + 81 + 729 + 6561);
   REQUIRE(pruned.objective_value == full.objective_value);
-  REQUIRE(pruned.nodes_expanded <= full.nodes_expanded);
+  REQUIRE(pruned.nodes_expanded < full.nodes_expanded);  // it does prune here
+  REQUIRE(pruned.stage_values == full.stage_values);
+  REQUIRE(full.predicted_connectivity == full.stage_values.front());
 }
 
 TEST_CASE("every planned move respects the control set", "[planning]") {

@@ -54,7 +54,11 @@ int main(int argc, char** argv) {
       cfg.published = {cfg.published[static_cast<std::size_t>(scenario - 1)]};
     }
     const auto trajs = config::build_trajectories(cfg);
-    const auto& truth = trajs.at(std::min<std::size_t>(trajs.size(), static_cast<std::size_t>(scenario)) - 1);
+    const std::size_t pick = cfg.source == config::TrajectorySource::kPublished ? 0 : static_cast<std::size_t>(scenario - 1);
+    if (pick >= trajs.size()) {
+      throw CLI::ValidationError("--scenario-index", "the file has " + std::to_string(trajs.size()) + " scenario(s)");
+    }
+    const auto& truth = trajs[pick];
 
     sim::EstimatorMonteCarloSettings s;
     s.runs = runs;

@@ -136,7 +136,7 @@ void read_scenario_section(MapReader& top, ScenarioConfig& c) {
   // Cross-field checks, reported at the section.
   const Node section = s.node();
   if (c.source == TrajectorySource::kFleet && c.trackers.empty()) {
-    (c.trackers.empty() && s.has("trackers") ? s.at("trackers") : section)
+    (s.has("trackers") ? s.at("trackers") : section)
         .fail("source 'fleet' needs at least one tracker under scenario.trackers");
   }
   if (c.source == TrajectorySource::kFlightLog && c.flight_log_path.empty()) {

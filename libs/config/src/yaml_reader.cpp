@@ -23,32 +23,18 @@ void Node::fail(const std::string& message) const {
   throw ConfigError(*file_, m.line + 1, m.column + 1, key_path_, message);
 }
 
-double Node::as_double() const {
-  if (!is_scalar()) fail("expected a number");
+template <class T>
+T Node::scalar_as(const char* expected) const {
+  if (!is_scalar()) fail(std::string("expected ") + expected);
   try {
-    return node_.as<double>();
+    return node_.as<T>();
   } catch (const YAML::Exception&) {
-    fail("expected a number, got '" + node_.Scalar() + "'");
+    fail(std::string("expected ") + expected + ", got '" + node_.Scalar() + "'");
   }
 }
 
-long long Node::as_int() const {
-  if (!is_scalar()) fail("expected an integer");
-  try {
-    return node_.as<long long>();
-  } catch (const YAML::Exception&) {
-    fail("expected an integer, got '" + node_.Scalar() + "'");
-  }
-}
-
-bool Node::as_bool() const {
-  if (!is_scalar()) fail("expected true or false");
-  try {
-    return node_.as<bool>();
-  } catch (const YAML::Exception&) {
-    fail("expected true or false, got '" + node_.Scalar() + "'");
-  }
-}
+double Node::as_double() const { return scalar_as<double>("a number"); }
+long long Node::as_int() const { return scalar_as<long long>("an integer"); }
 
 std::string Node::as_string() const {
   if (!is_scalar()) fail("expected a string");
@@ -67,18 +53,6 @@ std::vector<Node> Node::elements() const {
 std::vector<double> Node::as_doubles() const {
   std::vector<double> out;
   for (const Node& e : elements()) out.push_back(e.as_double());
-  return out;
-}
-
-std::vector<long long> Node::as_ints() const {
-  std::vector<long long> out;
-  for (const Node& e : elements()) out.push_back(e.as_int());
-  return out;
-}
-
-std::vector<std::string> Node::as_strings() const {
-  std::vector<std::string> out;
-  for (const Node& e : elements()) out.push_back(e.as_string());
   return out;
 }
 

@@ -29,19 +29,19 @@ class Node {
 
   [[nodiscard]] double as_double() const;
   [[nodiscard]] long long as_int() const;
-  [[nodiscard]] bool as_bool() const;
   [[nodiscard]] std::string as_string() const;
   /// Elements of a sequence (fails when not a sequence).
   [[nodiscard]] std::vector<Node> elements() const;
   [[nodiscard]] std::vector<double> as_doubles() const;
-  [[nodiscard]] std::vector<long long> as_ints() const;
-  [[nodiscard]] std::vector<std::string> as_strings() const;
 
   const YAML::Node& raw() const { return node_; }
   [[nodiscard]] std::shared_ptr<const std::string> file() const { return file_; }
   [[nodiscard]] YAML::Mark mark() const;
 
  private:
+  template <class T>
+  T scalar_as(const char* expected) const;
+
   YAML::Node node_;
   std::string key_path_;
   std::shared_ptr<const std::string> file_;

@@ -68,20 +68,16 @@ Trajectory load_flight_log(const std::string& path, double step_s) {
         in(path);
     in.read_header(io::ignore_missing_column, kColumns[0], kColumns[1], kColumns[2], kColumns[3],
                    kColumns[4], kColumns[5]);
-    for (const char* required : {"t_s", "id", "x_m", "y_m"}) {
-      if (!in.has_column(required)) {
-        fail(path, 1, 1, std::string("missing column '") + required + "'");
-      }
-    }
-    const bool vx = in.has_column("vx_mps");
-    const bool vy = in.has_column("vy_mps");
-    if (vx != vy) fail(path, 1, 1, "vx_mps and vy_mps must be given together");
-    have_velocity = vx;
-    // Reconstruct the header order for column numbers in messages.
+    // fast-cpp-csv-parser keeps the file's column order private; read the header
+    // line once more (only that line) for its line number and the field numbers
+    // that error messages give.
+    int header_line = 0;
     {
       std::ifstream raw(path);
       std::string first;
-      while (std::getline(raw, first) && (first.empty() || first[0] == '#')) {
+      while (std::getline(raw, first)) {
+        ++header_line;
+        if (!first.empty() && first[0] != '#') break;
       }
       std::string cell;
       for (char ch : first + ",") {
@@ -95,6 +91,15 @@ Trajectory load_flight_log(const std::string& path, double step_s) {
         }
       }
     }
+    for (const char* required : {"t_s", "id", "x_m", "y_m"}) {
+      if (!in.has_column(required)) {
+        fail(path, header_line, 1, std::string("missing column '") + required + "'");
+      }
+    }
+    const bool vx = in.has_column("vx_mps");
+    const bool vy = in.has_column("vy_mps");
+    if (vx != vy) fail(path, header_line, 1, "vx_mps and vy_mps must be given together");
+    have_velocity = vx;
     double t = 0, x = 0, y = 0, vxv = 0, vyv = 0;
     long long id = 0;
     while (in.read_row(t, id, x, y, vxv, vyv)) {

@@ -95,6 +95,7 @@ void MultiHopObjective::prepare(const HorizonPrediction& prediction, double rang
       }
     }
   }
+  scratch_ = tracker_links_.front();
   const auto& last = prediction.centers_m.back();
   s1_ = furthest_tracker(last);
   s2_mean_ = Vec2::Zero();
@@ -106,7 +107,8 @@ void MultiHopObjective::prepare(const HorizonPrediction& prediction, double rang
 
 double MultiHopObjective::stage(int tau, const Vec2& relay) const {
   const auto t = static_cast<std::size_t>(tau - 1);
-  Eigen::MatrixXd m = tracker_links_[t];
+  Eigen::MatrixXd& m = scratch_;
+  m = tracker_links_[t];  // same size every call after the first: no reallocation
   for (std::size_t i = 0; i < pred_->centers_m[t].size(); ++i) {
     const double rho = geometry::relay_link_probability(range_m_, pred_->radii_m[t][i],
                                                         (relay - pred_->centers_m[t][i]).norm());

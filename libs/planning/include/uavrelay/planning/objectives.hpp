@@ -26,7 +26,8 @@ struct HorizonPrediction {
 
 /// Contract: prepare() is called once per plan with the prediction; stage() and
 /// terminal() are then pure functions of the relay position. stage() is in [0, 1];
-/// terminal() <= 0.
+/// terminal() <= 0. The prediction must outlive the calls that follow prepare(); an
+/// instance serves one thread at a time (objectives keep scratch state).
 class Objective {
  public:
   virtual ~Objective() = default;
@@ -82,6 +83,7 @@ class MultiHopObjective final : public Objective {
   double range_m_ = 0.0;
   const HorizonPrediction* pred_ = nullptr;
   std::vector<Eigen::MatrixXd> tracker_links_;  ///< per tau: (N+1)x(N+1), row/col 0 = relay
+  mutable Eigen::MatrixXd scratch_;             ///< stage()'s working matrix (no allocation per call)
   std::size_t s1_ = 0;
   Vec2 s2_mean_ = Vec2::Zero();
 };

@@ -19,6 +19,7 @@ struct PlanResult {
   PlanStatus status = PlanStatus::kExactSolution;
   double objective_value = 0.0;            ///< J of the chosen sequence
   double predicted_connectivity = 0.0;     ///< stage(1) of the chosen first move
+  std::vector<double> stage_values;        ///< stage(tau) along the chosen sequence
   std::vector<mobility::RelayControl> controls;   ///< u_1..u_F
   std::vector<mobility::RelayState> waypoints;    ///< p_1..p_F
   long nodes_expanded = 0;                 ///< search tree nodes evaluated

@@ -15,6 +15,7 @@ option(UAVRELAY_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(UavrelayTargets)
 
+find_package(Threads REQUIRED)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(Boost 1.74 REQUIRED)
 find_package(yaml-cpp REQUIRED)

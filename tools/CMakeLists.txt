@@ -13,5 +13,8 @@ uavrelay_executable(uavrelay-bounds SOURCES bounds/main.cpp
 uavrelay_executable(uavrelay-estimator SOURCES estimator/main.cpp
   DEPS uavrelay::toolkit uavrelay::config uavrelay::sim fmt::fmt)
 
-install(TARGETS uavrelay-bounds uavrelay-estimator RUNTIME DESTINATION bin)
+uavrelay_executable(uavrelay-experiment SOURCES experiment/main.cpp experiment/report.cpp
+  DEPS uavrelay::toolkit uavrelay::config uavrelay::sim fmt::fmt Threads::Threads)
+
+install(TARGETS uavrelay-bounds uavrelay-estimator uavrelay-experiment RUNTIME DESTINATION bin)
 install(FILES ${UAVRELAY_PLOT_SCRIPTS} DESTINATION share/uavrelay/plot)

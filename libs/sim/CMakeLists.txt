@@ -1,3 +1,5 @@
 uavrelay_library(sim
-  SOURCES src/sensors.cpp src/estimator_montecarlo.cpp
-  PUBLIC_DEPS uavrelay::estimation uavrelay::mobility uavrelay::core)
+  SOURCES src/sensors.cpp src/estimator_montecarlo.cpp src/algorithm.cpp src/nodes.cpp src/scoring.cpp
+          src/run.cpp
+  PUBLIC_DEPS uavrelay::planning uavrelay::estimation uavrelay::mobility uavrelay::core
+  PRIVATE_DEPS uavrelay::network)

@@ -6,6 +6,7 @@
 #include <numbers>
 
 #include "uavrelay/mobility/flight_log.hpp"
+#include "uavrelay/sim/algorithm.hpp"
 #include "yaml_reader.hpp"
 
 namespace uavrelay::config {
@@ -186,6 +187,7 @@ void read_common_sections(MapReader& top, ScenarioConfig& c) {
       }
     }
     if (auto v = r.at("start_heading_deg"); v.defined()) c.relay_start_heading_rad = finite(v) * kDeg;
+    if (auto v = r.at("bridge_lookahead_s"); v.defined()) c.bridge_lookahead_s = positive(v, true);
     r.done();
   }
 }
@@ -213,9 +215,7 @@ ScenarioConfig load_scenario(const std::string& path) {
 }
 
 const std::vector<std::string>& known_algorithms() {
-  static const std::vector<std::string> names{"center-of-mass", "single-hop", "nearest-point",
-                                              "midpoint", "hybrid"};
-  return names;
+  return sim::algorithm_names();
 }
 
 ExperimentConfig parse_experiment(const std::string& yaml, const std::string& file) {
@@ -261,6 +261,8 @@ ExperimentConfig parse_experiment(const std::string& yaml, const std::string& fi
     if (x.preset != "online" && x.preset != "paper") v.fail("must be online or paper");
   }
   if (auto v = e.at("jobs"); v.defined()) x.jobs = int_at_least(v, 1);
+  if (auto v = e.at("paper_estimate_runs"); v.defined()) x.paper_estimate_runs = int_at_least(v, 1);
+  if (auto v = e.at("seed"); v.defined()) x.seed = static_cast<std::uint64_t>(int_at_least(v, 0));
   e.done();
   top.done();
   return x;

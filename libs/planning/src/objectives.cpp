@@ -7,6 +7,7 @@
 
 #include "uavrelay/geometry/link_probability.hpp"
 #include "uavrelay/network/connectivity.hpp"
+#include "uavrelay/network/disk_graph.hpp"
 
 namespace uavrelay::planning {
 
@@ -16,6 +17,12 @@ void HorizonPrediction::validate() const {
   }
   const std::size_t n = centers_m.front().size();
   if (n == 0) throw std::invalid_argument("horizon prediction: no trackers");
+  if (!lookahead_centers_m.empty() && lookahead_centers_m.size() != n) {
+    throw std::invalid_argument("horizon prediction: look-ahead centres need every tracker");
+  }
+  for (const Vec2& c : lookahead_centers_m) {
+    if (!c.allFinite()) throw std::invalid_argument("horizon prediction: non-finite look-ahead centre");
+  }
   for (std::size_t t = 0; t < centers_m.size(); ++t) {
     if (centers_m[t].size() != n || radii_m[t].size() != n) {
       throw std::invalid_argument("horizon prediction: every step needs all trackers");
@@ -60,12 +67,26 @@ void SingleHopObjective::prepare(const HorizonPrediction& prediction, double ran
 
 double SingleHopObjective::stage(int tau, const Vec2& relay) const {
   const auto t = static_cast<std::size_t>(tau - 1);
-  double prod = 1.0;  // eq. 23
-  for (std::size_t i = 0; i < pred_->centers_m[t].size() && prod > 0.0; ++i) {
-    prod *= geometry::relay_link_probability(range_m_, pred_->radii_m[t][i],
-                                             (relay - pred_->centers_m[t][i]).norm());
+  double acc = 1.0;  // eq. 23 (product) or the authors' minimum
+  for (std::size_t i = 0; i < pred_->centers_m[t].size() && acc > 0.0; ++i) {
+    const double rho = geometry::relay_link_probability(range_m_, pred_->radii_m[t][i],
+                                                        (relay - pred_->centers_m[t][i]).norm());
+    acc = aggregation_ == SingleHopAggregation::kProduct ? acc * rho : std::min(acc, rho);
   }
-  return prod;
+  return acc;
+}
+
+namespace {
+// Distances can shrink by at most reach_m: d(q, c) >= d(p, c) - reach_m.
+double lower_distance(const Vec2& p, const Vec2& c, double reach_m) {
+  return std::max(0.0, (p - c).norm() - reach_m);
+}
+}  // namespace
+
+double SingleHopObjective::terminal_bound(const Vec2& relay, double reach_m) const {
+  double worst = 0.0;
+  for (const Vec2& c : pred_->centers_m.back()) worst = std::max(worst, lower_distance(relay, c, reach_m));
+  return -eps_ * worst;
 }
 
 double SingleHopObjective::terminal(const Vec2& relay) const {
@@ -129,6 +150,88 @@ double MultiHopObjective::terminal(const Vec2& relay) const {
     if (i != s1_) dl = std::min(dl, (relay - last[i]).norm());
   }
   return -eps_ * std::max(dk, dl);
+}
+
+double MultiHopObjective::terminal_bound(const Vec2& relay, double reach_m) const {
+  const auto& last = pred_->centers_m.back();
+  const double dk = lower_distance(relay, last[s1_], reach_m);
+  if (kind_ == MultiHopTerminal::kMidpoint) {
+    return -eps_ * std::max(dk, lower_distance(relay, s2_mean_, reach_m));
+  }
+  double dl = last.size() > 1 ? std::numeric_limits<double>::infinity() : dk;
+  for (std::size_t i = 0; i < last.size(); ++i) {
+    if (i != s1_) dl = std::min(dl, lower_distance(relay, last[i], reach_m));
+  }
+  return -eps_ * std::max(dk, dl);
+}
+
+}  // namespace uavrelay::planning
+
+namespace uavrelay::planning {
+
+std::vector<int> weakest_cut_groups(const std::vector<Vec2>& c, double range_m) {
+  const std::size_t n = c.size();
+  std::vector<int> labels = network::disk_graph_components(c, range_m);
+  int count = 0;
+  for (int l : labels) count = std::max(count, l + 1);
+  if (count != 1 || n < 2) return labels;
+  // Connected: Prim's minimum spanning tree, then cut its longest edge (ties: the first found).
+  std::vector<std::size_t> parent(n, 0);
+  std::vector<double> key(n, std::numeric_limits<double>::infinity());
+  std::vector<char> in(n, 0);
+  key.assign(1, 0.0);  // the root (index 0) first; others start at infinity
+  key.resize(n, std::numeric_limits<double>::infinity());
+  std::size_t cut_child = 0;
+  double cut_len = -1.0;
+  for (std::size_t it = 0; it < n; ++it) {
+    std::size_t u = n;
+    for (std::size_t v = 0; v < n; ++v) {
+      if (!in[v] && (u == n || key[v] < key[u])) u = v;
+    }
+    in[u] = 1;
+    if (u != 0 && key[u] > cut_len) {
+      cut_len = key[u];
+      cut_child = u;
+    }
+    for (std::size_t v = 0; v < n; ++v) {
+      const double d = (c[u] - c[v]).norm();
+      if (!in[v] && d < key[v]) {
+        key[v] = d;
+        parent[v] = u;
+      }
+    }
+  }
+  // Side of the cut: the subtree below cut_child.
+  std::vector<int> side(n, 0);
+  for (std::size_t v = 0; v < n; ++v) {
+    std::size_t w = v;
+    while (w != 0 && w != cut_child) w = parent[w];
+    side[v] = w == cut_child ? 1 : 0;
+  }
+  return side;
+}
+
+void BridgeObjective::prepare(const HorizonPrediction& prediction, double range_m) {
+  stage_.prepare(prediction, range_m);
+  anchor_ = prediction.lookahead_centers_m.empty() ? prediction.centers_m.back()
+                                                   : prediction.lookahead_centers_m;
+  group_ = weakest_cut_groups(anchor_, range_m);
+  group_count_ = 0;
+  for (int g : group_) group_count_ = std::max(group_count_, g + 1);
+  nearest_.assign(static_cast<std::size_t>(group_count_), 0.0);
+}
+
+double BridgeObjective::terminal(const Vec2& relay) const { return terminal_bound(relay, 0.0); }
+
+double BridgeObjective::terminal_bound(const Vec2& relay, double reach_m) const {
+  std::fill(nearest_.begin(), nearest_.end(), std::numeric_limits<double>::infinity());
+  for (std::size_t i = 0; i < anchor_.size(); ++i) {
+    double& d = nearest_[static_cast<std::size_t>(group_[i])];
+    d = std::min(d, (relay - anchor_[i]).norm());
+  }
+  double worst = 0.0;
+  for (double d : nearest_) worst = std::max(worst, d - reach_m);
+  return -eps_ * worst;
 }
 
 }  // namespace uavrelay::planning

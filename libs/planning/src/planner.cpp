@@ -6,11 +6,17 @@
 namespace uavrelay::planning {
 namespace {
 
+// Slack of the pruning test: a subtree is cut only when its bound is below the
+// incumbent by more than rounding could explain (distance terms differ by >= 1e-12 per
+// metre between distinct relay positions, far above this).
+constexpr double kPruneSlack = 1e-13;
+
 struct Search {
   const std::vector<mobility::RelayControl>& controls;
   const Objective& objective;
   int horizon;
   double step_s;
+  double max_step_m;  ///< the furthest the relay can fly in one step
   bool prune;
   PlanResult path;  ///< the sequence being explored (objective_value unused)
   PlanResult best;  ///< the incumbent; objective_value = -inf until the first leaf
@@ -36,8 +42,13 @@ struct Search {
         }
         continue;
       }
-      // Upper bound: every remaining stage is at most 1, the terminal term at most 0.
-      if (prune && v + static_cast<double>(horizon - tau) <= best.objective_value) continue;
+      // Upper bound: every remaining stage is at most 1; the terminal term is at most
+      // its bound over the disk the relay can still reach.
+      if (prune) {
+        const double left = static_cast<double>(horizon - tau);
+        const double bound = v + left + objective.terminal_bound(next.position_m, left * max_step_m);
+        if (bound + kPruneSlack <= best.objective_value) continue;
+      }
       descend(next, tau, v);
     }
   }
@@ -47,13 +58,17 @@ struct Search {
 
 PlanResult plan(const mobility::RelayState& start, Objective& objective,
                 const HorizonPrediction& prediction, const PlannerSettings& settings) {
+  if (settings.method == SearchMethod::kGreedySpeed) {
+    return plan_greedy_speed(start, objective, prediction, settings);
+  }
   settings.controls.validate();
   if (!(settings.step_s > 0.0)) throw std::invalid_argument("plan: step_s must be > 0");
   if (!(settings.range_m >= 0.0)) throw std::invalid_argument("plan: range_m must be >= 0");
   objective.prepare(prediction, settings.range_m);
   const auto controls = settings.controls.controls();
   const auto F = static_cast<std::size_t>(prediction.steps());
-  Search s{controls, objective, prediction.steps(), settings.step_s, settings.branch_and_bound, {}, {}};
+  Search s{controls,          objective, prediction.steps(), settings.step_s,
+           settings.controls.max_speed_mps() * settings.step_s, settings.branch_and_bound, {}, {}};
   s.path.controls.resize(F);
   s.path.waypoints.resize(F);
   s.path.stage_values.resize(F);
@@ -64,9 +79,65 @@ PlanResult plan(const mobility::RelayState& start, Objective& objective,
   return s.best;
 }
 
+PlanResult plan_greedy_speed(const mobility::RelayState& start, Objective& objective,
+                             const HorizonPrediction& prediction, const PlannerSettings& settings) {
+  settings.controls.validate();
+  if (!(settings.step_s > 0.0)) throw std::invalid_argument("plan: step_s must be > 0");
+  objective.prepare(prediction, settings.range_m);
+  const int F = prediction.steps();
+  const auto& turns = settings.controls.turns_rad;
+  const auto& speeds = settings.controls.speeds_mps;
+  PlanResult best;
+  best.status = PlanStatus::kGreedySpeedHeuristic;
+  best.objective_value = -std::numeric_limits<double>::infinity();
+  PlanResult path;
+  path.controls.resize(static_cast<std::size_t>(F));
+  path.waypoints.resize(static_cast<std::size_t>(F));
+  path.stage_values.resize(static_cast<std::size_t>(F));
+  std::vector<std::size_t> digits(static_cast<std::size_t>(F), 0);  // heading sequence, base |turns|
+  long sequences = 1;
+  for (int k = 0; k < F; ++k) sequences *= static_cast<long>(turns.size());
+  for (long seq = 0; seq < sequences; ++seq) {
+    long rest = seq;  // most significant digit first: lexicographic heading order
+    for (int k = F - 1; k >= 0; --k) {
+      digits[static_cast<std::size_t>(k)] = static_cast<std::size_t>(rest % static_cast<long>(turns.size()));
+      rest /= static_cast<long>(turns.size());
+    }
+    mobility::RelayState state = start;
+    double j = 0.0;
+    for (int k = 0; k < F; ++k) {
+      const int tau = k + 1;
+      double step_best = -std::numeric_limits<double>::infinity();
+      for (double v : speeds) {  // greedy: the speed with the best own contribution
+        const mobility::RelayControl u{v, turns[digits[static_cast<std::size_t>(k)]]};
+        const mobility::RelayState next = mobility::step_relay(state, u, settings.step_s);
+        const double stage = objective.stage(tau, next.position_m);
+        const double own = stage + (tau == F ? objective.terminal(next.position_m) : 0.0);
+        ++best.nodes_expanded;
+        if (own > step_best) {
+          step_best = own;
+          path.controls[static_cast<std::size_t>(k)] = u;
+          path.waypoints[static_cast<std::size_t>(k)] = next;
+          path.stage_values[static_cast<std::size_t>(k)] = stage;
+        }
+      }
+      j += step_best;
+      state = path.waypoints[static_cast<std::size_t>(k)];
+    }
+    if (j > best.objective_value) {
+      best.objective_value = j;
+      best.controls = path.controls;
+      best.waypoints = path.waypoints;
+      best.stage_values = path.stage_values;
+    }
+  }
+  best.predicted_connectivity = best.stage_values.front();
+  return best;
+}
+
 PlanResult plan_hybrid(const mobility::RelayState& start, const HorizonPrediction& prediction,
                        const PlannerSettings& settings, bool& used_single_hop) {
-  SingleHopObjective single;
+  SingleHopObjective single(kDefaultEpsilonPerM, settings.single_hop_aggregation);
   PlanResult r = plan(start, single, prediction, settings);
   double sum = 0.0;  // summed product of rho_i along the single-hop optimum
   for (double v : r.stage_values) sum += v;

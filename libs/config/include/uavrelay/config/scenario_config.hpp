@@ -40,6 +40,7 @@ struct ScenarioConfig {
   mobility::ControlSet controls;      ///< relay control set (default: the paper's 9)
   double relay_start_heading_rad = 0.7853981633974483;  ///< 45 deg (authors' code)
   double uncertainty_k_s = 10.0;      ///< r_i = k |v_i| (paper-notes §2)
+  double bridge_lookahead_s = 600.0;  ///< the bridge planner's anticipation (docs/planner-bridge.md)
 };
 
 /// The trajectories a scenario config describes, one per scenario, named by id.
@@ -61,6 +62,8 @@ struct ExperimentConfig {
   std::vector<int> horizons{1, 4};
   std::string preset = "online";  ///< online | paper
   int jobs = 1;
+  int paper_estimate_runs = 100;  ///< M of the `paper` preset's averaged estimates
+  std::uint64_t seed = 1;         ///< sensor noise of scenario k: derive_seed(seed, k)
 };
 
 /// Loads an experiment file: an `experiment:` section and either an inline

@@ -18,6 +18,9 @@ using Vec2 = Eigen::Vector2d;
 struct HorizonPrediction {
   std::vector<std::vector<Vec2>> centers_m;   ///< [tau - 1][tracker]
   std::vector<std::vector<double>> radii_m;   ///< [tau - 1][tracker]
+  /// Optional: tracker centres predicted further ahead than the horizon (the bridge
+  /// objective's anticipation); empty means the last horizon step.
+  std::vector<Vec2> lookahead_centers_m;
   [[nodiscard]] int steps() const { return static_cast<int>(centers_m.size()); }
   /// Throws std::invalid_argument unless both tables are F x N with N >= 1,
   /// finite centres and radii >= 0.
@@ -37,22 +40,39 @@ class Objective {
   [[nodiscard]] virtual double stage(int tau, const Vec2& relay_m) const = 0;
   /// Mayer term at the last step.
   [[nodiscard]] virtual double terminal(const Vec2& relay_m) const = 0;
+  /// An upper bound of terminal(q) over every q with |q - relay_m| <= reach_m (the
+  /// planner's branch and bound uses it). The default, 0, is always valid.
+  [[nodiscard]] virtual double terminal_bound(const Vec2& relay_m, double reach_m) const {
+    (void)relay_m;
+    (void)reach_m;
+    return 0.0;
+  }
 };
 
 /// Small weight of the distance terms, per metre (eq. 24; the authors use 1e-12).
 inline constexpr double kDefaultEpsilonPerM = 1e-12;
 
+/// How the single-hop stage combines the relay-tracker links.
+enum class SingleHopAggregation {
+  kProduct,  ///< prod_i rho_i: the probability that every link is up (eq. 23, the text)
+  kMin,      ///< min_i rho_i (the authors' code; the `paper` preset)
+};
+
 /// Single-hop (eq. 23-25): prod_i rho_i - eps max_i d_i at the last step.
 class SingleHopObjective final : public Objective {
  public:
-  explicit SingleHopObjective(double epsilon_per_m = kDefaultEpsilonPerM) : eps_(epsilon_per_m) {}
+  explicit SingleHopObjective(double epsilon_per_m = kDefaultEpsilonPerM,
+                              SingleHopAggregation aggregation = SingleHopAggregation::kProduct)
+      : eps_(epsilon_per_m), aggregation_(aggregation) {}
   std::string_view name() const override { return "single-hop"; }
   void prepare(const HorizonPrediction& prediction, double range_m) override;
   double stage(int tau, const Vec2& relay_m) const override;
   double terminal(const Vec2& relay_m) const override;
+  double terminal_bound(const Vec2& relay_m, double reach_m) const override;
 
  private:
   double eps_;
+  SingleHopAggregation aggregation_;
   double range_m_ = 0.0;
   const HorizonPrediction* pred_ = nullptr;
 };
@@ -74,6 +94,7 @@ class MultiHopObjective final : public Objective {
   void prepare(const HorizonPrediction& prediction, double range_m) override;
   double stage(int tau, const Vec2& relay_m) const override;
   double terminal(const Vec2& relay_m) const override;
+  double terminal_bound(const Vec2& relay_m, double reach_m) const override;
   /// Index of the S1 tracker at the last step (after prepare()).
   [[nodiscard]] std::size_t s1() const { return s1_; }
 
@@ -87,6 +108,39 @@ class MultiHopObjective final : public Objective {
   std::size_t s1_ = 0;
   Vec2 s2_mean_ = Vec2::Zero();
 };
+
+/// Ours ("bridge", docs/planner-bridge.md): the multi-hop stage of eq. 28 and, as the
+/// Mayer term, -eps D(p) with D the relay's minimax bridging distance to the trackers'
+/// weakest cut, evaluated on the look-ahead centres:
+///   D(p) = max_g min_{i in g} |p - c_i|
+/// over the groups g of a partition of the trackers: the components of their disk graph
+/// (radius R) when it is disconnected, else the two sides of its minimum spanning
+/// tree's longest edge (the link that breaks first as the trackers spread). The point
+/// minimising D is where a relay bridges that cut with the most slack. For three
+/// trackers and no look-ahead this is the nearest-point term (eq. 29).
+class BridgeObjective final : public Objective {
+ public:
+  explicit BridgeObjective(double epsilon_per_m = kDefaultEpsilonPerM)
+      : stage_(MultiHopTerminal::kNearestPoint, epsilon_per_m), eps_(epsilon_per_m) {}
+  std::string_view name() const override { return "bridge"; }
+  void prepare(const HorizonPrediction& prediction, double range_m) override;
+  double stage(int tau, const Vec2& relay_m) const override { return stage_.stage(tau, relay_m); }
+  double terminal(const Vec2& relay_m) const override;
+  double terminal_bound(const Vec2& relay_m, double reach_m) const override;
+  /// Group label per tracker of the partition used by D (after prepare()).
+  [[nodiscard]] const std::vector<int>& groups() const { return group_; }
+
+ private:
+  MultiHopObjective stage_;
+  double eps_;
+  std::vector<Vec2> anchor_;  ///< centres D is evaluated on
+  std::vector<int> group_;
+  int group_count_ = 0;
+  mutable std::vector<double> nearest_;  ///< per group, scratch
+};
+
+/// The partition BridgeObjective uses: group label per point (0..k-1).
+[[nodiscard]] std::vector<int> weakest_cut_groups(const std::vector<Vec2>& centers_m, double range_m);
 
 /// Largest nearest-neighbour distance (paper-notes §7); 0 for a single tracker.
 [[nodiscard]] std::size_t furthest_tracker(const std::vector<Vec2>& centers_m);

@@ -12,7 +12,8 @@
 namespace uavrelay::planning {
 
 enum class PlanStatus {
-  kExactSolution,  ///< the optimum over all |U|^F sequences
+  kExactSolution,         ///< the optimum over all |U|^F sequences
+  kGreedySpeedHeuristic,  ///< best heading sequence with greedy speeds (authors' code); no optimality claim
 };
 
 struct PlanResult {
@@ -25,20 +26,38 @@ struct PlanResult {
   long nodes_expanded = 0;                 ///< search tree nodes evaluated
 };
 
+enum class SearchMethod {
+  kExact,        ///< the text's model: all |U|^F sequences, exact (branch and bound)
+  kGreedySpeed,  ///< the authors' code: plan_greedy_speed
+};
+
 struct PlannerSettings {
   double range_m = 100000.0;
   double step_s = 2.0;
   mobility::ControlSet controls;
   bool branch_and_bound = true;  ///< prune with sum(stage) <= steps left; same result
+  SearchMethod method = SearchMethod::kExact;
+  /// How hybrid's single-hop stage aggregates links (kMin in the `paper` preset).
+  SingleHopAggregation single_hop_aggregation = SingleHopAggregation::kProduct;
 };
 
-/// Exact search of the |U|^F prefix tree, depth first in control order; a sequence
+/// With settings.method == kGreedySpeed this is plan_greedy_speed. Otherwise:
+/// exact search of the |U|^F prefix tree, depth first in control order; a sequence
 /// replaces the incumbent only when strictly better, so ties go to the first in
 /// lexicographic control order (deterministic). Branch and bound prunes a subtree
 /// when its value so far plus the steps left (stage <= 1, terminal <= 0) cannot beat
 /// the incumbent, which never changes the result.
 [[nodiscard]] PlanResult plan(const mobility::RelayState& start, Objective& objective,
                               const HorizonPrediction& prediction, const PlannerSettings& settings);
+
+/// The authors' search (paper-notes §9, the `paper` preset): every |turns|^F heading
+/// sequence, the speed chosen greedily per step (the speed with the best stage value,
+/// plus the terminal term at the last step; ties to the first speed), the best
+/// sequence by J (ties to the first in heading order). A heuristic: status
+/// kGreedySpeedHeuristic.
+[[nodiscard]] PlanResult plan_greedy_speed(const mobility::RelayState& start, Objective& objective,
+                                           const HorizonPrediction& prediction,
+                                           const PlannerSettings& settings);
 
 /// Hybrid (paper Sec. V-B, paper-notes §8): the single-hop plan when its optimum has a
 /// positive summed product of rho_i, else the midpoint plan. `used_single_hop` tells which.

@@ -1,0 +1,99 @@
+#pragma once
+// The per-step logic of one tracker UAV and of the relay UAV. These are the step
+// functions both drivers call: the in-process engine (run.hpp) and the DDS services,
+// so a lockstep multi-process run reproduces an in-process run exactly. Nothing here
+// reads a clock or a global RNG: time is passed in, randomness is seeded.
+#include <cstdint>
+#include <optional>
+#include <vector>
+
+#include "uavrelay/core/rng.hpp"
+#include "uavrelay/estimation/filter_bank.hpp"
+#include "uavrelay/mobility/relay.hpp"
+#include "uavrelay/mobility/scenario.hpp"
+#include "uavrelay/planning/planner.hpp"
+#include "uavrelay/sim/algorithm.hpp"
+#include "uavrelay/sim/sensors.hpp"
+
+namespace uavrelay::sim {
+
+using Vec2 = Eigen::Vector2d;
+
+/// One tracker's sensors: noisy telemetry of its true state. Its noise stream is
+/// derive_seed(run_seed, id), so a tracker process draws exactly what the in-process
+/// engine draws for it.
+class TrackerNode {
+ public:
+  TrackerNode(mobility::UavId id, SensorSettings sensors, std::uint64_t run_seed);
+  [[nodiscard]] estimation::TelemetrySample sense(const mobility::TrackerState& truth, double t_s);
+  [[nodiscard]] mobility::UavId id() const { return id_; }
+
+ private:
+  mobility::UavId id_;
+  SensorSettings sensors_;
+  Rng rng_;
+};
+
+struct RelaySettings {
+  Algorithm algorithm = Algorithm::kHybrid;
+  int horizon_steps = 1;            ///< F
+  double range_m = 100000.0;        ///< R
+  double step_s = 2.0;              ///< t_s
+  mobility::ControlSet controls;    ///< U
+  double uncertainty_k_s = 10.0;    ///< r_i = k |v_i| (paper-notes §2)
+  double start_heading_rad = 0.7853981633974483;  ///< 45 deg (authors' code)
+  double bridge_lookahead_s = 600.0;  ///< how far ahead the bridge objective anticipates
+  estimation::FilterBankSettings filter;
+};
+
+/// What the relay did at one step.
+struct RelayStep {
+  mobility::RelayState state;         ///< where the relay is at t_s
+  std::vector<mobility::UavId> ids;   ///< trackers the relay knows, ascending
+  std::vector<Vec2> estimates_m;      ///< their estimated positions at t_s
+  std::optional<planning::PlanResult> plan;  ///< empty for the baseline or with no estimates
+  bool single_hop_mode = false;       ///< hybrid: flew the single-hop plan
+  mobility::RelayState next;          ///< where it will be at t_s + step_s
+};
+
+/// The relay: a filter bank fed by telemetry, and the planner.
+class RelayNode {
+ public:
+  /// `roster`: the trackers of the mission (others are rejected).
+  RelayNode(RelaySettings settings, std::vector<mobility::UavId> roster);
+
+  /// Fuses one telemetry sample (bad samples are counted, never thrown).
+  estimation::SampleVerdict ingest(const estimation::TelemetrySample& sample);
+
+  /// One step at time t_s, after that step's telemetry: the relay's position now
+  /// (the first step places it at the centroid of the estimates with the start
+  /// heading; the baseline is at the centroid at every step), then the plan and the
+  /// move to t_s + step_s. Online model: the planner sees the filters' predictions
+  /// for t_s + tau step_s, tau = 1..F, with radii k |v|.
+  RelayStep step(double t_s);
+
+  [[nodiscard]] const estimation::FilterBank& bank() const { return bank_; }
+  [[nodiscard]] const RelaySettings& settings() const { return settings_; }
+
+ private:
+  RelaySettings settings_;
+  estimation::FilterBank bank_;
+  std::vector<mobility::UavId> roster_;
+  std::optional<mobility::RelayState> state_;
+  std::unique_ptr<planning::Objective> objective_;
+};
+
+/// Plans one step for `algorithm` (not the baseline) from `start` on `prediction`.
+/// Shared by the online relay and the `paper` preset.
+planning::PlanResult plan_for(Algorithm algorithm, planning::Objective* objective,
+                              const mobility::RelayState& start,
+                              const planning::HorizonPrediction& prediction,
+                              const planning::PlannerSettings& settings, bool& single_hop_mode);
+
+/// The objective object an algorithm plans with (nullptr for the baseline and hybrid,
+/// which builds its own).
+std::unique_ptr<planning::Objective> make_objective(Algorithm algorithm,
+                                                    planning::SingleHopAggregation aggregation =
+                                                        planning::SingleHopAggregation::kProduct);
+
+}  // namespace uavrelay::sim

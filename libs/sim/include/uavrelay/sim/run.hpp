@@ -1,0 +1,77 @@
+#pragma once
+// The in-process engine: one run = one trajectory x one range x one algorithm x one
+// horizon, stepped with the same TrackerNode / RelayNode step functions the DDS
+// services call. Deterministic from one seed.
+#include <atomic>
+#include <cstdint>
+#include <functional>
+#include <vector>
+
+#include "uavrelay/sim/nodes.hpp"
+#include "uavrelay/sim/scoring.hpp"
+
+namespace uavrelay::sim {
+
+/// One step of a run, as the trace CSV stores it.
+struct TraceRow {
+  int step = 0;
+  double t_s = 0.0;
+  mobility::RelayState relay;
+  std::vector<Vec2> truth_m;     ///< true tracker positions, roster order
+  std::vector<Vec2> estimate_m;  ///< the relay's estimates used at this step, roster order
+  StepScore score;
+};
+
+struct RunResult {
+  std::vector<TraceRow> rows;
+  std::vector<double> plan_ms;  ///< wall time of each relay step (only with a clock)
+  bool interrupted = false;     ///< stopped early by the stop flag
+};
+
+/// Monotonic wall clock in seconds, injected by the driver (libraries read no clock).
+using WallClock = std::function<double()>;
+
+struct RunSettings {
+  RelaySettings relay;
+  SensorSettings sensors;
+  std::uint64_t seed = 1;  ///< sensor noise: tracker i draws from derive_seed(seed, id_i)
+};
+
+/// Online model (the default): every step, each tracker senses its truth, the relay
+/// ingests the samples and steps; scored on the true positions.
+[[nodiscard]] RunResult run_online(const mobility::Trajectory& truth, const RunSettings& settings,
+                                   const WallClock& clock = {},
+                                   const std::atomic<bool>* stop = nullptr);
+
+/// The authors' information model: the mean over `runs` Monte Carlo filter runs of
+/// the estimated positions and velocities, per step and tracker ([step][tracker]).
+struct AveragedEstimates {
+  std::vector<std::vector<Vec2>> position_m;
+  std::vector<std::vector<Vec2>> velocity_mps;
+};
+[[nodiscard]] AveragedEstimates averaged_estimates(const mobility::Trajectory& truth,
+                                                   const SensorSettings& sensors,
+                                                   const estimation::KalmanModel& filter, int runs,
+                                                   std::uint64_t seed);
+
+/// `paper` preset (paper-notes §6-11): heading sequences with greedy speed, F-step
+/// blocks, min-aggregated single-hop, perfect look-ahead on the averaged estimates
+/// (with the authors' one-step offset: the candidate at t + tau against the trackers
+/// at t + tau - 1), scored on the averaged estimates.
+[[nodiscard]] RunResult run_paper(const mobility::Trajectory& truth, const AveragedEstimates& estimates,
+                                  const RelaySettings& relay, const WallClock& clock = {},
+                                  const std::atomic<bool>* stop = nullptr);
+
+/// Per-run totals (the summary.csv columns after the run's keys).
+struct RunSummary {
+  long steps = 0;
+  long star_connected_steps = 0;
+  long graph_connected_steps = 0;
+  long star_feasible_steps = 0;
+  long graph_feasible_steps = 0;
+  double plan_ms_median = 0.0;
+  double plan_ms_max = 0.0;
+};
+[[nodiscard]] RunSummary summarize(const RunResult& run);
+
+}  // namespace uavrelay::sim

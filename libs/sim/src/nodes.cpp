@@ -1,0 +1,122 @@
+#include "uavrelay/sim/nodes.hpp"
+
+#include <set>
+#include <stdexcept>
+
+namespace uavrelay::sim {
+
+TrackerNode::TrackerNode(mobility::UavId id, SensorSettings sensors, std::uint64_t run_seed)
+    : id_(id), sensors_(sensors), rng_(derive_seed(run_seed, id)) {}
+
+estimation::TelemetrySample TrackerNode::sense(const mobility::TrackerState& truth, double t_s) {
+  return sim::sense(truth, id_, t_s, sensors_, rng_);
+}
+
+std::unique_ptr<planning::Objective> make_objective(Algorithm algorithm,
+                                                    planning::SingleHopAggregation aggregation) {
+  switch (algorithm) {
+    case Algorithm::kSingleHop:
+      return std::make_unique<planning::SingleHopObjective>(planning::kDefaultEpsilonPerM, aggregation);
+    case Algorithm::kNearestPoint:
+      return std::make_unique<planning::MultiHopObjective>(planning::MultiHopTerminal::kNearestPoint);
+    case Algorithm::kMidpoint:
+      return std::make_unique<planning::MultiHopObjective>(planning::MultiHopTerminal::kMidpoint);
+    case Algorithm::kBridge:
+      return std::make_unique<planning::BridgeObjective>();
+    case Algorithm::kCenterOfMass:
+    case Algorithm::kHybrid:
+      return nullptr;
+  }
+  return nullptr;
+}
+
+planning::PlanResult plan_for(Algorithm algorithm, planning::Objective* objective,
+                              const mobility::RelayState& start,
+                              const planning::HorizonPrediction& prediction,
+                              const planning::PlannerSettings& settings, bool& single_hop_mode) {
+  single_hop_mode = algorithm == Algorithm::kSingleHop;
+  if (algorithm == Algorithm::kHybrid) {
+    return planning::plan_hybrid(start, prediction, settings, single_hop_mode);
+  }
+  if (objective == nullptr) throw std::logic_error("plan_for: the algorithm needs an objective");
+  return planning::plan(start, *objective, prediction, settings);
+}
+
+RelayNode::RelayNode(RelaySettings settings, std::vector<mobility::UavId> roster)
+    : settings_(std::move(settings)),
+      bank_([&] {
+        estimation::FilterBankSettings f = settings_.filter;
+        f.roster = std::set<mobility::UavId>(roster.begin(), roster.end());
+        return f;
+      }()),
+      roster_(std::move(roster)),
+      objective_(make_objective(settings_.algorithm)) {
+  if (settings_.horizon_steps < 1) throw std::invalid_argument("RelayNode: horizon_steps must be >= 1");
+  if (!(settings_.step_s > 0.0)) throw std::invalid_argument("RelayNode: step_s must be > 0");
+  settings_.controls.validate();
+}
+
+estimation::SampleVerdict RelayNode::ingest(const estimation::TelemetrySample& sample) {
+  return bank_.ingest(sample);
+}
+
+RelayStep RelayNode::step(double t_s) {
+  RelayStep out;
+  std::vector<estimation::Estimate> now;
+  for (mobility::UavId id : bank_.ids()) {
+    const auto last = bank_.last_stamp_s(id);
+    if (!last || *last > t_s) continue;  // only what was measured by now
+    if (auto e = bank_.estimate_at(id, t_s)) {
+      out.ids.push_back(id);
+      out.estimates_m.emplace_back(e->position_m().head<2>());
+      now.push_back(*e);
+    }
+  }
+  const bool have = !out.estimates_m.empty();
+  if (!state_) {
+    if (!have) {  // nothing known yet: wait at the origin
+      out.state = mobility::RelayState{Vec2::Zero(), settings_.start_heading_rad, 0.0};
+      out.next = out.state;
+      return out;
+    }
+    state_ = mobility::RelayState{planning::center_of_mass(out.estimates_m), settings_.start_heading_rad, 0.0};
+  }
+  if (settings_.algorithm == Algorithm::kCenterOfMass && have) {
+    state_->position_m = planning::center_of_mass(out.estimates_m);  // the paper's baseline
+  }
+  out.state = *state_;
+  if (!have) {  // lost every tracker: hold course at the slowest speed
+    out.next = mobility::step_relay(*state_, {settings_.controls.speeds_mps.front(), 0.0}, settings_.step_s);
+  } else if (settings_.algorithm == Algorithm::kCenterOfMass) {
+    out.next = *state_;
+  } else {
+    const int F = settings_.horizon_steps;
+    planning::HorizonPrediction pred;
+    pred.centers_m.resize(static_cast<std::size_t>(F));
+    pred.radii_m.resize(static_cast<std::size_t>(F));
+    for (int tau = 1; tau <= F; ++tau) {
+      for (const auto& e : now) {
+        const auto p = estimation::propagate(e, bank_.settings().model, tau, settings_.step_s);
+        pred.centers_m[static_cast<std::size_t>(tau - 1)].emplace_back(p.position_m().head<2>());
+        pred.radii_m[static_cast<std::size_t>(tau - 1)].push_back(settings_.uncertainty_k_s *
+                                                                  p.velocity_mps().head<2>().norm());
+      }
+    }
+    if (settings_.algorithm == Algorithm::kBridge) {
+      const double ahead_s = std::max(settings_.bridge_lookahead_s, F * settings_.step_s);
+      for (const auto& e : now) {
+        pred.lookahead_centers_m.emplace_back((e.position_m() + ahead_s * e.velocity_mps()).head<2>());
+      }
+    }
+    planning::PlannerSettings ps;
+    ps.range_m = settings_.range_m;
+    ps.step_s = settings_.step_s;
+    ps.controls = settings_.controls;
+    out.plan = plan_for(settings_.algorithm, objective_.get(), *state_, pred, ps, out.single_hop_mode);
+    out.next = out.plan->waypoints.front();
+  }
+  state_ = out.next;
+  return out;
+}
+
+}  // namespace uavrelay::sim

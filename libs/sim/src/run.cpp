@@ -1,0 +1,169 @@
+#include "uavrelay/sim/run.hpp"
+
+#include <algorithm>
+#include <stdexcept>
+
+namespace uavrelay::sim {
+namespace {
+
+std::vector<Vec2> truth_at(const mobility::Trajectory& t, std::size_t k) { return t.positions_at(k); }
+
+bool stopped(const std::atomic<bool>* stop) { return stop != nullptr && stop->load(std::memory_order_relaxed); }
+
+// Relay estimates in roster order (trackers it does not know yet: NaN).
+std::vector<Vec2> in_roster_order(const mobility::Trajectory& truth, const RelayStep& s) {
+  std::vector<Vec2> out(truth.trackers(), Vec2::Constant(std::numeric_limits<double>::quiet_NaN()));
+  for (std::size_t j = 0; j < s.ids.size(); ++j) {
+    const auto it = std::find(truth.ids.begin(), truth.ids.end(), s.ids[j]);
+    if (it != truth.ids.end()) out[static_cast<std::size_t>(it - truth.ids.begin())] = s.estimates_m[j];
+  }
+  return out;
+}
+
+}  // namespace
+
+RunResult run_online(const mobility::Trajectory& truth, const RunSettings& settings,
+                     const WallClock& clock, const std::atomic<bool>* stop) {
+  if (truth.steps() == 0 || truth.trackers() == 0) throw std::invalid_argument("run_online: empty trajectory");
+  RelaySettings rs = settings.relay;
+  rs.step_s = truth.step_s;
+  RelayNode relay(rs, truth.ids);
+  std::vector<TrackerNode> trackers;
+  for (mobility::UavId id : truth.ids) trackers.emplace_back(id, settings.sensors, settings.seed);
+  RunResult out;
+  out.rows.reserve(truth.steps());
+  for (std::size_t k = 0; k < truth.steps(); ++k) {
+    if (stopped(stop)) {
+      out.interrupted = true;
+      break;
+    }
+    const double t = static_cast<double>(k) * truth.step_s;
+    for (std::size_t i = 0; i < trackers.size(); ++i) {
+      (void)relay.ingest(trackers[i].sense(truth.states[k][i], t));
+    }
+    const double t0 = clock ? clock() : 0.0;
+    const RelayStep s = relay.step(t);
+    if (clock) out.plan_ms.push_back(1000.0 * (clock() - t0));
+    TraceRow row;
+    row.step = static_cast<int>(k);
+    row.t_s = t;
+    row.relay = s.state;
+    row.truth_m = truth_at(truth, k);
+    row.estimate_m = in_roster_order(truth, s);
+    row.score = score_step(row.relay.position_m, row.truth_m, rs.range_m);
+    out.rows.push_back(std::move(row));
+  }
+  return out;
+}
+
+AveragedEstimates averaged_estimates(const mobility::Trajectory& truth, const SensorSettings& sensors,
+                                     const estimation::KalmanModel& filter, int runs,
+                                     std::uint64_t seed) {
+  if (runs < 1) throw std::invalid_argument("averaged_estimates: runs must be >= 1");
+  const std::size_t K = truth.steps(), N = truth.trackers();
+  AveragedEstimates a;
+  a.position_m.assign(K, std::vector<Vec2>(N, Vec2::Zero()));
+  a.velocity_mps.assign(K, std::vector<Vec2>(N, Vec2::Zero()));
+  for (int m = 0; m < runs; ++m) {
+    const std::uint64_t run_seed = derive_seed(seed, static_cast<std::uint64_t>(m));
+    for (std::size_t i = 0; i < N; ++i) {
+      TrackerNode node(truth.ids[i], sensors, run_seed);
+      estimation::KalmanFilter kf(filter);
+      estimation::Vec3 last_accel = estimation::Vec3::Zero();
+      for (std::size_t k = 0; k < K; ++k) {
+        const auto z = node.sense(truth.states[k][i], static_cast<double>(k) * truth.step_s);
+        if (k == 0) {
+          kf.initialize(z.position_m, z.velocity_mps);
+        } else {
+          kf.predict(truth.step_s, last_accel);
+          kf.update(z.position_m, z.velocity_mps);
+        }
+        last_accel = z.accel_mps2;
+        a.position_m[k][i] += kf.estimate().position_m().head<2>() / runs;
+        a.velocity_mps[k][i] += kf.estimate().velocity_mps().head<2>() / runs;
+      }
+    }
+  }
+  return a;
+}
+
+RunResult run_paper(const mobility::Trajectory& truth, const AveragedEstimates& est,
+                    const RelaySettings& relay, const WallClock& clock, const std::atomic<bool>* stop) {
+  const std::size_t K = truth.steps(), N = truth.trackers();
+  if (K == 0 || N == 0) throw std::invalid_argument("run_paper: empty trajectory");
+  if (est.position_m.size() != K || est.velocity_mps.size() != K) {
+    throw std::invalid_argument("run_paper: estimates must cover every step");
+  }
+  relay.controls.validate();
+  const int F = relay.horizon_steps;
+  auto objective = make_objective(relay.algorithm, planning::SingleHopAggregation::kMin);
+  planning::PlannerSettings ps;
+  ps.range_m = relay.range_m;
+  ps.step_s = truth.step_s;
+  ps.controls = relay.controls;
+  ps.method = planning::SearchMethod::kGreedySpeed;
+  ps.single_hop_aggregation = planning::SingleHopAggregation::kMin;
+
+  RunResult out;
+  mobility::RelayState state{planning::center_of_mass(est.position_m[0]), relay.start_heading_rad, 0.0};
+  std::vector<mobility::RelayState> block;  // the F waypoints being flown
+  std::size_t block_pos = 0;
+  for (std::size_t k = 0; k < K; ++k) {
+    if (stopped(stop)) {
+      out.interrupted = true;
+      break;
+    }
+    const double t0 = clock ? clock() : 0.0;
+    if (relay.algorithm == Algorithm::kCenterOfMass) {
+      state.position_m = planning::center_of_mass(est.position_m[k]);
+    }
+    TraceRow row;
+    row.step = static_cast<int>(k);
+    row.t_s = static_cast<double>(k) * truth.step_s;
+    row.relay = state;
+    row.truth_m = truth_at(truth, k);
+    row.estimate_m = est.position_m[k];
+    row.score = score_step(state.position_m, est.position_m[k], relay.range_m);  // authors score on estimates
+    if (relay.algorithm != Algorithm::kCenterOfMass) {
+      if (block_pos == block.size()) {  // plan a new block of F steps
+        planning::HorizonPrediction pred;
+        for (int tau = 1; tau <= F; ++tau) {
+          // Perfect look-ahead with the one-step offset of the authors' code.
+          const std::size_t at = std::min(K - 1, k + static_cast<std::size_t>(tau - 1));
+          pred.centers_m.push_back(est.position_m[at]);
+          std::vector<double> r;
+          for (const Vec2& v : est.velocity_mps[at]) r.push_back(relay.uncertainty_k_s * v.norm());
+          pred.radii_m.push_back(std::move(r));
+        }
+        bool single = false;
+        block = plan_for(relay.algorithm, objective.get(), state, pred, ps, single).waypoints;
+        block_pos = 0;
+      }
+      state = block[block_pos++];
+    }
+    if (clock) out.plan_ms.push_back(1000.0 * (clock() - t0));
+    out.rows.push_back(std::move(row));
+  }
+  return out;
+}
+
+RunSummary summarize(const RunResult& run) {
+  RunSummary s;
+  for (const TraceRow& r : run.rows) {
+    ++s.steps;
+    s.star_connected_steps += r.score.star_connected ? 1 : 0;
+    s.graph_connected_steps += r.score.graph_connected ? 1 : 0;
+    s.star_feasible_steps += r.score.star_feasible ? 1 : 0;
+    s.graph_feasible_steps += r.score.graph_feasible ? 1 : 0;
+  }
+  if (!run.plan_ms.empty()) {
+    std::vector<double> t = run.plan_ms;
+    const auto mid = t.begin() + static_cast<long>(t.size() / 2);
+    std::nth_element(t.begin(), mid, t.end());
+    s.plan_ms_median = *mid;
+    s.plan_ms_max = *std::max_element(t.begin(), t.end());
+  }
+  return s;
+}
+
+}  // namespace uavrelay::sim

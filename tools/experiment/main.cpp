@@ -1,0 +1,282 @@
+// uavrelay-experiment: runs a grid of scenarios x ranges x algorithms x horizons in
+// process (the same step functions as the DDS services) and writes summary.csv, one
+// trace per run, table.md and the paper's figures.
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <csignal>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <mutex>
+#include <thread>
+
+#include "report.hpp"
+#include "uavrelay/config/scenario_config.hpp"
+#include "uavrelay/sim/algorithm.hpp"
+#include "uavrelay/sim/run.hpp"
+#include "uavrelay/tools/cli.hpp"
+#include "uavrelay/tools/plot.hpp"
+
+using namespace uavrelay;
+namespace fs = std::filesystem;
+
+namespace {
+
+std::atomic<bool> g_stop{false};
+extern "C" void on_signal(int) { g_stop.store(true); }
+
+struct Job {
+  std::size_t trajectory;
+  double range_m;
+  sim::Algorithm algorithm;
+  int horizon;
+};
+
+double now_s() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+std::string format_duration(double s) {
+  const auto total = static_cast<long>(s + 0.5);
+  return total >= 3600 ? fmt::format("{}h{:02}m", total / 3600, (total % 3600) / 60)
+                       : fmt::format("{}m{:02}s", total / 60, total % 60);
+}
+
+// Progress on stderr: a redrawn bar on a terminal, a line per 10 % otherwise.
+class Progress {
+ public:
+  Progress(std::size_t total, bool tty) : total_(total), tty_(tty), start_(now_s()) {}
+  void done_one() {
+    const std::size_t d = ++done_;
+    const double el = now_s() - start_;
+    const double eta = d > 0 ? el * static_cast<double>(total_ - d) / static_cast<double>(d) : 0.0;
+    const int pct = static_cast<int>(100 * d / std::max<std::size_t>(1, total_));
+    if (tty_) {
+      const int w = 30, filled = pct * w / 100;
+      std::cerr << fmt::format("\r[{}{}] {}/{} runs {:3d}% elapsed {} ETA {}   ", std::string(filled, '#'),
+                               std::string(w - filled, '.'), d, total_, pct, format_duration(el),
+                               format_duration(eta))
+                << std::flush;
+    } else if (pct / 10 > last_decile_ || d == total_) {
+      last_decile_ = pct / 10;
+      std::cerr << fmt::format("progress: {}/{} runs ({}%), elapsed {}, ETA {}\n", d, total_, pct,
+                               format_duration(el), format_duration(eta));
+    }
+  }
+  void finish() const {
+    if (tty_) std::cerr << "\n";
+  }
+
+ private:
+  std::size_t total_;
+  bool tty_;
+  double start_;
+  std::size_t done_ = 0;
+  int last_decile_ = 0;
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{
+      "Run a grid of relay experiments in process and write summary.csv, traces/, table.md and\n"
+      "figures (paper Fig. 4-7) to --out. Without arguments: the paper's grid\n"
+      "(configs/experiments/paper.yaml).",
+      "uavrelay-experiment"};
+  std::string config_file = "configs/experiments/paper.yaml";
+  std::string out_dir = "results/experiment";
+  std::string trajectory_file;
+  std::string preset;
+  std::vector<std::string> scenarios, algorithms;
+  std::vector<double> ranges_km;
+  std::vector<int> horizons;
+  int jobs = 0, steps = 0;
+  bool no_plots = false;
+  app.add_option("config", config_file, "experiment YAML file")->capture_default_str()->check(CLI::ExistingFile);
+  app.add_option("--out", out_dir, "output directory")->capture_default_str();
+  app.add_option("--jobs", jobs, "parallel runs (default: the file's experiment.jobs)")->check(CLI::Range(1, 256));
+  app.add_option("--scenarios", scenarios, "scenario ids to run (comma-separated; published: 1..20)")
+      ->delimiter(',');
+  app.add_option("--ranges-km", ranges_km, "communication ranges in km (comma-separated)")
+      ->delimiter(',')
+      ->check(tools::kPositive);
+  app.add_option("--algorithms", algorithms, "algorithms (comma-separated): " + [] {
+    std::string s;
+    for (const auto& a : sim::algorithm_names()) s += (s.empty() ? "" : ", ") + a;
+    return s;
+  }())->delimiter(',')->check(CLI::IsMember(sim::algorithm_names()));
+  app.add_option("--horizons", horizons, "planning horizons F in steps (comma-separated)")
+      ->delimiter(',')
+      ->check(CLI::Range(1, 8));
+  app.add_option("--trajectory", trajectory_file, "one recorded flight log CSV instead of the scenarios")
+      ->check(CLI::ExistingFile);
+  app.add_option("--preset", preset, "information model: online (default) or paper")
+      ->check(CLI::IsMember({"online", "paper"}));
+  app.add_option("--steps", steps, "truncate every run to its first N steps (quick looks)")->check(CLI::Range(1, 100000000));
+  app.add_flag("--no-plots", no_plots, "skip the PNG figures");
+
+  return tools::run_cli(app, argc, argv, [&] {
+    config::ExperimentConfig x = config::load_experiment(config_file);
+    if (!trajectory_file.empty()) {
+      x.scenario.source = config::TrajectorySource::kFlightLog;
+      x.scenario.flight_log_path = trajectory_file;
+    }
+    if (!ranges_km.empty()) {
+      x.scenario.ranges_m.clear();
+      for (double r : ranges_km) x.scenario.ranges_m.push_back(r * 1000.0);
+    }
+    if (!algorithms.empty()) x.algorithms = algorithms;
+    if (!horizons.empty()) x.horizons = horizons;
+    if (!preset.empty()) x.preset = preset;
+    if (jobs > 0) x.jobs = jobs;
+    if (steps > 0) x.scenario.steps = steps;
+
+    std::vector<mobility::Trajectory> trajs = config::build_trajectories(x.scenario);
+    for (auto& t : trajs) {
+      if (steps > 0 && t.states.size() > static_cast<std::size_t>(steps)) t.states.resize(static_cast<std::size_t>(steps));
+    }
+    if (!scenarios.empty()) {
+      std::vector<mobility::Trajectory> keep;
+      for (const auto& id : scenarios) {
+        const auto it = std::find_if(trajs.begin(), trajs.end(), [&](const auto& t) { return t.name == id; });
+        if (it == trajs.end()) {
+          std::string have;
+          for (const auto& t : trajs) have += (have.empty() ? "" : ", ") + t.name;
+          throw CLI::ValidationError("--scenarios", "no scenario '" + id + "' (have: " + have + ")");
+        }
+        keep.push_back(*it);
+      }
+      trajs = std::move(keep);
+    }
+    const bool paper = x.preset == "paper";
+
+    std::vector<Job> grid;
+    for (std::size_t s = 0; s < trajs.size(); ++s) {
+      for (double r : x.scenario.ranges_m) {
+        for (const auto& a : x.algorithms) {
+          for (int h : x.horizons) grid.push_back({s, r, *sim::parse_algorithm(a), h});
+        }
+      }
+    }
+
+    const fs::path out(out_dir);
+    fs::create_directories(out / "traces");
+    std::signal(SIGINT, on_signal);
+    std::signal(SIGTERM, on_signal);
+    const bool tty = tools::stderr_is_tty();
+    std::cerr << fmt::format("uavrelay-experiment: {} runs ({} scenario(s) x {} range(s) x {} algorithm(s) x {} "
+                             "horizon(s)), preset {}, {} job(s) -> {}\n",
+                             grid.size(), trajs.size(), x.scenario.ranges_m.size(), x.algorithms.size(),
+                             x.horizons.size(), x.preset, x.jobs, out.string());
+
+    // The paper preset's averaged estimates: once per scenario, in parallel.
+    std::vector<sim::AveragedEstimates> averaged(paper ? trajs.size() : 0);
+    auto parallel = [&](std::size_t n, const std::function<void(std::size_t)>& body) {
+      std::atomic<std::size_t> next{0};
+      std::vector<std::thread> pool;
+      std::exception_ptr failure;
+      std::mutex failure_mutex;
+      for (int j = 0; j < x.jobs; ++j) {
+        pool.emplace_back([&] {
+          for (std::size_t i; !g_stop.load() && (i = next++) < n;) {
+            try {
+              body(i);
+            } catch (...) {
+              const std::lock_guard lock(failure_mutex);
+              if (!failure) failure = std::current_exception();
+              g_stop.store(true);
+            }
+          }
+        });
+      }
+      for (auto& t : pool) t.join();
+      if (failure) std::rethrow_exception(failure);
+    };
+    if (paper) {
+      std::cerr << fmt::format("averaging {} filter runs per scenario (paper preset)\n", x.paper_estimate_runs);
+      parallel(trajs.size(), [&](std::size_t s) {
+        averaged[s] = sim::averaged_estimates(trajs[s], x.scenario.sensors, x.scenario.filter,
+                                              x.paper_estimate_runs, derive_seed(x.seed, s + 1));
+      });
+    }
+
+    const fs::path summary_path = out / "summary.csv";
+    std::ofstream summary(summary_path);
+    summary << tools::kSummaryHeader << "\n" << std::flush;
+    std::mutex mutex;
+    std::vector<std::optional<tools::SummaryRow>> rows(grid.size());
+    Progress progress(grid.size(), tty);
+    parallel(grid.size(), [&](std::size_t g) {
+      const Job& job = grid[g];
+      const auto& truth = trajs[job.trajectory];
+      sim::RelaySettings rs;
+      rs.algorithm = job.algorithm;
+      rs.horizon_steps = job.horizon;
+      rs.range_m = job.range_m;
+      rs.step_s = truth.step_s;
+      rs.controls = x.scenario.controls;
+      rs.uncertainty_k_s = x.scenario.uncertainty_k_s;
+      rs.start_heading_rad = x.scenario.relay_start_heading_rad;
+      rs.bridge_lookahead_s = x.scenario.bridge_lookahead_s;
+      rs.filter.model = x.scenario.filter;
+      sim::RunResult run;
+      if (paper) {
+        run = sim::run_paper(truth, averaged[job.trajectory], rs, now_s, &g_stop);
+      } else {
+        sim::RunSettings settings;
+        settings.relay = rs;
+        settings.sensors = x.scenario.sensors;
+        settings.seed = derive_seed(x.seed, job.trajectory + 1);  // same noise for every algorithm
+        run = sim::run_online(truth, settings, now_s, &g_stop);
+      }
+      if (run.interrupted) return;  // partial runs are not recorded
+      tools::SummaryRow row{truth.name, job.range_m, std::string(sim::to_string(job.algorithm)), job.horizon,
+                            sim::summarize(run)};
+      const fs::path trace = out / "traces" / tools::trace_name(row);
+      {
+        std::ofstream f(trace.string() + ".part");
+        tools::write_trace(f, run, truth.trackers());
+      }
+      fs::rename(trace.string() + ".part", trace);
+      const std::lock_guard lock(mutex);
+      summary << tools::summary_line(row) << "\n" << std::flush;
+      rows[g] = std::move(row);
+      progress.done_one();
+    });
+    progress.finish();
+    summary.close();
+
+    std::vector<tools::SummaryRow> done;
+    for (auto& r : rows) {
+      if (r) done.push_back(*r);
+    }
+    if (g_stop.load()) {
+      std::cerr << fmt::format("interrupted: {} of {} runs are in {}\n", done.size(), grid.size(),
+                               summary_path.string());
+      return 130;
+    }
+    {  // rewrite in grid order, so the file does not depend on --jobs
+      std::ofstream f(summary_path.string() + ".part");
+      f << tools::kSummaryHeader << "\n";
+      for (const auto& r : done) f << tools::summary_line(r) << "\n";
+    }
+    fs::rename(summary_path.string() + ".part", summary_path);
+    const double step_s = trajs.empty() ? x.scenario.step_s : trajs.front().step_s;
+    {
+      std::ofstream f(out / "table.md");
+      f << tools::table_markdown(done, step_s, x.preset);
+    }
+    std::cout << tools::table_markdown(done, step_s, x.preset);
+    if (!no_plots) {
+      const std::string fig4_scenario = trajs.empty() ? "" : trajs.front().name;
+      (void)tools::run_plot(argv[0], "experiment_figures.py",
+                            {out.string(), fig4_scenario, fmt::format("{}", step_s)});
+    }
+    std::cerr << fmt::format("wrote {}, {}/traces, {}/table.md\n", summary_path.string(), out.string(), out.string());
+    return tools::kExitOk;
+  });
+}

@@ -1,0 +1,137 @@
+#include "report.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <map>
+#include <ostream>
+#include <set>
+
+#include "uavrelay/sim/algorithm.hpp"
+
+namespace uavrelay::tools {
+
+std::string summary_line(const SummaryRow& r) {
+  const auto& t = r.totals;
+  return fmt::format("{},{:.0f},{},{},{},{},{},{},{},{:.4f},{:.4f}", r.scenario, r.range_m, r.algorithm,
+                     r.horizon, t.steps, t.star_connected_steps, t.graph_connected_steps,
+                     t.star_feasible_steps, t.graph_feasible_steps, t.plan_ms_median, t.plan_ms_max);
+}
+
+std::string trace_name(const SummaryRow& r) {
+  return fmt::format("{}_{:g}_{}_F{}.csv", r.scenario, r.range_m / 1000.0, r.algorithm, r.horizon);
+}
+
+void write_trace(std::ostream& out, const sim::RunResult& run, std::size_t trackers) {
+  std::string line = "step,t_s,relay_x_m,relay_y_m,relay_heading_rad,relay_speed_mps";
+  for (std::size_t i = 1; i <= trackers; ++i) {
+    line += fmt::format(",tracker{0}_x_m,tracker{0}_y_m,est{0}_x_m,est{0}_y_m", i);
+  }
+  line += ",star_connected,graph_connected,star_feasible,graph_feasible\n";
+  out << line;
+  for (const auto& r : run.rows) {
+    line = fmt::format("{},{:g},{:.3f},{:.3f},{:.6f},{:g}", r.step, r.t_s, r.relay.position_m.x(),
+                       r.relay.position_m.y(), r.relay.heading_rad, r.relay.speed_mps);
+    for (std::size_t i = 0; i < trackers; ++i) {
+      line += fmt::format(",{:.3f},{:.3f},{:.3f},{:.3f}", r.truth_m[i].x(), r.truth_m[i].y(),
+                          r.estimate_m[i].x(), r.estimate_m[i].y());
+    }
+    line += fmt::format(",{:d},{:d},{:d},{:d}\n", r.score.star_connected ? 1 : 0, r.score.graph_connected ? 1 : 0,
+                        r.score.star_feasible ? 1 : 0, r.score.graph_feasible ? 1 : 0);
+    out << line;
+  }
+}
+
+namespace {
+
+struct Cell {
+  double graph_min = 0.0, star_min = 0.0, relative = 0.0;
+  int n = 0;
+};
+
+double ratio(long a, long b) { return b > 0 ? static_cast<double>(a) / static_cast<double>(b) : 1.0; }
+
+}  // namespace
+
+std::string table_markdown(const std::vector<SummaryRow>& rows, double step_s, const std::string& preset) {
+  std::set<double> ranges;
+  std::set<int> horizons;
+  std::vector<std::string> algorithms;  // in the enum's order, then unknown ones
+  for (const auto& name : sim::algorithm_names()) {
+    if (std::any_of(rows.begin(), rows.end(), [&](const SummaryRow& r) { return r.algorithm == name; })) {
+      algorithms.push_back(name);
+    }
+  }
+  std::set<std::string> scenarios;
+  for (const auto& r : rows) {
+    ranges.insert(r.range_m);
+    horizons.insert(r.horizon);
+    scenarios.insert(r.scenario);
+  }
+  // Mean over scenarios of each (range, algorithm, horizon).
+  std::map<std::tuple<double, std::string, int>, Cell> cells;
+  for (const auto& r : rows) {
+    Cell& c = cells[{r.range_m, r.algorithm, r.horizon}];
+    const auto& t = r.totals;
+    c.graph_min += static_cast<double>(t.graph_connected_steps) * step_s / 60.0;
+    c.star_min += static_cast<double>(t.star_connected_steps) * step_s / 60.0;
+    const auto alg = sim::parse_algorithm(r.algorithm);
+    c.relative += alg && sim::scored_single_hop(*alg) ? ratio(t.star_connected_steps, t.star_feasible_steps)
+                                                      : ratio(t.graph_connected_steps, t.graph_feasible_steps);
+    ++c.n;
+  }
+  for (auto& [k, c] : cells) {
+    c.graph_min /= c.n;
+    c.star_min /= c.n;
+    c.relative /= c.n;
+  }
+  std::string md = fmt::format(
+      "# Connected time per algorithm (information model: {})\n\n"
+      "Means over {} scenario(s). *Connected* = the disk graph of relay and trackers is connected "
+      "(multi-hop); *star* = every tracker within range of the relay (single-hop). Improvement is over "
+      "the centre-of-mass baseline at the same horizon. Relative connectivity = connected / feasible "
+      "time (single-hop against the single-hop bound, every other algorithm against the multi-hop "
+      "bound).\n",
+      preset, scenarios.size());
+  for (double range : ranges) {
+    md += fmt::format("\n## R = {:g} km\n\n| algorithm |", range / 1000.0);
+    for (int h : horizons) md += fmt::format(" connected min F={0} | vs baseline F={0} | star min F={0} | relative F={0} |", h);
+    md += "\n|---|";
+    for (std::size_t i = 0; i < horizons.size(); ++i) md += "---:|---:|---:|---:|";
+    md += "\n";
+    for (const auto& a : algorithms) {
+      md += "| " + a + " |";
+      for (int h : horizons) {
+        const auto it = cells.find({range, a, h});
+        if (it == cells.end()) {
+          md += " | | | |";
+          continue;
+        }
+        const auto base = cells.find({range, "center-of-mass", h});
+        std::string vs = "";
+        if (base != cells.end() && base->second.graph_min > 0.0) {
+          vs = fmt::format("{:+.1f} %", 100.0 * (it->second.graph_min / base->second.graph_min - 1.0));
+        }
+        md += fmt::format(" {:.1f} | {} | {:.1f} | {:.1f} % |", it->second.graph_min, vs, it->second.star_min,
+                          100.0 * it->second.relative);
+      }
+      md += "\n";
+    }
+    // The bound depends on the trajectory and range only: average it over scenarios.
+    std::map<std::string, std::pair<long, long>> feasible;  // scenario -> (graph, star)
+    for (const auto& r : rows) {
+      if (r.range_m == range) feasible[r.scenario] = {r.totals.graph_feasible_steps, r.totals.star_feasible_steps};
+    }
+    double g = 0.0, st = 0.0;
+    for (const auto& [sc, f] : feasible) {
+      g += static_cast<double>(f.first) * step_s / 60.0;
+      st += static_cast<double>(f.second) * step_s / 60.0;
+    }
+    const auto n = static_cast<double>(std::max<std::size_t>(1, feasible.size()));
+    md += fmt::format("\nMaximum lifetime (Section VI bound): multi-hop {:.1f} min, single-hop {:.1f} min.\n",
+                      g / n, st / n);
+  }
+  return md;
+}
+
+}  // namespace uavrelay::tools

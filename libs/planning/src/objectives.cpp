@@ -1,6 +1,7 @@
 #include "uavrelay/planning/objectives.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -116,6 +117,25 @@ void MultiHopObjective::prepare(const HorizonPrediction& prediction, double rang
       }
     }
   }
+  // 0/1 links (the common case: r of a few hundred metres, R of tens of km) let
+  // stage() answer with a bit-mask search instead of the reliability sum.
+  binary_links_.assign(prediction.centers_m.size(), 0);
+  adjacency_.assign(prediction.centers_m.size(), std::vector<std::uint32_t>(n, 0));
+  for (std::size_t t = 0; t < prediction.centers_m.size(); ++t) {
+    bool binary = n + 1 <= 32;
+    for (std::size_t i = 0; i < n && binary; ++i) {
+      for (std::size_t j = 0; j < n; ++j) {
+        if (i == j) continue;
+        const double p = tracker_links_[t](static_cast<Eigen::Index>(i + 1), static_cast<Eigen::Index>(j + 1));
+        if (p != 0.0 && p != 1.0) {
+          binary = false;
+          break;
+        }
+        if (p == 1.0) adjacency_[t][i] |= std::uint32_t{1} << j;
+      }
+    }
+    binary_links_[t] = binary ? 1 : 0;
+  }
   scratch_ = tracker_links_.front();
   const auto& last = prediction.centers_m.back();
   s1_ = furthest_tracker(last);
@@ -128,6 +148,33 @@ void MultiHopObjective::prepare(const HorizonPrediction& prediction, double rang
 
 double MultiHopObjective::stage(int tau, const Vec2& relay) const {
   const auto t = static_cast<std::size_t>(tau - 1);
+  const std::size_t n = pred_->centers_m[t].size();
+  if (binary_links_[t] != 0) {
+    // Relay links first; if they are 0/1 too, the graph is certain: search it.
+    std::uint32_t relay_adj = 0;
+    bool binary = true;
+    for (std::size_t i = 0; i < n && binary; ++i) {
+      const double rho = geometry::relay_link_probability(range_m_, pred_->radii_m[t][i],
+                                                          (relay - pred_->centers_m[t][i]).norm());
+      if (rho == 1.0) {
+        relay_adj |= std::uint32_t{1} << i;
+      } else if (rho != 0.0) {
+        binary = false;
+      }
+    }
+    if (binary) {
+      const std::uint32_t all = n == 32 ? ~std::uint32_t{0} : (std::uint32_t{1} << n) - 1U;
+      std::uint32_t reached = relay_adj, frontier = relay_adj;
+      while (frontier != 0) {
+        const int i = std::countr_zero(frontier);
+        frontier &= frontier - 1U;
+        const std::uint32_t fresh = adjacency_[t][static_cast<std::size_t>(i)] & ~reached;
+        reached |= fresh;
+        frontier |= fresh;
+      }
+      return reached == all ? 1.0 : 0.0;
+    }
+  }
   Eigen::MatrixXd& m = scratch_;
   m = tracker_links_[t];  // same size every call after the first: no reallocation
   for (std::size_t i = 0; i < pred_->centers_m[t].size(); ++i) {

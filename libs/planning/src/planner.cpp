@@ -1,5 +1,6 @@
 #include "uavrelay/planning/planner.hpp"
 
+#include <cmath>
 #include <limits>
 #include <stdexcept>
 
@@ -20,11 +21,63 @@ struct Search {
   bool prune;
   PlanResult path;  ///< the sequence being explored (objective_value unused)
   PlanResult best;  ///< the incumbent; objective_value = -inf until the first leaf
+  std::vector<std::size_t> path_index;  ///< control indices of `path`
+  std::vector<std::size_t> best_index;  ///< control indices of `best`
+
+  void take_path(double j) {
+    best.objective_value = j;
+    best.controls = path.controls;
+    best.waypoints = path.waypoints;
+    best.stage_values = path.stage_values;
+    best_index = path_index;
+  }
+
+  // Greedy dive for a first incumbent: at every depth the child with the best stage
+  // plus terminal bound (ties to the first). A good incumbent makes the bound prune
+  // early; the exhaustive search below still decides, so the result is unchanged.
+  void dive(mobility::RelayState state) {
+    double value = 0.0;
+    for (int depth = 0; depth < horizon; ++depth) {
+      const auto k = static_cast<std::size_t>(depth);
+      const int tau = depth + 1;
+      const double left = static_cast<double>(horizon - tau);
+      double best_score = -std::numeric_limits<double>::infinity();
+      for (std::size_t c = 0; c < controls.size(); ++c) {
+        const mobility::RelayState next = mobility::step_relay(state, controls[c], step_s);
+        const double stage = objective.stage(tau, next.position_m);
+        ++best.nodes_expanded;
+        const double score = stage + (tau == horizon ? objective.terminal(next.position_m)
+                                                     : objective.terminal_bound(next.position_m, left * max_step_m));
+        if (score > best_score) {
+          best_score = score;
+          path.controls[k] = controls[c];
+          path.waypoints[k] = next;
+          path.stage_values[k] = stage;
+          path_index[k] = c;
+        }
+      }
+      value += path.stage_values[k];
+      state = path.waypoints[k];
+    }
+    take_path(value + objective.terminal(state.position_m));
+  }
 
   void descend(const mobility::RelayState& state, int depth, double value) {
     const auto k = static_cast<std::size_t>(depth);
-    for (const mobility::RelayControl& u : controls) {
-      const mobility::RelayState next = mobility::step_relay(state, u, step_s);
+    double turn = std::numeric_limits<double>::quiet_NaN();
+    mobility::RelayState next;
+    Vec2 dir = Vec2::Zero();
+    for (std::size_t c = 0; c < controls.size(); ++c) {
+      const mobility::RelayControl& u = controls[c];
+      path_index[k] = c;
+      if (!(u.turn_rad == turn)) {  // controls are turn-major: one sin/cos per turn
+        turn = u.turn_rad;
+        next.heading_rad = mobility::wrap_angle(state.heading_rad + u.turn_rad);
+        dir = Vec2(std::cos(next.heading_rad), std::sin(next.heading_rad));
+      }
+      // The arithmetic of mobility::step_relay (eq. 13-16), bit for bit.
+      next.speed_mps = u.speed_mps;
+      next.position_m = state.position_m + u.speed_mps * step_s * dir;
       const int tau = depth + 1;
       const double stage = objective.stage(tau, next.position_m);
       const double v = value + stage;
@@ -33,12 +86,11 @@ struct Search {
       path.waypoints[k] = next;
       path.stage_values[k] = stage;
       if (tau == horizon) {
+        if (v < best.objective_value) continue;  // terminal <= 0: cannot reach the incumbent
         const double j = v + objective.terminal(next.position_m);
-        if (j > best.objective_value) {  // strictly better: ties keep the earlier sequence
-          best.objective_value = j;
-          best.controls = path.controls;
-          best.waypoints = path.waypoints;
-          best.stage_values = path.stage_values;
+        // Better, or equal and earlier in control order: the optimum that comes first.
+        if (j > best.objective_value || (j == best.objective_value && path_index < best_index)) {
+          take_path(j);
         }
         continue;
       }
@@ -68,11 +120,13 @@ PlanResult plan(const mobility::RelayState& start, Objective& objective,
   const auto controls = settings.controls.controls();
   const auto F = static_cast<std::size_t>(prediction.steps());
   Search s{controls,          objective, prediction.steps(), settings.step_s,
-           settings.controls.max_speed_mps() * settings.step_s, settings.branch_and_bound, {}, {}};
+           settings.controls.max_speed_mps() * settings.step_s, settings.branch_and_bound, {}, {}, {}, {}};
   s.path.controls.resize(F);
   s.path.waypoints.resize(F);
   s.path.stage_values.resize(F);
+  s.path_index.assign(F, 0);
   s.best.objective_value = -std::numeric_limits<double>::infinity();
+  if (settings.branch_and_bound) s.dive(start);
   s.descend(start, 0, 0.0);
   s.best.status = PlanStatus::kExactSolution;
   s.best.predicted_connectivity = s.best.stage_values.front();

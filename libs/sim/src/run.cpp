@@ -1,6 +1,7 @@
 #include "uavrelay/sim/run.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <stdexcept>
 
 namespace uavrelay::sim {
@@ -134,6 +135,10 @@ RunResult run_paper(const mobility::Trajectory& truth, const AveragedEstimates& 
           std::vector<double> r;
           for (const Vec2& v : est.velocity_mps[at]) r.push_back(relay.uncertainty_k_s * v.norm());
           pred.radii_m.push_back(std::move(r));
+        }
+        if (relay.algorithm == Algorithm::kBridge) {  // perfect look-ahead here too
+          const auto ahead = static_cast<std::size_t>(std::llround(relay.bridge_lookahead_s / truth.step_s));
+          pred.lookahead_centers_m = est.position_m[std::min(K - 1, k + ahead)];
         }
         bool single = false;
         block = plan_for(relay.algorithm, objective.get(), state, pred, ps, single).waypoints;

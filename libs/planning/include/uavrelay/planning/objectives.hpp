@@ -4,6 +4,7 @@
 // term at the horizon's end (eq. 18: a small distance penalty). One interface, one
 // class per objective, so a new objective is a new class.
 #include <Eigen/Core>
+#include <cstdint>
 #include <memory>
 #include <string>
 #include <string_view>
@@ -104,6 +105,10 @@ class MultiHopObjective final : public Objective {
   double range_m_ = 0.0;
   const HorizonPrediction* pred_ = nullptr;
   std::vector<Eigen::MatrixXd> tracker_links_;  ///< per tau: (N+1)x(N+1), row/col 0 = relay
+  /// Per tau: whether every tracker-tracker link is exactly 0 or 1, and then the
+  /// certain links as adjacency bit masks (bit j of [tau][i]: link i-j is up).
+  std::vector<char> binary_links_;
+  std::vector<std::vector<std::uint32_t>> adjacency_;
   mutable Eigen::MatrixXd scratch_;             ///< stage()'s working matrix (no allocation per call)
   std::size_t s1_ = 0;
   Vec2 s2_mean_ = Vec2::Zero();

@@ -1,6 +1,11 @@
 # Plot scripts travel with the binaries: <bin>/../share/uavrelay/plot.
-file(GLOB UAVRELAY_PLOT_SCRIPTS ${PROJECT_SOURCE_DIR}/scripts/plot/*.py)
-file(COPY ${UAVRELAY_PLOT_SCRIPTS} DESTINATION ${CMAKE_BINARY_DIR}/share/uavrelay/plot)
+# CONFIGURE_DEPENDS + configure_file: new and edited scripts reach the build tree
+# without a manual re-configure.
+file(GLOB UAVRELAY_PLOT_SCRIPTS CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/scripts/plot/*.py)
+foreach(script ${UAVRELAY_PLOT_SCRIPTS})
+  get_filename_component(script_name ${script} NAME)
+  configure_file(${script} ${CMAKE_BINARY_DIR}/share/uavrelay/plot/${script_name} COPYONLY)
+endforeach()
 
 uavrelay_library(toolkit
   SOURCES common/src/cli.cpp common/src/plot.cpp

@@ -1,4 +1,5 @@
 #include <catch2/catch.hpp>
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <memory>
@@ -6,6 +7,7 @@
 #include "uavrelay/core/rng.hpp"
 #include "uavrelay/geometry/link_probability.hpp"
 #include "uavrelay/network/connectivity.hpp"
+#include "uavrelay/network/disk_graph.hpp"
 #include "uavrelay/planning/planner.hpp"
 
 using namespace uavrelay;
@@ -71,7 +73,40 @@ PlanResult brute_force(const mobility::RelayState& start, Objective& obj, const 
 std::unique_ptr<Objective> make(int which) {
   if (which == 0) return std::make_unique<SingleHopObjective>(1e-6);
   if (which == 1) return std::make_unique<MultiHopObjective>(MultiHopTerminal::kNearestPoint, 1e-6);
-  return std::make_unique<MultiHopObjective>(MultiHopTerminal::kMidpoint, 1e-6);
+  if (which == 2) return std::make_unique<MultiHopObjective>(MultiHopTerminal::kMidpoint, 1e-6);
+  return std::make_unique<BridgeObjective>(1e-6);
+}
+constexpr int kObjectives = 4;
+
+// Smallest range at which the points' disk graph is connected (brute force over the
+// pairwise distances).
+double connecting_range(const std::vector<Vec2>& c) {
+  std::vector<double> d;
+  for (std::size_t i = 0; i < c.size(); ++i)
+    for (std::size_t j = i + 1; j < c.size(); ++j) d.push_back((c[i] - c[j]).norm());
+  std::sort(d.begin(), d.end());
+  for (double r : d)  // a hair above r: the disk graph compares squared distances
+    if (network::disk_graph_connected(c, r * (1.0 + 1e-12))) return r;
+  return 0.0;
+}
+
+// The planner's result equals brute force for objective `which`: value, controls and
+// waypoints bit for bit. Returns the plan.
+PlanResult require_brute_force_plan(const mobility::RelayState& start, int which, const HorizonPrediction& pred,
+                                    const PlannerSettings& s) {
+  auto a = make(which);
+  auto b = make(which);
+  const PlanResult got = plan(start, *a, pred, s);
+  const PlanResult want = brute_force(start, *b, pred, s);
+  INFO("objective " << a->name() << " bb " << s.branch_and_bound);
+  REQUIRE(got.objective_value == want.objective_value);
+  REQUIRE(got.controls.size() == want.controls.size());
+  for (std::size_t k = 0; k < got.controls.size(); ++k) {
+    REQUIRE(got.controls[k].speed_mps == want.controls[k].speed_mps);
+    REQUIRE(got.controls[k].turn_rad == want.controls[k].turn_rad);
+    REQUIRE(got.waypoints[k].position_m == want.waypoints[k].position_m);
+  }
+  return got;
 }
 }  // namespace
 
@@ -86,20 +121,11 @@ TEST_CASE("planner finds the brute-force optimum with the same tie-break", "[pla
     const auto pred = random_prediction(rng, F, n, 900.0);
     mobility::RelayState start;
     start.heading_rad = rng.uniform(-3, 3);
-    for (int which = 0; which < 3; ++which) {
+    for (int which = 0; which < kObjectives; ++which) {
       for (bool bb : {false, true}) {
         s.branch_and_bound = bb;
-        auto a = make(which);
-        auto b = make(which);
-        const PlanResult got = plan(start, *a, pred, s);
-        const PlanResult want = brute_force(start, *b, pred, s);
-        INFO("trial " << trial << " objective " << a->name() << " bb " << bb);
-        REQUIRE(got.objective_value == want.objective_value);
-        REQUIRE(got.controls.size() == want.controls.size());
-        for (std::size_t k = 0; k < got.controls.size(); ++k) {
-          REQUIRE(got.controls[k].speed_mps == want.controls[k].speed_mps);
-          REQUIRE(got.controls[k].turn_rad == want.controls[k].turn_rad);
-        }
+        INFO("trial " << trial);
+        const PlanResult got = require_brute_force_plan(start, which, pred, s);
         fractional += got.predicted_connectivity > 0.0 && got.predicted_connectivity < 1.0;
       }
     }
@@ -196,4 +222,169 @@ TEST_CASE("multi-hop stage equals the connectivity probability of the full graph
   REQUIRE(obj.stage(1, q) > 0.0);
   REQUIRE(obj.stage(1, q) < 1.0);
   REQUIRE(center_of_mass(p.centers_m[0]).isApprox(Vec2(2900.0 / 3, 0)));
+}
+
+TEST_CASE("planner matches brute force where every link is certain (0/1 fast path)", "[planning][property]") {
+  // Range 20 km, radii of tens of metres, trackers tens of km apart: links are 0 or 1
+  // almost everywhere, so stage() takes the bit-mask path; it must agree exactly.
+  Rng rng(77);
+  PlannerSettings s;
+  s.range_m = 20000.0;
+  int certain_graphs = 0;
+  for (int trial = 0; trial < 24; ++trial) {
+    const int F = 1 + trial % 3;
+    const int n = 2 + trial % 4;
+    auto pred = random_prediction(rng, F, n, 25000.0);
+    for (auto& r : pred.radii_m)
+      for (double& x : r) x *= 0.1;
+    mobility::RelayState start;
+    start.position_m = Vec2(rng.uniform(-5000, 5000), rng.uniform(-5000, 5000));
+    start.heading_rad = rng.uniform(-3, 3);
+    for (int which = 0; which < kObjectives; ++which) {
+      INFO("trial " << trial);
+      (void)require_brute_force_plan(start, which, pred, s);
+    }
+    // The multi-hop stage equals eq. 28 on the full matrix at random relay positions.
+    MultiHopObjective obj(MultiHopTerminal::kNearestPoint);
+    obj.prepare(pred, s.range_m);
+    for (int q = 0; q < 20; ++q) {
+      const Vec2 relay(rng.uniform(-30000, 30000), rng.uniform(-30000, 30000));
+      const auto& c = pred.centers_m[0];
+      const auto N = static_cast<Eigen::Index>(c.size());
+      Eigen::MatrixXd m = Eigen::MatrixXd::Zero(N + 1, N + 1);
+      bool binary = true;
+      for (Eigen::Index i = 0; i < N; ++i) {
+        const auto ui = static_cast<std::size_t>(i);
+        m(0, i + 1) = m(i + 1, 0) = geometry::relay_link_probability(s.range_m, pred.radii_m[0][ui], (relay - c[ui]).norm());
+        for (Eigen::Index j = i + 1; j < N; ++j) {
+          const auto uj = static_cast<std::size_t>(j);
+          m(i + 1, j + 1) = m(j + 1, i + 1) =
+              geometry::tracker_link_probability(s.range_m, c[ui], pred.radii_m[0][ui], c[uj], pred.radii_m[0][uj]);
+        }
+      }
+      for (Eigen::Index i = 0; i <= N; ++i)
+        for (Eigen::Index j = 0; j <= N; ++j) binary = binary && (i == j || m(i, j) == 0.0 || m(i, j) == 1.0);
+      certain_graphs += binary;
+      REQUIRE(obj.stage(1, relay) == network::connectivity_probability(m));
+    }
+  }
+  REQUIRE(certain_graphs > 100);  // the fast path was exercised
+}
+
+TEST_CASE("terminal bounds hold over the reachable disk", "[planning][property]") {
+  Rng rng(12);
+  for (int trial = 0; trial < 40; ++trial) {
+    const auto pred = random_prediction(rng, 2, 2 + trial % 4, 3000.0);
+    for (int which = 0; which < kObjectives; ++which) {
+      auto obj = make(which);
+      obj->prepare(pred, 1500.0);
+      for (int q = 0; q < 50; ++q) {
+        const Vec2 p(rng.uniform(-4000, 4000), rng.uniform(-4000, 4000));
+        const double reach = rng.uniform(0, 500);
+        const double a = rng.uniform(-3.2, 3.2), d = reach * std::sqrt(rng.uniform01());
+        const Vec2 inside = p + d * Vec2(std::cos(a), std::sin(a));
+        REQUIRE(obj->terminal(inside) <= obj->terminal_bound(p, reach) + 1e-18);
+        REQUIRE(obj->terminal_bound(p, 0.0) == Approx(obj->terminal(p)).margin(1e-15));
+      }
+    }
+  }
+}
+
+TEST_CASE("weakest cut: components when split, else the two sides of the bottleneck link", "[planning][property]") {
+  Rng rng(4);
+  for (int trial = 0; trial < 200; ++trial) {
+    const int n = 2 + trial % 6;
+    std::vector<Vec2> c;
+    for (int i = 0; i < n; ++i) c.emplace_back(rng.uniform(-1000, 1000), rng.uniform(-1000, 1000));
+    const double range = rng.uniform(100, 1500);
+    const auto g = weakest_cut_groups(c, range);
+    REQUIRE(g.size() == c.size());
+    if (!network::disk_graph_connected(c, range)) {
+      REQUIRE(g == network::disk_graph_components(c, range));
+      continue;
+    }
+    // Two non-empty sides, and the closest cross pair is the bottleneck: the smallest
+    // range that connects all points.
+    double cross = std::numeric_limits<double>::infinity();
+    int ones = 0;
+    for (std::size_t i = 0; i < c.size(); ++i) {
+      ones += g[i];
+      for (std::size_t j = 0; j < c.size(); ++j)
+        if (g[i] != g[j]) cross = std::min(cross, (c[i] - c[j]).norm());
+    }
+    REQUIRE(ones > 0);
+    REQUIRE(ones < n);
+    REQUIRE(cross == Approx(connecting_range(c)).epsilon(1e-12));
+  }
+}
+
+TEST_CASE("bridge without look-ahead equals nearest point for three trackers", "[planning]") {
+  Rng rng(21);
+  PlannerSettings s;
+  s.range_m = 1200.0;
+  int compared = 0;
+  for (int trial = 0; trial < 30; ++trial) {
+    const auto pred = random_prediction(rng, 2, 3, 1500.0);
+    const auto& last = pred.centers_m.back();
+    // Same partition as the paper's S1 / S2 when the trackers are not yet split and
+    // the furthest tracker is the one cut off by the longest MST edge.
+    const auto groups = weakest_cut_groups(last, s.range_m);
+    const std::size_t s1 = furthest_tracker(last);
+    const bool trackers_connected = network::disk_graph_connected(last, s.range_m);
+    int s1_alone = 0;
+    for (std::size_t i = 0; i < 3; ++i) s1_alone += groups[i] == groups[s1];
+    if (!trackers_connected || s1_alone != 1) continue;
+    BridgeObjective bridge(1e-6);
+    MultiHopObjective nearest(MultiHopTerminal::kNearestPoint, 1e-6);
+    const PlanResult a = plan({}, bridge, pred, s);
+    const PlanResult b = plan({}, nearest, pred, s);
+    REQUIRE(a.objective_value == Approx(b.objective_value).epsilon(1e-14));
+    ++compared;
+  }
+  REQUIRE(compared > 5);
+}
+
+TEST_CASE("greedy-speed search: exact with one speed, labelled, never better than exact", "[planning]") {
+  Rng rng(9);
+  for (int trial = 0; trial < 12; ++trial) {
+    const auto pred = random_prediction(rng, 1 + trial % 4, 3, 900.0);
+    PlannerSettings exact;
+    exact.range_m = 1000.0;
+    PlannerSettings greedy = exact;
+    greedy.method = SearchMethod::kGreedySpeed;
+    MultiHopObjective a(MultiHopTerminal::kMidpoint), b(MultiHopTerminal::kMidpoint);
+    const PlanResult g = plan({}, a, pred, greedy);
+    const PlanResult e = plan({}, b, pred, exact);
+    REQUIRE(g.status == PlanStatus::kGreedySpeedHeuristic);
+    REQUIRE(e.status == PlanStatus::kExactSolution);
+    REQUIRE(g.objective_value <= e.objective_value);
+    REQUIRE(g.nodes_expanded == [&] {  // 3^F heading sequences x 3 speeds x F steps
+      long seq = 1;
+      for (int k = 0; k < pred.steps(); ++k) seq *= 3;
+      return seq * 3 * pred.steps();
+    }());
+    greedy.controls.speeds_mps = {30.0};
+    exact.controls.speeds_mps = {30.0};
+    const PlanResult g1 = plan({}, a, pred, greedy), e1 = plan({}, b, pred, exact);
+    REQUIRE(g1.objective_value == Approx(e1.objective_value).epsilon(1e-14));  // summed in another order
+    for (std::size_t k = 0; k < g1.controls.size(); ++k) REQUIRE(g1.controls[k].turn_rad == e1.controls[k].turn_rad);
+  }
+}
+
+TEST_CASE("min-aggregated single-hop is the weakest link", "[planning]") {
+  HorizonPrediction p;
+  p.centers_m = {{Vec2(0, 0), Vec2(1870, 0)}};
+  p.radii_m = {{100, 100}};
+  SingleHopObjective prod(kDefaultEpsilonPerM, SingleHopAggregation::kProduct);
+  SingleHopObjective mn(kDefaultEpsilonPerM, SingleHopAggregation::kMin);
+  prod.prepare(p, 1000.0);
+  mn.prepare(p, 1000.0);
+  const Vec2 q(920, 0);  // 920 m and 950 m away: both links fractional
+  const double r1 = geometry::relay_link_probability(1000.0, 100, 920.0);
+  const double r2 = geometry::relay_link_probability(1000.0, 100, 950.0);
+  REQUIRE(r2 < r1);
+  REQUIRE(r1 < 1.0);
+  REQUIRE(prod.stage(1, q) == r1 * r2);
+  REQUIRE(mn.stage(1, q) == r2);
+  REQUIRE(prod.stage(1, q) < mn.stage(1, q));
 }

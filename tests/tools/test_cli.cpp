@@ -8,6 +8,7 @@
 #include <sstream>
 #include <string>
 
+#include "run_tool.hpp"
 #include "temp_file.hpp"
 #include "uavrelay/config/scenario_config.hpp"
 #include "uavrelay/network/bounds.hpp"
@@ -15,20 +16,8 @@
 using Catch::Contains;
 
 namespace {
-struct Run {
-  int code;
-  std::string out;
-};
-Run run(const std::string& args) {
-  const std::string cmd = std::string(UAVRELAY_BINARY_DIR) + "/bin/" + args + " 2>&1";
-  FILE* p = popen(cmd.c_str(), "r");
-  REQUIRE(p != nullptr);
-  std::string out;
-  char buf[4096];
-  while (std::size_t n = fread(buf, 1, sizeof buf, p)) out.append(buf, n);
-  const int status = pclose(p);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
-}
+using Run = uavrelay::test::ToolRun;
+Run run(const std::string& args) { return uavrelay::test::run_tool("" + args); }
 std::string temp_file(const std::string& name, const std::string& text) {
   return uavrelay::test::temp_file("uavrelay-cli-test", name, text);
 }

@@ -1,0 +1,244 @@
+// The in-process engine: determinism, scoring, the baseline, control-set compliance,
+// the relay node's handling of partial and bad telemetry, the paper preset.
+#include <catch2/catch.hpp>
+#include <cmath>
+
+#include "uavrelay/mobility/scenario.hpp"
+#include "uavrelay/network/bounds.hpp"
+#include "uavrelay/planning/objectives.hpp"
+#include "uavrelay/sim/run.hpp"
+
+using namespace uavrelay;
+using namespace uavrelay::sim;
+
+namespace {
+mobility::Trajectory short_scenario(int index, int steps) {
+  auto spec = mobility::published_scenario(index);
+  spec.steps = steps;
+  return mobility::generate_trajectory(spec);
+}
+
+RunSettings settings_for(Algorithm a, int horizon, double range_m, std::uint64_t seed = 3) {
+  RunSettings s;
+  s.relay.algorithm = a;
+  s.relay.horizon_steps = horizon;
+  s.relay.range_m = range_m;
+  s.seed = seed;
+  return s;
+}
+
+bool same_rows(const RunResult& a, const RunResult& b) {
+  if (a.rows.size() != b.rows.size()) return false;
+  for (std::size_t k = 0; k < a.rows.size(); ++k) {
+    const auto &x = a.rows[k], &y = b.rows[k];
+    if (x.relay.position_m != y.relay.position_m || x.relay.heading_rad != y.relay.heading_rad ||
+        x.relay.speed_mps != y.relay.speed_mps || x.truth_m != y.truth_m || x.estimate_m != y.estimate_m ||
+        x.score.graph_connected != y.score.graph_connected || x.score.star_connected != y.score.star_connected) {
+      return false;
+    }
+  }
+  return true;
+}
+
+// Independent scoring: brute-force distances and a BFS over the disk graph.
+bool bfs_connected(const std::vector<Vec2>& nodes, double r) {
+  std::uint64_t seen = 1, todo = 1;  // bit masks, node 0 first (fewer than 64 nodes)
+  while (todo != 0) {
+    const auto a = static_cast<std::size_t>(__builtin_ctzll(todo));
+    todo &= todo - 1;
+    for (std::size_t b = 0; b < nodes.size(); ++b) {
+      const std::uint64_t bit = std::uint64_t{1} << b;
+      if ((seen & bit) == 0 && (nodes[a] - nodes[b]).squaredNorm() <= r * r) {
+        seen |= bit;
+        todo |= bit;
+      }
+    }
+  }
+  return seen == (std::uint64_t{1} << nodes.size()) - 1;
+}
+}  // namespace
+
+TEST_CASE("same seed gives identical runs, another seed other noise", "[sim][determinism]") {
+  const auto truth = short_scenario(4, 200);
+  for (Algorithm a : {Algorithm::kHybrid, Algorithm::kBridge, Algorithm::kCenterOfMass}) {
+    const auto r1 = run_online(truth, settings_for(a, 2, 1500.0));
+    const auto r2 = run_online(truth, settings_for(a, 2, 1500.0));
+    REQUIRE(same_rows(r1, r2));
+    const auto r3 = run_online(truth, settings_for(a, 2, 1500.0, 4));
+    REQUIRE(r3.rows[10].estimate_m != r1.rows[10].estimate_m);
+  }
+}
+
+TEST_CASE("step scores equal an independent recomputation and never exceed the bound", "[sim][scoring]") {
+  const auto truth = short_scenario(12, 600);
+  for (Algorithm a : {Algorithm::kSingleHop, Algorithm::kMidpoint, Algorithm::kBridge}) {
+    const auto run = run_online(truth, settings_for(a, 1, 2000.0));
+    long changes = 0;
+    for (std::size_t k = 0; k < run.rows.size(); ++k) {
+      const auto& row = run.rows[k];
+      REQUIRE(row.truth_m == truth.positions_at(k));  // scored on truth
+      bool star = true;
+      for (const Vec2& p : row.truth_m) star = star && (p - row.relay.position_m).norm() <= 2000.0;
+      std::vector<Vec2> all{row.relay.position_m};
+      all.insert(all.end(), row.truth_m.begin(), row.truth_m.end());
+      REQUIRE(row.score.star_connected == star);
+      REQUIRE(row.score.graph_connected == bfs_connected(all, 2000.0));
+      REQUIRE((!row.score.graph_connected || row.score.graph_feasible));
+      REQUIRE((!row.score.star_connected || row.score.star_feasible));
+      REQUIRE(row.score.graph_feasible == (row.score.graph_connected || network::multi_hop_feasible(row.truth_m, 2000.0)));
+      if (k > 0) changes += row.score.graph_connected != run.rows[k - 1].score.graph_connected;
+    }
+    const auto s = summarize(run);
+    REQUIRE(s.steps == 600);
+    REQUIRE(s.graph_connected_steps <= s.graph_feasible_steps);
+    REQUIRE(s.graph_feasible_steps > 0);
+    REQUIRE(s.graph_feasible_steps < 600);  // the run reaches the end of the feasible window
+    (void)changes;
+  }
+}
+
+TEST_CASE("the baseline sits at the centroid of the estimates", "[sim][baseline]") {
+  const auto truth = short_scenario(2, 300);
+  const auto run = run_online(truth, settings_for(Algorithm::kCenterOfMass, 1, 50000.0));
+  for (const auto& row : run.rows) {
+    REQUIRE(row.relay.position_m == planning::center_of_mass(row.estimate_m));
+    // Estimates are the filters' (not the truth), within a few sigma of it.
+    for (std::size_t i = 0; i < row.truth_m.size(); ++i) REQUIRE((row.estimate_m[i] - row.truth_m[i]).norm() < 20.0);
+  }
+  REQUIRE(run.rows[5].estimate_m[0] != run.rows[5].truth_m[0]);
+}
+
+TEST_CASE("every relay move respects the control set and the turn limit", "[sim][kinematics]") {
+  const auto truth = short_scenario(7, 400);
+  for (Algorithm a : {Algorithm::kSingleHop, Algorithm::kNearestPoint, Algorithm::kHybrid, Algorithm::kBridge}) {
+    const auto s = settings_for(a, 2, 3000.0);
+    const auto run = run_online(truth, s);
+    const auto controls = s.relay.controls.controls();
+    for (std::size_t k = 1; k < run.rows.size(); ++k) {
+      const auto& prev = run.rows[k - 1].relay;
+      const auto& now = run.rows[k].relay;
+      bool matched = false;
+      for (const auto& u : controls) {
+        const auto x = mobility::step_relay(prev, u, truth.step_s);
+        matched = matched || (x.position_m == now.position_m && x.heading_rad == now.heading_rad);
+      }
+      INFO(to_string(a) << " step " << k);
+      REQUIRE(matched);
+      REQUIRE(std::abs(mobility::wrap_angle(now.heading_rad - prev.heading_rad)) <= s.relay.controls.max_turn_rad() + 1e-12);
+    }
+    REQUIRE(run.rows[0].relay.heading_rad == s.relay.start_heading_rad);
+  }
+}
+
+TEST_CASE("tracker nodes draw their own seeded noise stream", "[sim][determinism]") {
+  mobility::TrackerState truth;
+  truth.position_m = Vec2(10, 20);
+  SensorSettings sensors;
+  TrackerNode a(2, sensors, 99), b(2, sensors, 99), c(3, sensors, 99);
+  Rng reference(derive_seed(99, 2));
+  for (int k = 0; k < 5; ++k) {
+    const auto sa = a.sense(truth, k * 2.0);
+    const auto want = sense(truth, 2, k * 2.0, sensors, reference);
+    REQUIRE(sa.position_m == want.position_m);
+    REQUIRE(sa.accel_mps2 == want.accel_mps2);
+    REQUIRE(b.sense(truth, k * 2.0).position_m == sa.position_m);
+    REQUIRE(c.sense(truth, k * 2.0).position_m != sa.position_m);
+  }
+}
+
+TEST_CASE("the relay plans on the trackers it has and rejects strangers", "[sim][relay]") {
+  RelaySettings rs;
+  rs.algorithm = Algorithm::kMidpoint;
+  rs.horizon_steps = 2;
+  rs.range_m = 5000.0;
+  RelayNode relay(rs, {1, 2, 3});
+  // Nothing yet: the relay waits and plans nothing.
+  const auto idle = relay.step(0.0);
+  REQUIRE_FALSE(idle.plan.has_value());
+  REQUIRE(idle.ids.empty());
+  estimation::TelemetrySample s;
+  s.id = 1;
+  s.stamp_s = 2.0;
+  s.position_m = estimation::Vec3(100, 0, 0);
+  s.velocity_mps = estimation::Vec3(30, 0, 0);
+  REQUIRE(relay.ingest(s) == estimation::SampleVerdict::kInitialized);
+  s.id = 3;
+  s.position_m = estimation::Vec3(-900, 400, 0);
+  REQUIRE(relay.ingest(s) == estimation::SampleVerdict::kInitialized);
+  s.id = 9;
+  REQUIRE(relay.ingest(s) == estimation::SampleVerdict::kRejectedUnknownId);
+  s.id = 1;
+  s.position_m.x() = std::nan("");
+  REQUIRE(relay.ingest(s) == estimation::SampleVerdict::kRejectedNonFinite);
+  const auto st = relay.step(2.0);
+  REQUIRE(st.ids == std::vector<mobility::UavId>{1, 3});
+  REQUIRE(st.plan.has_value());
+  REQUIRE(st.plan->waypoints.size() == 2);
+  REQUIRE(st.state.position_m.isApprox(Vec2(-400, 200)));  // starts at the centroid
+  REQUIRE(st.next.position_m == st.plan->waypoints.front().position_m);
+  REQUIRE(relay.step(4.0).state.position_m == st.next.position_m);
+}
+
+TEST_CASE("hybrid reports which plan it flew", "[sim][hybrid]") {
+  const auto truth = short_scenario(1, 2500);
+  const auto s = settings_for(Algorithm::kHybrid, 1, 50000.0);
+  RelayNode relay(s.relay, truth.ids);
+  std::vector<TrackerNode> trackers;
+  for (auto id : truth.ids) trackers.emplace_back(id, s.sensors, s.seed);
+  int single = 0, multi = 0;
+  for (std::size_t k = 0; k < truth.steps(); k += 1) {
+    const double t = static_cast<double>(k) * 2.0;
+    for (std::size_t i = 0; i < trackers.size(); ++i) (void)relay.ingest(trackers[i].sense(truth.states[k][i], t));
+    const auto st = relay.step(static_cast<double>(k) * 2.0);
+    (st.single_hop_mode ? single : multi)++;
+    if (!st.single_hop_mode) {
+      // Midpoint mode only when no single-hop sequence has a positive probability.
+      planning::SingleHopObjective sh;
+      planning::HorizonPrediction p;
+      p.centers_m.emplace_back();
+      p.radii_m.emplace_back();
+      for (const auto id : st.ids) {
+        const auto e = relay.bank().estimate_at(id, t + 2.0);
+        p.centers_m[0].emplace_back(e->position_m().head<2>());
+        p.radii_m[0].push_back(10.0 * e->velocity_mps().head<2>().norm());
+      }
+      planning::PlannerSettings ps;
+      ps.range_m = 50000.0;
+      REQUIRE(planning::plan(st.state, sh, p, ps).stage_values.front() == 0.0);
+    }
+  }
+  REQUIRE(single > 0);
+  REQUIRE(multi > 0);
+}
+
+TEST_CASE("paper preset: averaged estimates, scoring on them, F-step blocks", "[sim][paper]") {
+  const auto truth = short_scenario(3, 120);
+  SensorSettings sensors;
+  estimation::KalmanModel filter;
+  const auto one = averaged_estimates(truth, sensors, filter, 1, 5);
+  const auto many = averaged_estimates(truth, sensors, filter, 64, 5);
+  double err_one = 0.0, err_many = 0.0;
+  for (std::size_t k = 20; k < truth.steps(); ++k) {
+    for (std::size_t i = 0; i < truth.trackers(); ++i) {
+      err_one += (one.position_m[k][i] - truth.states[k][i].position_m).squaredNorm();
+      err_many += (many.position_m[k][i] - truth.states[k][i].position_m).squaredNorm();
+    }
+  }
+  REQUIRE(err_many < err_one / 8.0);  // averaging 64 runs shrinks the variance ~64x
+  RelaySettings rs;
+  rs.algorithm = Algorithm::kMidpoint;
+  rs.horizon_steps = 4;
+  rs.range_m = 1200.0;
+  const auto run = run_paper(truth, many, rs);
+  REQUIRE(run.rows.size() == truth.steps());
+  for (const auto& row : run.rows) {
+    REQUIRE(row.estimate_m == many.position_m[static_cast<std::size_t>(row.step)]);
+    const auto want = score_step(row.relay.position_m, row.estimate_m, 1200.0);
+    REQUIRE(row.score.graph_connected == want.graph_connected);
+    REQUIRE(row.score.star_feasible == want.star_feasible);
+  }
+  // The baseline of the preset is the centroid of the averaged estimates.
+  rs.algorithm = Algorithm::kCenterOfMass;
+  const auto com = run_paper(truth, many, rs);
+  for (const auto& row : com.rows) REQUIRE(row.relay.position_m == planning::center_of_mass(row.estimate_m));
+}

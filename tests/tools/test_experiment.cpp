@@ -1,0 +1,225 @@
+// uavrelay-experiment as a person runs it: outputs, their consistency, determinism,
+// Ctrl-C, errors.
+#include <fcntl.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <catch2/catch.hpp>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "run_tool.hpp"
+#include "temp_file.hpp"
+#include "uavrelay/network/bounds.hpp"
+#include "uavrelay/network/disk_graph.hpp"
+
+using Catch::Contains;
+namespace fs = std::filesystem;
+
+extern char** environ;
+
+namespace {
+using Run = uavrelay::test::ToolRun;
+Run run(const std::string& args) { return uavrelay::test::run_tool("uavrelay-experiment " + args); }
+fs::path out_dir(const std::string& name) {
+  const auto d = fs::temp_directory_path() / ("uavrelay-exp-" + name + "-" + std::to_string(getpid()));
+  fs::remove_all(d);
+  return d;
+}
+std::string config() { return std::string(UAVRELAY_SOURCE_DIR) + "/configs/experiments/paper.yaml"; }
+
+std::vector<std::map<std::string, std::string>> read_csv(const fs::path& p) {
+  std::ifstream f(p);
+  std::string line;
+  std::getline(f, line);
+  std::vector<std::string> header;
+  std::stringstream hs(line);
+  for (std::string c; std::getline(hs, c, ',');) header.push_back(c);
+  std::vector<std::map<std::string, std::string>> rows;
+  while (std::getline(f, line)) {
+    std::stringstream ls(line);
+    std::map<std::string, std::string> row;
+    std::size_t i = 0;
+    for (std::string c; std::getline(ls, c, ','); ++i) row[header.at(i)] = c;
+    REQUIRE(i == header.size());
+    rows.push_back(row);
+  }
+  return rows;
+}
+std::string slurp(const fs::path& p) {
+  std::ifstream f(p);
+  std::ostringstream s;
+  s << f.rdbuf();
+  return s.str();
+}
+}  // namespace
+
+TEST_CASE("experiment: summary, traces and table agree with a recomputation", "[tools][experiment]") {
+  const auto dir = out_dir("grid");
+  const Run r = run(config() + " --scenarios 2,13 --ranges-km 25 --algorithms center-of-mass,single-hop,hybrid,bridge"
+                    " --horizons 1,2 --steps 700 --jobs 2 --no-plots --out " + dir.string());
+  INFO(r.out);
+  REQUIRE(r.code == 0);
+  std::ifstream sf(dir / "summary.csv");
+  std::string header;
+  std::getline(sf, header);
+  REQUIRE(header ==
+          "scenario,range_m,algorithm,horizon,steps,star_connected_steps,graph_connected_steps,star_feasible_steps,"
+          "graph_feasible_steps,plan_ms_median,plan_ms_max");
+  const auto rows = read_csv(dir / "summary.csv");
+  REQUIRE(rows.size() == 2 * 1 * 4 * 2);
+  REQUIRE(rows.front().at("scenario") == "2");  // grid order
+  long connected_somewhere = 0, lost_somewhere = 0;
+  for (const auto& s : rows) {
+    const fs::path trace = dir / "traces" / (s.at("scenario") + "_25_" + s.at("algorithm") + "_F" + s.at("horizon") + ".csv");
+    REQUIRE(fs::exists(trace));
+    const auto t = read_csv(trace);
+    REQUIRE(t.size() == 700);
+    REQUIRE(t.front().count("tracker3_y_m") == 1);
+    REQUIRE(t.front().count("est3_x_m") == 1);
+    long star = 0, graph = 0, star_f = 0, graph_f = 0;
+    for (const auto& row : t) {
+      // Recompute every flag from the positions in the trace.
+      const Eigen::Vector2d relay(std::stod(row.at("relay_x_m")), std::stod(row.at("relay_y_m")));
+      std::vector<Eigen::Vector2d> trk, all{relay};
+      for (int i = 1; i <= 3; ++i) {
+        trk.emplace_back(std::stod(row.at("tracker" + std::to_string(i) + "_x_m")),
+                         std::stod(row.at("tracker" + std::to_string(i) + "_y_m")));
+        all.push_back(trk.back());
+      }
+      bool st = true;
+      for (const auto& p : trk) st = st && (p - relay).norm() <= 25000.0;
+      const bool gr = uavrelay::network::disk_graph_connected(all, 25000.0);
+      REQUIRE(row.at("star_connected") == (st ? "1" : "0"));
+      REQUIRE(row.at("graph_connected") == (gr ? "1" : "0"));
+      REQUIRE(row.at("graph_feasible") == (gr || uavrelay::network::multi_hop_feasible(trk, 25000.0) ? "1" : "0"));
+      REQUIRE(row.at("star_feasible") == (st || uavrelay::network::single_hop_feasible(trk, 25000.0) ? "1" : "0"));
+      star += row.at("star_connected") == "1";
+      graph += row.at("graph_connected") == "1";
+      star_f += row.at("star_feasible") == "1";
+      graph_f += row.at("graph_feasible") == "1";
+      if (s.at("algorithm") == "center-of-mass") {  // the baseline sits at the centroid of the estimates
+        double ex = 0, ey = 0;
+        for (int i = 1; i <= 3; ++i) {
+          ex += std::stod(row.at("est" + std::to_string(i) + "_x_m")) / 3;
+          ey += std::stod(row.at("est" + std::to_string(i) + "_y_m")) / 3;
+        }
+        REQUIRE(std::abs(ex - relay.x()) < 0.002);  // 1 mm rounding per column
+        REQUIRE(std::abs(ey - relay.y()) < 0.002);
+      }
+    }
+    REQUIRE(std::stol(s.at("steps")) == 700);
+    REQUIRE(std::stol(s.at("star_connected_steps")) == star);
+    REQUIRE(std::stol(s.at("graph_connected_steps")) == graph);
+    REQUIRE(std::stol(s.at("star_feasible_steps")) == star_f);
+    REQUIRE(std::stol(s.at("graph_feasible_steps")) == graph_f);
+    connected_somewhere += graph > 0;
+    lost_somewhere += graph < 700;
+  }
+  REQUIRE(connected_somewhere > 0);
+  REQUIRE(lost_somewhere > 0);  // 25 km and 700 steps span the loss of the network
+  const std::string table = slurp(dir / "table.md");
+  REQUIRE_THAT(table, Contains("## R = 25 km"));
+  REQUIRE_THAT(table, Contains("| bridge |"));
+  REQUIRE_THAT(table, Contains("Maximum lifetime"));
+}
+
+TEST_CASE("experiment: same seed, same traces; --jobs does not change the output", "[tools][experiment]") {
+  const auto a = out_dir("det-a"), b = out_dir("det-b");
+  const std::string args = config() + " --scenarios 5 --ranges-km 50 --algorithms hybrid,nearest-point --horizons 2"
+                                      " --steps 300 --no-plots --out ";
+  REQUIRE(run(args + a.string() + " --jobs 1").code == 0);
+  REQUIRE(run(args + b.string() + " --jobs 2").code == 0);
+  for (const char* f : {"traces/5_50_hybrid_F2.csv", "traces/5_50_nearest-point_F2.csv"}) {
+    REQUIRE(slurp(a / f).size() > 1000);
+    REQUIRE(slurp(a / f) == slurp(b / f));
+  }
+  const auto ra = read_csv(a / "summary.csv"), rb = read_csv(b / "summary.csv");
+  REQUIRE(ra.size() == rb.size());
+  for (std::size_t i = 0; i < ra.size(); ++i) {
+    REQUIRE(ra[i].at("graph_connected_steps") == rb[i].at("graph_connected_steps"));
+    REQUIRE(ra[i].at("algorithm") == rb[i].at("algorithm"));
+  }
+}
+
+TEST_CASE("experiment: paper preset and a flight log run", "[tools][experiment]") {
+  const auto dir = out_dir("paper");
+  const Run r = run(config() + " --preset paper --scenarios 1 --ranges-km 100 --algorithms center-of-mass,hybrid"
+                    " --horizons 4 --steps 200 --no-plots --out " + dir.string());
+  INFO(r.out);
+  REQUIRE(r.code == 0);
+  REQUIRE_THAT(slurp(dir / "table.md"), Contains("information model: paper"));
+  REQUIRE(read_csv(dir / "summary.csv").size() == 2);
+  const auto log = out_dir("log");
+  const Run l = run(config() + " --trajectory " + std::string(UAVRELAY_SOURCE_DIR) +
+                    "/configs/flight-logs/example.csv --ranges-km 1 --algorithms midpoint --horizons 1 --no-plots --out " +
+                    log.string());
+  INFO(l.out);
+  REQUIRE(l.code == 0);
+  const auto rows = read_csv(log / "summary.csv");
+  REQUIRE(rows.size() == 1);
+  REQUIRE(rows[0].at("scenario") == "example");
+  REQUIRE(rows[0].at("steps") == "121");
+}
+
+TEST_CASE("experiment: usage and config errors exit 2 with the place", "[tools][experiment]") {
+  REQUIRE(run("--help").code == 0);
+  REQUIRE(run(config() + " --algorithms warp-drive").code == 2);
+  REQUIRE(run(config() + " --scenarios 99 --out " + out_dir("bad").string()).code == 2);
+  const std::string bad = uavrelay::test::temp_file(
+      "uavrelay-exp-cfg", "bad.yaml", "experiment:\n  algorithms: [hybrid, warp-drive]\nscenario:\n  source: published\n");
+  const Run r = run(bad);
+  REQUIRE(r.code == 2);
+  REQUIRE_THAT(r.out, Contains("bad.yaml:2:24: experiment.algorithms[1]: unknown algorithm 'warp-drive'"));
+}
+
+TEST_CASE("experiment: Ctrl-C keeps the rows already written", "[tools][experiment]") {
+  const auto dir = out_dir("interrupt");
+  const std::string exe = std::string(UAVRELAY_BINARY_DIR) + "/bin/uavrelay-experiment";
+  const std::string cfg = config(), out = dir.string();
+  // A grid far longer than the wait below: 20 scenarios x hybrid F=4, full length.
+  std::vector<std::string> args{exe, cfg, "--ranges-km", "100", "--algorithms", "hybrid,bridge", "--horizons", "4",
+                                "--jobs", "1", "--no-plots", "--out", out};
+  std::vector<char*> argv;
+  for (auto& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  posix_spawn_file_actions_t fa;
+  posix_spawn_file_actions_init(&fa);
+  posix_spawn_file_actions_addopen(&fa, 2, "/dev/null", O_WRONLY, 0);
+  posix_spawn_file_actions_addopen(&fa, 1, "/dev/null", O_WRONLY, 0);
+  pid_t pid = 0;
+  REQUIRE(posix_spawn(&pid, exe.c_str(), &fa, nullptr, argv.data(), environ) == 0);
+  posix_spawn_file_actions_destroy(&fa);
+  // Wait until two rows are in (header + 2 lines), then interrupt.
+  std::size_t lines = 0;
+  for (int i = 0; i < 6000 && lines < 3; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    std::ifstream f(dir / "summary.csv");
+    lines = 0;
+    for (std::string l; std::getline(f, l);) ++lines;
+  }
+  kill(pid, SIGINT);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  REQUIRE(lines >= 3);
+  REQUIRE(WIFEXITED(status));
+  REQUIRE(WEXITSTATUS(status) == 130);
+  const auto rows = read_csv(dir / "summary.csv");  // every line complete
+  REQUIRE(rows.size() >= 2);
+  REQUIRE(rows.size() < 40);
+  for (const auto& row : rows) {
+    REQUIRE(row.at("steps") == "5120");
+    REQUIRE(fs::exists(dir / "traces" / (row.at("scenario") + "_100_" + row.at("algorithm") + "_F4.csv")));
+  }
+  for (const auto& e : fs::directory_iterator(dir / "traces")) REQUIRE(e.path().extension() == ".csv");
+}

@@ -1,3 +1,3 @@
 uavrelay_executable(uavrelay-bench SOURCES bench_models.cpp bench_planning.cpp
-  DEPS uavrelay::planning uavrelay::network uavrelay::geometry uavrelay::estimation uavrelay::core
+  DEPS uavrelay::sim uavrelay::planning uavrelay::network uavrelay::geometry uavrelay::estimation uavrelay::core
        benchmark::benchmark)

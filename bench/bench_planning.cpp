@@ -4,15 +4,21 @@
 #include <memory>
 
 #include "uavrelay/planning/planner.hpp"
+#include "uavrelay/sim/run.hpp"
 
 using namespace uavrelay;
 using namespace uavrelay::planning;
 
 namespace {
-HorizonPrediction paper_like(int horizon) {
-  // Trackers spread so the relay sits near the range limit of some links.
+// layout 0: trackers spread so the relay sits near the range limit of some links;
+// layout 1: trackers 10-20 km apart at R = 100 km, the relay among them: every link
+// is certain and only the distance term separates the plans (the search's worst case,
+// where the relay spends most of a run).
+HorizonPrediction paper_like(int horizon, int layout = 0) {
   HorizonPrediction p;
-  const Vec2 c[3] = {Vec2(0, 0), Vec2(60000, 40000), Vec2(-30000, 120000)};
+  const Vec2 spread[3] = {Vec2(0, 0), Vec2(60000, 40000), Vec2(-30000, 120000)};
+  const Vec2 compact[3] = {Vec2(0, 0), Vec2(15000, 10000), Vec2(-5000, 15000)};
+  const Vec2* c = layout == 0 ? spread : compact;
   const Vec2 v[3] = {Vec2(25, 25), Vec2(30, 0), Vec2(0, -25)};
   for (int t = 1; t <= horizon; ++t) {
     std::vector<Vec2> ct;
@@ -27,12 +33,19 @@ HorizonPrediction paper_like(int horizon) {
   return p;
 }
 
+mobility::RelayState start_for(int layout) {
+  mobility::RelayState start;
+  start.position_m = layout == 0 ? Vec2(10000, 60000) : Vec2(3000, 8000);
+  return start;
+}
+
+// Args: horizon F, layout.
 void run(benchmark::State& state, Objective& obj) {
-  const auto pred = paper_like(static_cast<int>(state.range(0)));
+  const int layout = static_cast<int>(state.range(1));
+  const auto pred = paper_like(static_cast<int>(state.range(0)), layout);
   PlannerSettings s;
   s.range_m = 100000.0;
-  mobility::RelayState start;
-  start.position_m = Vec2(10000, 60000);
+  const mobility::RelayState start = start_for(layout);
   for (auto _ : state) benchmark::DoNotOptimize(plan(start, obj, pred, s).objective_value);
 }
 }  // namespace
@@ -49,16 +62,41 @@ static void BM_PlanMidpoint(benchmark::State& state) {
   MultiHopObjective obj(MultiHopTerminal::kMidpoint);
   run(state, obj);
 }
+static void BM_PlanBridge(benchmark::State& state) {
+  BridgeObjective obj;
+  run(state, obj);
+}
 static void BM_PlanHybrid(benchmark::State& state) {
-  const auto pred = paper_like(static_cast<int>(state.range(0)));
+  const int layout = static_cast<int>(state.range(1));
+  const auto pred = paper_like(static_cast<int>(state.range(0)), layout);
   PlannerSettings s;
   s.range_m = 100000.0;
-  mobility::RelayState start;
-  start.position_m = Vec2(10000, 60000);
+  const mobility::RelayState start = start_for(layout);
   bool single = false;
   for (auto _ : state) benchmark::DoNotOptimize(plan_hybrid(start, pred, s, single).objective_value);
 }
-BENCHMARK(BM_PlanSingleHop)->Arg(1)->Arg(4)->Unit(benchmark::kMicrosecond);
-BENCHMARK(BM_PlanNearestPoint)->Arg(1)->Arg(4)->Unit(benchmark::kMicrosecond);
-BENCHMARK(BM_PlanMidpoint)->Arg(1)->Arg(4)->Unit(benchmark::kMicrosecond);
-BENCHMARK(BM_PlanHybrid)->Arg(1)->Arg(4)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_PlanSingleHop)->ArgsProduct({{1, 4}, {0, 1}})->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_PlanNearestPoint)->ArgsProduct({{1, 4}, {0, 1}})->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_PlanMidpoint)->ArgsProduct({{1, 4}, {0, 1}})->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_PlanHybrid)->ArgsProduct({{1, 4}, {0, 1}})->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_PlanBridge)->ArgsProduct({{1, 4}, {0, 1}})->Unit(benchmark::kMicrosecond);
+// Longer exact horizons (branch and bound keeps them exact).
+BENCHMARK(BM_PlanMidpoint)->ArgsProduct({{6, 8}, {0, 1}})->Unit(benchmark::kMillisecond);
+
+// One whole online relay step (filter predictions + plan) inside a real run: the
+// published scenario 1 at R = 100 km, hybrid, F = 4, over its first 1000 steps.
+static void BM_OnlineRun1000Steps(benchmark::State& state) {
+  auto spec = mobility::published_scenario(1);
+  spec.steps = 1000;
+  const auto truth = mobility::generate_trajectory(spec);
+  sim::RunSettings rs;
+  rs.relay.algorithm = static_cast<sim::Algorithm>(state.range(0));
+  rs.relay.horizon_steps = 4;
+  rs.relay.range_m = 100000.0;
+  for (auto _ : state) benchmark::DoNotOptimize(sim::run_online(truth, rs).rows.size());
+  state.SetLabel(std::string(sim::to_string(rs.relay.algorithm)));
+}
+BENCHMARK(BM_OnlineRun1000Steps)
+    ->Arg(static_cast<int>(sim::Algorithm::kHybrid))
+    ->Arg(static_cast<int>(sim::Algorithm::kBridge))
+    ->Unit(benchmark::kMillisecond);

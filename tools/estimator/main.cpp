@@ -69,8 +69,8 @@ int main(int argc, char** argv) {
       s.sensors.noise = {0.3, 3.0, 0.3};
       s.filter.noise = s.sensors.noise;
     } else if (preset == "authors") {
-      s.sensors.noise = {0.075, 3.0, 0.015};  // per-step units 0.3, 3, 0.03 at dt = 2 s
-      s.filter.noise = {0.75, 30.0, 0.15};    // the filter assumes 10x
+      s.sensors.noise = sim::kAuthorsSensorNoise;
+      s.filter.noise = sim::kAuthorsFilterNoise;
     }
     const bool tty = tools::stderr_is_tty();
     const auto result = sim::run_estimator_montecarlo(truth, s, [&](int done) {

@@ -197,10 +197,15 @@ int main(int argc, char** argv) {
       if (failure) std::rethrow_exception(failure);
     };
     if (paper) {
-      std::cerr << fmt::format("averaging {} filter runs per scenario (paper preset)\n", x.paper_estimate_runs);
+      std::cerr << fmt::format("averaging {} filter runs per scenario (paper preset: the authors' noise)\n",
+                               x.paper_estimate_runs);
+      sim::SensorSettings sensors = x.scenario.sensors;
+      sensors.noise = sim::kAuthorsSensorNoise;
+      estimation::KalmanModel filter = x.scenario.filter;
+      filter.noise = sim::kAuthorsFilterNoise;
       parallel(trajs.size(), [&](std::size_t s) {
-        averaged[s] = sim::averaged_estimates(trajs[s], x.scenario.sensors, x.scenario.filter,
-                                              x.paper_estimate_runs, derive_seed(x.seed, s + 1));
+        averaged[s] = sim::averaged_estimates(trajs[s], sensors, filter, x.paper_estimate_runs,
+                                              derive_seed(x.seed, s + 1));
       });
     }
 

@@ -18,7 +18,7 @@ uavrelay_executable(uavrelay-bounds SOURCES bounds/main.cpp
 uavrelay_executable(uavrelay-estimator SOURCES estimator/main.cpp
   DEPS uavrelay::toolkit uavrelay::config uavrelay::sim fmt::fmt)
 
-uavrelay_executable(uavrelay-experiment SOURCES experiment/main.cpp experiment/report.cpp
+uavrelay_executable(uavrelay-experiment SOURCES experiment/main.cpp
   DEPS uavrelay::toolkit uavrelay::config uavrelay::sim fmt::fmt Threads::Threads)
 
 install(TARGETS uavrelay-bounds uavrelay-estimator uavrelay-experiment RUNTIME DESTINATION bin)

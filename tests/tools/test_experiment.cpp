@@ -134,7 +134,7 @@ TEST_CASE("experiment: summary, traces and table agree with a recomputation", "[
   REQUIRE_THAT(table, Contains("Maximum lifetime"));
 }
 
-TEST_CASE("experiment: same seed, same traces; --jobs does not change the output", "[tools][experiment]") {
+TEST_CASE("experiment: same seed gives the same traces and --jobs does not change the output", "[tools][experiment]") {
   const auto a = out_dir("det-a"), b = out_dir("det-b");
   const std::string args = config() + " --scenarios 5 --ranges-km 50 --algorithms hybrid,nearest-point --horizons 2"
                                       " --steps 300 --no-plots --out ";
@@ -187,8 +187,10 @@ TEST_CASE("experiment: Ctrl-C keeps the rows already written", "[tools][experime
   const auto dir = out_dir("interrupt");
   const std::string exe = std::string(UAVRELAY_BINARY_DIR) + "/bin/uavrelay-experiment";
   const std::string cfg = config(), out = dir.string();
-  // A grid far longer than the wait below: 20 scenarios x hybrid F=4, full length.
-  std::vector<std::string> args{exe, cfg, "--ranges-km", "100", "--algorithms", "hybrid,bridge", "--horizons", "4",
+  // A grid far longer than the wait below (480 runs at F = 1); each run is short, so
+  // the first rows come quickly even under sanitizers.
+  std::vector<std::string> args{exe, cfg, "--horizons", "1", "--algorithms",
+                                "center-of-mass,single-hop,nearest-point,midpoint,hybrid,bridge",
                                 "--jobs", "1", "--no-plots", "--out", out};
   std::vector<char*> argv;
   for (auto& a : args) argv.push_back(a.data());
@@ -216,10 +218,11 @@ TEST_CASE("experiment: Ctrl-C keeps the rows already written", "[tools][experime
   REQUIRE(WEXITSTATUS(status) == 130);
   const auto rows = read_csv(dir / "summary.csv");  // every line complete
   REQUIRE(rows.size() >= 2);
-  REQUIRE(rows.size() < 40);
+  REQUIRE(rows.size() < 480);
   for (const auto& row : rows) {
     REQUIRE(row.at("steps") == "5120");
-    REQUIRE(fs::exists(dir / "traces" / (row.at("scenario") + "_100_" + row.at("algorithm") + "_F4.csv")));
+    REQUIRE(fs::exists(dir / "traces" / (row.at("scenario") + "_" + row.at("range_m").substr(0, row.at("range_m").size() - 3) +
+                                         "_" + row.at("algorithm") + "_F1.csv")));
   }
   for (const auto& e : fs::directory_iterator(dir / "traces")) REQUIRE(e.path().extension() == ".csv");
 }

@@ -14,9 +14,9 @@
 #include <mutex>
 #include <thread>
 
-#include "report.hpp"
 #include "uavrelay/config/scenario_config.hpp"
 #include "uavrelay/sim/algorithm.hpp"
+#include "uavrelay/sim/report.hpp"
 #include "uavrelay/sim/run.hpp"
 #include "uavrelay/tools/cli.hpp"
 #include "uavrelay/tools/plot.hpp"
@@ -139,8 +139,13 @@ int main(int argc, char** argv) {
     for (auto& t : trajs) {
       if (steps > 0 && t.states.size() > static_cast<std::size_t>(steps)) t.states.resize(static_cast<std::size_t>(steps));
     }
+    // Sensor noise is seeded by a scenario's place in the file, not in --scenarios,
+    // so a run does not depend on which other scenarios run with it.
+    std::vector<std::size_t> ordinal(trajs.size());
+    for (std::size_t i = 0; i < ordinal.size(); ++i) ordinal[i] = i;
     if (!scenarios.empty()) {
       std::vector<mobility::Trajectory> keep;
+      std::vector<std::size_t> keep_ordinal;
       for (const auto& id : scenarios) {
         const auto it = std::find_if(trajs.begin(), trajs.end(), [&](const auto& t) { return t.name == id; });
         if (it == trajs.end()) {
@@ -148,9 +153,11 @@ int main(int argc, char** argv) {
           for (const auto& t : trajs) have += (have.empty() ? "" : ", ") + t.name;
           throw CLI::ValidationError("--scenarios", "no scenario '" + id + "' (have: " + have + ")");
         }
+        keep_ordinal.push_back(ordinal[static_cast<std::size_t>(it - trajs.begin())]);
         keep.push_back(*it);
       }
       trajs = std::move(keep);
+      ordinal = std::move(keep_ordinal);
     }
     const bool paper = x.preset == "paper";
 
@@ -205,15 +212,15 @@ int main(int argc, char** argv) {
       filter.noise = sim::kAuthorsFilterNoise;
       parallel(trajs.size(), [&](std::size_t s) {
         averaged[s] = sim::averaged_estimates(trajs[s], sensors, filter, x.paper_estimate_runs,
-                                              derive_seed(x.seed, s + 1));
+                                              sim::scenario_seed(x.seed, ordinal[s]));
       });
     }
 
     const fs::path summary_path = out / "summary.csv";
     std::ofstream summary(summary_path);
-    summary << tools::kSummaryHeader << "\n" << std::flush;
+    summary << sim::kSummaryHeader << "\n" << std::flush;
     std::mutex mutex;
-    std::vector<std::optional<tools::SummaryRow>> rows(grid.size());
+    std::vector<std::optional<sim::SummaryRow>> rows(grid.size());
     Progress progress(grid.size(), tty);
     parallel(grid.size(), [&](std::size_t g) {
       const Job& job = grid[g];
@@ -235,27 +242,27 @@ int main(int argc, char** argv) {
         sim::RunSettings settings;
         settings.relay = rs;
         settings.sensors = x.scenario.sensors;
-        settings.seed = derive_seed(x.seed, job.trajectory + 1);  // same noise for every algorithm
+        settings.seed = sim::scenario_seed(x.seed, ordinal[job.trajectory]);  // same noise for every algorithm
         run = sim::run_online(truth, settings, now_s, &g_stop);
       }
       if (run.interrupted) return;  // partial runs are not recorded
-      tools::SummaryRow row{truth.name, job.range_m, std::string(sim::to_string(job.algorithm)), job.horizon,
+      sim::SummaryRow row{truth.name, job.range_m, std::string(sim::to_string(job.algorithm)), job.horizon,
                             sim::summarize(run)};
-      const fs::path trace = out / "traces" / tools::trace_name(row);
+      const fs::path trace = out / "traces" / sim::trace_name(row);
       {
         std::ofstream f(trace.string() + ".part");
-        tools::write_trace(f, run, truth.trackers());
+        sim::write_trace(f, run, truth.trackers());
       }
       fs::rename(trace.string() + ".part", trace);
       const std::lock_guard lock(mutex);
-      summary << tools::summary_line(row) << "\n" << std::flush;
+      summary << sim::summary_line(row) << "\n" << std::flush;
       rows[g] = std::move(row);
       progress.done_one();
     });
     progress.finish();
     summary.close();
 
-    std::vector<tools::SummaryRow> done;
+    std::vector<sim::SummaryRow> done;
     for (auto& r : rows) {
       if (r) done.push_back(*r);
     }
@@ -266,16 +273,16 @@ int main(int argc, char** argv) {
     }
     {  // rewrite in grid order, so the file does not depend on --jobs
       std::ofstream f(summary_path.string() + ".part");
-      f << tools::kSummaryHeader << "\n";
-      for (const auto& r : done) f << tools::summary_line(r) << "\n";
+      f << sim::kSummaryHeader << "\n";
+      for (const auto& r : done) f << sim::summary_line(r) << "\n";
     }
     fs::rename(summary_path.string() + ".part", summary_path);
     const double step_s = trajs.empty() ? x.scenario.step_s : trajs.front().step_s;
     {
       std::ofstream f(out / "table.md");
-      f << tools::table_markdown(done, step_s, x.preset);
+      f << sim::table_markdown(done, step_s, x.preset);
     }
-    std::cout << tools::table_markdown(done, step_s, x.preset);
+    std::cout << sim::table_markdown(done, step_s, x.preset);
     if (!no_plots) {
       const std::string fig4_scenario = trajs.empty() ? "" : trajs.front().name;
       (void)tools::run_plot(argv[0], "experiment_figures.py",

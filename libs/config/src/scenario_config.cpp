@@ -218,6 +218,35 @@ const std::vector<std::string>& known_algorithms() {
   return sim::algorithm_names();
 }
 
+namespace {
+// `section.scenario_file` (relative to the file) or the inline scenario sections.
+void read_scenario_source(MapReader& top, MapReader& section, const std::string& file, ScenarioConfig& out) {
+  if (auto v = section.at("scenario_file"); v.defined()) {
+    std::filesystem::path p(v.as_string());
+    if (p.is_relative()) p = std::filesystem::path(file).parent_path() / p;
+    for (const char* name : {"scenario", "network", "estimation", "relay"}) {
+      if (top.has(name)) {
+        top.at(name).fail("give either " + section.node().key_path() + ".scenario_file or inline sections, not both");
+      }
+    }
+    out = load_scenario(p.string());
+  } else {
+    read_common_sections(top, out);
+  }
+}
+
+std::string algorithm_name(const Node& a) {
+  const std::string name = a.as_string();
+  const auto& known = known_algorithms();
+  if (std::find(known.begin(), known.end(), name) == known.end()) {
+    std::string list;
+    for (const auto& k : known) list += (list.empty() ? "" : ", ") + k;
+    a.fail("unknown algorithm '" + name + "' (known: " + list + ")");
+  }
+  return name;
+}
+}  // namespace
+
 ExperimentConfig parse_experiment(const std::string& yaml, const std::string& file) {
   ExperimentConfig x;
   x.file = file;
@@ -225,30 +254,10 @@ ExperimentConfig parse_experiment(const std::string& yaml, const std::string& fi
   Node root = load_root(yaml, file);
   MapReader top(root);
   MapReader e(top.at("experiment"));
-  if (auto v = e.at("scenario_file"); v.defined()) {
-    std::filesystem::path p(v.as_string());
-    if (p.is_relative()) p = std::filesystem::path(file).parent_path() / p;
-    for (const char* section : {"scenario", "network", "estimation", "relay"}) {
-      if (top.has(section)) {
-        top.at(section).fail("give either experiment.scenario_file or inline sections, not both");
-      }
-    }
-    x.scenario = load_scenario(p.string());
-  } else {
-    read_common_sections(top, x.scenario);
-  }
+  read_scenario_source(top, e, file, x.scenario);
   if (auto v = e.at("algorithms"); v.defined()) {
     x.algorithms.clear();
-    for (const Node& a : v.elements()) {
-      const std::string name = a.as_string();
-      const auto& known = known_algorithms();
-      if (std::find(known.begin(), known.end(), name) == known.end()) {
-        std::string list;
-        for (const auto& k : known) list += (list.empty() ? "" : ", ") + k;
-        a.fail("unknown algorithm '" + name + "' (known: " + list + ")");
-      }
-      x.algorithms.push_back(name);
-    }
+    for (const Node& a : v.elements()) x.algorithms.push_back(algorithm_name(a));
     if (x.algorithms.empty()) v.fail("must not be empty");
   }
   if (auto v = e.at("horizons"); v.defined()) {
@@ -271,6 +280,55 @@ ExperimentConfig parse_experiment(const std::string& yaml, const std::string& fi
 ExperimentConfig load_experiment(const std::string& path) {
   return parse_experiment(detail::read_file(path), path);
 }
+
+MissionConfig parse_mission(const std::string& yaml, const std::string& file) {
+  MissionConfig m;
+  m.file = file;
+  m.scenario.file = file;
+  Node root = load_root(yaml, file);
+  MapReader top(root);
+  MapReader s(top.at("mission"));
+  read_scenario_source(top, s, file, m.scenario);
+  if (auto v = s.at("scenario"); v.defined()) m.scenario_id = v.as_string();
+  if (auto v = s.at("range_km"); v.defined()) m.range_m = positive(v) * 1000.0;
+  if (auto v = s.at("algorithm"); v.defined()) m.algorithm = algorithm_name(v);
+  if (auto v = s.at("horizon"); v.defined()) {
+    m.horizon = int_at_least(v, 1);
+    if (m.horizon > 8) v.fail("must be <= 8");
+  }
+  if (auto v = s.at("seed"); v.defined()) m.seed = static_cast<std::uint64_t>(int_at_least(v, 0));
+  if (auto v = s.at("steps"); v.defined()) m.scenario.steps = int_at_least(v, 1);
+  if (auto v = s.at("time"); v.defined()) {
+    const std::string t = v.as_string();
+    if (t == "lockstep") {
+      m.time = TimeMode::kLockstep;
+    } else if (t == "realtime") {
+      m.time = TimeMode::kRealTime;
+    } else {
+      v.fail("must be lockstep or realtime; got '" + t + "'");
+    }
+  }
+  if (auto v = s.at("time_scale"); v.defined()) m.time_scale = positive(v);
+  if (auto v = s.at("domain_id"); v.defined()) {
+    m.domain_id = int_at_least(v, 0);
+    if (m.domain_id > 230) v.fail("must be <= 230 (Fast DDS port mapping)");
+  }
+  if (auto v = s.at("lease_s"); v.defined()) m.lease_s = positive(v);
+  if (auto v = s.at("qos_file"); v.defined()) {
+    std::filesystem::path p(v.as_string());
+    if (p.is_relative()) p = std::filesystem::path(file).parent_path() / p;
+    m.qos_file = p.string();
+  }
+  if (auto v = s.at("out"); v.defined()) {
+    std::filesystem::path p(v.as_string());
+    m.out_dir = p.string();
+  }
+  s.done();
+  top.done();
+  return m;
+}
+
+MissionConfig load_mission(const std::string& path) { return parse_mission(detail::read_file(path), path); }
 
 std::vector<mobility::Trajectory> build_trajectories(const ScenarioConfig& c) {
   std::vector<mobility::Trajectory> out;

@@ -71,4 +71,31 @@ struct ExperimentConfig {
 [[nodiscard]] ExperimentConfig load_experiment(const std::string& path);
 [[nodiscard]] ExperimentConfig parse_experiment(const std::string& yaml, const std::string& file);
 
+enum class TimeMode {
+  kLockstep,  ///< the clock waits for every participant: faster than real time, deterministic
+  kRealTime,  ///< the clock ticks on the wall clock (scaled by time_scale)
+};
+
+/// A mission: one scenario flown by one process per UAV (services/, docs/architecture.md).
+struct MissionConfig {
+  std::string file;
+  ScenarioConfig scenario;
+  std::string scenario_id = "1";     ///< which trajectory of the scenario set (its name)
+  double range_m = 100000.0;
+  std::string algorithm = "hybrid";
+  int horizon = 4;
+  std::uint64_t seed = 1;            ///< as experiment.seed: the same noise as uavrelay-experiment
+  TimeMode time = TimeMode::kLockstep;
+  double time_scale = 1.0;           ///< real time: simulated seconds per wall second
+  int domain_id = 0;                 ///< DDS domain (0..230)
+  double lease_s = 2.0;              ///< liveliness lease: a silent UAV is declared lost after it
+  std::string qos_file;              ///< XML QoS profiles (empty: <share>/uavrelay/dds/uavrelay_qos.xml)
+  std::string out_dir = "results/mission";
+};
+
+/// Loads a mission file: a `mission:` section with either `mission.scenario_file` or
+/// inline scenario sections. Throws ConfigError.
+[[nodiscard]] MissionConfig load_mission(const std::string& path);
+[[nodiscard]] MissionConfig parse_mission(const std::string& yaml, const std::string& file);
+
 }  // namespace uavrelay::config

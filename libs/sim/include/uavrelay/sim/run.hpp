@@ -37,6 +37,13 @@ struct RunSettings {
   std::uint64_t seed = 1;  ///< sensor noise: tracker i draws from derive_seed(seed, id_i)
 };
 
+/// Sensor-noise seed of the scenario at `ordinal` (0-based place in its scenario
+/// file) for experiment seed `seed`: the same for every algorithm, range and horizon,
+/// and the one a mission of that scenario uses.
+[[nodiscard]] inline std::uint64_t scenario_seed(std::uint64_t seed, std::size_t ordinal) {
+  return derive_seed(seed, ordinal + 1);
+}
+
 /// Online model (the default): every step, each tracker senses its truth, the relay
 /// ingests the samples and steps; scored on the true positions.
 [[nodiscard]] RunResult run_online(const mobility::Trajectory& truth, const RunSettings& settings,

@@ -1,4 +1,4 @@
-#include "report.hpp"
+#include "uavrelay/sim/report.hpp"
 
 #include <fmt/format.h>
 
@@ -9,7 +9,7 @@
 
 #include "uavrelay/sim/algorithm.hpp"
 
-namespace uavrelay::tools {
+namespace uavrelay::sim {
 
 std::string summary_line(const SummaryRow& r) {
   const auto& t = r.totals;
@@ -22,24 +22,30 @@ std::string trace_name(const SummaryRow& r) {
   return fmt::format("{}_{:g}_{}_F{}.csv", r.scenario, r.range_m / 1000.0, r.algorithm, r.horizon);
 }
 
-void write_trace(std::ostream& out, const sim::RunResult& run, std::size_t trackers) {
+void write_trace_header(std::ostream& out, std::size_t trackers) {
   std::string line = "step,t_s,relay_x_m,relay_y_m,relay_heading_rad,relay_speed_mps";
   for (std::size_t i = 1; i <= trackers; ++i) {
     line += fmt::format(",tracker{0}_x_m,tracker{0}_y_m,est{0}_x_m,est{0}_y_m", i);
   }
   line += ",star_connected,graph_connected,star_feasible,graph_feasible\n";
   out << line;
-  for (const auto& r : run.rows) {
-    line = fmt::format("{},{:g},{:.3f},{:.3f},{:.6f},{:g}", r.step, r.t_s, r.relay.position_m.x(),
-                       r.relay.position_m.y(), r.relay.heading_rad, r.relay.speed_mps);
-    for (std::size_t i = 0; i < trackers; ++i) {
-      line += fmt::format(",{:.3f},{:.3f},{:.3f},{:.3f}", r.truth_m[i].x(), r.truth_m[i].y(),
-                          r.estimate_m[i].x(), r.estimate_m[i].y());
-    }
-    line += fmt::format(",{:d},{:d},{:d},{:d}\n", r.score.star_connected ? 1 : 0, r.score.graph_connected ? 1 : 0,
-                        r.score.star_feasible ? 1 : 0, r.score.graph_feasible ? 1 : 0);
-    out << line;
+}
+
+void write_trace_row(std::ostream& out, const TraceRow& r) {
+  std::string line = fmt::format("{},{:g},{:.3f},{:.3f},{:.6f},{:g}", r.step, r.t_s, r.relay.position_m.x(),
+                                 r.relay.position_m.y(), r.relay.heading_rad, r.relay.speed_mps);
+  for (std::size_t i = 0; i < r.truth_m.size(); ++i) {
+    line += fmt::format(",{:.3f},{:.3f},{:.3f},{:.3f}", r.truth_m[i].x(), r.truth_m[i].y(), r.estimate_m[i].x(),
+                        r.estimate_m[i].y());
   }
+  line += fmt::format(",{:d},{:d},{:d},{:d}\n", r.score.star_connected ? 1 : 0, r.score.graph_connected ? 1 : 0,
+                      r.score.star_feasible ? 1 : 0, r.score.graph_feasible ? 1 : 0);
+  out << line;
+}
+
+void write_trace(std::ostream& out, const RunResult& run, std::size_t trackers) {
+  write_trace_header(out, trackers);
+  for (const auto& r : run.rows) write_trace_row(out, r);
 }
 
 namespace {
@@ -57,7 +63,7 @@ std::string table_markdown(const std::vector<SummaryRow>& rows, double step_s, c
   std::set<double> ranges;
   std::set<int> horizons;
   std::vector<std::string> algorithms;  // in the enum's order, then unknown ones
-  for (const auto& name : sim::algorithm_names()) {
+  for (const auto& name : algorithm_names()) {
     if (std::any_of(rows.begin(), rows.end(), [&](const SummaryRow& r) { return r.algorithm == name; })) {
       algorithms.push_back(name);
     }
@@ -75,8 +81,8 @@ std::string table_markdown(const std::vector<SummaryRow>& rows, double step_s, c
     const auto& t = r.totals;
     c.graph_min += static_cast<double>(t.graph_connected_steps) * step_s / 60.0;
     c.star_min += static_cast<double>(t.star_connected_steps) * step_s / 60.0;
-    const auto alg = sim::parse_algorithm(r.algorithm);
-    c.relative += alg && sim::scored_single_hop(*alg) ? ratio(t.star_connected_steps, t.star_feasible_steps)
+    const auto alg = parse_algorithm(r.algorithm);
+    c.relative += alg && scored_single_hop(*alg) ? ratio(t.star_connected_steps, t.star_feasible_steps)
                                                       : ratio(t.graph_connected_steps, t.graph_feasible_steps);
     ++c.n;
   }
@@ -134,4 +140,4 @@ std::string table_markdown(const std::vector<SummaryRow>& rows, double step_s, c
   return md;
 }
 
-}  // namespace uavrelay::tools
+}  // namespace uavrelay::sim

@@ -1,0 +1,178 @@
+<?xml version="1.0" encoding="UTF-8" ?>
+<!-- uavrelay QoS profiles (Fast DDS 2.9). Topic and profile names: libs/transport/include/uavrelay/transport/topics.hpp.
+     Choices per topic: docs/architecture.md, "Topics and QoS". Reliable writers send heartbeats every 50 ms
+     (the default 3 s is longer than a step); data sharing is off so the SHM/UDP transports carry everything. -->
+<dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
+  <profiles>
+    <!-- Participant lease 3 s, announcements every 1 s: a dead process is unmatched within ~3 s. -->
+    <participant profile_name="uavrelay_participant">
+      <rtps>
+        <builtin>
+          <discovery_config>
+            <leaseDuration><sec>3</sec><nanosec>0</nanosec></leaseDuration>
+            <leaseAnnouncement><sec>1</sec><nanosec>0</nanosec></leaseAnnouncement>
+          </discovery_config>
+        </builtin>
+      </rtps>
+    </participant>
+
+    <!-- Tracker telemetry and simulation truth, per tracker topic. RELIABLE: lockstep needs every sample. TRANSIENT_LOCAL depth 16: a relay or recorder that (re)joins gets the last 32 s. AUTOMATIC liveliness, lease 2 s: the relay notices a dead tracker within 2 s (liveliness changed, alive_count 0). -->
+    <data_writer profile_name="telemetry_writer">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>16</depth></historyQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
+        <liveliness>
+          <kind>AUTOMATIC</kind>
+          <lease_duration><sec>2</sec><nanosec>0</nanosec></lease_duration>
+          <announcement_period><sec>0</sec><nanosec>500000000</nanosec></announcement_period>
+        </liveliness>
+        <data_sharing><kind>OFF</kind></data_sharing>
+      </qos>
+      <times>
+        <heartbeatPeriod><sec>0</sec><nanosec>50000000</nanosec></heartbeatPeriod>
+        <nackResponseDelay><sec>0</sec><nanosec>0</nanosec></nackResponseDelay>
+      </times>
+    </data_writer>
+    <data_reader profile_name="telemetry_reader">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>16</depth></historyQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
+        <liveliness>
+          <kind>AUTOMATIC</kind>
+          <lease_duration><sec>2</sec><nanosec>0</nanosec></lease_duration>
+        </liveliness>
+        <data_sharing><kind>OFF</kind></data_sharing>
+      </qos>
+      <times>
+        <heartbeatResponseDelay><sec>0</sec><nanosec>0</nanosec></heartbeatResponseDelay>
+      </times>
+    </data_reader>
+    <!-- Relay state. RELIABLE, TRANSIENT_LOCAL depth 1: a restarted relay resumes from its last published state; a late recorder gets it too. Liveliness lease 2 s: the recorder notices a dead relay. -->
+    <data_writer profile_name="relay_state_writer">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
+        <liveliness>
+          <kind>AUTOMATIC</kind>
+          <lease_duration><sec>2</sec><nanosec>0</nanosec></lease_duration>
+          <announcement_period><sec>0</sec><nanosec>500000000</nanosec></announcement_period>
+        </liveliness>
+        <data_sharing><kind>OFF</kind></data_sharing>
+      </qos>
+      <times>
+        <heartbeatPeriod><sec>0</sec><nanosec>50000000</nanosec></heartbeatPeriod>
+        <nackResponseDelay><sec>0</sec><nanosec>0</nanosec></nackResponseDelay>
+      </times>
+    </data_writer>
+    <data_reader profile_name="relay_state_reader">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
+        <liveliness>
+          <kind>AUTOMATIC</kind>
+          <lease_duration><sec>2</sec><nanosec>0</nanosec></lease_duration>
+        </liveliness>
+        <data_sharing><kind>OFF</kind></data_sharing>
+      </qos>
+      <times>
+        <heartbeatResponseDelay><sec>0</sec><nanosec>0</nanosec></heartbeatResponseDelay>
+      </times>
+    </data_reader>
+    <!-- Relay plan and per-tracker estimates. RELIABLE (the recorder needs every step), VOLATILE (only live consumers), depth 64 (one estimate per tracker per step). -->
+    <data_writer profile_name="relay_output_writer">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>64</depth></historyQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+        <data_sharing><kind>OFF</kind></data_sharing>
+      </qos>
+      <times>
+        <heartbeatPeriod><sec>0</sec><nanosec>50000000</nanosec></heartbeatPeriod>
+        <nackResponseDelay><sec>0</sec><nanosec>0</nanosec></nackResponseDelay>
+      </times>
+    </data_writer>
+    <data_reader profile_name="relay_output_reader">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>64</depth></historyQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+        <data_sharing><kind>OFF</kind></data_sharing>
+      </qos>
+      <times>
+        <heartbeatResponseDelay><sec>0</sec><nanosec>0</nanosec></heartbeatResponseDelay>
+      </times>
+    </data_reader>
+    <!-- Lockstep ticks. RELIABLE, TRANSIENT_LOCAL depth 4: a participant that (re)joins sees the current tick at once. -->
+    <data_writer profile_name="clock_writer">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>4</depth></historyQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
+        <data_sharing><kind>OFF</kind></data_sharing>
+      </qos>
+      <times>
+        <heartbeatPeriod><sec>0</sec><nanosec>50000000</nanosec></heartbeatPeriod>
+        <nackResponseDelay><sec>0</sec><nanosec>0</nanosec></nackResponseDelay>
+      </times>
+    </data_writer>
+    <data_reader profile_name="clock_reader">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>4</depth></historyQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
+        <data_sharing><kind>OFF</kind></data_sharing>
+      </qos>
+      <times>
+        <heartbeatResponseDelay><sec>0</sec><nanosec>0</nanosec></heartbeatResponseDelay>
+      </times>
+    </data_reader>
+    <!-- Step-done reports of every participant (many writers, one topic). RELIABLE, VOLATILE, depth 64. -->
+    <data_writer profile_name="step_done_writer">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>64</depth></historyQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+        <data_sharing><kind>OFF</kind></data_sharing>
+      </qos>
+      <times>
+        <heartbeatPeriod><sec>0</sec><nanosec>50000000</nanosec></heartbeatPeriod>
+        <nackResponseDelay><sec>0</sec><nanosec>0</nanosec></nackResponseDelay>
+      </times>
+    </data_writer>
+    <data_reader profile_name="step_done_reader">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>64</depth></historyQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+        <data_sharing><kind>OFF</kind></data_sharing>
+      </qos>
+      <times>
+        <heartbeatResponseDelay><sec>0</sec><nanosec>0</nanosec></heartbeatResponseDelay>
+      </times>
+    </data_reader>
+  </profiles>
+</dds>

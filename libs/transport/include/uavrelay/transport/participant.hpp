@@ -1,0 +1,168 @@
+#pragma once
+// A thin typed wrapper over Fast DDS: a participant created from an XML profile,
+// typed writers and readers whose QoS comes from named XML profiles, and a
+// WaitSet-driven loop on the caller's thread. No listeners: nothing runs on
+// middleware threads, so processing order is the caller's.
+#include <fastdds/dds/core/condition/GuardCondition.hpp>
+#include <fastdds/dds/core/condition/WaitSet.hpp>
+#include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/publisher/DataWriter.hpp>
+#include <fastdds/dds/publisher/Publisher.hpp>
+#include <fastdds/dds/subscriber/DataReader.hpp>
+#include <fastdds/dds/subscriber/SampleInfo.hpp>
+#include <fastdds/dds/subscriber/Subscriber.hpp>
+#include <fastdds/dds/topic/Topic.hpp>
+#include <fastdds/dds/topic/TypeSupport.hpp>
+
+#include <chrono>
+#include <map>
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "uavrelay/transport/topics.hpp"
+
+namespace uavrelay::transport {
+
+namespace dds = eprosima::fastdds::dds;
+
+/// Thrown when an entity cannot be created (bad profile, domain, QoS).
+class TransportError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+struct ParticipantSettings {
+  int domain_id = 0;           ///< 0..230
+  std::string name;            ///< participant name (shows in discovery tools)
+  std::string profiles_file;   ///< XML QoS profiles (configs/dds/uavrelay_qos.xml)
+};
+
+template <class PubSub>
+class Writer {
+ public:
+  using Data = typename PubSub::type;
+  explicit Writer(dds::DataWriter* w) : writer_(w) {}
+  /// Publishes one sample; false when the middleware refused it.
+  bool write(Data& sample) { return writer_->write(&sample); }
+  /// Readers currently matched.
+  [[nodiscard]] int matched() const {
+    dds::PublicationMatchedStatus s;
+    writer_->get_publication_matched_status(s);
+    return s.current_count;
+  }
+  [[nodiscard]] dds::DataWriter* raw() const { return writer_; }
+
+ private:
+  dds::DataWriter* writer_;
+};
+
+template <class PubSub>
+class Reader {
+ public:
+  using Data = typename PubSub::type;
+  explicit Reader(dds::DataReader* r) : reader_(r) {
+    reader_->get_statuscondition().set_enabled_statuses(dds::StatusMask::data_available());
+  }
+  /// Appends every valid sample waiting to `out`; returns how many.
+  std::size_t take(std::vector<Data>& out) {
+    std::size_t n = 0;
+    Data sample;
+    dds::SampleInfo info;
+    while (reader_->take_next_sample(&sample, &info) == ReturnCode_t::RETCODE_OK) {
+      if (info.valid_data) {
+        out.push_back(sample);
+        ++n;
+      }
+    }
+    return n;
+  }
+  /// Writers alive by their liveliness lease (0 once a publisher died or left).
+  [[nodiscard]] int alive_writers() const {
+    dds::LivelinessChangedStatus s;
+    reader_->get_liveliness_changed_status(s);
+    return s.alive_count;
+  }
+  [[nodiscard]] int matched() const {
+    dds::SubscriptionMatchedStatus s;
+    reader_->get_subscription_matched_status(s);
+    return s.current_count;
+  }
+  [[nodiscard]] dds::StatusCondition& condition() { return reader_->get_statuscondition(); }
+  [[nodiscard]] dds::DataReader* raw() const { return reader_; }
+
+ private:
+  dds::DataReader* reader_;
+};
+
+/// One DomainParticipant with one publisher and one subscriber. Destruction deletes
+/// every contained entity, then the participant.
+class Participant {
+ public:
+  explicit Participant(const ParticipantSettings& settings);
+  ~Participant();
+  Participant(const Participant&) = delete;
+  Participant& operator=(const Participant&) = delete;
+
+  /// A writer on `topic` with QoS profile `<qos>_writer`.
+  template <class PubSub>
+  Writer<PubSub> writer(const std::string& topic, const std::string& qos) {
+    return Writer<PubSub>(create_writer(topic_for<PubSub>(topic), qos + "_writer"));
+  }
+  /// A reader on `topic` with QoS profile `<qos>_reader`.
+  template <class PubSub>
+  Reader<PubSub> reader(const std::string& topic, const std::string& qos) {
+    return Reader<PubSub>(create_reader(topic_for<PubSub>(topic), qos + "_reader"));
+  }
+  [[nodiscard]] dds::DomainParticipant* raw() const { return participant_; }
+
+ private:
+  template <class PubSub>
+  dds::Topic* topic_for(const std::string& name) {
+    if (auto it = topics_.find(name); it != topics_.end()) return it->second;
+    dds::TypeSupport type(new PubSub());
+    if (type.register_type(participant_) != ReturnCode_t::RETCODE_OK) {
+      // Registering the same type twice is fine; anything else fails below.
+    }
+    return topics_[name] = create_topic(name, type.get_type_name());
+  }
+  dds::Topic* create_topic(const std::string& name, const std::string& type_name);
+  dds::DataWriter* create_writer(dds::Topic* topic, const std::string& profile);
+  dds::DataReader* create_reader(dds::Topic* topic, const std::string& profile);
+
+  dds::DomainParticipant* participant_ = nullptr;
+  dds::Publisher* publisher_ = nullptr;
+  dds::Subscriber* subscriber_ = nullptr;
+  std::map<std::string, dds::Topic*> topics_;
+};
+
+/// A WaitSet over reader conditions plus a guard condition that stop() triggers
+/// (from a signal-safe flag watcher or another thread).
+class WaitLoop {
+ public:
+  WaitLoop();
+  ~WaitLoop();
+  void attach(dds::Condition& condition);
+  /// Blocks until a condition triggers, stop() is called or the timeout passes.
+  /// Returns false once stopped.
+  bool wait(std::chrono::nanoseconds timeout);
+  void stop();
+  [[nodiscard]] bool stopped() const { return stopped_; }
+
+ private:
+  dds::WaitSet waitset_;
+  dds::GuardCondition guard_;
+  std::vector<dds::Condition*> attached_;
+  bool stopped_ = false;
+};
+
+/// Seconds <-> builtin_interfaces Time (sec, nanosec).
+template <class Time>
+void to_stamp(double t_s, Time& stamp) {
+  const double whole = t_s >= 0 ? static_cast<double>(static_cast<long long>(t_s)) : -static_cast<double>(static_cast<long long>(-t_s) + 1);
+  stamp.sec(static_cast<std::int32_t>(whole));
+  stamp.nanosec(static_cast<std::uint32_t>((t_s - whole) * 1e9));
+}
+
+}  // namespace uavrelay::transport

@@ -1,0 +1,80 @@
+#include "uavrelay/transport/participant.hpp"
+
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+
+namespace uavrelay::transport {
+
+Participant::Participant(const ParticipantSettings& s) {
+  auto* factory = dds::DomainParticipantFactory::get_instance();
+  if (s.domain_id < 0 || s.domain_id > 230) throw TransportError("domain id must be in 0..230");
+  if (!s.profiles_file.empty() && factory->load_XML_profiles_file(s.profiles_file) != ReturnCode_t::RETCODE_OK) {
+    throw TransportError("cannot load QoS profiles from " + s.profiles_file);
+  }
+  dds::DomainParticipantQos qos;
+  if (factory->get_participant_qos_from_profile(kParticipantProfile, qos) != ReturnCode_t::RETCODE_OK) {
+    qos = dds::PARTICIPANT_QOS_DEFAULT;
+  }
+  qos.name(s.name);
+  participant_ = factory->create_participant(static_cast<dds::DomainId_t>(s.domain_id), qos);
+  if (participant_ == nullptr) throw TransportError("cannot create participant '" + s.name + "'");
+  publisher_ = participant_->create_publisher(dds::PUBLISHER_QOS_DEFAULT);
+  subscriber_ = participant_->create_subscriber(dds::SUBSCRIBER_QOS_DEFAULT);
+  if (publisher_ == nullptr || subscriber_ == nullptr) throw TransportError("cannot create publisher/subscriber");
+}
+
+Participant::~Participant() {
+  if (participant_ != nullptr) {
+    participant_->delete_contained_entities();
+    dds::DomainParticipantFactory::get_instance()->delete_participant(participant_);
+  }
+}
+
+dds::Topic* Participant::create_topic(const std::string& name, const std::string& type_name) {
+  dds::Topic* t = participant_->create_topic(name, type_name, dds::TOPIC_QOS_DEFAULT);
+  if (t == nullptr) throw TransportError("cannot create topic " + name);
+  return t;
+}
+
+dds::DataWriter* Participant::create_writer(dds::Topic* topic, const std::string& profile) {
+  dds::DataWriter* w = publisher_->create_datawriter_with_profile(topic, profile);
+  if (w == nullptr) throw TransportError("cannot create writer on " + topic->get_name() + " with profile " + profile);
+  return w;
+}
+
+dds::DataReader* Participant::create_reader(dds::Topic* topic, const std::string& profile) {
+  dds::DataReader* r = subscriber_->create_datareader_with_profile(topic, profile);
+  if (r == nullptr) throw TransportError("cannot create reader on " + topic->get_name() + " with profile " + profile);
+  return r;
+}
+
+WaitLoop::WaitLoop() { waitset_.attach_condition(guard_); }
+
+WaitLoop::~WaitLoop() {
+  for (dds::Condition* c : attached_) waitset_.detach_condition(*c);
+  waitset_.detach_condition(guard_);
+}
+
+void WaitLoop::attach(dds::Condition& condition) {
+  waitset_.attach_condition(condition);
+  attached_.push_back(&condition);
+}
+
+bool WaitLoop::wait(std::chrono::nanoseconds timeout) {
+  if (stopped_) return false;
+  dds::ConditionSeq active;
+  const auto secs = std::chrono::duration_cast<std::chrono::seconds>(timeout);
+  const auto nsec = timeout - secs;
+  waitset_.wait(active, eprosima::fastrtps::Duration_t(static_cast<std::int32_t>(secs.count()),
+                                                       static_cast<std::uint32_t>(nsec.count())));
+  for (dds::Condition* c : active) {
+    if (c == &guard_) {
+      stopped_ = true;
+      guard_.set_trigger_value(false);
+    }
+  }
+  return !stopped_;
+}
+
+void WaitLoop::stop() { guard_.set_trigger_value(true); }
+
+}  // namespace uavrelay::transport

@@ -25,6 +25,7 @@ find_package(fmt REQUIRED)
 
 add_subdirectory(libs)
 add_subdirectory(tools)
+add_subdirectory(services)
 
 if(UAVRELAY_BUILD_TESTS)
   enable_testing()

@@ -289,7 +289,17 @@ MissionConfig parse_mission(const std::string& yaml, const std::string& file) {
   MapReader top(root);
   MapReader s(top.at("mission"));
   read_scenario_source(top, s, file, m.scenario);
-  if (auto v = s.at("scenario"); v.defined()) m.scenario_id = v.as_string();
+  const auto names = scenario_names(m.scenario);
+  if (auto v = s.at("scenario"); v.defined()) {
+    m.scenario_id = v.as_string();
+    if (std::find(names.begin(), names.end(), m.scenario_id) == names.end()) {
+      std::string have;
+      for (const auto& n : names) have += (have.empty() ? "" : ", ") + n;
+      v.fail("no scenario '" + m.scenario_id + "' in the scenario set (have: " + have + ")");
+    }
+  } else if (std::find(names.begin(), names.end(), m.scenario_id) == names.end()) {
+    m.scenario_id = names.front();
+  }
   if (auto v = s.at("range_km"); v.defined()) m.range_m = positive(v) * 1000.0;
   if (auto v = s.at("algorithm"); v.defined()) m.algorithm = algorithm_name(v);
   if (auto v = s.at("horizon"); v.defined()) {
@@ -330,6 +340,28 @@ MissionConfig parse_mission(const std::string& yaml, const std::string& file) {
 
 MissionConfig load_mission(const std::string& path) { return parse_mission(detail::read_file(path), path); }
 
+std::vector<std::string> scenario_names(const ScenarioConfig& c) {
+  std::vector<std::string> out;
+  switch (c.source) {
+    case TrajectorySource::kPublished:
+      for (int k : c.published) out.push_back(std::to_string(k));
+      break;
+    case TrajectorySource::kFleet:
+      out.emplace_back("1");
+      break;
+    case TrajectorySource::kRandom:
+      for (int k = 1; k <= c.random_scenarios; ++k) out.push_back(std::to_string(k));
+      break;
+    case TrajectorySource::kFlightLog: {
+      std::string n = std::filesystem::path(c.flight_log_path).stem().string();
+      std::replace(n.begin(), n.end(), '_', '-');
+      out.push_back(n);
+      break;
+    }
+  }
+  return out;
+}
+
 std::vector<mobility::Trajectory> build_trajectories(const ScenarioConfig& c) {
   std::vector<mobility::Trajectory> out;
   switch (c.source) {
@@ -365,8 +397,7 @@ std::vector<mobility::Trajectory> build_trajectories(const ScenarioConfig& c) {
       break;
     case TrajectorySource::kFlightLog: {
       mobility::Trajectory t = mobility::load_flight_log(c.flight_log_path, c.step_s);
-      t.name = std::filesystem::path(c.flight_log_path).stem().string();
-      std::replace(t.name.begin(), t.name.end(), '_', '-');  // ids never hold '_'
+      t.name = scenario_names(c).front();  // the file's stem; ids never hold '_'
       out.push_back(std::move(t));
       break;
     }

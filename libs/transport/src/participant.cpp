@@ -29,6 +29,17 @@ Participant::~Participant() {
   }
 }
 
+void Participant::flush(std::chrono::milliseconds timeout) {
+  std::vector<dds::DataWriter*> writers;
+  publisher_->get_datawriters(writers);
+  const auto s = std::chrono::duration_cast<std::chrono::seconds>(timeout);
+  const auto ns = std::chrono::duration_cast<std::chrono::nanoseconds>(timeout - s);
+  for (dds::DataWriter* w : writers) {
+    (void)w->wait_for_acknowledgments(
+        eprosima::fastrtps::Duration_t(static_cast<std::int32_t>(s.count()), static_cast<std::uint32_t>(ns.count())));
+  }
+}
+
 dds::Topic* Participant::create_topic(const std::string& name, const std::string& type_name) {
   dds::Topic* t = participant_->create_topic(name, type_name, dds::TOPIC_QOS_DEFAULT);
   if (t == nullptr) throw TransportError("cannot create topic " + name);

@@ -46,6 +46,9 @@ struct ScenarioConfig {
 /// The trajectories a scenario config describes, one per scenario, named by id.
 [[nodiscard]] std::vector<mobility::Trajectory> build_trajectories(const ScenarioConfig& config);
 
+/// The scenario ids build_trajectories() will produce, in order, without building them.
+[[nodiscard]] std::vector<std::string> scenario_names(const ScenarioConfig& config);
+
 /// Loads a scenario file. Throws ConfigError.
 [[nodiscard]] ScenarioConfig load_scenario(const std::string& path);
 /// Parses scenario YAML text; `file` names it in errors. Throws ConfigError.

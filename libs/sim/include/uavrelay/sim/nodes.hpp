@@ -4,6 +4,7 @@
 // so a lockstep multi-process run reproduces an in-process run exactly. Nothing here
 // reads a clock or a global RNG: time is passed in, randomness is seeded.
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <vector>
 
@@ -71,6 +72,10 @@ class RelayNode {
   /// move to t_s + step_s. Online model: the planner sees the filters' predictions
   /// for t_s + tau step_s, tau = 1..F, with radii k |v|.
   RelayStep step(double t_s);
+
+  /// Continues from a known state (a restarted relay resumes from the state it last
+  /// published) instead of starting at the centroid.
+  void resume(const mobility::RelayState& state) { state_ = state; }
 
   [[nodiscard]] const estimation::FilterBank& bank() const { return bank_; }
   [[nodiscard]] const RelaySettings& settings() const { return settings_; }

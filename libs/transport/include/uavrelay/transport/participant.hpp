@@ -52,6 +52,15 @@ class Writer {
     writer_->get_publication_matched_status(s);
     return s.current_count;
   }
+  /// Waits until every matched reliable reader acknowledged what was written (call
+  /// before exiting, or the last samples die with the process). False on timeout.
+  bool wait_acked(std::chrono::milliseconds timeout) {
+    const auto s = std::chrono::duration_cast<std::chrono::seconds>(timeout);
+    const auto ns = std::chrono::duration_cast<std::chrono::nanoseconds>(timeout - s);
+    return writer_->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(static_cast<std::int32_t>(s.count()),
+                                                                            static_cast<std::uint32_t>(ns.count()))) ==
+           ReturnCode_t::RETCODE_OK;
+  }
   [[nodiscard]] dds::DataWriter* raw() const { return writer_; }
 
  private:
@@ -116,6 +125,8 @@ class Participant {
     return Reader<PubSub>(create_reader(topic_for<PubSub>(topic), qos + "_reader"));
   }
   [[nodiscard]] dds::DomainParticipant* raw() const { return participant_; }
+  /// wait_acked() on every writer of this participant (before a clean exit).
+  void flush(std::chrono::milliseconds timeout);
 
  private:
   template <class PubSub>

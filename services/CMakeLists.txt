@@ -1,0 +1,18 @@
+# The DDS services: thin adapters around libs/sim's step functions.
+# QoS profiles travel with the binaries: <bin>/../share/uavrelay/dds.
+file(GLOB UAVRELAY_DDS_PROFILES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/configs/dds/*.xml)
+foreach(f ${UAVRELAY_DDS_PROFILES})
+  get_filename_component(n ${f} NAME)
+  configure_file(${f} ${CMAKE_BINARY_DIR}/share/uavrelay/dds/${n} COPYONLY)
+endforeach()
+
+uavrelay_library(service_common SOURCES common/service.cpp
+  PUBLIC_DEPS uavrelay::transport uavrelay::msgs uavrelay::config uavrelay::sim spdlog::spdlog)
+
+foreach(svc tracker relay clock recorder)
+  uavrelay_executable(uavrelay-${svc} SOURCES ${svc}/main.cpp
+    DEPS uavrelay::service_common uavrelay::toolkit fmt::fmt)
+endforeach()
+
+install(TARGETS uavrelay-tracker uavrelay-relay uavrelay-clock uavrelay-recorder RUNTIME DESTINATION bin)
+install(FILES ${UAVRELAY_DDS_PROFILES} DESTINATION share/uavrelay/dds)

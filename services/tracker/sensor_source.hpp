@@ -1,0 +1,52 @@
+#pragma once
+// Where a tracker's telemetry comes from. In simulation: its trajectory and the
+// simulated sensors (sim::TrackerNode). On a companion computer an autopilot adapter
+// implements the same interface; it must provide, per call:
+//   - the measurement time on the mission clock (seconds; the clock's t_s),
+//   - GNSS position and velocity in the mission's local ENU frame (metres, m/s;
+//     convert from WGS-84 with a fixed origin shared by the swarm),
+//   - IMU acceleration in ENU (m/s^2, gravity removed),
+//   - and no truth (nullopt): the truth topic exists only in simulation.
+// A sample the adapter cannot produce (no GNSS fix) is nullopt; the relay then
+// predicts the tracker and flags its estimate stale.
+#include <optional>
+
+#include "uavrelay/estimation/filter_bank.hpp"
+#include "uavrelay/mobility/scenario.hpp"
+#include "uavrelay/sim/nodes.hpp"
+
+namespace uavrelay::services {
+
+class SensorSource {
+ public:
+  virtual ~SensorSource() = default;
+  /// Telemetry for step `step` at mission time t_s.
+  virtual std::optional<estimation::TelemetrySample> sample(std::int64_t step, double t_s) = 0;
+  /// The true state (simulation only).
+  virtual std::optional<mobility::TrackerState> truth(std::int64_t step) const = 0;
+};
+
+/// Simulation: the tracker's trajectory and the same seeded sensors as the
+/// in-process engine (sim::TrackerNode, noise stream derive_seed(run_seed, id)).
+class SimulatedSensors final : public SensorSource {
+ public:
+  SimulatedSensors(const mobility::Trajectory& trajectory, std::size_t index, sim::SensorSettings sensors,
+                   std::uint64_t run_seed)
+      : trajectory_(trajectory), index_(index), node_(trajectory.ids.at(index), sensors, run_seed) {}
+  std::optional<estimation::TelemetrySample> sample(std::int64_t step, double t_s) override {
+    const auto t = truth(step);
+    if (!t) return std::nullopt;
+    return node_.sense(*t, t_s);
+  }
+  std::optional<mobility::TrackerState> truth(std::int64_t step) const override {
+    if (step < 0 || static_cast<std::size_t>(step) >= trajectory_.steps()) return std::nullopt;
+    return trajectory_.states[static_cast<std::size_t>(step)][index_];
+  }
+
+ private:
+  const mobility::Trajectory& trajectory_;
+  std::size_t index_;
+  sim::TrackerNode node_;
+};
+
+}  // namespace uavrelay::services

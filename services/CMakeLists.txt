@@ -14,5 +14,10 @@ foreach(svc tracker relay clock recorder)
     DEPS uavrelay::service_common uavrelay::toolkit fmt::fmt)
 endforeach()
 
-install(TARGETS uavrelay-tracker uavrelay-relay uavrelay-clock uavrelay-recorder RUNTIME DESTINATION bin)
+uavrelay_executable(uavrelay-launch SOURCES launch/main.cpp
+  DEPS uavrelay::config uavrelay::toolkit fmt::fmt)
+# The launcher starts its siblings: build them with it.
+add_dependencies(uavrelay-launch uavrelay-tracker uavrelay-relay uavrelay-clock uavrelay-recorder)
+
+install(TARGETS uavrelay-tracker uavrelay-relay uavrelay-clock uavrelay-recorder uavrelay-launch RUNTIME DESTINATION bin)
 install(FILES ${UAVRELAY_DDS_PROFILES} DESTINATION share/uavrelay/dds)

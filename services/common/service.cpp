@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <csignal>
+#include <cstdlib>
 #include <filesystem>
 #include <stdexcept>
 
@@ -24,8 +25,8 @@ void install_signal_handlers() {
 
 void setup_logging(const std::string& name) {
   auto logger = spdlog::stderr_color_mt(name);
-  logger->set_pattern("%v");
-  logger->set_pattern("[%n] %l: %v");
+  // Under uavrelay-launch the launcher puts the name in front of every line.
+  logger->set_pattern(std::getenv("UAVRELAY_LAUNCHED") != nullptr ? "%l: %v" : "[%n] %l: %v");
   spdlog::set_default_logger(logger);
 }
 

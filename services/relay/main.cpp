@@ -50,10 +50,13 @@ int main(int argc, char** argv) {
   CLI::App app{"The relay UAV of a mission: filter bank + planner; rt/relay/{state,plan,estimates}.", "uavrelay-relay"};
   std::string mission_file = "configs/missions/paper.yaml";
   int domain = -1;
+  std::string out_dir;
   app.add_option("--config", mission_file, "mission YAML")->capture_default_str()->check(CLI::ExistingFile);
+  app.add_option("--out", out_dir, "where relay_samples.csv goes (default: the mission's out)");
   app.add_option("--domain", domain, "DDS domain id (overrides the mission)")->check(CLI::Range(0, 230));
   return tools::run_cli(app, argc, argv, [&] {
-    const Mission m = load_mission(mission_file, domain, argv[0]);
+    Mission m = load_mission(mission_file, domain, argv[0]);
+    if (!out_dir.empty()) m.config.out_dir = out_dir;
     setup_logging("relay");
     install_signal_handlers();
     const auto& sc = m.config.scenario;

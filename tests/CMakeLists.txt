@@ -30,3 +30,7 @@ uavrelay_test(config SOURCES config/test_scenario_config.cpp DEPS uavrelay::conf
 uavrelay_test(tools SOURCES tools/test_cli.cpp tools/test_experiment.cpp DEPS uavrelay::config uavrelay::network)
 add_dependencies(test_tools uavrelay-bounds uavrelay-estimator uavrelay-experiment)
 uavrelay_test(planning SOURCES planning/test_planner.cpp DEPS uavrelay::planning)
+
+uavrelay_test(services SOURCES services/test_services.cpp
+  DEPS uavrelay::config uavrelay::sim uavrelay::transport uavrelay::msgs)
+add_dependencies(test_services uavrelay-launch uavrelay-tracker uavrelay-relay uavrelay-clock uavrelay-recorder)

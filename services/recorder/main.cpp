@@ -61,23 +61,39 @@ int main(int argc, char** argv) {
     std::optional<msg::RelayState> last_state;
     const bool lockstep = m.config.time == config::TimeMode::kLockstep;
     const double period_s = m.trajectory.step_s / m.config.time_scale;
-    const double wait_s = lockstep ? 2.0 * m.config.lease_s : std::min(m.config.lease_s, 0.5 * period_s);
+    const double wait_s = lockstep ? m.config.lease_s : std::min(m.config.lease_s, 0.5 * period_s);
     spdlog::info("domain {}, writing {}", m.config.domain_id, trace_path.string());
     std::int64_t step = -1;
     long fallbacks = 0;
+    // Sources that stayed silent for a whole wait are not waited for again until
+    // they publish (a dead relay or tracker must not stall every step).
+    bool relay_lost = false;
+    std::vector<bool> tracker_lost(N, false);
     const double silence_s = 4.0 * m.config.lease_s + 5.0;
     while (auto tick = ticks.next(step, silence_s)) {
       step = tick->step();
       const double deadline = wall_s() + wait_s;
       for (;;) {
-        for (auto& r : truth) {
+        for (std::size_t i = 0; i < N; ++i) {
           std::vector<msg::SimTruth> got;
-          r.take(got);
-          for (auto& g : got) truth_by_step[g.step()].push_back(g);
+          truth[i].take(got);
+          for (auto& g : got) {
+            if (tracker_lost[i]) {
+              tracker_lost[i] = false;
+              spdlog::info("truth of tracker {} is back (step {})", roster[i], g.step());
+            }
+            truth_by_step[g.step()].push_back(g);
+          }
         }
         std::vector<msg::RelayState> st;
         state.take(st);
-        for (auto& s : st) state_by_step[s.step()] = s;
+        for (auto& x : st) {
+          if (relay_lost) {
+            relay_lost = false;
+            spdlog::info("relay is back (step {})", x.step());
+          }
+          state_by_step[x.step()] = x;
+        }
         std::vector<msg::TrackerEstimate> es;
         estimates.take(es);
         for (auto& e : es) est_by_step[e.step()].push_back(e);
@@ -86,8 +102,29 @@ int main(int argc, char** argv) {
         for (auto& x : pl) run.plan_ms.push_back(x.compute_ms());
         const bool have_state = state_by_step.count(step) > 0;
         const bool have_est = have_state && est_by_step[step].size() >= state_by_step[step].estimate_count();
-        const bool have_truth = truth_by_step[step].size() >= N;
-        if ((have_state && have_est && have_truth) || stop_requested().load() || wall_s() > deadline) break;
+        bool have_truth = true;
+        for (std::size_t i = 0; i < N; ++i) {
+          const auto& ts = truth_by_step[step];
+          const bool got = std::any_of(ts.begin(), ts.end(), [&](const auto& t) { return t.uav_id() == roster[i]; });
+          have_truth = have_truth && (got || tracker_lost[i]);
+        }
+        if (((have_state && have_est) || relay_lost) && have_truth) break;
+        if (stop_requested().load()) break;
+        if (wall_s() > deadline) {
+          if (!have_state && !relay_lost) {
+            relay_lost = true;
+            spdlog::warn("relay silent for {:.3f} s at step {}: holding its last state", wait_s, step);
+          }
+          for (std::size_t i = 0; i < N; ++i) {
+            const auto& ts = truth_by_step[step];
+            const bool got = std::any_of(ts.begin(), ts.end(), [&](const auto& t) { return t.uav_id() == roster[i]; });
+            if (!got && !tracker_lost[i]) {
+              tracker_lost[i] = true;
+              spdlog::warn("truth of tracker {} silent at step {}: using the mission's trajectory", roster[i], step);
+            }
+          }
+          break;
+        }
         loop.wait(std::chrono::milliseconds(5));
       }
       if (stop_requested().load()) break;
@@ -122,9 +159,10 @@ int main(int argc, char** argv) {
       }
       sim::write_trace_row(trace, r);
       run.rows.push_back(std::move(r));
-      truth_by_step.erase(step);
-      state_by_step.erase(step);
-      est_by_step.erase(step);
+      // Drop this step and anything older that arrived late (bounded memory).
+      truth_by_step.erase(truth_by_step.begin(), truth_by_step.upper_bound(step));
+      state_by_step.erase(state_by_step.begin(), state_by_step.upper_bound(step));
+      est_by_step.erase(est_by_step.begin(), est_by_step.upper_bound(step));
       reporter.done(step);
       if (tick->last()) break;
     }

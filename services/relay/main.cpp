@@ -16,6 +16,7 @@
 
 using namespace uavrelay;
 using namespace uavrelay::services;
+namespace fs = std::filesystem;
 
 namespace {
 
@@ -60,16 +61,8 @@ int main(int argc, char** argv) {
     setup_logging("relay");
     install_signal_handlers();
     const auto& sc = m.config.scenario;
-    sim::RelaySettings rs;
-    rs.algorithm = *sim::parse_algorithm(m.config.algorithm);
-    rs.horizon_steps = m.config.horizon;
-    rs.range_m = m.config.range_m;
-    rs.step_s = m.trajectory.step_s;
-    rs.controls = sc.controls;
-    rs.uncertainty_k_s = sc.uncertainty_k_s;
-    rs.start_heading_rad = sc.relay_start_heading_rad;
-    rs.bridge_lookahead_s = sc.bridge_lookahead_s;
-    rs.filter.model = sc.filter;
+    const sim::RelaySettings rs = config::relay_settings(sc, *sim::parse_algorithm(m.config.algorithm), m.config.horizon,
+                                                         m.config.range_m, m.trajectory.step_s);
     const auto& roster = m.trajectory.ids;
     sim::RelayNode node(rs, roster);
 
@@ -81,29 +74,34 @@ int main(int argc, char** argv) {
                                                                                       transport::kTelemetryQos));
       loop.attach(it->second.condition());
     }
-    auto state_reader = p.reader<msg::RelayStatePubSubType>(transport::kRelayStateTopic, transport::kRelayStateQos);
     auto state_writer = p.writer<msg::RelayStatePubSubType>(transport::kRelayStateTopic, transport::kRelayStateQos);
     auto plan_writer = p.writer<msg::RelayPlanPubSubType>(transport::kRelayPlanTopic, transport::kRelayOutputQos);
     auto est_writer = p.writer<msg::TrackerEstimatePubSubType>(transport::kRelayEstimatesTopic, transport::kRelayOutputQos);
     StepReporter reporter(p, "relay");
     TickSource ticks(p, reporter, loop);
 
-    // A restarted relay resumes from the state it last published (TRANSIENT_LOCAL).
-    std::int64_t resumed_step = -1;
-    {
-      const double until = wall_s() + 0.5;
-      std::vector<msg::RelayState> last;
-      while (wall_s() < until && last.empty()) {
-        state_reader.take(last);
-        loop.wait(std::chrono::milliseconds(20));
-      }
-      if (!last.empty()) {
-        const auto& s = last.back();
-        node.resume({mobility::Vec2(s.position_m()[0], s.position_m()[1]), s.heading_rad(), s.speed_mps()});
-        resumed_step = s.step();
-        spdlog::warn("resuming from the last published state (step {})", resumed_step);
+    // The simulated airframe: its kinematic state outlives the relay process (as a
+    // real airframe outlives its companion computer's software), so a restarted relay
+    // resumes from where the airframe is instead of starting over at the centroid.
+    const fs::path airframe = fs::path(m.config.out_dir) / "relay_airframe.state";
+    fs::create_directories(m.config.out_dir);
+    if (std::ifstream in(airframe); in) {
+      std::int64_t saved_step = -1;
+      double x = 0, y = 0, heading = 0, speed = 0;
+      if (in >> saved_step >> x >> y >> heading >> speed) {
+        node.resume({mobility::Vec2(x, y), heading, speed});
+        spdlog::warn("resuming from the airframe's last state (step {})", saved_step);
       }
     }
+    const auto save_airframe = [&](std::int64_t next_step, const mobility::RelayState& s) {
+      const fs::path tmp = airframe.string() + ".part";
+      {
+        std::ofstream out(tmp);
+        out << fmt::format("{} {:.17g} {:.17g} {:.17g} {:.17g}\n", next_step, s.position_m.x(), s.position_m.y(),
+                           s.heading_rad, s.speed_mps);
+      }
+      fs::rename(tmp, airframe);
+    };
     spdlog::info("domain {}, {} F={} R={:g} km, {} trackers; waiting for the clock", m.config.domain_id,
                  m.config.algorithm, m.config.horizon, m.config.range_m / 1000.0, roster.size());
 
@@ -148,7 +146,7 @@ int main(int argc, char** argv) {
           for (auto id : roster) {
             if (!lost[id] && newest[id] < step) {
               lost[id] = true;
-              spdlog::warn("tracker {} silent for {:.1f} s at step {}: predicting it from its filter", id, wait_s, step);
+              spdlog::warn("tracker {} silent for {:.3f} s at step {}: predicting it from its filter", id, wait_s, step);
             }
           }
           break;
@@ -243,12 +241,13 @@ int main(int argc, char** argv) {
         plan.status(msg::RelayPlan_Constants::STATUS_NO_PLAN);
       }
       plan_writer.write(plan);
+      save_airframe(step + 1, rstep.next);
       reporter.done(step);
       if (tick->last()) break;
     }
     // Sample verdicts, per tracker: in the log and next to the recorder's outputs.
-    std::filesystem::create_directories(m.config.out_dir);
-    std::ofstream f(std::filesystem::path(m.config.out_dir) / "relay_samples.csv");
+    if (!stop_requested().load() && step >= 0) fs::remove(airframe);  // mission complete: the next one starts fresh
+    std::ofstream f(fs::path(m.config.out_dir) / "relay_samples.csv");
     f << "uav_id,verdict,count\n";
     std::vector<std::uint32_t> ids(roster.begin(), roster.end());
     ids.push_back(0);  // samples on a topic that did not match their uav_id

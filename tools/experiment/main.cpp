@@ -225,16 +225,8 @@ int main(int argc, char** argv) {
     parallel(grid.size(), [&](std::size_t g) {
       const Job& job = grid[g];
       const auto& truth = trajs[job.trajectory];
-      sim::RelaySettings rs;
-      rs.algorithm = job.algorithm;
-      rs.horizon_steps = job.horizon;
-      rs.range_m = job.range_m;
-      rs.step_s = truth.step_s;
-      rs.controls = x.scenario.controls;
-      rs.uncertainty_k_s = x.scenario.uncertainty_k_s;
-      rs.start_heading_rad = x.scenario.relay_start_heading_rad;
-      rs.bridge_lookahead_s = x.scenario.bridge_lookahead_s;
-      rs.filter.model = x.scenario.filter;
+      const sim::RelaySettings rs =
+          config::relay_settings(x.scenario, job.algorithm, job.horizon, job.range_m, truth.step_s);
       sim::RunResult run;
       if (paper) {
         run = sim::run_paper(truth, averaged[job.trajectory], rs, now_s, &g_stop);

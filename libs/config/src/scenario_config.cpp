@@ -340,6 +340,21 @@ MissionConfig parse_mission(const std::string& yaml, const std::string& file) {
 
 MissionConfig load_mission(const std::string& path) { return parse_mission(detail::read_file(path), path); }
 
+sim::RelaySettings relay_settings(const ScenarioConfig& c, sim::Algorithm algorithm, int horizon, double range_m,
+                                  double step_s) {
+  sim::RelaySettings rs;
+  rs.algorithm = algorithm;
+  rs.horizon_steps = horizon;
+  rs.range_m = range_m;
+  rs.step_s = step_s;
+  rs.controls = c.controls;
+  rs.uncertainty_k_s = c.uncertainty_k_s;
+  rs.start_heading_rad = c.relay_start_heading_rad;
+  rs.bridge_lookahead_s = c.bridge_lookahead_s;
+  rs.filter.model = c.filter;
+  return rs;
+}
+
 std::vector<std::string> scenario_names(const ScenarioConfig& c) {
   std::vector<std::string> out;
   switch (c.source) {

@@ -12,6 +12,7 @@
 #include "uavrelay/estimation/kalman.hpp"
 #include "uavrelay/mobility/relay.hpp"
 #include "uavrelay/mobility/scenario.hpp"
+#include "uavrelay/sim/nodes.hpp"
 #include "uavrelay/sim/sensors.hpp"
 
 namespace uavrelay::config {
@@ -48,6 +49,11 @@ struct ScenarioConfig {
 
 /// The scenario ids build_trajectories() will produce, in order, without building them.
 [[nodiscard]] std::vector<std::string> scenario_names(const ScenarioConfig& config);
+
+/// The relay's settings for one run of a scenario config (the one mapping used by
+/// uavrelay-experiment, uavrelay-relay and the tests).
+[[nodiscard]] sim::RelaySettings relay_settings(const ScenarioConfig& config, sim::Algorithm algorithm, int horizon,
+                                                double range_m, double step_s);
 
 /// Loads a scenario file. Throws ConfigError.
 [[nodiscard]] ScenarioConfig load_scenario(const std::string& path);

@@ -1,0 +1,315 @@
+// Integration tests over loopback DDS: one process per UAV, a unique domain per
+// test, every process started here killed and reaped by pid when the test ends.
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+#include "process.hpp"
+#include "uavrelay/config/scenario_config.hpp"
+#include "uavrelay/sim/report.hpp"
+#include "uavrelay/sim/run.hpp"
+#include "uavrelay/transport/participant.hpp"
+#include "uavrelay/transport/topics.hpp"
+#include "uavrelay_msgs/msg/TrackerTelemetryPubSubTypes.h"
+
+using Catch::Contains;
+using uavrelay::test::eventually;
+using uavrelay::test::Process;
+namespace fs = std::filesystem;
+using namespace uavrelay;
+
+namespace {
+std::string bin(const std::string& name) { return std::string(UAVRELAY_BINARY_DIR) + "/bin/" + name; }
+
+fs::path fresh_dir(const std::string& name) {
+  const auto d = fs::temp_directory_path() / ("uavrelay-svc-" + name + "-" + std::to_string(getpid()));
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+// A mission file for published scenario `scenario`, `steps` steps, on `domain`.
+std::string mission(const fs::path& dir, int domain, int steps, const std::string& extra = "",
+                    const std::string& algorithm = "hybrid", int horizon = 4, int scenario = 1) {
+  const auto path = (dir / "mission.yaml").string();
+  std::ofstream(path) << "mission:\n"
+                      << "  scenario_file: " << UAVRELAY_SOURCE_DIR << "/configs/scenarios/published.yaml\n"
+                      << "  scenario: \"" << scenario << "\"\n  range_km: 100\n  algorithm: " << algorithm
+                      << "\n  horizon: " << horizon << "\n  seed: 1\n  steps: " << steps << "\n  domain_id: " << domain
+                      << "\n  lease_s: 1.0\n  out: " << (dir / "out").string() << "\n"
+                      << extra;
+  return path;
+}
+
+std::string slurp(const fs::path& p) {
+  std::ifstream f(p);
+  std::ostringstream s;
+  s << f.rdbuf();
+  return s.str();
+}
+
+// The in-process engine's trace for the same mission: what the services must reproduce.
+std::string in_process_trace(const std::string& mission_file) {
+  const auto m = config::load_mission(mission_file);
+  auto trajs = config::build_trajectories(m.scenario);
+  std::size_t ordinal = 0;
+  while (trajs[ordinal].name != m.scenario_id) ++ordinal;
+  sim::RunSettings rs;
+  rs.relay = config::relay_settings(m.scenario, *sim::parse_algorithm(m.algorithm), m.horizon, m.range_m,
+                                    trajs[ordinal].step_s);
+  rs.sensors = m.scenario.sensors;
+  rs.seed = sim::scenario_seed(m.seed, ordinal);
+  const auto run = sim::run_online(trajs[ordinal], rs);
+  std::ostringstream out;
+  sim::write_trace(out, run, trajs[ordinal].trackers());
+  return out.str();
+}
+
+long count_lines(const fs::path& p) {
+  std::ifstream f(p);
+  long n = 0;
+  for (std::string l; std::getline(f, l);) ++n;
+  return n;
+}
+
+// The trace rows (after the header) as vectors of fields.
+std::vector<std::vector<std::string>> rows_of(const fs::path& p) {
+  std::ifstream f(p);
+  std::string line;
+  std::getline(f, line);
+  std::vector<std::vector<std::string>> rows;
+  while (std::getline(f, line)) {
+    std::vector<std::string> v;
+    std::stringstream ls(line);
+    for (std::string x; std::getline(ls, x, ',');) v.push_back(x);
+    rows.push_back(v);
+  }
+  return rows;
+}
+
+// Starts recorder, relay and trackers 1..3 of a mission (not the clock).
+struct Swarm {
+  std::string mission;
+  fs::path dir;
+  std::vector<std::unique_ptr<Process>> procs;
+  std::map<std::string, Process*> by_name;
+  void start(const std::string& name, std::vector<std::string> argv) {
+    procs.push_back(std::make_unique<Process>(std::move(argv), (dir / (name + ".log")).string()));
+    by_name[name] = procs.back().get();
+  }
+  void tracker(int id) {
+    start("tracker" + std::to_string(id), {bin("uavrelay-tracker"), "--id", std::to_string(id), "--config", mission});
+  }
+  void relay() { start("relay", {bin("uavrelay-relay"), "--config", mission}); }
+  void all_but_clock() {
+    start("recorder", {bin("uavrelay-recorder"), "--config", mission});
+    relay();
+    for (int i = 1; i <= 3; ++i) tracker(i);
+  }
+  Process& clock(std::vector<std::string> extra = {}) {
+    std::vector<std::string> a{bin("uavrelay-clock"), "--config", mission};
+    a.insert(a.end(), extra.begin(), extra.end());
+    start("clock", a);
+    return *by_name["clock"];
+  }
+};
+}  // namespace
+
+TEST_CASE("lockstep multi-process run writes the in-process trace bit for bit", "[services][lockstep]") {
+  const auto dir = fresh_dir("lockstep");
+  const std::string m = mission(dir, 201, 400);
+  Process launch({bin("uavrelay-launch"), m, "--no-plots"}, (dir / "launch.log").string());
+  REQUIRE(launch.wait(120) == 0);
+  INFO(launch.log());
+  const fs::path trace = dir / "out" / "traces" / "1_100_hybrid_F4.csv";
+  REQUIRE(fs::exists(trace));
+  const std::string got = slurp(trace);
+  REQUIRE(count_lines(trace) == 401);
+  REQUIRE(got == in_process_trace(m));
+  REQUIRE_THAT(launch.log(), Contains("connectivity summary"));
+  REQUIRE_THAT(launch.log(), Contains("telemetry samples rejected by the relay: 0"));
+  // Summary row = the experiment's format and a recomputation from the trace.
+  const auto summary = slurp(dir / "out" / "summary.csv");
+  REQUIRE_THAT(summary, Contains(std::string(sim::kSummaryHeader)));
+  REQUIRE_THAT(summary, Contains("1,100000,hybrid,4,400,"));
+}
+
+TEST_CASE("malformed telemetry is rejected, counted and never fused", "[services][faults]") {
+  const auto dir = fresh_dir("malformed");
+  const std::string m = mission(dir, 202, 300);
+  // A rogue publisher on tracker 2's topic, TRANSIENT_LOCAL so the relay gets its
+  // samples whenever it matches: NaN and absurd values, a sample claiming another
+  // UAV's id, and an exact copy of tracker 2's first sample (a duplicate stamp).
+  transport::Participant rogue({202, "rogue", std::string(UAVRELAY_BINARY_DIR) + "/share/uavrelay/dds/uavrelay_qos.xml"});
+  auto w = rogue.writer<uavrelay_msgs::msg::TrackerTelemetryPubSubType>(transport::telemetry_topic(2),
+                                                                         transport::kTelemetryQos);
+  const auto cfg = config::load_mission(m);
+  const auto traj = config::build_trajectories(cfg.scenario).front();
+  sim::TrackerNode twin(2, cfg.scenario.sensors, sim::scenario_seed(cfg.seed, 0));
+  const auto first = twin.sense(traj.states[0][1], 0.0);
+  const auto publish = [&](estimation::TelemetrySample s, std::int64_t step) {
+    uavrelay_msgs::msg::TrackerTelemetry msg;
+    msg.t_s(s.stamp_s);
+    msg.step(step);
+    msg.uav_id(s.id);
+    msg.position_m({s.position_m.x(), s.position_m.y(), s.position_m.z()});
+    msg.velocity_mps({s.velocity_mps.x(), s.velocity_mps.y(), s.velocity_mps.z()});
+    msg.accel_mps2({s.accel_mps2.x(), s.accel_mps2.y(), s.accel_mps2.z()});
+    REQUIRE(w.write(msg));
+  };
+  auto bad = first;
+  bad.position_m.x() = std::nan("");
+  publish(bad, -9);
+  bad = first;
+  bad.accel_mps2.y() = std::numeric_limits<double>::infinity();
+  publish(bad, -8);
+  bad = first;
+  bad.velocity_mps = estimation::Vec3(4000.0, 0.0, 0.0);
+  publish(bad, -7);
+  bad = first;
+  bad.accel_mps2 = estimation::Vec3(0.0, 900.0, 0.0);
+  publish(bad, -6);
+  bad = first;
+  bad.id = 3;  // tracker 3's id on tracker 2's topic
+  publish(bad, -5);
+  publish(first, 0);  // identical to the real step-0 sample: one of the two is a duplicate
+  Process launch({bin("uavrelay-launch"), m, "--no-plots"}, (dir / "launch.log").string());
+  REQUIRE(launch.wait(120) == 0);
+  const std::string log = launch.log();
+  INFO(log);
+  REQUIRE_THAT(log, Contains("position_m[0] = nan is not finite"));
+  REQUIRE_THAT(log, Contains("accel_mps2[1] = inf is not finite"));
+  REQUIRE_THAT(log, Contains("|velocity_mps| = 4000.0 > 150"));
+  REQUIRE_THAT(log, Contains("|accel_mps2| = 900.0 > 100"));
+  REQUIRE_THAT(log, Contains("rt/tracker2/telemetry (uav_id 3"));
+  REQUIRE_THAT(log, Contains("telemetry samples rejected by the relay: 6"));
+  const std::string counts = slurp(dir / "out" / "relay_samples.csv");
+  REQUIRE_THAT(counts, Contains("2,rejected_non_finite,2"));
+  REQUIRE_THAT(counts, Contains("2,rejected_implausible,2"));
+  REQUIRE_THAT(counts, Contains("2,rejected_duplicate,1"));
+  REQUIRE_THAT(counts, Contains("0,rejected_unknown_id,1"));
+  // Nothing bad reached a filter: the trace is the clean in-process one.
+  REQUIRE(slurp(dir / "out" / "traces" / "1_100_hybrid_F4.csv") == in_process_trace(m));
+}
+
+TEST_CASE("a killed tracker is predicted, the mission goes on, and it rejoins when restarted", "[services][faults]") {
+  const auto dir = fresh_dir("tracker-kill");
+  // Real time at 100x (50 steps/s) so there is time to kill and restart mid-run.
+  Swarm s{mission(dir, 203, 600, "  time: realtime\n  time_scale: 100\n"), dir, {}, {}};
+  s.all_but_clock();
+  Process& clock = s.clock();
+  const fs::path trace = dir / "out" / "traces" / "1_100_hybrid_F4.csv";
+  REQUIRE(eventually([&] { return count_lines(trace) > 100; }, 60));
+  s.by_name["tracker2"]->signal(SIGKILL);
+  REQUIRE(s.by_name["tracker2"]->wait(5) == 128 + SIGKILL);
+  const auto killed_at = count_lines(trace);
+  REQUIRE(eventually([&] { return count_lines(trace) > killed_at + 150; }, 60));
+  s.tracker(2);  // restart
+  REQUIRE(clock.wait(120) == 0);
+  REQUIRE(s.by_name["recorder"]->wait(30) == 0);
+  const std::string relay_log = s.by_name["relay"]->log();
+  INFO(relay_log);
+  REQUIRE_THAT(relay_log, Contains("tracker 2"));
+  REQUIRE_THAT(relay_log, Contains("predicting it from its filter"));
+  REQUIRE_THAT(relay_log, Contains("tracker 2 is back"));
+  const auto rows = rows_of(trace);
+  REQUIRE(rows.size() == 600);
+  // Tracker 2's estimate (columns est2_x_m, est2_y_m), once it exists (real time: the
+  // first samples may miss the first steps), stays defined through the outage and
+  // follows the truth again at the end.
+  std::size_t first = 0;
+  while (first < rows.size() && !std::isfinite(std::stod(rows[first][12]))) ++first;
+  REQUIRE(first < 50);
+  for (std::size_t k = first; k < rows.size(); ++k) {
+    REQUIRE(std::isfinite(std::stod(rows[k][12])));
+    REQUIRE(std::isfinite(std::stod(rows[k][13])));
+  }
+  const auto& last = rows.back();
+  REQUIRE(std::hypot(std::stod(last[12]) - std::stod(last[10]), std::stod(last[13]) - std::stod(last[11])) < 30.0);
+}
+
+TEST_CASE("a restarted relay resumes from where its airframe is", "[services][faults]") {
+  const auto dir = fresh_dir("relay-restart");
+  // Lockstep: when the relay dies the clock waits one lease for it; the new relay
+  // joins in that time or soon after, so the mission is still running.
+  Swarm s{mission(dir, 204, 4000), dir, {}, {}};
+  s.all_but_clock();
+  Process& clock = s.clock();
+  const fs::path trace = dir / "out" / "traces" / "1_100_hybrid_F4.csv";
+  REQUIRE(eventually([&] { return count_lines(trace) > 300; }, 60));
+  s.by_name["relay"]->signal(SIGKILL);
+  REQUIRE(s.by_name["relay"]->wait(5) == 128 + SIGKILL);
+  s.relay();
+  REQUIRE(clock.wait(120) == 0);
+  REQUIRE(s.by_name["recorder"]->wait(30) == 0);
+  REQUIRE(s.by_name["relay"]->wait(30) == 0);
+  const std::string log = s.by_name["relay"]->log();
+  INFO(log);
+  REQUIRE_THAT(log, Contains("resuming from the airframe's last state"));
+  const auto rows = rows_of(trace);
+  REQUIRE(rows.size() == 4000);
+  // No jump back to the centroid. While the relay is down the recorder holds its last
+  // state (rows that do not move); the first new state is where the airframe could
+  // have flown from there at 40 m/s, not the centroid of the estimates; every other
+  // step moves at most one step's flight.
+  const auto pos = [&](std::size_t k) { return std::pair{std::stod(rows[k][2]), std::stod(rows[k][3])}; };
+  const auto dist = [&](std::size_t a, std::size_t b) {
+    return std::hypot(pos(a).first - pos(b).first, pos(a).second - pos(b).second);
+  };
+  std::size_t held_from = 0, back_at = 0;
+  for (std::size_t k = 1; k < rows.size() && back_at == 0; ++k) {
+    if (held_from == 0 && dist(k, k - 1) == 0.0) held_from = k - 1;
+    if (held_from != 0 && dist(k, k - 1) > 0.0) back_at = k;
+  }
+  REQUIRE(held_from > 0);
+  REQUIRE(back_at > held_from);
+  REQUIRE(dist(back_at, held_from) <= 80.0 * static_cast<double>(back_at - held_from) + 0.01);
+  double cx = 0, cy = 0;
+  for (int i = 0; i < 3; ++i) {
+    cx += std::stod(rows[back_at][8 + 4 * i]) / 3;
+    cy += std::stod(rows[back_at][9 + 4 * i]) / 3;
+  }
+  REQUIRE(std::hypot(pos(back_at).first - cx, pos(back_at).second - cy) > 100.0);
+  for (std::size_t k = 1; k < rows.size(); ++k) {
+    if (k == back_at) continue;
+    INFO("step " << k);
+    REQUIRE(dist(k, k - 1) <= 80.0 + 0.01);
+  }
+  // The relay planned again after the restart: it moved in the last 100 steps.
+  REQUIRE(rows.back()[2] != rows[rows.size() - 100][2]);
+}
+
+TEST_CASE("the launcher stops everyone when a child fails, and on Ctrl-C", "[services][launch]") {
+  const auto dir = fresh_dir("launch");
+  {
+    const std::string m = mission(dir, 205, 400);
+    Process launch({bin("uavrelay-launch"), m, "--no-plots", "--child-args", "tracker2=--exit-after-step 50"},
+                   (dir / "fail.log").string());
+    REQUIRE(launch.wait(60) == 1);
+    INFO(launch.log());
+    REQUIRE_THAT(launch.log(), Contains("tracker2 failed (exit 3): stopping the mission"));
+    REQUIRE_THAT(launch.log(), Contains("tracker2 | warning: exiting abruptly after step 50"));
+  }
+  {
+    const auto d2 = dir / "ctrl-c";
+    fs::create_directories(d2);
+    const std::string m = mission(d2, 206, 5000, "  time: realtime\n  time_scale: 20\n");
+    Process launch({bin("uavrelay-launch"), m, "--no-plots"}, (d2 / "launch.log").string());
+    REQUIRE(eventually([&] { return launch.log().find("participants ready") != std::string::npos; }, 60));
+    std::this_thread::sleep_for(std::chrono::milliseconds(500));
+    launch.signal(SIGINT);
+    REQUIRE(launch.wait(30) == 130);
+    INFO(launch.log());
+    REQUIRE_THAT(launch.log(), Contains("interrupted: stopping every process"));
+    REQUIRE_THAT(launch.log(), Contains("stopped by signal"));
+  }
+  // Every child is gone: nothing on these test domains is left running.
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  for (const char* domain : {"[-]-domain 205", "[-]-domain 206"}) {  // [-]: the pattern does not match pgrep's shell
+    const std::string cmd = std::string("pgrep -f -- '") + domain + "' > /dev/null";
+    REQUIRE(std::system(cmd.c_str()) != 0);
+  }
+}

@@ -22,12 +22,15 @@ int main(int argc, char** argv) {
   double time_scale = 0.0;
   bool realtime = false;
   double startup_s = 60.0;
+  double max_rate = 0.0;
   app.add_option("--config", mission_file, "mission YAML")->capture_default_str()->check(CLI::ExistingFile);
   app.add_option("--domain", domain, "DDS domain id (overrides the mission)")->check(CLI::Range(0, 230));
   app.add_flag("--realtime", realtime, "tick on the wall clock instead of lockstep");
   app.add_option("--time-scale", time_scale, "real time: simulated seconds per wall second (implies --realtime)")
       ->check(tools::kPositive);
   app.add_option("--startup-timeout-s", startup_s, "how long to wait for every participant")->capture_default_str();
+  app.add_option("--max-steps-per-s", max_rate, "lockstep: never faster than this (0: as fast as possible)")
+      ->check(CLI::NonNegativeNumber);
   return tools::run_cli(app, argc, argv, [&] {
     Mission m = load_mission(mission_file, domain, argv[0]);
     if (time_scale > 0.0) {
@@ -110,6 +113,13 @@ int main(int argc, char** argv) {
             break;
           }
           loop.wait(std::chrono::milliseconds(2));
+        }
+        if (max_rate > 0.0) {  // paced lockstep (demos, tests that act mid-run)
+          const double next = t_start + static_cast<double>(k + 1) / max_rate;
+          while (wall_s() < next && !stop_requested().load()) {
+            drain();
+            loop.wait(std::chrono::milliseconds(1));
+          }
         }
       } else {
         const double next = t_start + static_cast<double>(k + 1) * period_s;

@@ -78,6 +78,7 @@ TickSource::TickSource(transport::Participant& p, StepReporter& reporter, transp
 std::optional<msg::ClockTick> TickSource::next(std::int64_t after_step, double silence_s) {
   double last_heard = wall_s();
   double last_ready = 0.0;
+  const double give_up = wall_s() + 120.0;  // never saw a tick: no clock is running
   while (!g_stop.load()) {
     std::vector<msg::ClockTick> fresh;
     reader_.take(fresh);
@@ -98,6 +99,10 @@ std::optional<msg::ClockTick> TickSource::next(std::int64_t after_step, double s
       last_ready = wall_s();
     }
     if (started_ && wall_s() - last_heard > silence_s) return std::nullopt;
+    if (!started_ && wall_s() > give_up) {
+      spdlog::error("no clock tick in 120 s: giving up");
+      return std::nullopt;
+    }
     loop_.wait(std::chrono::milliseconds(20));
   }
   return std::nullopt;

@@ -233,11 +233,11 @@ TEST_CASE("a killed tracker is predicted, the mission goes on, and it rejoins wh
 
 TEST_CASE("a restarted relay resumes from where its airframe is", "[services][faults]") {
   const auto dir = fresh_dir("relay-restart");
-  // Lockstep: when the relay dies the clock waits one lease for it; the new relay
-  // joins in that time or soon after, so the mission is still running.
-  Swarm s{mission(dir, 204, 4000), dir, {}, {}};
+  // Lockstep paced at 250 steps/s: the mission is still running when the new relay
+  // has joined, and lockstep means the recorder sees every state it publishes.
+  Swarm s{mission(dir, 204, 2500), dir, {}, {}};
   s.all_but_clock();
-  Process& clock = s.clock();
+  Process& clock = s.clock({"--max-steps-per-s", "250"});
   const fs::path trace = dir / "out" / "traces" / "1_100_hybrid_F4.csv";
   REQUIRE(eventually([&] { return count_lines(trace) > 300; }, 60));
   s.by_name["relay"]->signal(SIGKILL);
@@ -250,7 +250,7 @@ TEST_CASE("a restarted relay resumes from where its airframe is", "[services][fa
   INFO(log);
   REQUIRE_THAT(log, Contains("resuming from the airframe's last state"));
   const auto rows = rows_of(trace);
-  REQUIRE(rows.size() == 4000);
+  REQUIRE(rows.size() == 2500);
   // No jump back to the centroid. While the relay is down the recorder holds its last
   // state (rows that do not move); the first new state is where the airframe could
   // have flown from there at 40 m/s, not the centroid of the estimates; every other

@@ -119,3 +119,46 @@ TEST_CASE("shipped configs load and build trajectories", "[config]") {
   REQUIRE(paper.scenario.published.size() == 20);
   REQUIRE_THROWS_WITH(load_scenario(root + "/configs/none.yaml"), Contains("none.yaml:0:0: cannot open file"));
 }
+
+TEST_CASE("mission files: values, defaults and located errors", "[config][mission]") {
+  const auto where_mission = [](const std::string& yaml) { return error_of(parse_mission, yaml, "m.yaml"); };
+  const MissionConfig m = parse_mission(R"(
+mission:
+  scenario: "7"
+  range_km: 50
+  algorithm: bridge
+  horizon: 2
+  time: realtime
+  time_scale: 4
+  domain_id: 9
+  steps: 100
+scenario:
+  source: published
+)", "m.yaml");
+  REQUIRE(m.scenario_id == "7");
+  REQUIRE(m.range_m == 50000.0);
+  REQUIRE(m.algorithm == "bridge");
+  REQUIRE(m.horizon == 2);
+  REQUIRE(m.time == TimeMode::kRealTime);
+  REQUIRE(m.time_scale == 4.0);
+  REQUIRE(m.domain_id == 9);
+  REQUIRE(m.scenario.steps == 100);
+  const MissionConfig d = parse_mission("mission: {}\n", "d.yaml");
+  REQUIRE(d.scenario_id == "1");
+  REQUIRE(d.time == TimeMode::kLockstep);
+  REQUIRE(d.algorithm == "hybrid");
+  REQUIRE_THAT(where_mission("mission:\n  scenario: \"21\"\n"),
+               Contains("m.yaml:2:13: mission.scenario: no scenario '21' in the scenario set (have: 1, 2,"));
+  REQUIRE_THAT(where_mission("mission:\n  horizon: 9\n"), Contains("m.yaml:2:12: mission.horizon: must be <= 8"));
+  REQUIRE_THAT(where_mission("mission:\n  domain_id: 231\n"), Contains("m.yaml:2:14: mission.domain_id: must be <= 230"));
+  REQUIRE_THAT(where_mission("mission:\n  time: fast\n"), Contains("mission.time: must be lockstep or realtime"));
+  REQUIRE_THAT(where_mission("mission:\n  algorithm: warp\n"), Contains("mission.algorithm: unknown algorithm 'warp'"));
+  REQUIRE_THAT(where_mission("mission:\n  colour: red\n"), Contains("m.yaml:2:3: mission.colour: unknown key"));
+  const std::string root = UAVRELAY_SOURCE_DIR;
+  for (const char* f : {"paper", "eight-trackers", "sixteen-trackers"}) {
+    const auto mm = load_mission(root + "/configs/missions/" + f + ".yaml");
+    const auto names = scenario_names(mm.scenario);
+    REQUIRE(std::find(names.begin(), names.end(), mm.scenario_id) != names.end());
+    REQUIRE(build_trajectories(mm.scenario).size() == names.size());
+  }
+}

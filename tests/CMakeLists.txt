@@ -6,14 +6,18 @@ target_link_libraries(uavrelay_catch_main PUBLIC Catch2::Catch2)
 # uavrelay_test(NAME LIBS... SOURCES...): one Catch2 executable per library folder;
 # every TEST_CASE becomes its own ctest entry.
 function(uavrelay_test name)
-  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS" ${ARGN})
+  cmake_parse_arguments(ARG "" "ENV" "SOURCES;DEPS" ${ARGN})
   add_executable(test_${name} ${ARG_SOURCES} $<TARGET_OBJECTS:uavrelay_catch_main>)
   target_link_libraries(test_${name} PRIVATE Catch2::Catch2 ${ARG_DEPS})
   target_include_directories(test_${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
   uavrelay_set_warnings(test_${name})
   target_compile_definitions(test_${name} PRIVATE
     UAVRELAY_SOURCE_DIR="${PROJECT_SOURCE_DIR}" UAVRELAY_BINARY_DIR="${PROJECT_BINARY_DIR}")
-  catch_discover_tests(test_${name} TEST_PREFIX "${name}: " PROPERTIES TIMEOUT 300)
+  if(ARG_ENV)
+    catch_discover_tests(test_${name} TEST_PREFIX "${name}: " PROPERTIES TIMEOUT 300 ENVIRONMENT "${ARG_ENV}")
+  else()
+    catch_discover_tests(test_${name} TEST_PREFIX "${name}: " PROPERTIES TIMEOUT 300)
+  endif()
 endfunction()
 
 uavrelay_test(core SOURCES core/test_rng.cpp DEPS uavrelay::core)
@@ -31,6 +35,9 @@ uavrelay_test(tools SOURCES tools/test_cli.cpp tools/test_experiment.cpp DEPS ua
 add_dependencies(test_tools uavrelay-bounds uavrelay-estimator uavrelay-experiment)
 uavrelay_test(planning SOURCES planning/test_planner.cpp DEPS uavrelay::planning)
 
+# Fast DDS 2.9.1's RTPSReader destructor frees with a sized delete of the wrong size
+# (inside libfastrtps, not our code); ASan would abort every DDS process at exit.
 uavrelay_test(services SOURCES services/test_services.cpp
-  DEPS uavrelay::config uavrelay::sim uavrelay::transport uavrelay::msgs)
+  DEPS uavrelay::config uavrelay::sim uavrelay::transport uavrelay::msgs
+  ENV "ASAN_OPTIONS=new_delete_type_mismatch=0")
 add_dependencies(test_services uavrelay-launch uavrelay-tracker uavrelay-relay uavrelay-clock uavrelay-recorder)

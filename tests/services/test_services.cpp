@@ -197,10 +197,11 @@ TEST_CASE("malformed telemetry is rejected, counted and never fused", "[services
 
 TEST_CASE("a killed tracker is predicted, the mission goes on, and it rejoins when restarted", "[services][faults]") {
   const auto dir = fresh_dir("tracker-kill");
-  // Real time at 100x (50 steps/s) so there is time to kill and restart mid-run.
-  Swarm s{mission(dir, 203, 600, "  time: realtime\n  time_scale: 100\n"), dir, {}, {}};
+  // Lockstep paced at 100 steps/s, so there is time to kill and restart mid-run and
+  // every row is complete whatever the machine's speed.
+  Swarm s{mission(dir, 203, 600), dir, {}, {}};
   s.all_but_clock();
-  Process& clock = s.clock();
+  Process& clock = s.clock({"--max-steps-per-s", "100"});
   const fs::path trace = dir / "out" / "traces" / "1_100_hybrid_F4.csv";
   REQUIRE(eventually([&] { return count_lines(trace) > 100; }, 60));
   s.by_name["tracker2"]->signal(SIGKILL);
@@ -217,13 +218,9 @@ TEST_CASE("a killed tracker is predicted, the mission goes on, and it rejoins wh
   REQUIRE_THAT(relay_log, Contains("tracker 2 is back"));
   const auto rows = rows_of(trace);
   REQUIRE(rows.size() == 600);
-  // Tracker 2's estimate (columns est2_x_m, est2_y_m), once it exists (real time: the
-  // first samples may miss the first steps), stays defined through the outage and
-  // follows the truth again at the end.
-  std::size_t first = 0;
-  while (first < rows.size() && !std::isfinite(std::stod(rows[first][12]))) ++first;
-  REQUIRE(first < 50);
-  for (std::size_t k = first; k < rows.size(); ++k) {
+  // Tracker 2's estimate (columns est2_x_m, est2_y_m) stays defined through the
+  // outage and follows the truth again at the end.
+  for (std::size_t k = 0; k < rows.size(); ++k) {
     REQUIRE(std::isfinite(std::stod(rows[k][12])));
     REQUIRE(std::isfinite(std::stod(rows[k][13])));
   }

@@ -102,12 +102,14 @@ int main(int argc, char** argv) {
             if (it == last_done.end() || it->second < k) all = false;
           }
           if (all || stop_requested().load()) break;
-          if (wall_s() - waiting_since > m.config.lease_s) {
+          // The relay waits up to one lease for a dead tracker, the recorder up to two
+          // for the relay: give the chain three before declaring anyone lost.
+          if (wall_s() - waiting_since > 3.0 * m.config.lease_s) {
             for (const auto& e : expected) {
               const auto it = last_done.find(e);
               if (!lost.count(e) && (it == last_done.end() || it->second < k)) {
                 lost.insert(e);
-                spdlog::warn("{} silent for {:.1f} s at step {}: going on without it", e, m.config.lease_s, k);
+                spdlog::warn("{} silent for {:.1f} s at step {}: going on without it", e, 3.0 * m.config.lease_s, k);
               }
             }
             break;

@@ -61,7 +61,9 @@ int main(int argc, char** argv) {
     std::optional<msg::RelayState> last_state;
     const bool lockstep = m.config.time == config::TimeMode::kLockstep;
     const double period_s = m.trajectory.step_s / m.config.time_scale;
-    const double wait_s = lockstep ? m.config.lease_s : std::min(m.config.lease_s, 0.5 * period_s);
+    // Lockstep: the relay may itself wait one lease for a dead tracker before it
+    // publishes, so the recorder waits two.
+    const double wait_s = lockstep ? 2.0 * m.config.lease_s : std::min(m.config.lease_s, 0.5 * period_s);
     spdlog::info("domain {}, writing {}", m.config.domain_id, trace_path.string());
     std::int64_t step = -1;
     long fallbacks = 0;

@@ -1,12 +1,25 @@
 <?xml version="1.0" encoding="UTF-8" ?>
 <!-- uavrelay QoS profiles (Fast DDS 2.9). Topic and profile names: libs/transport/include/uavrelay/transport/topics.hpp.
      Choices per topic: docs/architecture.md, "Topics and QoS". Reliable writers send heartbeats every 50 ms
-     (the default 3 s is longer than a step); data sharing is off so the SHM/UDP transports carry everything. -->
+     (the default 3 s is longer than a step); data sharing is off so the UDP transport carries everything. -->
 <dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
   <profiles>
+    <!-- UDPv4 only. Fast DDS's shared-memory transport can stop delivering to a process that
+         restarts after being killed (eProsima/Fast-DDS#2811, #5053; fix in PR #4728, not in 2.9.1):
+         surviving dead processes matters more here than the last microseconds of latency. -->
+    <transport_descriptors>
+      <transport_descriptor>
+        <transport_id>uavrelay_udp</transport_id>
+        <type>UDPv4</type>
+      </transport_descriptor>
+    </transport_descriptors>
     <!-- Participant lease 3 s, announcements every 1 s: a dead process is unmatched within ~3 s. -->
     <participant profile_name="uavrelay_participant">
       <rtps>
+        <userTransports>
+          <transport_id>uavrelay_udp</transport_id>
+        </userTransports>
+        <useBuiltinTransports>false</useBuiltinTransports>
         <builtin>
           <discovery_config>
             <leaseDuration><sec>3</sec><nanosec>0</nanosec></leaseDuration>

@@ -86,8 +86,17 @@ std::optional<msg::ClockTick> TickSource::next(std::int64_t after_step, double s
     for (auto& t : fresh) pending_.push_back(t);
     std::sort(pending_.begin(), pending_.end(), [](const auto& a, const auto& b) { return a.step() < b.step(); });
     while (!pending_.empty() && pending_.front().step() <= after_step) pending_.erase(pending_.begin());
-    // A participant that (re)joins a running mission starts at the newest tick.
-    if (!started_ && pending_.size() > 1) pending_.erase(pending_.begin(), pending_.end() - 1);
+    // A participant that (re)joins a running mission starts at the newest tick: the
+    // clock's TRANSIENT_LOCAL history arrives over a few milliseconds, so collect for
+    // 100 ms after the first one before choosing (stale ticks are never replayed).
+    if (!started_ && !pending_.empty()) {
+      if (first_seen_ < 0.0) first_seen_ = wall_s();
+      if (wall_s() - first_seen_ < 0.1) {
+        loop_.wait(std::chrono::milliseconds(10));
+        continue;
+      }
+      pending_.erase(pending_.begin(), pending_.end() - 1);
+    }
     if (!pending_.empty()) {
       started_ = true;
       msg::ClockTick t = pending_.front();

@@ -76,6 +76,7 @@ class TickSource {
   transport::WaitLoop& loop_;
   std::vector<msg::ClockTick> pending_;
   bool started_ = false;
+  double first_seen_ = -1.0;  ///< wall time the first tick arrived (before starting)
 };
 
 // Conversions (exact: doubles are carried unchanged).

@@ -85,12 +85,15 @@ int main(int argc, char** argv) {
     // resumes from where the airframe is instead of starting over at the centroid.
     const fs::path airframe = fs::path(m.config.out_dir) / "relay_airframe.state";
     fs::create_directories(m.config.out_dir);
+    int resumed_logs = 0;
     if (std::ifstream in(airframe); in) {
       std::int64_t saved_step = -1;
       double x = 0, y = 0, heading = 0, speed = 0;
       if (in >> saved_step >> x >> y >> heading >> speed) {
         node.resume({mobility::Vec2(x, y), heading, speed});
-        spdlog::warn("resuming from the airframe's last state (step {})", saved_step);
+        resumed_logs = 3;
+        spdlog::warn("resuming from the airframe's last state (step {}: x {:.3f} m, y {:.3f} m, heading {:.4f} rad)",
+                     saved_step, x, y, heading);
       }
     }
     const auto save_airframe = [&](std::int64_t next_step, const mobility::RelayState& s) {
@@ -242,6 +245,10 @@ int main(int argc, char** argv) {
       }
       plan_writer.write(plan);
       save_airframe(step + 1, rstep.next);
+      if (resumed_logs > 0) {  // after a restart, say where the first steps were flown from
+        --resumed_logs;
+        spdlog::info("step {}: at x {:.3f} m, y {:.3f} m", step, rstep.state.position_m.x(), rstep.state.position_m.y());
+      }
       reporter.done(step);
       if (tick->last()) break;
     }

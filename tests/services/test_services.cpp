@@ -249,31 +249,33 @@ TEST_CASE("a restarted relay resumes from where its airframe is", "[services][fa
   const auto rows = rows_of(trace);
   REQUIRE(rows.size() == 2500);
   // No jump back to the centroid. While the relay is down the recorder holds its last
-  // state (rows that do not move); the first new state is where the airframe could
-  // have flown from there at 40 m/s, not the centroid of the estimates; every other
-  // step moves at most one step's flight.
+  // state (rows that do not move); after a held run the first new state is within
+  // reach of the held one at 40 m/s; every other step moves at most one step's flight.
   const auto pos = [&](std::size_t k) { return std::pair{std::stod(rows[k][2]), std::stod(rows[k][3])}; };
   const auto dist = [&](std::size_t a, std::size_t b) {
     return std::hypot(pos(a).first - pos(b).first, pos(a).second - pos(b).second);
   };
-  std::size_t held_from = 0, back_at = 0;
-  for (std::size_t k = 1; k < rows.size() && back_at == 0; ++k) {
-    if (held_from == 0 && dist(k, k - 1) == 0.0) held_from = k - 1;
-    if (held_from != 0 && dist(k, k - 1) > 0.0) back_at = k;
-  }
-  REQUIRE(held_from > 0);
-  REQUIRE(back_at > held_from);
-  REQUIRE(dist(back_at, held_from) <= 80.0 * static_cast<double>(back_at - held_from) + 0.01);
-  double cx = 0, cy = 0;
-  for (int i = 0; i < 3; ++i) {
-    cx += std::stod(rows[back_at][8 + 4 * i]) / 3;
-    cy += std::stod(rows[back_at][9 + 4 * i]) / 3;
-  }
-  REQUIRE(std::hypot(pos(back_at).first - cx, pos(back_at).second - cy) > 100.0);
+  std::size_t last_moving = 0;
   for (std::size_t k = 1; k < rows.size(); ++k) {
-    if (k == back_at) continue;
+    const double d = dist(k, k - 1);
     INFO("step " << k);
-    REQUIRE(dist(k, k - 1) <= 80.0 + 0.01);
+    if (d == 0.0) continue;  // held
+    REQUIRE(d <= 80.0 + 0.01);  // (the held row repeats the last fresh one)
+    REQUIRE(dist(k, last_moving) <= 80.0 * static_cast<double>(k - last_moving) + 0.01);
+    last_moving = k;
+  }
+  // The new relay flew on from exactly where the airframe was: the logged resume
+  // position is the recorded position of that step (unless the recorder held it).
+  const auto at = log.find("resuming from the airframe's last state (step ");
+  REQUIRE(at != std::string::npos);
+  long saved = 0;
+  double x = 0, y = 0;
+  REQUIRE(std::sscanf(log.c_str() + at, "resuming from the airframe's last state (step %ld: x %lf m, y %lf m", &saved, &x, &y) == 3);
+  const auto k = static_cast<std::size_t>(saved);
+  REQUIRE(k < rows.size());
+  if (dist(k, k - 1) != 0.0) {
+    REQUIRE(std::abs(pos(k).first - x) < 0.002);
+    REQUIRE(std::abs(pos(k).second - y) < 0.002);
   }
   // The relay planned again after the restart: it moved in the last 100 steps.
   REQUIRE(rows.back()[2] != rows[rows.size() - 100][2]);

@@ -312,3 +312,60 @@ TEST_CASE("the launcher stops everyone when a child fails, and on Ctrl-C", "[ser
     REQUIRE(std::system(cmd.c_str()) != 0);
   }
 }
+
+namespace {
+// Two network namespaces joined by a veth pair (10.77.x.1 <-> 10.77.x.2), each with
+// loopback up and a multicast route for DDS discovery; removed on destruction.
+struct NamespacePair {
+  std::string a, b;
+  bool ok = false;
+  explicit NamespacePair(int tag) {
+    a = "uvr" + std::to_string(tag) + "a";
+    b = "uvr" + std::to_string(tag) + "b";
+    const std::string net = "10.77." + std::to_string(tag % 250);
+    const std::string va = "va" + std::to_string(tag), vb = "vb" + std::to_string(tag);
+    const std::vector<std::string> cmds{
+        "ip netns add " + a, "ip netns add " + b, "ip link add " + va + " type veth peer name " + vb,
+        "ip link set " + va + " netns " + a, "ip link set " + vb + " netns " + b,
+        "ip -n " + a + " addr add " + net + ".1/24 dev " + va, "ip -n " + b + " addr add " + net + ".2/24 dev " + vb,
+        "ip -n " + a + " link set lo up", "ip -n " + b + " link set lo up", "ip -n " + a + " link set " + va + " up",
+        "ip -n " + b + " link set " + vb + " up", "ip -n " + a + " route add 224.0.0.0/4 dev " + va,
+        "ip -n " + b + " route add 224.0.0.0/4 dev " + vb};
+    ok = true;
+    for (const auto& c : cmds) ok = ok && std::system((c + " 2>/dev/null").c_str()) == 0;
+  }
+  ~NamespacePair() {
+    (void)std::system(("ip netns del " + a + " 2>/dev/null").c_str());  // deletes the veth pair too
+    (void)std::system(("ip netns del " + b + " 2>/dev/null").c_str());
+  }
+};
+}  // namespace
+
+TEST_CASE("two hosts: trackers and relay in separate network namespaces, same trace", "[services][multihost]") {
+  if (geteuid() != 0 || std::system("command -v ip > /dev/null") != 0) {
+    WARN("needs root and iproute2 to create network namespaces: not run");
+    return;
+  }
+  const auto dir = fresh_dir("multihost");
+  const std::string m = mission(dir, 207, 300);
+  const NamespacePair ns(static_cast<int>(getpid() % 200) + 10);
+  REQUIRE(ns.ok);
+  // "Host" a flies the trackers; "host" b runs the relay, the recorder and the clock.
+  // Nothing is shared but the veth link: discovery by UDP multicast, data by UDP.
+  std::vector<std::unique_ptr<Process>> procs;
+  const auto in = [&](const std::string& netns, std::vector<std::string> argv, const std::string& log) {
+    argv.insert(argv.begin(), {"/sbin/ip", "netns", "exec", netns});
+    procs.push_back(std::make_unique<Process>(argv, (dir / log).string()));
+    return procs.back().get();
+  };
+  for (int id = 1; id <= 3; ++id) {
+    in(ns.a, {bin("uavrelay-tracker"), "--id", std::to_string(id), "--config", m}, "tracker" + std::to_string(id) + ".log");
+  }
+  in(ns.b, {bin("uavrelay-relay"), "--config", m}, "relay.log");
+  Process* recorder = in(ns.b, {bin("uavrelay-recorder"), "--config", m}, "recorder.log");
+  Process* clock = in(ns.b, {bin("uavrelay-clock"), "--config", m, "--startup-timeout-s", "30"}, "clock.log");
+  REQUIRE(clock->wait(90) == 0);
+  REQUIRE(recorder->wait(30) == 0);
+  INFO(clock->log());
+  REQUIRE(slurp(dir / "out" / "traces" / "1_100_hybrid_F4.csv") == in_process_trace(m));
+}

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "process.hpp"
+#include "temp_file.hpp"
 #include "uavrelay/config/scenario_config.hpp"
 #include "uavrelay/sim/report.hpp"
 #include "uavrelay/sim/run.hpp"
@@ -44,12 +45,7 @@ std::string mission(const fs::path& dir, int domain, int steps, const std::strin
   return path;
 }
 
-std::string slurp(const fs::path& p) {
-  std::ifstream f(p);
-  std::ostringstream s;
-  s << f.rdbuf();
-  return s.str();
-}
+using uavrelay::test::slurp;
 
 // The in-process engine's trace for the same mission: what the services must reproduce.
 std::string in_process_trace(const std::string& mission_file) {

@@ -1,7 +1,8 @@
 #pragma once
-// Test helper: writes `text` to a file under the system temp directory.
+// Test helpers: write `text` to a file under the system temp directory; read a file.
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 #include <string>
 
 namespace uavrelay::test {
@@ -12,6 +13,14 @@ inline std::string temp_file(const std::string& folder, const std::string& name,
   const auto path = (dir / name).string();
   std::ofstream(path) << text;
   return path;
+}
+
+/// The whole content of a text file ("" when it cannot be read).
+inline std::string slurp(const std::filesystem::path& path) {
+  std::ifstream f(path);
+  std::ostringstream s;
+  s << f.rdbuf();
+  return s.str();
 }
 
 }  // namespace uavrelay::test

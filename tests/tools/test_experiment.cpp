@@ -56,12 +56,7 @@ std::vector<std::map<std::string, std::string>> read_csv(const fs::path& p) {
   }
   return rows;
 }
-std::string slurp(const fs::path& p) {
-  std::ifstream f(p);
-  std::ostringstream s;
-  s << f.rdbuf();
-  return s.str();
-}
+using uavrelay::test::slurp;
 }  // namespace
 
 TEST_CASE("experiment: summary, traces and table agree with a recomputation", "[tools][experiment]") {

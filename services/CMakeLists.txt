@@ -7,7 +7,9 @@ foreach(f ${UAVRELAY_DDS_PROFILES})
 endforeach()
 
 uavrelay_library(service_common SOURCES common/service.cpp
-  PUBLIC_DEPS uavrelay::transport uavrelay::msgs uavrelay::config uavrelay::sim spdlog::spdlog)
+  PUBLIC_DEPS uavrelay::transport uavrelay::msgs uavrelay::config uavrelay::sim spdlog::spdlog CLI11::CLI11)
+# Tests use the same message conversions: #include "common/service.hpp".
+target_include_directories(uavrelay_service_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 
 foreach(svc tracker relay clock recorder)
   uavrelay_executable(uavrelay-${svc} SOURCES ${svc}/main.cpp

@@ -38,6 +38,6 @@ uavrelay_test(planning SOURCES planning/test_planner.cpp DEPS uavrelay::planning
 # Fast DDS 2.9.1's RTPSReader destructor frees with a sized delete of the wrong size
 # (inside libfastrtps, not our code); ASan would abort every DDS process at exit.
 uavrelay_test(services SOURCES services/test_services.cpp
-  DEPS uavrelay::config uavrelay::sim uavrelay::transport uavrelay::msgs
+  DEPS uavrelay::config uavrelay::sim uavrelay::transport uavrelay::msgs uavrelay::service_common
   ENV "ASAN_OPTIONS=new_delete_type_mismatch=0")
 add_dependencies(test_services uavrelay-launch uavrelay-tracker uavrelay-relay uavrelay-clock uavrelay-recorder)

@@ -17,14 +17,12 @@ using namespace uavrelay::services;
 
 int main(int argc, char** argv) {
   CLI::App app{"Lockstep / real-time clock of a simulated mission (rt/sim/clock).", "uavrelay-clock"};
-  std::string mission_file = "configs/missions/paper.yaml";
-  int domain = -1;
+  MissionOptions mission;
   double time_scale = 0.0;
   bool realtime = false;
   double startup_s = 60.0;
   double max_rate = 0.0;
-  app.add_option("--config", mission_file, "mission YAML")->capture_default_str()->check(CLI::ExistingFile);
-  app.add_option("--domain", domain, "DDS domain id (overrides the mission)")->check(CLI::Range(0, 230));
+  add_mission_options(app, mission);
   app.add_flag("--realtime", realtime, "tick on the wall clock instead of lockstep");
   app.add_option("--time-scale", time_scale, "real time: simulated seconds per wall second (implies --realtime)")
       ->check(tools::kPositive);
@@ -32,7 +30,7 @@ int main(int argc, char** argv) {
   app.add_option("--max-steps-per-s", max_rate, "lockstep: never faster than this (0: as fast as possible)")
       ->check(CLI::NonNegativeNumber);
   return tools::run_cli(app, argc, argv, [&] {
-    Mission m = load_mission(mission_file, domain, argv[0]);
+    Mission m = load_mission(mission.file, mission.domain, argv[0]);
     if (time_scale > 0.0) {
       m.config.time_scale = time_scale;
       realtime = true;

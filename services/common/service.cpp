@@ -34,6 +34,11 @@ double wall_s() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
 
+void add_mission_options(CLI::App& app, MissionOptions& o) {
+  app.add_option("--config", o.file, "mission YAML")->capture_default_str()->check(CLI::ExistingFile);
+  app.add_option("--domain", o.domain, "DDS domain id (overrides the mission)")->check(CLI::Range(0, 230));
+}
+
 Mission load_mission(const std::string& file, int domain_override, const std::string& argv0) {
   Mission m;
   m.config = config::load_mission(file);

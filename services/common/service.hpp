@@ -2,6 +2,7 @@
 // What every uavrelay service shares: the mission (config + the scenario's
 // trajectory and seed), the participant, signal-driven shutdown, logging, and the
 // conversions between library types and IDL messages.
+#include <CLI/CLI.hpp>
 #include <spdlog/spdlog.h>
 
 #include <atomic>
@@ -33,6 +34,13 @@ struct Mission {
   std::uint64_t run_seed = 0;       ///< sim::scenario_seed(config.seed, place of the scenario)
   std::string qos_file;             ///< resolved
 };
+
+/// The command-line options every service shares: --config MISSION.yaml, --domain N.
+struct MissionOptions {
+  std::string file = "configs/missions/paper.yaml";
+  int domain = -1;  ///< >= 0 overrides the mission's domain id
+};
+void add_mission_options(CLI::App& app, MissionOptions& options);
 
 /// Loads the mission file; `domain_override` >= 0 replaces its domain id.
 /// Throws config::ConfigError (exit 2) on a bad file or an unknown scenario id.

@@ -21,14 +21,12 @@ namespace fs = std::filesystem;
 
 int main(int argc, char** argv) {
   CLI::App app{"Records a mission: summary.csv and a trace CSV, as uavrelay-experiment writes them.", "uavrelay-recorder"};
-  std::string mission_file = "configs/missions/paper.yaml";
+  MissionOptions mission;
   std::string out_dir;
-  int domain = -1;
-  app.add_option("--config", mission_file, "mission YAML")->capture_default_str()->check(CLI::ExistingFile);
+  add_mission_options(app, mission);
   app.add_option("--out", out_dir, "output directory (default: the mission's out)");
-  app.add_option("--domain", domain, "DDS domain id (overrides the mission)")->check(CLI::Range(0, 230));
   return tools::run_cli(app, argc, argv, [&] {
-    Mission m = load_mission(mission_file, domain, argv[0]);
+    Mission m = load_mission(mission.file, mission.domain, argv[0]);
     if (!out_dir.empty()) m.config.out_dir = out_dir;
     setup_logging("recorder");
     install_signal_handlers();

@@ -49,14 +49,12 @@ std::string describe(const estimation::TelemetrySample& s, estimation::SampleVer
 
 int main(int argc, char** argv) {
   CLI::App app{"The relay UAV of a mission: filter bank + planner; rt/relay/{state,plan,estimates}.", "uavrelay-relay"};
-  std::string mission_file = "configs/missions/paper.yaml";
-  int domain = -1;
+  MissionOptions mission;
   std::string out_dir;
-  app.add_option("--config", mission_file, "mission YAML")->capture_default_str()->check(CLI::ExistingFile);
+  add_mission_options(app, mission);
   app.add_option("--out", out_dir, "where relay_samples.csv goes (default: the mission's out)");
-  app.add_option("--domain", domain, "DDS domain id (overrides the mission)")->check(CLI::Range(0, 230));
   return tools::run_cli(app, argc, argv, [&] {
-    Mission m = load_mission(mission_file, domain, argv[0]);
+    Mission m = load_mission(mission.file, mission.domain, argv[0]);
     if (!out_dir.empty()) m.config.out_dir = out_dir;
     setup_logging("relay");
     install_signal_handlers();
@@ -193,13 +191,13 @@ int main(int argc, char** argv) {
       std::uint32_t count = 0;
       for (std::size_t j = 0; j < rstep.ids.size(); ++j) {
         const auto id = rstep.ids[j];
-        const auto e = node.bank().estimate_at(id, t);
+        const estimation::Estimate* e = &rstep.estimates[j];
         msg::TrackerEstimate est;
         transport::to_stamp(t, est.stamp());
         est.t_s(t);
         est.step(step);
         est.uav_id(id);
-        est.position_m({rstep.estimates_m[j].x(), rstep.estimates_m[j].y(), e->position_m().z()});
+        est.position_m({e->position_m().x(), e->position_m().y(), e->position_m().z()});
         est.velocity_mps({e->velocity_mps().x(), e->velocity_mps().y(), e->velocity_mps().z()});
         std::array<double, 36> cov{};
         for (int r = 0; r < 6; ++r)

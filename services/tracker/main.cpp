@@ -11,16 +11,14 @@ using namespace uavrelay::services;
 
 int main(int argc, char** argv) {
   CLI::App app{"One tracker UAV of a mission: telemetry on rt/tracker<id>/telemetry each step.", "uavrelay-tracker"};
-  std::string mission_file = "configs/missions/paper.yaml";
+  MissionOptions mission;
   std::uint32_t id = 1;
-  int domain = -1;
   std::int64_t die_at = -1;
   app.add_option("--id", id, "tracker id (as in the scenario)")->required();
-  app.add_option("--config", mission_file, "mission YAML")->capture_default_str()->check(CLI::ExistingFile);
-  app.add_option("--domain", domain, "DDS domain id (overrides the mission)")->check(CLI::Range(0, 230));
+  add_mission_options(app, mission);
   app.add_option("--exit-after-step", die_at, "testing: stop abruptly (exit 3) after this step")->group("");
   return tools::run_cli(app, argc, argv, [&] {
-    const Mission m = load_mission(mission_file, domain, argv[0]);
+    const Mission m = load_mission(mission.file, mission.domain, argv[0]);
     const auto it = std::find(m.trajectory.ids.begin(), m.trajectory.ids.end(), id);
     if (it == m.trajectory.ids.end()) throw CLI::ValidationError("--id", "no tracker " + std::to_string(id) + " in the scenario");
     const std::string name = transport::tracker_namespace(id);

@@ -7,6 +7,7 @@
 #include <map>
 #include <sstream>
 
+#include "common/service.hpp"
 #include "process.hpp"
 #include "temp_file.hpp"
 #include "uavrelay/config/scenario_config.hpp"
@@ -146,14 +147,8 @@ TEST_CASE("malformed telemetry is rejected, counted and never fused", "[services
   const auto traj = config::build_trajectories(cfg.scenario).front();
   sim::TrackerNode twin(2, cfg.scenario.sensors, sim::scenario_seed(cfg.seed, 0));
   const auto first = twin.sense(traj.states[0][1], 0.0);
-  const auto publish = [&](estimation::TelemetrySample s, std::int64_t step) {
-    uavrelay_msgs::msg::TrackerTelemetry msg;
-    msg.t_s(s.stamp_s);
-    msg.step(step);
-    msg.uav_id(s.id);
-    msg.position_m({s.position_m.x(), s.position_m.y(), s.position_m.z()});
-    msg.velocity_mps({s.velocity_mps.x(), s.velocity_mps.y(), s.velocity_mps.z()});
-    msg.accel_mps2({s.accel_mps2.x(), s.accel_mps2.y(), s.accel_mps2.z()});
+  const auto publish = [&](const estimation::TelemetrySample& s, std::int64_t step) {
+    auto msg = services::to_message(s, step);  // what a tracker process sends
     REQUIRE(w.write(msg));
   };
   auto bad = first;

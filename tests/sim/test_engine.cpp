@@ -73,7 +73,6 @@ TEST_CASE("step scores equal an independent recomputation and never exceed the b
   const auto truth = short_scenario(12, 600);
   for (Algorithm a : {Algorithm::kSingleHop, Algorithm::kMidpoint, Algorithm::kBridge}) {
     const auto run = run_online(truth, settings_for(a, 1, 2000.0));
-    long changes = 0;
     for (std::size_t k = 0; k < run.rows.size(); ++k) {
       const auto& row = run.rows[k];
       REQUIRE(row.truth_m == truth.positions_at(k));  // scored on truth
@@ -86,14 +85,12 @@ TEST_CASE("step scores equal an independent recomputation and never exceed the b
       REQUIRE((!row.score.graph_connected || row.score.graph_feasible));
       REQUIRE((!row.score.star_connected || row.score.star_feasible));
       REQUIRE(row.score.graph_feasible == (row.score.graph_connected || network::multi_hop_feasible(row.truth_m, 2000.0)));
-      if (k > 0) changes += row.score.graph_connected != run.rows[k - 1].score.graph_connected;
     }
     const auto s = summarize(run);
     REQUIRE(s.steps == 600);
     REQUIRE(s.graph_connected_steps <= s.graph_feasible_steps);
     REQUIRE(s.graph_feasible_steps > 0);
     REQUIRE(s.graph_feasible_steps < 600);  // the run reaches the end of the feasible window
-    (void)changes;
   }
 }
 
@@ -241,4 +238,29 @@ TEST_CASE("paper preset: averaged estimates, scoring on them, F-step blocks", "[
   rs.algorithm = Algorithm::kCenterOfMass;
   const auto com = run_paper(truth, many, rs);
   for (const auto& row : com.rows) REQUIRE(row.relay.position_m == planning::center_of_mass(row.estimate_m));
+}
+
+TEST_CASE("summaries count flags and take the median and maximum of the relay step times", "[sim][summary]") {
+  RunResult run;
+  for (int k = 0; k < 4; ++k) {
+    TraceRow r;
+    r.step = k;
+    r.score.graph_connected = k < 3;
+    r.score.graph_feasible = true;
+    r.score.star_connected = k == 0;
+    run.rows.push_back(r);
+  }
+  run.plan_ms = {1.0, 4.0, 2.0, 3.0};
+  auto s = summarize(run);
+  REQUIRE(s.steps == 4);
+  REQUIRE(s.graph_connected_steps == 3);
+  REQUIRE(s.graph_feasible_steps == 4);
+  REQUIRE(s.star_connected_steps == 1);
+  REQUIRE(s.star_feasible_steps == 0);
+  REQUIRE(s.plan_ms_median == 2.5);
+  REQUIRE(s.plan_ms_max == 4.0);
+  run.plan_ms = {5.0, 1.0, 9.0};
+  s = summarize(run);
+  REQUIRE(s.plan_ms_median == 5.0);
+  REQUIRE(s.plan_ms_max == 9.0);
 }

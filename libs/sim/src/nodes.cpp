@@ -42,6 +42,13 @@ planning::PlanResult plan_for(Algorithm algorithm, planning::Objective* objectiv
   return planning::plan(start, *objective, prediction, settings);
 }
 
+std::vector<Vec2> RelayStep::positions_m() const {
+  std::vector<Vec2> out;
+  out.reserve(estimates.size());
+  for (const auto& e : estimates) out.emplace_back(e.position_m().head<2>());
+  return out;
+}
+
 RelayNode::RelayNode(RelaySettings settings, std::vector<mobility::UavId> roster)
     : settings_(std::move(settings)),
       bank_([&] {
@@ -49,7 +56,6 @@ RelayNode::RelayNode(RelaySettings settings, std::vector<mobility::UavId> roster
         f.roster = std::set<mobility::UavId>(roster.begin(), roster.end());
         return f;
       }()),
-      roster_(std::move(roster)),
       objective_(make_objective(settings_.algorithm)) {
   if (settings_.horizon_steps < 1) throw std::invalid_argument("RelayNode: horizon_steps must be >= 1");
   if (!(settings_.step_s > 0.0)) throw std::invalid_argument("RelayNode: step_s must be > 0");
@@ -62,27 +68,26 @@ estimation::SampleVerdict RelayNode::ingest(const estimation::TelemetrySample& s
 
 RelayStep RelayNode::step(double t_s) {
   RelayStep out;
-  std::vector<estimation::Estimate> now;
   for (mobility::UavId id : bank_.ids()) {
     const auto last = bank_.last_stamp_s(id);
     if (!last || *last > t_s) continue;  // only what was measured by now
     if (auto e = bank_.estimate_at(id, t_s)) {
       out.ids.push_back(id);
-      out.estimates_m.emplace_back(e->position_m().head<2>());
-      now.push_back(*e);
+      out.estimates.push_back(*e);
     }
   }
-  const bool have = !out.estimates_m.empty();
+  const bool have = !out.estimates.empty();
+  const std::vector<Vec2> positions = out.positions_m();
   if (!state_) {
     if (!have) {  // nothing known yet: wait at the origin
       out.state = mobility::RelayState{Vec2::Zero(), settings_.start_heading_rad, 0.0};
       out.next = out.state;
       return out;
     }
-    state_ = mobility::RelayState{planning::center_of_mass(out.estimates_m), settings_.start_heading_rad, 0.0};
+    state_ = mobility::RelayState{planning::center_of_mass(positions), settings_.start_heading_rad, 0.0};
   }
   if (settings_.algorithm == Algorithm::kCenterOfMass && have) {
-    state_->position_m = planning::center_of_mass(out.estimates_m);  // the paper's baseline
+    state_->position_m = planning::center_of_mass(positions);  // the paper's baseline
   }
   out.state = *state_;
   if (!have) {  // lost every tracker: hold course at the slowest speed
@@ -94,17 +99,20 @@ RelayStep RelayNode::step(double t_s) {
     planning::HorizonPrediction pred;
     pred.centers_m.resize(static_cast<std::size_t>(F));
     pred.radii_m.resize(static_cast<std::size_t>(F));
-    for (int tau = 1; tau <= F; ++tau) {
-      for (const auto& e : now) {
-        const auto p = estimation::propagate(e, bank_.settings().model, tau, settings_.step_s);
-        pred.centers_m[static_cast<std::size_t>(tau - 1)].emplace_back(p.position_m().head<2>());
-        pred.radii_m[static_cast<std::size_t>(tau - 1)].push_back(settings_.uncertainty_k_s *
-                                                                  p.velocity_mps().head<2>().norm());
+    // Constant-velocity prediction of the states one step at a time (the planner
+    // needs no covariance: the radius is k |v|, eq. 2 with zero acceleration).
+    const estimation::Cov transition = estimation::KalmanModel::transition(settings_.step_s);
+    for (const auto& e : out.estimates) {
+      estimation::State x = e.x;
+      for (int tau = 1; tau <= F; ++tau) {
+        x = transition * x;
+        pred.centers_m[static_cast<std::size_t>(tau - 1)].emplace_back(x.head<2>());
+        pred.radii_m[static_cast<std::size_t>(tau - 1)].push_back(settings_.uncertainty_k_s * x.segment<2>(3).norm());
       }
     }
     if (settings_.algorithm == Algorithm::kBridge) {
       const double ahead_s = std::max(settings_.bridge_lookahead_s, F * settings_.step_s);
-      for (const auto& e : now) {
+      for (const auto& e : out.estimates) {
         pred.lookahead_centers_m.emplace_back((e.position_m() + ahead_s * e.velocity_mps()).head<2>());
       }
     }

@@ -16,7 +16,7 @@ std::vector<Vec2> in_roster_order(const mobility::Trajectory& truth, const Relay
   std::vector<Vec2> out(truth.trackers(), Vec2::Constant(std::numeric_limits<double>::quiet_NaN()));
   for (std::size_t j = 0; j < s.ids.size(); ++j) {
     const auto it = std::find(truth.ids.begin(), truth.ids.end(), s.ids[j]);
-    if (it != truth.ids.end()) out[static_cast<std::size_t>(it - truth.ids.begin())] = s.estimates_m[j];
+    if (it != truth.ids.end()) out[static_cast<std::size_t>(it - truth.ids.begin())] = s.estimates[j].position_m().head<2>();
   }
   return out;
 }
@@ -166,6 +166,9 @@ RunSummary summarize(const RunResult& run) {
     const auto mid = t.begin() + static_cast<long>(t.size() / 2);
     std::nth_element(t.begin(), mid, t.end());
     s.plan_ms_median = *mid;
+    if (t.size() % 2 == 0) {  // even count: the mean of the two middle values
+      s.plan_ms_median = 0.5 * (s.plan_ms_median + *std::max_element(t.begin(), mid));
+    }
     s.plan_ms_max = *std::max_element(t.begin(), t.end());
   }
   return s;

@@ -51,7 +51,9 @@ struct RelaySettings {
 struct RelayStep {
   mobility::RelayState state;         ///< where the relay is at t_s
   std::vector<mobility::UavId> ids;   ///< trackers the relay knows, ascending
-  std::vector<Vec2> estimates_m;      ///< their estimated positions at t_s
+  std::vector<estimation::Estimate> estimates;  ///< their filters' estimates at t_s (state, covariance)
+  /// The estimated horizontal positions, in `ids` order.
+  [[nodiscard]] std::vector<Vec2> positions_m() const;
   std::optional<planning::PlanResult> plan;  ///< empty for the baseline or with no estimates
   bool single_hop_mode = false;       ///< hybrid: flew the single-hop plan
   mobility::RelayState next;          ///< where it will be at t_s + step_s
@@ -83,7 +85,6 @@ class RelayNode {
  private:
   RelaySettings settings_;
   estimation::FilterBank bank_;
-  std::vector<mobility::UavId> roster_;
   std::optional<mobility::RelayState> state_;
   std::unique_ptr<planning::Objective> objective_;
 };

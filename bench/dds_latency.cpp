@@ -40,8 +40,8 @@ int main(int argc, char** argv) {
 
   const pid_t child = fork();
   if (child == 0) {  // publisher
-    transport::Participant p({domain, "latency-pub", qos});
-    auto w = p.writer<Pub>(transport::telemetry_topic(1), transport::kTelemetryQos);
+    transport::Participant p({domain, "latency-pub", qos, ""});
+    auto w = p.writer<Pub>(transport::Topics().telemetry(1), transport::kTelemetryQos);
     while (w.matched() == 0) std::this_thread::sleep_for(std::chrono::milliseconds(10));
     std::this_thread::sleep_for(std::chrono::milliseconds(500));
     uavrelay_msgs::msg::TrackerTelemetry m;
@@ -52,14 +52,14 @@ int main(int argc, char** argv) {
       m.stamp().sec(static_cast<std::int32_t>(t / 1000000000));
       m.stamp().nanosec(static_cast<std::uint32_t>(t % 1000000000));
       m.step(i);
-      w.write(m);
+      if (!w.write(m)) std::fprintf(stderr, "write refused at sample %d\n", i);
       std::this_thread::sleep_for(period);
     }
-    p.flush(std::chrono::milliseconds(2000));
+    (void)p.flush(std::chrono::milliseconds(2000));
     _exit(0);
   }
-  transport::Participant p({domain, "latency-relay", qos});
-  auto r = p.reader<Pub>(transport::telemetry_topic(1), transport::kTelemetryQos);
+  transport::Participant p({domain, "latency-relay", qos, ""});
+  auto r = p.reader<Pub>(transport::Topics().telemetry(1), transport::kTelemetryQos);
   transport::WaitLoop loop;
   loop.attach(r.condition());
   std::vector<double> us;

@@ -1,6 +1,7 @@
 # Dependencies point one way (see docs/architecture.md):
 #   core <- geometry <- network ; core <- estimation ; core <- mobility
 #   estimation, mobility <- sim ; all <- config
+#   estimation, mobility <- mission (the protocol) <- cli (command conventions)
 add_subdirectory(core)
 add_subdirectory(geometry)
 add_subdirectory(network)
@@ -9,5 +10,7 @@ add_subdirectory(mobility)
 add_subdirectory(planning)
 add_subdirectory(sim)
 add_subdirectory(config)
+add_subdirectory(mission)
+add_subdirectory(cli)
 add_subdirectory(msgs)
 add_subdirectory(transport)

@@ -7,17 +7,17 @@ foreach(f ${UAVRELAY_DDS_PROFILES})
 endforeach()
 
 uavrelay_library(service_common SOURCES common/service.cpp
-  PUBLIC_DEPS uavrelay::transport uavrelay::msgs uavrelay::config uavrelay::sim spdlog::spdlog CLI11::CLI11)
+  PUBLIC_DEPS uavrelay::transport uavrelay::msgs uavrelay::config uavrelay::sim uavrelay::mission uavrelay::cli spdlog::spdlog CLI11::CLI11)
 # Tests use the same message conversions: #include "common/service.hpp".
 target_include_directories(uavrelay_service_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 
 foreach(svc tracker relay clock recorder)
   uavrelay_executable(uavrelay-${svc} SOURCES ${svc}/main.cpp
-    DEPS uavrelay::service_common uavrelay::toolkit fmt::fmt)
+    DEPS uavrelay::service_common uavrelay::cli fmt::fmt)
 endforeach()
 
 uavrelay_executable(uavrelay-launch SOURCES launch/main.cpp
-  DEPS uavrelay::config uavrelay::toolkit fmt::fmt)
+  DEPS uavrelay::config uavrelay::cli uavrelay::sim fmt::fmt)
 # The launcher starts its siblings: build them with it.
 add_dependencies(uavrelay-launch uavrelay-tracker uavrelay-relay uavrelay-clock uavrelay-recorder)
 

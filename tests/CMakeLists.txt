@@ -34,6 +34,7 @@ uavrelay_test(config SOURCES config/test_scenario_config.cpp DEPS uavrelay::conf
 uavrelay_test(tools SOURCES tools/test_cli.cpp tools/test_experiment.cpp DEPS uavrelay::config uavrelay::network)
 add_dependencies(test_tools uavrelay-bounds uavrelay-estimator uavrelay-experiment)
 uavrelay_test(planning SOURCES planning/test_planner.cpp DEPS uavrelay::planning)
+uavrelay_test(mission SOURCES mission/test_protocol.cpp DEPS uavrelay::mission)
 
 # Fast DDS 2.9.1's RTPSReader destructor frees with a sized delete of the wrong size
 # (inside libfastrtps, not our code); ASan would abort every DDS process at exit.

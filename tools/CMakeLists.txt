@@ -7,19 +7,13 @@ foreach(script ${UAVRELAY_PLOT_SCRIPTS})
   configure_file(${script} ${CMAKE_BINARY_DIR}/share/uavrelay/plot/${script_name} COPYONLY)
 endforeach()
 
-uavrelay_library(toolkit
-  SOURCES common/src/cli.cpp common/src/plot.cpp
-  PUBLIC_DEPS CLI11::CLI11)
-target_include_directories(uavrelay_toolkit PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/common/include)
-target_link_libraries(uavrelay_toolkit PRIVATE uavrelay::config uavrelay::mobility)
-
 uavrelay_executable(uavrelay-bounds SOURCES bounds/main.cpp
-  DEPS uavrelay::toolkit uavrelay::config uavrelay::network fmt::fmt)
+  DEPS uavrelay::cli uavrelay::config uavrelay::network fmt::fmt)
 uavrelay_executable(uavrelay-estimator SOURCES estimator/main.cpp
-  DEPS uavrelay::toolkit uavrelay::config uavrelay::sim fmt::fmt)
+  DEPS uavrelay::cli uavrelay::config uavrelay::sim fmt::fmt)
 
 uavrelay_executable(uavrelay-experiment SOURCES experiment/main.cpp
-  DEPS uavrelay::toolkit uavrelay::config uavrelay::sim fmt::fmt Threads::Threads)
+  DEPS uavrelay::cli uavrelay::config uavrelay::sim fmt::fmt Threads::Threads)
 
 install(TARGETS uavrelay-bounds uavrelay-estimator uavrelay-experiment RUNTIME DESTINATION bin)
 install(FILES ${UAVRELAY_PLOT_SCRIPTS} DESTINATION share/uavrelay/plot)

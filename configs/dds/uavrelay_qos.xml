@@ -66,10 +66,10 @@
         <heartbeatResponseDelay><sec>0</sec><nanosec>0</nanosec></heartbeatResponseDelay>
       </times>
     </data_reader>
-    <!-- Relay state. RELIABLE, TRANSIENT_LOCAL depth 1: a restarted relay resumes from its last published state; a late recorder gets it too. Liveliness lease 2 s: the recorder notices a dead relay. -->
+    <!-- Relay state. RELIABLE, TRANSIENT_LOCAL depth 64 on both sides: a recorder that falls behind (or a burst of states after a stall) loses none, a late recorder gets the last 64. Liveliness lease 2 s: the recorder notices a dead relay. -->
     <data_writer profile_name="relay_state_writer">
       <topic>
-        <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
+        <historyQos><kind>KEEP_LAST</kind><depth>64</depth></historyQos>
       </topic>
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>
@@ -88,7 +88,7 @@
     </data_writer>
     <data_reader profile_name="relay_state_reader">
       <topic>
-        <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
+        <historyQos><kind>KEEP_LAST</kind><depth>64</depth></historyQos>
       </topic>
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>
@@ -131,7 +131,7 @@
         <heartbeatResponseDelay><sec>0</sec><nanosec>0</nanosec></heartbeatResponseDelay>
       </times>
     </data_reader>
-    <!-- Lockstep ticks. RELIABLE, TRANSIENT_LOCAL depth 4: a participant that (re)joins sees the current tick at once. -->
+    <!-- Clock ticks. RELIABLE, TRANSIENT_LOCAL depth 4: a participant that (re)joins sees the current tick at once. AUTOMATIC liveliness, lease 2 s: followers tell a dead clock (alive_count 0) from a waiting one (libs/mission/ticks.hpp). -->
     <data_writer profile_name="clock_writer">
       <topic>
         <historyQos><kind>KEEP_LAST</kind><depth>4</depth></historyQos>
@@ -139,6 +139,11 @@
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>TRANSIENT_LOCAL</kind></durability>
+        <liveliness>
+          <kind>AUTOMATIC</kind>
+          <lease_duration><sec>2</sec><nanosec>0</nanosec></lease_duration>
+          <announcement_period><sec>0</sec><nanosec>500000000</nanosec></announcement_period>
+        </liveliness>
         <data_sharing><kind>OFF</kind></data_sharing>
       </qos>
       <times>
@@ -153,6 +158,10 @@
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>TRANSIENT_LOCAL</kind></durability>
+        <liveliness>
+          <kind>AUTOMATIC</kind>
+          <lease_duration><sec>2</sec><nanosec>0</nanosec></lease_duration>
+        </liveliness>
         <data_sharing><kind>OFF</kind></data_sharing>
       </qos>
       <times>

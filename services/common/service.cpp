@@ -1,26 +1,45 @@
 #include "service.hpp"
 
+#include <fcntl.h>
+#include <sys/prctl.h>
+#include <unistd.h>
+
+#include <fmt/format.h>
 #include <spdlog/sinks/stdout_color_sinks.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <csignal>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <stdexcept>
+#include <thread>
 
+#include "uavrelay/cli/cli.hpp"
 #include "uavrelay/sim/run.hpp"
 
 namespace uavrelay::services {
 namespace {
 std::atomic<bool> g_stop{false};
-extern "C" void on_signal(int) { g_stop.store(true); }
+std::atomic<int> g_signal{0};
+extern "C" void on_signal(int sig) {
+  g_signal.store(sig);
+  g_stop.store(true);
+}
 }  // namespace
 
 const std::atomic<bool>& stop_requested() { return g_stop; }
+int signal_exit() { return mission::kSignalBase + std::max(1, g_signal.load()); }
 
 void install_signal_handlers() {
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
+  if (const char* parent = std::getenv("UAVRELAY_LAUNCHER_PID")) {
+    // Stop (SIGTERM) when the launcher dies; if it died before this line, now.
+    prctl(PR_SET_PDEATHSIG, SIGTERM);
+    if (std::to_string(getppid()) != parent) on_signal(SIGTERM);
+  }
 }
 
 void setup_logging(const std::string& name) {
@@ -37,12 +56,18 @@ double wall_s() {
 void add_mission_options(CLI::App& app, MissionOptions& o) {
   app.add_option("--config", o.file, "mission YAML")->capture_default_str()->check(CLI::ExistingFile);
   app.add_option("--domain", o.domain, "DDS domain id (overrides the mission)")->check(CLI::Range(0, 230));
+  app.add_option("--time-scale", o.time_scale, "real time at this speed-up (overrides the mission's time)")
+      ->check(cli::kPositive);
 }
 
-Mission load_mission(const std::string& file, int domain_override, const std::string& argv0) {
+Mission load_mission(const MissionOptions& o, const std::string& argv0) {
   Mission m;
-  m.config = config::load_mission(file);
-  if (domain_override >= 0) m.config.domain_id = domain_override;
+  m.config = config::load_mission(o.file);
+  if (o.domain >= 0) m.config.domain_id = o.domain;
+  if (o.time_scale > 0.0) {
+    m.config.time = config::TimeMode::kRealTime;
+    m.config.time_scale = o.time_scale;
+  }
   auto trajs = config::build_trajectories(m.config.scenario);
   const auto it = std::find_if(trajs.begin(), trajs.end(), [&](const auto& t) { return t.name == m.config.scenario_id; });
   if (it == trajs.end()) throw std::logic_error("mission scenario not built: " + m.config.scenario_id);  // checked by the loader
@@ -55,71 +80,89 @@ Mission load_mission(const std::string& file, int domain_override, const std::st
     const auto bin = ec ? std::filesystem::path(argv0).parent_path() : self.parent_path();
     m.qos_file = (bin / ".." / "share" / "uavrelay" / "dds" / "uavrelay_qos.xml").lexically_normal().string();
   }
+  m.topics = transport::Topics(m.config.mission_namespace);
+  if (const char* id = std::getenv("UAVRELAY_RUN_ID"); id != nullptr && *id != '\0') {
+    m.run_id = id;
+  } else {
+    std::error_code ec;
+    const auto out = std::filesystem::weakly_canonical(std::filesystem::absolute(m.config.out_dir), ec);
+    m.run_id = "manual:" + (ec ? m.config.out_dir : out.string());
+  }
   return m;
 }
 
-transport::ParticipantSettings participant_settings(const Mission& m, const std::string& name) {
-  return {m.config.domain_id, "uavrelay/" + name, m.qos_file};
+std::unique_ptr<transport::Participant> join_mission(const Mission& m, const std::string& name) {
+  const std::string pname = m.topics.participant(name);
+  char host[256] = {0};
+  gethostname(host, sizeof host - 1);
+  const std::string me = fmt::format("run={};mission={};out={};host={};pid={}", m.run_id, m.config.file,
+                                     m.config.out_dir, host, getpid());
+  auto p = std::make_unique<transport::Participant>(
+      transport::ParticipantSettings{m.config.domain_id, pname, m.qos_file, me});
+  // Discovery on a LAN answers a new participant within milliseconds; wait a little
+  // for another mission's participant with our name (same namespace, another run).
+  const double until = wall_s() + 0.5;
+  while (wall_s() < until && !g_stop.load()) {
+    for (const auto& peer : p->peers()) {
+      if (peer.name != pname) continue;
+      const auto run = peer.user_data.substr(0, peer.user_data.find(';'));
+      if (run == "run=" + m.run_id) continue;  // an earlier life of this very service (restart)
+      throw cli::UsageError(fmt::format(
+          "another mission is running on DDS domain {} with namespace '{}': {} is taken ({}); "
+          "choose another domain_id or set a mission namespace",
+          m.config.domain_id, m.config.mission_namespace, pname, peer.user_data));
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  return p;
 }
 
-StepReporter::StepReporter(transport::Participant& p, std::string name)
-    : writer_(p.writer<msg::StepDonePubSubType>(transport::kStepDoneTopic, transport::kStepDoneQos)),
-      name_(std::move(name)) {}
+StepReporter::StepReporter(transport::Participant& p, const Mission& m, std::string name)
+    : writer_(p.writer<msg::StepDonePubSubType>(m.topics.step_done(), transport::kStepDoneQos)), name_(std::move(name)) {}
 
 void StepReporter::done(std::int64_t step) {
   msg::StepDone d;
   d.participant(name_);
   d.step(step);
-  writer_.write(d);
+  if (!writer_.write(d)) spdlog::error("step_done write refused by the middleware (step {})", step);
 }
 
-TickSource::TickSource(transport::Participant& p, StepReporter& reporter, transport::WaitLoop& loop)
-    : reader_(p.reader<msg::ClockTickPubSubType>(transport::kClockTopic, transport::kClockQos)),
+mission::FollowerSettings follower_settings(const Mission& m) {
+  mission::FollowerSettings f;
+  f.clock_lost_after_s = 4.0 * m.config.lease_s + 5.0;
+  return f;
+}
+
+TickSource::TickSource(transport::Participant& p, const Mission& m, StepReporter& reporter, transport::WaitLoop& loop,
+                       mission::FollowerSettings settings)
+    : reader_(p.reader<msg::ClockTickPubSubType>(m.topics.clock(), transport::kClockQos)),
       reporter_(reporter),
-      loop_(loop) {
+      loop_(loop),
+      follower_(settings, wall_s()) {
   loop_.attach(reader_.condition());
 }
 
-std::optional<msg::ClockTick> TickSource::next(std::int64_t after_step, double silence_s) {
-  double last_heard = wall_s();
-  double last_ready = 0.0;
-  const double give_up = wall_s() + 120.0;  // never saw a tick: no clock is running
-  while (!g_stop.load()) {
-    std::vector<msg::ClockTick> fresh;
-    reader_.take(fresh);
-    if (!fresh.empty()) last_heard = wall_s();
-    for (auto& t : fresh) pending_.push_back(t);
-    std::sort(pending_.begin(), pending_.end(), [](const auto& a, const auto& b) { return a.step() < b.step(); });
-    while (!pending_.empty() && pending_.front().step() <= after_step) pending_.erase(pending_.begin());
-    // A participant that (re)joins a running mission starts at the newest tick: the
-    // clock's TRANSIENT_LOCAL history arrives over a few milliseconds, so collect for
-    // 100 ms after the first one before choosing (stale ticks are never replayed).
-    if (!started_ && !pending_.empty()) {
-      if (first_seen_ < 0.0) first_seen_ = wall_s();
-      if (wall_s() - first_seen_ < 0.1) {
-        loop_.wait(std::chrono::milliseconds(10));
-        continue;
-      }
-      pending_.erase(pending_.begin(), pending_.end() - 1);
-    }
-    if (!pending_.empty()) {
-      started_ = true;
-      msg::ClockTick t = pending_.front();
-      pending_.erase(pending_.begin());
-      return t;
-    }
-    if (!started_ && wall_s() - last_ready > 0.1) {
-      reporter_.done(-1);  // ready
-      last_ready = wall_s();
-    }
-    if (started_ && wall_s() - last_heard > silence_s) return std::nullopt;
-    if (!started_ && wall_s() > give_up) {
-      spdlog::error("no clock tick in 120 s: giving up");
-      return std::nullopt;
+void TickSource::drain() {
+  std::vector<msg::ClockTick> got;
+  reader_.take(got);
+  for (const auto& t : got) follower_.offer({t.step(), t.t_s(), t.last()}, wall_s());
+}
+
+TickSource::Next TickSource::next(const std::function<void()>& idle) {
+  for (;;) {
+    if (g_stop.load()) return {Outcome::kStopped, {}};
+    drain();
+    if (idle) idle();
+    const auto n = follower_.poll(wall_s(), reader_.alive_writers() > 0);
+    if (n.announce_ready) reporter_.done(-1);
+    switch (n.event) {
+      case mission::FollowerEvent::kTick: return {Outcome::kTick, n.tick};
+      case mission::FollowerEvent::kFinished: return {Outcome::kFinished, {}};
+      case mission::FollowerEvent::kClockLost: return {Outcome::kClockLost, {}};
+      case mission::FollowerEvent::kWait: break;
     }
     loop_.wait(std::chrono::milliseconds(20));
   }
-  return std::nullopt;
 }
 
 estimation::TelemetrySample to_sample(const msg::TrackerTelemetry& m) {
@@ -143,6 +186,36 @@ msg::TrackerTelemetry to_message(const estimation::TelemetrySample& s, std::int6
   m.accel_mps2({s.accel_mps2.x(), s.accel_mps2.y(), s.accel_mps2.z()});
   m.health(msg::TrackerTelemetry_Constants::HEALTH_OK);
   return m;
+}
+
+DurableFile::DurableFile(const std::string& path, int sync_every) : sync_every_(sync_every), path_(path) {
+  fd_ = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (fd_ < 0) throw std::runtime_error("cannot write " + path + ": " + std::strerror(errno));
+}
+
+DurableFile::~DurableFile() { close(); }
+
+void DurableFile::write_line(const std::string& line) {
+  std::string l = line;
+  if (l.empty() || l.back() != '\n') l.push_back('\n');
+  std::size_t off = 0;
+  while (off < l.size()) {
+    const ssize_t n = ::write(fd_, l.data() + off, l.size() - off);
+    if (n < 0 && errno == EINTR) continue;
+    if (n < 0) throw std::runtime_error("cannot write " + path_ + ": " + std::strerror(errno));
+    off += static_cast<std::size_t>(n);
+  }
+  if (++since_sync_ >= sync_every_) {
+    ::fsync(fd_);
+    since_sync_ = 0;
+  }
+}
+
+void DurableFile::close() {
+  if (fd_ < 0) return;
+  ::fsync(fd_);
+  ::close(fd_);
+  fd_ = -1;
 }
 
 }  // namespace uavrelay::services

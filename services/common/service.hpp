@@ -1,17 +1,21 @@
 #pragma once
 // What every uavrelay service shares: the mission (config + the scenario's
-// trajectory and seed), the participant, signal-driven shutdown, logging, and the
-// conversions between library types and IDL messages.
+// trajectory and seed), the participant and the refusal of a second mission with the
+// same namespace, signal-driven shutdown (and stopping with the launcher), logging,
+// following the clock, and the conversions between library types and IDL messages.
+// The protocol decisions themselves live in libs/mission.
 #include <CLI/CLI.hpp>
 #include <spdlog/spdlog.h>
 
 #include <atomic>
 #include <chrono>
+#include <functional>
 #include <memory>
 #include <string>
 
 #include "uavrelay/config/scenario_config.hpp"
 #include "uavrelay/estimation/filter_bank.hpp"
+#include "uavrelay/mission/ticks.hpp"
 #include "uavrelay/mobility/scenario.hpp"
 #include "uavrelay/transport/participant.hpp"
 #include "uavrelay/transport/topics.hpp"
@@ -33,21 +37,30 @@ struct Mission {
   mobility::Trajectory trajectory;  ///< the scenario's trajectory (truth for simulation)
   std::uint64_t run_seed = 0;       ///< sim::scenario_seed(config.seed, place of the scenario)
   std::string qos_file;             ///< resolved
+  transport::Topics topics;         ///< this mission's topic names (its namespace)
+  std::string run_id;               ///< who runs it: the launcher's id, or manual:<out dir>
+  [[nodiscard]] bool lockstep() const { return config.time == config::TimeMode::kLockstep; }
+  /// Wall seconds per step.
+  [[nodiscard]] double period_s() const { return trajectory.step_s / config.time_scale; }
 };
 
-/// The command-line options every service shares: --config MISSION.yaml, --domain N.
+/// The command-line options every service shares.
 struct MissionOptions {
   std::string file = "configs/missions/paper.yaml";
-  int domain = -1;  ///< >= 0 overrides the mission's domain id
+  int domain = -1;          ///< >= 0 overrides the mission's domain id
+  double time_scale = 0.0;  ///< > 0: real time at this speed-up (overrides the mission's time)
 };
 void add_mission_options(CLI::App& app, MissionOptions& options);
 
-/// Loads the mission file; `domain_override` >= 0 replaces its domain id.
-/// Throws config::ConfigError (exit 2) on a bad file or an unknown scenario id.
-Mission load_mission(const std::string& file, int domain_override, const std::string& argv0);
+/// Loads the mission file and applies the options. Throws config::ConfigError (exit 2).
+Mission load_mission(const MissionOptions& options, const std::string& argv0);
 
 /// SIGINT / SIGTERM set this flag; loops poll it.
 const std::atomic<bool>& stop_requested();
+/// The exit status for a stop by signal: 128 + the signal (130 for Ctrl-C).
+int signal_exit();
+/// Signal handlers; under uavrelay-launch also "stop when the launcher dies"
+/// (PR_SET_PDEATHSIG), so a killed launcher leaves no orphans.
 void install_signal_handlers();
 
 /// spdlog on stderr, pattern "[name] level: message".
@@ -56,12 +69,15 @@ void setup_logging(const std::string& name);
 /// Wall clock (services may read it; libraries may not).
 double wall_s();
 
-transport::ParticipantSettings participant_settings(const Mission& m, const std::string& name);
+/// The participant of service `name` ("relay", "tracker2") of this mission. Refuses
+/// (cli::UsageError, exit 2) when another mission's participant of the same name is
+/// on the domain: same namespace, different run (it names the one running).
+std::unique_ptr<transport::Participant> join_mission(const Mission& m, const std::string& name);
 
-/// Publishes StepDone{name, step}.
+/// Publishes StepDone{name, step}; logs a refused write.
 class StepReporter {
  public:
-  StepReporter(transport::Participant& p, std::string name);
+  StepReporter(transport::Participant& p, const Mission& m, std::string name);
   void done(std::int64_t step);
 
  private:
@@ -69,26 +85,55 @@ class StepReporter {
   std::string name_;
 };
 
-/// Reads clock ticks; while no tick has arrived it announces readiness (StepDone
-/// step -1) every 100 ms.
+/// Follows the clock (mission::TickFollower over the clock topic). `idle` runs on
+/// every wake-up: the caller drains its other readers there, so no condition stays
+/// triggered and nothing busy-waits.
 class TickSource {
  public:
-  TickSource(transport::Participant& p, StepReporter& reporter, transport::WaitLoop& loop);
-  /// The next tick after `after_step`, or nullopt on shutdown (signal) or when the
-  /// clock has been silent for `silence_s` (the mission is over or the clock died).
-  std::optional<msg::ClockTick> next(std::int64_t after_step, double silence_s);
+  TickSource(transport::Participant& p, const Mission& m, StepReporter& reporter, transport::WaitLoop& loop,
+             mission::FollowerSettings settings);
+  enum class Outcome { kTick, kFinished, kClockLost, kStopped };
+  struct Next {
+    Outcome outcome;
+    mission::Tick tick;
+  };
+  /// Blocks (waiting on the loop) until the next step, the end, a dead clock or a signal.
+  Next next(const std::function<void()>& idle);
+  /// Takes waiting ticks without blocking (call from `idle` of other waits).
+  void drain();
+  [[nodiscard]] const mission::TickFollower& follower() const { return follower_; }
 
  private:
   transport::Reader<msg::ClockTickPubSubType> reader_;
   StepReporter& reporter_;
   transport::WaitLoop& loop_;
-  std::vector<msg::ClockTick> pending_;
-  bool started_ = false;
-  double first_seen_ = -1.0;  ///< wall time the first tick arrived (before starting)
+  mission::TickFollower follower_;
 };
+
+/// Follower settings of a mission: the clock is lost after 4 leases + 5 s unseen.
+mission::FollowerSettings follower_settings(const Mission& m);
 
 // Conversions (exact: doubles are carried unchanged).
 estimation::TelemetrySample to_sample(const msg::TrackerTelemetry& m);
 msg::TrackerTelemetry to_message(const estimation::TelemetrySample& s, std::int64_t step);
+
+/// A text file whose every line reaches the kernel as it is written (a crash of the
+/// writer loses at most the line in flight) and is fsync'ed every `sync_every` lines
+/// and at close (a crash of the machine loses at most those).
+class DurableFile {
+ public:
+  explicit DurableFile(const std::string& path, int sync_every = 256);
+  ~DurableFile();
+  DurableFile(const DurableFile&) = delete;
+  DurableFile& operator=(const DurableFile&) = delete;
+  void write_line(const std::string& line);  ///< `line` without or with its '\n'
+  void close();
+
+ private:
+  int fd_ = -1;
+  int sync_every_;
+  int since_sync_ = 0;
+  std::string path_;
+};
 
 }  // namespace uavrelay::services

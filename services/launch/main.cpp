@@ -1,6 +1,9 @@
 // uavrelay-launch: starts one process per UAV plus the clock and the recorder,
-// prefixes every child's log lines with its name, forwards Ctrl-C, stops everyone
-// when a child fails, and prints the connectivity summary at the end.
+// prefixes every child's log lines with its name and forwards Ctrl-C. A UAV process
+// (tracker, relay) that dies is logged and, with the restart policy, started again
+// with back-off while the mission flies on; the infrastructure (clock, recorder)
+// dying aborts the mission (status 4). Its children stop when it dies. At the end it
+// prints the connectivity summary and the mission's exit status.
 #include <fcntl.h>
 #include <poll.h>
 #include <signal.h>
@@ -12,18 +15,22 @@
 #include <fmt/format.h>
 
 #include <cerrno>
+#include <cmath>
+#include <optional>
 #include <chrono>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <map>
+#include <random>
 #include <sstream>
 #include <thread>
 
 #include "uavrelay/config/scenario_config.hpp"
-#include "uavrelay/tools/cli.hpp"
-#include "uavrelay/tools/plot.hpp"
+#include "uavrelay/cli/cli.hpp"
+#include "uavrelay/cli/plot.hpp"
+#include "uavrelay/sim/report.hpp"
 
 extern char** environ;
 
@@ -36,15 +43,27 @@ volatile sig_atomic_t g_interrupted = 0;
 extern "C" void on_signal(int) { g_interrupted = 1; }
 
 struct Child {
-  Child(std::string n, std::vector<std::string> a) : name(std::move(n)), argv(std::move(a)) {}
+  Child(std::string n, std::vector<std::string> a, bool u) : name(std::move(n)), argv(std::move(a)), uav(u) {}
   std::string name;
   std::vector<std::string> argv;
+  bool uav;             ///< a UAV process (restartable); otherwise infrastructure
+  int restarts = 0;
+  double restart_at = -1.0;  ///< > 0: start again at this time
   pid_t pid = -1;
   int out_fd = -1;
   std::string buffer;  ///< partial line
   bool running = false;
   int status = 0;
 };
+
+// This launch's identity: restarted children keep it, another mission has another.
+const std::string& run_id() {
+  static const std::string id = [] {
+    std::random_device rd;
+    return fmt::format("launch-{:08x}{:08x}-{}", rd(), rd(), getpid());
+  }();
+  return id;
+}
 
 double now_s() { return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count(); }
 
@@ -67,6 +86,8 @@ void spawn(Child& c) {
   std::vector<std::string> env_store;
   for (char** e = environ; *e != nullptr; ++e) env_store.emplace_back(*e);
   env_store.emplace_back("UAVRELAY_LAUNCHED=1");  // children log without their own name prefix
+  env_store.emplace_back("UAVRELAY_LAUNCHER_PID=" + std::to_string(getpid()));  // they stop when we die
+  env_store.emplace_back("UAVRELAY_RUN_ID=" + run_id());  // restarts are the same run
   std::vector<char*> env;
   for (auto& e : env_store) env.push_back(e.data());
   env.push_back(nullptr);
@@ -116,7 +137,11 @@ std::string describe_status(int status) {
   return "stopped";
 }
 
-bool failed(int status) { return !(WIFEXITED(status) && WEXITSTATUS(status) == 0); }
+int exit_code(int status) {
+  if (WIFEXITED(status)) return WEXITSTATUS(status);
+  if (WIFSIGNALED(status)) return mission::kSignalBase + WTERMSIG(status);
+  return cli::kExitFailure;
+}
 
 }  // namespace
 
@@ -128,37 +153,42 @@ int main(int argc, char** argv) {
   int domain = -1;
   double time_scale = 0.0;
   bool no_plots = false;
+  bool restart_on = false, restart_off = false;
   std::vector<std::string> inject;
   app.add_option("mission", mission_file, "mission YAML")->capture_default_str()->check(CLI::ExistingFile);
   app.add_option("--out", out_dir, "output directory (default: the mission's out)");
   app.add_option("--domain", domain, "DDS domain id (overrides the mission)")->check(CLI::Range(0, 230));
-  app.add_option("--time-scale", time_scale, "run in real time at this speed-up instead of lockstep")->check(tools::kPositive);
+  app.add_option("--time-scale", time_scale, "run in real time at this speed-up instead of lockstep")->check(cli::kPositive);
   app.add_flag("--no-plots", no_plots, "skip the trajectory PNG");
-  app.add_option("--child-args", inject, "testing: NAME=ARGS appended to one child's command line")->group("");
-  return tools::run_cli(app, argc, argv, [&] {
+  auto* on = app.add_flag("--restart", restart_on, "restart a UAV process that dies (default: the mission's restart key, on-failure)");
+  app.add_flag("--no-restart", restart_off, "never restart a UAV process")->excludes(on);
+  app.add_option("--child-args", inject, "testing: NAME=ARGS appended to one child's first command line")->group("");
+  return cli::run_cli(app, argc, argv, [&] {
     const config::MissionConfig m = config::load_mission(mission_file);
     const std::string out = out_dir.empty() ? m.out_dir : out_dir;
     const int dom = domain >= 0 ? domain : m.domain_id;
+    const bool restarts = restart_on || (!restart_off && m.restart);
     std::error_code ec;
     const fs::path self = fs::canonical("/proc/self/exe", ec);
     const fs::path bin = ec ? fs::path(argv[0]).parent_path() : self.parent_path();
     const auto common = [&](std::vector<std::string> a) {
       a.insert(a.end(), {"--config", mission_file, "--domain", std::to_string(dom)});
+      if (time_scale > 0.0) a.insert(a.end(), {"--time-scale", fmt::format("{}", time_scale)});
       return a;
     };
     std::vector<Child> children;
-    children.emplace_back("recorder", common({(bin / "uavrelay-recorder").string(), "--out", out}));
-    children.emplace_back("relay", common({(bin / "uavrelay-relay").string(), "--out", out}));
+    children.emplace_back("recorder", common({(bin / "uavrelay-recorder").string(), "--out", out}), false);
+    children.emplace_back("relay", common({(bin / "uavrelay-relay").string(), "--out", out}), true);
     // Tracker ids come from the scenario (build it once, here).
     auto trajs = config::build_trajectories(m.scenario);
     const auto traj = std::find_if(trajs.begin(), trajs.end(), [&](const auto& t) { return t.name == m.scenario_id; });
     for (auto id : traj->ids) {
       children.emplace_back("tracker" + std::to_string(id),
-                            common({(bin / "uavrelay-tracker").string(), "--id", std::to_string(id)}));
+                            common({(bin / "uavrelay-tracker").string(), "--id", std::to_string(id)}), true);
     }
-    std::vector<std::string> clock_args = common({(bin / "uavrelay-clock").string()});
-    if (time_scale > 0.0) clock_args.insert(clock_args.end(), {"--time-scale", fmt::format("{}", time_scale)});
-    children.emplace_back("clock", clock_args);
+    children.emplace_back("clock", common({(bin / "uavrelay-clock").string()}), false);
+    std::vector<std::vector<std::string>> restart_argv;  // without the test-only injected arguments
+    for (const auto& c : children) restart_argv.push_back(c.argv);
     for (const auto& spec : inject) {
       const auto eq = spec.find('=');
       if (eq == std::string::npos) throw CLI::ValidationError("--child-args", "expected NAME=ARGS");
@@ -179,16 +209,20 @@ int main(int argc, char** argv) {
                              children.size(), dom, traj->ids.size(), m.algorithm, m.horizon, m.range_m / 1000.0, out);
     for (auto& c : children) spawn(c);
 
-    enum class Phase { kRunning, kStopping } phase = Phase::kRunning;
-    int result = tools::kExitOk;
+    enum class Phase { kRunning, kFinishing, kStopping } phase = Phase::kRunning;
+    int result = cli::kExitOk;
     double stop_deadline = 0.0;
+    const double started_at = now_s();
     const auto stop_all = [&](int sig, double grace_s) {
-      for (auto& c : children)
+      for (auto& c : children) {
+        c.restart_at = -1.0;
         if (c.running) kill(c.pid, sig);
+      }
       phase = Phase::kStopping;
       stop_deadline = now_s() + grace_s;
     };
     bool killed_hard = false;
+    std::vector<std::string> died;  // UAV processes that died during the mission
     for (;;) {
       std::vector<pollfd> fds;
       for (auto& c : children)
@@ -196,67 +230,101 @@ int main(int argc, char** argv) {
       if (!fds.empty()) poll(fds.data(), fds.size(), 50);
       else std::this_thread::sleep_for(std::chrono::milliseconds(50));
       for (auto& c : children) pump(c, width, false);
-      for (auto& c : children) {
-        if (!c.running) continue;
+      for (std::size_t ci = 0; ci < children.size(); ++ci) {
+        Child& c = children[ci];
+        if (!c.running) {
+          if (c.restart_at > 0.0 && now_s() >= c.restart_at && phase == Phase::kRunning) {
+            c.restart_at = -1.0;
+            c.argv = restart_argv[ci];
+            std::cout << fmt::format("{}: restarting (restart {} of at most {})\n", c.name, c.restarts, m.restart_limit);
+            spawn(c);
+          }
+          continue;
+        }
         int status = 0;
-        if (waitpid(c.pid, &status, WNOHANG) == c.pid) {
-          c.running = false;
-          c.status = status;
-          pump(c, width, true);
-          if (phase == Phase::kRunning && failed(status)) {
-            std::cout << fmt::format("{} failed ({}): stopping the mission\n", c.name, describe_status(status));
-            result = tools::kExitFailure;
-            stop_all(SIGTERM, 5.0);
-          } else if (phase == Phase::kRunning && c.name == "clock") {
-            phase = Phase::kStopping;  // the mission is over: the others finish on the last tick
-            stop_deadline = now_s() + 15.0;
+        if (waitpid(c.pid, &status, WNOHANG) != c.pid) continue;
+        c.running = false;
+        c.status = status;
+        pump(c, width, true);
+        const int code = exit_code(status);
+        if (phase != Phase::kRunning) continue;
+        if (code == cli::kExitUsage && now_s() - started_at < 30.0) {
+          std::cout << fmt::format("{} refused to start (exit 2, see its log above): stopping the mission\n", c.name);
+          result = cli::kExitUsage;
+          stop_all(SIGTERM, 5.0);
+        } else if (!c.uav && (code == cli::kExitOk || (c.name == "recorder" && code == cli::kExitIncomplete))) {
+          phase = Phase::kFinishing;  // the mission is over: the others finish on the last tick
+          stop_deadline = now_s() + 30.0;
+        } else if (c.uav && code == cli::kExitOk) {
+          continue;  // flew its last step (the clock's exit follows)
+        } else if (!c.uav) {
+          std::cout << fmt::format("{} died ({}): the mission cannot go on without it; aborting\n", c.name,
+                                   describe_status(status));
+          result = cli::kExitAborted;
+          stop_all(SIGTERM, 5.0);
+        } else {
+          died.push_back(c.name);
+          if (restarts && c.restarts < m.restart_limit) {
+            const double backoff = std::min(8.0, 0.5 * std::pow(2.0, c.restarts));
+            ++c.restarts;
+            c.restart_at = now_s() + backoff;
+            std::cout << fmt::format("{} died ({}): the mission flies on; restarting it in {:.1f} s\n", c.name,
+                                     describe_status(status), backoff);
+          } else {
+            std::cout << fmt::format("{} died ({}): the mission flies on without it{}\n", c.name, describe_status(status),
+                                     restarts ? fmt::format(" (gave up after {} restarts)", c.restarts) : "");
           }
         }
       }
-      if (g_interrupted && phase == Phase::kRunning) {
+      if (g_interrupted && phase != Phase::kStopping) {
         std::cout << "interrupted: stopping every process\n";
         result = 130;
         stop_all(SIGINT, 5.0);
       }
       const bool any = std::any_of(children.begin(), children.end(), [](const Child& c) { return c.running; });
-      if (!any) break;
-      if (phase == Phase::kStopping && now_s() > stop_deadline && !killed_hard) {
+      if (!any && (phase != Phase::kRunning ||
+                   std::none_of(children.begin(), children.end(), [](const Child& c) { return c.restart_at > 0.0; }))) {
+        break;
+      }
+      if (phase != Phase::kRunning && now_s() > stop_deadline && !killed_hard) {
         for (auto& c : children) {
           if (!c.running) continue;
           std::cout << fmt::format("{} did not stop in time: killing it\n", c.name);
           kill(c.pid, SIGKILL);
         }
         killed_hard = true;
-        if (result == tools::kExitOk) result = tools::kExitFailure;
+        if (result == cli::kExitOk) result = cli::kExitFailure;
       }
     }
     for (auto& c : children) pump(c, width, true);
-    if (result == tools::kExitOk) {
-      for (const auto& c : children) {
-        if (failed(c.status)) {
-          std::cout << fmt::format("{} ended with {}\n", c.name, describe_status(c.status));
-          result = tools::kExitFailure;
-        }
-      }
+    // The mission's status: the recorder's (0 complete, 3 incomplete, 4 aborted)
+    // unless something worse happened here.
+    for (const auto& c : children) {
+      if (c.name == "recorder" && result == cli::kExitOk) result = exit_code(c.status);
+      if (c.name == "clock" && result == cli::kExitOk && exit_code(c.status) != 0) result = cli::kExitAborted;
     }
     // The connectivity summary, from the recorder's summary.csv.
     std::ifstream f(fs::path(out) / "summary.csv");
     std::string header, line;
-    if (std::getline(f, header) && std::getline(f, line)) {
-      std::vector<std::string> v;
-      std::stringstream ls(line);
-      for (std::string x; std::getline(ls, x, ',');) v.push_back(x);
-      if (v.size() >= 9) {
-        const double steps = std::stod(v[4]), star = std::stod(v[5]), graph = std::stod(v[6]), star_f = std::stod(v[7]),
-                     graph_f = std::stod(v[8]);
-        const double step_s = m.scenario.step_s;
-        std::cout << fmt::format(
-            "\nconnectivity summary: scenario {}, {} F={}, R = {:g} km, {:.0f} steps ({:.1f} min)\n"
-            "  network connected (multi-hop): {:.1f} min = {:.1f} % of the run, {:.1f} % of the {:.1f} min it could be\n"
-            "  star (single-hop):             {:.1f} min = {:.1f} % of the run, bound {:.1f} min\n",
-            v[0], v[2], v[3], std::stod(v[1]) / 1000.0, steps, steps * step_s / 60.0, graph * step_s / 60.0,
-            100.0 * graph / std::max(1.0, steps), graph_f > 0 ? 100.0 * graph / graph_f : 100.0, graph_f * step_s / 60.0,
-            star * step_s / 60.0, 100.0 * star / std::max(1.0, steps), star_f * step_s / 60.0);
+    std::optional<sim::SummaryRow> row;
+    if (std::getline(f, header) && std::getline(f, line)) row = sim::parse_summary_line(line);
+    if (row) {
+      const auto& t = row->totals;
+      const double steps = static_cast<double>(t.steps), graph = static_cast<double>(t.graph_connected_steps),
+                   star = static_cast<double>(t.star_connected_steps), graph_f = static_cast<double>(t.graph_feasible_steps),
+                   star_f = static_cast<double>(t.star_feasible_steps);
+      const double step_s = m.scenario.step_s;
+      std::cout << fmt::format(
+          "\nconnectivity summary: scenario {}, {} F={}, R = {:g} km, {:.0f} steps ({:.1f} min), recording {}\n"
+          "  network connected (multi-hop): {:.1f} min = {:.1f} % of the run, {:.1f} % of the {:.1f} min it could be\n"
+          "  star (single-hop):             {:.1f} min = {:.1f} % of the run, bound {:.1f} min\n",
+          row->scenario, row->algorithm, row->horizon, row->range_m / 1000.0, steps, steps * step_s / 60.0,
+          sim::to_string(row->status), graph * step_s / 60.0, 100.0 * graph / std::max(1.0, steps),
+          graph_f > 0 ? 100.0 * graph / graph_f : 100.0, graph_f * step_s / 60.0, star * step_s / 60.0,
+          100.0 * star / std::max(1.0, steps), star_f * step_s / 60.0);
+      if (t.incomplete_steps > 0) {
+        std::cout << fmt::format("  incomplete steps: {} of {} (marked in the trace: columns complete, missing)\n",
+                                 t.incomplete_steps, t.steps);
       }
     }
     std::ifstream samples(fs::path(out) / "relay_samples.csv");
@@ -267,11 +335,15 @@ int main(int argc, char** argv) {
     }
     std::cout << fmt::format("  telemetry samples rejected by the relay: {} (details: {})\n", rejected,
                              (fs::path(out) / "relay_samples.csv").string());
-    if (!no_plots && result == tools::kExitOk) {
-      if (tools::run_plot(argv[0], "experiment_figures.py", {out, m.scenario_id, fmt::format("{}", m.scenario.step_s)})) {
+    if (!died.empty()) std::cout << fmt::format("  UAV processes that died during the mission: {}\n", fmt::join(died, ", "));
+    if (!no_plots && (result == cli::kExitOk || result == cli::kExitIncomplete)) {
+      if (cli::run_plot(argv[0], "experiment_figures.py", {out, m.scenario_id, fmt::format("{}", m.scenario.step_s)})) {
         std::cout << "  trajectories: " << (fs::path(out) / "fig4_trajectories.png").string() << "\n";
       }
     }
+    std::cout << fmt::format("mission status {}: {}{}\n", result, mission::describe_exit(result),
+                             row ? fmt::format(" ({} steps recorded, {} incomplete)", row->totals.steps, row->totals.incomplete_steps)
+                                 : std::string(" (no summary written)"));
     return result;
   });
 }

@@ -1,7 +1,8 @@
-// uavrelay-relay: the relay UAV. On every clock tick it fuses the trackers'
-// telemetry (rejecting and counting bad samples), plans with the library planner,
-// publishes its estimates, state and plan, and reports the step done. In
-// simulation it flies its own plan.
+// uavrelay-relay: the relay UAV. On every clock tick it gathers the trackers'
+// telemetry through the mission's telemetry gate (libs/mission), fuses it (rejecting
+// and counting bad samples), plans with the library planner, publishes its estimates,
+// state and plan, and reports the step done. In simulation it flies its own plan and
+// keeps the airframe's record so a restarted relay resumes where the airframe is.
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
@@ -9,10 +10,14 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <sstream>
 
 #include "../common/service.hpp"
+#include "uavrelay/cli/cli.hpp"
+#include "uavrelay/mission/airframe.hpp"
+#include "uavrelay/mission/gate.hpp"
 #include "uavrelay/sim/nodes.hpp"
-#include "uavrelay/tools/cli.hpp"
+#include "uavrelay/sim/run.hpp"
 
 using namespace uavrelay;
 using namespace uavrelay::services;
@@ -42,19 +47,20 @@ std::string describe(const estimation::TelemetrySample& s, estimation::SampleVer
     if (s.accel_mps2.norm() > limits.max_accel_mps2) return fmt::format("|accel_mps2| = {:.1f} > {}", s.accel_mps2.norm(), limits.max_accel_mps2);
     return "position_m beyond the plausibility limit";
   }
+  if (v == SampleVerdict::kRejectedInnovation) return "position_m/velocity_mps inconsistent with the filter's prediction";
   return std::string(estimation::to_string(v));
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"The relay UAV of a mission: filter bank + planner; rt/relay/{state,plan,estimates}.", "uavrelay-relay"};
+  CLI::App app{"The relay UAV of a mission: filter bank + planner; rt/[<ns>/]relay/{state,plan,estimates}.", "uavrelay-relay"};
   MissionOptions mission;
   std::string out_dir;
   add_mission_options(app, mission);
-  app.add_option("--out", out_dir, "where relay_samples.csv goes (default: the mission's out)");
-  return tools::run_cli(app, argc, argv, [&] {
-    Mission m = load_mission(mission.file, mission.domain, argv[0]);
+  app.add_option("--out", out_dir, "where relay_samples.csv and the airframe record go (default: the mission's out)");
+  return cli::run_cli(app, argc, argv, [&] {
+    Mission m = load_mission(mission, argv[0]);
     if (!out_dir.empty()) m.config.out_dir = out_dir;
     setup_logging("relay");
     install_signal_handlers();
@@ -64,137 +70,148 @@ int main(int argc, char** argv) {
     const auto& roster = m.trajectory.ids;
     sim::RelayNode node(rs, roster);
 
-    transport::Participant p(participant_settings(m, "relay"));
-    std::map<std::uint32_t, transport::Reader<msg::TrackerTelemetryPubSubType>> telemetry;
-    transport::WaitLoop loop;
-    for (auto id : roster) {
-      auto [it, ok] = telemetry.emplace(id, p.reader<msg::TrackerTelemetryPubSubType>(transport::telemetry_topic(id),
-                                                                                      transport::kTelemetryQos));
-      loop.attach(it->second.condition());
-    }
-    auto state_writer = p.writer<msg::RelayStatePubSubType>(transport::kRelayStateTopic, transport::kRelayStateQos);
-    auto plan_writer = p.writer<msg::RelayPlanPubSubType>(transport::kRelayPlanTopic, transport::kRelayOutputQos);
-    auto est_writer = p.writer<msg::TrackerEstimatePubSubType>(transport::kRelayEstimatesTopic, transport::kRelayOutputQos);
-    StepReporter reporter(p, "relay");
-    TickSource ticks(p, reporter, loop);
-
-    // The simulated airframe: its kinematic state outlives the relay process (as a
-    // real airframe outlives its companion computer's software), so a restarted relay
-    // resumes from where the airframe is instead of starting over at the centroid.
+    // The simulated airframe's record (libs/mission/airframe.hpp).
     const fs::path airframe = fs::path(m.config.out_dir) / "relay_airframe.state";
     fs::create_directories(m.config.out_dir);
-    int resumed_logs = 0;
+    std::optional<mission::AirframeRecord> record;
     if (std::ifstream in(airframe); in) {
-      std::int64_t saved_step = -1;
-      double x = 0, y = 0, heading = 0, speed = 0;
-      if (in >> saved_step >> x >> y >> heading >> speed) {
-        node.resume({mobility::Vec2(x, y), heading, speed});
-        resumed_logs = 3;
-        spdlog::warn("resuming from the airframe's last state (step {}: x {:.3f} m, y {:.3f} m, heading {:.4f} rad)",
-                     saved_step, x, y, heading);
-      }
+      std::stringstream text;
+      text << in.rdbuf();
+      record = mission::parse_airframe(text.str());
+      if (!record) spdlog::warn("ignoring {}: not an airframe record", airframe.string());
     }
-    const auto save_airframe = [&](std::int64_t next_step, const mobility::RelayState& s) {
+    const auto save_airframe = [&](const mission::AirframeRecord& r) {
       const fs::path tmp = airframe.string() + ".part";
       {
         std::ofstream out(tmp);
-        out << fmt::format("{} {:.17g} {:.17g} {:.17g} {:.17g}\n", next_step, s.position_m.x(), s.position_m.y(),
-                           s.heading_rad, s.speed_mps);
+        out << mission::format_airframe(r);
+        if (!out.flush()) throw std::runtime_error("cannot write " + tmp.string());
       }
-      fs::rename(tmp, airframe);
+      fs::rename(tmp, airframe);  // atomic: a kill leaves the old or the new record, never half
+    };
+
+    auto p = join_mission(m, "relay");
+    std::map<std::uint32_t, transport::Reader<msg::TrackerTelemetryPubSubType>> telemetry;
+    transport::WaitLoop loop;
+    for (auto id : roster) {
+      auto [it, ok] = telemetry.emplace(id, p->reader<msg::TrackerTelemetryPubSubType>(m.topics.telemetry(id), transport::kTelemetryQos));
+      loop.attach(it->second.condition());
+    }
+    auto state_writer = p->writer<msg::RelayStatePubSubType>(m.topics.relay_state(), transport::kRelayStateQos);
+    auto plan_writer = p->writer<msg::RelayPlanPubSubType>(m.topics.relay_plan(), transport::kRelayOutputQos);
+    auto est_writer = p->writer<msg::TrackerEstimatePubSubType>(m.topics.relay_estimates(), transport::kRelayOutputQos);
+    StepReporter reporter(*p, m, "relay");
+    auto fs_settings = follower_settings(m);
+    fs_settings.start_at_zero = !record.has_value();  // a restart starts at the newest tick
+    TickSource ticks(*p, m, reporter, loop, fs_settings);
+
+    mission::GateSettings gs;
+    gs.roster = roster;
+    gs.wait_s = m.lockstep() ? m.config.lease_s : std::min(m.config.lease_s, 0.25 * m.period_s());
+    gs.future_stamp_tolerance_s = m.trajectory.step_s;
+    mission::TelemetryGate gate(gs);
+    std::map<std::uint32_t, long> rejections_logged;
+    const auto log_rejection = [&](std::uint32_t topic_id, std::uint32_t uav_id, std::int64_t step, const std::string& why) {
+      const long n = ++rejections_logged[topic_id];
+      if (n <= 10 || n % 1000 == 0) {
+        spdlog::warn("rejected sample #{} on {} (uav_id {}, step {}): {}", n, m.topics.telemetry(topic_id), uav_id, step, why);
+      }
+    };
+    // Takes every waiting sample into the gate (so no reader condition stays
+    // triggered). Before the first tick, samples wait here: the gate judges steps and
+    // stamps against the clock, and a restarted relay gets the trackers' history first.
+    std::vector<mission::IncomingSample> early;
+    const auto drain_telemetry = [&] {
+      ticks.drain();
+      const auto& f = ticks.follower();
+      for (auto& [id, reader] : telemetry) {
+        std::vector<msg::TrackerTelemetry> got;
+        reader.take(got);
+        for (const auto& g : got) early.push_back({id, g.step(), to_sample(g)});
+      }
+      if (f.newest_step() >= 0) {
+        for (const auto& in : early) {
+          const auto v = gate.offer(in, std::max(f.newest_step(), f.current_step()), f.newest_t_s());
+          if (v == mission::GateVerdict::kQueued) continue;
+          // Samples claiming another UAV's id are counted under id 0 (not a tracker).
+          node.reject(v == mission::GateVerdict::kWrongId ? 0 : in.topic_id, mission::counted_as(v));
+          log_rejection(in.topic_id, in.sample.id, in.step,
+                        v == mission::GateVerdict::kFutureStamp
+                            ? fmt::format("t_s = {} later than the mission time {} + {} s", in.sample.stamp_s, f.newest_t_s(),
+                                          gs.future_stamp_tolerance_s)
+                            : mission::to_string(v));
+        }
+        early.clear();
+      }
+      for (auto& [id, reader] : telemetry) {
+        gate.set_alive(id, reader.alive_writers() > 0 || reader.matched() > 0);
+      }
+      for (const auto& e : gate.take_events()) {
+        if (e.kind == mission::GateEvent::Kind::kBack) {
+          spdlog::info("tracker {} is back (step {}): fusing it again", e.id, e.step);
+        } else if (e.kind == mission::GateEvent::Kind::kLostLiveliness) {
+          spdlog::warn("tracker {} left (liveliness lost) at step {}: predicting it from its filter", e.id, e.step);
+        } else {
+          spdlog::warn("tracker {} silent for {:.3f} s at step {}: predicting it from its filter", e.id, gs.wait_s, e.step);
+        }
+      }
     };
     spdlog::info("domain {}, {} F={} R={:g} km, {} trackers; waiting for the clock", m.config.domain_id,
                  m.config.algorithm, m.config.horizon, m.config.range_m / 1000.0, roster.size());
 
-    std::map<std::uint32_t, std::vector<msg::TrackerTelemetry>> pending;
-    std::map<std::uint32_t, std::int64_t> newest;  // newest step received per tracker
-    std::map<std::uint32_t, bool> lost;
-    std::map<std::uint32_t, long> rejections_logged;
-    for (auto id : roster) {
-      newest[id] = -1;
-      lost[id] = false;
-    }
-    const bool lockstep = m.config.time == config::TimeMode::kLockstep;
-    const double period_s = m.trajectory.step_s / m.config.time_scale;
-    const double wait_s = lockstep ? m.config.lease_s : std::min(m.config.lease_s, 0.25 * period_s);
     std::int64_t step = -1;
-    const double silence_s = 4.0 * m.config.lease_s + 5.0;
-    while (auto tick = ticks.next(step, silence_s)) {
-      step = tick->step();
-      const double t = tick->t_s();
-      const double deadline = wall_s() + wait_s;
-      for (;;) {  // gather telemetry of this step from every tracker not known lost
-        for (auto& [id, reader] : telemetry) {
-          std::vector<msg::TrackerTelemetry> got;
-          reader.take(got);
-          for (auto& g : got) {
-            if (g.uav_id() == id) newest[id] = std::max(newest[id], g.step());
-            if (lost[id] && g.uav_id() == id) {
-              lost[id] = false;
-              spdlog::info("tracker {} is back (step {}): fusing it again", id, g.step());
-            }
-            pending[id].push_back(std::move(g));
-          }
-          if (!lost[id] && newest[id] >= 0 && reader.alive_writers() == 0 && reader.matched() == 0 && newest[id] < step) {
-            lost[id] = true;
-            spdlog::warn("tracker {} left (liveliness lost): predicting it from its filter", id);
-          }
-        }
-        bool all = true;
-        for (auto id : roster) all = all && (lost[id] || newest[id] >= step);
-        if (all || stop_requested().load()) break;
-        if (wall_s() > deadline) {
-          for (auto id : roster) {
-            if (!lost[id] && newest[id] < step) {
-              lost[id] = true;
-              spdlog::warn("tracker {} silent for {:.3f} s at step {}: predicting it from its filter", id, wait_s, step);
-            }
-          }
-          break;
-        }
-        loop.wait(std::chrono::milliseconds(5));
+    int resumed_logs = 0;
+    int status = cli::kExitOk;
+    for (;;) {
+      const auto next = ticks.next(drain_telemetry);
+      if (next.outcome == TickSource::Outcome::kStopped) {
+        status = signal_exit();
+        break;
       }
-      if (stop_requested().load()) break;
-      // Fuse in roster order, each tracker's samples in step order: the order of the in-process engine.
-      for (auto id : roster) {
-        auto& q = pending[id];
-        std::stable_sort(q.begin(), q.end(), [](const auto& a, const auto& b) { return a.step() < b.step(); });
-        std::vector<msg::TrackerTelemetry> later;
-        for (auto& sample : q) {
-          if (sample.step() > step && sample.uav_id() == id) {
-            later.push_back(sample);
-            continue;
-          }
-          estimation::TelemetrySample s = to_sample(sample);
-          estimation::SampleVerdict v;
-          if (sample.uav_id() != id) {
-            v = estimation::SampleVerdict::kRejectedUnknownId;  // a sample on another UAV's topic
-            s.id = 0;
-            (void)node.ingest(s);  // counted by the bank as unknown
-          } else {
-            v = node.ingest(s);
-          }
-          if (!estimation::accepted(v)) {
-            const long n = ++rejections_logged[id];
-            if (n <= 10 || n % 100 == 0) {
-              spdlog::warn("rejected sample #{} on {} (uav_id {}, step {}): {}", n, transport::telemetry_topic(id),
-                           sample.uav_id(), sample.step(), describe(s, v, node.bank().settings()));
-            }
-          }
-        }
-        q = std::move(later);
+      if (next.outcome == TickSource::Outcome::kClockLost) {
+        spdlog::error("the clock is gone after step {}: aborting", step);
+        status = cli::kExitAborted;
+        break;
       }
+      if (next.outcome == TickSource::Outcome::kFinished) break;
+      const mission::Tick tick = next.tick;
+      if (step < 0 && record) {
+        const auto at = mission::resume_from(*record, tick.step);
+        node.resume(at.state);
+        resumed_logs = 3;
+        spdlog::warn("resuming at step {} from the airframe's record of step {} ({}): x {:.3f} m, y {:.3f} m, heading {:.4f} rad",
+                     tick.step, record->step, mission::to_string(at.kind), at.state.position_m.x(), at.state.position_m.y(),
+                     at.state.heading_rad);
+      }
+      step = tick.step;
+      gate.begin_step(step, wall_s(), ticks.follower().backlog() > 0);
+      for (;;) {  // gather this step's telemetry from every tracker not known lost
+        drain_telemetry();
+        if (gate.ready(wall_s()) || stop_requested().load()) break;
+        loop.wait(std::chrono::milliseconds(20));
+      }
+      drain_telemetry();  // events of the last ready()
+      if (stop_requested().load()) {
+        status = signal_exit();
+        break;
+      }
+      const auto heard = gate.fuse([&](const mission::IncomingSample& s) {
+        const auto v = node.ingest(s.sample);
+        if (!estimation::accepted(v)) log_rejection(s.topic_id, s.sample.id, s.step, describe(s.sample, v, node.bank().settings()));
+        return v;
+      });
       const double t0 = wall_s();
-      const sim::RelayStep rstep = node.step(t);
+      const sim::RelayStep rstep = node.step(tick.t_s);
       const double compute_ms = 1000.0 * (wall_s() - t0);
       // Estimates first, then the state that counts them, then the plan.
       std::uint32_t count = 0;
       for (std::size_t j = 0; j < rstep.ids.size(); ++j) {
         const auto id = rstep.ids[j];
+        const auto ri = static_cast<std::size_t>(std::find(roster.begin(), roster.end(), id) - roster.begin());
         const estimation::Estimate* e = &rstep.estimates[j];
         msg::TrackerEstimate est;
-        transport::to_stamp(t, est.stamp());
-        est.t_s(t);
+        transport::to_stamp(tick.t_s, est.stamp());
+        est.t_s(tick.t_s);
         est.step(step);
         est.uav_id(id);
         est.position_m({e->position_m().x(), e->position_m().y(), e->position_m().z()});
@@ -203,25 +220,27 @@ int main(int argc, char** argv) {
         for (int r = 0; r < 6; ++r)
           for (int c = 0; c < 6; ++c) cov[static_cast<std::size_t>(6 * r + c)] = e->P(r, c);
         est.covariance(cov);
-        est.stale(lost[id]);
+        est.stale(gate.lost(id));
         const auto counters = node.bank().counters(id);
         est.samples_fused(static_cast<std::uint32_t>(counters.accepted_count()));
         est.samples_rejected(static_cast<std::uint32_t>(counters.rejected()));
-        est_writer.write(est);
+        est.heard(ri < heard.size() && heard[ri].heard);
+        est.sample_age_s(sim::sample_age_s(node.bank(), id, tick.t_s));
+        if (!est_writer.write(est)) spdlog::error("estimate write refused by the middleware (step {})", step);
         ++count;
       }
       msg::RelayState st;
-      transport::to_stamp(t, st.stamp());
-      st.t_s(t);
+      transport::to_stamp(tick.t_s, st.stamp());
+      st.t_s(tick.t_s);
       st.step(step);
       st.position_m({rstep.state.position_m.x(), rstep.state.position_m.y(), sc.sensors.altitude_m});
       st.heading_rad(rstep.state.heading_rad);
       st.speed_mps(rstep.state.speed_mps);
       st.estimate_count(count);
-      state_writer.write(st);
+      if (!state_writer.write(st)) spdlog::error("state write refused by the middleware (step {})", step);
       msg::RelayPlan plan;
-      transport::to_stamp(t, plan.stamp());
-      plan.t_s(t);
+      transport::to_stamp(tick.t_s, plan.stamp());
+      plan.t_s(tick.t_s);
       plan.step(step);
       plan.algorithm(m.config.algorithm);
       plan.compute_ms(compute_ms);
@@ -241,17 +260,16 @@ int main(int argc, char** argv) {
         plan.mode(msg::RelayPlan_Constants::MODE_BASELINE);
         plan.status(msg::RelayPlan_Constants::STATUS_NO_PLAN);
       }
-      plan_writer.write(plan);
-      save_airframe(step + 1, rstep.next);
+      if (!plan_writer.write(plan)) spdlog::error("plan write refused by the middleware (step {})", step);
+      save_airframe({step, rstep.state, rstep.next});
       if (resumed_logs > 0) {  // after a restart, say where the first steps were flown from
         --resumed_logs;
         spdlog::info("step {}: at x {:.3f} m, y {:.3f} m", step, rstep.state.position_m.x(), rstep.state.position_m.y());
       }
       reporter.done(step);
-      if (tick->last()) break;
     }
+    if (status == cli::kExitOk && step >= 0) fs::remove(airframe);  // mission complete: the next one starts fresh
     // Sample verdicts, per tracker: in the log and next to the recorder's outputs.
-    if (!stop_requested().load() && step >= 0) fs::remove(airframe);  // mission complete: the next one starts fresh
     std::ofstream f(fs::path(m.config.out_dir) / "relay_samples.csv");
     f << "uav_id,verdict,count\n";
     std::vector<std::uint32_t> ids(roster.begin(), roster.end());
@@ -263,9 +281,10 @@ int main(int argc, char** argv) {
         if (c.count(verdict) > 0) f << id << "," << estimation::to_string(verdict) << "," << c.count(verdict) << "\n";
       }
     }
-    spdlog::info("{} at step {}; samples fused {}, rejected {}", stop_requested().load() ? "stopped by signal" : "done",
-                 step, node.bank().counters().accepted_count(), node.bank().counters().rejected());
-    p.flush(std::chrono::milliseconds(2000));  // deliver the last samples before leaving
-    return tools::kExitOk;
+    spdlog::info("{} at step {}; samples fused {}, rejected {}",
+                 status == cli::kExitOk ? "done" : (status == cli::kExitAborted ? "aborted" : "stopped by signal"), step,
+                 node.bank().counters().accepted_count(), node.bank().counters().rejected());
+    if (!p->flush(std::chrono::milliseconds(2000))) spdlog::warn("not every reader acknowledged the last samples");
+    return status;
   });
 }

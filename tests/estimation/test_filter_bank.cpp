@@ -1,6 +1,7 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <limits>
+#include <random>
 
 #include "uavrelay/estimation/filter_bank.hpp"
 
@@ -82,4 +83,44 @@ TEST_CASE("estimate_at predicts forward from the last fused sample", "[estimatio
   REQUIRE(e->position_m().x() == Approx(80.0));
   REQUIRE(e->P.trace() > bank.filter(1)->estimate().P.trace());
   REQUIRE_FALSE(bank.estimate_at(2, 8.0).has_value());
+}
+
+TEST_CASE("innovation gate: a 5000 km jump is refused, a true jump recovers after three, genuine noise never gated",
+          "[estimation][filter_bank][gate]") {
+  FilterBank bank(FilterBankSettings{});
+  std::mt19937_64 rng(7);
+  std::normal_distribution<double> n(0.0, 1.0);
+  const NoiseSettings noise;
+  // A target at 20 m/s east, measured with the model's own noise (Monte Carlo, 20 000 samples).
+  const auto measured = [&](double t) {
+    TelemetrySample s;
+    s.id = 1;
+    s.stamp_s = t;
+    s.position_m = Vec3(20.0 * t + noise.position_sigma_m * n(rng), noise.position_sigma_m * n(rng), noise.position_sigma_m * n(rng));
+    s.velocity_mps = Vec3(20.0 + noise.velocity_sigma_mps * n(rng), noise.velocity_sigma_mps * n(rng), noise.velocity_sigma_mps * n(rng));
+    s.accel_mps2 = Vec3::Zero();
+    return s;
+  };
+  for (int k = 0; k < 20000; ++k) REQUIRE(accepted(bank.ingest(measured(2.0 * k))));
+  REQUIRE(bank.counters(1).count(SampleVerdict::kRejectedInnovation) == 0);
+  // A forged jump of 5000 km: refused, the estimate stays where it was.
+  double t = 40000.0;
+  auto forged = measured(t);
+  forged.position_m.x() += 5.0e6;
+  REQUIRE(bank.ingest(forged) == SampleVerdict::kRejectedInnovation);
+  REQUIRE(std::abs(bank.estimate_at(1, t)->position_m().x() - 20.0 * t) < 50.0);
+  REQUIRE(accepted(bank.ingest(measured(t))));  // the next genuine sample is fused
+  // The tracker truly jumps by 50 km (a re-surveyed origin): three refusals, then a restart.
+  for (int i = 1; i <= 3; ++i) {
+    auto s = measured(t + 2.0 * i);
+    s.position_m.y() += 5.0e4;
+    REQUIRE(bank.ingest(s) == SampleVerdict::kRejectedInnovation);
+  }
+  auto s = measured(t + 8.0);
+  s.position_m.y() += 5.0e4;
+  REQUIRE(bank.ingest(s) == SampleVerdict::kReinitialized);
+  auto s2 = measured(t + 10.0);
+  s2.position_m.y() += 5.0e4;
+  REQUIRE(bank.ingest(s2) == SampleVerdict::kFused);
+  REQUIRE(std::abs(bank.estimate_at(1, t + 10.0)->position_m().y() - 5.0e4) < 50.0);
 }

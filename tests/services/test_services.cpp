@@ -4,7 +4,9 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <algorithm>
 #include <map>
+#include <thread>
 #include <sstream>
 
 #include "common/service.hpp"
@@ -34,7 +36,7 @@ fs::path fresh_dir(const std::string& name) {
 }
 
 // A mission file for published scenario `scenario`, `steps` steps, on `domain`.
-std::string mission(const fs::path& dir, int domain, int steps, const std::string& extra = "",
+std::string mission_yaml(const fs::path& dir, int domain, int steps, const std::string& extra = "",
                     const std::string& algorithm = "hybrid", int horizon = 4, int scenario = 1) {
   const auto path = (dir / "mission.yaml").string();
   std::ofstream(path) << "mission:\n"
@@ -87,6 +89,21 @@ std::vector<std::vector<std::string>> rows_of(const fs::path& p) {
   return rows;
 }
 
+std::vector<std::string> rows_header(const fs::path& p) {
+  std::ifstream f(p);
+  std::string line;
+  std::getline(f, line);
+  std::vector<std::string> v;
+  std::stringstream ls(line);
+  for (std::string x; std::getline(ls, x, ',');) v.push_back(x);
+  return v;
+}
+std::size_t col(const std::vector<std::string>& header, const std::string& name) {
+  const auto it = std::find(header.begin(), header.end(), name);
+  REQUIRE(it != header.end());
+  return static_cast<std::size_t>(it - header.begin());
+}
+
 // Starts recorder, relay and trackers 1..3 of a mission (not the clock).
 struct Swarm {
   std::string mission;
@@ -117,7 +134,7 @@ struct Swarm {
 
 TEST_CASE("lockstep multi-process run writes the in-process trace bit for bit", "[services][lockstep]") {
   const auto dir = fresh_dir("lockstep");
-  const std::string m = mission(dir, 201, 400);
+  const std::string m = mission_yaml(dir, 201, 400);
   Process launch({bin("uavrelay-launch"), m, "--no-plots"}, (dir / "launch.log").string());
   REQUIRE(launch.wait(120) == 0);
   INFO(launch.log());
@@ -136,12 +153,12 @@ TEST_CASE("lockstep multi-process run writes the in-process trace bit for bit", 
 
 TEST_CASE("malformed telemetry is rejected, counted and never fused", "[services][faults]") {
   const auto dir = fresh_dir("malformed");
-  const std::string m = mission(dir, 202, 300);
+  const std::string m = mission_yaml(dir, 202, 300);
   // A rogue publisher on tracker 2's topic, TRANSIENT_LOCAL so the relay gets its
   // samples whenever it matches: NaN and absurd values, a sample claiming another
   // UAV's id, and an exact copy of tracker 2's first sample (a duplicate stamp).
-  transport::Participant rogue({202, "rogue", std::string(UAVRELAY_BINARY_DIR) + "/share/uavrelay/dds/uavrelay_qos.xml"});
-  auto w = rogue.writer<uavrelay_msgs::msg::TrackerTelemetryPubSubType>(transport::telemetry_topic(2),
+  transport::Participant rogue({202, "rogue", std::string(UAVRELAY_BINARY_DIR) + "/share/uavrelay/dds/uavrelay_qos.xml", ""});
+  auto w = rogue.writer<uavrelay_msgs::msg::TrackerTelemetryPubSubType>(transport::Topics().telemetry(2),
                                                                          transport::kTelemetryQos);
   const auto cfg = config::load_mission(m);
   const auto traj = config::build_trajectories(cfg.scenario).front();
@@ -167,21 +184,40 @@ TEST_CASE("malformed telemetry is rejected, counted and never fused", "[services
   bad.id = 3;  // tracker 3's id on tracker 2's topic
   publish(bad, -5);
   publish(first, 0);  // identical to the real step-0 sample: one of the two is a duplicate
+  // Wrong but well-formed: a stamp far in the future (would make every later genuine
+  // sample "out of order"), a step far in the future (would stop the relay waiting
+  // for tracker 2), and a 5000 km jump 1 s after the first sample (would drag the
+  // estimate away).
+  bad = first;
+  bad.stamp_s = 1.0e9;
+  publish(bad, 0);
+  publish(first, 1'000'000'000'000);
+  auto jump = first;
+  jump.stamp_s = 1.0;
+  jump.position_m.x() += 5.0e6;
+  publish(jump, 0);
   Process launch({bin("uavrelay-launch"), m, "--no-plots"}, (dir / "launch.log").string());
-  REQUIRE(launch.wait(120) == 0);
+  const int rc = launch.wait(120);
   const std::string log = launch.log();
   INFO(log);
+  REQUIRE(rc == 0);
   REQUIRE_THAT(log, Contains("position_m[0] = nan is not finite"));
   REQUIRE_THAT(log, Contains("accel_mps2[1] = inf is not finite"));
   REQUIRE_THAT(log, Contains("|velocity_mps| = 4000.0 > 150"));
   REQUIRE_THAT(log, Contains("|accel_mps2| = 900.0 > 100"));
   REQUIRE_THAT(log, Contains("rt/tracker2/telemetry (uav_id 3"));
-  REQUIRE_THAT(log, Contains("telemetry samples rejected by the relay: 6"));
+  REQUIRE_THAT(log, Contains("t_s = 1000000000 later than the mission time"));
+  REQUIRE_THAT(log, Contains("step beyond the current step"));
+  REQUIRE_THAT(log, Contains("inconsistent with the filter's prediction"));
+  REQUIRE_THAT(log, Contains("telemetry samples rejected by the relay: 9"));
   const std::string counts = slurp(dir / "out" / "relay_samples.csv");
   REQUIRE_THAT(counts, Contains("2,rejected_non_finite,2"));
   REQUIRE_THAT(counts, Contains("2,rejected_implausible,2"));
   REQUIRE_THAT(counts, Contains("2,rejected_duplicate,1"));
   REQUIRE_THAT(counts, Contains("0,rejected_unknown_id,1"));
+  REQUIRE_THAT(counts, Contains("2,rejected_future_stamp,1"));
+  REQUIRE_THAT(counts, Contains("2,rejected_future_step,1"));
+  REQUIRE_THAT(counts, Contains("2,rejected_innovation,1"));
   // Nothing bad reached a filter: the trace is the clean in-process one.
   REQUIRE(slurp(dir / "out" / "traces" / "1_100_hybrid_F4.csv") == in_process_trace(m));
 }
@@ -190,7 +226,7 @@ TEST_CASE("a killed tracker is predicted, the mission goes on, and it rejoins wh
   const auto dir = fresh_dir("tracker-kill");
   // Lockstep paced at 100 steps/s, so there is time to kill and restart mid-run and
   // every row is complete whatever the machine's speed.
-  Swarm s{mission(dir, 203, 600), dir, {}, {}};
+  Swarm s{mission_yaml(dir, 203, 600), dir, {}, {}};
   s.all_but_clock();
   Process& clock = s.clock({"--max-steps-per-s", "100"});
   const fs::path trace = dir / "out" / "traces" / "1_100_hybrid_F4.csv";
@@ -201,7 +237,9 @@ TEST_CASE("a killed tracker is predicted, the mission goes on, and it rejoins wh
   REQUIRE(eventually([&] { return count_lines(trace) > killed_at + 150; }, 60));
   s.tracker(2);  // restart
   REQUIRE(clock.wait(120) == 0);
-  REQUIRE(s.by_name["recorder"]->wait(30) == 0);
+  // Tracker 2's truth is missing while it was dead: those rows are marked, so the
+  // recorder says "completed with incomplete steps".
+  REQUIRE(s.by_name["recorder"]->wait(30) == 3);
   const std::string relay_log = s.by_name["relay"]->log();
   INFO(relay_log);
   REQUIRE_THAT(relay_log, Contains("tracker 2"));
@@ -217,13 +255,29 @@ TEST_CASE("a killed tracker is predicted, the mission goes on, and it rejoins wh
   }
   const auto& last = rows.back();
   REQUIRE(std::hypot(std::stod(last[12]) - std::stod(last[10]), std::stod(last[13]) - std::stod(last[11])) < 30.0);
+  // Every step is a row; the outage is marked (truth2 missing) and recorded as an
+  // event per step: tracker2_heard 0 while it was dead, 1 again at the end.
+  const auto header = rows_header(trace);
+  long marked = 0, unheard = 0;
+  for (std::size_t k = 0; k < rows.size(); ++k) {
+    REQUIRE(std::stol(rows[k][0]) == static_cast<long>(k));
+    if (rows[k][col(header, "complete")] == "0") {
+      ++marked;
+      REQUIRE_THAT(rows[k][col(header, "missing")], Contains("truth2"));
+    }
+    if (rows[k][col(header, "tracker2_heard")] == "0") ++unheard;
+  }
+  REQUIRE(marked > 0);
+  REQUIRE(unheard >= marked);
+  REQUIRE(last[col(header, "tracker2_heard")] == "1");
+  REQUIRE_THAT(slurp(dir / "out" / "summary.csv"), Contains(",incomplete,2"));
 }
 
 TEST_CASE("a restarted relay resumes from where its airframe is", "[services][faults]") {
   const auto dir = fresh_dir("relay-restart");
   // Lockstep paced at 250 steps/s: the mission is still running when the new relay
   // has joined, and lockstep means the recorder sees every state it publishes.
-  Swarm s{mission(dir, 204, 2500), dir, {}, {}};
+  Swarm s{mission_yaml(dir, 204, 2500), dir, {}, {}};
   s.all_but_clock();
   Process& clock = s.clock({"--max-steps-per-s", "250"});
   const fs::path trace = dir / "out" / "traces" / "1_100_hybrid_F4.csv";
@@ -232,16 +286,17 @@ TEST_CASE("a restarted relay resumes from where its airframe is", "[services][fa
   REQUIRE(s.by_name["relay"]->wait(5) == 128 + SIGKILL);
   s.relay();
   REQUIRE(clock.wait(120) == 0);
-  REQUIRE(s.by_name["recorder"]->wait(30) == 0);
+  const int recorded = s.by_name["recorder"]->wait(30);
+  REQUIRE((recorded == 0 || recorded == 3));  // 3: steps without a relay state, marked
   REQUIRE(s.by_name["relay"]->wait(30) == 0);
   const std::string log = s.by_name["relay"]->log();
   INFO(log);
-  REQUIRE_THAT(log, Contains("resuming from the airframe's last state"));
+  REQUIRE_THAT(log, Contains("resuming at step"));
   const auto rows = rows_of(trace);
   REQUIRE(rows.size() == 2500);
-  // No jump back to the centroid. While the relay is down the recorder holds its last
-  // state (rows that do not move); after a held run the first new state is within
-  // reach of the held one at 40 m/s; every other step moves at most one step's flight.
+  // No jump back to the centroid, no step flown twice: while the relay is down the
+  // recorder holds its last state (rows that do not move); every other step moves at
+  // most one step's flight (40 m/s x 2 s) from the last moving one.
   const auto pos = [&](std::size_t k) { return std::pair{std::stod(rows[k][2]), std::stod(rows[k][3])}; };
   const auto dist = [&](std::size_t a, std::size_t b) {
     return std::hypot(pos(a).first - pos(b).first, pos(a).second - pos(b).second);
@@ -251,42 +306,64 @@ TEST_CASE("a restarted relay resumes from where its airframe is", "[services][fa
     const double d = dist(k, k - 1);
     INFO("step " << k);
     if (d == 0.0) continue;  // held
-    REQUIRE(d <= 80.0 + 0.01);  // (the held row repeats the last fresh one)
+    REQUIRE(d <= 80.0 + 0.01);
     REQUIRE(dist(k, last_moving) <= 80.0 * static_cast<double>(k - last_moving) + 0.01);
     last_moving = k;
   }
-  // The new relay flew on from exactly where the airframe was: the logged resume
-  // position is the recorded position of that step (unless the recorder held it).
-  const auto at = log.find("resuming from the airframe's last state (step ");
+  // The new relay flew its first step from exactly where the airframe was at that step.
+  const auto at = log.find("resuming at step ");
   REQUIRE(at != std::string::npos);
-  long saved = 0;
+  long tick = 0, saved = 0;
+  REQUIRE(std::sscanf(log.c_str() + at, "resuming at step %ld from the airframe's record of step %ld", &tick, &saved) == 2);
+  REQUIRE(tick >= saved);
+  const auto x_at = log.find(": x ", at);
   double x = 0, y = 0;
-  REQUIRE(std::sscanf(log.c_str() + at, "resuming from the airframe's last state (step %ld: x %lf m, y %lf m", &saved, &x, &y) == 3);
-  const auto k = static_cast<std::size_t>(saved);
+  REQUIRE(std::sscanf(log.c_str() + x_at, ": x %lf m, y %lf m", &x, &y) == 2);
+  const auto k = static_cast<std::size_t>(tick);
   REQUIRE(k < rows.size());
-  if (dist(k, k - 1) != 0.0) {
-    REQUIRE(std::abs(pos(k).first - x) < 0.002);
-    REQUIRE(std::abs(pos(k).second - y) < 0.002);
-  }
+  REQUIRE(std::abs(pos(k).first - x) < 0.002);
+  REQUIRE(std::abs(pos(k).second - y) < 0.002);
   // The relay planned again after the restart: it moved in the last 100 steps.
   REQUIRE(rows.back()[2] != rows[rows.size() - 100][2]);
 }
 
-TEST_CASE("the launcher stops everyone when a child fails, and on Ctrl-C", "[services][launch]") {
+TEST_CASE("the launcher flies on when a UAV dies and restarts it, aborts without the recorder, and on Ctrl-C", "[services][launch]") {
   const auto dir = fresh_dir("launch");
   {
-    const std::string m = mission(dir, 205, 400);
-    Process launch({bin("uavrelay-launch"), m, "--no-plots", "--child-args", "tracker2=--exit-after-step 50"},
+    const std::string m = mission_yaml(dir, 205, 400);
+    Process launch({bin("uavrelay-launch"), m, "--no-plots", "--child-args", "tracker2=--crash-after-step 50"},
                    (dir / "fail.log").string());
-    REQUIRE(launch.wait(60) == 1);
+    const int rc = launch.wait(120);
+    const std::string log = launch.log();
+    INFO(log);
+    REQUIRE_THAT(log, Contains("tracker2 | warning: crashing after step 50"));
+    REQUIRE_THAT(log, Contains("tracker2 died (killed by signal 9): the mission flies on; restarting it in 0.5 s"));
+    REQUIRE_THAT(log, Contains("tracker2: restarting"));
+    const auto rows = rows_of(dir / "out" / "traces" / "1_100_hybrid_F4.csv");
+    REQUIRE(rows.size() == 400);  // the mission flew to the end
+    const auto header = rows_header(dir / "out" / "traces" / "1_100_hybrid_F4.csv");
+    REQUIRE(rows.back()[col(header, "tracker2_heard")] == "1");  // fused again after the restart
+    const auto summary = sim::parse_summary_line(slurp(dir / "out" / "summary.csv").substr(std::string(sim::kSummaryHeader).size() + 1));
+    REQUIRE(summary);
+    REQUIRE(rc == (summary->totals.incomplete_steps > 0 ? 3 : 0));
+    REQUIRE_THAT(log, Contains("mission status " + std::to_string(rc)));
+  }
+  {
+    const auto d2 = dir / "recorder-dies";
+    fs::create_directories(d2);
+    const std::string m = mission_yaml(d2, 208, 100000);
+    Process launch({bin("uavrelay-launch"), m, "--no-plots", "--child-args", "clock=--max-steps-per-s 100"},
+                   (d2 / "launch.log").string());
+    REQUIRE(eventually([&] { return count_lines(d2 / "out" / "traces" / "1_100_hybrid_F4.csv") > 20; }, 60));
+    REQUIRE(std::system("pkill -KILL -f -- 'uavrelay-recorder.*[-]-domain 208'") == 0);
+    REQUIRE(launch.wait(60) == 4);
     INFO(launch.log());
-    REQUIRE_THAT(launch.log(), Contains("tracker2 failed (exit 3): stopping the mission"));
-    REQUIRE_THAT(launch.log(), Contains("tracker2 | warning: exiting abruptly after step 50"));
+    REQUIRE_THAT(launch.log(), Contains("recorder died (killed by signal 9): the mission cannot go on without it; aborting"));
   }
   {
     const auto d2 = dir / "ctrl-c";
     fs::create_directories(d2);
-    const std::string m = mission(d2, 206, 5000, "  time: realtime\n  time_scale: 20\n");
+    const std::string m = mission_yaml(d2, 206, 5000, "  time: realtime\n  time_scale: 20\n");
     Process launch({bin("uavrelay-launch"), m, "--no-plots"}, (d2 / "launch.log").string());
     REQUIRE(eventually([&] { return launch.log().find("participants ready") != std::string::npos; }, 60));
     std::this_thread::sleep_for(std::chrono::milliseconds(500));
@@ -294,14 +371,104 @@ TEST_CASE("the launcher stops everyone when a child fails, and on Ctrl-C", "[ser
     REQUIRE(launch.wait(30) == 130);
     INFO(launch.log());
     REQUIRE_THAT(launch.log(), Contains("interrupted: stopping every process"));
-    REQUIRE_THAT(launch.log(), Contains("stopped by signal"));
+    REQUIRE_THAT(launch.log(), Contains("mission status 130"));
+  }
+  {
+    const auto d2 = dir / "launcher-killed";
+    fs::create_directories(d2);
+    const std::string m = mission_yaml(d2, 209, 100000);
+    Process launch({bin("uavrelay-launch"), m, "--no-plots", "--child-args", "clock=--max-steps-per-s 100"},
+                   (d2 / "launch.log").string());
+    REQUIRE(eventually([&] { return launch.log().find("participants ready") != std::string::npos; }, 60));
+    launch.signal(SIGKILL);
+    REQUIRE(launch.wait(10) == 128 + SIGKILL);
+    // Its children notice (PR_SET_PDEATHSIG) and stop: no orphans.
+    REQUIRE(eventually([] { return std::system("pgrep -f -- '[-]-domain 209' > /dev/null") != 0; }, 20));
   }
   // Every child is gone: nothing on these test domains is left running.
   std::this_thread::sleep_for(std::chrono::milliseconds(200));
-  for (const char* domain : {"[-]-domain 205", "[-]-domain 206"}) {  // [-]: the pattern does not match pgrep's shell
+  for (const char* domain : {"[-]-domain 205", "[-]-domain 206", "[-]-domain 208"}) {  // [-]: the pattern does not match pgrep's shell
     const std::string cmd = std::string("pgrep -f -- '") + domain + "' > /dev/null";
     REQUIRE(std::system(cmd.c_str()) != 0);
   }
+}
+
+TEST_CASE("hand-started services abort (status 4) when the clock dies", "[services][faults]") {
+  const auto dir = fresh_dir("clock-dies");
+  Swarm s{mission_yaml(dir, 210, 100000), dir, {}, {}};
+  s.all_but_clock();
+  Process& clock = s.clock({"--max-steps-per-s", "100"});
+  const fs::path trace = dir / "out" / "traces" / "1_100_hybrid_F4.csv";
+  REQUIRE(eventually([&] { return count_lines(trace) > 20; }, 60));
+  clock.signal(SIGKILL);
+  for (const char* name : {"recorder", "relay", "tracker1", "tracker2", "tracker3"}) {
+    INFO(name << ": " << s.by_name[name]->log());
+    REQUIRE(s.by_name[name]->wait(60) == 4);
+    REQUIRE_THAT(s.by_name[name]->log(), Contains("the clock is gone"));
+  }
+  REQUIRE_THAT(slurp(dir / "out" / "summary.csv"), Contains(",partial,2"));
+}
+
+TEST_CASE("missions on one domain: a second one with the same namespace is refused, namespaces fly side by side",
+          "[services][isolation]") {
+  const auto dir = fresh_dir("isolation");
+  const auto a = dir / "a", b = dir / "b";
+  fs::create_directories(a);
+  fs::create_directories(b);
+  {
+    const std::string ma = mission_yaml(a, 211, 300);
+    Process first({bin("uavrelay-launch"), ma, "--no-plots", "--child-args", "clock=--max-steps-per-s 30"},
+                  (a / "launch.log").string());
+    REQUIRE(eventually([&] { return first.log().find("participants ready") != std::string::npos; }, 60));
+    const std::string mb = mission_yaml(b, 211, 300);
+    Process second({bin("uavrelay-launch"), mb, "--no-plots"}, (b / "launch.log").string());
+    REQUIRE(second.wait(60) == 2);
+    INFO(second.log());
+    REQUIRE_THAT(second.log(), Contains("another mission is running on DDS domain 211"));
+    REQUIRE_THAT(second.log(), Contains((a / "mission.yaml").string()));  // names the one running
+    REQUIRE(first.wait(120) == 0);  // untouched
+    REQUIRE(slurp(a / "out" / "traces" / "1_100_hybrid_F4.csv") == in_process_trace(ma));
+  }
+  {
+    const std::string ma = mission_yaml(a, 212, 300, "  namespace: alpha\n");
+    const std::string mb = mission_yaml(b, 212, 300, "  namespace: bravo\n", "bridge", 2, 6);
+    Process first({bin("uavrelay-launch"), ma, "--no-plots"}, (a / "ns.log").string());
+    Process second({bin("uavrelay-launch"), mb, "--no-plots"}, (b / "ns.log").string());
+    REQUIRE(first.wait(120) == 0);
+    REQUIRE(second.wait(120) == 0);
+    REQUIRE(slurp(a / "out" / "traces" / "1_100_hybrid_F4.csv") == in_process_trace(ma));
+    REQUIRE(slurp(b / "out" / "traces" / "6_100_bridge_F2.csv") == in_process_trace(mb));
+  }
+}
+
+TEST_CASE("real time records every step, also when a tracker is frozen and resumes", "[services][realtime]") {
+  const auto dir = fresh_dir("realtime");
+  // 300 steps at x40: 50 ms per step, 15 s.
+  Swarm s{mission_yaml(dir, 213, 300, "  time: realtime\n  time_scale: 40\n"), dir, {}, {}};
+  s.all_but_clock();
+  Process& clock = s.clock();
+  const fs::path trace = dir / "out" / "traces" / "1_100_hybrid_F4.csv";
+  REQUIRE(eventually([&] { return count_lines(trace) > 60; }, 60));
+  s.by_name["tracker2"]->signal(SIGSTOP);
+  std::this_thread::sleep_for(std::chrono::seconds(3));
+  s.by_name["tracker2"]->signal(SIGCONT);
+  REQUIRE(clock.wait(120) == 0);
+  const int rc = s.by_name["recorder"]->wait(60);
+  REQUIRE((rc == 0 || rc == 3));
+  INFO(s.by_name["tracker2"]->log());
+  REQUIRE(s.by_name["tracker2"]->wait(60) == 0);  // it rejoined and flew to the end
+  REQUIRE_THAT(s.by_name["tracker2"]->log(), Contains("rejoined at step"));
+  const auto rows = rows_of(trace);
+  REQUIRE(rows.size() == 300);  // every step, step 0 included, in order
+  for (std::size_t k = 0; k < rows.size(); ++k) REQUIRE(std::stol(rows[k][0]) == static_cast<long>(k));
+  const auto header = rows_header(trace);
+  long unheard = 0;
+  for (const auto& r : rows) unheard += r[col(header, "tracker2_heard")] == "0" ? 1 : 0;
+  REQUIRE(unheard >= 20);  // 3 s frozen = 60 steps at x40 without its telemetry: recorded as events
+  REQUIRE(rows.back()[col(header, "tracker2_heard")] == "1");
+  const auto summary = sim::parse_summary_line(slurp(dir / "out" / "summary.csv").substr(std::string(sim::kSummaryHeader).size() + 1));
+  REQUIRE(summary);
+  REQUIRE(rc == (summary->totals.incomplete_steps > 0 ? 3 : 0));
 }
 
 namespace {
@@ -338,7 +505,7 @@ TEST_CASE("two hosts: trackers and relay in separate network namespaces, same tr
     return;
   }
   const auto dir = fresh_dir("multihost");
-  const std::string m = mission(dir, 207, 300);
+  const std::string m = mission_yaml(dir, 207, 300);
   const NamespacePair ns(static_cast<int>(getpid() % 200) + 10);
   REQUIRE(ns.ok);
   // "Host" a flies the trackers; "host" b runs the relay, the recorder and the clock.

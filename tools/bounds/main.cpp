@@ -9,7 +9,7 @@
 
 #include "uavrelay/config/scenario_config.hpp"
 #include "uavrelay/network/bounds.hpp"
-#include "uavrelay/tools/cli.hpp"
+#include "uavrelay/cli/cli.hpp"
 
 using namespace uavrelay;
 
@@ -31,16 +31,16 @@ int main(int argc, char** argv) {
       ->check(CLI::ExistingFile);
   app.add_option("--ranges-km", ranges_km, "communication ranges in km, comma-separated")
       ->delimiter(',')
-      ->check(tools::kPositive);
+      ->check(cli::kPositive);
   app.add_option("--scenarios", scenarios, "published scenario ids to use (comma-separated)")
       ->delimiter(',')
       ->check(CLI::Range(1, 20));
   app.add_option("--step-s", step_s, "resampling step for --trajectory (default 2 s)")
-      ->check(tools::kPositive);
+      ->check(cli::kPositive);
   app.add_option("--format", format, "table (for people) or csv (for machines)")
       ->check(CLI::IsMember({"table", "csv"}));
 
-  return tools::run_cli(app, argc, argv, [&] {
+  return cli::run_cli(app, argc, argv, [&] {
     config::ScenarioConfig cfg =
         scenario_file.empty() ? config::ScenarioConfig{} : config::load_scenario(scenario_file);
     if (!trajectory_file.empty()) {
@@ -73,11 +73,11 @@ int main(int argc, char** argv) {
       for (double r : cfg.ranges_m) {
         rows.push_back({trajs[s].name, r, network::lifetime_bound(positions, r), trajs[s].step_s});
       }
-      if (tools::stderr_is_tty()) {
+      if (cli::stderr_is_tty()) {
         std::cerr << fmt::format("\rscenario {}/{}", s + 1, trajs.size()) << std::flush;
       }
     }
-    if (tools::stderr_is_tty()) std::cerr << "\r" << std::string(30, ' ') << "\r";
+    if (cli::stderr_is_tty()) std::cerr << "\r" << std::string(30, ' ') << "\r";
 
     if (format == "csv") {
       std::cout << (several ? "scenario," : "")
@@ -87,7 +87,7 @@ int main(int argc, char** argv) {
         std::cout << fmt::format("{},{},{},{}\n", row.range_m, row.b.steps,
                                  row.b.single_hop_feasible_steps, row.b.multi_hop_feasible_steps);
       }
-      return tools::kExitOk;
+      return cli::kExitOk;
     }
     std::cout << fmt::format("Maximum network lifetime (paper Section VI), {} scenario(s)", trajs.size())
               << (several ? ", mean over scenarios" : "") << "\n\n";
@@ -112,6 +112,6 @@ int main(int argc, char** argv) {
                                100.0 * single / steps, multi, multi * minutes_per_step,
                                100.0 * multi / steps);
     }
-    return tools::kExitOk;
+    return cli::kExitOk;
   });
 }

@@ -9,8 +9,8 @@
 
 #include "uavrelay/config/scenario_config.hpp"
 #include "uavrelay/sim/estimator_montecarlo.hpp"
-#include "uavrelay/tools/cli.hpp"
-#include "uavrelay/tools/plot.hpp"
+#include "uavrelay/cli/cli.hpp"
+#include "uavrelay/cli/plot.hpp"
 
 using namespace uavrelay;
 
@@ -30,10 +30,10 @@ int main(int argc, char** argv) {
   app.add_option("scenario", scenario_file, "scenario YAML file (default: published set)")
       ->check(CLI::ExistingFile);
   app.add_option("--scenario-index", scenario, "which scenario of the file (1-based)")
-      ->check(tools::kPositive);
-  app.add_option("--runs", runs, "Monte Carlo runs M")->check(tools::kPositive);
+      ->check(cli::kPositive);
+  app.add_option("--runs", runs, "Monte Carlo runs M")->check(cli::kPositive);
   app.add_option("--steps", steps, "steps per run (default: the scenario's, 5120)")
-      ->check(tools::kPositive);
+      ->check(cli::kPositive);
   app.add_option("--seed", seed, "Monte Carlo seed");
   app.add_option("--out", out_dir, "output directory");
   app.add_option("--preset", preset,
@@ -43,7 +43,7 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"paper-text", "authors", "config"}));
   app.add_flag("!--no-plot", plot, "skip the PNG");
 
-  return tools::run_cli(app, argc, argv, [&] {
+  return cli::run_cli(app, argc, argv, [&] {
     config::ScenarioConfig cfg =
         scenario_file.empty() ? config::ScenarioConfig{} : config::load_scenario(scenario_file);
     if (steps > 0) cfg.steps = steps;
@@ -72,7 +72,7 @@ int main(int argc, char** argv) {
       s.sensors.noise = sim::kAuthorsSensorNoise;
       s.filter.noise = sim::kAuthorsFilterNoise;
     }
-    const bool tty = tools::stderr_is_tty();
+    const bool tty = cli::stderr_is_tty();
     const auto result = sim::run_estimator_montecarlo(truth, s, [&](int done) {
       if (tty) std::cerr << fmt::format("\rrun {}/{}", done, runs) << std::flush;
     });
@@ -106,8 +106,8 @@ int main(int argc, char** argv) {
     std::cout << "wrote " << csv << "\n";
     if (plot) {
       const auto png = (std::filesystem::path(out_dir) / "estimator_rmse.png").string();
-      if (tools::run_plot(argv[0], "estimator_rmse.py", {csv, png})) std::cout << "wrote " << png << "\n";
+      if (cli::run_plot(argv[0], "estimator_rmse.py", {csv, png})) std::cout << "wrote " << png << "\n";
     }
-    return tools::kExitOk;
+    return cli::kExitOk;
   });
 }

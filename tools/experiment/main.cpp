@@ -18,8 +18,8 @@
 #include "uavrelay/sim/algorithm.hpp"
 #include "uavrelay/sim/report.hpp"
 #include "uavrelay/sim/run.hpp"
-#include "uavrelay/tools/cli.hpp"
-#include "uavrelay/tools/plot.hpp"
+#include "uavrelay/cli/cli.hpp"
+#include "uavrelay/cli/plot.hpp"
 
 using namespace uavrelay;
 namespace fs = std::filesystem;
@@ -103,7 +103,7 @@ int main(int argc, char** argv) {
       ->delimiter(',');
   app.add_option("--ranges-km", ranges_km, "communication ranges in km (comma-separated)")
       ->delimiter(',')
-      ->check(tools::kPositive);
+      ->check(cli::kPositive);
   app.add_option("--algorithms", algorithms, "algorithms (comma-separated): " + [] {
     std::string s;
     for (const auto& a : sim::algorithm_names()) s += (s.empty() ? "" : ", ") + a;
@@ -119,7 +119,7 @@ int main(int argc, char** argv) {
   app.add_option("--steps", steps, "truncate every run to its first N steps (quick looks)")->check(CLI::Range(1, 100000000));
   app.add_flag("--no-plots", no_plots, "skip the PNG figures");
 
-  return tools::run_cli(app, argc, argv, [&] {
+  return cli::run_cli(app, argc, argv, [&] {
     config::ExperimentConfig x = config::load_experiment(config_file);
     if (!trajectory_file.empty()) {
       x.scenario.source = config::TrajectorySource::kFlightLog;
@@ -174,7 +174,7 @@ int main(int argc, char** argv) {
     fs::create_directories(out / "traces");
     std::signal(SIGINT, on_signal);
     std::signal(SIGTERM, on_signal);
-    const bool tty = tools::stderr_is_tty();
+    const bool tty = cli::stderr_is_tty();
     std::cerr << fmt::format("uavrelay-experiment: {} runs ({} scenario(s) x {} range(s) x {} algorithm(s) x {} "
                              "horizon(s)), preset {}, {} job(s) -> {}\n",
                              grid.size(), trajs.size(), x.scenario.ranges_m.size(), x.algorithms.size(),
@@ -277,10 +277,10 @@ int main(int argc, char** argv) {
     std::cout << sim::table_markdown(done, step_s, x.preset);
     if (!no_plots) {
       const std::string fig4_scenario = trajs.empty() ? "" : trajs.front().name;
-      (void)tools::run_plot(argv[0], "experiment_figures.py",
+      (void)cli::run_plot(argv[0], "experiment_figures.py",
                             {out.string(), fig4_scenario, fmt::format("{}", step_s)});
     }
     std::cerr << fmt::format("wrote {}, {}/traces, {}/table.md\n", summary_path.string(), out.string(), out.string());
-    return tools::kExitOk;
+    return cli::kExitOk;
   });
 }

@@ -1,6 +1,7 @@
 #include "uavrelay/config/scenario_config.hpp"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <filesystem>
 #include <numbers>
@@ -333,6 +334,24 @@ MissionConfig parse_mission(const std::string& yaml, const std::string& file) {
     std::filesystem::path p(v.as_string());
     m.out_dir = p.string();
   }
+  if (auto v = s.at("namespace"); v.defined()) {
+    m.mission_namespace = v.as_string();
+    const auto& n = m.mission_namespace;
+    const bool token = !n.empty() && std::isalpha(static_cast<unsigned char>(n[0])) &&
+                       std::all_of(n.begin(), n.end(), [](char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '_'; });
+    if (!token) v.fail("must be a ROS 2 name token (a letter, then letters, digits or _); got '" + n + "'");
+  }
+  if (auto v = s.at("restart"); v.defined()) {
+    const std::string r = v.as_string();
+    if (r == "on-failure") {
+      m.restart = true;
+    } else if (r == "no") {
+      m.restart = false;
+    } else {
+      v.fail("must be on-failure or no; got '" + r + "'");
+    }
+  }
+  if (auto v = s.at("restart_limit"); v.defined()) m.restart_limit = int_at_least(v, 0);
   s.done();
   top.done();
   return m;

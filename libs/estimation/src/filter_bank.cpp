@@ -14,12 +14,16 @@ std::string_view to_string(SampleVerdict v) {
     case SampleVerdict::kRejectedUnknownId: return "rejected_unknown_id";
     case SampleVerdict::kRejectedDuplicate: return "rejected_duplicate";
     case SampleVerdict::kRejectedOutOfOrder: return "rejected_out_of_order";
+    case SampleVerdict::kRejectedInnovation: return "rejected_innovation";
+    case SampleVerdict::kReinitialized: return "reinitialized";
+    case SampleVerdict::kRejectedFutureStamp: return "rejected_future_stamp";
+    case SampleVerdict::kRejectedFutureStep: return "rejected_future_step";
   }
   return "unknown";
 }
 
 long SampleCounters::accepted_count() const {
-  return count(SampleVerdict::kInitialized) + count(SampleVerdict::kFused);
+  return count(SampleVerdict::kInitialized) + count(SampleVerdict::kFused) + count(SampleVerdict::kReinitialized);
 }
 
 long SampleCounters::rejected() const {
@@ -46,11 +50,38 @@ SampleVerdict FilterBank::classify(const TelemetrySample& s) const {
   return SampleVerdict::kFused;
 }
 
+void FilterBank::reject(UavId id, SampleVerdict v) {
+  total_.add(v);
+  per_id_[id].add(v);
+}
+
 SampleVerdict FilterBank::ingest(const TelemetrySample& s) {
-  const SampleVerdict v = classify(s);
+  SampleVerdict v = classify(s);
+  if (v == SampleVerdict::kFused && settings_.innovation_gate_nis > 0.0) {
+    Entry& e = entries_.at(s.id);
+    KalmanFilter predicted = e.filter;
+    predicted.predict(s.stamp_s - e.last_stamp_s, e.last_accel_mps2);
+    State z;
+    z << s.position_m, s.velocity_mps;
+    if (predicted.innovation_nis(z) > settings_.innovation_gate_nis) {
+      if (++e.gated_in_a_row > settings_.innovation_reset_after) {
+        v = SampleVerdict::kReinitialized;
+      } else {
+        v = SampleVerdict::kRejectedInnovation;
+      }
+    } else {
+      e.gated_in_a_row = 0;
+    }
+  }
   total_.add(v);
   per_id_[s.id].add(v);
-  if (v == SampleVerdict::kInitialized) {
+  if (v == SampleVerdict::kReinitialized) {
+    Entry& e = entries_.at(s.id);
+    e.filter.initialize(s.position_m, s.velocity_mps);
+    e.last_stamp_s = s.stamp_s;
+    e.last_accel_mps2 = s.accel_mps2;
+    e.gated_in_a_row = 0;
+  } else if (v == SampleVerdict::kInitialized) {
     Entry e{KalmanFilter(settings_.model), s.stamp_s, s.accel_mps2};
     e.filter.initialize(s.position_m, s.velocity_mps);
     entries_.emplace(s.id, std::move(e));

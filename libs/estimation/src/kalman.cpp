@@ -70,6 +70,13 @@ void KalmanFilter::update(const Vec3& position_m, const Vec3& velocity_mps) {
   estimate_.P = 0.5 * (KR + KR.transpose());
 }
 
+double KalmanFilter::innovation_nis(const State& z) const {
+  if (!initialized_) throw std::logic_error("KalmanFilter::innovation_nis before initialize");
+  const Cov S = estimate_.P + model_.measurement_covariance();
+  const State nu = z - estimate_.x;
+  return nu.dot(S.llt().solve(nu));
+}
+
 Estimate propagate(const Estimate& e, const KalmanModel& model, int steps, double step_s) {
   if (steps < 0) throw std::invalid_argument("propagate: steps must be >= 0");
   const Cov F = KalmanModel::transition(step_s);

@@ -6,30 +6,77 @@
 #include <map>
 #include <ostream>
 #include <set>
+#include <sstream>
+#include <cmath>
+#include <limits>
 
 #include "uavrelay/sim/algorithm.hpp"
 
 namespace uavrelay::sim {
 
+const char* to_string(RunStatus s) {
+  switch (s) {
+    case RunStatus::kComplete: return "complete";
+    case RunStatus::kIncomplete: return "incomplete";
+    case RunStatus::kPartial: return "partial";
+  }
+  return "?";
+}
+
 std::string summary_line(const SummaryRow& r) {
   const auto& t = r.totals;
-  return fmt::format("{},{:.0f},{},{},{},{},{},{},{},{:.4f},{:.4f}", r.scenario, r.range_m, r.algorithm,
+  return fmt::format("{},{:.0f},{},{},{},{},{},{},{},{:.4f},{:.4f},{},{},{}", r.scenario, r.range_m, r.algorithm,
                      r.horizon, t.steps, t.star_connected_steps, t.graph_connected_steps,
-                     t.star_feasible_steps, t.graph_feasible_steps, t.plan_ms_median, t.plan_ms_max);
+                     t.star_feasible_steps, t.graph_feasible_steps, t.plan_ms_median, t.plan_ms_max,
+                     t.incomplete_steps, to_string(r.status), kTraceSchemaVersion);
+}
+
+std::optional<SummaryRow> parse_summary_line(const std::string& line) {
+  std::vector<std::string> v;
+  std::stringstream ls(line);
+  for (std::string x; std::getline(ls, x, ',');) v.push_back(x);
+  if (v.size() != 14) return std::nullopt;
+  try {
+    SummaryRow r;
+    r.scenario = v[0];
+    r.range_m = std::stod(v[1]);
+    r.algorithm = v[2];
+    r.horizon = std::stoi(v[3]);
+    r.totals.steps = std::stol(v[4]);
+    r.totals.star_connected_steps = std::stol(v[5]);
+    r.totals.graph_connected_steps = std::stol(v[6]);
+    r.totals.star_feasible_steps = std::stol(v[7]);
+    r.totals.graph_feasible_steps = std::stol(v[8]);
+    r.totals.plan_ms_median = std::stod(v[9]);
+    r.totals.plan_ms_max = std::stod(v[10]);
+    r.totals.incomplete_steps = std::stol(v[11]);
+    if (v[12] == "complete") r.status = RunStatus::kComplete;
+    else if (v[12] == "incomplete") r.status = RunStatus::kIncomplete;
+    else if (v[12] == "partial") r.status = RunStatus::kPartial;
+    else return std::nullopt;
+    if (std::stoi(v[13]) != kTraceSchemaVersion) return std::nullopt;
+    return r;
+  } catch (const std::exception&) {
+    return std::nullopt;
+  }
 }
 
 std::string trace_name(const SummaryRow& r) {
   return fmt::format("{}_{:g}_{}_F{}.csv", r.scenario, r.range_m / 1000.0, r.algorithm, r.horizon);
 }
 
-void write_trace_header(std::ostream& out, std::size_t trackers) {
+std::string trace_header(std::size_t trackers) {
   std::string line = "step,t_s,relay_x_m,relay_y_m,relay_heading_rad,relay_speed_mps";
   for (std::size_t i = 1; i <= trackers; ++i) {
     line += fmt::format(",tracker{0}_x_m,tracker{0}_y_m,est{0}_x_m,est{0}_y_m", i);
   }
-  line += ",star_connected,graph_connected,star_feasible,graph_feasible\n";
-  out << line;
+  line += ",star_connected,graph_connected,star_feasible,graph_feasible";
+  for (std::size_t i = 1; i <= trackers; ++i) line += fmt::format(",tracker{0}_heard,tracker{0}_age_s", i);
+  line += ",complete,missing";
+  return line;
 }
+
+void write_trace_header(std::ostream& out, std::size_t trackers) { out << trace_header(trackers) << "\n"; }
 
 void write_trace_row(std::ostream& out, const TraceRow& r) {
   std::string line = fmt::format("{},{:g},{:.3f},{:.3f},{:.6f},{:g}", r.step, r.t_s, r.relay.position_m.x(),
@@ -38,8 +85,16 @@ void write_trace_row(std::ostream& out, const TraceRow& r) {
     line += fmt::format(",{:.3f},{:.3f},{:.3f},{:.3f}", r.truth_m[i].x(), r.truth_m[i].y(), r.estimate_m[i].x(),
                         r.estimate_m[i].y());
   }
-  line += fmt::format(",{:d},{:d},{:d},{:d}\n", r.score.star_connected ? 1 : 0, r.score.graph_connected ? 1 : 0,
+  line += fmt::format(",{:d},{:d},{:d},{:d}", r.score.star_connected ? 1 : 0, r.score.graph_connected ? 1 : 0,
                       r.score.star_feasible ? 1 : 0, r.score.graph_feasible ? 1 : 0);
+  for (std::size_t i = 0; i < r.truth_m.size(); ++i) {
+    const bool heard = i < r.heard.size() && r.heard[i];
+    const double age = i < r.sample_age_s.size() ? r.sample_age_s[i] : std::numeric_limits<double>::quiet_NaN();
+    line += fmt::format(",{:d},{:g}", heard ? 1 : 0, age);  // nan: nothing fused yet
+  }
+  std::string missing;
+  for (const auto& m : r.missing) missing += (missing.empty() ? "" : ";") + m;
+  line += fmt::format(",{:d},{}\n", r.missing.empty() ? 1 : 0, missing.empty() ? "none" : missing);
   out << line;
 }
 

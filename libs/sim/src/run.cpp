@@ -39,8 +39,9 @@ RunResult run_online(const mobility::Trajectory& truth, const RunSettings& setti
       break;
     }
     const double t = static_cast<double>(k) * truth.step_s;
+    std::vector<bool> heard(trackers.size());
     for (std::size_t i = 0; i < trackers.size(); ++i) {
-      (void)relay.ingest(trackers[i].sense(truth.states[k][i], t));
+      heard[i] = estimation::accepted(relay.ingest(trackers[i].sense(truth.states[k][i], t)));
     }
     const double t0 = clock ? clock() : 0.0;
     const RelayStep s = relay.step(t);
@@ -52,9 +53,16 @@ RunResult run_online(const mobility::Trajectory& truth, const RunSettings& setti
     row.truth_m = truth_at(truth, k);
     row.estimate_m = in_roster_order(truth, s);
     row.score = score_step(row.relay.position_m, row.truth_m, rs.range_m);
+    row.heard = std::move(heard);
+    for (mobility::UavId id : truth.ids) row.sample_age_s.push_back(sample_age_s(relay.bank(), id, t));
     out.rows.push_back(std::move(row));
   }
   return out;
+}
+
+double sample_age_s(const estimation::FilterBank& bank, mobility::UavId id, double t_s) {
+  const auto last = bank.last_stamp_s(id);
+  return last ? t_s - *last : std::numeric_limits<double>::quiet_NaN();
 }
 
 AveragedEstimates averaged_estimates(const mobility::Trajectory& truth, const SensorSettings& sensors,
@@ -125,6 +133,8 @@ RunResult run_paper(const mobility::Trajectory& truth, const AveragedEstimates& 
     row.truth_m = truth_at(truth, k);
     row.estimate_m = est.position_m[k];
     row.score = score_step(state.position_m, est.position_m[k], relay.range_m);  // authors score on estimates
+    row.heard.assign(truth.trackers(), true);  // the authors' model: every estimate is current
+    row.sample_age_s.assign(truth.trackers(), 0.0);
     if (relay.algorithm != Algorithm::kCenterOfMass) {
       if (block_pos == block.size()) {  // plan a new block of F steps
         planning::HorizonPrediction pred;
@@ -160,6 +170,7 @@ RunSummary summarize(const RunResult& run) {
     s.graph_connected_steps += r.score.graph_connected ? 1 : 0;
     s.star_feasible_steps += r.score.star_feasible ? 1 : 0;
     s.graph_feasible_steps += r.score.graph_feasible ? 1 : 0;
+    s.incomplete_steps += r.missing.empty() ? 0 : 1;
   }
   if (!run.plan_ms.empty()) {
     std::vector<double> t = run.plan_ms;

@@ -1,8 +1,40 @@
 #include "uavrelay/transport/participant.hpp"
 
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/domain/DomainParticipantListener.hpp>
+
+#include <algorithm>
+#include <mutex>
+#include <sstream>
 
 namespace uavrelay::transport {
+
+// Discovery callbacks run on a middleware thread: they only record names under a lock.
+class Participant::Discovery : public dds::DomainParticipantListener {
+ public:
+  void on_participant_discovery(dds::DomainParticipant*, eprosima::fastrtps::rtps::ParticipantDiscoveryInfo&& info) override {
+    using Status = eprosima::fastrtps::rtps::ParticipantDiscoveryInfo;
+    std::ostringstream guid;
+    guid << info.info.m_guid;
+    const std::lock_guard<std::mutex> lock(mutex_);
+    if (info.status == Status::DISCOVERED_PARTICIPANT || info.status == Status::CHANGED_QOS_PARTICIPANT) {
+      const auto& ud = info.info.m_userData.data_vec();
+      peers_[guid.str()] = Peer{info.info.m_participantName.to_string(), std::string(ud.begin(), ud.end())};
+    } else {
+      peers_.erase(guid.str());
+    }
+  }
+  std::vector<Peer> peers() const {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    std::vector<Peer> out;
+    for (const auto& [g, p] : peers_) out.push_back(p);
+    return out;
+  }
+
+ private:
+  mutable std::mutex mutex_;
+  std::map<std::string, Peer> peers_;
+};
 
 Participant::Participant(const ParticipantSettings& s) {
   auto* factory = dds::DomainParticipantFactory::get_instance();
@@ -15,7 +47,11 @@ Participant::Participant(const ParticipantSettings& s) {
     qos = dds::PARTICIPANT_QOS_DEFAULT;
   }
   qos.name(s.name);
-  participant_ = factory->create_participant(static_cast<dds::DomainId_t>(s.domain_id), qos);
+  if (!s.user_data.empty()) qos.user_data().data_vec(std::vector<eprosima::fastrtps::rtps::octet>(s.user_data.begin(), s.user_data.end()));
+  discovery_ = std::make_unique<Discovery>();
+  // Only discovery callbacks: every data status stays with the WaitSets.
+  participant_ = factory->create_participant(static_cast<dds::DomainId_t>(s.domain_id), qos, discovery_.get(),
+                                             dds::StatusMask::none());
   if (participant_ == nullptr) throw TransportError("cannot create participant '" + s.name + "'");
   publisher_ = participant_->create_publisher(dds::PUBLISHER_QOS_DEFAULT);
   subscriber_ = participant_->create_subscriber(dds::SUBSCRIBER_QOS_DEFAULT);
@@ -24,20 +60,29 @@ Participant::Participant(const ParticipantSettings& s) {
 
 Participant::~Participant() {
   if (participant_ != nullptr) {
+    participant_->set_listener(nullptr);
     participant_->delete_contained_entities();
     dds::DomainParticipantFactory::get_instance()->delete_participant(participant_);
   }
 }
 
-void Participant::flush(std::chrono::milliseconds timeout) {
+std::vector<Peer> Participant::peers() const { return discovery_->peers(); }
+
+bool Participant::flush(std::chrono::milliseconds timeout) {
   std::vector<dds::DataWriter*> writers;
   publisher_->get_datawriters(writers);
-  const auto s = std::chrono::duration_cast<std::chrono::seconds>(timeout);
-  const auto ns = std::chrono::duration_cast<std::chrono::nanoseconds>(timeout - s);
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  bool all = true;
   for (dds::DataWriter* w : writers) {
-    (void)w->wait_for_acknowledgments(
-        eprosima::fastrtps::Duration_t(static_cast<std::int32_t>(s.count()), static_cast<std::uint32_t>(ns.count())));
+    const auto left = std::max(std::chrono::nanoseconds(0), std::chrono::duration_cast<std::chrono::nanoseconds>(
+                                                                deadline - std::chrono::steady_clock::now()));
+    const auto s = std::chrono::duration_cast<std::chrono::seconds>(left);
+    const auto ns = left - s;
+    all = all && w->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(static_cast<std::int32_t>(s.count()),
+                                                                            static_cast<std::uint32_t>(ns.count()))) ==
+                     ReturnCode_t::RETCODE_OK;
   }
+  return all;
 }
 
 dds::Topic* Participant::create_topic(const std::string& name, const std::string& type_name) {
@@ -75,8 +120,11 @@ bool WaitLoop::wait(std::chrono::nanoseconds timeout) {
   dds::ConditionSeq active;
   const auto secs = std::chrono::duration_cast<std::chrono::seconds>(timeout);
   const auto nsec = timeout - secs;
-  waitset_.wait(active, eprosima::fastrtps::Duration_t(static_cast<std::int32_t>(secs.count()),
-                                                       static_cast<std::uint32_t>(nsec.count())));
+  const ReturnCode_t rc = waitset_.wait(active, eprosima::fastrtps::Duration_t(static_cast<std::int32_t>(secs.count()),
+                                                                            static_cast<std::uint32_t>(nsec.count())));
+  if (rc != ReturnCode_t::RETCODE_OK && rc != ReturnCode_t::RETCODE_TIMEOUT) {
+    throw TransportError("WaitSet wait failed: code " + std::to_string(rc()));
+  }
   for (dds::Condition* c : active) {
     if (c == &guard_) {
       stopped_ = true;

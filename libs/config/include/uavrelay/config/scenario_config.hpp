@@ -100,6 +100,11 @@ struct MissionConfig {
   double lease_s = 2.0;              ///< liveliness lease: a silent UAV is declared lost after it
   std::string qos_file;              ///< XML QoS profiles (empty: <share>/uavrelay/dds/uavrelay_qos.xml)
   std::string out_dir = "results/mission";
+  /// Topic namespace (ROS 2 name token); empty: rt/tracker1/..., set: rt/<ns>/tracker1/...
+  std::string mission_namespace;
+  /// The launcher restarts a UAV process (tracker, relay) that died, with back-off.
+  bool restart = true;
+  int restart_limit = 5;             ///< restarts per process before the launcher gives up on it
 };
 
 /// Loads a mission file: a `mission:` section with either `mission.scenario_file` or

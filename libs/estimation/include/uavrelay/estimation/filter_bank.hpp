@@ -34,12 +34,16 @@ enum class SampleVerdict {
   kRejectedUnknownId,  ///< id not in the configured roster
   kRejectedDuplicate,  ///< same stamp as the last fused sample of this id
   kRejectedOutOfOrder, ///< older than the last fused sample of this id
+  kRejectedInnovation, ///< inconsistent with the filter's prediction (innovation gate)
+  kReinitialized,      ///< gated `innovation_reset_after` times in a row: filter restarted from it
+  kRejectedFutureStamp,///< (relay gate) stamped later than the mission time
+  kRejectedFutureStep, ///< (relay gate) a step index beyond the current step
 };
-inline constexpr std::size_t kSampleVerdictCount = 7;
+inline constexpr std::size_t kSampleVerdictCount = 11;
 
 [[nodiscard]] std::string_view to_string(SampleVerdict v);
 [[nodiscard]] inline bool accepted(SampleVerdict v) {
-  return v == SampleVerdict::kInitialized || v == SampleVerdict::kFused;
+  return v == SampleVerdict::kInitialized || v == SampleVerdict::kFused || v == SampleVerdict::kReinitialized;
 }
 
 /// Counts of verdicts, indexed by SampleVerdict.
@@ -58,6 +62,14 @@ struct FilterBankSettings {
   double max_accel_mps2 = 100.0;         ///< ~10 g
   double max_abs_position_m = 1.0e7;     ///< 10 000 km from the ENU origin
   std::optional<std::set<UavId>> roster; ///< when set, other ids are rejected
+  /// Innovation gate: a sample whose normalised innovation squared
+  /// nu^T S^-1 nu (6 degrees of freedom, nu = z - x_pred, S = P_pred + R) exceeds this
+  /// is rejected. 0 turns the gate off. Default: chi-square(6) upper tail ~ 1e-12, so
+  /// genuine samples are never gated, a jump of ~15 sigma is.
+  double innovation_gate_nis = 70.0;
+  /// Recovery: after this many gated samples in a row, the filter restarts from the
+  /// next one (a tracker whose position truly jumped is not locked out forever).
+  int innovation_reset_after = 3;
 };
 
 class FilterBank {
@@ -67,6 +79,8 @@ class FilterBank {
   /// Validates, then initializes or fuses the sample (predict to its stamp with the
   /// previous sample's acceleration, then update). Never throws for bad data.
   SampleVerdict ingest(const TelemetrySample& sample);
+  /// Counts a sample refused before the bank saw it (the relay's gate).
+  void reject(UavId id, SampleVerdict verdict);
 
   /// The filter of one id, if it has been initialized.
   [[nodiscard]] const KalmanFilter* filter(UavId id) const;
@@ -87,6 +101,7 @@ class FilterBank {
     KalmanFilter filter;
     double last_stamp_s;
     Vec3 last_accel_mps2;
+    int gated_in_a_row = 0;
   };
   SampleVerdict classify(const TelemetrySample& s) const;
 

@@ -63,6 +63,11 @@ class KalmanFilter {
   /// Update with z = [p; v] (eq. 11, H = I6), Joseph form for a symmetric P.
   void update(const Vec3& position_m, const Vec3& velocity_mps);
 
+  /// Normalised innovation squared of measurement z = [p; v] against the current
+  /// state: nu^T S^-1 nu with nu = z - x, S = P + R (H = I6). Chi-square with 6
+  /// degrees of freedom for a consistent filter.
+  [[nodiscard]] double innovation_nis(const State& z) const;
+
   [[nodiscard]] const Estimate& estimate() const { return estimate_; }
   [[nodiscard]] const KalmanModel& model() const { return model_; }
   [[nodiscard]] bool initialized() const { return initialized_; }

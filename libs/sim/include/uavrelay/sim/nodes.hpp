@@ -67,6 +67,8 @@ class RelayNode {
 
   /// Fuses one telemetry sample (bad samples are counted, never thrown).
   estimation::SampleVerdict ingest(const estimation::TelemetrySample& sample);
+  /// Counts a sample refused before the bank (the relay's telemetry gate).
+  void reject(mobility::UavId id, estimation::SampleVerdict verdict) { bank_.reject(id, verdict); }
 
   /// One step at time t_s, after that step's telemetry: the relay's position now
   /// (the first step places it at the centroid of the estimates with the start

@@ -3,6 +3,7 @@
 // files and the Table I report (formats in README.md, "Experiments").
 #include <cstdint>
 #include <iosfwd>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -11,19 +12,35 @@
 namespace uavrelay::sim {
 
 /// Keys and totals of one run (one summary.csv row).
+/// How a run ended (summary.csv column `status`).
+enum class RunStatus { kComplete, kIncomplete, kPartial };
+[[nodiscard]] const char* to_string(RunStatus s);
+
 struct SummaryRow {
   std::string scenario;
   double range_m = 0.0;
   std::string algorithm;
   int horizon = 1;
   RunSummary totals;
+  /// complete: every step recorded completely; incomplete: some rows marked
+  /// (totals.incomplete_steps); partial: the run was stopped before its last step.
+  RunStatus status = RunStatus::kComplete;
 };
 
+/// Formats, versioned together and documented in docs/formats.md. A change to a
+/// column is a deliberate, documented change of these numbers (and of the golden
+/// trace, tests/data/golden_trace.csv).
+inline constexpr int kTraceSchemaVersion = 2;
 inline constexpr const char* kSummaryHeader =
     "scenario,range_m,algorithm,horizon,steps,star_connected_steps,graph_connected_steps,"
-    "star_feasible_steps,graph_feasible_steps,plan_ms_median,plan_ms_max";
+    "star_feasible_steps,graph_feasible_steps,plan_ms_median,plan_ms_max,incomplete_steps,status,trace_schema";
 
 [[nodiscard]] std::string summary_line(const SummaryRow& r);
+/// Parses one summary_line (the inverse, to the printed precision); nullopt if it
+/// is not one (wrong column count, not numbers where numbers belong).
+[[nodiscard]] std::optional<SummaryRow> parse_summary_line(const std::string& line);
+/// The header line of the trace of `trackers` trackers.
+[[nodiscard]] std::string trace_header(std::size_t trackers);
 /// Trace file name: <scenario>_<range_km>_<algorithm>_F<horizon>.csv
 [[nodiscard]] std::string trace_name(const SummaryRow& r);
 void write_trace_header(std::ostream& out, std::size_t trackers);

@@ -5,6 +5,7 @@
 #include <atomic>
 #include <cstdint>
 #include <functional>
+#include <string>
 #include <vector>
 
 #include "uavrelay/sim/nodes.hpp"
@@ -20,7 +21,13 @@ struct TraceRow {
   std::vector<Vec2> truth_m;     ///< true tracker positions, roster order
   std::vector<Vec2> estimate_m;  ///< the relay's estimates used at this step, roster order
   StepScore score;
+  std::vector<bool> heard;            ///< roster order: the relay fused telemetry of this step
+  std::vector<double> sample_age_s;   ///< roster order: t_s minus the newest fused stamp (NaN: none yet)
+  std::vector<std::string> missing;   ///< what the recording of this step lacks (empty: complete)
 };
+
+/// t_s minus the stamp of the newest sample `bank` fused for `id` (NaN: none yet).
+[[nodiscard]] double sample_age_s(const estimation::FilterBank& bank, mobility::UavId id, double t_s);
 
 struct RunResult {
   std::vector<TraceRow> rows;
@@ -78,6 +85,7 @@ struct RunSummary {
   long graph_feasible_steps = 0;
   double plan_ms_median = 0.0;
   double plan_ms_max = 0.0;
+  long incomplete_steps = 0;  ///< rows recorded with something missing (TraceRow::missing)
 };
 [[nodiscard]] RunSummary summarize(const RunResult& run);
 

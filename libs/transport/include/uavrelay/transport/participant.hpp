@@ -37,6 +37,13 @@ struct ParticipantSettings {
   int domain_id = 0;           ///< 0..230
   std::string name;            ///< participant name (shows in discovery tools)
   std::string profiles_file;   ///< XML QoS profiles (configs/dds/uavrelay_qos.xml)
+  std::string user_data;       ///< announced in discovery (who runs it: mission, run id)
+};
+
+/// Another participant seen in discovery.
+struct Peer {
+  std::string name;
+  std::string user_data;
 };
 
 template <class PubSub>
@@ -44,8 +51,8 @@ class Writer {
  public:
   using Data = typename PubSub::type;
   explicit Writer(dds::DataWriter* w) : writer_(w) {}
-  /// Publishes one sample; false when the middleware refused it.
-  bool write(Data& sample) { return writer_->write(&sample); }
+  /// Publishes one sample; false when the middleware refused it (the caller logs it).
+  [[nodiscard]] bool write(Data& sample) { return writer_->write(&sample); }
   /// Readers currently matched.
   [[nodiscard]] int matched() const {
     dds::PublicationMatchedStatus s;
@@ -74,12 +81,19 @@ class Reader {
   explicit Reader(dds::DataReader* r) : reader_(r) {
     reader_->get_statuscondition().set_enabled_statuses(dds::StatusMask::data_available());
   }
-  /// Appends every valid sample waiting to `out`; returns how many.
+  /// Appends every valid sample waiting to `out`; returns how many. Throws
+  /// TransportError when the middleware fails (anything but "no data").
   std::size_t take(std::vector<Data>& out) {
     std::size_t n = 0;
     Data sample;
     dds::SampleInfo info;
-    while (reader_->take_next_sample(&sample, &info) == ReturnCode_t::RETCODE_OK) {
+    for (;;) {
+      const ReturnCode_t rc = reader_->take_next_sample(&sample, &info);
+      if (rc == ReturnCode_t::RETCODE_NO_DATA) break;
+      if (rc != ReturnCode_t::RETCODE_OK) {
+        throw TransportError("take on " + reader_->get_topicdescription()->get_name() + " failed: code " +
+                             std::to_string(rc()));
+      }
       if (info.valid_data) {
         out.push_back(sample);
         ++n;
@@ -125,8 +139,11 @@ class Participant {
     return Reader<PubSub>(create_reader(topic_for<PubSub>(topic), qos + "_reader"));
   }
   [[nodiscard]] dds::DomainParticipant* raw() const { return participant_; }
-  /// wait_acked() on every writer of this participant (before a clean exit).
-  void flush(std::chrono::milliseconds timeout);
+  /// Waits until every matched reliable reader acknowledged every writer's samples,
+  /// all within one deadline (before a clean exit). False when the deadline passed.
+  bool flush(std::chrono::milliseconds timeout);
+  /// Participants discovered so far (alive ones), from discovery.
+  [[nodiscard]] std::vector<Peer> peers() const;
 
  private:
   template <class PubSub>
@@ -142,6 +159,8 @@ class Participant {
   dds::DataWriter* create_writer(dds::Topic* topic, const std::string& profile);
   dds::DataReader* create_reader(dds::Topic* topic, const std::string& profile);
 
+  class Discovery;
+  std::unique_ptr<Discovery> discovery_;
   dds::DomainParticipant* participant_ = nullptr;
   dds::Publisher* publisher_ = nullptr;
   dds::Subscriber* subscriber_ = nullptr;
@@ -156,7 +175,7 @@ class WaitLoop {
   ~WaitLoop();
   void attach(dds::Condition& condition);
   /// Blocks until a condition triggers, stop() is called or the timeout passes.
-  /// Returns false once stopped.
+  /// Returns false once stopped; throws TransportError on a middleware failure.
   bool wait(std::chrono::nanoseconds timeout);
   void stop();
   [[nodiscard]] bool stopped() const { return stopped_; }

@@ -2,6 +2,11 @@
 // Every topic name and QoS profile name in one place. Names follow the ROS 2 DDS
 // conventions (docs/ros2.md): topics rt/<namespace>/<name>, types
 // uavrelay_msgs::msg::dds_::<Type>_. The QoS itself lives in configs/dds/uavrelay_qos.xml.
+//
+// A mission namespace (mission key `namespace`) prefixes every topic, ROS 2's
+// multi-robot convention: rt/<ns>/tracker1/telemetry, rt/<ns>/relay/state, ... so
+// several missions share a domain on purpose and ROS 2 tools still see them. Without
+// one the names are rt/tracker1/telemetry, rt/relay/state, ...
 #include <cstdint>
 #include <string>
 
@@ -9,14 +14,30 @@ namespace uavrelay::transport {
 
 /// Namespace of tracker `id`: "tracker<id>".
 [[nodiscard]] inline std::string tracker_namespace(std::uint32_t id) { return "tracker" + std::to_string(id); }
-[[nodiscard]] inline std::string telemetry_topic(std::uint32_t id) { return "rt/" + tracker_namespace(id) + "/telemetry"; }
-/// Simulation only: the tracker's true state.
-[[nodiscard]] inline std::string truth_topic(std::uint32_t id) { return "rt/" + tracker_namespace(id) + "/truth"; }
-inline constexpr const char* kRelayStateTopic = "rt/relay/state";
-inline constexpr const char* kRelayPlanTopic = "rt/relay/plan";
-inline constexpr const char* kRelayEstimatesTopic = "rt/relay/estimates";
-inline constexpr const char* kClockTopic = "rt/sim/clock";
-inline constexpr const char* kStepDoneTopic = "rt/sim/step_done";
+
+/// The topic names of one mission.
+class Topics {
+ public:
+  explicit Topics(std::string mission_namespace = "") : ns_(std::move(mission_namespace)) {}
+  [[nodiscard]] std::string telemetry(std::uint32_t id) const { return name(tracker_namespace(id) + "/telemetry"); }
+  /// Simulation only: the tracker's true state.
+  [[nodiscard]] std::string truth(std::uint32_t id) const { return name(tracker_namespace(id) + "/truth"); }
+  /// `relay`: the relay's namespace ("relay"; "relay<k>" with several relays).
+  [[nodiscard]] std::string relay_state(const std::string& relay = "relay") const { return name(relay + "/state"); }
+  [[nodiscard]] std::string relay_plan(const std::string& relay = "relay") const { return name(relay + "/plan"); }
+  [[nodiscard]] std::string relay_estimates(const std::string& relay = "relay") const { return name(relay + "/estimates"); }
+  [[nodiscard]] std::string clock() const { return name("sim/clock"); }
+  [[nodiscard]] std::string step_done() const { return name("sim/step_done"); }
+  /// Participant name of a service ("uavrelay/relay", "uavrelay/<ns>/tracker2").
+  [[nodiscard]] std::string participant(const std::string& service) const {
+    return ns_.empty() ? "uavrelay/" + service : "uavrelay/" + ns_ + "/" + service;
+  }
+  [[nodiscard]] const std::string& mission_namespace() const { return ns_; }
+
+ private:
+  [[nodiscard]] std::string name(const std::string& tail) const { return ns_.empty() ? "rt/" + tail : "rt/" + ns_ + "/" + tail; }
+  std::string ns_;
+};
 
 /// QoS profiles (<name>_writer / <name>_reader in the XML).
 inline constexpr const char* kParticipantProfile = "uavrelay_participant";

@@ -5,11 +5,11 @@
 #include <string>
 #include <vector>
 
-namespace uavrelay::tools {
+namespace uavrelay::cli {
 
 /// Runs plot script `name` (e.g. "estimator_rmse.py") with `args`; returns true on
 /// success. On failure a warning is printed and the caller carries on: the CSV is
 /// the primary output.
 bool run_plot(const std::string& argv0, const std::string& name, const std::vector<std::string>& args);
 
-}  // namespace uavrelay::tools
+}  // namespace uavrelay::cli

@@ -1,4 +1,4 @@
-#include "uavrelay/tools/plot.hpp"
+#include "uavrelay/cli/plot.hpp"
 
 #include <spawn.h>
 #include <sys/wait.h>
@@ -10,7 +10,7 @@
 
 extern char** environ;
 
-namespace uavrelay::tools {
+namespace uavrelay::cli {
 namespace {
 std::filesystem::path plot_dir(const std::string& argv0) {
   if (const char* env = std::getenv("UAVRELAY_PLOT_DIR")) return env;
@@ -44,4 +44,4 @@ bool run_plot(const std::string& argv0, const std::string& name, const std::vect
   return true;
 }
 
-}  // namespace uavrelay::tools
+}  // namespace uavrelay::cli

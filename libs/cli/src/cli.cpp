@@ -1,4 +1,4 @@
-#include "uavrelay/tools/cli.hpp"
+#include "uavrelay/cli/cli.hpp"
 
 #include <unistd.h>
 
@@ -8,7 +8,7 @@
 #include "uavrelay/config/error.hpp"
 #include "uavrelay/mobility/flight_log.hpp"
 
-namespace uavrelay::tools {
+namespace uavrelay::cli {
 
 int run_cli(CLI::App& app, int argc, char** argv, const std::function<int()>& body) {
   try {
@@ -23,7 +23,7 @@ int run_cli(CLI::App& app, int argc, char** argv, const std::function<int()>& bo
     // Bad input files and option combinations are usage errors (exit 2).
     if (dynamic_cast<const config::ConfigError*>(&e) != nullptr ||
         dynamic_cast<const mobility::FlightLogError*>(&e) != nullptr ||
-        dynamic_cast<const CLI::Error*>(&e) != nullptr) {
+        dynamic_cast<const CLI::Error*>(&e) != nullptr || dynamic_cast<const UsageError*>(&e) != nullptr) {
       std::cerr << app.get_name() << ": " << e.what() << "\n";
       return kExitUsage;
     }
@@ -34,4 +34,4 @@ int run_cli(CLI::App& app, int argc, char** argv, const std::function<int()>& bo
 
 bool stderr_is_tty() { return isatty(fileno(stderr)) != 0; }
 
-}  // namespace uavrelay::tools
+}  // namespace uavrelay::cli

@@ -1,0 +1,8 @@
+# The mission protocol (docs/architecture.md, "Mission protocol"): the clock's step
+# barrier, the followers' tick handling, the relay's telemetry gate, the recorder's
+# step collector and the airframe resume record. No DDS, no clock reads: every
+# decision takes the time it is made at, so the protocol is tested deterministically.
+uavrelay_library(mission
+  SOURCES src/exit_status.cpp src/airframe.cpp src/ticks.cpp src/barrier.cpp src/gate.cpp src/collector.cpp
+  PUBLIC_DEPS uavrelay::estimation uavrelay::mobility
+  PRIVATE_DEPS fmt::fmt)

@@ -1,0 +1,61 @@
+#pragma once
+// The clock's side of the protocol. Every participant announces readiness (StepDone
+// step -1) until the first tick; the mission starts when all are ready. In lockstep,
+// tick k + 1 goes out when every participant not known lost reported step k done; one
+// that stays silent for `lost_after_s` is lost (the mission goes on without it) until
+// it reports again. Losing an infrastructure participant (the recorder: nothing would
+// be recorded) aborts the mission.
+#include <cstdint>
+#include <map>
+#include <set>
+#include <string>
+#include <vector>
+
+namespace uavrelay::mission {
+
+struct BarrierSettings {
+  std::vector<std::string> participants;    ///< every name the clock waits for
+  std::set<std::string> infrastructure;     ///< losing one of these aborts ("recorder")
+  double lost_after_s = 6.0;                ///< lockstep: silent this long at one step = lost
+};
+
+struct BarrierEvent {
+  enum class Kind { kLost, kBack } kind;
+  std::string name;
+  std::int64_t step;  ///< the step it was lost at / reported when it came back
+};
+
+enum class BarrierState {
+  kWaiting,  ///< someone live has not finished the current step
+  kAdvance,  ///< everyone live is done: the next tick may go out
+  kAbort,    ///< an infrastructure participant was lost
+};
+
+class StepBarrier {
+ public:
+  explicit StepBarrier(BarrierSettings settings);
+  /// A StepDone report (step -1: ready).
+  void on_done(const std::string& name, std::int64_t step);
+  /// Participants that never reported (not ready yet), sorted.
+  [[nodiscard]] std::vector<std::string> not_ready() const;
+  /// Tick `step` went out at `now_s`.
+  void ticked(std::int64_t step, double now_s);
+  /// Lockstep decision for the step last ticked.
+  BarrierState poll(double now_s);
+  /// True when everyone live reported at least `step` (the end of the mission).
+  [[nodiscard]] bool all_done(std::int64_t step) const;
+  [[nodiscard]] const std::set<std::string>& lost() const { return lost_; }
+  /// Lost / back events since the last call, in order.
+  std::vector<BarrierEvent> take_events();
+  [[nodiscard]] std::int64_t last_done(const std::string& name) const;
+
+ private:
+  BarrierSettings settings_;
+  std::map<std::string, std::int64_t> done_;
+  std::set<std::string> lost_;
+  std::vector<BarrierEvent> events_;
+  std::int64_t step_ = -1;
+  double ticked_at_s_ = 0.0;
+};
+
+}  // namespace uavrelay::mission

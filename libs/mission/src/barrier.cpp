@@ -1,0 +1,60 @@
+#include "uavrelay/mission/barrier.hpp"
+
+#include <algorithm>
+
+namespace uavrelay::mission {
+
+StepBarrier::StepBarrier(BarrierSettings settings) : settings_(std::move(settings)) {}
+
+void StepBarrier::on_done(const std::string& name, std::int64_t step) {
+  if (std::find(settings_.participants.begin(), settings_.participants.end(), name) == settings_.participants.end()) {
+    return;  // not one of ours (a tool listening, another mission's name)
+  }
+  auto [it, fresh] = done_.emplace(name, step);
+  if (!fresh) it->second = std::max(it->second, step);
+  if (lost_.erase(name) > 0) events_.push_back({BarrierEvent::Kind::kBack, name, step});
+}
+
+std::vector<std::string> StepBarrier::not_ready() const {
+  std::vector<std::string> out;
+  for (const auto& p : settings_.participants)
+    if (!done_.count(p)) out.push_back(p);
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+void StepBarrier::ticked(std::int64_t step, double now_s) {
+  step_ = step;
+  ticked_at_s_ = now_s;
+}
+
+std::int64_t StepBarrier::last_done(const std::string& name) const {
+  const auto it = done_.find(name);
+  return it == done_.end() ? -2 : it->second;
+}
+
+bool StepBarrier::all_done(std::int64_t step) const {
+  return std::all_of(settings_.participants.begin(), settings_.participants.end(),
+                     [&](const std::string& p) { return lost_.count(p) > 0 || last_done(p) >= step; });
+}
+
+BarrierState StepBarrier::poll(double now_s) {
+  if (all_done(step_)) return BarrierState::kAdvance;
+  if (now_s - ticked_at_s_ < settings_.lost_after_s) return BarrierState::kWaiting;
+  bool abort = false;
+  for (const auto& p : settings_.participants) {
+    if (lost_.count(p) || last_done(p) >= step_) continue;
+    lost_.insert(p);
+    events_.push_back({BarrierEvent::Kind::kLost, p, step_});
+    abort = abort || settings_.infrastructure.count(p) > 0;
+  }
+  return abort ? BarrierState::kAbort : BarrierState::kAdvance;
+}
+
+std::vector<BarrierEvent> StepBarrier::take_events() {
+  std::vector<BarrierEvent> out;
+  out.swap(events_);
+  return out;
+}
+
+}  // namespace uavrelay::mission

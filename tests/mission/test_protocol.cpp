@@ -1,0 +1,351 @@
+// The mission protocol, deterministically: a fake clock (plain doubles passed in)
+// and no transport. Every fault of the distributed mission has a case here.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+
+#include "uavrelay/mission/airframe.hpp"
+#include "uavrelay/mission/barrier.hpp"
+#include "uavrelay/mission/collector.hpp"
+#include "uavrelay/mission/exit_status.hpp"
+#include "uavrelay/mission/gate.hpp"
+#include "uavrelay/mission/ticks.hpp"
+
+using namespace uavrelay;
+using namespace uavrelay::mission;
+
+namespace {
+Tick tick(std::int64_t k, bool last = false) { return {k, 2.0 * static_cast<double>(k), last}; }
+FollowerSettings fast() {
+  FollowerSettings f;
+  f.clock_lost_after_s = 10.0;
+  f.startup_timeout_s = 100.0;
+  return f;
+}
+}  // namespace
+
+TEST_CASE("follower: a fresh start does every step from 0, in order, once", "[mission][ticks]") {
+  TickFollower f(fast(), 0.0);
+  REQUIRE(f.poll(0.0, false).announce_ready);
+  REQUIRE_FALSE(f.poll(0.05, false).announce_ready);  // every 100 ms, not every poll
+  // The clock's history arrives out of order and repeated (real time x20: two ticks
+  // within the join window): step 0 is still the first step done.
+  f.offer(tick(1), 1.0);
+  f.offer(tick(0), 1.0);
+  f.offer(tick(1), 1.0);
+  std::vector<std::int64_t> done;
+  for (double t = 1.0; t < 1.2; t += 0.01) {
+    const auto n = f.poll(t, true);
+    if (n.event == FollowerEvent::kTick) done.push_back(n.tick.step);
+  }
+  f.offer(tick(0), 1.3);  // a repeat of a step done: ignored
+  f.offer(tick(2, true), 1.3);
+  for (double t = 1.3; t < 1.4; t += 0.01) {
+    const auto n = f.poll(t, true);
+    if (n.event == FollowerEvent::kTick) done.push_back(n.tick.step);
+  }
+  REQUIRE(done == std::vector<std::int64_t>{0, 1, 2});
+  REQUIRE(f.poll(1.5, true).event == FollowerEvent::kFinished);
+}
+
+TEST_CASE("follower: a late joiner starts at the newest tick; a restarted relay never at 0", "[mission][ticks]") {
+  TickFollower f(fast(), 0.0);
+  for (int k = 300; k <= 303; ++k) f.offer(tick(k), 0.5);
+  REQUIRE(f.poll(0.55, true).event == FollowerEvent::kWait);  // still collecting the history
+  const auto n = f.poll(0.61, true);
+  REQUIRE(n.event == FollowerEvent::kTick);
+  REQUIRE(n.tick.step == 303);
+  REQUIRE(f.skipped_on_join() == 3);
+
+  auto s = fast();
+  s.start_at_zero = false;
+  TickFollower relay(s, 0.0);
+  for (int k = 0; k <= 3; ++k) relay.offer(tick(k), 0.5);
+  REQUIRE(relay.poll(0.55, true).event == FollowerEvent::kWait);
+  REQUIRE(relay.poll(0.61, true).tick.step == 3);
+}
+
+TEST_CASE("follower: a dead clock aborts; a paused process does not mistake its pause for one", "[mission][ticks]") {
+  TickFollower f(fast(), 0.0);
+  f.offer(tick(0), 0.0);
+  REQUIRE(f.poll(0.0, true).event == FollowerEvent::kTick);
+  // The clock dies: not alive from t = 1; lost 10 s of our running time later.
+  double t = 1.0;
+  for (; t < 10.9; t += 0.1) REQUIRE(f.poll(t, false).event == FollowerEvent::kWait);
+  REQUIRE(f.poll(11.05, false).event == FollowerEvent::kClockLost);
+
+  // SIGSTOP for 60 s: the first poll after it sees the clock "not alive" (its
+  // liveliness lapsed while we were stopped), then ticks arrive again.
+  TickFollower g(fast(), 0.0);
+  g.offer(tick(0), 0.0);
+  REQUIRE(g.poll(0.0, true).event == FollowerEvent::kTick);
+  REQUIRE(g.poll(0.1, false).event == FollowerEvent::kWait);
+  REQUIRE(g.poll(60.1, false).event == FollowerEvent::kWait);  // the pause does not count
+  REQUIRE(g.poll(60.2, false).event == FollowerEvent::kWait);
+  g.offer(tick(40), 60.3);
+  const auto n = g.poll(60.3, true);
+  REQUIRE(n.event == FollowerEvent::kTick);
+  REQUIRE(n.tick.step == 40);  // rejoined at the clock's step
+
+  TickFollower never(fast(), 0.0);  // no clock at all
+  REQUIRE(never.poll(99.0, false).event == FollowerEvent::kWait);
+  REQUIRE(never.poll(100.5, false).event == FollowerEvent::kClockLost);
+}
+
+TEST_CASE("barrier: lockstep waits for everyone live, loses the silent, aborts without the recorder", "[mission][barrier]") {
+  StepBarrier b({{"relay", "recorder", "tracker1", "tracker2"}, {"recorder"}, 6.0});
+  b.on_done("relay", -1);
+  b.on_done("recorder", -1);
+  b.on_done("tracker1", -1);
+  b.on_done("someone-else", -1);  // not ours: ignored
+  REQUIRE(b.not_ready() == std::vector<std::string>{"tracker2"});
+  b.on_done("tracker2", -1);
+  REQUIRE(b.not_ready().empty());
+  b.ticked(0, 10.0);
+  for (const char* p : {"relay", "recorder", "tracker1"}) b.on_done(p, 0);
+  REQUIRE(b.poll(12.0) == BarrierState::kWaiting);
+  b.on_done("tracker2", 0);
+  REQUIRE(b.poll(12.0) == BarrierState::kAdvance);
+  // tracker2 dies at step 1: after 6 s the mission goes on without it.
+  b.ticked(1, 20.0);
+  for (const char* p : {"relay", "recorder", "tracker1"}) b.on_done(p, 1);
+  REQUIRE(b.poll(25.9) == BarrierState::kWaiting);
+  REQUIRE(b.poll(26.0) == BarrierState::kAdvance);
+  auto ev = b.take_events();
+  REQUIRE(ev.size() == 1);
+  REQUIRE(ev[0].kind == BarrierEvent::Kind::kLost);
+  REQUIRE(ev[0].name == "tracker2");
+  b.ticked(2, 30.0);
+  for (const char* p : {"relay", "recorder", "tracker1"}) b.on_done(p, 2);
+  REQUIRE(b.poll(30.0) == BarrierState::kAdvance);  // not waited for again
+  b.on_done("tracker2", 2);                          // restarted: back
+  ev = b.take_events();
+  REQUIRE(ev.size() == 1);
+  REQUIRE(ev[0].kind == BarrierEvent::Kind::kBack);
+  // The recorder dies: abort.
+  b.ticked(3, 40.0);
+  for (const char* p : {"relay", "tracker1", "tracker2"}) b.on_done(p, 3);
+  REQUIRE(b.poll(46.5) == BarrierState::kAbort);
+}
+
+namespace {
+IncomingSample sample(UavId topic, std::int64_t step, double stamp_s, UavId id = 0) {
+  IncomingSample s;
+  s.topic_id = topic;
+  s.step = step;
+  s.sample.id = id == 0 ? topic : id;
+  s.sample.stamp_s = stamp_s;
+  s.sample.position_m = estimation::Vec3(100.0 * topic, 0.0, 0.0);
+  return s;
+}
+}  // namespace
+
+TEST_CASE("gate: waits for every tracker, loses the silent one, takes it back, fuses in order", "[mission][gate]") {
+  GateSettings gs;
+  gs.roster = {1, 2, 3};
+  gs.wait_s = 1.0;
+  TelemetryGate g(gs);
+  g.begin_step(0, 0.0, false);
+  REQUIRE(g.offer(sample(2, 0, 0.0), 0, 0.0) == GateVerdict::kQueued);
+  REQUIRE(g.offer(sample(1, 0, 0.0), 0, 0.0) == GateVerdict::kQueued);
+  REQUIRE_FALSE(g.ready(0.5));
+  REQUIRE(g.offer(sample(3, 0, 0.0), 0, 0.0) == GateVerdict::kQueued);
+  REQUIRE(g.ready(0.5));
+  std::vector<UavId> order;
+  auto heard = g.fuse([&](const IncomingSample& s) {
+    order.push_back(s.topic_id);
+    return estimation::SampleVerdict::kFused;
+  });
+  REQUIRE(order == std::vector<UavId>{1, 2, 3});  // roster order, not arrival order
+  REQUIRE(heard[1].heard);
+  // Step 1: tracker 3 is silent; after the wait it is lost, not waited for at step 2.
+  g.begin_step(1, 10.0, false);
+  g.offer(sample(1, 1, 2.0), 1, 2.0);
+  g.offer(sample(2, 1, 2.0), 1, 2.0);
+  REQUIRE_FALSE(g.ready(10.9));
+  REQUIRE(g.ready(11.0));
+  auto ev = g.take_events();
+  REQUIRE(ev.size() == 1);
+  REQUIRE(ev[0].kind == GateEvent::Kind::kLostSilent);
+  REQUIRE(ev[0].id == 3);
+  heard = g.fuse([](const IncomingSample&) { return estimation::SampleVerdict::kFused; });
+  REQUIRE_FALSE(heard[2].heard);
+  REQUIRE(heard[2].lost);
+  g.begin_step(2, 20.0, false);
+  g.offer(sample(1, 2, 4.0), 2, 4.0);
+  g.offer(sample(2, 2, 4.0), 2, 4.0);
+  REQUIRE(g.ready(20.0));  // at once: 3 is lost
+  // It comes back (a late sample of step 1, then step 3's).
+  g.begin_step(3, 30.0, false);
+  g.offer(sample(3, 3, 6.0), 3, 6.0);
+  ev = g.take_events();
+  REQUIRE(ev.size() == 1);
+  REQUIRE(ev[0].kind == GateEvent::Kind::kBack);
+  REQUIRE_FALSE(g.lost(3));
+}
+
+TEST_CASE("gate: future steps and stamps are refused and never block later genuine samples", "[mission][gate]") {
+  GateSettings gs;
+  gs.roster = {1, 2};
+  gs.wait_s = 1.0;
+  gs.future_stamp_tolerance_s = 2.0;
+  TelemetryGate g(gs);
+  g.begin_step(5, 0.0, false);
+  REQUIRE(g.offer(sample(2, 1'000'000'000, 10.0), 5, 10.0) == GateVerdict::kFutureStep);
+  REQUIRE(g.offer(sample(2, 7, 14.0), 5, 10.0) == GateVerdict::kFutureStep);
+  REQUIRE(g.offer(sample(2, 5, 1.0e9), 5, 10.0) == GateVerdict::kFutureStamp);
+  REQUIRE(g.offer(sample(2, 5, 10.0, 3), 5, 10.0) == GateVerdict::kWrongId);
+  REQUIRE(g.offer(sample(9, 5, 10.0), 5, 10.0) == GateVerdict::kUnknownTopic);
+  // None of the refused ones counts as "heard": tracker 2 is still waited for.
+  g.offer(sample(1, 5, 10.0), 5, 10.0);
+  REQUIRE_FALSE(g.ready(0.5));
+  REQUIRE(g.offer(sample(2, 5, 10.0), 5, 10.0) == GateVerdict::kQueued);
+  REQUIRE(g.offer(sample(2, 6, 12.0), 5, 10.0) == GateVerdict::kQueued);  // tick 6 may reach the tracker first
+  REQUIRE(g.ready(0.5));
+  std::vector<std::int64_t> steps;
+  g.fuse([&](const IncomingSample& s) {
+    steps.push_back(s.step);
+    return estimation::SampleVerdict::kFused;
+  });
+  REQUIRE(steps == std::vector<std::int64_t>{5, 5});  // step 6 stays queued for step 6
+  REQUIRE(g.queued() == 1);
+}
+
+TEST_CASE("gate: a relay that is behind does not wait; the radio hook decides who is expected", "[mission][gate]") {
+  GateSettings gs;
+  gs.roster = {1, 2};
+  gs.wait_s = 5.0;
+  gs.expect = [](UavId id, std::int64_t step) { return !(id == 2 && step >= 10); };  // 2 out of range from step 10
+  TelemetryGate g(gs);
+  g.begin_step(3, 0.0, true);
+  REQUIRE(g.ready(0.0));  // behind: nobody waited for (both lost now)
+  g.offer(sample(1, 10, 20.0), 10, 20.0);
+  g.begin_step(10, 1.0, false);
+  REQUIRE(g.ready(1.0));  // 1 heard, 2 not expected
+  const auto ev = g.take_events();
+  REQUIRE(std::count_if(ev.begin(), ev.end(), [](const GateEvent& e) { return e.kind == GateEvent::Kind::kBack; }) == 1);
+}
+
+TEST_CASE("collector: every step once, in order; incomplete ones marked; a dead source costs one wait", "[mission][collector]") {
+  CollectorSettings cs;
+  cs.roster = {1, 2};
+  cs.wait_s = 2.0;
+  StepCollector c(cs);
+  const auto state = [](std::int64_t k, std::uint32_t n) { return RelayStateIn{"relay", k, {}, n}; };
+  const auto est = [](std::int64_t k, UavId id) { return EstimateIn{"relay", k, id, {}, true, 0.0, false}; };
+  // Step 0 complete; data of step 1 arrives before step 0's (a burst after a stall).
+  c.offer(state(1, 2));
+  c.offer(est(1, 1));
+  c.offer(est(1, 2));
+  c.offer(TruthIn{1, 1, {}});
+  c.offer(TruthIn{2, 1, {}});
+  c.offer(state(0, 2));
+  c.offer(est(0, 1));
+  c.offer(est(0, 2));
+  c.offer(TruthIn{1, 0, {}});
+  REQUIRE_FALSE(c.poll(0.0));  // nothing due before a tick
+  c.on_tick(1, 0.0);
+  REQUIRE_FALSE(c.poll(0.5));  // truth2 of step 0 missing: wait
+  c.offer(TruthIn{2, 0, {}});
+  auto s0 = c.poll(0.6);
+  REQUIRE(s0);
+  REQUIRE(s0->step == 0);
+  REQUIRE(s0->complete());
+  auto s1 = c.poll(0.6);
+  REQUIRE(s1);
+  REQUIRE(s1->step == 1);
+  REQUIRE(s1->complete());
+  REQUIRE_FALSE(c.poll(0.6));
+  // The relay dies at step 2: the step is written after one wait, marked.
+  c.on_tick(4, 1.0);
+  for (int k = 2; k <= 4; ++k) {
+    c.offer(TruthIn{1, k, {}});
+    c.offer(TruthIn{2, k, {}});
+  }
+  REQUIRE_FALSE(c.poll(2.9));
+  auto s2 = c.poll(3.0);
+  REQUIRE(s2);
+  REQUIRE(s2->missing == std::vector<std::string>{"relay_state"});
+  // ... and the next steps are not waited for: written at once, marked too.
+  auto s3 = c.poll(3.0);
+  auto s4 = c.poll(3.0);
+  REQUIRE(s3);
+  REQUIRE(s4);
+  REQUIRE(s4->step == 4);
+  REQUIRE(s4->missing == std::vector<std::string>{"relay_state"});
+  auto ev = c.take_events();
+  REQUIRE(ev.size() == 1);
+  REQUIRE(ev[0].source == "relay");
+  // Restarted relay publishes from step 6: waited for again from there.
+  c.on_tick(6, 10.0);
+  c.offer(state(6, 0));
+  for (int k = 5; k <= 6; ++k) {
+    c.offer(TruthIn{1, k, {}});
+    c.offer(TruthIn{2, k, {}});
+  }
+  auto s5 = c.poll(10.0);
+  REQUIRE(s5);
+  REQUIRE_FALSE(s5->complete());  // written at once (relay not waited for before step 6)
+  auto s6 = c.poll(10.0);
+  REQUIRE(s6);
+  REQUIRE(s6->complete());
+  // Data for a step already written is counted, not silently merged.
+  c.offer(TruthIn{1, 3, {}});
+  REQUIRE(c.late() == 1);
+  // The end: whatever is due is handed out, marked.
+  c.on_tick(8, 11.0);
+  const auto rest = c.drain_due();
+  REQUIRE(rest.size() == 2);
+  REQUIRE(rest.back().step == 8);
+  REQUIRE_FALSE(rest.back().complete());
+}
+
+TEST_CASE("airframe record: exact round trip; a restart flies every step exactly once", "[mission][airframe]") {
+  const AirframeRecord r{322, {mobility::Vec2(7264.862123456789, 1149.405), -0.2617993877991494, 40.0},
+                         {mobility::Vec2(7342.136, 1128.699), -0.2617993877991494, 40.0}};
+  const auto back = parse_airframe(format_airframe(r));
+  REQUIRE(back);
+  REQUIRE(back->step == 322);
+  REQUIRE(back->at_step.position_m == r.at_step.position_m);
+  REQUIRE(back->next.heading_rad == r.next.heading_rad);
+  REQUIRE_FALSE(parse_airframe("322 7264.8 1149.4 -0.26 40\n"));  // the old format: not trusted
+  REQUIRE_FALSE(parse_airframe("v2 322 1 2 3"));                  // torn
+
+  // A relay flying straight east at 40 m/s, 2 s steps: state at step k is x = 80 k.
+  const auto at = [](std::int64_t k) { return mobility::RelayState{mobility::Vec2(80.0 * static_cast<double>(k), 0.0), 0.0, 40.0}; };
+  // Killed at each point of step k: before its record is written (the newest record
+  // is step k - 1's, the clock's newest tick is k), after the record but before the
+  // step was reported done (record k, tick k: issue 8), after it was reported (tick k + 1),
+  // and after a long outage (tick k + 30: held).
+  const std::int64_t k = 322;
+  struct Case {
+    std::int64_t record_step, tick;
+    ResumeKind kind;
+  };
+  for (const Case c : {Case{k - 1, k, ResumeKind::kNextStep}, Case{k, k, ResumeKind::kRepeatStep},
+                       Case{k, k + 1, ResumeKind::kNextStep}, Case{k, k + 30, ResumeKind::kHeld},
+                       Case{k, k - 5, ResumeKind::kBefore}}) {
+    INFO("record " << c.record_step << ", tick " << c.tick);
+    const AirframeRecord rec{c.record_step, at(c.record_step), at(c.record_step + 1)};
+    const ResumePoint p = resume_from(rec, c.tick);
+    REQUIRE(p.kind == c.kind);
+    if (c.kind == ResumeKind::kNextStep || c.kind == ResumeKind::kRepeatStep) {
+      REQUIRE(p.state.position_m == at(c.tick).position_m);  // flown from where the airframe is at that tick
+    } else if (c.kind == ResumeKind::kHeld) {
+      REQUIRE(p.state.position_m == at(c.record_step + 1).position_m);  // loitered: never skips ahead
+    } else {
+      REQUIRE(p.state.position_m == at(c.record_step).position_m);
+    }
+  }
+}
+
+TEST_CASE("exit statuses: one table; the worst part decides a mission's status", "[mission][exit]") {
+  REQUIRE(code(ExitStatus::kIncomplete) == 3);
+  REQUIRE(code(ExitStatus::kAborted) == 4);
+  REQUIRE(worst_exit(0, 3) == 3);
+  REQUIRE(worst_exit(3, 1) == 1);
+  REQUIRE(worst_exit(4, 1) == 4);
+  REQUIRE(worst_exit(130, 4) == 130);
+  REQUIRE(worst_exit(2, 130) == 2);
+  REQUIRE(describe_exit(3) == "completed with incomplete steps");
+}

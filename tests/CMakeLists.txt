@@ -13,10 +13,13 @@ function(uavrelay_test name)
   uavrelay_set_warnings(test_${name})
   target_compile_definitions(test_${name} PRIVATE
     UAVRELAY_SOURCE_DIR="${PROJECT_SOURCE_DIR}" UAVRELAY_BINARY_DIR="${PROJECT_BINARY_DIR}")
+  # -w NoTests: a ctest entry whose filter matches no test case fails instead of
+  # passing silently (a ';' in a test name splits it into entries that match nothing).
   if(ARG_ENV)
-    catch_discover_tests(test_${name} TEST_PREFIX "${name}: " PROPERTIES TIMEOUT 300 ENVIRONMENT "${ARG_ENV}")
+    catch_discover_tests(test_${name} TEST_PREFIX "${name}: " EXTRA_ARGS -w NoTests
+      PROPERTIES TIMEOUT 300 ENVIRONMENT "${ARG_ENV}")
   else()
-    catch_discover_tests(test_${name} TEST_PREFIX "${name}: " PROPERTIES TIMEOUT 300)
+    catch_discover_tests(test_${name} TEST_PREFIX "${name}: " EXTRA_ARGS -w NoTests PROPERTIES TIMEOUT 300)
   endif()
 endfunction()
 

@@ -48,10 +48,7 @@ int main(int argc, char** argv) {
     // the relay: give the chain three before declaring anyone lost.
     bs.lost_after_s = 3.0 * m.config.lease_s;
     mission::StepBarrier barrier(bs);
-    const auto drain = [&] {
-      std::vector<msg::StepDone> got;
-      done.take(got);
-      for (const auto& d : got) barrier.on_done(d.participant(), d.step());
+    const auto log_events = [&] {
       for (const auto& e : barrier.take_events()) {
         if (e.kind == mission::BarrierEvent::Kind::kBack) {
           spdlog::info("{} is back (step {})", e.name, e.step);
@@ -59,6 +56,12 @@ int main(int argc, char** argv) {
           spdlog::warn("{} silent for {:.1f} s at step {}: going on without it", e.name, bs.lost_after_s, e.step);
         }
       }
+    };
+    const auto drain = [&] {
+      std::vector<msg::StepDone> got;
+      done.take(got);
+      for (const auto& d : got) barrier.on_done(d.participant(), d.step());
+      log_events();
     };
     // Start when everyone is ready (each announces step -1 until the first tick).
     const double start_deadline = wall_s() + startup_s;
@@ -97,7 +100,7 @@ int main(int argc, char** argv) {
         for (;;) {
           drain();
           const auto state = barrier.poll(wall_s());
-          drain();  // log what poll decided
+          log_events();
           if (state == mission::BarrierState::kAbort) {
             spdlog::error("the recorder is lost at step {}: nothing would be recorded; aborting", k);
             return cli::kExitAborted;

@@ -138,7 +138,8 @@ TickSource::TickSource(transport::Participant& p, const Mission& m, StepReporter
     : reader_(p.reader<msg::ClockTickPubSubType>(m.topics.clock(), transport::kClockQos)),
       reporter_(reporter),
       loop_(loop),
-      follower_(settings, wall_s()) {
+      follower_(settings, wall_s()),
+      settings_lost_s_(settings.clock_lost_after_s) {
   loop_.attach(reader_.condition());
 }
 
@@ -148,21 +149,43 @@ void TickSource::drain() {
   for (const auto& t : got) follower_.offer({t.step(), t.t_s(), t.last()}, wall_s());
 }
 
-TickSource::Next TickSource::next(const std::function<void()>& idle) {
+std::optional<mission::Tick> TickSource::next(const std::function<void()>& idle) {
   for (;;) {
-    if (g_stop.load()) return {Outcome::kStopped, {}};
+    if (g_stop.load()) {
+      spdlog::info("stopped by signal after step {}", follower_.current_step());
+      end_ = signal_exit();
+      return std::nullopt;
+    }
     drain();
     if (idle) idle();
+    const std::int64_t before = follower_.current_step();
     const auto n = follower_.poll(wall_s(), reader_.alive_writers() > 0);
     if (n.announce_ready) reporter_.done(-1);
     switch (n.event) {
-      case mission::FollowerEvent::kTick: return {Outcome::kTick, n.tick};
-      case mission::FollowerEvent::kFinished: return {Outcome::kFinished, {}};
-      case mission::FollowerEvent::kClockLost: return {Outcome::kClockLost, {}};
+      case mission::FollowerEvent::kTick:
+        if (before >= 0 && n.tick.step > before + 1) {
+          spdlog::warn("rejoined at step {} ({} steps were flown without this process)", n.tick.step, n.tick.step - before - 1);
+        }
+        return n.tick;
+      case mission::FollowerEvent::kFinished:
+        end_ = cli::kExitOk;
+        return std::nullopt;
+      case mission::FollowerEvent::kClockLost:
+        spdlog::error("the clock is gone (not alive for {:.0f} s) after step {}: aborting", settings_lost_s_, before);
+        end_ = cli::kExitAborted;
+        return std::nullopt;
       case mission::FollowerEvent::kWait: break;
     }
     loop_.wait(std::chrono::milliseconds(20));
   }
+}
+
+int TickSource::end_status(bool count_gaps) const {
+  if (end_ == cli::kExitOk && count_gaps && follower_.gaps() > 0) {
+    spdlog::warn("{} steps were skipped by this process: completed with incomplete steps", follower_.gaps());
+    return cli::kExitIncomplete;
+  }
+  return end_;
 }
 
 estimation::TelemetrySample to_sample(const msg::TrackerTelemetry& m) {

@@ -11,6 +11,7 @@
 #include <chrono>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "uavrelay/config/scenario_config.hpp"
@@ -92,13 +93,14 @@ class TickSource {
  public:
   TickSource(transport::Participant& p, const Mission& m, StepReporter& reporter, transport::WaitLoop& loop,
              mission::FollowerSettings settings);
-  enum class Outcome { kTick, kFinished, kClockLost, kStopped };
-  struct Next {
-    Outcome outcome;
-    mission::Tick tick;
-  };
-  /// Blocks (waiting on the loop) until the next step, the end, a dead clock or a signal.
-  Next next(const std::function<void()>& idle);
+  /// Blocks (waiting on the loop) until the next step; nullopt once the mission is
+  /// over for this process: the last tick, a dead clock or a signal (logged here;
+  /// end_status() says which).
+  std::optional<mission::Tick> next(const std::function<void()>& idle);
+  /// After next() returned nullopt: 0 finished, 3 finished but steps were skipped
+  /// (this process was paused or too far behind; `count_gaps`), 4 the clock died,
+  /// 128 + n a signal.
+  [[nodiscard]] int end_status(bool count_gaps) const;
   /// Takes waiting ticks without blocking (call from `idle` of other waits).
   void drain();
   [[nodiscard]] const mission::TickFollower& follower() const { return follower_; }
@@ -108,6 +110,8 @@ class TickSource {
   StepReporter& reporter_;
   transport::WaitLoop& loop_;
   mission::TickFollower follower_;
+  double settings_lost_s_;
+  int end_ = 0;
 };
 
 /// Follower settings of a mission: the clock is lost after 4 leases + 5 s unseen.

@@ -255,8 +255,8 @@ int main(int argc, char** argv) {
         } else if (!c.uav && (code == cli::kExitOk || (c.name == "recorder" && code == cli::kExitIncomplete))) {
           phase = Phase::kFinishing;  // the mission is over: the others finish on the last tick
           stop_deadline = now_s() + 30.0;
-        } else if (c.uav && code == cli::kExitOk) {
-          continue;  // flew its last step (the clock's exit follows)
+        } else if (c.uav && (code == cli::kExitOk || code == cli::kExitIncomplete)) {
+          continue;  // flew its last step (3: having skipped some); the clock's exit follows
         } else if (!c.uav) {
           std::cout << fmt::format("{} died ({}): the mission cannot go on without it; aborting\n", c.name,
                                    describe_status(status));
@@ -297,11 +297,16 @@ int main(int argc, char** argv) {
       }
     }
     for (auto& c : children) pump(c, width, true);
-    // The mission's status: the recorder's (0 complete, 3 incomplete, 4 aborted)
-    // unless something worse happened here.
+    // The mission's status: the worst of what happened here, the recorder's (0
+    // complete, 3 incomplete, 4 aborted), a clock that did not finish (4) and UAV
+    // processes that finished having skipped steps (3). A child's signal status is
+    // ours (Ctrl-C forwarded, a hard kill) or a death already judged above.
     for (const auto& c : children) {
-      if (c.name == "recorder" && result == cli::kExitOk) result = exit_code(c.status);
-      if (c.name == "clock" && result == cli::kExitOk && exit_code(c.status) != 0) result = cli::kExitAborted;
+      const int code = exit_code(c.status);
+      if (code > cli::kExitAborted) continue;
+      if (c.name == "recorder") result = mission::worst_exit(result, code);
+      if (c.name == "clock" && code != cli::kExitOk) result = mission::worst_exit(result, cli::kExitAborted);
+      if (c.uav && code == cli::kExitIncomplete) result = mission::worst_exit(result, code);
     }
     // The connectivity summary, from the recorder's summary.csv.
     std::ifstream f(fs::path(out) / "summary.csv");

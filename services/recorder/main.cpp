@@ -114,7 +114,7 @@ int main(int argc, char** argv) {
       estimates.take(es);
       for (const auto& e : es) {
         collector.offer(mission::EstimateIn{"relay", e.step(), e.uav_id(), {e.position_m()[0], e.position_m()[1]}, e.heard(),
-                                            e.sample_age_s(), e.stale()});
+                                            e.sample_age_s()});
       }
       std::vector<msg::RelayPlan> pl;
       plans.take(pl);
@@ -134,31 +134,22 @@ int main(int argc, char** argv) {
       while (auto c = collector.poll(wall_s())) write_step(*c);
     };
 
-    int status = cli::kExitOk;
     std::int64_t last_step = -1;
-    for (;;) {
-      const auto next = ticks.next(collect);
-      if (next.outcome == TickSource::Outcome::kStopped) {
-        status = signal_exit();
-        break;
-      }
-      if (next.outcome == TickSource::Outcome::kClockLost) {
-        spdlog::error("the clock is gone at step {}: aborting (the summary says partial)", collector.next_step());
-        status = cli::kExitAborted;
-        break;
-      }
-      if (next.outcome == TickSource::Outcome::kFinished) break;
-      collector.on_tick(next.tick.step, wall_s());
-      if (next.tick.last) last_step = next.tick.step;
+    while (const auto tick = ticks.next(collect)) {
+      collector.on_tick(tick->step, wall_s());
+      if (tick->last) last_step = tick->step;
     }
+    int status = ticks.end_status(false);
     // The last tick: collect every step up to it (each waits at most its wait).
     while (status == cli::kExitOk && collector.next_step() <= last_step) {
       collect();
-      if (stop_requested().load()) {
-        status = signal_exit();
-        break;
-      }
+      if (stop_requested().load()) status = signal_exit();
       loop.wait(std::chrono::milliseconds(20));
+    }
+    // Aborted or stopped: the steps the clock announced are still rows, marked.
+    if (status != cli::kExitOk) {
+      drain();
+      for (const auto& c : collector.drain_due()) write_step(c);
     }
     const std::int64_t steps = static_cast<std::int64_t>(m.trajectory.steps());
     trace.close();

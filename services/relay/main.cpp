@@ -162,19 +162,8 @@ int main(int argc, char** argv) {
     std::int64_t step = -1;
     int resumed_logs = 0;
     int status = cli::kExitOk;
-    for (;;) {
-      const auto next = ticks.next(drain_telemetry);
-      if (next.outcome == TickSource::Outcome::kStopped) {
-        status = signal_exit();
-        break;
-      }
-      if (next.outcome == TickSource::Outcome::kClockLost) {
-        spdlog::error("the clock is gone after step {}: aborting", step);
-        status = cli::kExitAborted;
-        break;
-      }
-      if (next.outcome == TickSource::Outcome::kFinished) break;
-      const mission::Tick tick = next.tick;
+    while (const auto next_tick = ticks.next(drain_telemetry)) {
+      const mission::Tick tick = *next_tick;
       if (step < 0 && record) {
         const auto at = mission::resume_from(*record, tick.step);
         node.resume(at.state);
@@ -224,7 +213,7 @@ int main(int argc, char** argv) {
         const auto counters = node.bank().counters(id);
         est.samples_fused(static_cast<std::uint32_t>(counters.accepted_count()));
         est.samples_rejected(static_cast<std::uint32_t>(counters.rejected()));
-        est.heard(ri < heard.size() && heard[ri].heard);
+        est.heard(ri < heard.size() && heard[ri]);
         est.sample_age_s(sim::sample_age_s(node.bank(), id, tick.t_s));
         if (!est_writer.write(est)) spdlog::error("estimate write refused by the middleware (step {})", step);
         ++count;
@@ -268,7 +257,8 @@ int main(int argc, char** argv) {
       }
       reporter.done(step);
     }
-    if (status == cli::kExitOk && step >= 0) fs::remove(airframe);  // mission complete: the next one starts fresh
+    if (status == cli::kExitOk) status = ticks.end_status(true);
+    if ((status == cli::kExitOk || status == cli::kExitIncomplete) && step >= 0) fs::remove(airframe);  // mission complete: the next one starts fresh
     // Sample verdicts, per tracker: in the log and next to the recorder's outputs.
     std::ofstream f(fs::path(m.config.out_dir) / "relay_samples.csv");
     f << "uav_id,verdict,count\n";
@@ -282,7 +272,7 @@ int main(int argc, char** argv) {
       }
     }
     spdlog::info("{} at step {}; samples fused {}, rejected {}",
-                 status == cli::kExitOk ? "done" : (status == cli::kExitAborted ? "aborted" : "stopped by signal"), step,
+                 mission::describe_exit(status), step,
                  node.bank().counters().accepted_count(), node.bank().counters().rejected());
     if (!p->flush(std::chrono::milliseconds(2000))) spdlog::warn("not every reader acknowledged the last samples");
     return status;

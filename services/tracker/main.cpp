@@ -36,29 +36,16 @@ int main(int argc, char** argv) {
     TickSource ticks(*p, m, reporter, loop, follower_settings(m));
     spdlog::info("domain {}, scenario {}, waiting for the clock", m.config.domain_id, m.config.scenario_id);
     std::int64_t step = -1;
-    for (;;) {
-      const auto next = ticks.next({});
-      if (next.outcome == TickSource::Outcome::kStopped) {
-        spdlog::info("stopped by signal at step {}", step);
-        return signal_exit();
-      }
-      if (next.outcome == TickSource::Outcome::kClockLost) {
-        spdlog::error("the clock is gone (not seen for {:.0f} s) after step {}: aborting", follower_settings(m).clock_lost_after_s, step);
-        return cli::kExitAborted;
-      }
-      if (next.outcome == TickSource::Outcome::kFinished) break;
-      if (step >= 0 && next.tick.step > step + 1) {
-        spdlog::warn("rejoined at step {} ({} steps were flown without this process)", next.tick.step, next.tick.step - step - 1);
-      }
-      step = next.tick.step;
-      if (auto s = sensors.sample(step, next.tick.t_s)) {
+    while (const auto tick = ticks.next({})) {
+      step = tick->step;
+      if (auto s = sensors.sample(step, tick->t_s)) {
         auto out = to_message(*s, step);
         if (!telemetry.write(out)) spdlog::error("telemetry write refused by the middleware (step {})", step);
       }
       if (auto t = sensors.truth(step)) {
         msg::SimTruth st;
-        transport::to_stamp(next.tick.t_s, st.stamp());
-        st.t_s(next.tick.t_s);
+        transport::to_stamp(tick->t_s, st.stamp());
+        st.t_s(tick->t_s);
         st.step(step);
         st.uav_id(id);
         st.position_m({t->position_m.x(), t->position_m.y(), m.config.scenario.sensors.altitude_m});
@@ -72,8 +59,9 @@ int main(int argc, char** argv) {
         kill(getpid(), SIGKILL);
       }
     }
-    spdlog::info("done at step {}", step);
+    const int status = ticks.end_status(true);
+    if (status == cli::kExitOk || status == cli::kExitIncomplete) spdlog::info("done at step {}", step);
     if (!p->flush(std::chrono::milliseconds(2000))) spdlog::warn("not every reader acknowledged the last samples");
-    return cli::kExitOk;
+    return status;
   });
 }

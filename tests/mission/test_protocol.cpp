@@ -48,7 +48,7 @@ TEST_CASE("follower: a fresh start does every step from 0, in order, once", "[mi
   REQUIRE(f.poll(1.5, true).event == FollowerEvent::kFinished);
 }
 
-TEST_CASE("follower: a late joiner starts at the newest tick; a restarted relay never at 0", "[mission][ticks]") {
+TEST_CASE("follower: a late joiner starts at the newest tick, a restarted relay never at 0", "[mission][ticks]") {
   TickFollower f(fast(), 0.0);
   for (int k = 300; k <= 303; ++k) f.offer(tick(k), 0.5);
   REQUIRE(f.poll(0.55, true).event == FollowerEvent::kWait);  // still collecting the history
@@ -65,7 +65,7 @@ TEST_CASE("follower: a late joiner starts at the newest tick; a restarted relay 
   REQUIRE(relay.poll(0.61, true).tick.step == 3);
 }
 
-TEST_CASE("follower: a dead clock aborts; a paused process does not mistake its pause for one", "[mission][ticks]") {
+TEST_CASE("follower: a dead clock aborts, a paused process does not mistake its pause for one", "[mission][ticks]") {
   TickFollower f(fast(), 0.0);
   f.offer(tick(0), 0.0);
   REQUIRE(f.poll(0.0, true).event == FollowerEvent::kTick);
@@ -157,7 +157,7 @@ TEST_CASE("gate: waits for every tracker, loses the silent one, takes it back, f
     return estimation::SampleVerdict::kFused;
   });
   REQUIRE(order == std::vector<UavId>{1, 2, 3});  // roster order, not arrival order
-  REQUIRE(heard[1].heard);
+  REQUIRE(heard == std::vector<bool>{true, true, true});
   // Step 1: tracker 3 is silent; after the wait it is lost, not waited for at step 2.
   g.begin_step(1, 10.0, false);
   g.offer(sample(1, 1, 2.0), 1, 2.0);
@@ -169,8 +169,8 @@ TEST_CASE("gate: waits for every tracker, loses the silent one, takes it back, f
   REQUIRE(ev[0].kind == GateEvent::Kind::kLostSilent);
   REQUIRE(ev[0].id == 3);
   heard = g.fuse([](const IncomingSample&) { return estimation::SampleVerdict::kFused; });
-  REQUIRE_FALSE(heard[2].heard);
-  REQUIRE(heard[2].lost);
+  REQUIRE(heard == std::vector<bool>{true, true, false});
+  REQUIRE(g.lost(3));
   g.begin_step(2, 20.0, false);
   g.offer(sample(1, 2, 4.0), 2, 4.0);
   g.offer(sample(2, 2, 4.0), 2, 4.0);
@@ -211,7 +211,7 @@ TEST_CASE("gate: future steps and stamps are refused and never block later genui
   REQUIRE(g.queued() == 1);
 }
 
-TEST_CASE("gate: a relay that is behind does not wait; the radio hook decides who is expected", "[mission][gate]") {
+TEST_CASE("gate: a relay that is behind does not wait, the radio hook decides who is expected", "[mission][gate]") {
   GateSettings gs;
   gs.roster = {1, 2};
   gs.wait_s = 5.0;
@@ -226,13 +226,13 @@ TEST_CASE("gate: a relay that is behind does not wait; the radio hook decides wh
   REQUIRE(std::count_if(ev.begin(), ev.end(), [](const GateEvent& e) { return e.kind == GateEvent::Kind::kBack; }) == 1);
 }
 
-TEST_CASE("collector: every step once, in order; incomplete ones marked; a dead source costs one wait", "[mission][collector]") {
+TEST_CASE("collector: every step once, in order, incomplete ones marked, a dead source costs one wait", "[mission][collector]") {
   CollectorSettings cs;
   cs.roster = {1, 2};
   cs.wait_s = 2.0;
   StepCollector c(cs);
   const auto state = [](std::int64_t k, std::uint32_t n) { return RelayStateIn{"relay", k, {}, n}; };
-  const auto est = [](std::int64_t k, UavId id) { return EstimateIn{"relay", k, id, {}, true, 0.0, false}; };
+  const auto est = [](std::int64_t k, UavId id) { return EstimateIn{"relay", k, id, {}, true, 0.0}; };
   // Step 0 complete; data of step 1 arrives before step 0's (a burst after a stall).
   c.offer(state(1, 2));
   c.offer(est(1, 1));
@@ -300,7 +300,7 @@ TEST_CASE("collector: every step once, in order; incomplete ones marked; a dead 
   REQUIRE_FALSE(rest.back().complete());
 }
 
-TEST_CASE("airframe record: exact round trip; a restart flies every step exactly once", "[mission][airframe]") {
+TEST_CASE("airframe record: exact round trip, a restart flies every step exactly once", "[mission][airframe]") {
   const AirframeRecord r{322, {mobility::Vec2(7264.862123456789, 1149.405), -0.2617993877991494, 40.0},
                          {mobility::Vec2(7342.136, 1128.699), -0.2617993877991494, 40.0}};
   const auto back = parse_airframe(format_airframe(r));
@@ -339,7 +339,7 @@ TEST_CASE("airframe record: exact round trip; a restart flies every step exactly
   }
 }
 
-TEST_CASE("exit statuses: one table; the worst part decides a mission's status", "[mission][exit]") {
+TEST_CASE("exit statuses: one table, the worst part decides a mission's status", "[mission][exit]") {
   REQUIRE(code(ExitStatus::kIncomplete) == 3);
   REQUIRE(code(ExitStatus::kAborted) == 4);
   REQUIRE(worst_exit(0, 3) == 3);

@@ -49,6 +49,7 @@ std::string mission_yaml(const fs::path& dir, int domain, int steps, const std::
 }
 
 using uavrelay::test::slurp;
+using uavrelay::test::split_csv;
 
 // The in-process engine's trace for the same mission: what the services must reproduce.
 std::string in_process_trace(const std::string& mission_file) {
@@ -80,12 +81,7 @@ std::vector<std::vector<std::string>> rows_of(const fs::path& p) {
   std::string line;
   std::getline(f, line);
   std::vector<std::vector<std::string>> rows;
-  while (std::getline(f, line)) {
-    std::vector<std::string> v;
-    std::stringstream ls(line);
-    for (std::string x; std::getline(ls, x, ',');) v.push_back(x);
-    rows.push_back(v);
-  }
+  while (std::getline(f, line)) rows.push_back(split_csv(line));
   return rows;
 }
 
@@ -93,10 +89,19 @@ std::vector<std::string> rows_header(const fs::path& p) {
   std::ifstream f(p);
   std::string line;
   std::getline(f, line);
-  std::vector<std::string> v;
-  std::stringstream ls(line);
-  for (std::string x; std::getline(ls, x, ',');) v.push_back(x);
-  return v;
+  return split_csv(line);
+}
+
+// The recorder's summary row, parsed by the library's own reader.
+sim::SummaryRow summary_of(const fs::path& out) {
+  std::ifstream f(out / "summary.csv");
+  std::string header, line;
+  std::getline(f, header);
+  std::getline(f, line);
+  REQUIRE(header == sim::kSummaryHeader);
+  const auto row = sim::parse_summary_line(line);
+  REQUIRE(row);
+  return *row;
 }
 std::size_t col(const std::vector<std::string>& header, const std::string& name) {
   const auto it = std::find(header.begin(), header.end(), name);
@@ -270,7 +275,9 @@ TEST_CASE("a killed tracker is predicted, the mission goes on, and it rejoins wh
   REQUIRE(marked > 0);
   REQUIRE(unheard >= marked);
   REQUIRE(last[col(header, "tracker2_heard")] == "1");
-  REQUIRE_THAT(slurp(dir / "out" / "summary.csv"), Contains(",incomplete,2"));
+  const auto summary = summary_of(dir / "out");
+  REQUIRE(summary.status == sim::RunStatus::kIncomplete);
+  REQUIRE(summary.totals.incomplete_steps == marked);
 }
 
 TEST_CASE("a restarted relay resumes from where its airframe is", "[services][faults]") {
@@ -343,15 +350,13 @@ TEST_CASE("the launcher flies on when a UAV dies and restarts it, aborts without
     REQUIRE(rows.size() == 400);  // the mission flew to the end
     const auto header = rows_header(dir / "out" / "traces" / "1_100_hybrid_F4.csv");
     REQUIRE(rows.back()[col(header, "tracker2_heard")] == "1");  // fused again after the restart
-    const auto summary = sim::parse_summary_line(slurp(dir / "out" / "summary.csv").substr(std::string(sim::kSummaryHeader).size() + 1));
-    REQUIRE(summary);
-    REQUIRE(rc == (summary->totals.incomplete_steps > 0 ? 3 : 0));
+    REQUIRE(rc == (summary_of(dir / "out").totals.incomplete_steps > 0 ? 3 : 0));
     REQUIRE_THAT(log, Contains("mission status " + std::to_string(rc)));
   }
   {
     const auto d2 = dir / "recorder-dies";
     fs::create_directories(d2);
-    const std::string m = mission_yaml(d2, 208, 100000);
+    const std::string m = mission_yaml(d2, 208, 3000);
     Process launch({bin("uavrelay-launch"), m, "--no-plots", "--child-args", "clock=--max-steps-per-s 100"},
                    (d2 / "launch.log").string());
     REQUIRE(eventually([&] { return count_lines(d2 / "out" / "traces" / "1_100_hybrid_F4.csv") > 20; }, 60));
@@ -376,7 +381,7 @@ TEST_CASE("the launcher flies on when a UAV dies and restarts it, aborts without
   {
     const auto d2 = dir / "launcher-killed";
     fs::create_directories(d2);
-    const std::string m = mission_yaml(d2, 209, 100000);
+    const std::string m = mission_yaml(d2, 209, 3000);
     Process launch({bin("uavrelay-launch"), m, "--no-plots", "--child-args", "clock=--max-steps-per-s 100"},
                    (d2 / "launch.log").string());
     REQUIRE(eventually([&] { return launch.log().find("participants ready") != std::string::npos; }, 60));
@@ -395,7 +400,7 @@ TEST_CASE("the launcher flies on when a UAV dies and restarts it, aborts without
 
 TEST_CASE("hand-started services abort (status 4) when the clock dies", "[services][faults]") {
   const auto dir = fresh_dir("clock-dies");
-  Swarm s{mission_yaml(dir, 210, 100000), dir, {}, {}};
+  Swarm s{mission_yaml(dir, 210, 3000), dir, {}, {}};
   s.all_but_clock();
   Process& clock = s.clock({"--max-steps-per-s", "100"});
   const fs::path trace = dir / "out" / "traces" / "1_100_hybrid_F4.csv";
@@ -406,7 +411,12 @@ TEST_CASE("hand-started services abort (status 4) when the clock dies", "[servic
     REQUIRE(s.by_name[name]->wait(60) == 4);
     REQUIRE_THAT(s.by_name[name]->log(), Contains("the clock is gone"));
   }
-  REQUIRE_THAT(slurp(dir / "out" / "summary.csv"), Contains(",partial,2"));
+  // Every step the clock announced is a row, in order; the summary says partial.
+  const auto summary = summary_of(dir / "out");
+  REQUIRE(summary.status == sim::RunStatus::kPartial);
+  const auto rows = rows_of(trace);
+  REQUIRE(static_cast<long>(rows.size()) == summary.totals.steps);
+  for (std::size_t k = 0; k < rows.size(); ++k) REQUIRE(std::stol(rows[k][0]) == static_cast<long>(k));
 }
 
 TEST_CASE("missions on one domain: a second one with the same namespace is refused, namespaces fly side by side",
@@ -456,19 +466,32 @@ TEST_CASE("real time records every step, also when a tracker is frozen and resum
   const int rc = s.by_name["recorder"]->wait(60);
   REQUIRE((rc == 0 || rc == 3));
   INFO(s.by_name["tracker2"]->log());
-  REQUIRE(s.by_name["tracker2"]->wait(60) == 0);  // it rejoined and flew to the end
+  // It rejoined and flew to the end, and says that it skipped the steps it was frozen for.
+  REQUIRE(s.by_name["tracker2"]->wait(60) == 3);
   REQUIRE_THAT(s.by_name["tracker2"]->log(), Contains("rejoined at step"));
+  REQUIRE_THAT(s.by_name["tracker2"]->log(), Contains("steps were skipped by this process"));
   const auto rows = rows_of(trace);
   REQUIRE(rows.size() == 300);  // every step, step 0 included, in order
   for (std::size_t k = 0; k < rows.size(); ++k) REQUIRE(std::stol(rows[k][0]) == static_cast<long>(k));
   const auto header = rows_header(trace);
-  long unheard = 0;
-  for (const auto& r : rows) unheard += r[col(header, "tracker2_heard")] == "0" ? 1 : 0;
-  REQUIRE(unheard >= 20);  // 3 s frozen = 60 steps at x40 without its telemetry: recorded as events
-  REQUIRE(rows.back()[col(header, "tracker2_heard")] == "1");
-  const auto summary = sim::parse_summary_line(slurp(dir / "out" / "summary.csv").substr(std::string(sim::kSummaryHeader).size() + 1));
-  REQUIRE(summary);
-  REQUIRE(rc == (summary->totals.incomplete_steps > 0 ? 3 : 0));
+  // The freeze is a run of rows without tracker 2's telemetry, recorded as events
+  // (3 s at x40 = 60 steps; at least 20 even if the clock lagged), and tracker 2 is
+  // fused again after it (in real time a sample can miss its own step on a loaded
+  // machine, so not necessarily at the very last one).
+  const std::size_t heard_col = col(header, "tracker2_heard");
+  std::size_t run = 0, longest = 0, longest_end = 0;
+  for (std::size_t k = 0; k < rows.size(); ++k) {
+    run = rows[k][heard_col] == "0" ? run + 1 : 0;
+    if (run > longest) {
+      longest = run;
+      longest_end = k;
+    }
+  }
+  REQUIRE(longest >= 20);
+  bool heard_after = false;
+  for (std::size_t k = longest_end + 1; k < rows.size(); ++k) heard_after = heard_after || rows[k][heard_col] == "1";
+  REQUIRE(heard_after);
+  REQUIRE(rc == (summary_of(dir / "out").totals.incomplete_steps > 0 ? 3 : 0));
 }
 
 namespace {

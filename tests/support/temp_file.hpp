@@ -1,9 +1,11 @@
 #pragma once
-// Test helpers: write `text` to a file under the system temp directory; read a file.
+// Test helpers: write `text` to a file under the system temp directory; read a file;
+// split a CSV line.
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <vector>
 
 namespace uavrelay::test {
 
@@ -21,6 +23,14 @@ inline std::string slurp(const std::filesystem::path& path) {
   std::ostringstream s;
   s << f.rdbuf();
   return s.str();
+}
+
+/// The comma-separated fields of one CSV line (no quoting: uavrelay's files have none).
+inline std::vector<std::string> split_csv(const std::string& line) {
+  std::vector<std::string> v;
+  std::stringstream ls(line);
+  for (std::string x; std::getline(ls, x, ',');) v.push_back(x);
+  return v;
 }
 
 }  // namespace uavrelay::test

@@ -42,9 +42,7 @@ std::vector<std::map<std::string, std::string>> read_csv(const fs::path& p) {
   std::ifstream f(p);
   std::string line;
   std::getline(f, line);
-  std::vector<std::string> header;
-  std::stringstream hs(line);
-  for (std::string c; std::getline(hs, c, ',');) header.push_back(c);
+  const std::vector<std::string> header = uavrelay::test::split_csv(line);
   std::vector<std::map<std::string, std::string>> rows;
   while (std::getline(f, line)) {
     std::stringstream ls(line);

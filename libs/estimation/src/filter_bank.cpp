@@ -57,42 +57,36 @@ void FilterBank::reject(UavId id, SampleVerdict v) {
 
 SampleVerdict FilterBank::ingest(const TelemetrySample& s) {
   SampleVerdict v = classify(s);
-  if (v == SampleVerdict::kFused && settings_.innovation_gate_nis > 0.0) {
-    Entry& e = entries_.at(s.id);
-    KalmanFilter predicted = e.filter;
-    predicted.predict(s.stamp_s - e.last_stamp_s, e.last_accel_mps2);
-    State z;
-    z << s.position_m, s.velocity_mps;
-    if (predicted.innovation_nis(z) > settings_.innovation_gate_nis) {
-      if (++e.gated_in_a_row > settings_.innovation_reset_after) {
-        v = SampleVerdict::kReinitialized;
-      } else {
-        v = SampleVerdict::kRejectedInnovation;
-      }
-    } else {
-      e.gated_in_a_row = 0;
-    }
-  }
-  total_.add(v);
-  per_id_[s.id].add(v);
-  if (v == SampleVerdict::kReinitialized) {
-    Entry& e = entries_.at(s.id);
-    e.filter.initialize(s.position_m, s.velocity_mps);
-    e.last_stamp_s = s.stamp_s;
-    e.last_accel_mps2 = s.accel_mps2;
-    e.gated_in_a_row = 0;
-  } else if (v == SampleVerdict::kInitialized) {
+  if (v == SampleVerdict::kInitialized) {
     Entry e{KalmanFilter(settings_.model), s.stamp_s, s.accel_mps2};
     e.filter.initialize(s.position_m, s.velocity_mps);
     entries_.emplace(s.id, std::move(e));
   } else if (v == SampleVerdict::kFused) {
     Entry& e = entries_.at(s.id);
+    // Predicted once, on a copy: the gate looks at it, the update refines it.
     // The control of step k-1 is the acceleration measured with sample k-1 (eq. 3).
-    e.filter.predict(s.stamp_s - e.last_stamp_s, e.last_accel_mps2);
-    e.filter.update(s.position_m, s.velocity_mps);
-    e.last_stamp_s = s.stamp_s;
-    e.last_accel_mps2 = s.accel_mps2;
+    KalmanFilter next = e.filter;
+    next.predict(s.stamp_s - e.last_stamp_s, e.last_accel_mps2);
+    State z;
+    z << s.position_m, s.velocity_mps;
+    if (settings_.innovation_gate_nis > 0.0 && next.innovation_nis(z) > settings_.innovation_gate_nis) {
+      v = ++e.gated_in_a_row > settings_.innovation_reset_after ? SampleVerdict::kReinitialized
+                                                                 : SampleVerdict::kRejectedInnovation;
+    }
+    if (v == SampleVerdict::kFused) {
+      next.update(s.position_m, s.velocity_mps);
+      e.filter = next;
+    } else if (v == SampleVerdict::kReinitialized) {
+      e.filter.initialize(s.position_m, s.velocity_mps);
+    }
+    if (v != SampleVerdict::kRejectedInnovation) {
+      e.last_stamp_s = s.stamp_s;
+      e.last_accel_mps2 = s.accel_mps2;
+      e.gated_in_a_row = 0;
+    }
   }
+  total_.add(v);
+  per_id_[s.id].add(v);
   return v;
 }
 

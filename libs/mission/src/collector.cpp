@@ -23,14 +23,22 @@ std::optional<std::size_t> StepCollector::tracker_index(UavId id) const {
   return static_cast<std::size_t>(it - settings_.roster.begin());
 }
 
-StepCollector::Pending& StepCollector::at(std::int64_t step) {
-  auto [it, fresh] = pending_.try_emplace(step);
-  if (fresh) {
-    it->second.relay.resize(settings_.relays.size());
-    it->second.estimates.assign(settings_.relays.size(), std::vector<std::optional<EstimateIn>>(settings_.roster.size()));
-    it->second.truth.resize(settings_.roster.size());
+StepCollector::Pending* StepCollector::accept(std::int64_t step) {
+  if (step < 0) return nullptr;
+  if (step < next_) {
+    ++late_;
+    return nullptr;
   }
-  return it->second;
+  auto [it, fresh] = pending_.try_emplace(step, blank());
+  return &it->second;
+}
+
+StepCollector::Pending StepCollector::blank() const {
+  Pending p;
+  p.relay.resize(settings_.relays.size());
+  p.estimates.assign(settings_.relays.size(), std::vector<std::optional<EstimateIn>>(settings_.roster.size()));
+  p.truth.resize(settings_.roster.size());
+  return p;
 }
 
 void StepCollector::heard(const std::string& source, std::int64_t step) {
@@ -44,37 +52,54 @@ bool StepCollector::waits_for(const std::string& source, std::int64_t step) cons
   return it->second.back_from >= 0 && step >= it->second.back_from;
 }
 
+bool StepCollector::delivered(const Pending& p, const std::string& source) const {
+  if (const auto r = relay_index(source)) return p.relay[*r].has_value();
+  for (std::size_t i = 0; i < settings_.roster.size(); ++i)
+    if (source == truth_source(settings_.roster[i])) return p.truth[i].has_value();
+  return false;
+}
+
+namespace {
+// The relay's state counts its estimates: all of them must be there too.
+bool estimates_complete(const std::optional<RelayStateIn>& state, const std::vector<std::optional<EstimateIn>>& est) {
+  const auto have = std::count_if(est.begin(), est.end(), [](const auto& e) { return e.has_value(); });
+  return state && static_cast<std::uint32_t>(have) >= state->estimate_count;
+}
+}  // namespace
+
+bool StepCollector::complete(const Pending& p, std::int64_t step) const {
+  for (const auto& [name, s] : sources_) {
+    if (waits_for(name, step) && !delivered(p, name)) return false;
+  }
+  for (std::size_t r = 0; r < settings_.relays.size(); ++r) {
+    if (p.relay[r] && !estimates_complete(p.relay[r], p.estimates[r])) return false;
+  }
+  return true;
+}
+
 void StepCollector::offer(const TruthIn& t) {
   const auto i = tracker_index(t.id);
-  if (!i || t.step < 0) return;
-  if (t.step < next_) {
-    ++late_;
-    return;
+  if (!i) return;
+  if (Pending* p = accept(t.step)) {
+    p->truth[*i] = t;
+    heard(truth_source(t.id), t.step);
   }
-  at(t.step).truth[*i] = t;
-  heard(truth_source(t.id), t.step);
 }
 
 void StepCollector::offer(const RelayStateIn& s) {
   const auto r = relay_index(s.relay);
-  if (!r || s.step < 0) return;
-  if (s.step < next_) {
-    ++late_;
-    return;
+  if (!r) return;
+  if (Pending* p = accept(s.step)) {
+    p->relay[*r] = s;
+    heard(s.relay, s.step);
   }
-  at(s.step).relay[*r] = s;
-  heard(s.relay, s.step);
 }
 
 void StepCollector::offer(const EstimateIn& e) {
   const auto r = relay_index(e.relay);
   const auto i = tracker_index(e.id);
-  if (!r || !i || e.step < 0) return;
-  if (e.step < next_) {
-    ++late_;
-    return;
-  }
-  at(e.step).estimates[*r][*i] = e;
+  if (!r || !i) return;
+  if (Pending* p = accept(e.step)) p->estimates[*r][*i] = e;
 }
 
 void StepCollector::on_tick(std::int64_t step, double now_s) {
@@ -85,46 +110,37 @@ void StepCollector::on_tick(std::int64_t step, double now_s) {
 
 CollectedStep StepCollector::emit(bool expired) {
   const std::int64_t k = next_;
-  Pending& p = at(k);
+  Pending p = blank();
+  if (auto it = pending_.find(k); it != pending_.end()) {
+    p = std::move(it->second);
+    pending_.erase(it);
+  }
+  ++next_;
   CollectedStep out;
   out.step = k;
-  out.relay = std::move(p.relay);
-  out.estimates = std::move(p.estimates);
-  out.truth = std::move(p.truth);
-  pending_.erase(k);
   for (std::size_t r = 0; r < settings_.relays.size(); ++r) {
-    const std::string& name = settings_.relays[r];
-    const std::string prefix = settings_.relays.size() == 1 ? "" : name + "_";
-    if (!out.relay[r]) {
+    const std::string prefix = settings_.relays.size() == 1 ? "" : settings_.relays[r] + "_";
+    if (!p.relay[r]) {
       out.missing.push_back(prefix + "relay_state");
-    } else {
-      const auto have = std::count_if(out.estimates[r].begin(), out.estimates[r].end(), [](const auto& e) { return e.has_value(); });
-      if (static_cast<std::uint32_t>(have) < out.relay[r]->estimate_count) out.missing.push_back(prefix + "relay_estimates");
+    } else if (!estimates_complete(p.relay[r], p.estimates[r])) {
+      out.missing.push_back(prefix + "relay_estimates");
     }
   }
   for (std::size_t i = 0; i < settings_.roster.size(); ++i) {
-    if (!out.truth[i]) out.missing.push_back(truth_source(settings_.roster[i]));
+    if (!p.truth[i]) out.missing.push_back(truth_source(settings_.roster[i]));
   }
   // Sources missing at the end of a whole wait are lost; delivered ones are back.
   for (auto& [name, s] : sources_) {
-    bool delivered = false;
-    if (auto r = relay_index(name)) delivered = out.relay[*r].has_value();
-    for (std::size_t i = 0; i < settings_.roster.size(); ++i)
-      if (name == truth_source(settings_.roster[i])) delivered = out.truth[i].has_value();
-    if (delivered && s.lost) {
+    const bool got = delivered(p, name);
+    if (got && s.lost) {
       s.lost = false;
       s.back_from = -1;
       events_.push_back({CollectorEvent::Kind::kBack, name, k});
-    } else if (!delivered && !s.lost && expired) {
+    } else if (!got && !s.lost && expired) {
       s.lost = true;
       s.back_from = -1;
-      // data of later steps may already be here: it counts as delivered again
-      for (const auto& [step, later] : pending_) {
-        bool got = false;
-        if (auto r = relay_index(name)) got = later.relay[*r].has_value();
-        for (std::size_t i = 0; i < settings_.roster.size(); ++i)
-          if (name == truth_source(settings_.roster[i])) got = later.truth[i].has_value();
-        if (got) {
+      for (const auto& [step, later] : pending_) {  // data of later steps may already be here
+        if (delivered(later, name)) {
           s.back_from = step;
           break;
         }
@@ -132,36 +148,19 @@ CollectedStep StepCollector::emit(bool expired) {
       events_.push_back({CollectorEvent::Kind::kLost, name, k});
     }
   }
-  ++next_;
+  out.relay = std::move(p.relay);
+  out.estimates = std::move(p.estimates);
+  out.truth = std::move(p.truth);
   return out;
 }
 
 std::optional<CollectedStep> StepCollector::poll(double now_s) {
   if (next_ > newest_tick_) return std::nullopt;  // not due yet
   const auto it = pending_.find(next_);
-  bool complete = it != pending_.end();
-  if (complete) {
-    const Pending& p = it->second;
-    for (std::size_t r = 0; r < settings_.relays.size() && complete; ++r) {
-      const std::string& name = settings_.relays[r];
-      if (!waits_for(name, next_)) continue;
-      if (!p.relay[r]) {
-        complete = false;
-      } else {
-        const auto have = std::count_if(p.estimates[r].begin(), p.estimates[r].end(), [](const auto& e) { return e.has_value(); });
-        complete = static_cast<std::uint32_t>(have) >= p.relay[r]->estimate_count;
-      }
-    }
-    for (std::size_t i = 0; i < settings_.roster.size() && complete; ++i) {
-      if (waits_for(truth_source(settings_.roster[i]), next_) && !p.truth[i]) complete = false;
-    }
-  } else {
-    // nothing at all for this step: complete only if every source is lost
-    complete = std::none_of(sources_.begin(), sources_.end(), [&](const auto& s) { return waits_for(s.first, next_); });
-  }
+  const bool done = it != pending_.end() ? complete(it->second, next_) : complete(blank(), next_);
   const bool expired = now_s - due_since_s_ >= settings_.wait_s;
-  if (!complete && !expired) return std::nullopt;
-  CollectedStep out = emit(!complete);
+  if (!done && !expired) return std::nullopt;
+  CollectedStep out = emit(!done);
   due_since_s_ = now_s;  // the wait of the next step starts now
   return out;
 }

@@ -77,13 +77,12 @@ bool TelemetryGate::ready(double now_s) {
   return true;
 }
 
-std::vector<TrackerHeard> TelemetryGate::fuse(
+std::vector<bool> TelemetryGate::fuse(
     const std::function<estimation::SampleVerdict(const IncomingSample&)>& fuse_one) {
-  std::vector<TrackerHeard> out;
+  std::vector<bool> out;
   for (UavId id : settings_.roster) {  // roster order, as the in-process engine
     Tracker& t = trackers_.at(id);
-    TrackerHeard h;
-    h.lost = t.lost;
+    bool heard = false;
     auto& q = t.queue;
     std::stable_sort(q.begin(), q.end(), [](const auto& a, const auto& b) { return a.step < b.step; });
     std::vector<IncomingSample> later;
@@ -92,16 +91,10 @@ std::vector<TrackerHeard> TelemetryGate::fuse(
         later.push_back(s);
         continue;
       }
-      const auto v = fuse_one(s);
-      if (estimation::accepted(v)) {
-        ++h.fused;
-        h.heard = h.heard || s.step == step_;
-      } else {
-        ++h.rejected;
-      }
+      heard = (estimation::accepted(fuse_one(s)) && s.step == step_) || heard;
     }
     q = std::move(later);
-    out.push_back(h);
+    out.push_back(heard);
   }
   return out;
 }

@@ -47,6 +47,7 @@ FollowerNext TickFollower::poll(double now_s, bool clock_alive) {
     out.event = FollowerEvent::kTick;
     out.tick = pending_.front();
     pending_.erase(pending_.begin());
+    if (current_ >= 0) gaps_ += out.tick.step - current_ - 1;
     current_ = out.tick.step;
     if (out.tick.last) {
       finished_ = true;

@@ -42,7 +42,6 @@ struct EstimateIn {
   mobility::Vec2 position_m = mobility::Vec2::Zero();
   bool heard = false;        ///< the relay fused telemetry of this step
   double sample_age_s = 0.0; ///< mission time minus the stamp of the newest fused sample
-  bool lost = false;         ///< the relay was not waiting for this tracker
 };
 struct TruthIn {
   UavId id = 0;
@@ -97,8 +96,14 @@ class StepCollector {
     bool lost = false;
     std::int64_t back_from = -1;  ///< while lost: the first step it delivered again
   };
-  Pending& at(std::int64_t step);
+  /// The pending entry of `step`, or nullptr for a step already handed out (counted late).
+  Pending* accept(std::int64_t step);
+  [[nodiscard]] Pending blank() const;
   void heard(const std::string& source, std::int64_t step);
+  /// Whether `source` delivered its part of `p` (relay state, or a tracker's truth).
+  [[nodiscard]] bool delivered(const Pending& p, const std::string& source) const;
+  /// Whether `p` holds every part the collector waits for at `step`.
+  [[nodiscard]] bool complete(const Pending& p, std::int64_t step) const;
   [[nodiscard]] bool waits_for(const std::string& source, std::int64_t step) const;
   CollectedStep emit(bool expired);
   [[nodiscard]] std::optional<std::size_t> relay_index(const std::string& r) const;

@@ -53,14 +53,6 @@ struct GateEvent {
   std::int64_t step;
 };
 
-/// What the relay heard of one tracker at one step (recorded per step and tracker).
-struct TrackerHeard {
-  bool heard = false;        ///< a sample of this step (or later) was fused at this step
-  int fused = 0;             ///< samples fused at this step
-  int rejected = 0;          ///< samples refused by the filter bank at this step
-  bool lost = false;         ///< not waited for at this step
-};
-
 class TelemetryGate {
  public:
   explicit TelemetryGate(GateSettings settings);
@@ -77,10 +69,10 @@ class TelemetryGate {
   /// over (those still missing are lost from now on).
   bool ready(double now_s);
 
-  /// Fuses this step's samples (and older ones that came late) through `fuse`, in
-  /// fusion order; later ones stay queued. Returns what was heard of each tracker,
-  /// in roster order.
-  std::vector<TrackerHeard> fuse(
+  /// Fuses this step's samples (and older ones that came late) through `fuse_one`,
+  /// in fusion order; later ones stay queued. Returns, in roster order, whether a
+  /// sample of this very step was accepted (recorded per step and tracker).
+  std::vector<bool> fuse(
       const std::function<estimation::SampleVerdict(const IncomingSample&)>& fuse_one);
 
   [[nodiscard]] bool lost(UavId id) const;

@@ -64,6 +64,9 @@ class TickFollower {
   [[nodiscard]] std::size_t backlog() const { return pending_.size(); }
   /// Steps skipped when (re)joining at the newest tick.
   [[nodiscard]] std::int64_t skipped_on_join() const { return skipped_; }
+  /// Steps skipped after the start (ticks this process never saw: it was paused or
+  /// too far behind for the clock's history).
+  [[nodiscard]] std::int64_t gaps() const { return gaps_; }
 
  private:
   FollowerSettings settings_;
@@ -79,6 +82,7 @@ class TickFollower {
   double last_poll_s_;
   double not_alive_since_s_ = -1.0;
   std::int64_t skipped_ = 0;
+  std::int64_t gaps_ = 0;
 };
 
 }  // namespace uavrelay::mission

@@ -212,7 +212,6 @@ int main(int argc, char** argv) {
     enum class Phase { kRunning, kFinishing, kStopping } phase = Phase::kRunning;
     int result = cli::kExitOk;
     double stop_deadline = 0.0;
-    const double started_at = now_s();
     const auto stop_all = [&](int sig, double grace_s) {
       for (auto& c : children) {
         c.restart_at = -1.0;
@@ -248,7 +247,7 @@ int main(int argc, char** argv) {
         pump(c, width, true);
         const int code = exit_code(status);
         if (phase != Phase::kRunning) continue;
-        if (code == cli::kExitUsage && now_s() - started_at < 30.0) {
+        if (code == cli::kExitUsage) {  // services say 2 only before any work (a refusal)
           std::cout << fmt::format("{} refused to start (exit 2, see its log above): stopping the mission\n", c.name);
           result = cli::kExitUsage;
           stop_all(SIGTERM, 5.0);

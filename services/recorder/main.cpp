@@ -57,10 +57,11 @@ int main(int argc, char** argv) {
     TickSource ticks(*p, m, reporter, loop, follower_settings(m));
 
     // Lockstep: the relay may itself wait one lease for a dead tracker before it
-    // publishes, so the recorder waits two. Real time: half a period.
+    // publishes, so the recorder waits two. Real time: one lease (nobody waits for
+    // the recorder there, so a late relay state costs only recording latency).
     mission::CollectorSettings cs;
     cs.roster = roster;
-    cs.wait_s = m.lockstep() ? 2.0 * m.config.lease_s : std::min(m.config.lease_s, 0.5 * m.period_s());
+    cs.wait_s = m.lockstep() ? 2.0 * m.config.lease_s : m.config.lease_s;
     mission::StepCollector collector(cs);
     sim::RunResult run;  // rows kept for the summary
     std::optional<mobility::RelayState> last_state;

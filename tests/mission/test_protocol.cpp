@@ -292,11 +292,30 @@ TEST_CASE("collector: every step once, in order, incomplete ones marked, a dead 
   // Data for a step already written is counted, not silently merged.
   c.offer(TruthIn{1, 3, {}});
   REQUIRE(c.late() == 1);
+  // A relay that was lost and now lags (its state of each step arrives after the step
+  // was written) is waited for again from the next step: it does not stay lost.
+  c.on_tick(7, 12.0);
+  for (int k = 7; k <= 8; ++k) {
+    c.offer(TruthIn{1, k, {}});
+    c.offer(TruthIn{2, k, {}});
+  }
+  REQUIRE_FALSE(c.poll(12.0));  // step 7 waits for the relay (it delivered step 6)
+  auto s7 = c.poll(14.0);       // ... until its wait ran out: lost again
+  REQUIRE(s7);
+  REQUIRE(s7->missing == std::vector<std::string>{"relay_state"});
+  c.offer(state(7, 0));  // late for step 7: counted, and the relay is alive
+  REQUIRE(c.late() == 2);
+  c.on_tick(8, 14.0);
+  REQUIRE_FALSE(c.poll(14.5));  // step 8 waits for it again
+  c.offer(state(8, 0));
+  auto s8 = c.poll(14.5);
+  REQUIRE(s8);
+  REQUIRE(s8->complete());
   // The end: whatever is due is handed out, marked.
-  c.on_tick(8, 11.0);
+  c.on_tick(10, 15.0);
   const auto rest = c.drain_due();
   REQUIRE(rest.size() == 2);
-  REQUIRE(rest.back().step == 8);
+  REQUIRE(rest.back().step == 10);
   REQUIRE_FALSE(rest.back().complete());
 }
 

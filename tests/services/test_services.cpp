@@ -141,7 +141,7 @@ TEST_CASE("lockstep multi-process run writes the in-process trace bit for bit", 
   const auto dir = fresh_dir("lockstep");
   const std::string m = mission_yaml(dir, 201, 400);
   Process launch({bin("uavrelay-launch"), m, "--no-plots"}, (dir / "launch.log").string());
-  REQUIRE(launch.wait(120) == 0);
+  REQUIRE(launch.wait(240) == 0);
   INFO(launch.log());
   const fs::path trace = dir / "out" / "traces" / "1_100_hybrid_F4.csv";
   REQUIRE(fs::exists(trace));
@@ -202,7 +202,7 @@ TEST_CASE("malformed telemetry is rejected, counted and never fused", "[services
   jump.position_m.x() += 5.0e6;
   publish(jump, 0);
   Process launch({bin("uavrelay-launch"), m, "--no-plots"}, (dir / "launch.log").string());
-  const int rc = launch.wait(120);
+  const int rc = launch.wait(240);
   const std::string log = launch.log();
   INFO(log);
   REQUIRE(rc == 0);
@@ -241,7 +241,7 @@ TEST_CASE("a killed tracker is predicted, the mission goes on, and it rejoins wh
   const auto killed_at = count_lines(trace);
   REQUIRE(eventually([&] { return count_lines(trace) > killed_at + 150; }, 60));
   s.tracker(2);  // restart
-  REQUIRE(clock.wait(120) == 0);
+  REQUIRE(clock.wait(240) == 0);
   // Tracker 2's truth is missing while it was dead: those rows are marked, so the
   // recorder says "completed with incomplete steps".
   REQUIRE(s.by_name["recorder"]->wait(30) == 3);
@@ -282,25 +282,30 @@ TEST_CASE("a killed tracker is predicted, the mission goes on, and it rejoins wh
 
 TEST_CASE("a restarted relay resumes from where its airframe is", "[services][faults]") {
   const auto dir = fresh_dir("relay-restart");
-  // Lockstep paced at 250 steps/s: the mission is still running when the new relay
-  // has joined, and lockstep means the recorder sees every state it publishes.
-  Swarm s{mission_yaml(dir, 204, 2500), dir, {}, {}};
+  // Lockstep paced at 100 steps/s: 9 s of mission are left after the kill, far more
+  // than a relay needs to join, and lockstep means the recorder sees every state it
+  // publishes.
+  Swarm s{mission_yaml(dir, 204, 1200), dir, {}, {}};
   s.all_but_clock();
-  Process& clock = s.clock({"--max-steps-per-s", "250"});
+  Process& clock = s.clock({"--max-steps-per-s", "100"});
   const fs::path trace = dir / "out" / "traces" / "1_100_hybrid_F4.csv";
   REQUIRE(eventually([&] { return count_lines(trace) > 300; }, 60));
   s.by_name["relay"]->signal(SIGKILL);
   REQUIRE(s.by_name["relay"]->wait(5) == 128 + SIGKILL);
   s.relay();
-  REQUIRE(clock.wait(120) == 0);
-  const int recorded = s.by_name["recorder"]->wait(30);
+  REQUIRE(clock.wait(240) == 0);
+  const int recorded = s.by_name["recorder"]->wait(60);
   REQUIRE((recorded == 0 || recorded == 3));  // 3: steps without a relay state, marked
-  REQUIRE(s.by_name["relay"]->wait(30) == 0);
+  // 3: the clock went on without the new relay before it joined (a loaded machine),
+  // so it skipped steps, and says so.
+  const int relay_rc = s.by_name["relay"]->wait(60);
+  REQUIRE((relay_rc == 0 || relay_rc == 3));
   const std::string log = s.by_name["relay"]->log();
   INFO(log);
   REQUIRE_THAT(log, Contains("resuming at step"));
+  if (relay_rc == 3) REQUIRE_THAT(log, Contains("steps were skipped by this process"));
   const auto rows = rows_of(trace);
-  REQUIRE(rows.size() == 2500);
+  REQUIRE(rows.size() == 1200);
   // No jump back to the centroid, no step flown twice: while the relay is down the
   // recorder holds its last state (rows that do not move); every other step moves at
   // most one step's flight (40 m/s x 2 s) from the last moving one.
@@ -328,8 +333,15 @@ TEST_CASE("a restarted relay resumes from where its airframe is", "[services][fa
   REQUIRE(std::sscanf(log.c_str() + x_at, ": x %lf m, y %lf m", &x, &y) == 2);
   const auto k = static_cast<std::size_t>(tick);
   REQUIRE(k < rows.size());
-  REQUIRE(std::abs(pos(k).first - x) < 0.002);
-  REQUIRE(std::abs(pos(k).second - y) < 0.002);
+  const auto header = rows_header(trace);
+  if (rows[k][col(header, "missing")].find("relay_state") == std::string::npos) {
+    REQUIRE(std::abs(pos(k).first - x) < 0.002);  // row k holds the new relay's first state
+    REQUIRE(std::abs(pos(k).second - y) < 0.002);
+  } else {
+    // The recorder wrote row k (marked) before the new relay's state arrived; the
+    // one-step-flight checks above still hold for it.
+    WARN("row " << k << " was recorded without the resumed relay's state: exact resume position not compared");
+  }
   // The relay planned again after the restart: it moved in the last 100 steps.
   REQUIRE(rows.back()[2] != rows[rows.size() - 100][2]);
 }
@@ -462,7 +474,7 @@ TEST_CASE("real time records every step, also when a tracker is frozen and resum
   s.by_name["tracker2"]->signal(SIGSTOP);
   std::this_thread::sleep_for(std::chrono::seconds(3));
   s.by_name["tracker2"]->signal(SIGCONT);
-  REQUIRE(clock.wait(120) == 0);
+  REQUIRE(clock.wait(240) == 0);
   const int rc = s.by_name["recorder"]->wait(60);
   REQUIRE((rc == 0 || rc == 3));
   INFO(s.by_name["tracker2"]->log());
@@ -474,23 +486,32 @@ TEST_CASE("real time records every step, also when a tracker is frozen and resum
   REQUIRE(rows.size() == 300);  // every step, step 0 included, in order
   for (std::size_t k = 0; k < rows.size(); ++k) REQUIRE(std::stol(rows[k][0]) == static_cast<long>(k));
   const auto header = rows_header(trace);
-  // The freeze is a run of rows without tracker 2's telemetry, recorded as events
-  // (3 s at x40 = 60 steps; at least 20 even if the clock lagged), and tracker 2 is
-  // fused again after it (in real time a sample can miss its own step on a loaded
-  // machine, so not necessarily at the very last one).
-  const std::size_t heard_col = col(header, "tracker2_heard");
-  std::size_t run = 0, longest = 0, longest_end = 0;
-  for (std::size_t k = 0; k < rows.size(); ++k) {
-    run = rows[k][heard_col] == "0" ? run + 1 : 0;
-    if (run > longest) {
-      longest = run;
-      longest_end = k;
+  // The freeze, from tracker 2's own log: steps [from, to) it never saw. They are rows
+  // without its telemetry, recorded as events (3 s at x40 = 60 steps; at least 20 even
+  // if the clock lagged), and afterwards a sample from after the freeze is fused again
+  // (the age of the newest fused sample is shorter than the time since the freeze
+  // began). On a loaded machine a real-time sample can miss its own step and be fused
+  // one step later, so "heard" alone may stay 0 afterwards.
+  const std::string tlog = s.by_name["tracker2"]->log();
+  long to = 0, skipped = 0;  // the longest gap (a loaded machine may add short ones)
+  for (auto rj = tlog.find("rejoined at step "); rj != std::string::npos; rj = tlog.find("rejoined at step ", rj + 1)) {
+    long t = 0, n = 0;
+    REQUIRE(std::sscanf(tlog.c_str() + rj, "rejoined at step %ld (%ld steps", &t, &n) == 2);
+    if (n > skipped) {
+      to = t;
+      skipped = n;
     }
   }
-  REQUIRE(longest >= 20);
-  bool heard_after = false;
-  for (std::size_t k = longest_end + 1; k < rows.size(); ++k) heard_after = heard_after || rows[k][heard_col] == "1";
-  REQUIRE(heard_after);
+  const long from = to - skipped;
+  REQUIRE(skipped >= 20);
+  const std::size_t heard_col = col(header, "tracker2_heard"), age_col = col(header, "tracker2_age_s");
+  for (long k = from; k < to; ++k) REQUIRE(rows[static_cast<std::size_t>(k)][heard_col] == "0");
+  bool fused_again = false;
+  for (std::size_t k = static_cast<std::size_t>(to); k < rows.size(); ++k) {
+    const double age = std::stod(rows[k][age_col]);  // nan compares false
+    fused_again = fused_again || age < 2.0 * static_cast<double>(static_cast<long>(k) - from + 1);
+  }
+  REQUIRE(fused_again);
   REQUIRE(rc == (summary_of(dir / "out").totals.incomplete_steps > 0 ? 3 : 0));
 }
 

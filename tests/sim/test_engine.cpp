@@ -264,3 +264,37 @@ TEST_CASE("summaries count flags and take the median and maximum of the relay st
   REQUIRE(s.plan_ms_median == 5.0);
   REQUIRE(s.plan_ms_max == 9.0);
 }
+
+TEST_CASE("the innovation gate refuses no genuine sample of the published scenarios (both noise presets)",
+          "[sim][gate]") {
+  // Every sample the online model fuses in the paper's grid: 20 scenarios x 3 trackers
+  // x 5120 steps, with the paper-text sensors and with the authors' (true noise 10x
+  // below what their filter assumes). Not one may be gated, or docs/results.md would
+  // no longer be what the code computes.
+  struct Preset {
+    estimation::NoiseSettings sensor, filter;
+  };
+  for (const Preset p : {Preset{estimation::NoiseSettings{}, estimation::NoiseSettings{}},
+                         Preset{kAuthorsSensorNoise, kAuthorsFilterNoise}}) {
+    long fused = 0;
+    for (int index = 1; index <= 20; ++index) {
+      const auto truth = mobility::generate_trajectory(mobility::published_scenario(index));
+      estimation::FilterBankSettings fs;
+      fs.model.noise = p.filter;
+      estimation::FilterBank bank(fs);
+      SensorSettings sensors;
+      sensors.noise = p.sensor;
+      std::vector<TrackerNode> nodes;
+      for (auto id : truth.ids) nodes.emplace_back(id, sensors, scenario_seed(1, static_cast<std::size_t>(index - 1)));
+      for (std::size_t k = 0; k < truth.steps(); ++k) {
+        for (std::size_t i = 0; i < nodes.size(); ++i) {
+          const auto v = bank.ingest(nodes[i].sense(truth.states[k][i], static_cast<double>(k) * truth.step_s));
+          REQUIRE(estimation::accepted(v));
+          ++fused;
+        }
+      }
+      REQUIRE(bank.counters().count(estimation::SampleVerdict::kRejectedInnovation) == 0);
+    }
+    REQUIRE(fused == 20L * 3 * 5120);
+  }
+}

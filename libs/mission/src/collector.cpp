@@ -79,20 +79,18 @@ bool StepCollector::complete(const Pending& p, std::int64_t step) const {
 
 void StepCollector::offer(const TruthIn& t) {
   const auto i = tracker_index(t.id);
-  if (!i) return;
-  if (Pending* p = accept(t.step)) {
-    p->truth[*i] = t;
-    heard(truth_source(t.id), t.step);
-  }
+  if (!i || t.step < 0) return;
+  // A source is alive even when its data comes too late for its step: wait for it
+  // again from the next step to be written, or it would stay lost while it lags.
+  heard(truth_source(t.id), std::max(t.step, next_));
+  if (Pending* p = accept(t.step)) p->truth[*i] = t;
 }
 
 void StepCollector::offer(const RelayStateIn& s) {
   const auto r = relay_index(s.relay);
-  if (!r) return;
-  if (Pending* p = accept(s.step)) {
-    p->relay[*r] = s;
-    heard(s.relay, s.step);
-  }
+  if (!r || s.step < 0) return;
+  heard(s.relay, std::max(s.step, next_));
+  if (Pending* p = accept(s.step)) p->relay[*r] = s;
 }
 
 void StepCollector::offer(const EstimateIn& e) {

@@ -140,6 +140,10 @@ int main(int argc, char** argv) {
     const double el = wall_s() - t_start;
     spdlog::info("finished {} steps in {:.2f} s wall ({:.0f} steps/s)", k, el, static_cast<double>(k) / std::max(el, 1e-9));
     if (!p->flush(std::chrono::milliseconds(2000))) spdlog::warn("not every reader acknowledged the last ticks");
+    if (!barrier.ever_lost().empty()) {  // steps went out without them: not a complete run
+      spdlog::warn("went on without {} at some steps: completed with incomplete steps", fmt::join(barrier.ever_lost(), ", "));
+      return cli::kExitIncomplete;
+    }
     return cli::kExitOk;
   });
 }

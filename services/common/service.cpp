@@ -159,7 +159,10 @@ std::optional<mission::Tick> TickSource::next(const std::function<void()>& idle)
     drain();
     if (idle) idle();
     const std::int64_t before = follower_.current_step();
-    const auto n = follower_.poll(wall_s(), reader_.alive_writers() > 0);
+    // Alive by its writer's liveliness, or still matched (a starved machine can let a
+    // 2 s liveliness lease lapse; a dead clock is also unmatched after the 3 s
+    // participant lease).
+    const auto n = follower_.poll(wall_s(), reader_.alive_writers() > 0 || reader_.matched() > 0);
     if (n.announce_ready) reporter_.done(-1);
     switch (n.event) {
       case mission::FollowerEvent::kTick:

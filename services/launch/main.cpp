@@ -251,7 +251,7 @@ int main(int argc, char** argv) {
           std::cout << fmt::format("{} refused to start (exit 2, see its log above): stopping the mission\n", c.name);
           result = cli::kExitUsage;
           stop_all(SIGTERM, 5.0);
-        } else if (!c.uav && (code == cli::kExitOk || (c.name == "recorder" && code == cli::kExitIncomplete))) {
+        } else if (!c.uav && (code == cli::kExitOk || code == cli::kExitIncomplete)) {
           phase = Phase::kFinishing;  // the mission is over: the others finish on the last tick
           stop_deadline = now_s() + 30.0;
         } else if (c.uav && (code == cli::kExitOk || code == cli::kExitIncomplete)) {
@@ -304,7 +304,7 @@ int main(int argc, char** argv) {
       const int code = exit_code(c.status);
       if (code > cli::kExitAborted) continue;
       if (c.name == "recorder") result = mission::worst_exit(result, code);
-      if (c.name == "clock" && code != cli::kExitOk) result = mission::worst_exit(result, cli::kExitAborted);
+      if (c.name == "clock") result = mission::worst_exit(result, code == cli::kExitIncomplete ? code : (code == 0 ? 0 : cli::kExitAborted));
       if (c.uav && code == cli::kExitIncomplete) result = mission::worst_exit(result, code);
     }
     // The connectivity summary, from the recorder's summary.csv.

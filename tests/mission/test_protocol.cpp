@@ -3,6 +3,7 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <set>
 
 #include "uavrelay/mission/airframe.hpp"
 #include "uavrelay/mission/barrier.hpp"
@@ -87,6 +88,13 @@ TEST_CASE("follower: a dead clock aborts, a paused process does not mistake its 
   REQUIRE(n.event == FollowerEvent::kTick);
   REQUIRE(n.tick.step == 40);  // rejoined at the clock's step
 
+  // Liveliness says "not alive" (a starved machine), but ticks keep coming: alive.
+  TickFollower h(fast(), 0.0);
+  for (int k = 0; k < 40; ++k) {
+    h.offer(tick(k), 1.0 * k);
+    REQUIRE(h.poll(1.0 * k, false).event == FollowerEvent::kTick);
+  }
+
   TickFollower never(fast(), 0.0);  // no clock at all
   REQUIRE(never.poll(99.0, false).event == FollowerEvent::kWait);
   REQUIRE(never.poll(100.5, false).event == FollowerEvent::kClockLost);
@@ -122,6 +130,7 @@ TEST_CASE("barrier: lockstep waits for everyone live, loses the silent, aborts w
   ev = b.take_events();
   REQUIRE(ev.size() == 1);
   REQUIRE(ev[0].kind == BarrierEvent::Kind::kBack);
+  REQUIRE(b.ever_lost() == std::set<std::string>{"tracker2"});  // back, but the clock went on without it once
   // The recorder dies: abort.
   b.ticked(3, 40.0);
   for (const char* p : {"relay", "tracker1", "tracker2"}) b.on_done(p, 3);

@@ -241,7 +241,8 @@ TEST_CASE("a killed tracker is predicted, the mission goes on, and it rejoins wh
   const auto killed_at = count_lines(trace);
   REQUIRE(eventually([&] { return count_lines(trace) > killed_at + 150; }, 60));
   s.tracker(2);  // restart
-  REQUIRE(clock.wait(240) == 0);
+  REQUIRE(clock.wait(240) == 3);  // it went on without tracker 2 for a while, and says so
+  REQUIRE_THAT(clock.log(), Contains("went on without tracker2 at some steps"));
   // Tracker 2's truth is missing while it was dead: those rows are marked, so the
   // recorder says "completed with incomplete steps".
   REQUIRE(s.by_name["recorder"]->wait(30) == 3);
@@ -260,20 +261,29 @@ TEST_CASE("a killed tracker is predicted, the mission goes on, and it rejoins wh
   }
   const auto& last = rows.back();
   REQUIRE(std::hypot(std::stod(last[12]) - std::stod(last[10]), std::stod(last[13]) - std::stod(last[11])) < 30.0);
-  // Every step is a row; the outage is marked (truth2 missing) and recorded as an
-  // event per step: tracker2_heard 0 while it was dead, 1 again at the end.
+  // Every step is a row; the outage is marked (truth2 missing, and only around the
+  // outage) and recorded as an event per step: tracker2_heard 0 from the kill to the
+  // step the relay heard it again, 1 at the end.
+  const auto back_at = relay_log.find("tracker 2 is back (step ");
+  REQUIRE(back_at != std::string::npos);
+  long back = 0;
+  REQUIRE(std::sscanf(relay_log.c_str() + back_at, "tracker 2 is back (step %ld", &back) == 1);
+  const long dead_from = killed_at;  // trace lines at the kill = header + rows 0 .. killed_at - 2
+  REQUIRE(back > dead_from);
   const auto header = rows_header(trace);
-  long marked = 0, unheard = 0;
+  long marked = 0;
   for (std::size_t k = 0; k < rows.size(); ++k) {
-    REQUIRE(std::stol(rows[k][0]) == static_cast<long>(k));
+    const auto step = static_cast<long>(k);
+    REQUIRE(std::stol(rows[k][0]) == step);
     if (rows[k][col(header, "complete")] == "0") {
       ++marked;
       REQUIRE_THAT(rows[k][col(header, "missing")], Contains("truth2"));
+      REQUIRE(step >= dead_from - 2);  // (the recorder may be a step or two behind the kill)
+      REQUIRE(step <= back + 1);       // (its truth may arrive a step after its telemetry)
     }
-    if (rows[k][col(header, "tracker2_heard")] == "0") ++unheard;
+    if (step > dead_from + 1 && step < back) REQUIRE(rows[k][col(header, "tracker2_heard")] == "0");
   }
   REQUIRE(marked > 0);
-  REQUIRE(unheard >= marked);
   REQUIRE(last[col(header, "tracker2_heard")] == "1");
   const auto summary = summary_of(dir / "out");
   REQUIRE(summary.status == sim::RunStatus::kIncomplete);
@@ -293,7 +303,9 @@ TEST_CASE("a restarted relay resumes from where its airframe is", "[services][fa
   s.by_name["relay"]->signal(SIGKILL);
   REQUIRE(s.by_name["relay"]->wait(5) == 128 + SIGKILL);
   s.relay();
-  REQUIRE(clock.wait(240) == 0);
+  const int clock_rc = clock.wait(240);  // 3 if the new relay took longer than 3 leases to join
+  REQUIRE((clock_rc == 0 || clock_rc == 3));
+  if (clock_rc == 3) REQUIRE_THAT(clock.log(), Contains("went on without relay at some steps"));
   const int recorded = s.by_name["recorder"]->wait(60);
   REQUIRE((recorded == 0 || recorded == 3));  // 3: steps without a relay state, marked
   // 3: the clock went on without the new relay before it joined (a loaded machine),
@@ -306,21 +318,28 @@ TEST_CASE("a restarted relay resumes from where its airframe is", "[services][fa
   if (relay_rc == 3) REQUIRE_THAT(log, Contains("steps were skipped by this process"));
   const auto rows = rows_of(trace);
   REQUIRE(rows.size() == 1200);
-  // No jump back to the centroid, no step flown twice: while the relay is down the
-  // recorder holds its last state (rows that do not move); every other step moves at
-  // most one step's flight (40 m/s x 2 s) from the last moving one.
+  // No jump back to the centroid, no step flown twice. A row without the relay's
+  // state (marked relay_state: the relay was down, or its state came too late) holds
+  // the last recorded state exactly; a row with it is at most one step's flight
+  // (40 m/s x 2 s) from the previous such row per step between them, and exactly one
+  // step's flight at most from the row before when that one had it too.
+  const auto header = rows_header(trace);
   const auto pos = [&](std::size_t k) { return std::pair{std::stod(rows[k][2]), std::stod(rows[k][3])}; };
   const auto dist = [&](std::size_t a, std::size_t b) {
     return std::hypot(pos(a).first - pos(b).first, pos(a).second - pos(b).second);
   };
-  std::size_t last_moving = 0;
+  const auto fresh = [&](std::size_t k) { return rows[k][col(header, "missing")].find("relay_state") == std::string::npos; };
+  REQUIRE(fresh(0));
+  std::size_t last_fresh = 0;
   for (std::size_t k = 1; k < rows.size(); ++k) {
-    const double d = dist(k, k - 1);
     INFO("step " << k);
-    if (d == 0.0) continue;  // held
-    REQUIRE(d <= 80.0 + 0.01);
-    REQUIRE(dist(k, last_moving) <= 80.0 * static_cast<double>(k - last_moving) + 0.01);
-    last_moving = k;
+    if (!fresh(k)) {
+      REQUIRE(dist(k, last_fresh) == 0.0);  // held
+      continue;
+    }
+    if (last_fresh == k - 1) REQUIRE(dist(k, k - 1) <= 80.0 + 0.01);
+    REQUIRE(dist(k, last_fresh) <= 80.0 * static_cast<double>(k - last_fresh) + 0.01);
+    last_fresh = k;
   }
   // The new relay flew its first step from exactly where the airframe was at that step.
   const auto at = log.find("resuming at step ");
@@ -333,8 +352,7 @@ TEST_CASE("a restarted relay resumes from where its airframe is", "[services][fa
   REQUIRE(std::sscanf(log.c_str() + x_at, ": x %lf m, y %lf m", &x, &y) == 2);
   const auto k = static_cast<std::size_t>(tick);
   REQUIRE(k < rows.size());
-  const auto header = rows_header(trace);
-  if (rows[k][col(header, "missing")].find("relay_state") == std::string::npos) {
+  if (fresh(k)) {
     REQUIRE(std::abs(pos(k).first - x) < 0.002);  // row k holds the new relay's first state
     REQUIRE(std::abs(pos(k).second - y) < 0.002);
   } else {
@@ -362,7 +380,10 @@ TEST_CASE("the launcher flies on when a UAV dies and restarts it, aborts without
     REQUIRE(rows.size() == 400);  // the mission flew to the end
     const auto header = rows_header(dir / "out" / "traces" / "1_100_hybrid_F4.csv");
     REQUIRE(rows.back()[col(header, "tracker2_heard")] == "1");  // fused again after the restart
-    REQUIRE(rc == (summary_of(dir / "out").totals.incomplete_steps > 0 ? 3 : 0));
+    // 3 when the recording has marked rows or the clock went on without tracker 2.
+    const bool incomplete = summary_of(dir / "out").totals.incomplete_steps > 0 ||
+                            log.find("clock    | warning: went on without") != std::string::npos;
+    REQUIRE(rc == (incomplete ? 3 : 0));
     REQUIRE_THAT(log, Contains("mission status " + std::to_string(rc)));
   }
   {

@@ -45,6 +45,7 @@ BarrierState StepBarrier::poll(double now_s) {
   for (const auto& p : settings_.participants) {
     if (lost_.count(p) || last_done(p) >= step_) continue;
     lost_.insert(p);
+    ever_lost_.insert(p);
     events_.push_back({BarrierEvent::Kind::kLost, p, step_});
     abort = abort || settings_.infrastructure.count(p) > 0;
   }

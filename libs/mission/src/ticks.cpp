@@ -11,6 +11,7 @@ void TickFollower::offer(const Tick& t, double now_s) {
   if (t.step > newest_) {
     newest_ = t.step;
     newest_t_s_ = t.t_s;
+    not_alive_since_s_ = -1.0;  // a new tick is proof of life, whatever liveliness says
   }
   if (t.step <= current_) return;  // done already (or a repeat of the history)
   const auto it = std::lower_bound(pending_.begin(), pending_.end(), t.step,

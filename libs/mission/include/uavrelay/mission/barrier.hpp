@@ -45,6 +45,8 @@ class StepBarrier {
   /// True when everyone live reported at least `step` (the end of the mission).
   [[nodiscard]] bool all_done(std::int64_t step) const;
   [[nodiscard]] const std::set<std::string>& lost() const { return lost_; }
+  /// Everyone lost at some step of the mission (the clock went on without them).
+  [[nodiscard]] const std::set<std::string>& ever_lost() const { return ever_lost_; }
   /// Lost / back events since the last call, in order.
   std::vector<BarrierEvent> take_events();
   [[nodiscard]] std::int64_t last_done(const std::string& name) const;
@@ -53,6 +55,7 @@ class StepBarrier {
   BarrierSettings settings_;
   std::map<std::string, std::int64_t> done_;
   std::set<std::string> lost_;
+  std::set<std::string> ever_lost_;
   std::vector<BarrierEvent> events_;
   std::int64_t step_ = -1;
   double ticked_at_s_ = 0.0;

@@ -5,9 +5,9 @@
 // at the newest tick (stale steps are never replayed), except that tick 0 always
 // starts at 0: the mission's first step is never dropped (real time included).
 //
-// The clock counts as lost only after it has been seen *not alive* (no live writer on
-// the clock topic) continuously for `clock_lost_after_s` of this participant's own
-// running time: a process that was stopped (SIGSTOP, a suspended VM) and resumes does
+// The clock counts as lost only after it has been seen *not alive* (no live or
+// matched writer on the clock topic, and no new tick) continuously for
+// `clock_lost_after_s` of this participant's own running time: a process that was stopped (SIGSTOP, a suspended VM) and resumes does
 // not mistake its own pause for a dead clock, and catches up with the ticks instead.
 #include <cstdint>
 #include <optional>

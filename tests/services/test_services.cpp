@@ -507,30 +507,31 @@ TEST_CASE("real time records every step, also when a tracker is frozen and resum
   REQUIRE(rows.size() == 300);  // every step, step 0 included, in order
   for (std::size_t k = 0; k < rows.size(); ++k) REQUIRE(std::stol(rows[k][0]) == static_cast<long>(k));
   const auto header = rows_header(trace);
-  // The freeze, from tracker 2's own log: steps [from, to) it never saw. They are rows
-  // without its telemetry, recorded as events (3 s at x40 = 60 steps; at least 20 even
-  // if the clock lagged), and afterwards a sample from after the freeze is fused again
-  // (the age of the newest fused sample is shorter than the time since the freeze
-  // began). On a loaded machine a real-time sample can miss its own step and be fused
-  // one step later, so "heard" alone may stay 0 afterwards.
+  // The freeze, from tracker 2's own log: the steps it never saw ("rejoined at step
+  // T (N steps were flown without this process)": steps T - N .. T - 1; after a
+  // freeze the clock's short history can make that a few gaps). They add up to what it
+  // reports as skipped (3 s at x40 = 60 steps; at least 20 even if the clock lagged),
+  // each is a row without its telemetry, recorded as an event, and afterwards a sample
+  // from after the freeze is fused again (the age of the newest fused sample is
+  // shorter than the time since the last gap began). On a loaded machine a real-time
+  // sample can miss its own step and be fused one step later, so "heard" alone may
+  // stay 0 afterwards.
   const std::string tlog = s.by_name["tracker2"]->log();
-  long to = 0, skipped = 0;  // the longest gap (a loaded machine may add short ones)
-  for (auto rj = tlog.find("rejoined at step "); rj != std::string::npos; rj = tlog.find("rejoined at step ", rj + 1)) {
-    long t = 0, n = 0;
-    REQUIRE(std::sscanf(tlog.c_str() + rj, "rejoined at step %ld (%ld steps", &t, &n) == 2);
-    if (n > skipped) {
-      to = t;
-      skipped = n;
-    }
-  }
-  const long from = to - skipped;
-  REQUIRE(skipped >= 20);
+  long skipped = 0, last_from = -1;
   const std::size_t heard_col = col(header, "tracker2_heard"), age_col = col(header, "tracker2_age_s");
-  for (long k = from; k < to; ++k) REQUIRE(rows[static_cast<std::size_t>(k)][heard_col] == "0");
+  for (auto rj = tlog.find("rejoined at step "); rj != std::string::npos; rj = tlog.find("rejoined at step ", rj + 1)) {
+    long to = 0, n = 0;
+    REQUIRE(std::sscanf(tlog.c_str() + rj, "rejoined at step %ld (%ld steps", &to, &n) == 2);
+    for (long k = to - n; k < to; ++k) REQUIRE(rows[static_cast<std::size_t>(k)][heard_col] == "0");
+    skipped += n;
+    last_from = to - n;
+  }
+  REQUIRE(skipped >= 20);
+  REQUIRE_THAT(tlog, Contains(std::to_string(skipped) + " steps were skipped by this process"));
   bool fused_again = false;
-  for (std::size_t k = static_cast<std::size_t>(to); k < rows.size(); ++k) {
+  for (std::size_t k = static_cast<std::size_t>(last_from); k < rows.size(); ++k) {
     const double age = std::stod(rows[k][age_col]);  // nan compares false
-    fused_again = fused_again || age < 2.0 * static_cast<double>(static_cast<long>(k) - from + 1);
+    fused_again = fused_again || age < 2.0 * static_cast<double>(static_cast<long>(k) - last_from + 1);
   }
   REQUIRE(fused_again);
   REQUIRE(rc == (summary_of(dir / "out").totals.incomplete_steps > 0 ? 3 : 0));

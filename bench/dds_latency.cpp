@@ -9,8 +9,11 @@
 
 #include <CLI/CLI.hpp>
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cstdio>
+#include <fastdds/dds/subscriber/DataReaderListener.hpp>
+#include <mutex>
 #include <thread>
 #include <vector>
 
@@ -25,6 +28,38 @@ namespace {
 std::int64_t mono_ns() {
   return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
+
+double latency_us(const uavrelay_msgs::msg::TrackerTelemetry& g, std::int64_t now_ns) {
+  const std::int64_t sent = static_cast<std::int64_t>(g.stamp().sec()) * 1000000000 + g.stamp().nanosec();
+  return static_cast<double>(now_ns - sent) / 1000.0;
+}
+
+// Takes on the middleware's thread, as a listener-based subscriber would.
+class TakeListener : public eprosima::fastdds::dds::DataReaderListener {
+ public:
+  void on_data_available(eprosima::fastdds::dds::DataReader* reader) override {
+    uavrelay_msgs::msg::TrackerTelemetry g;
+    eprosima::fastdds::dds::SampleInfo info;
+    while (reader->take_next_sample(&g, &info) == ReturnCode_t::RETCODE_OK) {
+      const std::int64_t now = mono_ns();
+      if (!info.valid_data) continue;
+      const std::lock_guard lock(mutex_);
+      us_.push_back(latency_us(g, now));
+    }
+  }
+  std::size_t count() {
+    const std::lock_guard lock(mutex_);
+    return us_.size();
+  }
+  std::vector<double> result() {
+    const std::lock_guard lock(mutex_);
+    return us_;
+  }
+
+ private:
+  std::mutex mutex_;
+  std::vector<double> us_;
+};
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -36,6 +71,8 @@ int main(int argc, char** argv) {
   app.add_option("--samples", samples, "samples to time")->capture_default_str();
   app.add_option("--rate-hz", rate_hz, "publish rate")->capture_default_str();
   app.add_option("--qos", qos, "QoS profiles XML")->capture_default_str();
+  bool listener = false;
+  app.add_flag("--listener", listener, "take in a DataReaderListener instead of a WaitSet loop");
   CLI11_PARSE(app, argc, argv);
 
   const pid_t child = fork();
@@ -60,18 +97,28 @@ int main(int argc, char** argv) {
   }
   transport::Participant p({domain, "latency-relay", qos, ""});
   auto r = p.reader<Pub>(transport::Topics().telemetry(1), transport::kTelemetryQos);
-  transport::WaitLoop loop;
-  loop.attach(r.condition());
   std::vector<double> us;
   const auto give_up = std::chrono::steady_clock::now() + std::chrono::seconds(60);
-  while (static_cast<int>(us.size()) < samples + 50 && std::chrono::steady_clock::now() < give_up) {
-    loop.wait(std::chrono::milliseconds(100));
-    std::vector<uavrelay_msgs::msg::TrackerTelemetry> got;
-    r.take(got);
-    const std::int64_t now = mono_ns();
-    for (const auto& g : got) {
-      const std::int64_t sent = static_cast<std::int64_t>(g.stamp().sec()) * 1000000000 + g.stamp().nanosec();
-      us.push_back(static_cast<double>(now - sent) / 1000.0);
+  const auto want = static_cast<std::size_t>(samples + 50);
+  if (listener) {
+    TakeListener l;
+    if (r.raw()->set_listener(&l, eprosima::fastdds::dds::StatusMask::data_available()) != ReturnCode_t::RETCODE_OK) {
+      std::fprintf(stderr, "set_listener failed\n");
+      return 1;
+    }
+    while (l.count() < want && std::chrono::steady_clock::now() < give_up)
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    (void)r.raw()->set_listener(nullptr);
+    us = l.result();
+  } else {
+    transport::WaitLoop loop;
+    loop.attach(r.condition());
+    while (us.size() < want && std::chrono::steady_clock::now() < give_up) {
+      loop.wait(std::chrono::milliseconds(100));
+      std::vector<uavrelay_msgs::msg::TrackerTelemetry> got;
+      r.take(got);
+      const std::int64_t now = mono_ns();
+      for (const auto& g : got) us.push_back(latency_us(g, now));
     }
   }
   int st = 0;
@@ -83,7 +130,9 @@ int main(int argc, char** argv) {
   us.erase(us.begin(), us.begin() + 50);  // warm-up
   std::sort(us.begin(), us.end());
   const auto q = [&](double f) { return us[static_cast<std::size_t>(f * static_cast<double>(us.size() - 1))]; };
-  std::printf("samples %zu at %.0f Hz: latency median %.1f us, p99 %.1f us, max %.1f us\n", us.size(), rate_hz, q(0.5),
-              q(0.99), us.back());
+  uavrelay_msgs::msg::TrackerTelemetry m;
+  const auto payload = Pub().getSerializedSizeProvider(&m)();
+  std::printf("samples %zu at %.0f Hz, payload %u bytes, %s: latency median %.1f us, p99 %.1f us, max %.1f us\n",
+              us.size(), rate_hz, payload, listener ? "listener" : "waitset", q(0.5), q(0.99), us.back());
   return 0;
 }

@@ -49,9 +49,12 @@
         <nackResponseDelay><sec>0</sec><nanosec>0</nanosec></nackResponseDelay>
       </times>
     </data_writer>
+    <!-- The reader keeps 256 per topic (the writer's 16 are what a late joiner gets): a burst between two
+         takes of the relay fits. Topics are keyless, so a flood on a tracker's topic can still crowd that
+         tracker's genuine samples out of the reader's history (docs/architecture.md, "Bad samples"). -->
     <data_reader profile_name="telemetry_reader">
       <topic>
-        <historyQos><kind>KEEP_LAST</kind><depth>16</depth></historyQos>
+        <historyQos><kind>KEEP_LAST</kind><depth>256</depth></historyQos>
       </topic>
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>

@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <fstream>
 #include <algorithm>
+#include <atomic>
 #include <map>
 #include <thread>
 #include <sstream>
@@ -13,6 +14,7 @@
 #include "process.hpp"
 #include "temp_file.hpp"
 #include "uavrelay/config/scenario_config.hpp"
+#include "uavrelay/mission/airframe.hpp"
 #include "uavrelay/sim/report.hpp"
 #include "uavrelay/sim/run.hpp"
 #include "uavrelay/transport/participant.hpp"
@@ -108,6 +110,61 @@ std::size_t col(const std::vector<std::string>& header, const std::string& name)
   REQUIRE(it != header.end());
   return static_cast<std::size_t>(it - header.begin());
 }
+
+// CPU time (user + system) a process used so far, in seconds, from /proc/<pid>/stat.
+double cpu_seconds(pid_t pid) {
+  const std::string text = slurp("/proc/" + std::to_string(pid) + "/stat");
+  const auto close = text.rfind(')');  // the command name may hold spaces
+  REQUIRE(close != std::string::npos);
+  std::istringstream rest(text.substr(close + 2));
+  std::vector<std::string> fields;
+  for (std::string x; rest >> x;) fields.push_back(x);
+  REQUIRE(fields.size() > 13);  // fields 14 and 15 of stat (utime, stime) are 11 and 12 here
+  return static_cast<double>(std::stol(fields[11]) + std::stol(fields[12])) / static_cast<double>(sysconf(_SC_CLK_TCK));
+}
+
+// Publishes telemetry with another UAV's id on tracker `topic_id`'s topic, paced at
+// `rate_hz` (in bursts of 100 per millisecond at 100 000/s), until stopped.
+class Flood {
+ public:
+  Flood(int domain, std::uint32_t topic_id, double rate_hz)
+      : participant_({domain, "flood", std::string(UAVRELAY_BINARY_DIR) + "/share/uavrelay/dds/uavrelay_qos.xml", ""}),
+        writer_(participant_.writer<uavrelay_msgs::msg::TrackerTelemetryPubSubType>(transport::Topics().telemetry(topic_id),
+                                                                                     transport::kTelemetryQos)),
+        thread_([this, rate_hz] { run(rate_hz); }) {}
+  ~Flood() { stop(); }
+  void stop() {
+    stop_ = true;
+    if (thread_.joinable()) thread_.join();
+  }
+  [[nodiscard]] long written() const { return written_.load(); }
+  [[nodiscard]] double seconds() const { return seconds_.load(); }
+
+ private:
+  void run(double rate_hz) {
+    uavrelay_msgs::msg::TrackerTelemetry m;
+    m.uav_id(9);  // no such tracker: rejected as a wrong id, whatever the step
+    m.step(1);
+    const auto t0 = std::chrono::steady_clock::now();
+    long n = 0;
+    while (!stop_) {
+      for (int i = 0; i < 100; ++i) {
+        m.step(n);
+        if (writer_.write(m)) ++n;
+      }
+      written_ = n;
+      const auto due = t0 + std::chrono::duration<double>(static_cast<double>(n) / rate_hz);
+      std::this_thread::sleep_until(due);
+    }
+    seconds_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  }
+  transport::Participant participant_;
+  transport::Writer<uavrelay_msgs::msg::TrackerTelemetryPubSubType> writer_;
+  std::atomic<bool> stop_{false};
+  std::atomic<long> written_{0};
+  std::atomic<double> seconds_{0.0};
+  std::thread thread_;
+};
 
 // Starts recorder, relay and trackers 1..3 of a mission (not the clock).
 struct Swarm {
@@ -592,4 +649,125 @@ TEST_CASE("two hosts: trackers and relay in separate network namespaces, same tr
   REQUIRE(recorder->wait(30) == 0);
   INFO(clock->log());
   REQUIRE(slurp(dir / "out" / "traces" / "1_100_hybrid_F4.csv") == in_process_trace(m));
+}
+
+TEST_CASE("a killed recorder loses at most the row in flight", "[services][faults]") {
+  const auto dir = fresh_dir("recorder-kill");
+  Swarm s{mission_yaml(dir, 214, 3000), dir, {}, {}};
+  s.all_but_clock();
+  Process& clock = s.clock();
+  const fs::path trace = dir / "out" / "traces" / "1_100_hybrid_F4.csv";
+  REQUIRE(eventually([&] { return count_lines(trace) > 300; }, 120));
+  s.by_name["recorder"]->signal(SIGKILL);
+  REQUIRE(s.by_name["recorder"]->wait(10) == 128 + SIGKILL);
+  // The mission's infrastructure died: the clock aborts, and so does everyone.
+  REQUIRE(clock.wait(60) == 4);
+  for (const char* who : {"relay", "tracker1", "tracker2", "tracker3"}) REQUIRE(s.by_name[who]->wait(60) == 4);
+  // The clock ticked step R only after the recorder reported step R - 1 done, which it
+  // does after writing row R - 1; the relay flew step R (its airframe record says so).
+  // So rows 0 .. R - 1 are on disk: at most row R, the one in flight, is lost.
+  std::ifstream in(dir / "out" / "relay_airframe.state");
+  std::stringstream text;
+  text << in.rdbuf();
+  const auto record = mission::parse_airframe(text.str());
+  REQUIRE(record);
+  const std::string written = slurp(trace);
+  REQUIRE(!written.empty());
+  REQUIRE(written.back() == '\n');  // no half row
+  const auto rows = rows_of(trace);
+  INFO("relay flew step " << record->step << ", rows on disk " << rows.size());
+  REQUIRE(static_cast<std::int64_t>(rows.size()) >= record->step);
+  // And what is on disk is the in-process trace's beginning, byte for byte.
+  const std::string expected = in_process_trace(s.mission);
+  REQUIRE(expected.compare(0, written.size(), written) == 0);
+}
+
+TEST_CASE("waiting services do not spin, also while telemetry keeps arriving", "[services][faults]") {
+  const auto dir = fresh_dir("no-spin");
+  // A long lease: nobody gives up on the stopped clock during the measurement.
+  std::string m = mission_yaml(dir, 215, 400);
+  {
+    std::string text = slurp(m);
+    text.replace(text.find("lease_s: 1.0"), 12, "lease_s: 30");
+    std::ofstream(m) << text;
+  }
+  Swarm s{m, dir, {}, {}};
+  s.all_but_clock();
+  Process& clock = s.clock({"--max-steps-per-s", "100"});
+  const fs::path trace = dir / "out" / "traces" / "1_100_hybrid_F4.csv";
+  REQUIRE(eventually([&] { return count_lines(trace) > 50; }, 120));
+  // Freeze the clock between two steps: every other service now waits for a tick,
+  // the relay with a tracker topic that keeps triggering (one rogue sample per ms).
+  clock.signal(SIGSTOP);
+  Flood trickle(215, 2, 1000.0);
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  std::map<std::string, double> before;
+  for (const char* who : {"relay", "recorder", "tracker1", "tracker2", "tracker3"}) before[who] = cpu_seconds(s.by_name[who]->pid());
+  const auto t0 = std::chrono::steady_clock::now();
+  std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+  const double elapsed_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  std::map<std::string, double> used;
+  for (auto& [who, b] : before) used[who] = cpu_seconds(s.by_name[who]->pid()) - b;
+  trickle.stop();
+  clock.signal(SIGCONT);
+  for (auto& [who, u] : used) {
+    INFO(who << " used " << u << " s of CPU in " << elapsed_s << " s of waiting");
+    // A busy wait takes a whole core (or what a loaded machine leaves it, still far
+    // more than this); waking per sample and per 20 ms poll costs a few percent.
+    CHECK(u < 0.25 * elapsed_s);
+  }
+  REQUIRE(trickle.written() > 0);
+  REQUIRE(clock.wait(240) == 0);
+  REQUIRE(s.by_name["recorder"]->wait(30) == 0);
+  REQUIRE_THAT(slurp(dir / "out" / "relay_samples.csv"), Contains("0,rejected_unknown_id,"));
+}
+
+TEST_CASE("under a flood of 100 000 samples/s on a tracker's topic the relay plans every step and counts what it rejects",
+          "[services][faults]") {
+  const auto dir = fresh_dir("flood");
+  // Paced at 100 steps/s: the flood runs for at least the 2 s of the mission.
+  Swarm s{mission_yaml(dir, 216, 200), dir, {}, {}};
+  s.all_but_clock();
+  Process& clock = s.clock({"--max-steps-per-s", "100"});
+  const fs::path trace = dir / "out" / "traces" / "1_100_hybrid_F4.csv";
+  REQUIRE(eventually([&] { return count_lines(trace) > 5; }, 120));
+  Flood flood(216, 2, 100000.0);
+  const int rc = clock.wait(600);
+  flood.stop();
+  const std::string log = s.by_name["relay"]->log();
+  INFO(log);
+  WARN("flood: " << flood.written() << " samples in " << flood.seconds() << " s ("
+                 << static_cast<long>(static_cast<double>(flood.written()) / std::max(flood.seconds(), 1e-9))
+                 << " per second; the machine sets what it can send)");
+  // The clock never went on without anyone, and the relay skipped no step.
+  REQUIRE(rc == 0);
+  REQUIRE(s.by_name["relay"]->wait(30) == 0);
+  REQUIRE_THAT(log, Contains("info: complete at step 199"));
+  // Every step is a row. A tracker whose genuine samples were crowded out of the
+  // keyless topic's history is an event (not heard), not an incomplete row; a row
+  // is marked only where the relay's output came too late for the recorder (the
+  // flood competes for the two cores), and then the recorder says so.
+  const int recorder_rc = s.by_name["recorder"]->wait(30);
+  const auto rows = rows_of(trace);
+  REQUIRE(rows.size() == 200);
+  const auto header = rows_header(trace);
+  long marked = 0, unheard = 0;
+  for (const auto& r : rows) {
+    if (r[col(header, "tracker2_heard")] == "0") ++unheard;
+    if (r[col(header, "complete")] == "1") continue;
+    ++marked;
+    REQUIRE_THAT(r[col(header, "missing")], Contains("relay_"));
+  }
+  REQUIRE(recorder_rc == (marked > 0 ? 3 : 0));
+  if (marked > 0) WARN(marked << " rows waited too long for the relay's output under the flood (marked incomplete)");
+  if (unheard > 0) WARN("tracker 2 not heard at " << unheard << " steps (genuine samples crowded out by the flood)");
+  // Every flood sample the relay took was counted, and the log names sender and field.
+  const std::string counts = slurp(dir / "out" / "relay_samples.csv");
+  INFO(counts);
+  const auto at = counts.find("0,rejected_unknown_id,");
+  REQUIRE(at != std::string::npos);
+  const long rejected = std::stol(counts.substr(at + std::string("0,rejected_unknown_id,").size()));
+  REQUIRE(rejected > 0);
+  REQUIRE(rejected <= flood.written());
+  REQUIRE_THAT(log, Contains("rejected sample #1 on rt/tracker2/telemetry (uav_id 9"));
 }

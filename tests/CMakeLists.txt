@@ -29,8 +29,8 @@ uavrelay_test(network SOURCES network/test_connectivity.cpp network/test_disk_gr
   DEPS uavrelay::network)
 uavrelay_test(estimation SOURCES estimation/test_kalman.cpp estimation/test_filter_bank.cpp
   DEPS uavrelay::estimation)
-uavrelay_test(sim SOURCES sim/test_estimator_montecarlo.cpp sim/test_sensors.cpp sim/test_engine.cpp
-  DEPS uavrelay::sim Boost::boost)
+uavrelay_test(sim SOURCES sim/test_estimator_montecarlo.cpp sim/test_sensors.cpp sim/test_engine.cpp sim/test_golden.cpp
+  DEPS uavrelay::sim uavrelay::config Boost::boost)
 uavrelay_test(mobility SOURCES mobility/test_relay.cpp mobility/test_scenario.cpp mobility/test_flight_log.cpp
   DEPS uavrelay::mobility)
 uavrelay_test(config SOURCES config/test_scenario_config.cpp DEPS uavrelay::config)

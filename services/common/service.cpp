@@ -71,7 +71,7 @@ Mission load_mission(const MissionOptions& o, const std::string& argv0) {
   auto trajs = config::build_trajectories(m.config.scenario);
   const auto it = std::find_if(trajs.begin(), trajs.end(), [&](const auto& t) { return t.name == m.config.scenario_id; });
   if (it == trajs.end()) throw std::logic_error("mission scenario not built: " + m.config.scenario_id);  // checked by the loader
-  m.run_seed = sim::scenario_seed(m.config.seed, static_cast<std::size_t>(it - trajs.begin()));
+  m.run = config::run_settings(m.config, it->step_s, static_cast<std::size_t>(it - trajs.begin()));
   m.trajectory = std::move(*it);
   m.qos_file = m.config.qos_file;
   if (m.qos_file.empty()) {

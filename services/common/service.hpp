@@ -36,7 +36,7 @@ namespace msg = uavrelay_msgs::msg;
 struct Mission {
   config::MissionConfig config;
   mobility::Trajectory trajectory;  ///< the scenario's trajectory (truth for simulation)
-  std::uint64_t run_seed = 0;       ///< sim::scenario_seed(config.seed, place of the scenario)
+  sim::RunSettings run;             ///< the engine's settings (config::run_settings): relay, sensors, noise seed
   std::string qos_file;             ///< resolved
   transport::Topics topics;         ///< this mission's topic names (its namespace)
   std::string run_id;               ///< who runs it: the launcher's id, or manual:<out dir>

@@ -206,7 +206,7 @@ int main(int argc, char** argv) {
     sigaction(SIGINT, &sa, nullptr);
     sigaction(SIGTERM, &sa, nullptr);
     std::cout << fmt::format("launching {} processes on DDS domain {} ({} trackers, {} F={} R={:g} km), outputs in {}\n",
-                             children.size(), dom, traj->ids.size(), m.algorithm, m.horizon, m.range_m / 1000.0, out);
+                             children.size(), dom, traj->ids.size(), sim::to_string(m.algorithm), m.horizon, m.range_m / 1000.0, out);
     for (auto& c : children) spawn(c);
 
     enum class Phase { kRunning, kFinishing, kStopping } phase = Phase::kRunning;

@@ -34,7 +34,7 @@ int main(int argc, char** argv) {
     install_signal_handlers();
     const auto& roster = m.trajectory.ids;
     const std::size_t N = roster.size();
-    sim::SummaryRow row{m.config.scenario_id, m.config.range_m, m.config.algorithm, m.config.horizon, {}, {}};
+    sim::SummaryRow row{m.config.scenario_id, m.config.range_m, std::string(sim::to_string(m.config.algorithm)), m.config.horizon, {}, {}};
     fs::create_directories(fs::path(m.config.out_dir) / "traces");
     const fs::path trace_path = fs::path(m.config.out_dir) / "traces" / sim::trace_name(row);
     DurableFile trace(trace_path.string());  // before any DDS: an unwritable out is found first

@@ -65,8 +65,7 @@ int main(int argc, char** argv) {
     setup_logging("relay");
     install_signal_handlers();
     const auto& sc = m.config.scenario;
-    const sim::RelaySettings rs = config::relay_settings(sc, *sim::parse_algorithm(m.config.algorithm), m.config.horizon,
-                                                         m.config.range_m, m.trajectory.step_s);
+    const sim::RelaySettings& rs = m.run.relay;
     const auto& roster = m.trajectory.ids;
     sim::RelayNode node(rs, roster);
 
@@ -157,7 +156,7 @@ int main(int argc, char** argv) {
       }
     };
     spdlog::info("domain {}, {} F={} R={:g} km, {} trackers; waiting for the clock", m.config.domain_id,
-                 m.config.algorithm, m.config.horizon, m.config.range_m / 1000.0, roster.size());
+                 sim::to_string(m.config.algorithm), m.config.horizon, m.config.range_m / 1000.0, roster.size());
 
     std::int64_t step = -1;
     int resumed_logs = 0;
@@ -231,7 +230,7 @@ int main(int argc, char** argv) {
       transport::to_stamp(tick.t_s, plan.stamp());
       plan.t_s(tick.t_s);
       plan.step(step);
-      plan.algorithm(m.config.algorithm);
+      plan.algorithm(std::string(sim::to_string(m.config.algorithm)));
       plan.compute_ms(compute_ms);
       if (rstep.plan) {
         plan.mode(rstep.single_hop_mode ? msg::RelayPlan_Constants::MODE_SINGLE_HOP : msg::RelayPlan_Constants::MODE_MULTI_HOP);

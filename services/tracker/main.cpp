@@ -27,7 +27,7 @@ int main(int argc, char** argv) {
     setup_logging(name);
     install_signal_handlers();
     SimulatedSensors sensors(m.trajectory, static_cast<std::size_t>(it - m.trajectory.ids.begin()),
-                             m.config.scenario.sensors, m.run_seed);
+                             m.run.sensors, m.run.seed);
     auto p = join_mission(m, name);
     auto telemetry = p->writer<msg::TrackerTelemetryPubSubType>(m.topics.telemetry(id), transport::kTelemetryQos);
     auto truth = p->writer<msg::SimTruthPubSubType>(m.topics.truth(id), transport::kTelemetryQos);

@@ -87,7 +87,7 @@ TEST_CASE("errors name file, line, column and key", "[config][errors]") {
 
 TEST_CASE("experiment files validate algorithms, horizons and presets", "[config][errors]") {
   const ExperimentConfig x = parse_experiment("experiment:\n  algorithms: [hybrid]\n  horizons: [1, 8]\n", "x.yaml");
-  REQUIRE(x.algorithms == std::vector<std::string>{"hybrid"});
+  REQUIRE(x.algorithms == std::vector<uavrelay::sim::Algorithm>{uavrelay::sim::Algorithm::kHybrid});
   REQUIRE(x.horizons == std::vector<int>{1, 8});
   REQUIRE(x.scenario.published.size() == 20);
   REQUIRE_THAT(where_experiment("experiment:\n  horizons: [0]\n"), Contains("x.yaml:2:14: experiment.horizons[0]: must be >= 1"));
@@ -137,7 +137,7 @@ scenario:
 )", "m.yaml");
   REQUIRE(m.scenario_id == "7");
   REQUIRE(m.range_m == 50000.0);
-  REQUIRE(m.algorithm == "bridge");
+  REQUIRE(m.algorithm == uavrelay::sim::Algorithm::kBridge);
   REQUIRE(m.horizon == 2);
   REQUIRE(m.time == TimeMode::kRealTime);
   REQUIRE(m.time_scale == 4.0);
@@ -146,7 +146,7 @@ scenario:
   const MissionConfig d = parse_mission("mission: {}\n", "d.yaml");
   REQUIRE(d.scenario_id == "1");
   REQUIRE(d.time == TimeMode::kLockstep);
-  REQUIRE(d.algorithm == "hybrid");
+  REQUIRE(d.algorithm == uavrelay::sim::Algorithm::kHybrid);
   REQUIRE_THAT(where_mission("mission:\n  scenario: \"21\"\n"),
                Contains("m.yaml:2:13: mission.scenario: no scenario '21' in the scenario set (have: 1, 2,"));
   REQUIRE_THAT(where_mission("mission:\n  horizon: 9\n"), Contains("m.yaml:2:12: mission.horizon: must be <= 8"));

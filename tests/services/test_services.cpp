@@ -59,12 +59,7 @@ std::string in_process_trace(const std::string& mission_file) {
   auto trajs = config::build_trajectories(m.scenario);
   std::size_t ordinal = 0;
   while (trajs[ordinal].name != m.scenario_id) ++ordinal;
-  sim::RunSettings rs;
-  rs.relay = config::relay_settings(m.scenario, *sim::parse_algorithm(m.algorithm), m.horizon, m.range_m,
-                                    trajs[ordinal].step_s);
-  rs.sensors = m.scenario.sensors;
-  rs.seed = sim::scenario_seed(m.seed, ordinal);
-  const auto run = sim::run_online(trajs[ordinal], rs);
+  const auto run = sim::run_online(trajs[ordinal], config::run_settings(m, trajs[ordinal].step_s, ordinal));
   std::ostringstream out;
   sim::write_trace(out, run, trajs[ordinal].trackers());
   return out.str();
@@ -327,6 +322,13 @@ TEST_CASE("a killed tracker is predicted, the mission goes on, and it rejoins wh
   REQUIRE(std::sscanf(relay_log.c_str() + back_at, "tracker 2 is back (step %ld", &back) == 1);
   const long dead_from = killed_at;  // trace lines at the kill = header + rows 0 .. killed_at - 2
   REQUIRE(back > dead_from);
+  // The recorder matches the restarted tracker's truth topic on its own, maybe a few
+  // steps after the relay heard its telemetry; it logs the step it has truth2 again.
+  const std::string recorder_log = s.by_name["recorder"]->log();
+  const auto truth_back_at = recorder_log.find("truth2 is back (step ");
+  REQUIRE(truth_back_at != std::string::npos);
+  long truth_back = 0;
+  REQUIRE(std::sscanf(recorder_log.c_str() + truth_back_at, "truth2 is back (step %ld", &truth_back) == 1);
   const auto header = rows_header(trace);
   long marked = 0;
   for (std::size_t k = 0; k < rows.size(); ++k) {
@@ -336,7 +338,7 @@ TEST_CASE("a killed tracker is predicted, the mission goes on, and it rejoins wh
       ++marked;
       REQUIRE_THAT(rows[k][col(header, "missing")], Contains("truth2"));
       REQUIRE(step >= dead_from - 2);  // (the recorder may be a step or two behind the kill)
-      REQUIRE(step <= back + 1);       // (its truth may arrive a step after its telemetry)
+      REQUIRE(step < truth_back);      // marked until the recorder has tracker 2's truth again
     }
     if (step > dead_from + 1 && step < back) REQUIRE(rows[k][col(header, "tracker2_heard")] == "0");
   }

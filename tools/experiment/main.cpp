@@ -129,9 +129,12 @@ int main(int argc, char** argv) {
       x.scenario.ranges_m.clear();
       for (double r : ranges_km) x.scenario.ranges_m.push_back(r * 1000.0);
     }
-    if (!algorithms.empty()) x.algorithms = algorithms;
+    if (!algorithms.empty()) {  // names checked by CLI11 against sim::algorithm_names()
+      x.algorithms.clear();
+      for (const auto& a : algorithms) x.algorithms.push_back(*sim::parse_algorithm(a));
+    }
     if (!horizons.empty()) x.horizons = horizons;
-    if (!preset.empty()) x.preset = preset;
+    if (!preset.empty()) x.preset = *config::parse_preset(preset);  // checked by CLI11
     if (jobs > 0) x.jobs = jobs;
     if (steps > 0) x.scenario.steps = steps;
 
@@ -159,13 +162,13 @@ int main(int argc, char** argv) {
       trajs = std::move(keep);
       ordinal = std::move(keep_ordinal);
     }
-    const bool paper = x.preset == "paper";
+    const bool paper = x.preset == config::Preset::kPaper;
 
     std::vector<Job> grid;
     for (std::size_t s = 0; s < trajs.size(); ++s) {
       for (double r : x.scenario.ranges_m) {
         for (const auto& a : x.algorithms) {
-          for (int h : x.horizons) grid.push_back({s, r, *sim::parse_algorithm(a), h});
+          for (int h : x.horizons) grid.push_back({s, r, a, h});
         }
       }
     }
@@ -178,7 +181,7 @@ int main(int argc, char** argv) {
     std::cerr << fmt::format("uavrelay-experiment: {} runs ({} scenario(s) x {} range(s) x {} algorithm(s) x {} "
                              "horizon(s)), preset {}, {} job(s) -> {}\n",
                              grid.size(), trajs.size(), x.scenario.ranges_m.size(), x.algorithms.size(),
-                             x.horizons.size(), x.preset, x.jobs, out.string());
+                             x.horizons.size(), config::to_string(x.preset), x.jobs, out.string());
 
     // The paper preset's averaged estimates: once per scenario, in parallel.
     std::vector<sim::AveragedEstimates> averaged(paper ? trajs.size() : 0);
@@ -231,10 +234,8 @@ int main(int argc, char** argv) {
       if (paper) {
         run = sim::run_paper(truth, averaged[job.trajectory], rs, now_s, &g_stop);
       } else {
-        sim::RunSettings settings;
-        settings.relay = rs;
-        settings.sensors = x.scenario.sensors;
-        settings.seed = sim::scenario_seed(x.seed, ordinal[job.trajectory]);  // same noise for every algorithm
+        const sim::RunSettings settings = config::run_settings(x.scenario, job.algorithm, job.horizon, job.range_m,
+                                                               truth.step_s, x.seed, ordinal[job.trajectory]);
         run = sim::run_online(truth, settings, now_s, &g_stop);
       }
       if (run.interrupted) return;  // partial runs are not recorded
@@ -272,9 +273,9 @@ int main(int argc, char** argv) {
     const double step_s = trajs.empty() ? x.scenario.step_s : trajs.front().step_s;
     {
       std::ofstream f(out / "table.md");
-      f << sim::table_markdown(done, step_s, x.preset);
+      f << sim::table_markdown(done, step_s, std::string(config::to_string(x.preset)));
     }
-    std::cout << sim::table_markdown(done, step_s, x.preset);
+    std::cout << sim::table_markdown(done, step_s, std::string(config::to_string(x.preset)));
     if (!no_plots) {
       const std::string fig4_scenario = trajs.empty() ? "" : trajs.front().name;
       (void)cli::run_plot(argv[0], "experiment_figures.py",

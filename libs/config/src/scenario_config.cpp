@@ -236,15 +236,15 @@ void read_scenario_source(MapReader& top, MapReader& section, const std::string&
   }
 }
 
-std::string algorithm_name(const Node& a) {
+sim::Algorithm algorithm_at(const Node& a) {
   const std::string name = a.as_string();
-  const auto& known = known_algorithms();
-  if (std::find(known.begin(), known.end(), name) == known.end()) {
+  const auto alg = sim::parse_algorithm(name);
+  if (!alg) {
     std::string list;
-    for (const auto& k : known) list += (list.empty() ? "" : ", ") + k;
+    for (const auto& k : known_algorithms()) list += (list.empty() ? "" : ", ") + k;
     a.fail("unknown algorithm '" + name + "' (known: " + list + ")");
   }
-  return name;
+  return *alg;
 }
 }  // namespace
 
@@ -258,7 +258,7 @@ ExperimentConfig parse_experiment(const std::string& yaml, const std::string& fi
   read_scenario_source(top, e, file, x.scenario);
   if (auto v = e.at("algorithms"); v.defined()) {
     x.algorithms.clear();
-    for (const Node& a : v.elements()) x.algorithms.push_back(algorithm_name(a));
+    for (const Node& a : v.elements()) x.algorithms.push_back(algorithm_at(a));
     if (x.algorithms.empty()) v.fail("must not be empty");
   }
   if (auto v = e.at("horizons"); v.defined()) {
@@ -267,8 +267,9 @@ ExperimentConfig parse_experiment(const std::string& yaml, const std::string& fi
     if (x.horizons.empty()) v.fail("must not be empty");
   }
   if (auto v = e.at("preset"); v.defined()) {
-    x.preset = v.as_string();
-    if (x.preset != "online" && x.preset != "paper") v.fail("must be online or paper");
+    const auto p = parse_preset(v.as_string());
+    if (!p) v.fail("must be online or paper");
+    x.preset = *p;
   }
   if (auto v = e.at("jobs"); v.defined()) x.jobs = int_at_least(v, 1);
   if (auto v = e.at("paper_estimate_runs"); v.defined()) x.paper_estimate_runs = int_at_least(v, 1);
@@ -302,7 +303,7 @@ MissionConfig parse_mission(const std::string& yaml, const std::string& file) {
     m.scenario_id = names.front();
   }
   if (auto v = s.at("range_km"); v.defined()) m.range_m = positive(v) * 1000.0;
-  if (auto v = s.at("algorithm"); v.defined()) m.algorithm = algorithm_name(v);
+  if (auto v = s.at("algorithm"); v.defined()) m.algorithm = algorithm_at(v);
   if (auto v = s.at("horizon"); v.defined()) {
     m.horizon = int_at_least(v, 1);
     if (m.horizon > 8) v.fail("must be <= 8");
@@ -372,6 +373,27 @@ sim::RelaySettings relay_settings(const ScenarioConfig& c, sim::Algorithm algori
   rs.bridge_lookahead_s = c.bridge_lookahead_s;
   rs.filter.model = c.filter;
   return rs;
+}
+
+sim::RunSettings run_settings(const ScenarioConfig& c, sim::Algorithm algorithm, int horizon, double range_m, double step_s,
+                              std::uint64_t seed, std::size_t ordinal) {
+  sim::RunSettings rs;
+  rs.relay = relay_settings(c, algorithm, horizon, range_m, step_s);
+  rs.sensors = c.sensors;
+  rs.seed = sim::scenario_seed(seed, ordinal);  // the same noise for every algorithm
+  return rs;
+}
+
+sim::RunSettings run_settings(const MissionConfig& m, double step_s, std::size_t ordinal) {
+  return run_settings(m.scenario, m.algorithm, m.horizon, m.range_m, step_s, m.seed, ordinal);
+}
+
+std::string_view to_string(Preset p) { return p == Preset::kPaper ? "paper" : "online"; }
+
+std::optional<Preset> parse_preset(std::string_view name) {
+  if (name == "online") return Preset::kOnline;
+  if (name == "paper") return Preset::kPaper;
+  return std::nullopt;
 }
 
 std::vector<std::string> scenario_names(const ScenarioConfig& c) {

@@ -12,7 +12,9 @@
 #include "uavrelay/estimation/kalman.hpp"
 #include "uavrelay/mobility/relay.hpp"
 #include "uavrelay/mobility/scenario.hpp"
+#include "uavrelay/sim/algorithm.hpp"
 #include "uavrelay/sim/nodes.hpp"
+#include "uavrelay/sim/run.hpp"
 #include "uavrelay/sim/sensors.hpp"
 
 namespace uavrelay::config {
@@ -63,13 +65,21 @@ struct ScenarioConfig {
 /// Algorithm names accepted in experiment files and on command lines.
 [[nodiscard]] const std::vector<std::string>& known_algorithms();
 
+/// The information model of an experiment (docs/paper-mapping.md): `online` filters
+/// the sensors' samples as the relay would; `paper` uses the authors' averaged estimates.
+enum class Preset { kOnline, kPaper };
+[[nodiscard]] std::string_view to_string(Preset p);
+/// nullopt for an unknown name ("online", "paper").
+[[nodiscard]] std::optional<Preset> parse_preset(std::string_view name);
+
 struct ExperimentConfig {
   std::string file;
   ScenarioConfig scenario;
-  std::vector<std::string> algorithms{"center-of-mass", "single-hop", "nearest-point", "midpoint",
-                                      "hybrid"};
+  std::vector<sim::Algorithm> algorithms{sim::Algorithm::kCenterOfMass, sim::Algorithm::kSingleHop,
+                                         sim::Algorithm::kNearestPoint, sim::Algorithm::kMidpoint,
+                                         sim::Algorithm::kHybrid};
   std::vector<int> horizons{1, 4};
-  std::string preset = "online";  ///< online | paper
+  Preset preset = Preset::kOnline;
   int jobs = 1;
   int paper_estimate_runs = 100;  ///< M of the `paper` preset's averaged estimates
   std::uint64_t seed = 1;         ///< sensor noise of scenario k: derive_seed(seed, k)
@@ -91,7 +101,7 @@ struct MissionConfig {
   ScenarioConfig scenario;
   std::string scenario_id = "1";     ///< which trajectory of the scenario set (its name)
   double range_m = 100000.0;
-  std::string algorithm = "hybrid";
+  sim::Algorithm algorithm = sim::Algorithm::kHybrid;
   int horizon = 4;
   std::uint64_t seed = 1;            ///< as experiment.seed: the same noise as uavrelay-experiment
   TimeMode time = TimeMode::kLockstep;
@@ -111,5 +121,13 @@ struct MissionConfig {
 /// inline scenario sections. Throws ConfigError.
 [[nodiscard]] MissionConfig load_mission(const std::string& path);
 [[nodiscard]] MissionConfig parse_mission(const std::string& yaml, const std::string& file);
+
+/// The engine's settings for one online run (relay, sensors, noise seed): the one
+/// mapping used by uavrelay-experiment, the services and the tests. `ordinal` is the
+/// scenario's place in its set (the noise does not depend on which others run).
+[[nodiscard]] sim::RunSettings run_settings(const ScenarioConfig& config, sim::Algorithm algorithm, int horizon,
+                                            double range_m, double step_s, std::uint64_t seed, std::size_t ordinal);
+/// The same for a mission's run (its scenario, algorithm, horizon, range and seed).
+[[nodiscard]] sim::RunSettings run_settings(const MissionConfig& mission, double step_s, std::size_t ordinal);
 
 }  // namespace uavrelay::config

@@ -1,7 +1,9 @@
 <?xml version="1.0" encoding="UTF-8" ?>
 <!-- uavrelay QoS profiles (Fast DDS 2.9). Topic and profile names: libs/transport/include/uavrelay/transport/topics.hpp.
      Choices per topic: docs/architecture.md, "Topics and QoS". Reliable writers send heartbeats every 50 ms
-     (the default 3 s is longer than a step); data sharing is off so the UDP transport carries everything. -->
+     (the default 3 s is longer than a step) and none piggybacked on data (a full KEEP_LAST history would
+     add one to every sample, and every reader would answer each with an ACKNACK: about 15 % of the
+     context switches of a lockstep mission); data sharing is off so the UDP transport carries everything. -->
 <dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
   <profiles>
     <!-- UDPv4 only. Fast DDS's shared-memory transport can stop delivering to a process that
@@ -43,6 +45,7 @@
           <announcement_period><sec>0</sec><nanosec>500000000</nanosec></announcement_period>
         </liveliness>
         <data_sharing><kind>OFF</kind></data_sharing>
+        <disable_heartbeat_piggyback>true</disable_heartbeat_piggyback>
       </qos>
       <times>
         <heartbeatPeriod><sec>0</sec><nanosec>50000000</nanosec></heartbeatPeriod>
@@ -83,6 +86,7 @@
           <announcement_period><sec>0</sec><nanosec>500000000</nanosec></announcement_period>
         </liveliness>
         <data_sharing><kind>OFF</kind></data_sharing>
+        <disable_heartbeat_piggyback>true</disable_heartbeat_piggyback>
       </qos>
       <times>
         <heartbeatPeriod><sec>0</sec><nanosec>50000000</nanosec></heartbeatPeriod>
@@ -115,6 +119,7 @@
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>VOLATILE</kind></durability>
         <data_sharing><kind>OFF</kind></data_sharing>
+        <disable_heartbeat_piggyback>true</disable_heartbeat_piggyback>
       </qos>
       <times>
         <heartbeatPeriod><sec>0</sec><nanosec>50000000</nanosec></heartbeatPeriod>
@@ -148,6 +153,7 @@
           <announcement_period><sec>0</sec><nanosec>500000000</nanosec></announcement_period>
         </liveliness>
         <data_sharing><kind>OFF</kind></data_sharing>
+        <disable_heartbeat_piggyback>true</disable_heartbeat_piggyback>
       </qos>
       <times>
         <heartbeatPeriod><sec>0</sec><nanosec>50000000</nanosec></heartbeatPeriod>
@@ -180,6 +186,7 @@
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>VOLATILE</kind></durability>
         <data_sharing><kind>OFF</kind></data_sharing>
+        <disable_heartbeat_piggyback>true</disable_heartbeat_piggyback>
       </qos>
       <times>
         <heartbeatPeriod><sec>0</sec><nanosec>50000000</nanosec></heartbeatPeriod>

@@ -47,6 +47,7 @@ int main(int argc, char** argv) {
     // The relay waits up to one lease for a dead tracker, the recorder up to two for
     // the relay: give the chain three before declaring anyone lost.
     bs.lost_after_s = 3.0 * m.config.lease_s;
+    bs.window = m.config.lockstep_window;
     mission::StepBarrier barrier(bs);
     const auto log_events = [&] {
       for (const auto& e : barrier.take_events()) {

@@ -172,7 +172,10 @@ int main(int argc, char** argv) {
                      at.state.heading_rad);
       }
       step = tick.step;
-      gate.begin_step(step, wall_s(), ticks.follower().backlog() > 0);
+      // Behind: more ticks wait than the lockstep window allows (the clock went on
+      // without this relay, or real time outran it): catch up instead of waiting.
+      const std::size_t in_flight = m.lockstep() ? static_cast<std::size_t>(m.config.lockstep_window) : 1;
+      gate.begin_step(step, wall_s(), ticks.follower().backlog() >= in_flight);
       for (;;) {  // gather this step's telemetry from every tracker not known lost
         drain_telemetry();
         if (gate.ready(wall_s()) || stop_requested().load()) break;

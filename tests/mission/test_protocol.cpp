@@ -137,6 +137,36 @@ TEST_CASE("barrier: lockstep waits for everyone live, loses the silent, aborts w
   REQUIRE(b.poll(46.5) == BarrierState::kAbort);
 }
 
+TEST_CASE("barrier: a window of 2 lets the next tick out while the step before is finishing", "[mission][barrier]") {
+  BarrierSettings s{{"relay", "recorder", "tracker1"}, {"recorder"}, 6.0};
+  s.window = 2;
+  StepBarrier b(s);
+  for (const char* p : {"relay", "recorder", "tracker1"}) b.on_done(p, -1);
+  b.ticked(0, 10.0);
+  REQUIRE(b.poll(10.0) == BarrierState::kAdvance);  // tick 1 may follow at once
+  b.ticked(1, 10.1);
+  REQUIRE(b.poll(10.1) == BarrierState::kWaiting);  // tick 2 needs step 0 done by everyone
+  b.on_done("tracker1", 1);                         // (a tracker ahead: done 0 and 1)
+  b.on_done("relay", 0);
+  REQUIRE(b.poll(11.0) == BarrierState::kWaiting);
+  b.on_done("recorder", 0);
+  REQUIRE(b.poll(11.0) == BarrierState::kAdvance);
+  b.ticked(2, 11.0);
+  // The relay stops at step 1: lost 6 s after tick 1 went out (not tick 2), at step 1.
+  b.on_done("recorder", 1);
+  REQUIRE(b.poll(16.0) == BarrierState::kWaiting);
+  REQUIRE(b.poll(16.1) == BarrierState::kAdvance);
+  const auto ev = b.take_events();
+  REQUIRE(ev.size() == 1);
+  REQUIRE(ev[0].name == "relay");
+  REQUIRE(ev[0].step == 1);
+  // Window 1 is the plain barrier: nothing goes out before the last tick's step is done.
+  StepBarrier one({{"relay"}, {}, 6.0});
+  one.on_done("relay", -1);
+  one.ticked(0, 0.0);
+  REQUIRE(one.poll(0.0) == BarrierState::kWaiting);
+}
+
 namespace {
 IncomingSample sample(UavId topic, std::int64_t step, double stamp_s, UavId id = 0) {
   IncomingSample s;

@@ -653,7 +653,7 @@ TEST_CASE("two hosts: trackers and relay in separate network namespaces, same tr
   REQUIRE(slurp(dir / "out" / "traces" / "1_100_hybrid_F4.csv") == in_process_trace(m));
 }
 
-TEST_CASE("a killed recorder loses at most the row in flight", "[services][faults]") {
+TEST_CASE("a killed recorder loses no row it reported, at most the rows in flight", "[services][faults]") {
   const auto dir = fresh_dir("recorder-kill");
   Swarm s{mission_yaml(dir, 214, 3000), dir, {}, {}};
   s.all_but_clock();
@@ -665,9 +665,17 @@ TEST_CASE("a killed recorder loses at most the row in flight", "[services][fault
   // The mission's infrastructure died: the clock aborts, and so does everyone.
   REQUIRE(clock.wait(60) == 4);
   for (const char* who : {"relay", "tracker1", "tracker2", "tracker3"}) REQUIRE(s.by_name[who]->wait(60) == 4);
-  // The clock ticked step R only after the recorder reported step R - 1 done, which it
-  // does after writing row R - 1; the relay flew step R (its airframe record says so).
-  // So rows 0 .. R - 1 are on disk: at most row R, the one in flight, is lost.
+  // The recorder reports a step done after writing its row, and the clock names the
+  // first step the recorder did not report: every row before it is on disk.
+  const std::string clock_log = clock.log();
+  INFO(clock_log);
+  const auto lost_at = clock_log.find("recorder silent for ");
+  REQUIRE(lost_at != std::string::npos);
+  long first_unreported = -1;
+  REQUIRE(std::sscanf(clock_log.c_str() + lost_at, "recorder silent for %*f s at step %ld", &first_unreported) == 1);
+  // The relay flew step R (its airframe record says so): tick R went out once everyone
+  // had reported step R - W (lockstep window W = 2), so at most the W rows in flight
+  // (R - 1 and R) can be missing.
   std::ifstream in(dir / "out" / "relay_airframe.state");
   std::stringstream text;
   text << in.rdbuf();
@@ -677,8 +685,10 @@ TEST_CASE("a killed recorder loses at most the row in flight", "[services][fault
   REQUIRE(!written.empty());
   REQUIRE(written.back() == '\n');  // no half row
   const auto rows = rows_of(trace);
-  INFO("relay flew step " << record->step << ", rows on disk " << rows.size());
-  REQUIRE(static_cast<std::int64_t>(rows.size()) >= record->step);
+  INFO("relay flew step " << record->step << ", rows on disk " << rows.size() << ", first step not reported "
+                          << first_unreported);
+  REQUIRE(static_cast<long>(rows.size()) >= first_unreported);
+  REQUIRE(static_cast<std::int64_t>(rows.size()) >= record->step - 1);
   // And what is on disk is the in-process trace's beginning, byte for byte.
   const std::string expected = in_process_trace(s.mission);
   REQUIRE(expected.compare(0, written.size(), written) == 0);

@@ -326,6 +326,10 @@ MissionConfig parse_mission(const std::string& yaml, const std::string& file) {
     if (m.domain_id > 230) v.fail("must be <= 230 (Fast DDS port mapping)");
   }
   if (auto v = s.at("lease_s"); v.defined()) m.lease_s = positive(v);
+  if (auto v = s.at("lockstep_window"); v.defined()) {
+    m.lockstep_window = int_at_least(v, 1);
+    if (m.lockstep_window > 3) v.fail("must be <= 3 (the clock topic keeps 4 ticks)");
+  }
   if (auto v = s.at("qos_file"); v.defined()) {
     std::filesystem::path p(v.as_string());
     if (p.is_relative()) p = std::filesystem::path(file).parent_path() / p;

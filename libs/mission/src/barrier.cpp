@@ -4,7 +4,9 @@
 
 namespace uavrelay::mission {
 
-StepBarrier::StepBarrier(BarrierSettings settings) : settings_(std::move(settings)) {}
+StepBarrier::StepBarrier(BarrierSettings settings) : settings_(std::move(settings)) {
+  settings_.window = std::max(1, settings_.window);
+}
 
 void StepBarrier::on_done(const std::string& name, std::int64_t step) {
   if (std::find(settings_.participants.begin(), settings_.participants.end(), name) == settings_.participants.end()) {
@@ -25,7 +27,8 @@ std::vector<std::string> StepBarrier::not_ready() const {
 
 void StepBarrier::ticked(std::int64_t step, double now_s) {
   step_ = step;
-  ticked_at_s_ = now_s;
+  ticked_at_s_[step] = now_s;
+  while (ticked_at_s_.size() > static_cast<std::size_t>(settings_.window)) ticked_at_s_.erase(ticked_at_s_.begin());
 }
 
 std::int64_t StepBarrier::last_done(const std::string& name) const {
@@ -39,14 +42,17 @@ bool StepBarrier::all_done(std::int64_t step) const {
 }
 
 BarrierState StepBarrier::poll(double now_s) {
-  if (all_done(step_)) return BarrierState::kAdvance;
-  if (now_s - ticked_at_s_ < settings_.lost_after_s) return BarrierState::kWaiting;
+  const std::int64_t need = step_ - settings_.window + 1;  // must be done before the next tick
+  if (need < 0 || all_done(need)) return BarrierState::kAdvance;
+  const auto at = ticked_at_s_.find(need);
+  const double since_s = at == ticked_at_s_.end() ? 0.0 : at->second;
+  if (now_s - since_s < settings_.lost_after_s) return BarrierState::kWaiting;
   bool abort = false;
   for (const auto& p : settings_.participants) {
-    if (lost_.count(p) || last_done(p) >= step_) continue;
+    if (lost_.count(p) || last_done(p) >= need) continue;
     lost_.insert(p);
     ever_lost_.insert(p);
-    events_.push_back({BarrierEvent::Kind::kLost, p, step_});
+    events_.push_back({BarrierEvent::Kind::kLost, p, need});
     abort = abort || settings_.infrastructure.count(p) > 0;
   }
   return abort ? BarrierState::kAbort : BarrierState::kAdvance;

@@ -5,6 +5,12 @@
 // that stays silent for `lost_after_s` is lost (the mission goes on without it) until
 // it reports again. Losing an infrastructure participant (the recorder: nothing would
 // be recorded) aborts the mission.
+//
+// With a window of W steps, tick k + 1 goes out once everyone live reported step
+// k + 1 - W: the trackers can sense step k + 1 while the relay plans step k and the
+// recorder writes step k - 1. Every participant still does every step in order
+// (TickFollower) and the relay fuses step k's telemetry at step k only
+// (TelemetryGate), so the outputs are those of W = 1; only the overlap changes.
 #include <cstdint>
 #include <map>
 #include <set>
@@ -17,6 +23,7 @@ struct BarrierSettings {
   std::vector<std::string> participants;    ///< every name the clock waits for
   std::set<std::string> infrastructure;     ///< losing one of these aborts ("recorder")
   double lost_after_s = 6.0;                ///< lockstep: silent this long at one step = lost
+  int window = 1;                           ///< steps that may be in flight at once (>= 1)
 };
 
 struct BarrierEvent {
@@ -40,7 +47,8 @@ class StepBarrier {
   [[nodiscard]] std::vector<std::string> not_ready() const;
   /// Tick `step` went out at `now_s`.
   void ticked(std::int64_t step, double now_s);
-  /// Lockstep decision for the step last ticked.
+  /// Lockstep decision: may the tick after the last one go out? (It may once everyone
+  /// live reported the step `window - 1` before the last tick.)
   BarrierState poll(double now_s);
   /// True when everyone live reported at least `step` (the end of the mission).
   [[nodiscard]] bool all_done(std::int64_t step) const;
@@ -58,7 +66,7 @@ class StepBarrier {
   std::set<std::string> ever_lost_;
   std::vector<BarrierEvent> events_;
   std::int64_t step_ = -1;
-  double ticked_at_s_ = 0.0;
+  std::map<std::int64_t, double> ticked_at_s_;  ///< the last `window` ticks' times
 };
 
 }  // namespace uavrelay::mission

@@ -2,8 +2,13 @@
 // loopback between two processes (intra-process delivery would skip the transports).
 // The publisher (a forked child) writes TrackerTelemetry on rt/tracker1/telemetry
 // with the send time (CLOCK_MONOTONIC, shared by both processes) in `stamp`; the
-// reader takes samples in a WaitSet loop, as uavrelay-relay does, and records
-// now - stamp. Prints median, p99 and max in microseconds.
+// reader takes samples (--mode) after a DDS WaitSet wakes it (as ddsperf's waitset
+// mode), after the services' WaitLoop wakes it (a counting listener and a condition
+// variable, transport::WaitLoop), or in a DataReaderListener on the middleware's
+// receive thread, and records now - stamp. Prints median, p99 and max in
+// microseconds and the serialized payload size (ddsperf gets the same size). The
+// QoS (reliability, transport) comes from the XML file: scripts/bench-dds writes the
+// variants.
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -71,9 +76,12 @@ int main(int argc, char** argv) {
   app.add_option("--samples", samples, "samples to time")->capture_default_str();
   app.add_option("--rate-hz", rate_hz, "publish rate")->capture_default_str();
   app.add_option("--qos", qos, "QoS profiles XML")->capture_default_str();
-  bool listener = false;
-  app.add_flag("--listener", listener, "take in a DataReaderListener instead of a WaitSet loop");
+  std::string mode = "waitset";
+  app.add_option("--mode", mode, "how the reader wakes: waitset (DDS WaitSet), loop (the services' WaitLoop), listener")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"waitset", "loop", "listener"}));
   CLI11_PARSE(app, argc, argv);
+  const bool listener = mode == "listener";
 
   const pid_t child = fork();
   if (child == 0) {  // publisher
@@ -110,9 +118,9 @@ int main(int argc, char** argv) {
       std::this_thread::sleep_for(std::chrono::milliseconds(50));
     (void)r.raw()->set_listener(nullptr);
     us = l.result();
-  } else {
+  } else if (mode == "loop") {
     transport::WaitLoop loop;
-    loop.attach(r.condition());
+    loop.attach(r);
     while (us.size() < want && std::chrono::steady_clock::now() < give_up) {
       loop.wait(std::chrono::milliseconds(100));
       std::vector<uavrelay_msgs::msg::TrackerTelemetry> got;
@@ -120,6 +128,18 @@ int main(int argc, char** argv) {
       const std::int64_t now = mono_ns();
       for (const auto& g : got) us.push_back(latency_us(g, now));
     }
+  } else {
+    eprosima::fastdds::dds::WaitSet ws;
+    ws.attach_condition(r.condition());
+    while (us.size() < want && std::chrono::steady_clock::now() < give_up) {
+      eprosima::fastdds::dds::ConditionSeq active;
+      (void)ws.wait(active, eprosima::fastrtps::Duration_t(0, 100000000));
+      std::vector<uavrelay_msgs::msg::TrackerTelemetry> got;
+      r.take(got);
+      const std::int64_t now = mono_ns();
+      for (const auto& g : got) us.push_back(latency_us(g, now));
+    }
+    ws.detach_condition(r.condition());
   }
   int st = 0;
   waitpid(child, &st, 0);
@@ -133,6 +153,6 @@ int main(int argc, char** argv) {
   uavrelay_msgs::msg::TrackerTelemetry m;
   const auto payload = Pub().getSerializedSizeProvider(&m)();
   std::printf("samples %zu at %.0f Hz, payload %u bytes, %s: latency median %.1f us, p99 %.1f us, max %.1f us\n",
-              us.size(), rate_hz, payload, listener ? "listener" : "waitset", q(0.5), q(0.99), us.back());
+              us.size(), rate_hz, payload, mode.c_str(), q(0.5), q(0.99), us.back());
   return 0;
 }

@@ -38,7 +38,7 @@ int main(int argc, char** argv) {
     auto ticks = p->writer<msg::ClockTickPubSubType>(m.topics.clock(), transport::kClockQos);
     auto done = p->reader<msg::StepDonePubSubType>(m.topics.step_done(), transport::kStepDoneQos);
     transport::WaitLoop loop;
-    loop.attach(done.condition());
+    loop.attach(done);
 
     mission::BarrierSettings bs;
     bs.participants = {"relay", "recorder"};
@@ -107,7 +107,7 @@ int main(int argc, char** argv) {
             return cli::kExitAborted;
           }
           if (state == mission::BarrierState::kAdvance || stop_requested().load()) break;
-          loop.wait(std::chrono::milliseconds(20));
+          loop.wait(std::chrono::milliseconds(20), barrier.awaiting());  // sleep until the last awaited report
         }
         if (max_rate > 0.0) {  // paced lockstep (demos, tests that act mid-run)
           const double next = t_start + static_cast<double>(k + 1) / max_rate;

@@ -140,7 +140,7 @@ TickSource::TickSource(transport::Participant& p, const Mission& m, StepReporter
       loop_(loop),
       follower_(settings, wall_s()),
       settings_lost_s_(settings.clock_lost_after_s) {
-  loop_.attach(reader_.condition());
+  loop_.attach(reader_);
 }
 
 void TickSource::drain() {
@@ -149,7 +149,7 @@ void TickSource::drain() {
   for (const auto& t : got) follower_.offer({t.step(), t.t_s(), t.last()}, wall_s());
 }
 
-std::optional<mission::Tick> TickSource::next(const std::function<void()>& idle) {
+std::optional<mission::Tick> TickSource::next(const std::function<std::size_t()>& idle) {
   for (;;) {
     if (g_stop.load()) {
       spdlog::info("stopped by signal after step {}", follower_.current_step());
@@ -157,7 +157,7 @@ std::optional<mission::Tick> TickSource::next(const std::function<void()>& idle)
       return std::nullopt;
     }
     drain();
-    if (idle) idle();
+    const std::size_t awaited = idle ? idle() : 0;
     const std::int64_t before = follower_.current_step();
     // Alive by its writer's liveliness, or still matched (a starved machine can let a
     // 2 s liveliness lease lapse; a dead clock is also unmatched after the 3 s
@@ -179,7 +179,9 @@ std::optional<mission::Tick> TickSource::next(const std::function<void()>& idle)
         return std::nullopt;
       case mission::FollowerEvent::kWait: break;
     }
-    loop_.wait(std::chrono::milliseconds(20));
+    // Before the first tick: wake on anything (readiness, history). Then: the tick,
+    // or the last of what `idle` still waits for, whichever comes first.
+    loop_.wait(std::chrono::milliseconds(20), follower_.started() ? std::max<std::size_t>(1, awaited) : 1);
   }
 }
 

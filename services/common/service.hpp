@@ -95,8 +95,10 @@ class TickSource {
              mission::FollowerSettings settings);
   /// Blocks (waiting on the loop) until the next step; nullopt once the mission is
   /// over for this process: the last tick, a dead clock or a signal (logged here;
-  /// end_status() says which).
-  std::optional<mission::Tick> next(const std::function<void()>& idle);
+  /// end_status() says which). `idle` runs on every wake-up and returns how many
+  /// samples the caller still waits for besides the tick (0: just the tick), so the
+  /// loop can sleep through the arrivals it could not act on.
+  std::optional<mission::Tick> next(const std::function<std::size_t()>& idle);
   /// After next() returned nullopt: 0 finished, 3 finished but steps were skipped
   /// (this process was paused or too far behind; `count_gaps`), 4 the clock died,
   /// 128 + n a signal.

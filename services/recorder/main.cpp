@@ -45,14 +45,14 @@ int main(int argc, char** argv) {
     std::vector<transport::Reader<msg::SimTruthPubSubType>> truth;
     for (auto id : roster) {
       truth.push_back(p->reader<msg::SimTruthPubSubType>(m.topics.truth(id), transport::kTelemetryQos));
-      loop.attach(truth.back().condition());
+      loop.attach(truth.back());
     }
     auto state = p->reader<msg::RelayStatePubSubType>(m.topics.relay_state(), transport::kRelayStateQos);
     auto estimates = p->reader<msg::TrackerEstimatePubSubType>(m.topics.relay_estimates(), transport::kRelayOutputQos);
     auto plans = p->reader<msg::RelayPlanPubSubType>(m.topics.relay_plan(), transport::kRelayOutputQos);
-    loop.attach(state.condition());
-    loop.attach(estimates.condition());
-    loop.attach(plans.condition());
+    loop.attach(state);
+    loop.attach(estimates);
+    loop.attach(plans);
     StepReporter reporter(*p, m, "recorder");
     TickSource ticks(*p, m, reporter, loop, follower_settings(m));
 
@@ -128,11 +128,12 @@ int main(int argc, char** argv) {
         }
       }
     };
-    const auto collect = [&] {
+    const auto collect = [&]() -> std::size_t {
       drain();
       ticks.drain();
       collector.on_tick(ticks.follower().newest_step(), wall_s());
       while (auto c = collector.poll(wall_s())) write_step(*c);
+      return collector.awaiting();
     };
 
     std::int64_t last_step = -1;
@@ -143,9 +144,9 @@ int main(int argc, char** argv) {
     int status = ticks.end_status(false);
     // The last tick: collect every step up to it (each waits at most its wait).
     while (status == cli::kExitOk && collector.next_step() <= last_step) {
-      collect();
+      const std::size_t awaited = collect();
       if (stop_requested().load()) status = signal_exit();
-      loop.wait(std::chrono::milliseconds(20));
+      loop.wait(std::chrono::milliseconds(20), awaited);
     }
     // Aborted or stopped: the steps the clock announced are still rows, marked.
     if (status != cli::kExitOk) {

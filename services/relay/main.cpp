@@ -94,7 +94,7 @@ int main(int argc, char** argv) {
     transport::WaitLoop loop;
     for (auto id : roster) {
       auto [it, ok] = telemetry.emplace(id, p->reader<msg::TrackerTelemetryPubSubType>(m.topics.telemetry(id), transport::kTelemetryQos));
-      loop.attach(it->second.condition());
+      loop.attach(it->second);
     }
     auto state_writer = p->writer<msg::RelayStatePubSubType>(m.topics.relay_state(), transport::kRelayStateQos);
     auto plan_writer = p->writer<msg::RelayPlanPubSubType>(m.topics.relay_plan(), transport::kRelayOutputQos);
@@ -120,7 +120,7 @@ int main(int argc, char** argv) {
     // triggered). Before the first tick, samples wait here: the gate judges steps and
     // stamps against the clock, and a restarted relay gets the trackers' history first.
     std::vector<mission::IncomingSample> early;
-    const auto drain_telemetry = [&] {
+    const auto drain_telemetry = [&]() -> std::size_t {
       ticks.drain();
       const auto& f = ticks.follower();
       for (auto& [id, reader] : telemetry) {
@@ -154,6 +154,7 @@ int main(int argc, char** argv) {
           spdlog::warn("tracker {} silent for {:.3f} s at step {}: predicting it from its filter", e.id, gs.wait_s, e.step);
         }
       }
+      return 0;  // between steps the relay waits for the tick only
     };
     spdlog::info("domain {}, {} F={} R={:g} km, {} trackers; waiting for the clock", m.config.domain_id,
                  sim::to_string(m.config.algorithm), m.config.horizon, m.config.range_m / 1000.0, roster.size());
@@ -179,7 +180,7 @@ int main(int argc, char** argv) {
       for (;;) {  // gather this step's telemetry from every tracker not known lost
         drain_telemetry();
         if (gate.ready(wall_s()) || stop_requested().load()) break;
-        loop.wait(std::chrono::milliseconds(20));
+        loop.wait(std::chrono::milliseconds(20), gate.awaiting());  // sleep until the last awaited sample
       }
       drain_telemetry();  // events of the last ready()
       if (stop_requested().load()) {

@@ -144,10 +144,13 @@ TEST_CASE("barrier: a window of 2 lets the next tick out while the step before i
   for (const char* p : {"relay", "recorder", "tracker1"}) b.on_done(p, -1);
   b.ticked(0, 10.0);
   REQUIRE(b.poll(10.0) == BarrierState::kAdvance);  // tick 1 may follow at once
+  REQUIRE(b.awaiting() == 0);
   b.ticked(1, 10.1);
+  REQUIRE(b.awaiting() == 3);
   REQUIRE(b.poll(10.1) == BarrierState::kWaiting);  // tick 2 needs step 0 done by everyone
   b.on_done("tracker1", 1);                         // (a tracker ahead: done 0 and 1)
   b.on_done("relay", 0);
+  REQUIRE(b.awaiting() == 1);  // the clock may sleep until the recorder reports
   REQUIRE(b.poll(11.0) == BarrierState::kWaiting);
   b.on_done("recorder", 0);
   REQUIRE(b.poll(11.0) == BarrierState::kAdvance);
@@ -185,10 +188,13 @@ TEST_CASE("gate: waits for every tracker, loses the silent one, takes it back, f
   gs.wait_s = 1.0;
   TelemetryGate g(gs);
   g.begin_step(0, 0.0, false);
+  REQUIRE(g.awaiting() == 3);
   REQUIRE(g.offer(sample(2, 0, 0.0), 0, 0.0) == GateVerdict::kQueued);
   REQUIRE(g.offer(sample(1, 0, 0.0), 0, 0.0) == GateVerdict::kQueued);
+  REQUIRE(g.awaiting() == 1);  // the relay may sleep until one more sample arrives
   REQUIRE_FALSE(g.ready(0.5));
   REQUIRE(g.offer(sample(3, 0, 0.0), 0, 0.0) == GateVerdict::kQueued);
+  REQUIRE(g.awaiting() == 0);
   REQUIRE(g.ready(0.5));
   std::vector<UavId> order;
   auto heard = g.fuse([&](const IncomingSample& s) {
@@ -213,7 +219,8 @@ TEST_CASE("gate: waits for every tracker, loses the silent one, takes it back, f
   g.begin_step(2, 20.0, false);
   g.offer(sample(1, 2, 4.0), 2, 4.0);
   g.offer(sample(2, 2, 4.0), 2, 4.0);
-  REQUIRE(g.ready(20.0));  // at once: 3 is lost
+  REQUIRE(g.awaiting() == 0);  // a lost tracker is not awaited
+  REQUIRE(g.ready(20.0));      // at once: 3 is lost
   // It comes back (a late sample of step 1, then step 3's).
   g.begin_step(3, 30.0, false);
   g.offer(sample(3, 3, 6.0), 3, 6.0);
@@ -283,12 +290,15 @@ TEST_CASE("collector: every step once, in order, incomplete ones marked, a dead 
   c.offer(est(0, 2));
   c.offer(TruthIn{1, 0, {}});
   REQUIRE_FALSE(c.poll(0.0));  // nothing due before a tick
+  REQUIRE(c.awaiting() == 0);
   c.on_tick(1, 0.0);
+  REQUIRE(c.awaiting() == 1);  // only truth2 of step 0
   REQUIRE_FALSE(c.poll(0.5));  // truth2 of step 0 missing: wait
   c.offer(TruthIn{2, 0, {}});
   auto s0 = c.poll(0.6);
   REQUIRE(s0);
   REQUIRE(s0->step == 0);
+  REQUIRE(c.awaiting() == 0);  // step 1 is all here
   REQUIRE(s0->complete());
   auto s1 = c.poll(0.6);
   REQUIRE(s1);
@@ -356,6 +366,26 @@ TEST_CASE("collector: every step once, in order, incomplete ones marked, a dead 
   REQUIRE(rest.size() == 2);
   REQUIRE(rest.back().step == 10);
   REQUIRE_FALSE(rest.back().complete());
+}
+
+TEST_CASE("collector: counts what the next row still waits for", "[mission][collector]") {
+  CollectorSettings cs;
+  cs.roster = {1, 2};
+  cs.wait_s = 2.0;
+  StepCollector c(cs);
+  c.on_tick(0, 0.0);
+  REQUIRE(c.awaiting() == 5);  // the relay's state, its 2 estimates, 2 truths
+  c.offer(EstimateIn{"relay", 0, 2, {}, true, 0.0});
+  c.offer(TruthIn{1, 0, {}});
+  REQUIRE(c.awaiting() == 3);
+  c.offer(RelayStateIn{"relay", 0, {}, 1});  // a state that counts 1 estimate: it is here
+  REQUIRE(c.awaiting() == 1);                // truth2
+  c.offer(TruthIn{2, 1, {}});                // a later step's data does not count
+  REQUIRE(c.awaiting() == 1);
+  c.offer(TruthIn{2, 0, {}});
+  REQUIRE(c.awaiting() == 0);
+  REQUIRE(c.poll(0.1));
+  REQUIRE(c.awaiting() == 0);  // step 1 not due
 }
 
 TEST_CASE("airframe record: exact round trip, a restart flies every step exactly once", "[mission][airframe]") {

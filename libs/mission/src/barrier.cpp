@@ -36,6 +36,13 @@ std::int64_t StepBarrier::last_done(const std::string& name) const {
   return it == done_.end() ? -2 : it->second;
 }
 
+std::size_t StepBarrier::awaiting() const {
+  const std::int64_t need = step_ - settings_.window + 1;
+  return static_cast<std::size_t>(std::count_if(settings_.participants.begin(), settings_.participants.end(), [&](const std::string& p) {
+    return lost_.count(p) == 0 && last_done(p) < need;
+  }));
+}
+
 bool StepBarrier::all_done(std::int64_t step) const {
   return std::all_of(settings_.participants.begin(), settings_.participants.end(),
                      [&](const std::string& p) { return lost_.count(p) > 0 || last_done(p) >= step; });

@@ -163,6 +163,24 @@ std::optional<CollectedStep> StepCollector::poll(double now_s) {
   return out;
 }
 
+std::size_t StepCollector::awaiting() const {
+  if (next_ > newest_tick_) return 0;
+  const auto it = pending_.find(next_);
+  const Pending p = it != pending_.end() ? it->second : blank();
+  std::size_t n = 0;
+  for (std::size_t r = 0; r < settings_.relays.size(); ++r) {
+    if (!waits_for(settings_.relays[r], next_)) continue;
+    const auto have = static_cast<std::size_t>(
+        std::count_if(p.estimates[r].begin(), p.estimates[r].end(), [](const auto& e) { return e.has_value(); }));
+    const std::size_t want = p.relay[r] ? p.relay[r]->estimate_count : settings_.roster.size();
+    n += (p.relay[r] ? 0 : 1) + (want > have ? want - have : 0);
+  }
+  for (std::size_t i = 0; i < settings_.roster.size(); ++i) {
+    if (waits_for(truth_source(settings_.roster[i]), next_) && !p.truth[i]) ++n;
+  }
+  return n;
+}
+
 std::vector<CollectedStep> StepCollector::drain_due() {
   std::vector<CollectedStep> out;
   while (next_ <= newest_tick_) out.push_back(emit(false));

@@ -99,6 +99,12 @@ std::vector<bool> TelemetryGate::fuse(
   return out;
 }
 
+std::size_t TelemetryGate::awaiting() const {
+  std::size_t n = 0;
+  for (const auto& [id, t] : trackers_) n += (!t.lost && t.newest_step < step_ && expected(id)) ? 1 : 0;
+  return n;
+}
+
 bool TelemetryGate::lost(UavId id) const {
   const auto it = trackers_.find(id);
   return it != trackers_.end() && it->second.lost;

@@ -103,37 +103,58 @@ dds::DataReader* Participant::create_reader(dds::Topic* topic, const std::string
   return r;
 }
 
-WaitLoop::WaitLoop() { waitset_.attach_condition(guard_); }
+class WaitLoop::Counter : public dds::DataReaderListener {
+ public:
+  explicit Counter(WaitLoop& loop) : loop_(loop) {}
+  void on_data_available(dds::DataReader* /*reader*/) override { loop_.arrived(); }
+
+ private:
+  WaitLoop& loop_;
+};
+
+WaitLoop::WaitLoop() : counter_(std::make_unique<Counter>(*this)) {}
 
 WaitLoop::~WaitLoop() {
-  for (dds::Condition* c : attached_) waitset_.detach_condition(*c);
-  waitset_.detach_condition(guard_);
+  // Detach first: after set_listener(nullptr) returns, no callback runs into us.
+  for (dds::DataReader* r : attached_) (void)r->set_listener(nullptr);
 }
 
-void WaitLoop::attach(dds::Condition& condition) {
-  waitset_.attach_condition(condition);
-  attached_.push_back(&condition);
+void WaitLoop::attach_reader(dds::DataReader* reader) {
+  if (reader->set_listener(counter_.get(), dds::StatusMask::data_available()) != ReturnCode_t::RETCODE_OK) {
+    throw TransportError("cannot set the sample counter on " + reader->get_topicdescription()->get_name());
+  }
+  attached_.push_back(reader);
+  arrived();  // samples may be waiting already (a TRANSIENT_LOCAL history): look once
 }
 
-bool WaitLoop::wait(std::chrono::nanoseconds timeout) {
+void WaitLoop::arrived() {
+  std::size_t n = 0;
+  std::size_t want = 0;
+  {
+    const std::lock_guard lock(mutex_);
+    n = ++arrived_;
+    want = wake_after_;
+  }
+  if (n >= want) cv_.notify_one();
+}
+
+bool WaitLoop::wait(std::chrono::nanoseconds timeout, std::size_t wake_after) {
+  std::unique_lock lock(mutex_);
   if (stopped_) return false;
-  dds::ConditionSeq active;
-  const auto secs = std::chrono::duration_cast<std::chrono::seconds>(timeout);
-  const auto nsec = timeout - secs;
-  const ReturnCode_t rc = waitset_.wait(active, eprosima::fastrtps::Duration_t(static_cast<std::int32_t>(secs.count()),
-                                                                            static_cast<std::uint32_t>(nsec.count())));
-  if (rc != ReturnCode_t::RETCODE_OK && rc != ReturnCode_t::RETCODE_TIMEOUT) {
-    throw TransportError("WaitSet wait failed: code " + std::to_string(rc()));
-  }
-  for (dds::Condition* c : active) {
-    if (c == &guard_) {
-      stopped_ = true;
-      guard_.set_trigger_value(false);
-    }
-  }
+  wake_after_ = std::max<std::size_t>(1, wake_after);
+  cv_.wait_for(lock, timeout, [&] { return stop_requested_ || arrived_ >= wake_after_; });
+  arrived_ = 0;
+  wake_after_ = 1;
+  if (stop_requested_) stopped_ = true;
   return !stopped_;
 }
 
-void WaitLoop::stop() { guard_.set_trigger_value(true); }
+void WaitLoop::stop() {
+  {
+    const std::lock_guard lock(mutex_);
+    stop_requested_ = true;
+  }
+  cv_.notify_one();
+}
 
 }  // namespace uavrelay::transport

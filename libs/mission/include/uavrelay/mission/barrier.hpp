@@ -58,6 +58,9 @@ class StepBarrier {
   /// Lost / back events since the last call, in order.
   std::vector<BarrierEvent> take_events();
   [[nodiscard]] std::int64_t last_done(const std::string& name) const;
+  /// Step reports the next tick still waits for (one per live participant behind):
+  /// how many arrivals the clock may sleep through. 0 when it may tick.
+  [[nodiscard]] std::size_t awaiting() const;
 
  private:
   BarrierSettings settings_;

@@ -84,6 +84,10 @@ class StepCollector {
   [[nodiscard]] std::int64_t newest_tick() const { return newest_tick_; }
   /// Data that came for a step already handed out (counted, dropped).
   [[nodiscard]] long late() const { return late_; }
+  /// Samples the next row still waits for (the state and estimates of each relay not
+  /// lost, each truth not lost); 0 when the next step is not due yet. How many
+  /// arrivals the recorder may sleep through.
+  [[nodiscard]] std::size_t awaiting() const;
   std::vector<CollectorEvent> take_events();
 
  private:

@@ -76,6 +76,9 @@ class TelemetryGate {
       const std::function<estimation::SampleVerdict(const IncomingSample&)>& fuse_one);
 
   [[nodiscard]] bool lost(UavId id) const;
+  /// Samples the current step still waits for (one per tracker not lost, expected and
+  /// not yet heard at this step): how many arrivals the relay may sleep through.
+  [[nodiscard]] std::size_t awaiting() const;
   std::vector<GateEvent> take_events();
   [[nodiscard]] std::int64_t step() const { return step_; }
   [[nodiscard]] std::size_t queued() const;

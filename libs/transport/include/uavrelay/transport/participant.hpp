@@ -1,8 +1,9 @@
 #pragma once
 // A thin typed wrapper over Fast DDS: a participant created from an XML profile,
-// typed writers and readers whose QoS comes from named XML profiles, and a
-// WaitSet-driven loop on the caller's thread. No listeners: nothing runs on
-// middleware threads, so processing order is the caller's.
+// typed writers and readers whose QoS comes from named XML profiles, and a wait
+// loop on the caller's thread. Samples are taken and processed on the caller's
+// thread only, so processing order is the caller's; the one thing that runs on the
+// middleware's threads is a listener that counts arriving samples and wakes the loop.
 #include <fastdds/dds/core/condition/GuardCondition.hpp>
 #include <fastdds/dds/core/condition/WaitSet.hpp>
 #include <fastdds/dds/domain/DomainParticipant.hpp>
@@ -15,7 +16,9 @@
 #include <fastdds/dds/topic/TypeSupport.hpp>
 
 #include <chrono>
+#include <condition_variable>
 #include <map>
+#include <mutex>
 #include <memory>
 #include <stdexcept>
 #include <string>
@@ -167,24 +170,44 @@ class Participant {
   std::map<std::string, dds::Topic*> topics_;
 };
 
-/// A WaitSet over reader conditions plus a guard condition that stop() triggers
-/// (from a signal-safe flag watcher or another thread).
+/// Waits for samples on the attached readers. A listener on each reader only counts
+/// the samples that arrive and wakes the waiting thread; taking them is the caller's
+/// job. Why not a WaitSet: it wakes on every sample, and a lockstep step brings
+/// several (five step reports to the clock, three tracks to the relay, eight parts
+/// of a row to the recorder) where the caller can act only on the last: `wake_after`
+/// lets it sleep through the others (docs/performance.md). Samples that arrive while
+/// the caller is busy count for its next wait, so no wake-up is lost, and a reader
+/// whose samples are not taken never makes the loop spin.
 class WaitLoop {
  public:
   WaitLoop();
   ~WaitLoop();
-  void attach(dds::Condition& condition);
-  /// Blocks until a condition triggers, stop() is called or the timeout passes.
-  /// Returns false once stopped; throws TransportError on a middleware failure.
-  bool wait(std::chrono::nanoseconds timeout);
+  WaitLoop(const WaitLoop&) = delete;
+  WaitLoop& operator=(const WaitLoop&) = delete;
+  template <class PubSub>
+  void attach(Reader<PubSub>& reader) {
+    attach_reader(reader.raw());
+  }
+  /// Blocks until `wake_after` samples arrived on the attached readers since the last
+  /// wait returned (at least 1), stop() is called or the timeout passes. Returns false
+  /// once stopped; throws TransportError on a middleware failure.
+  bool wait(std::chrono::nanoseconds timeout, std::size_t wake_after = 1);
+  /// Wakes wait() for good (from another thread; not from a signal handler).
   void stop();
   [[nodiscard]] bool stopped() const { return stopped_; }
 
  private:
-  dds::WaitSet waitset_;
-  dds::GuardCondition guard_;
-  std::vector<dds::Condition*> attached_;
+  class Counter;
+  void attach_reader(dds::DataReader* reader);
+  void arrived();
+  std::mutex mutex_;
+  std::condition_variable cv_;
+  std::size_t arrived_ = 0;
+  std::size_t wake_after_ = 1;
+  bool stop_requested_ = false;
   bool stopped_ = false;
+  std::unique_ptr<Counter> counter_;
+  std::vector<dds::DataReader*> attached_;
 };
 
 /// Seconds <-> builtin_interfaces Time (sec, nanosec).

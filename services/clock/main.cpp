@@ -77,7 +77,9 @@ int main(int argc, char** argv) {
       }
       loop.wait(std::chrono::milliseconds(20));
     }
-    std::this_thread::sleep_for(std::chrono::milliseconds(300));  // let every pair finish matching
+    // No settling time: every topic a late match could lose data on is TRANSIENT_LOCAL
+    // (ticks, telemetry, truth, relay state), and the relay reports ready only once its
+    // VOLATILE writers (estimates, plan) matched the recorder.
     const auto steps = static_cast<std::int64_t>(m.trajectory.steps());
     const double step_s = m.trajectory.step_s;
     const double period_s = m.period_s();

@@ -163,7 +163,7 @@ std::optional<mission::Tick> TickSource::next(const std::function<std::size_t()>
     // 2 s liveliness lease lapse; a dead clock is also unmatched after the 3 s
     // participant lease).
     const auto n = follower_.poll(wall_s(), reader_.alive_writers() > 0 || reader_.matched() > 0);
-    if (n.announce_ready) reporter_.done(-1);
+    if (n.announce_ready && (!ready_ || ready_())) reporter_.done(-1);
     switch (n.event) {
       case mission::FollowerEvent::kTick:
         if (before >= 0 && n.tick.step > before + 1) {

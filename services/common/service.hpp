@@ -105,6 +105,9 @@ class TickSource {
   [[nodiscard]] int end_status(bool count_gaps) const;
   /// Takes waiting ticks without blocking (call from `idle` of other waits).
   void drain();
+  /// Announce readiness only while `ready` holds (the relay: its VOLATILE writers
+  /// matched the recorder, so step 0's estimates are not published into the void).
+  void ready_when(std::function<bool()> ready) { ready_ = std::move(ready); }
   [[nodiscard]] const mission::TickFollower& follower() const { return follower_; }
 
  private:
@@ -112,6 +115,7 @@ class TickSource {
   StepReporter& reporter_;
   transport::WaitLoop& loop_;
   mission::TickFollower follower_;
+  std::function<bool()> ready_;
   double settings_lost_s_;
   int end_ = 0;
 };

@@ -6,7 +6,12 @@
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <cerrno>
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -77,16 +82,25 @@ int main(int argc, char** argv) {
       std::stringstream text;
       text << in.rdbuf();
       record = mission::parse_airframe(text.str());
-      if (!record) spdlog::warn("ignoring {}: not an airframe record", airframe.string());
+      // (empty: a relay that died before its first step; nothing to resume)
+      if (!record && !text.str().empty()) spdlog::warn("ignoring {}: not an airframe record", airframe.string());
     }
+    // Rewritten in place, one pwrite(2) of a fixed-size block per step: a kill cannot
+    // leave half a record (the write is one system call), and no file is created or
+    // freed per step (a rename per step freed an inode every step, which on a disk
+    // mounted with online discard waited for the device each time).
+    const int airframe_fd = ::open(airframe.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+    if (airframe_fd < 0) throw std::runtime_error("cannot open " + airframe.string() + ": " + std::strerror(errno));
     const auto save_airframe = [&](const mission::AirframeRecord& r) {
-      const fs::path tmp = airframe.string() + ".part";
-      {
-        std::ofstream out(tmp);
-        out << mission::format_airframe(r);
-        if (!out.flush()) throw std::runtime_error("cannot write " + tmp.string());
+      constexpr std::size_t kBlock = 512;  // longer than any record (two states at 17 digits)
+      std::string block = mission::format_airframe(r);
+      if (block.size() >= kBlock) throw std::logic_error("airframe record longer than its block");
+      block.back() = ' ';
+      block.resize(kBlock - 1, ' ');
+      block.push_back('\n');
+      if (::pwrite(airframe_fd, block.data(), block.size(), 0) != static_cast<ssize_t>(block.size())) {
+        throw std::runtime_error("cannot write " + airframe.string() + ": " + std::strerror(errno));
       }
-      fs::rename(tmp, airframe);  // atomic: a kill leaves the old or the new record, never half
     };
 
     auto p = join_mission(m, "relay");
@@ -103,6 +117,7 @@ int main(int argc, char** argv) {
     auto fs_settings = follower_settings(m);
     fs_settings.start_at_zero = !record.has_value();  // a restart starts at the newest tick
     TickSource ticks(*p, m, reporter, loop, fs_settings);
+    ticks.ready_when([&] { return est_writer.matched() > 0 && plan_writer.matched() > 0; });
 
     mission::GateSettings gs;
     gs.roster = roster;
@@ -261,6 +276,7 @@ int main(int argc, char** argv) {
       reporter.done(step);
     }
     if (status == cli::kExitOk) status = ticks.end_status(true);
+    ::close(airframe_fd);
     if ((status == cli::kExitOk || status == cli::kExitIncomplete) && step >= 0) fs::remove(airframe);  // mission complete: the next one starts fresh
     // Sample verdicts, per tracker: in the log and next to the recorder's outputs.
     std::ofstream f(fs::path(m.config.out_dir) / "relay_samples.csv");

@@ -28,7 +28,8 @@ FollowerSettings fast() {
 TEST_CASE("follower: a fresh start does every step from 0, in order, once", "[mission][ticks]") {
   TickFollower f(fast(), 0.0);
   REQUIRE(f.poll(0.0, false).announce_ready);
-  REQUIRE_FALSE(f.poll(0.05, false).announce_ready);  // every 100 ms, not every poll
+  REQUIRE_FALSE(f.poll(0.03, false).announce_ready);  // every ready_period_s (50 ms), not every poll
+  REQUIRE(f.poll(0.05, false).announce_ready);
   // The clock's history arrives out of order and repeated (real time x20: two ticks
   // within the join window): step 0 is still the first step done.
   f.offer(tick(1), 1.0);

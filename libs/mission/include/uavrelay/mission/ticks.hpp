@@ -25,7 +25,7 @@ struct FollowerSettings {
   double clock_lost_after_s = 13.0;   ///< not alive this long: the clock is gone
   double startup_timeout_s = 120.0;   ///< no tick at all this long: no clock is running
   double join_window_s = 0.1;         ///< a late joiner collects the clock's history this long
-  double ready_period_s = 0.1;        ///< announce readiness this often before the first tick
+  double ready_period_s = 0.05;       ///< announce readiness this often before the first tick
   double pause_gap_s = 1.0;           ///< polls further apart than this: we were paused
   /// Tick 0 in the history starts at 0 (a fresh start). False for a participant that
   /// knows it is restarting (a relay with an airframe record): always the newest tick.

@@ -123,6 +123,10 @@ int main(int argc, char** argv) {
     gs.roster = roster;
     gs.wait_s = m.lockstep() ? m.config.lease_s : std::min(m.config.lease_s, 0.25 * m.period_s());
     gs.future_stamp_tolerance_s = m.trajectory.step_s;
+    // Tick T goes out once everyone (the relay too) reported step T - W, so a genuine
+    // sample is at most W steps ahead of the newest tick the relay has seen.
+    gs.future_step_tolerance = m.lockstep() ? m.config.lockstep_window : 1;
+    gs.future_stamp_tolerance_s = static_cast<double>(gs.future_step_tolerance) * m.trajectory.step_s;
     mission::TelemetryGate gate(gs);
     std::map<std::uint32_t, long> rejections_logged;
     const auto log_rejection = [&](std::uint32_t topic_id, std::uint32_t uav_id, std::int64_t step, const std::string& why) {

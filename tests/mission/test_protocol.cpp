@@ -256,6 +256,13 @@ TEST_CASE("gate: future steps and stamps are refused and never block later genui
   });
   REQUIRE(steps == std::vector<std::int64_t>{5, 5});  // step 6 stays queued for step 6
   REQUIRE(g.queued() == 1);
+  // Lockstep with a window of 3: a tracker can be 3 ticks ahead of the relay's newest.
+  gs.future_step_tolerance = 3;
+  gs.future_stamp_tolerance_s = 6.0;
+  TelemetryGate w(gs);
+  w.begin_step(5, 0.0, false);
+  REQUIRE(w.offer(sample(1, 8, 16.0), 5, 10.0) == GateVerdict::kQueued);
+  REQUIRE(w.offer(sample(1, 9, 18.0), 5, 10.0) == GateVerdict::kFutureStep);
 }
 
 TEST_CASE("gate: a relay that is behind does not wait, the radio hook decides who is expected", "[mission][gate]") {

@@ -674,8 +674,8 @@ TEST_CASE("a killed recorder loses no row it reported, at most the rows in fligh
   long first_unreported = -1;
   REQUIRE(std::sscanf(clock_log.c_str() + lost_at, "recorder silent for %*f s at step %ld", &first_unreported) == 1);
   // The relay flew step R (its airframe record says so): tick R went out once everyone
-  // had reported step R - W (lockstep window W = 2), so at most the W rows in flight
-  // (R - 1 and R) can be missing.
+  // had reported step R - W (the default lockstep window W = 3), so rows 0 .. R - W are
+  // on disk: at most the W rows in flight can be missing.
   std::ifstream in(dir / "out" / "relay_airframe.state");
   std::stringstream text;
   text << in.rdbuf();
@@ -688,7 +688,7 @@ TEST_CASE("a killed recorder loses no row it reported, at most the rows in fligh
   INFO("relay flew step " << record->step << ", rows on disk " << rows.size() << ", first step not reported "
                           << first_unreported);
   REQUIRE(static_cast<long>(rows.size()) >= first_unreported);
-  REQUIRE(static_cast<std::int64_t>(rows.size()) >= record->step - 1);
+  REQUIRE(static_cast<std::int64_t>(rows.size()) >= record->step - 3 + 1);
   // And what is on disk is the in-process trace's beginning, byte for byte.
   const std::string expected = in_process_trace(s.mission);
   REQUIRE(expected.compare(0, written.size(), written) == 0);

@@ -110,7 +110,7 @@ struct MissionConfig {
   double lease_s = 2.0;              ///< liveliness lease: a silent UAV is declared lost after it
   /// Lockstep: steps in flight at once (1: the plain barrier; 2: the trackers sense the
   /// next step while the relay plans; the trace is the same).
-  int lockstep_window = 2;
+  int lockstep_window = 3;
   std::string qos_file;              ///< XML QoS profiles (empty: <share>/uavrelay/dds/uavrelay_qos.xml)
   std::string out_dir = "results/mission";
   /// Topic namespace (ROS 2 name token); empty: rt/tracker1/..., set: rt/<ns>/tracker1/...

@@ -31,7 +31,10 @@ struct GateSettings {
   std::vector<UavId> roster;
   double wait_s = 2.0;                    ///< longest wait per step for a tracker not known lost
   double future_stamp_tolerance_s = 2.0;  ///< clocks of different computers disagree a little
-  std::int64_t future_step_tolerance = 1; ///< a tracker may see tick k + 1 before the relay does
+  /// How far a genuine sample's step can be ahead of the relay's newest tick: a
+  /// tracker may see tick k + 1 before the relay does (1); in lockstep with a window
+  /// of W steps, a tracker can be up to W ticks ahead of the relay (set it to W).
+  std::int64_t future_step_tolerance = 1;
   /// Whether telemetry of `id` is expected at `step` (default: always).
   std::function<bool(UavId, std::int64_t)> expect;
 };

@@ -103,20 +103,43 @@ dds::DataReader* Participant::create_reader(dds::Topic* topic, const std::string
   return r;
 }
 
-class WaitLoop::Counter : public dds::DataReaderListener {
- public:
-  explicit Counter(WaitLoop& loop) : loop_(loop) {}
-  void on_data_available(dds::DataReader* /*reader*/) override { loop_.arrived(); }
-
- private:
-  WaitLoop& loop_;
+struct WaitLoop::State {
+  std::mutex mutex;
+  std::condition_variable cv;
+  std::size_t arrived = 0;
+  std::size_t wake_after = 1;
+  bool stop_requested = false;
+  void count() {
+    bool wake = false;
+    {
+      const std::lock_guard lock(mutex);
+      wake = ++arrived >= wake_after;
+    }
+    if (wake) cv.notify_one();
+  }
 };
 
-WaitLoop::WaitLoop() : counter_(std::make_unique<Counter>(*this)) {}
+class WaitLoop::Counter : public dds::DataReaderListener {
+ public:
+  explicit Counter(std::shared_ptr<State> state) : state_(std::move(state)) {}
+  void on_data_available(dds::DataReader* /*reader*/) override { state_->count(); }
+
+ private:
+  std::shared_ptr<State> state_;
+};
+
+WaitLoop::WaitLoop() : state_(std::make_shared<State>()), counter_(std::make_shared<Counter>(state_)) {}
 
 WaitLoop::~WaitLoop() {
-  // Detach first: after set_listener(nullptr) returns, no callback runs into us.
   for (dds::DataReader* r : attached_) (void)r->set_listener(nullptr);
+  // A callback the middleware started before set_listener(nullptr) may still be
+  // running on its thread: the listener (and the state it counts into) must outlive
+  // it. Nothing says when it ends, so retired listeners live until the process exits
+  // (a few bytes per loop; a service has one).
+  static std::mutex retired_mutex;
+  static std::vector<std::shared_ptr<Counter>> retired;
+  const std::lock_guard lock(retired_mutex);
+  retired.push_back(std::move(counter_));
 }
 
 void WaitLoop::attach_reader(dds::DataReader* reader) {
@@ -124,37 +147,27 @@ void WaitLoop::attach_reader(dds::DataReader* reader) {
     throw TransportError("cannot set the sample counter on " + reader->get_topicdescription()->get_name());
   }
   attached_.push_back(reader);
-  arrived();  // samples may be waiting already (a TRANSIENT_LOCAL history): look once
-}
-
-void WaitLoop::arrived() {
-  std::size_t n = 0;
-  std::size_t want = 0;
-  {
-    const std::lock_guard lock(mutex_);
-    n = ++arrived_;
-    want = wake_after_;
-  }
-  if (n >= want) cv_.notify_one();
+  state_->count();  // samples may be waiting already (a TRANSIENT_LOCAL history): look once
 }
 
 bool WaitLoop::wait(std::chrono::nanoseconds timeout, std::size_t wake_after) {
-  std::unique_lock lock(mutex_);
   if (stopped_) return false;
-  wake_after_ = std::max<std::size_t>(1, wake_after);
-  cv_.wait_for(lock, timeout, [&] { return stop_requested_ || arrived_ >= wake_after_; });
-  arrived_ = 0;
-  wake_after_ = 1;
-  if (stop_requested_) stopped_ = true;
+  State& s = *state_;
+  std::unique_lock lock(s.mutex);
+  s.wake_after = std::max<std::size_t>(1, wake_after);
+  s.cv.wait_for(lock, timeout, [&] { return s.stop_requested || s.arrived >= s.wake_after; });
+  s.arrived = 0;
+  s.wake_after = 1;
+  if (s.stop_requested) stopped_ = true;
   return !stopped_;
 }
 
 void WaitLoop::stop() {
   {
-    const std::lock_guard lock(mutex_);
-    stop_requested_ = true;
+    const std::lock_guard lock(state_->mutex);
+    state_->stop_requested = true;
   }
-  cv_.notify_one();
+  state_->cv.notify_one();
 }
 
 }  // namespace uavrelay::transport

@@ -197,17 +197,13 @@ class WaitLoop {
   [[nodiscard]] bool stopped() const { return stopped_; }
 
  private:
+  struct State;
   class Counter;
   void attach_reader(dds::DataReader* reader);
-  void arrived();
-  std::mutex mutex_;
-  std::condition_variable cv_;
-  std::size_t arrived_ = 0;
-  std::size_t wake_after_ = 1;
-  bool stop_requested_ = false;
-  bool stopped_ = false;
-  std::unique_ptr<Counter> counter_;
+  std::shared_ptr<State> state_;      ///< shared with the listener (see ~WaitLoop)
+  std::shared_ptr<Counter> counter_;
   std::vector<dds::DataReader*> attached_;
+  bool stopped_ = false;
 };
 
 /// Seconds <-> builtin_interfaces Time (sec, nanosec).

@@ -122,10 +122,11 @@ int main(int argc, char** argv) {
     mission::GateSettings gs;
     gs.roster = roster;
     gs.wait_s = m.lockstep() ? m.config.lease_s : std::min(m.config.lease_s, 0.25 * m.period_s());
-    gs.future_stamp_tolerance_s = m.trajectory.step_s;
-    // Tick T goes out once everyone (the relay too) reported step T - W, so a genuine
-    // sample is at most W steps ahead of the newest tick the relay has seen.
-    gs.future_step_tolerance = m.lockstep() ? m.config.lockstep_window : 1;
+    // Steps in flight: tick T goes out once everyone (the relay too) reported step
+    // T - W, so a genuine sample is at most W steps ahead of the newest tick the relay
+    // has seen, and W - 1 waiting ticks are normal (real time: 1).
+    const int window = m.lockstep() ? m.config.lockstep_window : 1;
+    gs.future_step_tolerance = window;
     gs.future_stamp_tolerance_s = static_cast<double>(gs.future_step_tolerance) * m.trajectory.step_s;
     mission::TelemetryGate gate(gs);
     std::map<std::uint32_t, long> rejections_logged;
@@ -192,10 +193,9 @@ int main(int argc, char** argv) {
                      at.state.heading_rad);
       }
       step = tick.step;
-      // Behind: more ticks wait than the lockstep window allows (the clock went on
-      // without this relay, or real time outran it): catch up instead of waiting.
-      const std::size_t in_flight = m.lockstep() ? static_cast<std::size_t>(m.config.lockstep_window) : 1;
-      gate.begin_step(step, wall_s(), ticks.follower().backlog() >= in_flight);
+      // Behind: more ticks wait than the window allows (the clock went on without this
+      // relay, or real time outran it): catch up instead of waiting.
+      gate.begin_step(step, wall_s(), ticks.follower().backlog() >= static_cast<std::size_t>(window));
       for (;;) {  // gather this step's telemetry from every tracker not known lost
         drain_telemetry();
         if (gate.ready(wall_s()) || stop_requested().load()) break;

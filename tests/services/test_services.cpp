@@ -186,6 +186,11 @@ struct Swarm {
     start("clock", a);
     return *by_name["clock"];
   }
+  /// Everyone, the clock paced at 100 steps/s: time to act mid-run whatever the machine.
+  Process& paced() {
+    all_but_clock();
+    return clock({"--max-steps-per-s", "100"});
+  }
 };
 }  // namespace
 
@@ -284,8 +289,7 @@ TEST_CASE("a killed tracker is predicted, the mission goes on, and it rejoins wh
   // Lockstep paced at 100 steps/s, so there is time to kill and restart mid-run and
   // every row is complete whatever the machine's speed.
   Swarm s{mission_yaml(dir, 203, 600), dir, {}, {}};
-  s.all_but_clock();
-  Process& clock = s.clock({"--max-steps-per-s", "100"});
+  Process& clock = s.paced();
   const fs::path trace = dir / "out" / "traces" / "1_100_hybrid_F4.csv";
   REQUIRE(eventually([&] { return count_lines(trace) > 100; }, 60));
   s.by_name["tracker2"]->signal(SIGKILL);
@@ -355,8 +359,7 @@ TEST_CASE("a restarted relay resumes from where its airframe is", "[services][fa
   // than a relay needs to join, and lockstep means the recorder sees every state it
   // publishes.
   Swarm s{mission_yaml(dir, 204, 1200), dir, {}, {}};
-  s.all_but_clock();
-  Process& clock = s.clock({"--max-steps-per-s", "100"});
+  Process& clock = s.paced();
   const fs::path trace = dir / "out" / "traces" / "1_100_hybrid_F4.csv";
   REQUIRE(eventually([&] { return count_lines(trace) > 300; }, 60));
   s.by_name["relay"]->signal(SIGKILL);
@@ -493,8 +496,7 @@ TEST_CASE("the launcher flies on when a UAV dies and restarts it, aborts without
 TEST_CASE("hand-started services abort (status 4) when the clock dies", "[services][faults]") {
   const auto dir = fresh_dir("clock-dies");
   Swarm s{mission_yaml(dir, 210, 3000), dir, {}, {}};
-  s.all_but_clock();
-  Process& clock = s.clock({"--max-steps-per-s", "100"});
+  Process& clock = s.paced();
   const fs::path trace = dir / "out" / "traces" / "1_100_hybrid_F4.csv";
   REQUIRE(eventually([&] { return count_lines(trace) > 20; }, 60));
   clock.signal(SIGKILL);
@@ -704,8 +706,7 @@ TEST_CASE("waiting services do not spin, also while telemetry keeps arriving", "
     std::ofstream(m) << text;
   }
   Swarm s{m, dir, {}, {}};
-  s.all_but_clock();
-  Process& clock = s.clock({"--max-steps-per-s", "100"});
+  Process& clock = s.paced();
   const fs::path trace = dir / "out" / "traces" / "1_100_hybrid_F4.csv";
   REQUIRE(eventually([&] { return count_lines(trace) > 50; }, 120));
   // Freeze the clock between two steps: every other service now waits for a tick,
@@ -739,8 +740,7 @@ TEST_CASE("under a flood of 100 000 samples/s on a tracker's topic the relay pla
   const auto dir = fresh_dir("flood");
   // Paced at 100 steps/s: the flood runs for at least the 2 s of the mission.
   Swarm s{mission_yaml(dir, 216, 200), dir, {}, {}};
-  s.all_but_clock();
-  Process& clock = s.clock({"--max-steps-per-s", "100"});
+  Process& clock = s.paced();
   const fs::path trace = dir / "out" / "traces" / "1_100_hybrid_F4.csv";
   REQUIRE(eventually([&] { return count_lines(trace) > 5; }, 120));
   Flood flood(216, 2, 100000.0);

@@ -37,9 +37,8 @@ std::int64_t StepBarrier::last_done(const std::string& name) const {
 }
 
 std::size_t StepBarrier::awaiting() const {
-  const std::int64_t need = step_ - settings_.window + 1;
   return static_cast<std::size_t>(std::count_if(settings_.participants.begin(), settings_.participants.end(), [&](const std::string& p) {
-    return lost_.count(p) == 0 && last_done(p) < need;
+    return lost_.count(p) == 0 && last_done(p) < need();
   }));
 }
 
@@ -49,7 +48,7 @@ bool StepBarrier::all_done(std::int64_t step) const {
 }
 
 BarrierState StepBarrier::poll(double now_s) {
-  const std::int64_t need = step_ - settings_.window + 1;  // must be done before the next tick
+  const std::int64_t need = this->need();
   if (need < 0 || all_done(need)) return BarrierState::kAdvance;
   const auto at = ticked_at_s_.find(need);
   const double since_s = at == ticked_at_s_.end() ? 0.0 : at->second;

@@ -6,7 +6,7 @@ namespace uavrelay::mission {
 
 std::string truth_source(UavId id) { return "truth" + std::to_string(id); }
 
-StepCollector::StepCollector(CollectorSettings settings) : settings_(std::move(settings)) {
+StepCollector::StepCollector(CollectorSettings settings) : settings_(std::move(settings)), empty_(blank()) {
   for (const auto& r : settings_.relays) sources_[r];
   for (UavId id : settings_.roster) sources_[truth_source(id)];
 }
@@ -29,7 +29,7 @@ StepCollector::Pending* StepCollector::accept(std::int64_t step) {
     ++late_;
     return nullptr;
   }
-  auto [it, fresh] = pending_.try_emplace(step, blank());
+  auto [it, fresh] = pending_.try_emplace(step, empty_);
   return &it->second;
 }
 
@@ -59,11 +59,18 @@ bool StepCollector::delivered(const Pending& p, const std::string& source) const
   return false;
 }
 
+const StepCollector::Pending& StepCollector::next_pending() const {
+  const auto it = pending_.find(next_);
+  return it != pending_.end() ? it->second : empty_;
+}
+
 namespace {
+std::size_t estimates_present(const std::vector<std::optional<EstimateIn>>& est) {
+  return static_cast<std::size_t>(std::count_if(est.begin(), est.end(), [](const auto& e) { return e.has_value(); }));
+}
 // The relay's state counts its estimates: all of them must be there too.
 bool estimates_complete(const std::optional<RelayStateIn>& state, const std::vector<std::optional<EstimateIn>>& est) {
-  const auto have = std::count_if(est.begin(), est.end(), [](const auto& e) { return e.has_value(); });
-  return state && static_cast<std::uint32_t>(have) >= state->estimate_count;
+  return state && estimates_present(est) >= state->estimate_count;
 }
 }  // namespace
 
@@ -108,7 +115,7 @@ void StepCollector::on_tick(std::int64_t step, double now_s) {
 
 CollectedStep StepCollector::emit(bool expired) {
   const std::int64_t k = next_;
-  Pending p = blank();
+  Pending p = empty_;
   if (auto it = pending_.find(k); it != pending_.end()) {
     p = std::move(it->second);
     pending_.erase(it);
@@ -154,8 +161,7 @@ CollectedStep StepCollector::emit(bool expired) {
 
 std::optional<CollectedStep> StepCollector::poll(double now_s) {
   if (next_ > newest_tick_) return std::nullopt;  // not due yet
-  const auto it = pending_.find(next_);
-  const bool done = it != pending_.end() ? complete(it->second, next_) : complete(blank(), next_);
+  const bool done = complete(next_pending(), next_);
   const bool expired = now_s - due_since_s_ >= settings_.wait_s;
   if (!done && !expired) return std::nullopt;
   CollectedStep out = emit(!done);
@@ -165,13 +171,11 @@ std::optional<CollectedStep> StepCollector::poll(double now_s) {
 
 std::size_t StepCollector::awaiting() const {
   if (next_ > newest_tick_) return 0;
-  const auto it = pending_.find(next_);
-  const Pending p = it != pending_.end() ? it->second : blank();
+  const Pending& p = next_pending();
   std::size_t n = 0;
   for (std::size_t r = 0; r < settings_.relays.size(); ++r) {
     if (!waits_for(settings_.relays[r], next_)) continue;
-    const auto have = static_cast<std::size_t>(
-        std::count_if(p.estimates[r].begin(), p.estimates[r].end(), [](const auto& e) { return e.has_value(); }));
+    const std::size_t have = estimates_present(p.estimates[r]);
     const std::size_t want = p.relay[r] ? p.relay[r]->estimate_count : settings_.roster.size();
     n += (p.relay[r] ? 0 : 1) + (want > have ? want - have : 0);
   }

@@ -63,6 +63,8 @@ class StepBarrier {
   [[nodiscard]] std::size_t awaiting() const;
 
  private:
+  /// The step everyone live must have reported before the next tick.
+  [[nodiscard]] std::int64_t need() const { return step_ - settings_.window + 1; }
   BarrierSettings settings_;
   std::map<std::string, std::int64_t> done_;
   std::set<std::string> lost_;

@@ -103,6 +103,8 @@ class StepCollector {
   /// The pending entry of `step`, or nullptr for a step already handed out (counted late).
   Pending* accept(std::int64_t step);
   [[nodiscard]] Pending blank() const;
+  /// The pending entry of the next step to write (`empty_` while nothing came for it).
+  [[nodiscard]] const Pending& next_pending() const;
   void heard(const std::string& source, std::int64_t step);
   /// Whether `source` delivered its part of `p` (relay state, or a tracker's truth).
   [[nodiscard]] bool delivered(const Pending& p, const std::string& source) const;
@@ -114,6 +116,7 @@ class StepCollector {
   [[nodiscard]] std::optional<std::size_t> tracker_index(UavId id) const;
 
   CollectorSettings settings_;
+  Pending empty_;  ///< blank(), built once
   std::map<std::int64_t, Pending> pending_;
   std::map<std::string, Source> sources_;
   std::vector<CollectorEvent> events_;

@@ -13,6 +13,7 @@ option(UAVRELAY_BUILD_BENCH "Build the Google Benchmark suite" ON)
 option(UAVRELAY_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
+include(GNUInstallDirs)
 include(UavrelayTargets)
 
 find_package(Threads REQUIRED)
@@ -26,6 +27,7 @@ find_package(fmt REQUIRED)
 add_subdirectory(libs)
 add_subdirectory(tools)
 add_subdirectory(services)
+include(Packaging)
 
 if(UAVRELAY_BUILD_TESTS)
   enable_testing()

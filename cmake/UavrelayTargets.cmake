@@ -14,22 +14,41 @@ function(uavrelay_set_warnings target)
   endif()
 endfunction()
 
-# uavrelay_library(NAME SOURCES ... PUBLIC_DEPS ... PRIVATE_DEPS ...)
-# Builds libs/<NAME> as uavrelay_<NAME> with the alias uavrelay::<NAME>.
+# uavrelay_library(NAME SOURCES ... PUBLIC_DEPS ... PRIVATE_DEPS ... [INTERNAL])
+# Builds libs/<NAME> as uavrelay_<NAME> with the alias uavrelay::<NAME>. Unless INTERNAL,
+# the library and its headers are installed (component "development") and exported as
+# uavrelay::<NAME> in uavrelayTargets, so other projects can find_package(uavrelay).
 function(uavrelay_library name)
-  cmake_parse_arguments(ARG "" "" "SOURCES;PUBLIC_DEPS;PRIVATE_DEPS" ${ARGN})
+  cmake_parse_arguments(ARG "INTERNAL" "" "SOURCES;PUBLIC_DEPS;PRIVATE_DEPS" ${ARGN})
   set(target uavrelay_${name})
+  set(include_dirs $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+                   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
   if(ARG_SOURCES)
     add_library(${target} STATIC ${ARG_SOURCES})
-    target_include_directories(${target} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+    target_include_directories(${target} PUBLIC ${include_dirs})
     target_link_libraries(${target} PUBLIC ${ARG_PUBLIC_DEPS} PRIVATE ${ARG_PRIVATE_DEPS})
     uavrelay_set_warnings(${target})
   else()
     add_library(${target} INTERFACE)
-    target_include_directories(${target} INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/include)
+    target_include_directories(${target} INTERFACE ${include_dirs})
     target_link_libraries(${target} INTERFACE ${ARG_PUBLIC_DEPS})
   endif()
   add_library(uavrelay::${name} ALIAS ${target})
+  set_target_properties(${target} PROPERTIES EXPORT_NAME ${name})
+  if(NOT ARG_INTERNAL)
+    uavrelay_install_library(${target})
+    if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/include)
+      install(DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}
+              COMPONENT development)
+    endif()
+  endif()
+endfunction()
+
+# Install a library target into the exported set uavrelayTargets (component development).
+function(uavrelay_install_library target)
+  install(TARGETS ${target} EXPORT uavrelayTargets
+          ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} COMPONENT development
+          INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 endfunction()
 
 # uavrelay_executable(NAME SOURCES ... DEPS ...)

@@ -7,7 +7,8 @@ foreach(f ${UAVRELAY_DDS_PROFILES})
 endforeach()
 
 uavrelay_library(service_common SOURCES common/service.cpp
-  PUBLIC_DEPS uavrelay::transport uavrelay::msgs uavrelay::config uavrelay::sim uavrelay::mission uavrelay::cli spdlog::spdlog CLI11::CLI11)
+  PUBLIC_DEPS uavrelay::transport uavrelay::msgs uavrelay::config uavrelay::sim uavrelay::mission uavrelay::cli spdlog::spdlog CLI11::CLI11
+  INTERNAL)
 # Tests use the same message conversions: #include "common/service.hpp".
 target_include_directories(uavrelay_service_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 
@@ -21,5 +22,5 @@ uavrelay_executable(uavrelay-launch SOURCES launch/main.cpp
 # The launcher starts its siblings: build them with it.
 add_dependencies(uavrelay-launch uavrelay-tracker uavrelay-relay uavrelay-clock uavrelay-recorder)
 
-install(TARGETS uavrelay-tracker uavrelay-relay uavrelay-clock uavrelay-recorder uavrelay-launch RUNTIME DESTINATION bin)
-install(FILES ${UAVRELAY_DDS_PROFILES} DESTINATION share/uavrelay/dds)
+install(TARGETS uavrelay-tracker uavrelay-relay uavrelay-clock uavrelay-recorder uavrelay-launch RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT runtime)
+install(FILES ${UAVRELAY_DDS_PROFILES} DESTINATION ${CMAKE_INSTALL_DATADIR}/uavrelay/dds COMPONENT runtime)

@@ -45,3 +45,12 @@ uavrelay_test(services SOURCES services/test_services.cpp
   DEPS uavrelay::config uavrelay::sim uavrelay::transport uavrelay::msgs uavrelay::service_common
   ENV "ASAN_OPTIONS=new_delete_type_mismatch=0")
 add_dependencies(test_services uavrelay-launch uavrelay-tracker uavrelay-relay uavrelay-clock uavrelay-recorder)
+
+# The packages (CPack DEB), their units and an outside project using them. Runs once, in
+# the release pass only (it packages the release build and runs the mission from it).
+if(NOT UAVRELAY_SANITIZE)
+  add_test(NAME "deploy: Debian packages, units and find_package consumer"
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/deploy/test-package ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} 217)
+  set_tests_properties("deploy: Debian packages, units and find_package consumer" PROPERTIES
+    LABELS deploy TIMEOUT 600)
+endif()

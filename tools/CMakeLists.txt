@@ -15,5 +15,5 @@ uavrelay_executable(uavrelay-estimator SOURCES estimator/main.cpp
 uavrelay_executable(uavrelay-experiment SOURCES experiment/main.cpp
   DEPS uavrelay::cli uavrelay::config uavrelay::sim fmt::fmt Threads::Threads)
 
-install(TARGETS uavrelay-bounds uavrelay-estimator uavrelay-experiment RUNTIME DESTINATION bin)
-install(FILES ${UAVRELAY_PLOT_SCRIPTS} DESTINATION share/uavrelay/plot)
+install(TARGETS uavrelay-bounds uavrelay-estimator uavrelay-experiment RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT runtime)
+install(FILES ${UAVRELAY_PLOT_SCRIPTS} DESTINATION ${CMAKE_INSTALL_DATADIR}/uavrelay/plot COMPONENT runtime)

@@ -1,6 +1,6 @@
 # What every command shares (tools/ and services/): CLI11 conventions, the exit
 # status table (uavrelay::mission), the plot-script runner.
 uavrelay_library(cli
-  SOURCES src/cli.cpp src/plot.cpp
+  SOURCES src/cli.cpp src/plot.cpp src/paths.cpp
   PUBLIC_DEPS CLI11::CLI11 uavrelay::mission
   PRIVATE_DEPS uavrelay::config uavrelay::mobility)

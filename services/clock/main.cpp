@@ -21,7 +21,7 @@ int main(int argc, char** argv) {
   bool realtime = false;
   double startup_s = 60.0;
   double max_rate = 0.0;
-  add_mission_options(app, mission);
+  add_mission_options(app, mission, argv[0]);
   app.add_flag("--realtime", realtime, "tick on the wall clock instead of lockstep");
   app.add_option("--startup-timeout-s", startup_s, "how long to wait for every participant")
       ->capture_default_str()

@@ -17,6 +17,7 @@
 #include <thread>
 
 #include "uavrelay/cli/cli.hpp"
+#include "uavrelay/cli/paths.hpp"
 #include "uavrelay/sim/run.hpp"
 
 namespace uavrelay::services {
@@ -53,7 +54,8 @@ double wall_s() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
 
-void add_mission_options(CLI::App& app, MissionOptions& o) {
+void add_mission_options(CLI::App& app, MissionOptions& o, const std::string& argv0) {
+  o.file = cli::default_data_file(o.file, argv0);
   app.add_option("--config", o.file, "mission YAML")->capture_default_str()->check(CLI::ExistingFile);
   app.add_option("--domain", o.domain, "DDS domain id (overrides the mission)")->check(CLI::Range(0, 230));
   app.add_option("--time-scale", o.time_scale, "real time at this speed-up (overrides the mission's time)")
@@ -74,12 +76,7 @@ Mission load_mission(const MissionOptions& o, const std::string& argv0) {
   m.run = config::run_settings(m.config, it->step_s, static_cast<std::size_t>(it - trajs.begin()));
   m.trajectory = std::move(*it);
   m.qos_file = m.config.qos_file;
-  if (m.qos_file.empty()) {
-    std::error_code ec;
-    const auto self = std::filesystem::canonical("/proc/self/exe", ec);
-    const auto bin = ec ? std::filesystem::path(argv0).parent_path() : self.parent_path();
-    m.qos_file = (bin / ".." / "share" / "uavrelay" / "dds" / "uavrelay_qos.xml").lexically_normal().string();
-  }
+  if (m.qos_file.empty()) m.qos_file = (cli::share_dir(argv0) / "dds" / "uavrelay_qos.xml").string();
   m.topics = transport::Topics(m.config.mission_namespace);
   if (const char* id = std::getenv("UAVRELAY_RUN_ID"); id != nullptr && *id != '\0') {
     m.run_id = id;

@@ -47,11 +47,11 @@ struct Mission {
 
 /// The command-line options every service shares.
 struct MissionOptions {
-  std::string file = "configs/missions/paper.yaml";
+  std::string file = "configs/missions/paper.yaml";  ///< found in the checkout or the installed share/
   int domain = -1;          ///< >= 0 overrides the mission's domain id
   double time_scale = 0.0;  ///< > 0: real time at this speed-up (overrides the mission's time)
 };
-void add_mission_options(CLI::App& app, MissionOptions& options);
+void add_mission_options(CLI::App& app, MissionOptions& options, const std::string& argv0);
 
 /// Loads the mission file and applies the options. Throws config::ConfigError (exit 2).
 Mission load_mission(const MissionOptions& options, const std::string& argv0);

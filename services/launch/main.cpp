@@ -29,6 +29,7 @@
 
 #include "uavrelay/config/scenario_config.hpp"
 #include "uavrelay/cli/cli.hpp"
+#include "uavrelay/cli/paths.hpp"
 #include "uavrelay/cli/plot.hpp"
 #include "uavrelay/sim/report.hpp"
 
@@ -148,7 +149,7 @@ int exit_code(int status) {
 int main(int argc, char** argv) {
   CLI::App app{"Launch a mission: recorder, relay, one tracker per UAV and the clock, as separate processes.",
                "uavrelay-launch"};
-  std::string mission_file = "configs/missions/paper.yaml";
+  std::string mission_file = cli::default_data_file("configs/missions/paper.yaml", argv[0]);
   std::string out_dir;
   int domain = -1;
   double time_scale = 0.0;
@@ -170,7 +171,7 @@ int main(int argc, char** argv) {
     const bool restarts = restart_on || (!restart_off && m.restart);
     std::error_code ec;
     const fs::path self = fs::canonical("/proc/self/exe", ec);
-    const fs::path bin = ec ? fs::path(argv[0]).parent_path() : self.parent_path();
+    const fs::path bin = ec ? fs::path(argv[0]).parent_path() : self.parent_path();  // siblings
     const auto common = [&](std::vector<std::string> a) {
       a.insert(a.end(), {"--config", mission_file, "--domain", std::to_string(dom)});
       if (time_scale > 0.0) a.insert(a.end(), {"--time-scale", fmt::format("{}", time_scale)});

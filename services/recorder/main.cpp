@@ -25,7 +25,7 @@ int main(int argc, char** argv) {
   CLI::App app{"Records a mission: summary.csv and a trace CSV, as uavrelay-experiment writes them.", "uavrelay-recorder"};
   MissionOptions mission;
   std::string out_dir;
-  add_mission_options(app, mission);
+  add_mission_options(app, mission, argv[0]);
   app.add_option("--out", out_dir, "output directory (default: the mission's out)");
   return cli::run_cli(app, argc, argv, [&] {
     Mission m = load_mission(mission, argv[0]);

@@ -62,7 +62,7 @@ int main(int argc, char** argv) {
   CLI::App app{"The relay UAV of a mission: filter bank + planner; rt/[<ns>/]relay/{state,plan,estimates}.", "uavrelay-relay"};
   MissionOptions mission;
   std::string out_dir;
-  add_mission_options(app, mission);
+  add_mission_options(app, mission, argv[0]);
   app.add_option("--out", out_dir, "where relay_samples.csv and the airframe record go (default: the mission's out)");
   return cli::run_cli(app, argc, argv, [&] {
     Mission m = load_mission(mission, argv[0]);

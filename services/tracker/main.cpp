@@ -17,7 +17,7 @@ int main(int argc, char** argv) {
   std::uint32_t id = 1;
   std::int64_t die_at = -1;
   app.add_option("--id", id, "tracker id (as in the scenario)")->required();
-  add_mission_options(app, mission);
+  add_mission_options(app, mission, argv[0]);
   app.add_option("--crash-after-step", die_at, "testing: crash (SIGKILL itself) after this step")->group("");
   return cli::run_cli(app, argc, argv, [&] {
     const Mission m = load_mission(mission, argv[0]);

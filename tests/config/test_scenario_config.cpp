@@ -149,6 +149,8 @@ scenario:
   REQUIRE(d.algorithm == uavrelay::sim::Algorithm::kHybrid);
   REQUIRE_THAT(where_mission("mission:\n  scenario: \"21\"\n"),
                Contains("m.yaml:2:13: mission.scenario: no scenario '21' in the scenario set (have: 1, 2,"));
+  REQUIRE_THAT(where_mission("scenario:\n  source: published\n"),
+               Contains("m.yaml:1:1: mission: required section is missing: this is not a mission file"));
   REQUIRE_THAT(where_mission("mission:\n  horizon: 9\n"), Contains("m.yaml:2:12: mission.horizon: must be <= 8"));
   REQUIRE_THAT(where_mission("mission:\n  domain_id: 231\n"), Contains("m.yaml:2:14: mission.domain_id: must be <= 230"));
   REQUIRE_THAT(where_mission("mission:\n  time: fast\n"), Contains("mission.time: must be lockstep or realtime"));

@@ -19,6 +19,7 @@
 #include "uavrelay/sim/report.hpp"
 #include "uavrelay/sim/run.hpp"
 #include "uavrelay/cli/cli.hpp"
+#include "uavrelay/cli/paths.hpp"
 #include "uavrelay/cli/plot.hpp"
 
 using namespace uavrelay;
@@ -87,7 +88,7 @@ int main(int argc, char** argv) {
       "figures (paper Fig. 4-7) to --out. Without arguments: the paper's grid\n"
       "(configs/experiments/paper.yaml).",
       "uavrelay-experiment"};
-  std::string config_file = "configs/experiments/paper.yaml";
+  std::string config_file = cli::default_data_file("configs/experiments/paper.yaml", argv[0]);
   std::string out_dir = "results/experiment";
   std::string trajectory_file;
   std::string preset;

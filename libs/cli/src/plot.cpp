@@ -1,5 +1,7 @@
 #include "uavrelay/cli/plot.hpp"
 
+#include "uavrelay/cli/paths.hpp"
+
 #include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -14,10 +16,7 @@ namespace uavrelay::cli {
 namespace {
 std::filesystem::path plot_dir(const std::string& argv0) {
   if (const char* env = std::getenv("UAVRELAY_PLOT_DIR")) return env;
-  std::error_code ec;
-  auto exe = std::filesystem::read_symlink("/proc/self/exe", ec);
-  if (ec) exe = std::filesystem::absolute(argv0);
-  return exe.parent_path().parent_path() / "share" / "uavrelay" / "plot";
+  return share_dir(argv0) / "plot";
 }
 }  // namespace
 

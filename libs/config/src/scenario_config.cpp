@@ -289,7 +289,11 @@ MissionConfig parse_mission(const std::string& yaml, const std::string& file) {
   m.scenario.file = file;
   Node root = load_root(yaml, file);
   MapReader top(root);
-  MapReader s(top.at("mission"));
+  // A scenario or experiment file given where a mission belongs would otherwise run
+  // the default mission: say what is missing instead.
+  const Node section = top.at("mission");
+  if (!section.defined()) section.fail("required section is missing: this is not a mission file");
+  MapReader s(section);
   read_scenario_source(top, s, file, m.scenario);
   const auto names = scenario_names(m.scenario);
   if (auto v = s.at("scenario"); v.defined()) {

@@ -50,7 +50,7 @@ add_dependencies(test_services uavrelay-launch uavrelay-tracker uavrelay-relay u
 # the release pass only (it packages the release build and runs the mission from it).
 if(NOT UAVRELAY_SANITIZE)
   add_test(NAME "deploy: Debian packages, units and find_package consumer"
-    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/deploy/test-package ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} 217)
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/deploy/test-package ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} 220)
   set_tests_properties("deploy: Debian packages, units and find_package consumer" PROPERTIES
     LABELS deploy TIMEOUT 600)
 endif()

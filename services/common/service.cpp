@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <spdlog/sinks/stdout_color_sinks.h>
 
 #include <algorithm>
@@ -60,6 +61,25 @@ void add_mission_options(CLI::App& app, MissionOptions& o, const std::string& ar
   app.add_option("--domain", o.domain, "DDS domain id (overrides the mission)")->check(CLI::Range(0, 230));
   app.add_option("--time-scale", o.time_scale, "real time at this speed-up (overrides the mission's time)")
       ->check(cli::kPositive);
+  auto* server = app.add_option("--discovery-server", o.discovery_servers,
+                                "ADDR:PORT of a Fast DDS Discovery Server (repeat for ids 0, 1, ...; overrides the mission's discovery)");
+  app.add_option("--peer", o.peers, "ADDR[:PORT] of an initial peer: unicast discovery, no multicast (repeat; overrides the mission's discovery)")
+      ->excludes(server);
+}
+
+void apply_discovery_options(const MissionOptions& o, config::Discovery& d) {
+  if (auto why = config::override_discovery(o.discovery_servers, o.peers, d)) throw cli::UsageError(*why);
+}
+
+transport::DiscoverySettings discovery_settings(const config::Discovery& d) {
+  using Mode = transport::DiscoverySettings::Mode;
+  transport::DiscoverySettings t;
+  t.mode = d.mode == config::DiscoveryMode::kServer  ? Mode::kServer
+           : d.mode == config::DiscoveryMode::kPeers ? Mode::kPeers
+                                                     : Mode::kMulticast;
+  for (const auto& e : d.servers) t.servers.push_back({e.address, e.port});
+  for (const auto& e : d.peers) t.peers.push_back({e.address, e.port});
+  return t;
 }
 
 Mission load_mission(const MissionOptions& o, const std::string& argv0) {
@@ -70,6 +90,7 @@ Mission load_mission(const MissionOptions& o, const std::string& argv0) {
     m.config.time = config::TimeMode::kRealTime;
     m.config.time_scale = o.time_scale;
   }
+  apply_discovery_options(o, m.config.discovery);
   auto trajs = config::build_trajectories(m.config.scenario);
   const auto it = std::find_if(trajs.begin(), trajs.end(), [&](const auto& t) { return t.name == m.config.scenario_id; });
   if (it == trajs.end()) throw std::logic_error("mission scenario not built: " + m.config.scenario_id);  // checked by the loader
@@ -94,8 +115,19 @@ std::unique_ptr<transport::Participant> join_mission(const Mission& m, const std
   gethostname(host, sizeof host - 1);
   const std::string me = fmt::format("run={};mission={};out={};host={};pid={}", m.run_id, m.config.file,
                                      m.config.out_dir, host, getpid());
+  const auto& d = m.config.discovery;
+  if (d.mode != config::DiscoveryMode::kMulticast) {
+    std::vector<std::string> where;
+    for (const auto& e : d.mode == config::DiscoveryMode::kServer ? d.servers : d.peers) {
+      where.push_back(e.port == 0 ? e.address : fmt::format("{}:{}", e.address, e.port));
+    }
+    spdlog::info("discovery: {} ({}), no multicast", config::to_string(d.mode), fmt::join(where, ", "));
+  } else if (const char* env = std::getenv("ROS_DISCOVERY_SERVER"); env != nullptr && *env != '\0') {
+    // Fast DDS turns every simple-discovery participant into a client when it is set.
+    spdlog::warn("ROS_DISCOVERY_SERVER={} is set: Fast DDS discovers through that server, not by multicast", env);
+  }
   auto p = std::make_unique<transport::Participant>(
-      transport::ParticipantSettings{m.config.domain_id, pname, m.qos_file, me});
+      transport::ParticipantSettings{m.config.domain_id, pname, m.qos_file, me, discovery_settings(d)});
   // Discovery on a LAN answers a new participant within milliseconds; wait a little
   // for another mission's participant with our name (same namespace, another run).
   const double until = wall_s() + 0.5;

@@ -50,7 +50,13 @@ struct MissionOptions {
   std::string file = "configs/missions/paper.yaml";  ///< found in the checkout or the installed share/
   int domain = -1;          ///< >= 0 overrides the mission's domain id
   double time_scale = 0.0;  ///< > 0: real time at this speed-up (overrides the mission's time)
+  std::vector<std::string> discovery_servers;  ///< ADDR:PORT each: server discovery (overrides the mission)
+  std::vector<std::string> peers;              ///< ADDR[:PORT] each: unicast peers (overrides the mission)
 };
+/// The flags' discovery over the mission's (UsageError naming the flag when one is bad).
+void apply_discovery_options(const MissionOptions& options, config::Discovery& discovery);
+/// The transport's form of a mission's discovery.
+[[nodiscard]] transport::DiscoverySettings discovery_settings(const config::Discovery& discovery);
 void add_mission_options(CLI::App& app, MissionOptions& options, const std::string& argv0);
 
 /// Loads the mission file and applies the options. Throws config::ConfigError (exit 2).

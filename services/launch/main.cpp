@@ -44,10 +44,12 @@ volatile sig_atomic_t g_interrupted = 0;
 extern "C" void on_signal(int) { g_interrupted = 1; }
 
 struct Child {
-  Child(std::string n, std::vector<std::string> a, bool u) : name(std::move(n)), argv(std::move(a)), uav(u) {}
+  Child(std::string n, std::vector<std::string> a, bool u, bool s = false)
+      : name(std::move(n)), argv(std::move(a)), uav(u), server(s) {}
   std::string name;
   std::vector<std::string> argv;
   bool uav;             ///< a UAV process (restartable); otherwise infrastructure
+  bool server;          ///< runs until stopped (the discovery server): stopped when the mission is over
   int restarts = 0;
   double restart_at = -1.0;  ///< > 0: start again at this time
   pid_t pid = -1;
@@ -92,7 +94,7 @@ void spawn(Child& c) {
   std::vector<char*> env;
   for (auto& e : env_store) env.push_back(e.data());
   env.push_back(nullptr);
-  const int rc = posix_spawn(&c.pid, args[0], &fa, &attr, args.data(), env.data());
+  const int rc = posix_spawnp(&c.pid, args[0], &fa, &attr, args.data(), env.data());
   posix_spawn_file_actions_destroy(&fa);
   posix_spawnattr_destroy(&attr);
   close(fds[1]);
@@ -156,6 +158,8 @@ int main(int argc, char** argv) {
   bool no_plots = false;
   bool restart_on = false, restart_off = false;
   std::vector<std::string> inject;
+  std::vector<std::string> discovery_servers, peers;
+  bool start_server = false;
   app.add_option("mission", mission_file, "mission YAML")->capture_default_str()->check(CLI::ExistingFile);
   app.add_option("--out", out_dir, "output directory (default: the mission's out)");
   app.add_option("--domain", domain, "DDS domain id (overrides the mission)")->check(CLI::Range(0, 230));
@@ -163,9 +167,19 @@ int main(int argc, char** argv) {
   app.add_flag("--no-plots", no_plots, "skip the trajectory PNG");
   auto* on = app.add_flag("--restart", restart_on, "restart a UAV process that dies (default: the mission's restart key, on-failure)");
   app.add_flag("--no-restart", restart_off, "never restart a UAV process")->excludes(on);
+  auto* server_opt = app.add_option("--discovery-server", discovery_servers,
+                 "ADDR:PORT of a Fast DDS Discovery Server for every process (repeat for ids 0, 1, ...; overrides the mission)");
+  app.add_option("--peer", peers, "ADDR[:PORT] of an initial peer for every process: unicast discovery (repeat; overrides the mission)")
+      ->excludes(server_opt);
+  app.add_flag("--start-discovery-server", start_server,
+               "start fast-discovery-server (id 0) on the first discovery server's address and port, stop it at the end");
   app.add_option("--child-args", inject, "testing: NAME=ARGS appended to one child's first command line")->group("");
   return cli::run_cli(app, argc, argv, [&] {
-    const config::MissionConfig m = config::load_mission(mission_file);
+    config::MissionConfig m = config::load_mission(mission_file);
+    if (auto why = config::override_discovery(discovery_servers, peers, m.discovery)) throw cli::UsageError(*why);
+    if (start_server && m.discovery.mode != config::DiscoveryMode::kServer) {
+      throw cli::UsageError("--start-discovery-server needs server discovery (mission.discovery: server or --discovery-server)");
+    }
     const std::string out = out_dir.empty() ? m.out_dir : out_dir;
     const int dom = domain >= 0 ? domain : m.domain_id;
     const bool restarts = restart_on || (!restart_off && m.restart);
@@ -175,9 +189,18 @@ int main(int argc, char** argv) {
     const auto common = [&](std::vector<std::string> a) {
       a.insert(a.end(), {"--config", mission_file, "--domain", std::to_string(dom)});
       if (time_scale > 0.0) a.insert(a.end(), {"--time-scale", fmt::format("{}", time_scale)});
+      for (const auto& e : discovery_servers) a.insert(a.end(), {"--discovery-server", e});
+      for (const auto& e : peers) a.insert(a.end(), {"--peer", e});
       return a;
     };
     std::vector<Child> children;
+    if (start_server) {
+      const auto& first = m.discovery.servers.front();
+      children.emplace_back("discovery",
+                            std::vector<std::string>{"fast-discovery-server", "-i", "0", "-l", first.address, "-p",
+                                                     std::to_string(first.port)},
+                            false, true);
+    }
     children.emplace_back("recorder", common({(bin / "uavrelay-recorder").string(), "--out", out}), false);
     children.emplace_back("relay", common({(bin / "uavrelay-relay").string(), "--out", out}), true);
     // Tracker ids come from the scenario (build it once, here).
@@ -222,6 +245,7 @@ int main(int argc, char** argv) {
       stop_deadline = now_s() + grace_s;
     };
     bool killed_hard = false;
+    bool servers_stopped = false;
     std::vector<std::string> died;  // UAV processes that died during the mission
     for (;;) {
       std::vector<pollfd> fds;
@@ -248,6 +272,11 @@ int main(int argc, char** argv) {
         pump(c, width, true);
         const int code = exit_code(status);
         if (phase != Phase::kRunning) continue;
+        if (c.server) {  // matched processes keep talking peer to peer; new ones cannot discover them
+          std::cout << fmt::format("{} died ({}): processes already matched fly on, a restarted one cannot rejoin\n",
+                                   c.name, describe_status(status));
+          continue;
+        }
         if (code == cli::kExitUsage) {  // services say 2 only before any work (a refusal)
           std::cout << fmt::format("{} refused to start (exit 2, see its log above): stopping the mission\n", c.name);
           result = cli::kExitUsage;
@@ -281,7 +310,18 @@ int main(int argc, char** argv) {
         result = 130;
         stop_all(SIGINT, 5.0);
       }
-      const bool any = std::any_of(children.begin(), children.end(), [](const Child& c) { return c.running; });
+      const bool any = std::any_of(children.begin(), children.end(), [](const Child& c) { return c.running && !c.server; });
+      if (!any && std::any_of(children.begin(), children.end(), [](const Child& c) { return c.running && c.server; })) {
+        // The mission's processes are done: stop the discovery server, then end.
+        if (!servers_stopped) {
+          for (auto& c : children)
+            if (c.server && c.running) kill(c.pid, SIGTERM);
+          servers_stopped = true;
+          if (phase == Phase::kRunning) phase = Phase::kFinishing;
+          stop_deadline = std::min(stop_deadline > 0.0 ? stop_deadline : now_s() + 5.0, now_s() + 5.0);
+        }
+        continue;
+      }
       if (!any && (phase != Phase::kRunning ||
                    std::none_of(children.begin(), children.end(), [](const Child& c) { return c.restart_at > 0.0; }))) {
         break;

@@ -120,6 +120,38 @@ TEST_CASE("shipped configs load and build trajectories", "[config]") {
   REQUIRE_THROWS_WITH(load_scenario(root + "/configs/none.yaml"), Contains("none.yaml:0:0: cannot open file"));
 }
 
+TEST_CASE("mission discovery: multicast by default, a discovery server or unicast peers, located errors",
+          "[config][mission][discovery]") {
+  const auto where_mission = [](const std::string& yaml) { return error_of(parse_mission, yaml, "m.yaml"); };
+  REQUIRE(parse_mission("mission: {}\n", "d.yaml").discovery.mode == DiscoveryMode::kMulticast);
+  const auto server = parse_mission(
+      "mission:\n  discovery: server\n  discovery_servers: [\"10.0.0.1:11812\", \"192.168.1.255\"]\n", "s.yaml");
+  REQUIRE(server.discovery.mode == DiscoveryMode::kServer);
+  REQUIRE(server.discovery.servers ==
+          std::vector<Endpoint>{{"10.0.0.1", 11812}, {"192.168.1.255", kDefaultDiscoveryServerPort}});
+  const auto peers = parse_mission("mission:\n  discovery: peers\n  peers: [10.0.0.2, \"10.0.0.3:7412\"]\n", "p.yaml");
+  REQUIRE(peers.discovery.mode == DiscoveryMode::kPeers);
+  REQUIRE(peers.discovery.peers == std::vector<Endpoint>{{"10.0.0.2", 0}, {"10.0.0.3", 7412}});
+  REQUIRE(to_string(DiscoveryMode::kPeers) == "peers");
+  REQUIRE_THAT(where_mission("mission:\n  discovery: zeroconf\n"),
+               Contains("m.yaml:2:14: mission.discovery: must be multicast, server or peers; got 'zeroconf'"));
+  REQUIRE_THAT(where_mission("mission:\n  discovery: server\n"), Contains("server discovery needs mission.discovery_servers"));
+  REQUIRE_THAT(where_mission("mission:\n  discovery: peers\n"), Contains("peers discovery needs mission.peers"));
+  REQUIRE_THAT(where_mission("mission:\n  peers: [10.0.0.2]\n"), Contains("mission.peers: only used with discovery: peers"));
+  REQUIRE_THAT(where_mission("mission:\n  discovery: server\n  discovery_servers: []\n"),
+               Contains("must list at least one ADDR[:PORT]"));
+  REQUIRE_THAT(where_mission("mission:\n  discovery: server\n  discovery_servers: [\"uav-1:11811\"]\n"),
+               Contains("m.yaml:3:23: mission.discovery_servers[0]: expected an IPv4 address with an optional :PORT, got 'uav-1:11811'"));
+  Endpoint e;
+  for (const char* bad : {"10.0.0", "10.0.0.256", "10.0.0.1.", "1..2.3", "10.0.0.1:", "10.0.0.1:0", "10.0.0.1:65536",
+                          "10.0.0.1:80x", "", ":11811", "a.b.c.d"}) {
+    INFO(bad);
+    REQUIRE(parse_endpoint(bad, e).has_value());
+  }
+  REQUIRE_FALSE(parse_endpoint("0.0.0.0:65535", e).has_value());
+  REQUIRE(e == Endpoint{"0.0.0.0", 65535});
+}
+
 TEST_CASE("mission files: values, defaults and located errors", "[config][mission]") {
   const auto where_mission = [](const std::string& yaml) { return error_of(parse_mission, yaml, "m.yaml"); };
   const MissionConfig m = parse_mission(R"(

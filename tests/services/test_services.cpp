@@ -655,6 +655,152 @@ TEST_CASE("two hosts: trackers and relay in separate network namespaces, same tr
   REQUIRE(slurp(dir / "out" / "traces" / "1_100_hybrid_F4.csv") == in_process_trace(m));
 }
 
+namespace {
+// One "host" network namespace per process, all on one bridge (in a switch namespace of
+// its own), 10.78.<tag>.<i>/24, with a default route so multicast is sent (and seen by
+// nft), and an nft table that drops every IPv4 multicast packet in and out, counting
+// them. Everything is removed on destruction.
+struct Hub {
+  std::string tag, sw;
+  std::vector<std::string> hosts, addresses;
+  bool ok = true;
+  Hub(int t, int n) : tag(std::to_string(t)), sw("uvs" + tag) {
+    run("ip netns add " + sw);
+    run("ip -n " + sw + " link add br0 type bridge");
+    run("ip -n " + sw + " link set br0 up");
+    for (int i = 1; i <= n; ++i) {
+      const std::string h = "uvh" + tag + "_" + std::to_string(i), a = "10.78." + std::to_string(t % 250) + "." + std::to_string(i);
+      const std::string inner = "uvi" + tag + "_" + std::to_string(i), outer = "uvo" + tag + "_" + std::to_string(i);
+      run("ip netns add " + h);
+      run("ip link add " + inner + " netns " + h + " type veth peer name " + outer + " netns " + sw);
+      run("ip -n " + sw + " link set " + outer + " master br0 up");
+      run("ip -n " + h + " addr add " + a + "/24 dev " + inner);
+      run("ip -n " + h + " link set lo up");
+      run("ip -n " + h + " link set " + inner + " up");
+      run("ip -n " + h + " route add default dev " + inner);
+      run("ip netns exec " + h + " nft -f - <<'EOF'\n"
+          "table ip uavrelay_test {\n"
+          "  chain out { type filter hook output priority 0; ip daddr 224.0.0.0/4 counter drop; }\n"
+          "  chain in { type filter hook input priority 0; ip daddr 224.0.0.0/4 counter drop; }\n"
+          "}\nEOF");
+      hosts.push_back(h);
+      addresses.push_back(a);
+    }
+  }
+  ~Hub() {
+    for (const auto& h : hosts) (void)std::system(("ip netns del " + h + " 2>/dev/null").c_str());
+    (void)std::system(("ip netns del " + sw + " 2>/dev/null").c_str());
+  }
+  void run(const std::string& cmd) {
+    if (ok && std::system(("bash -c \"" + escape(cmd) + "\" > /dev/null 2>&1").c_str()) != 0) {
+      ok = false;
+      failed = cmd;
+    }
+  }
+  static std::string escape(const std::string& c) {
+    std::string o;
+    for (char ch : c) {
+      if (ch == '"' || ch == '\\' || ch == '$' || ch == '`') o += '\\';
+      o += ch;
+    }
+    return o;
+  }
+  /// Multicast packets nft dropped in host i (0-based), both directions.
+  long dropped(std::size_t i) const {
+    const std::string f = (fs::temp_directory_path() / ("uvr-nft-" + tag + ".txt")).string();
+    (void)std::system(("ip netns exec " + hosts[i] + " nft list table ip uavrelay_test > " + f + " 2>&1").c_str());
+    std::istringstream in(slurp(f));
+    fs::remove(f);
+    long n = 0;
+    for (std::string w; in >> w;) {
+      if (w == "packets" && in >> w) n += std::stol(w);
+    }
+    return n;
+  }
+  std::string failed;
+};
+
+bool can_make_namespaces() {
+  return geteuid() == 0 && std::system("command -v ip > /dev/null && command -v nft > /dev/null") == 0;
+}
+
+// The mission's six processes, each in its own host namespace of `hub`: clock and
+// (when given) the discovery server in host 1, recorder 2, relay 3, trackers 4..6.
+struct SpreadMission {
+  std::vector<std::unique_ptr<Process>> procs;
+  Process* clock = nullptr;
+  Process* recorder = nullptr;
+  void start(const Hub& hub, const fs::path& dir, const std::string& mission, const std::vector<std::string>& discovery,
+             bool with_server, const std::string& clock_timeout_s) {
+    const auto in = [&](std::size_t host, std::vector<std::string> argv, const std::string& log) {
+      argv.insert(argv.begin(), {"/sbin/ip", "netns", "exec", hub.hosts[host]});
+      procs.push_back(std::make_unique<Process>(argv, (dir / log).string()));
+      return procs.back().get();
+    };
+    const auto with = [&](std::vector<std::string> argv) {
+      argv.insert(argv.end(), discovery.begin(), discovery.end());
+      return argv;
+    };
+    if (with_server) in(0, {"fast-discovery-server", "-i", "0", "-l", hub.addresses[0], "-p", "11811"}, "server.log");
+    recorder = in(1, with({bin("uavrelay-recorder"), "--config", mission}), "recorder.log");
+    in(2, with({bin("uavrelay-relay"), "--config", mission}), "relay.log");
+    for (int id = 1; id <= 3; ++id) {
+      in(static_cast<std::size_t>(2 + id), with({bin("uavrelay-tracker"), "--id", std::to_string(id), "--config", mission}),
+         "tracker" + std::to_string(id) + ".log");
+    }
+    clock = in(0, with({bin("uavrelay-clock"), "--config", mission, "--startup-timeout-s", clock_timeout_s}), "clock.log");
+  }
+};
+}  // namespace
+
+TEST_CASE("no multicast: six hosts on one switch, multicast dropped by nft, a discovery server or unicast peers "
+          "give the in-process trace, multicast discovery finds nobody",
+          "[services][multihost][discovery]") {
+  if (!can_make_namespaces()) {
+    WARN("needs root, iproute2 and nft to create network namespaces: not run");
+    return;
+  }
+  const Hub hub(static_cast<int>(getpid() % 200) + 20, 6);
+  INFO("setup failed at: " << hub.failed);
+  REQUIRE(hub.ok);
+  SECTION("multicast discovery (the control): nobody is found, nft drops the announcements") {
+    const auto dir = fresh_dir("nomcast-control");
+    const std::string m = mission_yaml(dir, 217, 50);
+    SpreadMission s;
+    s.start(hub, dir, m, {}, false, "4");
+    REQUIRE(s.clock->wait(60) != 0);
+    INFO(s.clock->log());
+    REQUIRE_THAT(s.clock->log(), Contains("participants not ready"));
+    for (std::size_t i = 0; i < 6; ++i) {
+      INFO("host " << i + 1);
+      REQUIRE(hub.dropped(i) > 0);
+    }
+  }
+  SECTION("a Fast DDS Discovery Server in host 1") {
+    const auto dir = fresh_dir("nomcast-server");
+    const std::string m = mission_yaml(dir, 218, 300);
+    SpreadMission s;
+    s.start(hub, dir, m, {"--discovery-server", hub.addresses[0] + ":11811"}, true, "30");
+    REQUIRE(s.clock->wait(90) == 0);
+    REQUIRE(s.recorder->wait(30) == 0);
+    INFO(s.clock->log());
+    REQUIRE(slurp(dir / "out" / "traces" / "1_100_hybrid_F4.csv") == in_process_trace(m));
+    REQUIRE_THAT(slurp(dir / "relay.log"), Contains("discovery: server (" + hub.addresses[0] + ":11811), no multicast"));
+  }
+  SECTION("unicast initial peers: every host's address, no port") {
+    const auto dir = fresh_dir("nomcast-peers");
+    const std::string m = mission_yaml(dir, 219, 300);
+    std::vector<std::string> peers;
+    for (const auto& a : hub.addresses) peers.insert(peers.end(), {"--peer", a});
+    SpreadMission s;
+    s.start(hub, dir, m, peers, false, "30");
+    REQUIRE(s.clock->wait(90) == 0);
+    REQUIRE(s.recorder->wait(30) == 0);
+    INFO(s.clock->log());
+    REQUIRE(slurp(dir / "out" / "traces" / "1_100_hybrid_F4.csv") == in_process_trace(m));
+  }
+}
+
 TEST_CASE("a killed recorder loses no row it reported, at most the rows in flight", "[services][faults]") {
   const auto dir = fresh_dir("recorder-kill");
   Swarm s{mission_yaml(dir, 214, 3000), dir, {}, {}};

@@ -283,6 +283,110 @@ ExperimentConfig load_experiment(const std::string& path) {
   return parse_experiment(detail::read_file(path), path);
 }
 
+namespace {
+std::vector<Endpoint> endpoints_at(const Node& list, bool port_required) {
+  std::vector<Endpoint> out;
+  for (const Node& e : list.elements()) {
+    Endpoint ep;
+    if (auto why = parse_endpoint(e.as_string(), ep)) e.fail(*why);
+    if (ep.port == 0 && port_required) ep.port = kDefaultDiscoveryServerPort;
+    out.push_back(ep);
+  }
+  if (out.empty()) list.fail("must list at least one ADDR[:PORT]");
+  return out;
+}
+
+// mission.discovery (multicast | server | peers), mission.discovery_servers, mission.peers.
+void read_discovery(MapReader& s, Discovery& d) {
+  const Node mode = s.at("discovery");
+  const Node servers = s.at("discovery_servers");
+  const Node peers = s.at("peers");
+  if (mode.defined()) {
+    const std::string m = mode.as_string();
+    if (m == "multicast") {
+      d.mode = DiscoveryMode::kMulticast;
+    } else if (m == "server") {
+      d.mode = DiscoveryMode::kServer;
+    } else if (m == "peers") {
+      d.mode = DiscoveryMode::kPeers;
+    } else {
+      mode.fail("must be multicast, server or peers; got '" + m + "'");
+    }
+  }
+  if (servers.defined()) d.servers = endpoints_at(servers, true);
+  if (peers.defined()) d.peers = endpoints_at(peers, false);
+  if (d.mode == DiscoveryMode::kServer && d.servers.empty()) {
+    mode.fail("server discovery needs mission.discovery_servers (e.g. [\"10.0.0.1:11811\"])");
+  }
+  if (d.mode == DiscoveryMode::kPeers && d.peers.empty()) mode.fail("peers discovery needs mission.peers");
+  if (d.mode != DiscoveryMode::kServer && servers.defined()) servers.fail("only used with discovery: server");
+  if (d.mode != DiscoveryMode::kPeers && peers.defined()) peers.fail("only used with discovery: peers");
+}
+}  // namespace
+
+std::optional<std::string> parse_endpoint(const std::string& text, Endpoint& out) {
+  const auto colon = text.rfind(':');
+  const std::string address = text.substr(0, colon);
+  // Four decimal octets 0..255, nothing else (no host names: Fast DDS locators are addresses).
+  int octets = 0;
+  std::size_t i = 0;
+  bool ok = !address.empty();
+  while (ok && i < address.size()) {
+    std::size_t j = i;
+    while (j < address.size() && std::isdigit(static_cast<unsigned char>(address[j])) != 0) ++j;
+    ok = j > i && j - i <= 3 && std::stoi(address.substr(i, j - i)) <= 255;
+    ++octets;
+    if (j < address.size()) ok = ok && address[j] == '.' && j + 1 < address.size();
+    i = j + 1;
+  }
+  if (!ok || octets != 4) return "expected an IPv4 address with an optional :PORT, got '" + text + "'";
+  out.address = address;
+  out.port = 0;
+  if (colon != std::string::npos) {
+    const std::string port = text.substr(colon + 1);
+    const bool digits = !port.empty() && port.size() <= 5 &&
+                        std::all_of(port.begin(), port.end(), [](char c) { return std::isdigit(static_cast<unsigned char>(c)) != 0; });
+    if (!digits || std::stoi(port) < 1 || std::stoi(port) > 65535) {
+      return "port must be 1..65535, got '" + port + "' in '" + text + "'";
+    }
+    out.port = static_cast<std::uint16_t>(std::stoi(port));
+  }
+  return std::nullopt;
+}
+
+std::optional<std::string> override_discovery(const std::vector<std::string>& servers,
+                                              const std::vector<std::string>& peers, Discovery& d) {
+  if (!servers.empty() && !peers.empty()) return "give --discovery-server or --peer, not both";
+  const auto parse = [](const std::vector<std::string>& texts, bool server, std::vector<Endpoint>& out) {
+    out.clear();
+    for (const auto& t : texts) {
+      Endpoint e;
+      if (auto why = parse_endpoint(t, e)) return std::optional<std::string>((server ? "--discovery-server: " : "--peer: ") + *why);
+      if (server && e.port == 0) e.port = kDefaultDiscoveryServerPort;
+      out.push_back(e);
+    }
+    return std::optional<std::string>();
+  };
+  if (!servers.empty()) {
+    if (auto why = parse(servers, true, d.servers)) return why;
+    d.mode = DiscoveryMode::kServer;
+  }
+  if (!peers.empty()) {
+    if (auto why = parse(peers, false, d.peers)) return why;
+    d.mode = DiscoveryMode::kPeers;
+  }
+  return std::nullopt;
+}
+
+std::string_view to_string(DiscoveryMode mode) {
+  switch (mode) {
+    case DiscoveryMode::kServer: return "server";
+    case DiscoveryMode::kPeers: return "peers";
+    case DiscoveryMode::kMulticast: break;
+  }
+  return "multicast";
+}
+
 MissionConfig parse_mission(const std::string& yaml, const std::string& file) {
   MissionConfig m;
   m.file = file;
@@ -361,6 +465,7 @@ MissionConfig parse_mission(const std::string& yaml, const std::string& file) {
     }
   }
   if (auto v = s.at("restart_limit"); v.defined()) m.restart_limit = int_at_least(v, 0);
+  read_discovery(s, m.discovery);
   s.done();
   top.done();
   return m;

@@ -2,12 +2,70 @@
 
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/domain/DomainParticipantListener.hpp>
+#include <fastdds/rtps/attributes/ServerAttributes.h>
+#include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
+#include <fastrtps/utils/IPLocator.h>
 
 #include <algorithm>
 #include <mutex>
 #include <sstream>
 
 namespace uavrelay::transport {
+namespace {
+namespace rtps = eprosima::fastrtps::rtps;
+
+rtps::Locator_t udp_locator(const std::string& ipv4, std::uint16_t port) {
+  rtps::Locator_t l;
+  l.kind = LOCATOR_KIND_UDPv4;
+  if (!rtps::IPLocator::setIPv4(l, ipv4)) throw TransportError("not an IPv4 address: " + ipv4);
+  l.port = port;
+  return l;
+}
+
+// Multicast keeps the XML profile's simple discovery. Server: a CLIENT of each server
+// (id i -> its default GUID prefix). Peers: initial peers only, and one unicast
+// metatraffic locator (any address, well-known port: port 0) so that no multicast
+// locator is created (Fast DDS docs, "Disabling all multicast traffic").
+void apply_discovery(const DiscoverySettings& d, dds::DomainParticipantQos& qos) {
+  auto& builtin = qos.wire_protocol().builtin;
+  switch (d.mode) {
+    case DiscoverySettings::Mode::kMulticast: return;
+    case DiscoverySettings::Mode::kServer: {
+      if (d.servers.empty()) throw TransportError("server discovery without a server");
+      builtin.discovery_config.discoveryProtocol = rtps::DiscoveryProtocol_t::CLIENT;
+      builtin.discovery_config.m_DiscoveryServers.clear();
+      for (std::size_t i = 0; i < d.servers.size(); ++i) {
+        rtps::RemoteServerAttributes server;
+        if (!eprosima::fastdds::rtps::get_server_client_default_guidPrefix(static_cast<int>(i), server.guidPrefix)) {
+          throw TransportError("no default GUID prefix for discovery server id " + std::to_string(i));
+        }
+        server.metatrafficUnicastLocatorList.push_back(udp_locator(d.servers[i].ipv4, d.servers[i].port));
+        builtin.discovery_config.m_DiscoveryServers.push_back(server);
+      }
+      return;
+    }
+    case DiscoverySettings::Mode::kPeers: {
+      if (d.peers.empty()) throw TransportError("peers discovery without a peer");
+      builtin.initialPeersList.clear();
+      for (const auto& p : d.peers) builtin.initialPeersList.push_back(udp_locator(p.ipv4, p.port));
+      builtin.metatrafficMulticastLocatorList.clear();
+      builtin.metatrafficUnicastLocatorList.clear();
+      builtin.metatrafficUnicastLocatorList.push_back(udp_locator("0.0.0.0", 0));
+      // A peer given without a port is tried on the well-known ports of its first
+      // kPeerParticipants participants (Fast DDS's default, 4, is fewer than one host's
+      // mission processes). A copy: the profile's descriptor is shared.
+      for (auto& t : qos.transport().user_transports) {
+        if (auto udp = std::dynamic_pointer_cast<eprosima::fastdds::rtps::UDPv4TransportDescriptor>(t)) {
+          auto copy = std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>(*udp);
+          copy->maxInitialPeersRange = kPeerParticipants;
+          t = copy;
+        }
+      }
+      return;
+    }
+  }
+}
+}  // namespace
 
 // Discovery callbacks run on a middleware thread: they only record names under a lock.
 class Participant::Discovery : public dds::DomainParticipantListener {
@@ -47,6 +105,7 @@ Participant::Participant(const ParticipantSettings& s) {
     qos = dds::PARTICIPANT_QOS_DEFAULT;
   }
   qos.name(s.name);
+  apply_discovery(s.discovery, qos);
   if (!s.user_data.empty()) qos.user_data().data_vec(std::vector<eprosima::fastrtps::rtps::octet>(s.user_data.begin(), s.user_data.end()));
   discovery_ = std::make_unique<Discovery>();
   // Only discovery callbacks: every data status stays with the WaitSets.

@@ -96,6 +96,35 @@ enum class TimeMode {
 };
 
 /// A mission: one scenario flown by one process per UAV (services/, docs/architecture.md).
+/// An IPv4 address and UDP port of a discovery server or an initial peer.
+struct Endpoint {
+  std::string address;       ///< dotted IPv4, e.g. 10.0.0.1
+  std::uint16_t port = 0;    ///< 0 (peers only): the well-known discovery ports of that host
+  friend bool operator==(const Endpoint&, const Endpoint&) = default;
+};
+/// Parses "ADDR" or "ADDR:PORT" (IPv4). Returns the reason when it is not one.
+[[nodiscard]] std::optional<std::string> parse_endpoint(const std::string& text, Endpoint& out);
+inline constexpr std::uint16_t kDefaultDiscoveryServerPort = 11811;  ///< Fast DDS's and ROS 2's default
+
+/// How the mission's processes find each other (docs/deploy.md, "Discovery").
+enum class DiscoveryMode {
+  kMulticast,  ///< RTPS simple discovery over UDP multicast (the default; one LAN)
+  kServer,     ///< Fast DDS Discovery Server: clients of `servers` (no multicast)
+  kPeers,      ///< simple discovery over unicast to `peers` only (no multicast at all)
+};
+[[nodiscard]] std::string_view to_string(DiscoveryMode mode);
+struct Discovery {
+  DiscoveryMode mode = DiscoveryMode::kMulticast;
+  std::vector<Endpoint> servers;  ///< kServer: servers[i] is the server with id i
+  std::vector<Endpoint> peers;    ///< kPeers
+};
+
+/// Command-line discovery over a mission's: servers ("ADDR:PORT", server mode; port
+/// 11811 when left out) or peers ("ADDR[:PORT]", peers mode); both empty: unchanged.
+/// Returns what is wrong, naming the flag (--discovery-server, --peer).
+[[nodiscard]] std::optional<std::string> override_discovery(const std::vector<std::string>& servers,
+                                                            const std::vector<std::string>& peers, Discovery& discovery);
+
 struct MissionConfig {
   std::string file;
   ScenarioConfig scenario;
@@ -118,6 +147,7 @@ struct MissionConfig {
   /// The launcher restarts a UAV process (tracker, relay) that died, with back-off.
   bool restart = true;
   int restart_limit = 5;             ///< restarts per process before the launcher gives up on it
+  Discovery discovery;               ///< mission.discovery, .discovery_servers, .peers
 };
 
 /// Loads a mission file: a `mission:` section with either `mission.scenario_file` or

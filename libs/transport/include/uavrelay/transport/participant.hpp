@@ -36,11 +36,32 @@ class TransportError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+/// How the participant finds the others. Multicast is RTPS simple discovery as the XML
+/// profile has it; the other two send no discovery multicast at all.
+struct DiscoverySettings {
+  enum class Mode { kMulticast, kServer, kPeers };
+  struct Endpoint {
+    std::string ipv4;
+    std::uint16_t port = 0;  ///< peers: 0 = the well-known ports of the first participants of that host
+  };
+  Mode mode = Mode::kMulticast;
+  /// kServer: a client of these Fast DDS Discovery Servers; servers[i] has server id i
+  /// (GUID prefix 44.53.<i>.5f.45.50.52.4f.53.49.4d.41, as `fastdds discovery -i <i>`).
+  std::vector<Endpoint> servers;
+  /// kPeers: simple discovery by unicast to these initial peers only; this participant
+  /// listens for discovery on unicast only (no multicast locator). A peer without a
+  /// port is tried on the well-known ports of the first kPeerParticipants
+  /// participants of that host (all of a one-host mission of up to 16 trackers).
+  std::vector<Endpoint> peers;
+};
+inline constexpr std::uint32_t kPeerParticipants = 24;
+
 struct ParticipantSettings {
   int domain_id = 0;           ///< 0..230
   std::string name;            ///< participant name (shows in discovery tools)
   std::string profiles_file;   ///< XML QoS profiles (configs/dds/uavrelay_qos.xml)
   std::string user_data;       ///< announced in discovery (who runs it: mission, run id)
+  DiscoverySettings discovery; ///< default: multicast
 };
 
 /// Another participant seen in discovery.

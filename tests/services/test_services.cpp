@@ -123,7 +123,7 @@ double cpu_seconds(pid_t pid) {
 class Flood {
  public:
   Flood(int domain, std::uint32_t topic_id, double rate_hz)
-      : participant_({domain, "flood", std::string(UAVRELAY_BINARY_DIR) + "/share/uavrelay/dds/uavrelay_qos.xml", ""}),
+      : participant_({domain, "flood", std::string(UAVRELAY_BINARY_DIR) + "/share/uavrelay/dds/uavrelay_qos.xml", "", {}}),
         writer_(participant_.writer<uavrelay_msgs::msg::TrackerTelemetryPubSubType>(transport::Topics().telemetry(topic_id),
                                                                                      transport::kTelemetryQos)),
         thread_([this, rate_hz] { run(rate_hz); }) {}
@@ -219,7 +219,7 @@ TEST_CASE("malformed telemetry is rejected, counted and never fused", "[services
   // A rogue publisher on tracker 2's topic, TRANSIENT_LOCAL so the relay gets its
   // samples whenever it matches: NaN and absurd values, a sample claiming another
   // UAV's id, and an exact copy of tracker 2's first sample (a duplicate stamp).
-  transport::Participant rogue({202, "rogue", std::string(UAVRELAY_BINARY_DIR) + "/share/uavrelay/dds/uavrelay_qos.xml", ""});
+  transport::Participant rogue({202, "rogue", std::string(UAVRELAY_BINARY_DIR) + "/share/uavrelay/dds/uavrelay_qos.xml", "", {}});
   auto w = rogue.writer<uavrelay_msgs::msg::TrackerTelemetryPubSubType>(transport::Topics().telemetry(2),
                                                                          transport::kTelemetryQos);
   const auto cfg = config::load_mission(m);

@@ -12,7 +12,7 @@ uavrelay_library(service_common SOURCES common/service.cpp
 # Tests use the same message conversions: #include "common/service.hpp".
 target_include_directories(uavrelay_service_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 
-foreach(svc tracker relay clock recorder)
+foreach(svc tracker relay clock recorder ctl)
   uavrelay_executable(uavrelay-${svc} SOURCES ${svc}/main.cpp
     DEPS uavrelay::service_common uavrelay::cli fmt::fmt)
 endforeach()
@@ -22,5 +22,5 @@ uavrelay_executable(uavrelay-launch SOURCES launch/main.cpp
 # The launcher starts its siblings: build them with it.
 add_dependencies(uavrelay-launch uavrelay-tracker uavrelay-relay uavrelay-clock uavrelay-recorder)
 
-install(TARGETS uavrelay-tracker uavrelay-relay uavrelay-clock uavrelay-recorder uavrelay-launch RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT runtime)
+install(TARGETS uavrelay-tracker uavrelay-relay uavrelay-clock uavrelay-recorder uavrelay-ctl uavrelay-launch RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT runtime)
 install(FILES ${UAVRELAY_DDS_PROFILES} DESTINATION ${CMAKE_INSTALL_DATADIR}/uavrelay/dds COMPONENT runtime)

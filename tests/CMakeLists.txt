@@ -44,7 +44,7 @@ uavrelay_test(mission SOURCES mission/test_protocol.cpp DEPS uavrelay::mission)
 uavrelay_test(services SOURCES services/test_services.cpp
   DEPS uavrelay::config uavrelay::sim uavrelay::transport uavrelay::msgs uavrelay::service_common
   ENV "ASAN_OPTIONS=new_delete_type_mismatch=0")
-add_dependencies(test_services uavrelay-launch uavrelay-tracker uavrelay-relay uavrelay-clock uavrelay-recorder)
+add_dependencies(test_services uavrelay-launch uavrelay-tracker uavrelay-relay uavrelay-clock uavrelay-recorder uavrelay-ctl)
 
 # The packages (CPack DEB), their units and an outside project using them. Runs once, in
 # the release pass only (it packages the release build and runs the mission from it).
@@ -54,3 +54,4 @@ if(NOT UAVRELAY_SANITIZE)
   set_tests_properties("deploy: Debian packages, units and find_package consumer" PROPERTIES
     LABELS deploy TIMEOUT 600)
 endif()
+

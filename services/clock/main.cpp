@@ -39,6 +39,8 @@ int main(int argc, char** argv) {
     auto done = p->reader<msg::StepDonePubSubType>(m.topics.step_done(), transport::kStepDoneQos);
     transport::WaitLoop loop;
     loop.attach(done);
+    ControlChannel control(*p, m, "clock");
+    namespace H = msg::ProcessHealth_Constants;
 
     mission::BarrierSettings bs;
     bs.participants = {"relay", "recorder"};
@@ -71,11 +73,21 @@ int main(int argc, char** argv) {
       const auto missing = barrier.not_ready();
       if (missing.empty()) break;
       if (stop_requested().load()) return signal_exit();
+      control.set(H::STARTING, "waiting for " + fmt::format("{}", fmt::join(missing, ", ")));
       if (wall_s() > start_deadline) {
         spdlog::error("participants not ready after {:.0f} s: {}; aborting", startup_s, fmt::join(missing, ", "));
         return cli::kExitAborted;
       }
       loop.wait(std::chrono::milliseconds(20));
+    }
+    if (m.config.start_on_command) {  // mission.start: command (a ground station says when)
+      spdlog::info("everyone is ready: waiting for a START command on {} (uavrelay-ctl start)", m.topics.command());
+      control.set(H::READY, "waiting for a START command");
+      while (!control.start_commanded()) {
+        drain();
+        if (stop_requested().load()) return signal_exit();
+        loop.wait(std::chrono::milliseconds(50));
+      }
     }
     // No settling time: every topic a late match could lose data on is TRANSIENT_LOCAL
     // (ticks, telemetry, truth, relay state), and the relay reports ready only once its
@@ -86,14 +98,19 @@ int main(int argc, char** argv) {
     spdlog::info("{} participants ready; {} steps of {:g} s, {}", bs.participants.size(), steps, step_s,
                  lockstep ? "lockstep" : fmt::format("real time x{:g}", m.config.time_scale));
     const double t_start = wall_s();
+    control.set(H::RUNNING);
     std::int64_t k = 0;
+    bool stopped_by_command = false;
     for (; k < steps && !stop_requested().load(); ++k) {
       msg::ClockTick tick;
       const double t = static_cast<double>(k) * step_s;
       transport::to_stamp(t, tick.stamp());
       tick.t_s(t);
       tick.step(k);
-      tick.last(k == steps - 1);
+      // A STOP command makes this step the last: everyone finishes normally.
+      stopped_by_command = control.stop_commanded() && k < steps - 1;
+      tick.last(k == steps - 1 || stopped_by_command);
+      if (stopped_by_command) spdlog::info("STOP: step {} is the last of {}", k, steps);
       if (!ticks.write(tick)) {
         spdlog::error("tick {} refused by the middleware: aborting", k);
         return cli::kExitFailure;
@@ -125,13 +142,18 @@ int main(int argc, char** argv) {
           loop.wait(std::chrono::nanoseconds(static_cast<long long>(std::max(0.0, std::min(0.05, next - wall_s())) * 1e9)));
         }
       }
+      control.set_step(k);
+      if (stopped_by_command) {
+        ++k;
+        break;
+      }
       if ((k + 1) % std::max<std::int64_t>(1, steps / 10) == 0) {
         const double el = wall_s() - t_start;
         spdlog::info("step {}/{} ({:.0f} steps/s)", k + 1, steps, static_cast<double>(k + 1) / std::max(el, 1e-9));
       }
     }
     if (stop_requested().load()) {
-      spdlog::info("stopped by signal after {} steps", k);
+      spdlog::info("stopped by {} after {} steps", stop_cause(), k);
       return signal_exit();
     }
     // Wait (bounded) for the last step's reports so nobody is cut off.
@@ -142,6 +164,7 @@ int main(int argc, char** argv) {
     }
     const double el = wall_s() - t_start;
     spdlog::info("finished {} steps in {:.2f} s wall ({:.0f} steps/s)", k, el, static_cast<double>(k) / std::max(el, 1e-9));
+    control.set(H::FINISHED, stopped_by_command ? fmt::format("stopped by command after {} of {} steps", k, steps) : "");
     if (!p->flush(std::chrono::milliseconds(2000))) spdlog::warn("not every reader acknowledged the last ticks");
     if (!barrier.ever_lost().empty()) {  // steps went out without them: not a complete run
       spdlog::warn("went on without {} at some steps: completed with incomplete steps", fmt::join(barrier.ever_lost(), ", "));

@@ -24,6 +24,7 @@
 namespace uavrelay::services {
 namespace {
 std::atomic<bool> g_stop{false};
+std::atomic<bool> g_aborted{false};  ///< by an ABORT command
 std::atomic<int> g_signal{0};
 extern "C" void on_signal(int sig) {
   g_signal.store(sig);
@@ -32,7 +33,10 @@ extern "C" void on_signal(int sig) {
 }  // namespace
 
 const std::atomic<bool>& stop_requested() { return g_stop; }
-int signal_exit() { return mission::kSignalBase + std::max(1, g_signal.load()); }
+int signal_exit() {
+  return g_aborted.load() ? cli::kExitAborted : mission::kSignalBase + std::max(1, g_signal.load());
+}
+const char* stop_cause() { return g_aborted.load() ? "abort command" : "signal"; }
 
 void install_signal_handlers() {
   std::signal(SIGINT, on_signal);
@@ -162,6 +166,90 @@ mission::FollowerSettings follower_settings(const Mission& m) {
   return f;
 }
 
+ControlChannel::ControlChannel(transport::Participant& p, const Mission& m, std::string name)
+    : commands_(p.reader<msg::MissionCommandPubSubType>(m.topics.command(), transport::kCommandQos)),
+      health_(p.writer<msg::ProcessHealthPubSubType>(m.topics.health(), transport::kHealthQos)),
+      started_s_(wall_s()) {
+  char host[256] = {0};
+  gethostname(host, sizeof host - 1);
+  sample_.participant(std::move(name));
+  sample_.host(host);
+  sample_.pid(static_cast<std::uint32_t>(getpid()));
+  loop_.attach(commands_);
+  thread_ = std::thread([this] { run(); });
+}
+
+ControlChannel::~ControlChannel() {
+  bool finished = false;
+  {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    finished = state_ == msg::ProcessHealth_Constants::FINISHED;
+  }
+  if (!finished) set(msg::ProcessHealth_Constants::STOPPING, "exiting");
+  loop_.stop();
+  if (thread_.joinable()) thread_.join();
+  publish();  // the last word, before the participant goes
+}
+
+void ControlChannel::set(State state, std::string detail) {
+  {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    if (state == state_ && detail == detail_) return;
+    state_ = state;
+    detail_ = std::move(detail);
+  }
+  changed_ = true;
+}
+
+void ControlChannel::publish() {
+  {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    sample_.state(state_);
+    sample_.detail(detail_);
+  }
+  sample_.step(step_.load(std::memory_order_relaxed));
+  sample_.uptime_s(wall_s() - started_s_);
+  sample_.samples_rejected(rejected_.load(std::memory_order_relaxed));
+  if (!health_.write(sample_)) spdlog::warn("health sample refused by the middleware");
+}
+
+void ControlChannel::run() {
+  double next_s = 0.0;
+  for (;;) {
+    std::vector<msg::MissionCommand> got;
+    try {
+      commands_.take(got);
+    } catch (const transport::TransportError& e) {
+      spdlog::error("mission commands: {}", e.what());
+    }
+    for (const auto& c : got) {
+      namespace K = msg::MissionCommand_Constants;
+      const std::string from = fmt::format("from {}{}", c.issuer(), c.reason().empty() ? "" : ": " + c.reason());
+      if (c.command() == K::ABORT) {
+        spdlog::warn("ABORT command {}: stopping now", from);
+        g_aborted = true;
+        g_stop = true;
+        set(msg::ProcessHealth_Constants::STOPPING, "abort command " + from);
+      } else if (c.command() == K::STOP) {
+        spdlog::info("STOP command {}", from);
+        stop_ = true;
+      } else if (c.command() == K::START) {
+        spdlog::info("START command {}", from);
+        start_ = true;
+      } else {
+        spdlog::warn("unknown mission command {} {}: ignored", static_cast<int>(c.command()), from);
+      }
+    }
+    const double now = wall_s();
+    if (changed_.exchange(false) || now >= next_s) {
+      publish();
+      next_s = now + 1.0;
+    }
+    // Wake on a command, on a change of state (within 50 ms) and once a second.
+    if (!loop_.wait(std::chrono::milliseconds(50))) break;
+  }
+}
+
 TickSource::TickSource(transport::Participant& p, const Mission& m, StepReporter& reporter, transport::WaitLoop& loop,
                        mission::FollowerSettings settings)
     : reader_(p.reader<msg::ClockTickPubSubType>(m.topics.clock(), transport::kClockQos)),
@@ -181,8 +269,9 @@ void TickSource::drain() {
 std::optional<mission::Tick> TickSource::next(const std::function<std::size_t()>& idle) {
   for (;;) {
     if (g_stop.load()) {
-      spdlog::info("stopped by signal after step {}", follower_.current_step());
+      spdlog::info("stopped by {} after step {}", stop_cause(), follower_.current_step());
       end_ = signal_exit();
+      if (control_ != nullptr) control_->set(msg::ProcessHealth_Constants::STOPPING, stop_cause());
       return std::nullopt;
     }
     drain();
@@ -192,19 +281,28 @@ std::optional<mission::Tick> TickSource::next(const std::function<std::size_t()>
     // 2 s liveliness lease lapse; a dead clock is also unmatched after the 3 s
     // participant lease).
     const auto n = follower_.poll(wall_s(), reader_.alive_writers() > 0 || reader_.matched() > 0);
-    if (n.announce_ready && (!ready_ || ready_())) reporter_.done(-1);
+    if (n.announce_ready && (!ready_ || ready_())) {
+      reporter_.done(-1);
+      if (control_ != nullptr) control_->set(msg::ProcessHealth_Constants::READY);
+    }
     switch (n.event) {
       case mission::FollowerEvent::kTick:
+        if (control_ != nullptr) {
+          if (before < 0) control_->set(msg::ProcessHealth_Constants::RUNNING);
+          control_->set_step(before);
+        }
         if (before >= 0 && n.tick.step > before + 1) {
           spdlog::warn("rejoined at step {} ({} steps were flown without this process)", n.tick.step, n.tick.step - before - 1);
         }
         return n.tick;
       case mission::FollowerEvent::kFinished:
         end_ = cli::kExitOk;
+        if (control_ != nullptr) control_->set(msg::ProcessHealth_Constants::FINISHED);
         return std::nullopt;
       case mission::FollowerEvent::kClockLost:
         spdlog::error("the clock is gone (not alive for {:.0f} s) after step {}: aborting", settings_lost_s_, before);
         end_ = cli::kExitAborted;
+        if (control_ != nullptr) control_->set(msg::ProcessHealth_Constants::STOPPING, "the clock is gone");
         return std::nullopt;
       case mission::FollowerEvent::kWait: break;
     }

@@ -11,6 +11,8 @@
 #include <chrono>
 #include <functional>
 #include <memory>
+#include <mutex>
+#include <thread>
 #include <optional>
 #include <string>
 
@@ -21,6 +23,8 @@
 #include "uavrelay/transport/participant.hpp"
 #include "uavrelay/transport/topics.hpp"
 #include "uavrelay_msgs/msg/ClockTickPubSubTypes.h"
+#include "uavrelay_msgs/msg/MissionCommandPubSubTypes.h"
+#include "uavrelay_msgs/msg/ProcessHealthPubSubTypes.h"
 #include "uavrelay_msgs/msg/RelayPlanPubSubTypes.h"
 #include "uavrelay_msgs/msg/RelayStatePubSubTypes.h"
 #include "uavrelay_msgs/msg/SimTruthPubSubTypes.h"
@@ -62,10 +66,13 @@ void add_mission_options(CLI::App& app, MissionOptions& options, const std::stri
 /// Loads the mission file and applies the options. Throws config::ConfigError (exit 2).
 Mission load_mission(const MissionOptions& options, const std::string& argv0);
 
-/// SIGINT / SIGTERM set this flag; loops poll it.
+/// SIGINT / SIGTERM (or an ABORT command) set this flag; loops poll it.
 const std::atomic<bool>& stop_requested();
-/// The exit status for a stop by signal: 128 + the signal (130 for Ctrl-C).
+/// The exit status for such a stop: 128 + the signal (130 for Ctrl-C), or 4 (aborted)
+/// after an ABORT command.
 int signal_exit();
+/// What stopped this process, for its last log line ("signal", "abort command").
+const char* stop_cause();
 /// Signal handlers; under uavrelay-launch also "stop when the launcher dies"
 /// (PR_SET_PDEATHSIG), so a killed launcher leaves no orphans.
 void install_signal_handlers();
@@ -80,6 +87,41 @@ double wall_s();
 /// (cli::UsageError, exit 2) when another mission's participant of the same name is
 /// on the domain: same namespace, different run (it names the one running).
 std::unique_ptr<transport::Participant> join_mission(const Mission& m, const std::string& name);
+
+/// This process's part of the mission's control plane, on a thread of its own: takes
+/// commands from rt/[<ns>/]mission/command and publishes its health on
+/// rt/[<ns>/]mission/health every second and at once on each change of state. ABORT
+/// stops the process like a signal, with status 4; STOP and START are the clock's.
+/// set() and set_step() are cheap (atomics), called from the service's own loop.
+class ControlChannel {
+ public:
+  using State = std::uint8_t;  ///< msg::ProcessHealth_Constants
+  ControlChannel(transport::Participant& p, const Mission& m, std::string name);
+  ~ControlChannel();
+  ControlChannel(const ControlChannel&) = delete;
+  ControlChannel& operator=(const ControlChannel&) = delete;
+  void set(State state, std::string detail = "");
+  void set_step(std::int64_t step) { step_.store(step, std::memory_order_relaxed); }
+  void set_rejected(std::uint32_t n) { rejected_.store(n, std::memory_order_relaxed); }
+  [[nodiscard]] bool stop_commanded() const { return stop_.load(); }
+  [[nodiscard]] bool start_commanded() const { return start_.load(); }
+
+ private:
+  void run();
+  void publish();
+  transport::Reader<msg::MissionCommandPubSubType> commands_;
+  transport::Writer<msg::ProcessHealthPubSubType> health_;
+  transport::WaitLoop loop_;
+  msg::ProcessHealth sample_;
+  double started_s_;
+  std::mutex mutex_;  ///< state_ and detail_
+  State state_ = 0;
+  std::string detail_;
+  std::atomic<bool> changed_{true}, start_{false}, stop_{false};
+  std::atomic<std::int64_t> step_{-1};
+  std::atomic<std::uint32_t> rejected_{0};
+  std::thread thread_;
+};
 
 /// Publishes StepDone{name, step}; logs a refused write.
 class StepReporter {
@@ -114,6 +156,9 @@ class TickSource {
   /// Announce readiness only while `ready` holds (the relay: its VOLATILE writers
   /// matched the recorder, so step 0's estimates are not published into the void).
   void ready_when(std::function<bool()> ready) { ready_ = std::move(ready); }
+  /// Health follows the ticks: READY while announcing, RUNNING with the step, then
+  /// FINISHED or STOPPING.
+  void report_to(ControlChannel& control) { control_ = &control; }
   [[nodiscard]] const mission::TickFollower& follower() const { return follower_; }
 
  private:
@@ -122,6 +167,7 @@ class TickSource {
   transport::WaitLoop& loop_;
   mission::TickFollower follower_;
   std::function<bool()> ready_;
+  ControlChannel* control_ = nullptr;
   double settings_lost_s_;
   int end_ = 0;
 };

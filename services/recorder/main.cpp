@@ -55,6 +55,8 @@ int main(int argc, char** argv) {
     loop.attach(plans);
     StepReporter reporter(*p, m, "recorder");
     TickSource ticks(*p, m, reporter, loop, follower_settings(m));
+    ControlChannel control(*p, m, "recorder");
+    ticks.report_to(control);
 
     // Lockstep: the relay may itself wait one lease for a dead tracker before it
     // publishes, so the recorder waits two. Real time: one lease (nobody waits for

@@ -117,6 +117,8 @@ int main(int argc, char** argv) {
     auto fs_settings = follower_settings(m);
     fs_settings.start_at_zero = !record.has_value();  // a restart starts at the newest tick
     TickSource ticks(*p, m, reporter, loop, fs_settings);
+    ControlChannel control(*p, m, "relay");
+    ticks.report_to(control);
     ticks.ready_when([&] { return est_writer.matched() > 0 && plan_writer.matched() > 0; });
 
     mission::GateSettings gs;
@@ -240,6 +242,7 @@ int main(int argc, char** argv) {
         if (!est_writer.write(est)) spdlog::error("estimate write refused by the middleware (step {})", step);
         ++count;
       }
+      control.set_rejected(static_cast<std::uint32_t>(node.bank().counters().rejected()));
       msg::RelayState st;
       transport::to_stamp(tick.t_s, st.stamp());
       st.t_s(tick.t_s);

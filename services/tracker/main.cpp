@@ -34,6 +34,8 @@ int main(int argc, char** argv) {
     StepReporter reporter(*p, m, name);
     transport::WaitLoop loop;
     TickSource ticks(*p, m, reporter, loop, follower_settings(m));
+    ControlChannel control(*p, m, name);
+    ticks.report_to(control);
     spdlog::info("domain {}, scenario {}, waiting for the clock", m.config.domain_id, m.config.scenario_id);
     std::int64_t step = -1;
     while (const auto tick = ticks.next({})) {

@@ -140,11 +140,14 @@ TEST_CASE("mission discovery: multicast by default, a discovery server or unicas
   REQUIRE_THAT(where_mission("mission:\n  peers: [10.0.0.2]\n"), Contains("mission.peers: only used with discovery: peers"));
   REQUIRE_THAT(where_mission("mission:\n  discovery: server\n  discovery_servers: []\n"),
                Contains("must list at least one ADDR[:PORT]"));
-  REQUIRE_THAT(where_mission("mission:\n  discovery: server\n  discovery_servers: [\"uav-1:11811\"]\n"),
-               Contains("m.yaml:3:23: mission.discovery_servers[0]: expected an IPv4 address with an optional :PORT, got 'uav-1:11811'"));
+  REQUIRE_THAT(where_mission("mission:\n  discovery: server\n  discovery_servers: [\"uav_1:11811\"]\n"),
+               Contains("m.yaml:3:23: mission.discovery_servers[0]: expected an IPv4 address or host name with an optional "
+                        ":PORT, got 'uav_1:11811'"));
+  REQUIRE(parse_mission("mission:\n  discovery: server\n  discovery_servers: [discovery, \"gs-1.local:7400\"]\n", "h.yaml")
+              .discovery.servers == std::vector<Endpoint>{{"discovery", kDefaultDiscoveryServerPort}, {"gs-1.local", 7400}});
   Endpoint e;
   for (const char* bad : {"10.0.0", "10.0.0.256", "10.0.0.1.", "1..2.3", "10.0.0.1:", "10.0.0.1:0", "10.0.0.1:65536",
-                          "10.0.0.1:80x", "", ":11811", "a.b.c.d"}) {
+                          "10.0.0.1:80x", "", ":11811", "-uav", "uav-", "a..b", "uav 1", "uav_1"}) {
     INFO(bad);
     REQUIRE(parse_endpoint(bad, e).has_value());
   }
@@ -177,6 +180,9 @@ scenario:
   REQUIRE(m.scenario.steps == 100);
   const MissionConfig d = parse_mission("mission: {}\n", "d.yaml");
   REQUIRE(d.scenario_id == "1");
+  REQUIRE_FALSE(d.start_on_command);
+  REQUIRE(parse_mission("mission:\n  start: command\n", "c.yaml").start_on_command);
+  REQUIRE_THAT(where_mission("mission:\n  start: later\n"), Contains("m.yaml:2:10: mission.start: must be auto or command; got 'later'"));
   REQUIRE(d.time == TimeMode::kLockstep);
   REQUIRE(d.algorithm == uavrelay::sim::Algorithm::kHybrid);
   REQUIRE_THAT(where_mission("mission:\n  scenario: \"21\"\n"),

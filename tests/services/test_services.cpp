@@ -801,6 +801,162 @@ TEST_CASE("no multicast: six hosts on one switch, multicast dropped by nft, a di
   }
 }
 
+namespace {
+// relay_samples.csv as (uav_id, verdict) -> count.
+std::map<std::pair<int, std::string>, long> verdicts(const fs::path& file) {
+  std::map<std::pair<int, std::string>, long> out;
+  std::ifstream f(file);
+  std::string line;
+  std::getline(f, line);
+  while (std::getline(f, line)) {
+    const auto v = split_csv(line);
+    if (v.size() == 3) out[{std::stoi(v[0]), v[1]}] += std::stol(v[2]);
+  }
+  return out;
+}
+}  // namespace
+
+TEST_CASE("real time across hosts: wall clocks an hour apart change nothing (mission time in messages)",
+          "[services][realtime][clock-offset]") {
+  if (std::system("command -v faketime > /dev/null") != 0) {
+    WARN("faketime is not installed (scripts/bootstrap installs it): not run");
+    return;
+  }
+  const auto dir = fresh_dir("clock-offset");
+  // 200 steps at x40: 50 ms per step. Tracker 2's host is an hour ahead, the relay's
+  // half an hour behind (CLOCK_REALTIME only, as an unsynchronised host; their
+  // monotonic clocks, which time leases and waits, are their own anyway).
+  Swarm s{mission_yaml(dir, 223, 200, "  time: realtime\n  time_scale: 40\n"), dir, {}, {}};
+  const auto skewed = [&](const std::string& offset, std::vector<std::string> argv) {
+    // ASan must come first among preloaded libraries; faketime is preloaded before it.
+    argv.insert(argv.begin(), {"/usr/bin/env", "FAKETIME_DONT_FAKE_MONOTONIC=1",
+                               "ASAN_OPTIONS=new_delete_type_mismatch=0:verify_asan_link_order=0", "faketime", "-f", offset});
+    return argv;
+  };
+  s.start("recorder", {bin("uavrelay-recorder"), "--config", s.mission});
+  s.start("relay", skewed("-30m", {bin("uavrelay-relay"), "--config", s.mission}));
+  s.tracker(1);
+  s.start("tracker2", skewed("+1h", {bin("uavrelay-tracker"), "--id", "2", "--config", s.mission}));
+  s.tracker(3);
+  Process& clock = s.clock();
+  REQUIRE(clock.wait(240) == 0);
+  const int rc = s.by_name["recorder"]->wait(60);
+  REQUIRE((rc == 0 || rc == 3));
+  for (const char* p : {"relay", "tracker1", "tracker2", "tracker3"}) {
+    INFO(p << ": " << s.by_name[p]->log());
+    const int prc = s.by_name[p]->wait(60);
+    REQUIRE((prc == 0 || prc == 3));
+  }
+  const auto rows = rows_of(dir / "out" / "traces" / "1_100_hybrid_F4.csv");
+  REQUIRE(rows.size() == 200);
+  // Nothing refused for its stamp, and the skewed tracker is fused like the others: in
+  // real time a sample can miss its step on a loaded machine, so compare with tracker 1.
+  const auto v = verdicts(dir / "out" / "relay_samples.csv");
+  INFO(slurp(dir / "out" / "relay_samples.csv"));
+  for (int id = 1; id <= 3; ++id) {
+    REQUIRE(v.count({id, "rejected_future_stamp"}) == 0);
+    REQUIRE(v.count({id, "rejected_out_of_order"}) == 0);
+  }
+  const auto fused = [&](int id) { return v.count({id, "fused"}) ? v.at({id, "fused"}) : 0L; };
+  REQUIRE(fused(1) >= 150);
+  REQUIRE(fused(2) >= fused(1) - 20);
+}
+
+namespace {
+// `uavrelay-ctl ARGS --config MISSION`, its output in `log`; returns its exit status.
+int ctl(const std::string& mission, std::vector<std::string> args, const fs::path& log) {
+  std::vector<std::string> argv{bin("uavrelay-ctl"), "--config", mission};
+  argv.insert(argv.end(), args.begin(), args.end());
+  Process p(argv, log.string());
+  return p.wait(120);
+}
+}  // namespace
+
+TEST_CASE("fleet control by topic: every process's health, STOP ends the mission early with the in-process prefix",
+          "[services][fleet]") {
+  const auto dir = fresh_dir("fleet-stop");
+  Swarm s{mission_yaml(dir, 225, 3000), dir, {}, {}};
+  Process& clock = s.paced();  // 100 steps/s: 30 s if nobody stops it
+  const fs::path trace = dir / "out" / "traces" / "1_100_hybrid_F4.csv";
+  REQUIRE(eventually([&] { return count_lines(trace) > 50; }, 60));
+  // Health: all six processes, running, with their pid and a step.
+  REQUIRE(ctl(s.mission, {"status", "--csv"}, dir / "status.csv") == 0);
+  const std::string status = slurp(dir / "status.csv");
+  INFO(status);
+  for (const std::string p : {"clock", "recorder", "relay", "tracker1", "tracker2", "tracker3"}) {
+    const auto at = status.find("\n" + p + ",");
+    REQUIRE(at != std::string::npos);
+    const auto fields = split_csv(status.substr(at + 1, status.find('\n', at + 1) - at - 1));
+    REQUIRE(fields.size() == 8);
+    REQUIRE(fields[3] == "running");
+    REQUIRE(std::stol(fields[4]) >= 0);
+    if (p != "clock") REQUIRE(std::stol(fields[2]) == s.by_name[p]->pid());
+  }
+  REQUIRE(ctl(s.mission, {"stop", "--reason", "test over"}, dir / "stop.log") == 0);
+  REQUIRE_THAT(slurp(dir / "stop.log"), Contains("STOP sent to 6 process(es), all acknowledged"));
+  REQUIRE(clock.wait(60) == 0);
+  for (const char* p : {"recorder", "relay", "tracker1", "tracker2", "tracker3"}) {
+    INFO(p << ": " << s.by_name[p]->log());
+    REQUIRE(s.by_name[p]->wait(60) == 0);
+    REQUIRE_THAT(s.by_name[p]->log(), Contains("STOP command from uavrelay-ctl@"));
+  }
+  // The clock's last step is the recording's: every row, the in-process trace's first rows.
+  long last = -1;
+  const std::string clog = clock.log();
+  const auto at = clog.find("STOP: step ");
+  REQUIRE(at != std::string::npos);
+  REQUIRE(std::sscanf(clog.c_str() + at, "STOP: step %ld is the last of 3000", &last) == 1);
+  REQUIRE(last > 50);
+  REQUIRE(last < 2999);
+  const std::string got = slurp(trace);
+  std::istringstream want_lines(in_process_trace(s.mission));
+  std::string want, line;
+  for (long i = 0; i <= last + 1 && std::getline(want_lines, line); ++i) want += line + "\n";  // header + rows 0..last
+  REQUIRE(got == want);
+  const auto summary = summary_of(dir / "out");
+  REQUIRE(summary.totals.steps == last + 1);
+  REQUIRE(summary.status == sim::RunStatus::kPartial);
+}
+
+TEST_CASE("fleet control by topic: ABORT stops every process at once with status 4", "[services][fleet]") {
+  const auto dir = fresh_dir("fleet-abort");
+  Swarm s{mission_yaml(dir, 226, 3000), dir, {}, {}};
+  Process& clock = s.paced();
+  REQUIRE(eventually([&] { return count_lines(dir / "out" / "traces" / "1_100_hybrid_F4.csv") > 50; }, 60));
+  REQUIRE(ctl(s.mission, {"abort", "--reason", "geofence"}, dir / "abort.log") == 0);
+  REQUIRE(clock.wait(30) == 4);
+  for (const char* p : {"recorder", "relay", "tracker1", "tracker2", "tracker3"}) {
+    INFO(p << ": " << s.by_name[p]->log());
+    REQUIRE(s.by_name[p]->wait(30) == 4);
+    REQUIRE_THAT(s.by_name[p]->log(), Contains("ABORT command from uavrelay-ctl@"));
+    REQUIRE_THAT(s.by_name[p]->log(), Contains("geofence"));
+  }
+  // What was recorded stays recorded, and says it is partial.
+  const auto summary = summary_of(dir / "out");
+  REQUIRE(summary.totals.steps > 50);
+  REQUIRE(summary.status == sim::RunStatus::kPartial);
+  // Nobody listens any more: a command now says so and fails.
+  REQUIRE(ctl(s.mission, {"abort", "--timeout-s", "1"}, dir / "abort2.log") == 1);
+  REQUIRE_THAT(slurp(dir / "abort2.log"), Contains("no process of this mission listens"));
+}
+
+TEST_CASE("fleet control by topic: a mission with start: command waits, ready, for START", "[services][fleet]") {
+  const auto dir = fresh_dir("fleet-start");
+  Swarm s{mission_yaml(dir, 227, 200, "  start: command\n"), dir, {}, {}};
+  s.all_but_clock();
+  Process& clock = s.clock();
+  REQUIRE(eventually([&] { return clock.log().find("waiting for a START command") != std::string::npos; }, 60));
+  REQUIRE(ctl(s.mission, {"status", "--csv"}, dir / "status.csv") == 0);
+  const std::string status = slurp(dir / "status.csv");
+  INFO(status);
+  REQUIRE_THAT(status, Contains("\nclock,") && Contains(",ready,-1,"));
+  REQUIRE(count_lines(dir / "out" / "traces" / "1_100_hybrid_F4.csv") <= 1);  // nothing flown yet
+  REQUIRE(ctl(s.mission, {"start"}, dir / "start.log") == 0);
+  REQUIRE(clock.wait(120) == 0);
+  REQUIRE(s.by_name["recorder"]->wait(30) == 0);
+  REQUIRE(slurp(dir / "out" / "traces" / "1_100_hybrid_F4.csv") == in_process_trace(s.mission));
+}
+
 TEST_CASE("a killed recorder loses no row it reported, at most the rows in flight", "[services][faults]") {
   const auto dir = fresh_dir("recorder-kill");
   Swarm s{mission_yaml(dir, 214, 3000), dir, {}, {}};

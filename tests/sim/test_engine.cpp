@@ -276,7 +276,8 @@ TEST_CASE("the innovation gate refuses no genuine sample of the published scenar
   };
   for (const Preset p : {Preset{estimation::NoiseSettings{}, estimation::NoiseSettings{}},
                          Preset{kAuthorsSensorNoise, kAuthorsFilterNoise}}) {
-    long fused = 0;
+    long fused = 0, refused = 0;
+    std::string first_refused;  // one REQUIRE per scenario, not per sample: 614 400 of them are slow under ASan
     for (int index = 1; index <= 20; ++index) {
       const auto truth = mobility::generate_trajectory(mobility::published_scenario(index));
       estimation::FilterBankSettings fs;
@@ -289,10 +290,16 @@ TEST_CASE("the innovation gate refuses no genuine sample of the published scenar
       for (std::size_t k = 0; k < truth.steps(); ++k) {
         for (std::size_t i = 0; i < nodes.size(); ++i) {
           const auto v = bank.ingest(nodes[i].sense(truth.states[k][i], static_cast<double>(k) * truth.step_s));
-          REQUIRE(estimation::accepted(v));
-          ++fused;
+          if (estimation::accepted(v)) {
+            ++fused;
+          } else if (refused++ == 0) {
+            first_refused = "scenario " + std::to_string(index) + ", step " + std::to_string(k) + ", tracker " +
+                            std::to_string(i);
+          }
         }
       }
+      INFO("first refused: " << first_refused);
+      REQUIRE(refused == 0);
       REQUIRE(bank.counters().count(estimation::SampleVerdict::kRejectedInnovation) == 0);
     }
     REQUIRE(fused == 20L * 3 * 5120);

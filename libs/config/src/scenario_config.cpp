@@ -326,26 +326,40 @@ void read_discovery(MapReader& s, Discovery& d) {
 
 std::optional<std::string> parse_endpoint(const std::string& text, Endpoint& out) {
   const auto colon = text.rfind(':');
-  const std::string address = text.substr(0, colon);
-  // Four decimal octets 0..255, nothing else (no host names: Fast DDS locators are addresses).
-  int octets = 0;
-  std::size_t i = 0;
-  bool ok = !address.empty();
-  while (ok && i < address.size()) {
-    std::size_t j = i;
-    while (j < address.size() && std::isdigit(static_cast<unsigned char>(address[j])) != 0) ++j;
-    ok = j > i && j - i <= 3 && std::stoi(address.substr(i, j - i)) <= 255;
-    ++octets;
-    if (j < address.size()) ok = ok && address[j] == '.' && j + 1 < address.size();
-    i = j + 1;
+  const std::string host = text.substr(0, colon);
+  const auto is_digit = [](char c) { return std::isdigit(static_cast<unsigned char>(c)) != 0; };
+  bool ok = !host.empty();
+  if (ok && std::all_of(host.begin(), host.end(), [&](char c) { return is_digit(c) || c == '.'; })) {
+    // Dotted IPv4: four decimal octets 0..255.
+    int octets = 0;
+    std::size_t i = 0;
+    while (ok && i <= host.size()) {
+      std::size_t j = i;
+      while (j < host.size() && is_digit(host[j])) ++j;
+      ok = j > i && j - i <= 3 && std::stoi(host.substr(i, j - i)) <= 255;
+      ++octets;
+      i = j + 1;
+    }
+    ok = ok && octets == 4;
+  } else if (ok) {
+    // A host name (RFC 1123): dot-separated labels of letters, digits and '-', 1..63
+    // characters, not starting or ending with '-'; resolved by the process at start.
+    std::size_t i = 0;
+    while (ok && i <= host.size()) {
+      const std::size_t j = std::min(host.find('.', i), host.size());
+      const std::string label = host.substr(i, j - i);
+      ok = !label.empty() && label.size() <= 63 && label.front() != '-' && label.back() != '-' &&
+           std::all_of(label.begin(), label.end(), [](char c) { return std::isalnum(static_cast<unsigned char>(c)) != 0 || c == '-'; });
+      i = j + 1;
+    }
+    ok = ok && host.size() <= 253;
   }
-  if (!ok || octets != 4) return "expected an IPv4 address with an optional :PORT, got '" + text + "'";
-  out.address = address;
+  if (!ok) return "expected an IPv4 address or host name with an optional :PORT, got '" + text + "'";
+  out.address = host;
   out.port = 0;
   if (colon != std::string::npos) {
     const std::string port = text.substr(colon + 1);
-    const bool digits = !port.empty() && port.size() <= 5 &&
-                        std::all_of(port.begin(), port.end(), [](char c) { return std::isdigit(static_cast<unsigned char>(c)) != 0; });
+    const bool digits = !port.empty() && port.size() <= 5 && std::all_of(port.begin(), port.end(), is_digit);
     if (!digits || std::stoi(port) < 1 || std::stoi(port) > 65535) {
       return "port must be 1..65535, got '" + port + "' in '" + text + "'";
     }
@@ -466,6 +480,11 @@ MissionConfig parse_mission(const std::string& yaml, const std::string& file) {
   }
   if (auto v = s.at("restart_limit"); v.defined()) m.restart_limit = int_at_least(v, 0);
   read_discovery(s, m.discovery);
+  if (auto v = s.at("start"); v.defined()) {
+    const std::string st = v.as_string();
+    if (st != "auto" && st != "command") v.fail("must be auto or command; got '" + st + "'");
+    m.start_on_command = st == "command";
+  }
   s.done();
   top.done();
   return m;

@@ -6,6 +6,9 @@
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 #include <fastrtps/utils/IPLocator.h>
 
+#include <arpa/inet.h>
+#include <netdb.h>
+
 #include <algorithm>
 #include <mutex>
 #include <sstream>
@@ -14,11 +17,28 @@ namespace uavrelay::transport {
 namespace {
 namespace rtps = eprosima::fastrtps::rtps;
 
-rtps::Locator_t udp_locator(const std::string& ipv4, std::uint16_t port) {
+// A UDPv4 locator for a dotted address or a host name (resolved here, once: the first
+// IPv4 address getaddrinfo gives).
+rtps::Locator_t udp_locator(const std::string& host, std::uint16_t port) {
   rtps::Locator_t l;
   l.kind = LOCATOR_KIND_UDPv4;
-  if (!rtps::IPLocator::setIPv4(l, ipv4)) throw TransportError("not an IPv4 address: " + ipv4);
   l.port = port;
+  in_addr numeric{};
+  if (inet_pton(AF_INET, host.c_str(), &numeric) == 1) {
+    rtps::IPLocator::setIPv4(l, host);
+    return l;
+  }
+  addrinfo hints{};
+  hints.ai_family = AF_INET;
+  hints.ai_socktype = SOCK_DGRAM;
+  addrinfo* found = nullptr;
+  if (const int rc = getaddrinfo(host.c_str(), nullptr, &hints, &found); rc != 0 || found == nullptr) {
+    throw TransportError("cannot resolve host '" + host + "': " + gai_strerror(rc));
+  }
+  char text[INET_ADDRSTRLEN] = {0};
+  inet_ntop(AF_INET, &reinterpret_cast<sockaddr_in*>(found->ai_addr)->sin_addr, text, sizeof text);
+  freeaddrinfo(found);
+  rtps::IPLocator::setIPv4(l, text);
   return l;
 }
 
@@ -39,7 +59,7 @@ void apply_discovery(const DiscoverySettings& d, dds::DomainParticipantQos& qos)
         if (!eprosima::fastdds::rtps::get_server_client_default_guidPrefix(static_cast<int>(i), server.guidPrefix)) {
           throw TransportError("no default GUID prefix for discovery server id " + std::to_string(i));
         }
-        server.metatrafficUnicastLocatorList.push_back(udp_locator(d.servers[i].ipv4, d.servers[i].port));
+        server.metatrafficUnicastLocatorList.push_back(udp_locator(d.servers[i].host, d.servers[i].port));
         builtin.discovery_config.m_DiscoveryServers.push_back(server);
       }
       return;
@@ -47,7 +67,7 @@ void apply_discovery(const DiscoverySettings& d, dds::DomainParticipantQos& qos)
     case DiscoverySettings::Mode::kPeers: {
       if (d.peers.empty()) throw TransportError("peers discovery without a peer");
       builtin.initialPeersList.clear();
-      for (const auto& p : d.peers) builtin.initialPeersList.push_back(udp_locator(p.ipv4, p.port));
+      for (const auto& p : d.peers) builtin.initialPeersList.push_back(udp_locator(p.host, p.port));
       builtin.metatrafficMulticastLocatorList.clear();
       builtin.metatrafficUnicastLocatorList.clear();
       builtin.metatrafficUnicastLocatorList.push_back(udp_locator("0.0.0.0", 0));

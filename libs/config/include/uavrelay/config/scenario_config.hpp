@@ -96,13 +96,14 @@ enum class TimeMode {
 };
 
 /// A mission: one scenario flown by one process per UAV (services/, docs/architecture.md).
-/// An IPv4 address and UDP port of a discovery server or an initial peer.
+/// The host and UDP port of a discovery server or an initial peer.
 struct Endpoint {
-  std::string address;       ///< dotted IPv4, e.g. 10.0.0.1
+  std::string address;       ///< dotted IPv4 (10.0.0.1) or a host name, resolved (IPv4) by the process at start
   std::uint16_t port = 0;    ///< 0 (peers only): the well-known discovery ports of that host
   friend bool operator==(const Endpoint&, const Endpoint&) = default;
 };
-/// Parses "ADDR" or "ADDR:PORT" (IPv4). Returns the reason when it is not one.
+/// Parses "HOST" or "HOST:PORT" (HOST: dotted IPv4 or an RFC 1123 host name). Returns
+/// the reason when it is not one.
 [[nodiscard]] std::optional<std::string> parse_endpoint(const std::string& text, Endpoint& out);
 inline constexpr std::uint16_t kDefaultDiscoveryServerPort = 11811;  ///< Fast DDS's and ROS 2's default
 
@@ -148,6 +149,8 @@ struct MissionConfig {
   bool restart = true;
   int restart_limit = 5;             ///< restarts per process before the launcher gives up on it
   Discovery discovery;               ///< mission.discovery, .discovery_servers, .peers
+  /// mission.start: auto (when everyone is ready) or command (a START on rt/mission/command).
+  bool start_on_command = false;
 };
 
 /// Loads a mission file: a `mission:` section with either `mission.scenario_file` or

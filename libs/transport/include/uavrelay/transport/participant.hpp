@@ -41,7 +41,7 @@ class TransportError : public std::runtime_error {
 struct DiscoverySettings {
   enum class Mode { kMulticast, kServer, kPeers };
   struct Endpoint {
-    std::string ipv4;
+    std::string host;        ///< dotted IPv4 or a host name (resolved once, at creation)
     std::uint16_t port = 0;  ///< peers: 0 = the well-known ports of the first participants of that host
   };
   Mode mode = Mode::kMulticast;

@@ -28,6 +28,9 @@ class Topics {
   [[nodiscard]] std::string relay_estimates(const std::string& relay = "relay") const { return name(relay + "/estimates"); }
   [[nodiscard]] std::string clock() const { return name("sim/clock"); }
   [[nodiscard]] std::string step_done() const { return name("sim/step_done"); }
+  /// Commands to the whole mission (start, stop, abort) and every process's health.
+  [[nodiscard]] std::string command() const { return name("mission/command"); }
+  [[nodiscard]] std::string health() const { return name("mission/health"); }
   /// Participant name of a service ("uavrelay/relay", "uavrelay/<ns>/tracker2").
   [[nodiscard]] std::string participant(const std::string& service) const {
     return ns_.empty() ? "uavrelay/" + service : "uavrelay/" + ns_ + "/" + service;
@@ -46,5 +49,7 @@ inline constexpr const char* kRelayStateQos = "relay_state";
 inline constexpr const char* kRelayOutputQos = "relay_output";  ///< plan and estimates
 inline constexpr const char* kClockQos = "clock";
 inline constexpr const char* kStepDoneQos = "step_done";
+inline constexpr const char* kCommandQos = "command";
+inline constexpr const char* kHealthQos = "health";
 
 }  // namespace uavrelay::transport

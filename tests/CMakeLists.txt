@@ -55,3 +55,11 @@ if(NOT UAVRELAY_SANITIZE)
     LABELS deploy TIMEOUT 600)
 endif()
 
+# The container image and compose file with rootful podman (minutes: a base image, an
+# image build, two missions). Once, in the release pass; exit 77 = skipped (it says why).
+if(NOT UAVRELAY_SANITIZE)
+  add_test(NAME "containers: image, one container per process, compose with a discovery server"
+    COMMAND ${PROJECT_SOURCE_DIR}/scripts/test-containers --build-dir ${PROJECT_BINARY_DIR})
+  set_tests_properties("containers: image, one container per process, compose with a discovery server" PROPERTIES
+    LABELS "containers;heavy" TIMEOUT 2400 SKIP_RETURN_CODE 77 RUN_SERIAL TRUE)
+endif()

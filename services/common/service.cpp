@@ -291,6 +291,9 @@ std::optional<mission::Tick> TickSource::next(const std::function<std::size_t()>
           if (before < 0) control_->set(msg::ProcessHealth_Constants::RUNNING);
           control_->set_step(before);
         }
+        if (before < 0 && n.tick.step > 0) {  // started (or restarted) while the mission flies
+          spdlog::info("joined the running mission at step {}", n.tick.step);
+        }
         if (before >= 0 && n.tick.step > before + 1) {
           spdlog::warn("rejoined at step {} ({} steps were flown without this process)", n.tick.step, n.tick.step - before - 1);
         }

@@ -47,10 +47,8 @@ int main(int argc, char** argv) {
     for (auto id : m.trajectory.ids) bs.participants.push_back(transport::tracker_namespace(id));
     bs.infrastructure = {"recorder"};
     // The relay waits up to one lease for a dead tracker, the recorder up to two for
-    // the relay: the chain's three leases, plus one of slack for catching up on a
-    // loaded machine (with three, a recorder that waited two leases for a killed relay
-    // was sometimes declared lost, and the mission aborted, under ASan in parallel).
-    bs.lost_after_s = 4.0 * m.config.lease_s;
+    // the relay: give the chain three before declaring anyone lost.
+    bs.lost_after_s = 3.0 * m.config.lease_s;
     bs.window = m.config.lockstep_window;
     mission::StepBarrier barrier(bs);
     const auto log_events = [&] {

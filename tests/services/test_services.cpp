@@ -365,7 +365,7 @@ TEST_CASE("a restarted relay resumes from where its airframe is", "[services][fa
   s.by_name["relay"]->signal(SIGKILL);
   REQUIRE(s.by_name["relay"]->wait(5) == 128 + SIGKILL);
   s.relay();
-  const int clock_rc = clock.wait(240);  // 3 if the new relay took longer than 4 leases to join
+  const int clock_rc = clock.wait(240);  // 3 if the new relay took longer than 3 leases to join
   REQUIRE((clock_rc == 0 || clock_rc == 3));
   if (clock_rc == 3) REQUIRE_THAT(clock.log(), Contains("went on without relay at some steps"));
   const int recorded = s.by_name["recorder"]->wait(60);

@@ -173,7 +173,12 @@ int main(int argc, char** argv) {
                  t.steps > 0 ? 100.0 * static_cast<double>(t.graph_connected_steps) / static_cast<double>(t.steps) : 0.0,
                  minutes(t.graph_feasible_steps), minutes(t.star_connected_steps));
     if (status == cli::kExitOk && t.incomplete_steps > 0) status = cli::kExitIncomplete;
-    spdlog::info("status {}: {}", status, mission::describe_exit(status));
+    if (partial && status == cli::kExitOk) {
+      // Stopped early (a STOP command): nothing flown was lost, but the mission is not whole.
+      spdlog::warn("status 0: stopped early, {} of {} steps recorded (summary status partial)", t.steps, steps);
+    } else {
+      spdlog::info("status {}: {}", status, mission::describe_exit(status));
+    }
     if (!p->flush(std::chrono::milliseconds(2000))) spdlog::warn("not every reader acknowledged the last samples");
     return status;
   });

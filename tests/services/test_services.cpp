@@ -916,6 +916,8 @@ TEST_CASE("fleet control by topic: every process's health, STOP ends the mission
   const auto summary = summary_of(dir / "out");
   REQUIRE(summary.totals.steps == last + 1);
   REQUIRE(summary.status == sim::RunStatus::kPartial);
+  REQUIRE_THAT(s.by_name["recorder"]->log(), Contains("stopped early, " + std::to_string(last + 1) + " of 3000 steps"));
+  REQUIRE_THAT(s.by_name["recorder"]->log(), !Contains(": complete"));
 }
 
 TEST_CASE("fleet control by topic: ABORT stops every process at once with status 4", "[services][fleet]") {

@@ -58,4 +58,9 @@ set(CPACK_COMPONENT_RUNTIME_DESCRIPTION
     "Relay-assisted UAV swarm networking over DDS: tracker, relay, recorder and clock services, launcher, experiment tools")
 set(CPACK_COMPONENT_DEVELOPMENT_DESCRIPTION
     "Relay-assisted UAV swarm networking: static libraries, headers and CMake package")
+# CPack asks `dpkg --print-architecture`, which names the build machine's architecture;
+# a cross build (cmake/toolchains/) names the target's.
+if(CMAKE_CROSSCOMPILING AND CMAKE_SYSTEM_PROCESSOR STREQUAL "aarch64")
+  set(CPACK_DEBIAN_PACKAGE_ARCHITECTURE arm64)
+endif()
 include(CPack)

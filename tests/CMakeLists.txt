@@ -38,6 +38,7 @@ uavrelay_test(tools SOURCES tools/test_cli.cpp tools/test_experiment.cpp DEPS ua
 add_dependencies(test_tools uavrelay-bounds uavrelay-estimator uavrelay-experiment)
 uavrelay_test(planning SOURCES planning/test_planner.cpp DEPS uavrelay::planning)
 uavrelay_test(mission SOURCES mission/test_protocol.cpp DEPS uavrelay::mission)
+uavrelay_test(autopilot SOURCES autopilot/test_px4.cpp DEPS uavrelay::autopilot uavrelay::core)
 
 # Fast DDS 2.9.1's RTPSReader destructor frees with a sized delete of the wrong size
 # (inside libfastrtps, not our code); ASan would abort every DDS process at exit.
@@ -59,7 +60,18 @@ endif()
 # image build, two missions). Once, in the release pass; exit 77 = skipped (it says why).
 if(NOT UAVRELAY_SANITIZE)
   add_test(NAME "containers: image, one container per process, compose with a discovery server"
-    COMMAND ${PROJECT_SOURCE_DIR}/scripts/test-containers --build-dir ${PROJECT_BINARY_DIR})
+    COMMAND ${PROJECT_SOURCE_DIR}/scripts/test-containers --build-dir ${PROJECT_BINARY_DIR} --cache)
   set_tests_properties("containers: image, one container per process, compose with a discovery server" PROPERTIES
     LABELS "containers;heavy" TIMEOUT 2400 SKIP_RETURN_CODE 77 RUN_SERIAL TRUE)
+endif()
+
+# The arm64 packages (a cross build in a container, minutes) and their relay and one
+# tracker under qemu-user in a mission with this build's processes. Once, release pass;
+# exit 77 = skipped (it says why). Shares the base image cache with the test above.
+if(NOT UAVRELAY_SANITIZE)
+  set(arm64_test "arm64: cross-built packages, emulated relay and tracker in a native mission")
+  add_test(NAME "${arm64_test}"
+    COMMAND ${PROJECT_SOURCE_DIR}/scripts/test-arm64 --build-dir ${PROJECT_BINARY_DIR} --cache)
+  set_tests_properties("${arm64_test}" PROPERTIES
+    LABELS "arm64;containers;heavy" TIMEOUT 2400 SKIP_RETURN_CODE 77 RUN_SERIAL TRUE)
 endif()

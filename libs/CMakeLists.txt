@@ -2,7 +2,7 @@
 #   core <- geometry <- network ; core <- estimation ; core <- mobility
 #   estimation, mobility <- sim ; all <- config
 #   estimation, mobility <- mission (the protocol) <- cli (command conventions)
-#   core <- autopilot (PX4 frames, clocks and setpoints)
+#   core <- autopilot (PX4 frames, clocks and setpoints) <- config
 add_subdirectory(core)
 add_subdirectory(geometry)
 add_subdirectory(network)
@@ -10,9 +10,9 @@ add_subdirectory(estimation)
 add_subdirectory(mobility)
 add_subdirectory(planning)
 add_subdirectory(sim)
+add_subdirectory(autopilot)
 add_subdirectory(config)
 add_subdirectory(mission)
-add_subdirectory(autopilot)
 add_subdirectory(cli)
 add_subdirectory(msgs)
 add_subdirectory(transport)

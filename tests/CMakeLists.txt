@@ -38,7 +38,7 @@ uavrelay_test(tools SOURCES tools/test_cli.cpp tools/test_experiment.cpp DEPS ua
 add_dependencies(test_tools uavrelay-bounds uavrelay-estimator uavrelay-experiment)
 uavrelay_test(planning SOURCES planning/test_planner.cpp DEPS uavrelay::planning)
 uavrelay_test(mission SOURCES mission/test_protocol.cpp DEPS uavrelay::mission)
-uavrelay_test(autopilot SOURCES autopilot/test_px4.cpp DEPS uavrelay::autopilot uavrelay::core)
+uavrelay_test(autopilot SOURCES autopilot/test_px4.cpp autopilot/test_px4_msgs.cpp DEPS uavrelay::autopilot uavrelay::core uavrelay::msgs)
 
 # Fast DDS 2.9.1's RTPSReader destructor frees with a sized delete of the wrong size
 # (inside libfastrtps, not our code); ASan would abort every DDS process at exit.

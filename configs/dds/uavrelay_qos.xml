@@ -243,5 +243,28 @@
         <data_sharing><kind>OFF</kind></data_sharing>
       </qos>
     </data_reader>
+
+    <!-- PX4's uXRCE-DDS topics (rt/[px4_N/]fmu/out/..., fmu/in/...). Best effort and
+         volatile on both sides: a best-effort reader matches PX4's writers whatever
+         their reliability, and PX4's own examples publish fmu/in best effort. The
+         reader keeps the newest 32 (about 0.3 s at PX4's 100 Hz): the adapter uses the
+         newest, the clock map the reception times of all. The writer is also what a
+         test stands in for PX4 with. -->
+    <data_writer profile_name="px4_writer">
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos></topic>
+      <qos>
+        <reliability><kind>BEST_EFFORT</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+        <data_sharing><kind>OFF</kind></data_sharing>
+      </qos>
+    </data_writer>
+    <data_reader profile_name="px4_reader">
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>32</depth></historyQos></topic>
+      <qos>
+        <reliability><kind>BEST_EFFORT</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+        <data_sharing><kind>OFF</kind></data_sharing>
+      </qos>
+    </data_reader>
   </profiles>
 </dds>

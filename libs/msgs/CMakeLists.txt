@@ -19,23 +19,38 @@ add_custom_command(OUTPUT ${time_out}
   COMMENT "fastddsgen builtin_interfaces/msg/Time.idl" VERBATIM)
 list(APPEND generated ${time_out})
 
-# uavrelay_msgs: every IDL in one command (fastddsgen also re-emits the included
-# Time.idl next to them; that copy is a byproduct and is not compiled).
-set(msg_idl)
-set(msg_out)
-foreach(t ${UAVRELAY_MSG_TYPES})
-  list(APPEND msg_idl ${IDL_ROOT}/uavrelay_msgs/msg/${t}.idl)
-  list(APPEND msg_out ${GEN}/uavrelay_msgs/msg/${t}.cxx ${GEN}/uavrelay_msgs/msg/${t}PubSubTypes.cxx
-                      ${GEN}/uavrelay_msgs/msg/${t}.h ${GEN}/uavrelay_msgs/msg/${t}PubSubTypes.h)
-endforeach()
-add_custom_command(OUTPUT ${msg_out}
-  BYPRODUCTS ${GEN}/uavrelay_msgs/msg/Time.cxx ${GEN}/uavrelay_msgs/msg/Time.h
-             ${GEN}/uavrelay_msgs/msg/TimePubSubTypes.cxx ${GEN}/uavrelay_msgs/msg/TimePubSubTypes.h
-  COMMAND ${CMAKE_COMMAND} -E make_directory ${GEN}/uavrelay_msgs/msg
-  COMMAND ${FASTDDSGEN} -typeros2 -replace -cs -I ${IDL_ROOT} -d ${GEN}/uavrelay_msgs/msg ${msg_idl}
-  DEPENDS ${msg_idl} ${IDL_ROOT}/builtin_interfaces/msg/Time.idl
-  COMMENT "fastddsgen uavrelay_msgs/msg/*.idl" VERBATIM)
-list(APPEND generated ${msg_out})
+# One fastddsgen command per package for every IDL of it: idl/<pkg>/msg/<Type>.idl ->
+# ${GEN}/<pkg>/msg/<Type>{,PubSubTypes}.{cxx,h}, appended to `generated`. INCLUDES_TIME:
+# the package includes builtin_interfaces/msg/Time.idl, which fastddsgen re-emits next
+# to it (a byproduct, not compiled).
+function(uavrelay_idl_package pkg)
+  cmake_parse_arguments(ARG "INCLUDES_TIME" "" "TYPES" ${ARGN})
+  set(idl)
+  set(out)
+  foreach(t ${ARG_TYPES})
+    list(APPEND idl ${IDL_ROOT}/${pkg}/msg/${t}.idl)
+    list(APPEND out ${GEN}/${pkg}/msg/${t}.cxx ${GEN}/${pkg}/msg/${t}PubSubTypes.cxx
+                    ${GEN}/${pkg}/msg/${t}.h ${GEN}/${pkg}/msg/${t}PubSubTypes.h)
+  endforeach()
+  set(extra_deps)
+  set(byproducts)
+  if(ARG_INCLUDES_TIME)
+    set(extra_deps ${IDL_ROOT}/builtin_interfaces/msg/Time.idl)
+    set(byproducts BYPRODUCTS ${GEN}/${pkg}/msg/Time.cxx ${GEN}/${pkg}/msg/Time.h
+                   ${GEN}/${pkg}/msg/TimePubSubTypes.cxx ${GEN}/${pkg}/msg/TimePubSubTypes.h)
+  endif()
+  add_custom_command(OUTPUT ${out} ${byproducts}
+    COMMAND ${CMAKE_COMMAND} -E make_directory ${GEN}/${pkg}/msg
+    COMMAND ${FASTDDSGEN} -typeros2 -replace -cs -I ${IDL_ROOT} -d ${GEN}/${pkg}/msg ${idl}
+    DEPENDS ${idl} ${extra_deps}
+    COMMENT "fastddsgen ${pkg}/msg/*.idl" VERBATIM)
+  set(generated ${generated} ${out} PARENT_SCOPE)
+endfunction()
+
+uavrelay_idl_package(uavrelay_msgs INCLUDES_TIME TYPES ${UAVRELAY_MSG_TYPES})
+# px4_msgs: the PX4 uXRCE-DDS messages the autopilot adapters use (PX4 v1.15.4's
+# definitions, idl/px4_msgs), registered as px4_msgs::msg::dds_::<Type>_ like PX4's own.
+uavrelay_idl_package(px4_msgs TYPES OffboardControlMode TrajectorySetpoint VehicleLocalPosition)
 
 set(sources ${generated})
 list(FILTER sources INCLUDE REGEX "\\.cxx$")

@@ -1,10 +1,12 @@
 // uavrelay-tracker: one tracker UAV. On every clock tick it publishes its telemetry
-// (and, in simulation, its true state), then reports the step done.
+// and its true state (in simulation; from a PX4 autopilot, the autopilot's own
+// estimate), then reports the step done.
 #include <CLI/CLI.hpp>
 #include <signal.h>
 #include <unistd.h>
 
 #include "../common/service.hpp"
+#include "px4_source.hpp"
 #include "sensor_source.hpp"
 #include "uavrelay/cli/cli.hpp"
 
@@ -16,7 +18,18 @@ int main(int argc, char** argv) {
   MissionOptions mission;
   std::uint32_t id = 1;
   std::int64_t die_at = -1;
+  std::string source = "sim";
+  std::string px4_namespace;
+  double px4_max_age_s = 0.5;
   app.add_option("--id", id, "tracker id (as in the scenario)")->required();
+  app.add_option("--source", source, "where the telemetry comes from: sim (the scenario's trajectory and sensors) or px4 "
+                                     "(the autopilot's vehicle_local_position over uXRCE-DDS; needs real time and mission.origin)")
+      ->check(CLI::IsMember({"sim", "px4"}))
+      ->capture_default_str();
+  app.add_option("--px4-namespace", px4_namespace, "PX4's topic namespace: px4_1 reads rt/px4_1/fmu/out/...; empty (default) rt/fmu/out/...");
+  app.add_option("--px4-max-age", px4_max_age_s, "wall seconds after which an autopilot fix is too old for a step")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
   add_mission_options(app, mission, argv[0]);
   app.add_option("--crash-after-step", die_at, "testing: crash (SIGKILL itself) after this step")->group("");
   return cli::run_cli(app, argc, argv, [&] {
@@ -26,9 +39,25 @@ int main(int argc, char** argv) {
     const std::string name = transport::tracker_namespace(id);
     setup_logging(name);
     install_signal_handlers();
-    SimulatedSensors sensors(m.trajectory, static_cast<std::size_t>(it - m.trajectory.ids.begin()),
-                             m.run.sensors, m.run.seed);
+    const bool px4 = source == "px4";
+    if (px4 && !m.config.origin) throw cli::UsageError("--source px4 needs mission.origin (the ENU frame's latitude, longitude, altitude)");
+    if (px4 && m.config.time != config::TimeMode::kRealTime) {
+      throw cli::UsageError("--source px4 flies in real time: set mission.time: realtime (or --time-scale)");
+    }
     auto p = join_mission(m, name);
+    std::unique_ptr<SensorSource> sensors;
+    Px4Sensors* autopilot = nullptr;
+    if (px4) {
+      auto a = std::make_unique<Px4Sensors>(*p, id, px4_namespace, *m.config.origin, m.config.time_scale, px4_max_age_s);
+      a->set_fallback_up_m(m.config.scenario.sensors.altitude_m);
+      spdlog::info("telemetry from PX4: {} (mission origin {:.6f}, {:.6f}, {:.1f} m)", a->topic(), m.config.origin->lat_deg,
+                   m.config.origin->lon_deg, m.config.origin->alt_m);
+      autopilot = a.get();
+      sensors = std::move(a);
+    } else {
+      sensors = std::make_unique<SimulatedSensors>(m.trajectory, static_cast<std::size_t>(it - m.trajectory.ids.begin()),
+                                                   m.run.sensors, m.run.seed);
+    }
     auto telemetry = p->writer<msg::TrackerTelemetryPubSubType>(m.topics.telemetry(id), transport::kTelemetryQos);
     auto truth = p->writer<msg::SimTruthPubSubType>(m.topics.truth(id), transport::kTelemetryQos);
     StepReporter reporter(*p, m, name);
@@ -38,13 +67,18 @@ int main(int argc, char** argv) {
     ticks.report_to(control);
     spdlog::info("domain {}, scenario {}, waiting for the clock", m.config.domain_id, m.config.scenario_id);
     std::int64_t step = -1;
-    while (const auto tick = ticks.next({})) {
+    const auto idle = [&]() -> std::size_t {
+      if (autopilot != nullptr) autopilot->drain();
+      return 0;
+    };
+    while (const auto tick = ticks.next(idle)) {
       step = tick->step;
-      if (auto s = sensors.sample(step, tick->t_s)) {
+      if (autopilot != nullptr) autopilot->on_tick(tick->t_s);
+      if (auto s = sensors->sample(step, tick->t_s)) {
         auto out = to_message(*s, step);
         if (!telemetry.write(out)) spdlog::error("telemetry write refused by the middleware (step {})", step);
       }
-      if (auto t = sensors.truth(step)) {
+      if (auto t = sensors->truth(step)) {
         msg::SimTruth st;
         transport::to_stamp(tick->t_s, st.stamp());
         st.t_s(tick->t_s);
@@ -60,6 +94,15 @@ int main(int argc, char** argv) {
         spdlog::warn("crashing after step {} (--crash-after-step)", step);
         kill(getpid(), SIGKILL);
       }
+    }
+    if (autopilot != nullptr) {
+      long rejected = 0;
+      for (const auto& [why, n] : autopilot->rejected()) {
+        spdlog::warn("PX4 samples rejected: {} x {}", n, why);
+        rejected += n;
+      }
+      spdlog::info("PX4: {} samples rejected, {} steps without a fresh fix, {} autopilot reboots", rejected,
+                   autopilot->stale_steps(), autopilot->reboots());
     }
     const int status = ticks.end_status(true);
     if (status == cli::kExitOk || status == cli::kExitIncomplete) spdlog::info("done at step {}", step);

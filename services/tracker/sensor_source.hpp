@@ -1,12 +1,12 @@
 #pragma once
 // Where a tracker's telemetry comes from. In simulation: its trajectory and the
 // simulated sensors (sim::TrackerNode). On a companion computer an autopilot adapter
-// implements the same interface; it must provide, per call:
+// implements the same interface (px4_source.hpp); it must provide, per call:
 //   - the measurement time on the mission clock (seconds; the clock's t_s),
 //   - GNSS position and velocity in the mission's local ENU frame (metres, m/s;
 //     convert from WGS-84 with a fixed origin shared by the swarm),
 //   - IMU acceleration in ENU (m/s^2, gravity removed),
-//   - and no truth (nullopt): the truth topic exists only in simulation.
+//   - as truth, the best the vehicle knows of itself (its autopilot's estimate).
 // A sample the adapter cannot produce (no GNSS fix) is nullopt; the relay then
 // predicts the tracker and flags its estimate stale.
 #include <optional>

@@ -135,7 +135,7 @@ TEST_CASE("clock: autopilot stamps map to mission time within the link's smalles
   CHECK(clock.reboots() == 0);
 }
 
-TEST_CASE("clock: a reboot restarts the map; drift is followed") {
+TEST_CASE("clock: a reboot restarts the map, and drift is followed") {
   BootClock clock;
   for (int i = 0; i < 100; ++i) clock.on_sample(500'000'000 + i * 20'000, i * 0.02);  // offset -500 s
   CHECK(clock.mission_s(500'000'000) == Approx(0.0).margin(1e-9));

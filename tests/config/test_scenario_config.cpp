@@ -194,6 +194,19 @@ scenario:
   REQUIRE_THAT(where_mission("mission:\n  time: fast\n"), Contains("mission.time: must be lockstep or realtime"));
   REQUIRE_THAT(where_mission("mission:\n  algorithm: warp\n"), Contains("mission.algorithm: unknown algorithm 'warp'"));
   REQUIRE_THAT(where_mission("mission:\n  colour: red\n"), Contains("m.yaml:2:3: mission.colour: unknown key"));
+  // The geodetic origin of the mission frame (autopilot adapters).
+  REQUIRE_FALSE(d.origin);
+  const auto o = parse_mission("mission:\n  origin: {lat_deg: 47.3977, lon_deg: 8.5456, alt_m: 488}\n", "o.yaml").origin;
+  REQUIRE(o);
+  REQUIRE(o->lat_deg == 47.3977);
+  REQUIRE(o->lon_deg == 8.5456);
+  REQUIRE(o->alt_m == 488.0);
+  REQUIRE_THAT(where_mission("mission:\n  origin: {lat_deg: 47.4, lon_deg: 8.5}\n"),
+               Contains("m.yaml:2:11: mission.origin.alt_m: required key is missing"));
+  REQUIRE_THAT(where_mission("mission:\n  origin: {lat_deg: 89.5, lon_deg: 8.5, alt_m: 0}\n"),
+               Contains("m.yaml:2:21: mission.origin.lat_deg: must be within [-85, 85] degrees"));
+  REQUIRE_THAT(where_mission("mission:\n  origin: {lat_deg: 1, lon_deg: 2, alt_m: 3, datum: wgs84}\n"),
+               Contains("mission.origin.datum: unknown key"));
   const std::string root = UAVRELAY_SOURCE_DIR;
   for (const char* f : {"paper", "eight-trackers", "sixteen-trackers"}) {
     const auto mm = load_mission(root + "/configs/missions/" + f + ".yaml");

@@ -19,6 +19,8 @@
 #include "uavrelay/sim/run.hpp"
 #include "uavrelay/transport/participant.hpp"
 #include "uavrelay/transport/topics.hpp"
+#include "px4_msgs/msg/VehicleLocalPositionPubSubTypes.h"
+#include "uavrelay/autopilot/px4.hpp"
 #include "uavrelay_msgs/msg/TrackerTelemetryPubSubTypes.h"
 
 using Catch::Contains;
@@ -1086,4 +1088,122 @@ TEST_CASE("under a flood of 100 000 samples/s on a tracker's topic the relay pla
   REQUIRE(rejected > 0);
   REQUIRE(rejected <= flood.written());
   REQUIRE_THAT(log, Contains("rejected sample #1 on rt/tracker2/telemetry (uav_id 9"));
+}
+
+namespace {
+// Stands in for a PX4 autopilot's uXRCE-DDS bridge: vehicle_local_position at 50 Hz on
+// rt/<ns>/fmu/out/vehicle_local_position, best effort, for a vehicle whose EKF2 started
+// at `ref` and which flies the mission-frame path `enu(t)` (t: wall seconds since start).
+// Its clock booted 1000 s before the test; every 25th sample claims no valid position.
+// The mission runs `time_scale` times faster than wall time, so the velocity it reports
+// is per mission second (at x1, as in flight, the two agree) and the relay's innovation
+// gate sees a consistent track.
+class FakePx4 {
+ public:
+  FakePx4(int domain, const std::string& ns, autopilot::Geodetic origin, autopilot::Geodetic ref, double time_scale)
+      : time_scale_(time_scale),
+        participant_({domain, "px4", std::string(UAVRELAY_BINARY_DIR) + "/share/uavrelay/dds/uavrelay_qos.xml", "", {}}),
+        writer_(participant_.writer<px4_msgs::msg::VehicleLocalPositionPubSubType>(
+            transport::px4_topic(ns, "out", "vehicle_local_position"), transport::kPx4Qos)),
+        frame_(origin, ref),
+        ref_(ref),
+        thread_([this] { run(); }) {}
+  ~FakePx4() {
+    stop_ = true;
+    thread_.join();
+  }
+  static Eigen::Vector3d enu(double t) { return {1000.0 + 20.0 * t, 2000.0, 100.0}; }
+  [[nodiscard]] long invalid_sent() const { return invalid_.load(); }
+
+ private:
+  void run() {
+    const auto t0 = std::chrono::steady_clock::now();
+    for (long i = 0; !stop_; ++i) {
+      const double t = 0.02 * static_cast<double>(i);
+      std::this_thread::sleep_until(t0 + std::chrono::duration<double>(t));
+      const Eigen::Vector3d p = frame_.ned_from_enu_m(enu(t));
+      const Eigen::Vector3d v = frame_.ned_from_enu_rate(enu(t), {20.0 / time_scale_, 0.0, 0.0});
+      px4_msgs::msg::VehicleLocalPosition m;
+      m.timestamp(static_cast<std::uint64_t>((1000.0 + t) * 1e6));
+      m.timestamp_sample(m.timestamp());
+      const bool valid = i % 25 != 24;
+      m.xy_valid(valid), m.z_valid(true), m.v_xy_valid(true), m.v_z_valid(true);
+      m.x(static_cast<float>(p.x())), m.y(static_cast<float>(p.y())), m.z(static_cast<float>(p.z()));
+      m.vx(static_cast<float>(v.x())), m.vy(static_cast<float>(v.y())), m.vz(static_cast<float>(v.z()));
+      m.heading(static_cast<float>(autopilot::ned_yaw_from_enu(0.0)));
+      m.xy_global(true), m.z_global(true);
+      m.ref_lat(ref_.lat_deg), m.ref_lon(ref_.lon_deg), m.ref_alt(static_cast<float>(ref_.alt_m));
+      if (writer_.write(m) && !valid) ++invalid_;
+    }
+  }
+  double time_scale_;
+  transport::Participant participant_;
+  transport::Writer<px4_msgs::msg::VehicleLocalPositionPubSubType> writer_;
+  autopilot::FrameMap frame_;
+  autopilot::Geodetic ref_;
+  std::atomic<bool> stop_{false};
+  std::atomic<long> invalid_{0};
+  std::thread thread_;
+};
+}  // namespace
+
+TEST_CASE("autopilot: a tracker fed by PX4's vehicle_local_position flies in the mission frame", "[services][px4]") {
+  const auto dir = fresh_dir("px4");
+  const autopilot::Geodetic origin{47.3977, 8.5456, 488.0};
+  // 60 steps of 2 s at x10: 12 s. Tracker 1 is the PX4 vehicle px4_1, whose EKF origin
+  // is 1.1 km north-west of the mission's and 12 m higher.
+  const std::string extra = "  time: realtime\n  time_scale: 10\n  origin: {lat_deg: 47.3977, lon_deg: 8.5456, alt_m: 488}\n";
+  Swarm s{mission_yaml(dir, 189, 60, extra), dir, {}, {}};
+  {
+    // Without mission.origin, or in lockstep, the adapter refuses to start (status 2).
+    Process no_origin({bin("uavrelay-tracker"), "--id", "1", "--source", "px4", "--config", mission_yaml(dir, 189, 60)},
+                      (dir / "no-origin.log").string());
+    REQUIRE(no_origin.wait(60) == 2);
+    REQUIRE_THAT(no_origin.log(), Contains("--source px4 needs mission.origin"));
+  }
+  s.mission = mission_yaml(dir, 189, 60, extra);
+  FakePx4 px4(189, "px4_1", origin, {47.4077, 8.5356, 500.0}, 10.0);
+  s.start("recorder", {bin("uavrelay-recorder"), "--config", s.mission});
+  s.relay();
+  s.start("tracker1", {bin("uavrelay-tracker"), "--id", "1", "--config", s.mission, "--source", "px4", "--px4-namespace", "px4_1"});
+  s.tracker(2);
+  s.tracker(3);
+  Process& clock = s.clock();
+  REQUIRE(clock.wait(240) == 0);
+  const int rc = s.by_name["recorder"]->wait(60);
+  INFO(s.by_name["tracker1"]->log());
+  REQUIRE(s.by_name["tracker1"]->wait(60) == 0);
+  REQUIRE((rc == 0 || rc == 3));
+  const std::string tlog = s.by_name["tracker1"]->log();
+  REQUIRE_THAT(tlog, Contains("telemetry from PX4: rt/px4_1/fmu/out/vehicle_local_position"));
+  // The invalid samples are counted and named by their PX4 field.
+  REQUIRE_THAT(tlog, Contains("rejected: xy_valid is false"));
+  REQUIRE(px4.invalid_sent() > 0);
+  // The trace: tracker 1 is where the fake autopilot flew it, in the mission frame
+  // (x grows at 20 m/s of wall time from 1000 m, y 2000 m), not the scenario's path;
+  // the relay heard it and its estimate follows.
+  const fs::path trace = dir / "out" / "traces" / "1_100_hybrid_F4.csv";
+  const auto rows = rows_of(trace);
+  const auto header = rows_header(trace);
+  REQUIRE(rows.size() == 60);
+  const std::size_t x = col(header, "tracker1_x_m"), y = col(header, "tracker1_y_m"), ex = col(header, "est1_x_m"),
+                    ey = col(header, "est1_y_m"), heard = col(header, "tracker1_heard");
+  double last_x = 0.0;
+  int heard_rows = 0, placed = 0;
+  for (const auto& r : rows) {
+    if (r[x].empty() || r[x] == "nan") continue;
+    ++placed;
+    const double px = std::stod(r[x]), py = std::stod(r[y]);
+    REQUIRE(py == Approx(2000.0).margin(0.05));
+    REQUIRE(px >= 1000.0 - 0.05);
+    REQUIRE(px >= last_x - 0.05);
+    last_x = px;
+    if (r[heard] == "1") {
+      ++heard_rows;
+      REQUIRE(std::hypot(std::stod(r[ex]) - px, std::stod(r[ey]) - py) < 50.0);
+    }
+  }
+  REQUIRE(placed >= 55);
+  REQUIRE(last_x > 1000.0 + 20.0 * 5.0);  // it moved for most of the 12 s
+  REQUIRE(heard_rows >= 45);
 }

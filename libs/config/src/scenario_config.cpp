@@ -480,6 +480,21 @@ MissionConfig parse_mission(const std::string& yaml, const std::string& file) {
   }
   if (auto v = s.at("restart_limit"); v.defined()) m.restart_limit = int_at_least(v, 0);
   read_discovery(s, m.discovery);
+  if (auto v = s.at("origin"); v.defined()) {
+    // The mission ENU frame's geodetic origin (autopilot adapters map each vehicle's
+    // local NED frame through it; docs/deploy.md, "Autopilots").
+    MapReader o(v);
+    autopilot::Geodetic g;
+    const Node lat = o.required("lat_deg");
+    g.lat_deg = finite(lat);
+    if (std::abs(g.lat_deg) > 85.0) lat.fail("must be within [-85, 85] degrees (the local frames degenerate at the poles)");
+    const Node lon = o.required("lon_deg");
+    g.lon_deg = finite(lon);
+    if (std::abs(g.lon_deg) > 180.0) lon.fail("must be within [-180, 180] degrees");
+    g.alt_m = finite(o.required("alt_m"));
+    o.done();
+    m.origin = g;
+  }
   if (auto v = s.at("start"); v.defined()) {
     const std::string st = v.as_string();
     if (st != "auto" && st != "command") v.fail("must be auto or command; got '" + st + "'");

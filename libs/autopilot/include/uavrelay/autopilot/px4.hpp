@@ -88,9 +88,9 @@ struct LocalPosition {
   float ref_alt = 0;
 };
 
-/// A position fix in the mission frame and clock.
+/// A position fix in the mission frame.
 struct Fix {
-  double t_s = 0.0;  ///< mission time of the estimate
+  double t_s = 0.0;  ///< time of the estimate, on the clock the arrival times were given on
   Eigen::Vector3d position_m = Eigen::Vector3d::Zero();  ///< ENU
   Eigen::Vector3d velocity_mps = Eigen::Vector3d::Zero();
   Eigen::Vector3d accel_mps2 = Eigen::Vector3d::Zero();
@@ -100,7 +100,9 @@ struct Fix {
 /// The fix of a sample, or why there is none (naming the PX4 field): horizontal
 /// position or velocity not valid, no global reference (the frame cannot be placed on
 /// the globe), a non-finite value. Missing vertical validity keeps the fix, with the
-/// mission altitude `fallback_up_m` as up and 0 vertical velocity.
+/// mission altitude `fallback_up_m` as up and 0 vertical velocity. `arrival_s` is when
+/// the sample arrived, on any clock that runs at the autopilot's rate (the tracker uses
+/// this host's wall clock: DDS reception times); the fix's t_s is on that clock.
 struct FixResult {
   std::optional<Fix> fix;
   std::string rejected;  ///< empty when fix is set

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "uavrelay/autopilot/geodetic.hpp"
 #include "uavrelay/config/error.hpp"
 #include "uavrelay/estimation/kalman.hpp"
 #include "uavrelay/mobility/relay.hpp"
@@ -151,6 +152,9 @@ struct MissionConfig {
   Discovery discovery;               ///< mission.discovery, .discovery_servers, .peers
   /// mission.start: auto (when everyone is ready) or command (a START on rt/mission/command).
   bool start_on_command = false;
+  /// mission.origin {lat_deg, lon_deg, alt_m}: the ENU frame's place on the globe.
+  /// Needed by autopilot sources and sinks (they refuse to start without it).
+  std::optional<autopilot::Geodetic> origin;
 };
 
 /// Loads a mission file: a `mission:` section with either `mission.scenario_file` or

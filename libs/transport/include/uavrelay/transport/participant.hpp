@@ -107,23 +107,11 @@ class Reader {
   }
   /// Appends every valid sample waiting to `out`; returns how many. Throws
   /// TransportError when the middleware fails (anything but "no data").
-  std::size_t take(std::vector<Data>& out) {
-    std::size_t n = 0;
-    Data sample;
-    dds::SampleInfo info;
-    for (;;) {
-      const ReturnCode_t rc = reader_->take_next_sample(&sample, &info);
-      if (rc == ReturnCode_t::RETCODE_NO_DATA) break;
-      if (rc != ReturnCode_t::RETCODE_OK) {
-        throw TransportError("take on " + reader_->get_topicdescription()->get_name() + " failed: code " +
-                             std::to_string(rc()));
-      }
-      if (info.valid_data) {
-        out.push_back(sample);
-        ++n;
-      }
-    }
-    return n;
+  std::size_t take(std::vector<Data>& out) { return take_impl(out, nullptr); }
+  /// As take(), and each sample's reception time on this host's wall clock (seconds
+  /// since the epoch), stamped by the middleware when it arrived, not when it is taken.
+  std::size_t take(std::vector<Data>& out, std::vector<double>& received_wall_s) {
+    return take_impl(out, &received_wall_s);
   }
   /// Writers alive by their liveliness lease (0 once a publisher died or left).
   [[nodiscard]] int alive_writers() const {
@@ -140,6 +128,28 @@ class Reader {
   [[nodiscard]] dds::DataReader* raw() const { return reader_; }
 
  private:
+  std::size_t take_impl(std::vector<Data>& out, std::vector<double>* received_wall_s) {
+    std::size_t n = 0;
+    Data sample;
+    dds::SampleInfo info;
+    for (;;) {
+      const ReturnCode_t rc = reader_->take_next_sample(&sample, &info);
+      if (rc == ReturnCode_t::RETCODE_NO_DATA) break;
+      if (rc != ReturnCode_t::RETCODE_OK) {
+        throw TransportError("take on " + reader_->get_topicdescription()->get_name() + " failed: code " +
+                             std::to_string(rc()));
+      }
+      if (info.valid_data) {
+        out.push_back(sample);
+        if (received_wall_s != nullptr) {
+          received_wall_s->push_back(static_cast<double>(info.reception_timestamp.seconds()) +
+                                     1e-9 * static_cast<double>(info.reception_timestamp.nanosec()));
+        }
+        ++n;
+      }
+    }
+    return n;
+  }
   dds::DataReader* reader_;
 };
 

@@ -51,5 +51,13 @@ inline constexpr const char* kClockQos = "clock";
 inline constexpr const char* kStepDoneQos = "step_done";
 inline constexpr const char* kCommandQos = "command";
 inline constexpr const char* kHealthQos = "health";
+/// PX4's uXRCE-DDS topics (best effort, volatile: they match PX4's writers and readers).
+inline constexpr const char* kPx4Qos = "px4";
+/// rt/[<px4_namespace>/]fmu/<direction>/<topic>, PX4's naming (namespace px4_<N> for
+/// vehicle N of a multi-vehicle setup; empty for a single vehicle).
+[[nodiscard]] inline std::string px4_topic(const std::string& px4_namespace, const std::string& direction,
+                                           const std::string& topic) {
+  return "rt/" + (px4_namespace.empty() ? std::string() : px4_namespace + "/") + "fmu/" + direction + "/" + topic;
+}
 
 }  // namespace uavrelay::transport

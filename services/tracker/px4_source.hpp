@@ -7,8 +7,8 @@
 // the mission clock through the last tick (mission time = tick time + wall time since
 // the tick x time scale). A step gets telemetry only when a fix newer than the one sent
 // before, and at most `max_age_wall_s` old, exists; otherwise none (the relay predicts).
-// The truth topic carries the same newest fix: on an airframe the autopilot's estimate
-// is the best the recorder can know of where the tracker is. Samples the autopilot
+// The truth topic carries the same newest fix while it is that fresh: on an airframe
+// the autopilot's estimate is the best the recorder can know of where the tracker is. Samples the autopilot
 // marks invalid are counted by reason and logged with the PX4 field.
 #include <chrono>
 #include <map>
@@ -62,12 +62,11 @@ class Px4Sensors final : public SensorSource {
 
   std::optional<estimation::TelemetrySample> sample(std::int64_t /*step*/, double t_s) override {
     drain();
-    if (!latest_ || !tick_wall_s_) return std::nullopt;
-    if (sent_wall_s_ && latest_->t_s <= *sent_wall_s_) return std::nullopt;  // nothing new since the last step
-    if (*tick_wall_s_ - latest_->t_s > max_age_wall_s_) {
+    if (!fresh()) {
       ++stale_;
       return std::nullopt;
     }
+    if (sent_wall_s_ && latest_->t_s <= *sent_wall_s_) return std::nullopt;  // nothing new since the last step
     sent_wall_s_ = latest_->t_s;
     estimation::TelemetrySample s;
     s.id = id_;
@@ -78,8 +77,10 @@ class Px4Sensors final : public SensorSource {
     return s;
   }
 
+  /// The newest fix while fresh: an autopilot silent for longer leaves the row without
+  /// a position (marked incomplete) rather than with an old one.
   std::optional<mobility::TrackerState> truth(std::int64_t /*step*/) const override {
-    if (!latest_) return std::nullopt;
+    if (!fresh()) return std::nullopt;
     mobility::TrackerState t;
     t.position_m = latest_->position_m.head<2>();
     t.velocity_mps = latest_->velocity_mps.head<2>();
@@ -95,6 +96,10 @@ class Px4Sensors final : public SensorSource {
   [[nodiscard]] int reboots() const { return clock_.reboots(); }
 
  private:
+  /// A fix at most max_age_wall_s older than the last tick.
+  [[nodiscard]] bool fresh() const {
+    return latest_ && tick_wall_s_ && *tick_wall_s_ - latest_->t_s <= max_age_wall_s_;
+  }
   static double now_wall_s() {
     return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
   }

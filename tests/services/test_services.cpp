@@ -1160,6 +1160,11 @@ TEST_CASE("autopilot: a tracker fed by PX4's vehicle_local_position flies in the
                       (dir / "no-origin.log").string());
     REQUIRE(no_origin.wait(60) == 2);
     REQUIRE_THAT(no_origin.log(), Contains("--source px4 needs mission.origin"));
+    Process lockstep({bin("uavrelay-tracker"), "--id", "1", "--source", "px4", "--config",
+                      mission_yaml(dir, 189, 60, "  origin: {lat_deg: 47.3977, lon_deg: 8.5456, alt_m: 488}\n")},
+                     (dir / "lockstep.log").string());
+    REQUIRE(lockstep.wait(60) == 2);
+    REQUIRE_THAT(lockstep.log(), Contains("--source px4 flies in real time"));
   }
   s.mission = mission_yaml(dir, 189, 60, extra);
   FakePx4 px4(189, "px4_1", origin, {47.4077, 8.5356, 500.0}, 10.0);

@@ -34,7 +34,6 @@ class FrameMap {
   /// sin(latitude): 0.6 degrees for 100 km east at 45 degrees).
   [[nodiscard]] Eigen::Vector3d enu_from_ned_rate(const Eigen::Vector3d& ned_m, const Eigen::Vector3d& ned_rate) const;
   [[nodiscard]] Eigen::Vector3d ned_from_enu_rate(const Eigen::Vector3d& enu_m, const Eigen::Vector3d& enu_rate) const;
-  [[nodiscard]] const Geodetic& vehicle_ref() const { return vehicle_.reference(); }
 
  private:
   LocalProjection mission_;

@@ -143,12 +143,14 @@ TEST_CASE("clock: a reboot restarts the map, and drift is followed") {
   const double t = clock.on_sample(2'000'000, 10.0);
   CHECK(clock.reboots() == 1);
   CHECK(t == Approx(10.0).margin(1e-9));
-  // 100 ppm drift over an hour: the window keeps the error at the drift of 64 samples.
+  // An autopilot crystal 100 ppm slow over an hour: arrival - stamp grows, so the
+  // smallest of all samples would be an hour old (0.36 s off by then); the window keeps
+  // the error at the drift over its 64 samples.
   BootClock drifting;
   double err = 0.0;
   for (int i = 0; i < 180000; ++i) {
     const double t_true = i * 0.02;
-    const auto stamp_us = static_cast<std::uint64_t>(std::llround(t_true * (1.0 + 100e-6) * 1e6));
+    const auto stamp_us = static_cast<std::uint64_t>(std::llround(t_true * (1.0 - 100e-6) * 1e6));
     err = std::abs(drifting.on_sample(stamp_us, t_true) - t_true);
   }
   CHECK(err < 64 * 0.02 * 100e-6 + 1e-6);

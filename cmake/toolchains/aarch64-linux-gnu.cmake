@@ -1,5 +1,6 @@
-# Cross build for 64-bit Arm companion computers (Debian arm64: Raspberry Pi 4/5,
-# Jetson, NXP i.MX 8) with Debian 12's cross compiler and multiarch libraries:
+# Cross build for 64-bit Arm companion computers running Debian 12 arm64 (Raspberry Pi
+# OS bookworm 64-bit, or a Debian 12 image on another board) with Debian 12's cross
+# compiler and multiarch libraries:
 #   dpkg --add-architecture arm64
 #   apt install crossbuild-essential-arm64 libfastrtps-dev:arm64 libyaml-cpp-dev:arm64 ...
 #   cmake -S . -B build/arm64 -G Ninja -DCMAKE_TOOLCHAIN_FILE=cmake/toolchains/aarch64-linux-gnu.cmake

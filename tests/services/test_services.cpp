@@ -1151,7 +1151,7 @@ TEST_CASE("autopilot: a tracker fed by PX4's vehicle_local_position flies in the
   const auto dir = fresh_dir("px4");
   const autopilot::Geodetic origin{47.3977, 8.5456, 488.0};
   // 60 steps of 2 s at x10: 12 s. Tracker 1 is the PX4 vehicle px4_1, whose EKF origin
-  // is 1.1 km north-west of the mission's and 12 m higher.
+  // is 1.3 km north-west of the mission's (1.1 km north, 0.75 km west) and 12 m higher.
   const std::string extra = "  time: realtime\n  time_scale: 10\n  origin: {lat_deg: 47.3977, lon_deg: 8.5456, alt_m: 488}\n";
   Swarm s{mission_yaml(dir, 189, 60, extra), dir, {}, {}};
   {

@@ -6,7 +6,7 @@
 // (1987), section 25 (azimuthal equidistant, sphere): forward eqs. (5-3), (22-4),
 // (22-5), (25-2); inverse (20-14), (20-15), (25-15). Distances and bearings from the
 // reference point are exact on the sphere; elsewhere the plane is distorted by about
-// (d / R)^2 / 6 (3e-5 at 100 km).
+// (d / R)^2 / 6 (4e-5 at 100 km).
 #include <Eigen/Core>
 
 namespace uavrelay::autopilot {

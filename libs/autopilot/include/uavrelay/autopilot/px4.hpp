@@ -31,7 +31,7 @@ class FrameMap {
   /// map, by central difference over +-1 s of motion (the maps are smooth at that scale:
   /// the error is below 1e-9 relative). This includes the rotation between the two
   /// tangent planes (meridian convergence, about the longitude difference times
-  /// sin(latitude): 0.6 degrees for 100 km east at 45 degrees).
+  /// sin(latitude): 0.9 degrees for 100 km east at 45 degrees).
   [[nodiscard]] Eigen::Vector3d enu_from_ned_rate(const Eigen::Vector3d& ned_m, const Eigen::Vector3d& ned_rate) const;
   [[nodiscard]] Eigen::Vector3d ned_from_enu_rate(const Eigen::Vector3d& enu_m, const Eigen::Vector3d& enu_rate) const;
 

@@ -2,7 +2,11 @@
 // telemetry through the mission's telemetry gate (libs/mission), fuses it (rejecting
 // and counting bad samples), plans with the library planner, publishes its estimates,
 // state and plan, and reports the step done. In simulation it flies its own plan and
-// keeps the airframe's record so a restarted relay resumes where the airframe is.
+// keeps the airframe's record so a restarted relay resumes where the airframe is. On
+// an airframe (--source px4) it reads its state from its PX4 autopilot and streams the
+// plan to it as setpoints (px4_link.hpp). In real time a planning deadline cuts a
+// search that would outlast the step: the relay flies the best plan found by then and
+// says so (the plan's status, the log).
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
@@ -18,6 +22,7 @@
 #include <sstream>
 
 #include "../common/service.hpp"
+#include "px4_link.hpp"
 #include "uavrelay/cli/cli.hpp"
 #include "uavrelay/mission/airframe.hpp"
 #include "uavrelay/mission/gate.hpp"
@@ -62,8 +67,21 @@ int main(int argc, char** argv) {
   CLI::App app{"The relay UAV of a mission: filter bank + planner; rt/[<ns>/]relay/{state,plan,estimates}.", "uavrelay-relay"};
   MissionOptions mission;
   std::string out_dir;
+  Px4Options px4_options;
+  double setpoint_hz = 10.0;
+  double plan_budget_ms = -1.0;
   add_mission_options(app, mission, argv[0]);
   app.add_option("--out", out_dir, "where relay_samples.csv and the airframe record go (default: the mission's out)");
+  add_px4_options(app, px4_options,
+                  "where the relay's own state comes from: sim (it flies its plan exactly) or px4 (its autopilot's "
+                  "vehicle_local_position, and the plan goes to the autopilot as setpoints; needs real time and mission.origin)");
+  app.add_option("--setpoint-hz", setpoint_hz, "rate of the setpoint stream to PX4 (PX4 needs at least 2 Hz)")
+      ->check(CLI::Range(2.0, 1000.0))
+      ->capture_default_str();
+  app.add_option("--plan-budget-ms", plan_budget_ms,
+                 "planning deadline per step in wall milliseconds; past it the relay flies the best plan found so far "
+                 "(default: half the step's wall period in real time, none in lockstep; 0: none)")
+      ->check(CLI::Range(0.0, 60000.0));
   return cli::run_cli(app, argc, argv, [&] {
     Mission m = load_mission(mission, argv[0]);
     if (!out_dir.empty()) m.config.out_dir = out_dir;
@@ -73,6 +91,10 @@ int main(int argc, char** argv) {
     const sim::RelaySettings& rs = m.run.relay;
     const auto& roster = m.trajectory.ids;
     sim::RelayNode node(rs, roster);
+    if (px4_options.px4()) require_px4_mission(m);
+    // Lockstep waits for every step, so no deadline (the trace stays exact); real time
+    // gives the search half the step by default.
+    const double budget_ms = plan_budget_ms >= 0.0 ? plan_budget_ms : (m.lockstep() ? 0.0 : 500.0 * m.period_s());
 
     // The simulated airframe's record (libs/mission/airframe.hpp).
     const fs::path airframe = fs::path(m.config.out_dir) / "relay_airframe.state";
@@ -104,6 +126,13 @@ int main(int argc, char** argv) {
     };
 
     auto p = join_mission(m, "relay");
+    std::unique_ptr<Px4RelayLink> autopilot;
+    if (px4_options.px4()) {
+      const auto& ns = px4_options.px4_namespace;
+      autopilot = std::make_unique<Px4RelayLink>(*p, ns, *m.config.origin, sc.sensors.altitude_m, setpoint_hz, px4_options.max_age_s);
+      spdlog::info("own state from PX4: {}; setpoints at {:g} Hz to {}", autopilot->topic(), setpoint_hz,
+                   transport::px4_topic(ns, "in", "trajectory_setpoint"));
+    }
     std::map<std::uint32_t, transport::Reader<msg::TrackerTelemetryPubSubType>> telemetry;
     transport::WaitLoop loop;
     for (auto id : roster) {
@@ -180,12 +209,15 @@ int main(int argc, char** argv) {
     };
     spdlog::info("domain {}, {} F={} R={:g} km, {} trackers; waiting for the clock", m.config.domain_id,
                  sim::to_string(m.config.algorithm), m.config.horizon, m.config.range_m / 1000.0, roster.size());
+    if (budget_ms > 0.0) spdlog::info("planning deadline {:g} ms per step", budget_ms);
+    long deadline_steps = 0, own_state_missing = 0;
 
     std::int64_t step = -1;
     int resumed_logs = 0;
     int status = cli::kExitOk;
     while (const auto next_tick = ticks.next(drain_telemetry)) {
       const mission::Tick tick = *next_tick;
+      const double tick_wall_s = wall_s();
       if (step < 0 && record) {
         const auto at = mission::resume_from(*record, tick.step);
         node.resume(at.state);
@@ -213,9 +245,25 @@ int main(int argc, char** argv) {
         if (!estimation::accepted(v)) log_rejection(s.topic_id, s.sample.id, s.step, describe(s.sample, v, node.bank().settings()));
         return v;
       });
+      if (autopilot) {  // where the airframe is, not where the plan said it would be
+        if (const auto own = autopilot->state_at(tick_wall_s, m.config.time_scale)) {
+          node.resume(*own);
+        } else if (++own_state_missing <= 10 || own_state_missing % 1000 == 0) {
+          spdlog::warn("step {}: no fix from the autopilot for {:g} s: planning from the relay's own prediction (#{})", step,
+                       px4_options.max_age_s, own_state_missing);
+        }
+      }
       const double t0 = wall_s();
-      const sim::RelayStep rstep = node.step(tick.t_s);
+      planning::StopRule stop;
+      if (budget_ms > 0.0) stop = [deadline = t0 + budget_ms / 1000.0](long) { return wall_s() >= deadline; };
+      const sim::RelayStep rstep = node.step(tick.t_s, stop);
       const double compute_ms = 1000.0 * (wall_s() - t0);
+      if (autopilot) autopilot->fly_to(rstep.next);
+      if (rstep.plan && rstep.plan->status == planning::PlanStatus::kStoppedBestSoFar &&
+          (++deadline_steps <= 10 || deadline_steps % 1000 == 0)) {
+        spdlog::warn("step {}: planning deadline ({:g} ms) reached after {} nodes: flying the best plan found so far (#{})", step,
+                     budget_ms, rstep.plan->nodes_expanded, deadline_steps);
+      }
       // Estimates first, then the state that counts them, then the plan.
       std::uint32_t count = 0;
       for (std::size_t j = 0; j < rstep.ids.size(); ++j) {
@@ -261,7 +309,9 @@ int main(int argc, char** argv) {
       if (rstep.plan) {
         plan.mode(rstep.single_hop_mode ? msg::RelayPlan_Constants::MODE_SINGLE_HOP : msg::RelayPlan_Constants::MODE_MULTI_HOP);
         plan.status(rstep.plan->status == planning::PlanStatus::kExactSolution ? msg::RelayPlan_Constants::STATUS_EXACT
-                                                                               : msg::RelayPlan_Constants::STATUS_GREEDY_HEURISTIC);
+                    : rstep.plan->status == planning::PlanStatus::kStoppedBestSoFar
+                        ? msg::RelayPlan_Constants::STATUS_DEADLINE_BEST_SO_FAR
+                        : msg::RelayPlan_Constants::STATUS_GREEDY_HEURISTIC);
         plan.objective_value(rstep.plan->objective_value);
         plan.predicted_connectivity(rstep.plan->predicted_connectivity);
         for (const auto& w : rstep.plan->waypoints) {
@@ -296,6 +346,12 @@ int main(int argc, char** argv) {
         const auto verdict = static_cast<estimation::SampleVerdict>(v);
         if (c.count(verdict) > 0) f << id << "," << estimation::to_string(verdict) << "," << c.count(verdict) << "\n";
       }
+    }
+    if (deadline_steps > 0) spdlog::warn("{} steps flew the best plan found by the planning deadline ({:g} ms)", deadline_steps, budget_ms);
+    if (autopilot) {
+      if (own_state_missing > 0) spdlog::warn("{} steps planned without a fresh fix from the autopilot", own_state_missing);
+      autopilot->log_summary();
+      autopilot.reset();  // stops the setpoint stream
     }
     spdlog::info("{} at step {}; samples fused {}, rejected {}",
                  mission::describe_exit(status), step,

@@ -18,18 +18,11 @@ int main(int argc, char** argv) {
   MissionOptions mission;
   std::uint32_t id = 1;
   std::int64_t die_at = -1;
-  std::string source = "sim";
-  std::string px4_namespace;
-  double px4_max_age_s = 0.5;
+  Px4Options px4_options;
   app.add_option("--id", id, "tracker id (as in the scenario)")->required();
-  app.add_option("--source", source, "where the telemetry comes from: sim (the scenario's trajectory and sensors) or px4 "
-                                     "(the autopilot's vehicle_local_position over uXRCE-DDS; needs real time and mission.origin)")
-      ->check(CLI::IsMember({"sim", "px4"}))
-      ->capture_default_str();
-  app.add_option("--px4-namespace", px4_namespace, "PX4's topic namespace: px4_1 reads rt/px4_1/fmu/out/...; empty (default) rt/fmu/out/...");
-  app.add_option("--px4-max-age", px4_max_age_s, "wall seconds after which an autopilot fix is too old for a step")
-      ->check(CLI::PositiveNumber)
-      ->capture_default_str();
+  add_px4_options(app, px4_options,
+                  "where the telemetry comes from: sim (the scenario's trajectory and sensors) or px4 (the autopilot's "
+                  "vehicle_local_position over uXRCE-DDS; needs real time and mission.origin)");
   add_mission_options(app, mission, argv[0]);
   app.add_option("--crash-after-step", die_at, "testing: crash (SIGKILL itself) after this step")->group("");
   return cli::run_cli(app, argc, argv, [&] {
@@ -39,17 +32,14 @@ int main(int argc, char** argv) {
     const std::string name = transport::tracker_namespace(id);
     setup_logging(name);
     install_signal_handlers();
-    const bool px4 = source == "px4";
-    if (px4 && !m.config.origin) throw cli::UsageError("--source px4 needs mission.origin (the ENU frame's latitude, longitude, altitude)");
-    if (px4 && m.config.time != config::TimeMode::kRealTime) {
-      throw cli::UsageError("--source px4 flies in real time: set mission.time: realtime (or --time-scale)");
-    }
+    const bool px4 = px4_options.px4();
+    if (px4) require_px4_mission(m);
     auto p = join_mission(m, name);
     std::unique_ptr<SensorSource> sensors;
     Px4Sensors* autopilot = nullptr;
     if (px4) {
-      auto a = std::make_unique<Px4Sensors>(*p, id, px4_namespace, *m.config.origin, m.config.time_scale, px4_max_age_s);
-      a->set_fallback_up_m(m.config.scenario.sensors.altitude_m);
+      auto a = std::make_unique<Px4Sensors>(*p, id, px4_options.px4_namespace, *m.config.origin,
+                                            m.config.scenario.sensors.altitude_m, m.config.time_scale, px4_options.max_age_s);
       spdlog::info("telemetry from PX4: {} (mission origin {:.6f}, {:.6f}, {:.1f} m)", a->topic(), m.config.origin->lat_deg,
                    m.config.origin->lon_deg, m.config.origin->alt_m);
       autopilot = a.get();
@@ -95,15 +85,7 @@ int main(int argc, char** argv) {
         kill(getpid(), SIGKILL);
       }
     }
-    if (autopilot != nullptr) {
-      long rejected = 0;
-      for (const auto& [why, n] : autopilot->rejected()) {
-        spdlog::warn("PX4 samples rejected: {} x {}", n, why);
-        rejected += n;
-      }
-      spdlog::info("PX4: {} samples rejected, {} steps without a fresh fix, {} autopilot reboots", rejected,
-                   autopilot->stale_steps(), autopilot->reboots());
-    }
+    if (autopilot != nullptr) log_px4_summary(autopilot->input(), autopilot->stale_steps());
     const int status = ticks.end_status(true);
     if (status == cli::kExitOk || status == cli::kExitIncomplete) spdlog::info("done at step {}", step);
     if (!p->flush(std::chrono::milliseconds(2000))) spdlog::warn("not every reader acknowledged the last samples");

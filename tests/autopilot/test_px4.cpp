@@ -225,3 +225,41 @@ TEST_CASE("setpoint: the plan's waypoint in the relay's NED frame, position and 
   CHECK(v.x() == Approx(15.0 * std::cos(1.0)).margin(1e-4));
   CHECK(v.y() == Approx(15.0 * std::sin(1.0)).margin(1e-4));
 }
+
+TEST_CASE("relay state: course over ground when moving, the autopilot's heading when hovering, carried to the step") {
+  Fix f;
+  f.position_m = {100.0, -50.0, 120.0};
+  f.velocity_mps = {0.0, -20.0, 3.0};  // flying south (and climbing: not part of the planar state)
+  f.heading_rad = 1.0;                 // nose elsewhere (a crab angle, or a multicopter)
+  const auto p = planar_state(f, 0.5);
+  CHECK(p.position_m.x() == Approx(100.0));
+  CHECK(p.position_m.y() == Approx(-60.0));  // 0.5 s at 20 m/s
+  CHECK(p.speed_mps == Approx(20.0));
+  CHECK(p.heading_rad == Approx(-kPi / 2));
+  f.velocity_mps = {0.3, 0.4, 0.0};  // 0.5 m/s: below the course threshold
+  const auto h = planar_state(f, 0.0);
+  CHECK(h.speed_mps == Approx(0.5));
+  CHECK(h.heading_rad == 1.0);
+  CHECK(h.position_m == f.position_m.head<2>());
+  CHECK(planar_state(f, 0.0, 0.4).heading_rad == Approx(std::atan2(0.4, 0.3)));
+}
+
+TEST_CASE("fix: carries the vehicle's own NED origin, so its setpoints go back into its frame") {
+  const Geodetic origin{47.3977, 8.5456, 488.0};
+  LocalPosition s;
+  s.timestamp_us = 1'000'000;
+  s.xy_valid = s.z_valid = s.v_xy_valid = s.v_z_valid = s.xy_global = s.z_global = true;
+  s.x = -2000.0F, s.y = 1500.0F, s.z = -100.0F;
+  s.ref_lat = 47.41, s.ref_lon = 8.52, s.ref_alt = 470.0F;
+  BootClock clock;
+  const auto r = fix_from_local_position(s, origin, clock, 5.0, 100.0);
+  REQUIRE(r.fix);
+  CHECK(r.fix->vehicle_ref.lat_deg == 47.41);
+  CHECK(r.fix->vehicle_ref.lon_deg == 8.52);
+  CHECK(r.fix->vehicle_ref.alt_m == 470.0);
+  // A setpoint at the fix's own position, in the frame the fix names, is the sample's x, y, z.
+  const auto sp = setpoint_to(r.fix->position_m, 0.0, 0.0, FrameMap(origin, r.fix->vehicle_ref), 0);
+  CHECK(sp.position[0] == Approx(-2000.0).margin(1e-2));
+  CHECK(sp.position[1] == Approx(1500.0).margin(1e-2));
+  CHECK(sp.position[2] == Approx(-100.0).margin(1e-2));
+}

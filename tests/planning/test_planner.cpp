@@ -388,3 +388,108 @@ TEST_CASE("min-aggregated single-hop is the weakest link", "[planning]") {
   REQUIRE(mn.stage(1, q) == r2);
   REQUIRE(prod.stage(1, q) < mn.stage(1, q));
 }
+
+namespace {
+// J of a control sequence flown from `start`, recomputed from its controls.
+double value_of(const mobility::RelayState& start, Objective& obj, const HorizonPrediction& pred, const PlannerSettings& s,
+                const std::vector<mobility::RelayControl>& controls) {
+  obj.prepare(pred, s.range_m);
+  mobility::RelayState x = start;
+  double j = 0.0;
+  for (std::size_t k = 0; k < controls.size(); ++k) {
+    x = mobility::step_relay(x, controls[k], s.step_s);
+    j += obj.stage(static_cast<int>(k) + 1, x.position_m);
+  }
+  return j + obj.terminal(x.position_m);
+}
+}  // namespace
+
+TEST_CASE("a stop rule ends the search with the best complete plan so far, better with more budget", "[planning][deadline]") {
+  Rng rng(77);
+  long pruned_stops = 0;
+  for (int trial = 0; trial < 6; ++trial) {
+    const auto pred = random_prediction(rng, 4, 3, 900.0);
+    mobility::RelayState start;
+    start.heading_rad = rng.uniform(-3, 3);
+    for (int which = 0; which < kObjectives; ++which) {
+      for (bool bb : {false, true}) {
+        INFO("trial " << trial << " objective " << which << " bb " << bb);
+        PlannerSettings s;
+        s.range_m = 1000.0;
+        s.branch_and_bound = bb;
+        auto o = make(which);
+        const PlanResult exact = plan(start, *o, pred, s);
+        REQUIRE(exact.status == PlanStatus::kExactSolution);
+        // A rule that never fires changes nothing but the count of the first dive.
+        s.stop = [](long) { return false; };
+        const PlanResult unstopped = plan(start, *o, pred, s);
+        REQUIRE(unstopped.status == PlanStatus::kExactSolution);
+        REQUIRE(unstopped.objective_value == exact.objective_value);
+        REQUIRE(unstopped.stage_values == exact.stage_values);
+        double previous = -std::numeric_limits<double>::infinity();
+        long stops = 0;
+        for (long budget : {0L, 300L, 700L, 1500L, 3000L, 6000L, 100000L}) {
+          INFO("budget " << budget);
+          long asked = 0;
+          s.stop = [&](long n) {
+            ++asked;
+            REQUIRE(n % kStopCheckNodes == 0);
+            return n >= budget;
+          };
+          const PlanResult r = plan(start, *o, pred, s);
+          REQUIRE(r.controls.size() == 4);  // always a complete plan
+          REQUIRE(r.waypoints.size() == 4);
+          // Its value is the value of its own controls, never above the optimum, and
+          // more budget never gives a worse plan (the search order is fixed).
+          REQUIRE(r.objective_value == Approx(value_of(start, *make(which), pred, s, r.controls)).margin(1e-12));
+          REQUIRE(r.objective_value <= exact.objective_value);
+          REQUIRE(r.objective_value >= previous);
+          previous = r.objective_value;
+          if (r.status == PlanStatus::kStoppedBestSoFar) {
+            ++stops;
+            REQUIRE(r.nodes_expanded >= budget);  // stopped at the first check past the budget
+            REQUIRE(r.nodes_expanded < std::max(budget, 4L * 9) + kStopCheckNodes);  // the dive: F x |U|
+          } else {
+            REQUIRE(r.objective_value == exact.objective_value);
+            REQUIRE(r.stage_values == exact.stage_values);
+          }
+          REQUIRE(asked == r.nodes_expanded / kStopCheckNodes);
+        }
+        REQUIRE(previous == exact.objective_value);  // the largest budget finishes
+        if (!bb) REQUIRE(stops >= 1);  // the full tree (7380 nodes) is cut by the small budgets
+        pruned_stops += bb ? stops : 0;
+      }
+    }
+  }
+  REQUIRE(pruned_stops > 0);  // and so are some pruned searches
+}
+
+TEST_CASE("a stop rule ends the greedy search after whole sequences, and hybrid's two searches", "[planning][deadline]") {
+  Rng rng(78);
+  const auto pred = random_prediction(rng, 3, 3, 900.0);
+  PlannerSettings s;
+  s.range_m = 1000.0;
+  s.method = SearchMethod::kGreedySpeed;
+  MultiHopObjective a(MultiHopTerminal::kMidpoint);
+  const PlanResult full = plan({}, a, pred, s);
+  s.stop = [](long) { return true; };
+  const PlanResult first = plan({}, a, pred, s);
+  REQUIRE(first.status == PlanStatus::kStoppedBestSoFar);
+  REQUIRE(first.nodes_expanded == 3 * 3);  // one heading sequence: 3 speeds x F steps
+  REQUIRE(first.controls.size() == 3);
+  REQUIRE(first.objective_value <= full.objective_value);
+  long calls = 0;
+  s.stop = [&](long) { return ++calls > 5; };
+  const PlanResult some = plan({}, a, pred, s);
+  REQUIRE(some.nodes_expanded == 6 * 3 * 3);
+  REQUIRE(some.objective_value >= first.objective_value);
+
+  PlannerSettings h;
+  h.range_m = 1000.0;
+  h.branch_and_bound = false;  // 819 nodes: past the first check
+  h.stop = [](long) { return true; };
+  bool single = false;
+  const PlanResult hy = plan_hybrid({}, pred, h, single);
+  REQUIRE(hy.status == PlanStatus::kStoppedBestSoFar);
+  REQUIRE(hy.controls.size() == 3);
+}

@@ -19,6 +19,8 @@
 #include "uavrelay/sim/run.hpp"
 #include "uavrelay/transport/participant.hpp"
 #include "uavrelay/transport/topics.hpp"
+#include "px4_msgs/msg/OffboardControlModePubSubTypes.h"
+#include "px4_msgs/msg/TrajectorySetpointPubSubTypes.h"
 #include "px4_msgs/msg/VehicleLocalPositionPubSubTypes.h"
 #include "uavrelay/autopilot/px4.hpp"
 #include "uavrelay_msgs/msg/TrackerTelemetryPubSubTypes.h"
@@ -1145,7 +1147,191 @@ class FakePx4 {
   std::atomic<long> invalid_{0};
   std::thread thread_;
 };
+
+// A stand-in for the relay airframe's PX4: it publishes its vehicle_local_position at
+// 50 Hz (wall), starting at `start_enu` and stamped on its own boot clock (1000 s at
+// start), and "flies" each trajectory_setpoint perfectly: the next sample is at the
+// setpoint's position, at rest, facing its yaw. It keeps every setpoint and mode
+// message with its boot time of arrival, and every position it published (mission ENU,
+// from the float32 values sent).
+class FakeRelayPx4 {
+ public:
+  struct Received {
+    px4_msgs::msg::TrajectorySetpoint setpoint;
+    double boot_s;  ///< the fake's boot clock when it arrived
+  };
+  FakeRelayPx4(int domain, const std::string& ns, autopilot::Geodetic origin, autopilot::Geodetic ref, Eigen::Vector3d start_enu)
+      : participant_({domain, "px4relay", std::string(UAVRELAY_BINARY_DIR) + "/share/uavrelay/dds/uavrelay_qos.xml", "", {}}),
+        writer_(participant_.writer<px4_msgs::msg::VehicleLocalPositionPubSubType>(
+            transport::px4_topic(ns, "out", "vehicle_local_position"), transport::kPx4Qos)),
+        setpoints_(participant_.reader<px4_msgs::msg::TrajectorySetpointPubSubType>(transport::px4_topic(ns, "in", "trajectory_setpoint"),
+                                                                                   transport::kPx4Qos)),
+        modes_(participant_.reader<px4_msgs::msg::OffboardControlModePubSubType>(transport::px4_topic(ns, "in", "offboard_control_mode"),
+                                                                                transport::kPx4Qos)),
+        frame_(origin, ref),
+        ref_(ref),
+        ned_(frame_.ned_from_enu_m(start_enu).cast<float>()),
+        thread_([this] { run(); }) {}
+  ~FakeRelayPx4() { stop(); }
+  void stop() {
+    stop_ = true;
+    if (thread_.joinable()) thread_.join();
+  }
+  // After stop():
+  [[nodiscard]] const std::vector<Received>& setpoints() const { return received_; }
+  [[nodiscard]] const std::vector<px4_msgs::msg::OffboardControlMode>& modes() const { return mode_msgs_; }
+  [[nodiscard]] const std::vector<Eigen::Vector3d>& published_enu() const { return published_; }
+  [[nodiscard]] Eigen::Vector3d enu_of(const std::array<float, 3>& ned) const {
+    return frame_.enu_from_ned_m(Eigen::Vector3d(ned[0], ned[1], ned[2]));
+  }
+
+ private:
+  void run() {
+    const auto t0 = std::chrono::steady_clock::now();
+    std::vector<px4_msgs::msg::TrajectorySetpoint> got;
+    std::vector<px4_msgs::msg::OffboardControlMode> got_modes;
+    for (long i = 0; !stop_; ++i) {
+      std::this_thread::sleep_until(t0 + std::chrono::milliseconds(20 * i));
+      const double boot_s = 1000.0 + std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      got.clear();
+      got_modes.clear();
+      setpoints_.take(got);
+      modes_.take(got_modes);
+      for (const auto& g : got) received_.push_back({g, boot_s});
+      mode_msgs_.insert(mode_msgs_.end(), got_modes.begin(), got_modes.end());
+      if (!got.empty()) {  // fly it: be there, at rest, facing its yaw
+        ned_ = Eigen::Vector3f(got.back().position()[0], got.back().position()[1], got.back().position()[2]);
+        yaw_ = got.back().yaw();
+      }
+      px4_msgs::msg::VehicleLocalPosition m;
+      m.timestamp(static_cast<std::uint64_t>(boot_s * 1e6));
+      m.timestamp_sample(m.timestamp());
+      m.xy_valid(true), m.z_valid(true), m.v_xy_valid(true), m.v_z_valid(true);
+      m.x(ned_.x()), m.y(ned_.y()), m.z(ned_.z());
+      m.vx(0.0F), m.vy(0.0F), m.vz(0.0F);
+      m.heading(yaw_);
+      m.xy_global(true), m.z_global(true);
+      m.ref_lat(ref_.lat_deg), m.ref_lon(ref_.lon_deg), m.ref_alt(static_cast<float>(ref_.alt_m));
+      if (writer_.write(m)) published_.push_back(frame_.enu_from_ned_m(ned_.cast<double>()));
+    }
+  }
+  transport::Participant participant_;
+  transport::Writer<px4_msgs::msg::VehicleLocalPositionPubSubType> writer_;
+  transport::Reader<px4_msgs::msg::TrajectorySetpointPubSubType> setpoints_;
+  transport::Reader<px4_msgs::msg::OffboardControlModePubSubType> modes_;
+  autopilot::FrameMap frame_;
+  autopilot::Geodetic ref_;
+  Eigen::Vector3f ned_;
+  float yaw_ = 0.0F;
+  std::vector<Received> received_;
+  std::vector<px4_msgs::msg::OffboardControlMode> mode_msgs_;
+  std::vector<Eigen::Vector3d> published_;
+  std::atomic<bool> stop_{false};
+  std::thread thread_;
+};
 }  // namespace
+
+TEST_CASE("autopilot: the relay flies from its PX4's position, streams its plan as setpoints, and meets its planning deadline",
+          "[services][px4]") {
+  const auto dir = fresh_dir("px4relay");
+  const autopilot::Geodetic origin{47.3977, 8.5456, 488.0};
+  const std::string extra = "  time: realtime\n  time_scale: 10\n  origin: {lat_deg: 47.3977, lon_deg: 8.5456, alt_m: 488}\n";
+  {
+    // Without mission.origin, or in lockstep, the relay refuses to start (status 2).
+    Process no_origin({bin("uavrelay-relay"), "--source", "px4", "--config", mission_yaml(dir, 188, 60)}, (dir / "no-origin.log").string());
+    REQUIRE(no_origin.wait(60) == 2);
+    REQUIRE_THAT(no_origin.log(), Contains("--source px4 needs mission.origin"));
+    Process lockstep({bin("uavrelay-relay"), "--source", "px4", "--config",
+                      mission_yaml(dir, 188, 60, "  origin: {lat_deg: 47.3977, lon_deg: 8.5456, alt_m: 488}\n")},
+                     (dir / "lockstep.log").string());
+    REQUIRE(lockstep.wait(60) == 2);
+    REQUIRE_THAT(lockstep.log(), Contains("--source px4 flies in real time"));
+  }
+  // 60 steps of 2 s at x10, horizon 6 and a deadline no search meets: every plan that
+  // needs more than the first check's nodes is cut. The relay airframe is PX4 vehicle
+  // px4_9, its EKF origin 2 km from the mission's, starting 5 km east and 3 km south of
+  // the trackers' area (the simulated relay would start at their centroid).
+  const Eigen::Vector3d start_enu(5000.0, -3000.0, 100.0);
+  Swarm s{mission_yaml(dir, 188, 60, extra, "hybrid", 6), dir, {}, {}};
+  FakeRelayPx4 px4(188, "px4_9", origin, {47.4100, 8.5300, 470.0}, start_enu);
+  s.start("recorder", {bin("uavrelay-recorder"), "--config", s.mission});
+  s.start("relay", {bin("uavrelay-relay"), "--config", s.mission, "--source", "px4", "--px4-namespace", "px4_9",
+                    "--plan-budget-ms", "0.000001"});
+  for (int id = 1; id <= 3; ++id) s.tracker(id);
+  Process& clock = s.clock();
+  REQUIRE(clock.wait(240) == 0);
+  const int rc = s.by_name["recorder"]->wait(60);
+  const int relay_rc = s.by_name["relay"]->wait(60);
+  px4.stop();
+  const std::string rlog = s.by_name["relay"]->log();
+  INFO(rlog);
+  REQUIRE(relay_rc == 0);
+  REQUIRE((rc == 0 || rc == 3));
+  REQUIRE_THAT(rlog, Contains("own state from PX4: rt/px4_9/fmu/out/vehicle_local_position"));
+  REQUIRE_THAT(rlog, Contains("planning deadline (1e-06 ms) reached after"));
+  REQUIRE_THAT(rlog, Contains("steps flew the best plan found by the planning deadline"));
+
+  // The trace's relay is the airframe: each row's position is one the autopilot
+  // reported (through both frames and back), starting where the airframe was. (No
+  // check of step lengths: the stand-in jumps to each setpoint when it arrives, so a
+  // step may see the airframe before or after the previous plan's move.)
+  const fs::path trace = dir / "out" / "traces" / "1_100_hybrid_F6.csv";
+  const auto rows = rows_of(trace);
+  const auto header = rows_header(trace);
+  REQUIRE(rows.size() == 60);
+  const std::size_t rx = col(header, "relay_x_m"), ry = col(header, "relay_y_m");
+  const auto& published = px4.published_enu();
+  REQUIRE(!published.empty());
+  int reported = 0;
+  std::optional<Eigen::Vector2d> previous;
+  for (const auto& r : rows) {
+    const Eigen::Vector2d at(std::stod(r[rx]), std::stod(r[ry]));
+    const bool from_px4 = std::any_of(published.begin(), published.end(),
+                                      [&](const Eigen::Vector3d& p) { return (p.head<2>() - at).norm() < 0.01; });
+    reported += from_px4 ? 1 : 0;
+    previous = at;
+  }
+  CHECK((Eigen::Vector2d(std::stod(rows.front()[rx]), std::stod(rows.front()[ry])) - start_enu.head<2>()).norm() < 0.01);
+  REQUIRE(reported >= 54);  // 90 %: a step the fake's thread missed by 0.5 s flies the relay's own prediction
+  REQUIRE((*previous - start_enu.head<2>()).norm() > 500.0);  // and the airframe went somewhere
+
+  // The stream: position and velocity control, every setpoint a complete target in the
+  // vehicle's own NED frame, stamped on the autopilot's clock, at least 2 Hz.
+  const auto& sps = px4.setpoints();
+  REQUIRE(sps.size() >= 60);
+  REQUIRE(px4.modes().size() >= sps.size() - 2);
+  for (const auto& mo : px4.modes()) {
+    REQUIRE((mo.position() && mo.velocity()));
+    REQUIRE_FALSE((mo.acceleration() || mo.attitude() || mo.body_rate() || mo.thrust_and_torque() || mo.direct_actuator()));
+  }
+  std::vector<double> gaps;
+  for (std::size_t i = 0; i < sps.size(); ++i) {
+    const auto& sp = sps[i].setpoint;
+    for (int k = 0; k < 3; ++k) {
+      REQUIRE(std::isfinite(sp.position()[static_cast<std::size_t>(k)]));
+      REQUIRE(std::isfinite(sp.velocity()[static_cast<std::size_t>(k)]));
+      REQUIRE(std::isnan(sp.acceleration()[static_cast<std::size_t>(k)]));
+    }
+    REQUIRE(px4.enu_of(sp.position()).z() == Approx(0.0).margin(0.05));  // the scenario's altitude_m (published.yaml: 0)
+    const double stamp_s = static_cast<double>(sp.timestamp()) * 1e-6;
+    REQUIRE(stamp_s <= sps[i].boot_s + 0.01);  // not from the future
+    REQUIRE(stamp_s >= sps[i].boot_s - 30.0);  // the autopilot's boot clock, not the companion's epoch
+    if (i > 0) gaps.push_back(stamp_s - static_cast<double>(sps[i - 1].setpoint.timestamp()) * 1e-6);
+  }
+  std::sort(gaps.begin(), gaps.end());
+  REQUIRE(gaps[gaps.size() / 2] <= 0.5);  // 10 Hz by default; 2 Hz is PX4's floor (a 5x margin for a loaded machine)
+  // The targets are the relay's moves: most positions it reported after the start are
+  // targets it sent before.
+  int targeted = 0;
+  for (const auto& r : rows) {
+    const Eigen::Vector2d at(std::stod(r[rx]), std::stod(r[ry]));
+    targeted += std::any_of(sps.begin(), sps.end(), [&](const FakeRelayPx4::Received& x) {
+      return (px4.enu_of(x.setpoint.position()).head<2>() - at).norm() < 0.01;
+    });
+  }
+  REQUIRE(targeted >= 50);
+  REQUIRE_THAT(rlog, Contains("setpoints sent to rt/px4_9/fmu/in/trajectory_setpoint"));
+}
 
 TEST_CASE("autopilot: a tracker fed by PX4's vehicle_local_position flies in the mission frame", "[services][px4]") {
   const auto dir = fresh_dir("px4");

@@ -105,7 +105,17 @@ FixResult fix_from_local_position(const LocalPosition& s, const Geodetic& missio
   // The heading turns with the tangent planes too: map a unit step along it.
   const Eigen::Vector3d along = frame.enu_from_ned_rate(ned, {std::cos(s.heading), std::sin(s.heading), 0.0});
   f.heading_rad = std::atan2(along.y(), along.x());
+  f.vehicle_ref = ref;
   return {f, {}};
+}
+
+PlanarState planar_state(const Fix& fix, double dt_s, double min_course_speed_mps) {
+  PlanarState p;
+  const Eigen::Vector2d v = fix.velocity_mps.head<2>();
+  p.position_m = fix.position_m.head<2>() + dt_s * v;
+  p.speed_mps = v.norm();
+  p.heading_rad = p.speed_mps >= min_course_speed_mps ? std::atan2(v.y(), v.x()) : fix.heading_rad;
+  return p;
 }
 
 TrajectorySetpoint setpoint_to(const Eigen::Vector3d& target_enu_m, double heading_rad, double speed_mps,

@@ -19,6 +19,8 @@ struct Search {
   double step_s;
   double max_step_m;  ///< the furthest the relay can fly in one step
   bool prune;
+  const StopRule* stop;  ///< null: search to the end
+  bool stopped = false;
   PlanResult path;  ///< the sequence being explored (objective_value unused)
   PlanResult best;  ///< the incumbent; objective_value = -inf until the first leaf
   std::vector<std::size_t> path_index;  ///< control indices of `path`
@@ -68,6 +70,7 @@ struct Search {
     mobility::RelayState next;
     Vec2 dir = Vec2::Zero();
     for (std::size_t c = 0; c < controls.size(); ++c) {
+      if (stopped) return;
       const mobility::RelayControl& u = controls[c];
       path_index[k] = c;
       if (!(u.turn_rad == turn)) {  // controls are turn-major: one sin/cos per turn
@@ -81,7 +84,9 @@ struct Search {
       const int tau = depth + 1;
       const double stage = objective.stage(tau, next.position_m);
       const double v = value + stage;
-      ++best.nodes_expanded;
+      if (++best.nodes_expanded % kStopCheckNodes == 0 && stop != nullptr && (*stop)(best.nodes_expanded)) {
+        stopped = true;  // this node is still judged below; the search unwinds after it
+      }
       path.controls[k] = u;
       path.waypoints[k] = next;
       path.stage_values[k] = stage;
@@ -119,16 +124,17 @@ PlanResult plan(const mobility::RelayState& start, Objective& objective,
   objective.prepare(prediction, settings.range_m);
   const auto controls = settings.controls.controls();
   const auto F = static_cast<std::size_t>(prediction.steps());
-  Search s{controls,          objective, prediction.steps(), settings.step_s,
-           settings.controls.max_speed_mps() * settings.step_s, settings.branch_and_bound, {}, {}, {}, {}};
+  const StopRule* stop = settings.stop ? &settings.stop : nullptr;
+  Search s{controls, objective, prediction.steps(), settings.step_s, settings.controls.max_speed_mps() * settings.step_s,
+           settings.branch_and_bound, stop, false, {}, {}, {}, {}};
   s.path.controls.resize(F);
   s.path.waypoints.resize(F);
   s.path.stage_values.resize(F);
   s.path_index.assign(F, 0);
   s.best.objective_value = -std::numeric_limits<double>::infinity();
-  if (settings.branch_and_bound) s.dive(start);
+  if (settings.branch_and_bound || stop != nullptr) s.dive(start);  // a stopped search still has a complete plan
   s.descend(start, 0, 0.0);
-  s.best.status = PlanStatus::kExactSolution;
+  s.best.status = s.stopped ? PlanStatus::kStoppedBestSoFar : PlanStatus::kExactSolution;
   s.best.predicted_connectivity = s.best.stage_values.front();
   return s.best;
 }
@@ -152,6 +158,10 @@ PlanResult plan_greedy_speed(const mobility::RelayState& start, Objective& objec
   long sequences = 1;
   for (int k = 0; k < F; ++k) sequences *= static_cast<long>(turns.size());
   for (long seq = 0; seq < sequences; ++seq) {
+    if (seq > 0 && settings.stop && settings.stop(best.nodes_expanded)) {
+      best.status = PlanStatus::kStoppedBestSoFar;
+      break;
+    }
     long rest = seq;  // most significant digit first: lexicographic heading order
     for (int k = F - 1; k >= 0; --k) {
       digits[static_cast<std::size_t>(k)] = static_cast<std::size_t>(rest % static_cast<long>(turns.size()));

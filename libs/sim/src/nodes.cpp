@@ -66,7 +66,7 @@ estimation::SampleVerdict RelayNode::ingest(const estimation::TelemetrySample& s
   return bank_.ingest(sample);
 }
 
-RelayStep RelayNode::step(double t_s) {
+RelayStep RelayNode::step(double t_s, const planning::StopRule& stop) {
   RelayStep out;
   for (mobility::UavId id : bank_.ids()) {
     const auto last = bank_.last_stamp_s(id);
@@ -120,6 +120,7 @@ RelayStep RelayNode::step(double t_s) {
     ps.range_m = settings_.range_m;
     ps.step_s = settings_.step_s;
     ps.controls = settings_.controls;
+    ps.stop = stop;
     out.plan = plan_for(settings_.algorithm, objective_.get(), *state_, pred, ps, out.single_hop_mode);
     out.next = out.plan->waypoints.front();
   }

@@ -94,7 +94,21 @@ struct Fix {
   Eigen::Vector3d velocity_mps = Eigen::Vector3d::Zero();
   Eigen::Vector3d accel_mps2 = Eigen::Vector3d::Zero();
   double heading_rad = 0.0;  ///< ENU yaw
+  Geodetic vehicle_ref;      ///< the vehicle's NED origin (ref_lat, ref_lon, ref_alt): its setpoints' frame
 };
+
+/// A horizontal kinematic state (the relay model's, eq. 13-16) from a fix.
+struct PlanarState {
+  Eigen::Vector2d position_m = Eigen::Vector2d::Zero();  ///< ENU
+  double heading_rad = 0.0;  ///< ENU yaw
+  double speed_mps = 0.0;    ///< horizontal
+};
+/// The state `dt_s` after the fix (the fix's horizontal position carried on at its
+/// velocity; dt_s on the fix's clock, may be 0): speed = horizontal speed; heading =
+/// course over ground when the speed is at least `min_course_speed_mps` (the model's
+/// heading is the direction of travel), else the autopilot's heading (a hovering
+/// airframe's course is noise).
+PlanarState planar_state(const Fix& fix, double dt_s, double min_course_speed_mps = 1.0);
 
 /// The fix of a sample, or why there is none (naming the PX4 field): horizontal
 /// position or velocity not valid, no global reference (the frame cannot be placed on

@@ -4,6 +4,7 @@
 //   J = sum_{tau=1..F} stage(tau, p_tau) + terminal(p_F),
 // where p_tau follows the relay kinematics (eq. 13-16). The caller flies the first
 // control and plans again next step.
+#include <functional>
 #include <vector>
 
 #include "uavrelay/mobility/relay.hpp"
@@ -14,7 +15,17 @@ namespace uavrelay::planning {
 enum class PlanStatus {
   kExactSolution,         ///< the optimum over all |U|^F sequences
   kGreedySpeedHeuristic,  ///< best heading sequence with greedy speeds (authors' code); no optimality claim
+  kStoppedBestSoFar,      ///< the stop rule ended the search: the best sequence found by then; no optimality claim
 };
+
+/// Ends a search early (a planning deadline, or a node budget): asked with the nodes
+/// expanded so far, every kStopCheckNodes expansions (the greedy search: before each
+/// heading sequence after the first); true stops the search, which returns the best
+/// complete sequence found by then with status kStoppedBestSoFar. The caller owns any
+/// clock: the planner never reads one. A search the rule never stops returns what it
+/// would without a rule (nodes_expanded may grow by the first incumbent's dive).
+using StopRule = std::function<bool(long nodes_expanded)>;
+inline constexpr long kStopCheckNodes = 256;
 
 struct PlanResult {
   PlanStatus status = PlanStatus::kExactSolution;
@@ -39,6 +50,9 @@ struct PlannerSettings {
   SearchMethod method = SearchMethod::kExact;
   /// How hybrid's single-hop stage aggregates links (kMin in the `paper` preset).
   SingleHopAggregation single_hop_aggregation = SingleHopAggregation::kProduct;
+  /// Empty: search to the end. Otherwise see StopRule: the exact search always has a
+  /// complete incumbent first (the greedy dive), the greedy search its first sequence.
+  StopRule stop;
 };
 
 /// With settings.method == kGreedySpeed this is plan_greedy_speed. Otherwise:
@@ -46,7 +60,8 @@ struct PlannerSettings {
 /// replaces the incumbent only when strictly better, so ties go to the first in
 /// lexicographic control order (deterministic). Branch and bound prunes a subtree
 /// when its value so far plus the steps left (stage <= 1, terminal <= 0) cannot beat
-/// the incumbent, which never changes the result.
+/// the incumbent, which never changes the result. With settings.stop the search may
+/// end early (status kStoppedBestSoFar, the incumbent at that moment).
 [[nodiscard]] PlanResult plan(const mobility::RelayState& start, Objective& objective,
                               const HorizonPrediction& prediction, const PlannerSettings& settings);
 
@@ -61,6 +76,8 @@ struct PlannerSettings {
 
 /// Hybrid (paper Sec. V-B, paper-notes §8): the single-hop plan when its optimum has a
 /// positive summed product of rho_i, else the midpoint plan. `used_single_hop` tells which.
+/// A stop rule applies to both searches (a stopped single-hop search decides on its best
+/// so far; the midpoint search then asks the rule again from its own first incumbent).
 [[nodiscard]] PlanResult plan_hybrid(const mobility::RelayState& start,
                                      const HorizonPrediction& prediction,
                                      const PlannerSettings& settings, bool& used_single_hop);

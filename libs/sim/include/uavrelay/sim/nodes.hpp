@@ -74,8 +74,9 @@ class RelayNode {
   /// (the first step places it at the centroid of the estimates with the start
   /// heading; the baseline is at the centroid at every step), then the plan and the
   /// move to t_s + step_s. Online model: the planner sees the filters' predictions
-  /// for t_s + tau step_s, tau = 1..F, with radii k |v|.
-  RelayStep step(double t_s);
+  /// for t_s + tau step_s, tau = 1..F, with radii k |v|. `stop` ends the planner's
+  /// search early (a planning deadline: the plan's status says so); empty = none.
+  RelayStep step(double t_s, const planning::StopRule& stop = {});
 
   /// Continues from a known state (a restarted relay resumes from the state it last
   /// published) instead of starting at the centroid.

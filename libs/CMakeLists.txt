@@ -3,6 +3,7 @@
 #   estimation, mobility <- sim ; all <- config
 #   estimation, mobility <- mission (the protocol) <- cli (command conventions)
 #   core <- autopilot (PX4 frames, clocks and setpoints) <- config
+#   mcap (the MCAP container; depends on nothing of ours)
 add_subdirectory(core)
 add_subdirectory(geometry)
 add_subdirectory(network)
@@ -11,6 +12,7 @@ add_subdirectory(mobility)
 add_subdirectory(planning)
 add_subdirectory(sim)
 add_subdirectory(autopilot)
+add_subdirectory(mcap)
 add_subdirectory(config)
 add_subdirectory(mission)
 add_subdirectory(cli)

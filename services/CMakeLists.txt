@@ -7,7 +7,8 @@ foreach(f ${UAVRELAY_DDS_PROFILES})
 endforeach()
 
 uavrelay_library(service_common SOURCES common/service.cpp
-  PUBLIC_DEPS uavrelay::transport uavrelay::msgs uavrelay::config uavrelay::sim uavrelay::mission uavrelay::cli spdlog::spdlog CLI11::CLI11
+  PUBLIC_DEPS uavrelay::transport uavrelay::msgs uavrelay::config uavrelay::sim uavrelay::mission uavrelay::cli uavrelay::mcap
+              spdlog::spdlog CLI11::CLI11
   INTERNAL)
 # Tests use the same message conversions: #include "common/service.hpp".
 target_include_directories(uavrelay_service_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

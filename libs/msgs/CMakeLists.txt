@@ -52,9 +52,29 @@ uavrelay_idl_package(uavrelay_msgs INCLUDES_TIME TYPES ${UAVRELAY_MSG_TYPES})
 # definitions, idl/px4_msgs), registered as px4_msgs::msg::dds_::<Type>_ like PX4's own.
 uavrelay_idl_package(px4_msgs TYPES OffboardControlMode TrajectorySetpoint VehicleLocalPosition)
 
+# The MCAP ros2idl schema of every type (recorder, libs/mcap users), from the same IDL.
+set(schema_types)
+set(schema_idl ${IDL_ROOT}/builtin_interfaces/msg/Time.idl)
+foreach(t ${UAVRELAY_MSG_TYPES})
+  list(APPEND schema_types uavrelay_msgs/${t})
+  list(APPEND schema_idl ${IDL_ROOT}/uavrelay_msgs/msg/${t}.idl)
+endforeach()
+foreach(t OffboardControlMode TrajectorySetpoint VehicleLocalPosition)
+  list(APPEND schema_types px4_msgs/${t})
+  list(APPEND schema_idl ${IDL_ROOT}/px4_msgs/msg/${t}.idl)
+endforeach()
+set(schema_header ${GEN}/uavrelay/msgs/ros2idl_schemas.hpp)
+string(REPLACE ";" "," schema_types_arg "${schema_types}")
+add_custom_command(OUTPUT ${schema_header}
+  COMMAND ${CMAKE_COMMAND} -DIDL_ROOT=${IDL_ROOT} -DOUT=${schema_header} -DTYPES=${schema_types_arg}
+          -P ${PROJECT_SOURCE_DIR}/cmake/Ros2idlSchemas.cmake
+  DEPENDS ${schema_idl} ${PROJECT_SOURCE_DIR}/cmake/Ros2idlSchemas.cmake
+  COMMENT "ros2idl schemas for MCAP" VERBATIM)
+list(APPEND generated ${schema_header})
+
 set(sources ${generated})
 list(FILTER sources INCLUDE REGEX "\\.cxx$")
-add_library(uavrelay_msgs STATIC ${sources})
+add_library(uavrelay_msgs STATIC ${sources} ${schema_header})
 add_library(uavrelay::msgs ALIAS uavrelay_msgs)
 target_include_directories(uavrelay_msgs SYSTEM PUBLIC $<BUILD_INTERFACE:${GEN}>
                            $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)

@@ -156,6 +156,7 @@ int main(int argc, char** argv) {
   int domain = -1;
   double time_scale = 0.0;
   bool no_plots = false;
+  bool record_mcap = false;
   bool restart_on = false, restart_off = false;
   std::vector<std::string> inject;
   std::vector<std::string> discovery_servers, peers;
@@ -165,6 +166,7 @@ int main(int argc, char** argv) {
   app.add_option("--domain", domain, "DDS domain id (overrides the mission)")->check(CLI::Range(0, 230));
   app.add_option("--time-scale", time_scale, "run in real time at this speed-up instead of lockstep")->check(cli::kPositive);
   app.add_flag("--no-plots", no_plots, "skip the trajectory PNG");
+  app.add_flag("--mcap", record_mcap, "also record the mission's topics into <out>/mission.mcap (Foxglove, rosbag2: docs/viewing.md)");
   auto* on = app.add_flag("--restart", restart_on, "restart a UAV process that dies (default: the mission's restart key, on-failure)");
   app.add_flag("--no-restart", restart_off, "never restart a UAV process")->excludes(on);
   auto* server_opt = app.add_option("--discovery-server", discovery_servers,
@@ -201,7 +203,9 @@ int main(int argc, char** argv) {
                                                      std::to_string(first.port)},
                             false, true);
     }
-    children.emplace_back("recorder", common({(bin / "uavrelay-recorder").string(), "--out", out}), false);
+    std::vector<std::string> recorder{(bin / "uavrelay-recorder").string(), "--out", out};
+    if (record_mcap) recorder.insert(recorder.end(), {"--mcap", "mission.mcap"});
+    children.emplace_back("recorder", common(recorder), false);
     children.emplace_back("relay", common({(bin / "uavrelay-relay").string(), "--out", out}), true);
     // Tracker ids come from the scenario (build it once, here).
     auto trajs = config::build_trajectories(m.scenario);

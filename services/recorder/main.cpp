@@ -3,6 +3,8 @@
 // summary.csv, docs/formats.md), from the truth, relay state and estimate topics.
 // Every step is a row, in order, written as soon as it is collected (the mission
 // protocol's step collector, libs/mission): incomplete rows are marked, not dropped.
+// With --mcap it also records every sample it reads, and the trackers' telemetry, into
+// an MCAP file that rosbag2 and Foxglove open (services/common/mcap_recording.hpp).
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
@@ -11,6 +13,7 @@
 #include <limits>
 #include <sstream>
 
+#include "../common/mcap_recording.hpp"
 #include "../common/service.hpp"
 #include "uavrelay/cli/cli.hpp"
 #include "uavrelay/mission/collector.hpp"
@@ -25,8 +28,12 @@ int main(int argc, char** argv) {
   CLI::App app{"Records a mission: summary.csv and a trace CSV, as uavrelay-experiment writes them.", "uavrelay-recorder"};
   MissionOptions mission;
   std::string out_dir;
+  std::string mcap_path;
   add_mission_options(app, mission, argv[0]);
   app.add_option("--out", out_dir, "output directory (default: the mission's out)");
+  app.add_option("--mcap", mcap_path,
+                 "also record the mission's topics (telemetry, truth, relay state, estimates, plans) into this MCAP "
+                 "file (ROS 2 profile, CDR, ros2idl schemas; relative to the output directory)");
   return cli::run_cli(app, argc, argv, [&] {
     Mission m = load_mission(mission, argv[0]);
     if (!out_dir.empty()) m.config.out_dir = out_dir;
@@ -39,6 +46,12 @@ int main(int argc, char** argv) {
     const fs::path trace_path = fs::path(m.config.out_dir) / "traces" / sim::trace_name(row);
     DurableFile trace(trace_path.string());  // before any DDS: an unwritable out is found first
     trace.write_line(sim::trace_header(N));
+    std::unique_ptr<McapRecording> mcap;
+    if (!mcap_path.empty()) {
+      fs::path mp(mcap_path);
+      if (mp.is_relative()) mp = fs::path(m.config.out_dir) / mp;
+      mcap = std::make_unique<McapRecording>(mp.string());  // before any DDS too
+    }
 
     auto p = join_mission(m, "recorder");
     transport::WaitLoop loop;
@@ -53,6 +66,13 @@ int main(int argc, char** argv) {
     loop.attach(state);
     loop.attach(estimates);
     loop.attach(plans);
+    std::vector<transport::Reader<msg::TrackerTelemetryPubSubType>> telemetry;  // only for the recording
+    if (mcap) {
+      for (auto id : roster) {
+        telemetry.push_back(p->reader<msg::TrackerTelemetryPubSubType>(m.topics.telemetry(id), transport::kTelemetryQos));
+        loop.attach(telemetry.back());
+      }
+    }
     StepReporter reporter(*p, m, "recorder");
     TickSource ticks(*p, m, reporter, loop, follower_settings(m));
     ControlChannel control(*p, m, "recorder");
@@ -99,29 +119,43 @@ int main(int argc, char** argv) {
       sim::write_trace_row(line, r);
       trace.write_line(line.str());
       run.rows.push_back(std::move(r));
+      if (mcap) mcap->step_done(c.step);
       reporter.done(c.step);
     };
     const auto drain = [&] {
       for (std::size_t i = 0; i < N; ++i) {
         std::vector<msg::SimTruth> got;
         truth[i].take(got);
-        for (const auto& g : got) collector.offer(mission::TruthIn{g.uav_id(), g.step(), {g.position_m()[0], g.position_m()[1]}});
+        for (const auto& g : got) {
+          collector.offer(mission::TruthIn{g.uav_id(), g.step(), {g.position_m()[0], g.position_m()[1]}});
+          if (mcap) mcap->record<msg::SimTruthPubSubType>(m.topics.truth(roster[i]), g, g.t_s());
+        }
+      }
+      for (std::size_t i = 0; i < telemetry.size(); ++i) {
+        std::vector<msg::TrackerTelemetry> got;
+        telemetry[i].take(got);
+        for (const auto& g : got) mcap->record<msg::TrackerTelemetryPubSubType>(m.topics.telemetry(roster[i]), g, g.t_s());
       }
       std::vector<msg::RelayState> st;
       state.take(st);
       for (const auto& x : st) {
+        if (mcap) mcap->record<msg::RelayStatePubSubType>(m.topics.relay_state(), x, x.t_s());
         collector.offer(mission::RelayStateIn{"relay", x.step(), {{x.position_m()[0], x.position_m()[1]}, x.heading_rad(), x.speed_mps()},
                                               x.estimate_count()});
       }
       std::vector<msg::TrackerEstimate> es;
       estimates.take(es);
       for (const auto& e : es) {
+        if (mcap) mcap->record<msg::TrackerEstimatePubSubType>(m.topics.relay_estimates(), e, e.t_s());
         collector.offer(mission::EstimateIn{"relay", e.step(), e.uav_id(), {e.position_m()[0], e.position_m()[1]}, e.heard(),
                                             e.sample_age_s()});
       }
       std::vector<msg::RelayPlan> pl;
       plans.take(pl);
-      for (const auto& x : pl) run.plan_ms.push_back(x.compute_ms());
+      for (const auto& x : pl) {
+        run.plan_ms.push_back(x.compute_ms());
+        if (mcap) mcap->record<msg::RelayPlanPubSubType>(m.topics.relay_plan(), x, x.t_s());
+      }
       for (const auto& ev : collector.take_events()) {
         if (ev.kind == mission::CollectorEvent::Kind::kLost) {
           spdlog::warn("{} silent for {:.3f} s at step {}: not waiting for it until it publishes again", ev.source, cs.wait_s, ev.step);
@@ -157,6 +191,10 @@ int main(int argc, char** argv) {
     }
     const std::int64_t steps = static_cast<std::int64_t>(m.trajectory.steps());
     trace.close();
+    if (mcap) {
+      mcap->close();
+      spdlog::info("{} messages recorded in {}", mcap->messages(), mcap->path());
+    }
     row.totals = sim::summarize(run);
     const bool partial = row.totals.steps < steps;
     row.status = partial ? sim::RunStatus::kPartial

@@ -1,0 +1,3 @@
+uavrelay_library(mcap
+  SOURCES src/writer.cpp
+  PRIVATE_DEPS Boost::boost)

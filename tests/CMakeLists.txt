@@ -39,6 +39,7 @@ add_dependencies(test_tools uavrelay-bounds uavrelay-estimator uavrelay-experime
 uavrelay_test(planning SOURCES planning/test_planner.cpp DEPS uavrelay::planning)
 uavrelay_test(mission SOURCES mission/test_protocol.cpp DEPS uavrelay::mission)
 uavrelay_test(mcap SOURCES mcap/test_mcap.cpp DEPS uavrelay::mcap uavrelay::core)
+uavrelay_test(viewing SOURCES viewing/test_scene.cpp DEPS uavrelay::viewing nlohmann_json::nlohmann_json)
 uavrelay_test(autopilot SOURCES autopilot/test_px4.cpp autopilot/test_px4_msgs.cpp DEPS uavrelay::autopilot uavrelay::core uavrelay::msgs)
 
 # Fast DDS 2.9.1's RTPSReader destructor frees with a sized delete of the wrong size
@@ -77,11 +78,11 @@ if(NOT UAVRELAY_SANITIZE)
     LABELS "arm64;containers;heavy" TIMEOUT 2400 SKIP_RETURN_CODE 77 RUN_SERIAL TRUE)
 endif()
 
-# An MCAP recording read back by readers no one here wrote (npm @mcap/core, Foxglove's
-# ROS 2 CDR decoders). Once, release pass; exit 77 = skipped without Node.js/npm or the
+# MCAP recordings read back by readers no one here wrote (npm @mcap/core, Foxglove's
+# ROS 2 CDR decoders and JSON Schemas). Once, release pass; exit 77 = skipped without Node.js/npm or the
 # npm registry (it says why).
 if(NOT UAVRELAY_SANITIZE)
-  set(viewing_test "viewing: an MCAP recording that @mcap/core and Foxglove's CDR decoders read as the trace")
+  set(viewing_test "viewing: MCAP recordings that @mcap/core, Foxglove's CDR decoders and Foxglove's schemas read as the trace")
   add_test(NAME "${viewing_test}" COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/viewing/test-mcap ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} 187)
   set_tests_properties("${viewing_test}" PROPERTIES LABELS viewing TIMEOUT 600 SKIP_RETURN_CODE 77)
 endif()

@@ -16,22 +16,56 @@
 #include <stdexcept>
 #include <string>
 
+#include <optional>
+
 #include "uavrelay/mcap/writer.hpp"
 #include "uavrelay/msgs/ros2idl_schemas.hpp"
+#include "uavrelay/viewing/scene.hpp"
 
 namespace uavrelay::services {
 
-class McapRecording {
+/// An MCAP file being written: its stream, its writer, chunks closed every
+/// `flush_every_steps` steps, close() once.
+class McapFile {
  public:
-  explicit McapRecording(const std::string& path, long flush_every_steps = 10)
+  McapFile(const std::string& path, const std::string& profile, long flush_every_steps)
       : path_(path), file_(path, std::ios::binary | std::ios::trunc), flush_every_(flush_every_steps) {
     if (!file_) throw std::runtime_error("cannot write " + path);
     mcap::WriterOptions o;
+    o.profile = profile;
     o.library = "uavrelay-recorder";
     writer_ = std::make_unique<mcap::Writer>(file_, o);
   }
-
   [[nodiscard]] const std::string& path() const { return path_; }
+  /// After each recorded step: closes a chunk every flush_every_steps steps.
+  void step_done(std::int64_t step) {
+    if (flush_every_ > 0 && (step + 1) % flush_every_ == 0) writer_->flush_chunk();
+  }
+  /// Summary and footer. The recorder calls it on every way out it controls.
+  void close() {
+    if (closed_) return;
+    closed_ = true;
+    writer_->close();
+    file_.close();
+  }
+  [[nodiscard]] std::uint64_t messages() const { return writer_->message_count(); }
+  /// Mission seconds -> MCAP nanoseconds.
+  static std::uint64_t ns(double t_s) { return t_s > 0.0 ? static_cast<std::uint64_t>(std::llround(t_s * 1e9)) : 0; }
+
+ protected:
+  mcap::Writer& writer() { return *writer_; }
+
+ private:
+  std::string path_;
+  std::ofstream file_;
+  long flush_every_;
+  std::unique_ptr<mcap::Writer> writer_;
+  bool closed_ = false;
+};
+
+class McapRecording : public McapFile {
+ public:
+  explicit McapRecording(const std::string& path, long flush_every_steps = 10) : McapFile(path, "ros2", flush_every_steps) {}
 
   /// rt/<name> -> /<name> (ROS 2 hides the DDS prefix).
   static std::string ros_topic(const std::string& dds_topic) {
@@ -52,22 +86,8 @@ class McapRecording {
     auto* data = const_cast<typename PubSub::type*>(&sample);  // Fast DDS's serialize takes void*
     eprosima::fastrtps::rtps::SerializedPayload_t payload(type.getSerializedSizeProvider(data)());
     if (!type.serialize(data, &payload)) throw std::runtime_error("CDR serialization failed on " + dds_topic);
-    const auto t_ns = t_s > 0.0 ? static_cast<std::uint64_t>(std::llround(t_s * 1e9)) : 0;
-    writer_->write(channel(dds_topic, type.getName()), t_ns, t_ns, {payload.data, payload.length});
+    writer().write(channel(dds_topic, type.getName()), ns(t_s), ns(t_s), {payload.data, payload.length});
   }
-
-  /// After each recorded step: closes a chunk every flush_every_steps steps.
-  void step_done(std::int64_t step) {
-    if (flush_every_ > 0 && (step + 1) % flush_every_ == 0) writer_->flush_chunk();
-  }
-  /// Summary and footer. The recorder calls it on every way out it controls.
-  void close() {
-    if (closed_) return;
-    closed_ = true;
-    writer_->close();
-    file_.close();
-  }
-  [[nodiscard]] std::uint64_t messages() const { return writer_->message_count(); }
 
  private:
   std::uint16_t channel(const std::string& dds_topic, const std::string& dds_type) {
@@ -77,20 +97,56 @@ class McapRecording {
     if (s == schemas_.end()) {
       const std::string_view text = msgs::ros2idl_schema(type);
       if (text.empty()) throw std::logic_error("no ros2idl schema generated for " + type);
-      s = schemas_.emplace(type, writer_->add_schema(type, "ros2idl", std::string(text))).first;
+      s = schemas_.emplace(type, writer().add_schema(type, "ros2idl", std::string(text))).first;
     }
     // rosbag2 reads the offered QoS of each channel; empty = its defaults.
-    const auto id = writer_->add_channel(s->second, ros_topic(dds_topic), "cdr", {{"offered_qos_profiles", ""}});
+    const auto id = writer().add_channel(s->second, ros_topic(dds_topic), "cdr", {{"offered_qos_profiles", ""}});
     channels_.emplace(dds_topic, id);
     return id;
   }
 
-  std::string path_;
-  std::ofstream file_;
-  long flush_every_;
-  std::unique_ptr<mcap::Writer> writer_;
   std::map<std::string, std::uint16_t> schemas_, channels_;
-  bool closed_ = false;
+};
+
+/// What viewers draw, per step, in an MCAP file of its own (profile none, JSON
+/// messages with Foxglove's type names: libs/viewing): /viewer/scene
+/// (foxglove.SceneUpdate) and, with a mission geodetic origin, /<uav>/fix
+/// (foxglove.LocationFix) for the relay and each tracker. A file of its own because
+/// rosbag2 plays only CDR channels whose types it has installed: the ROS 2 recording
+/// stays playable as it is, and Foxglove opens both together.
+class ViewerRecording : public McapFile {
+ public:
+  ViewerRecording(const std::string& path, std::optional<autopilot::LocalProjection> globe, double up_m,
+                  long flush_every_steps = 10)
+      : McapFile(path, "", flush_every_steps), globe_(std::move(globe)), up_m_(up_m) {
+    const auto scene = writer().add_schema("foxglove.SceneUpdate", "jsonschema", viewing::scene_update_jsonschema());
+    scene_ = writer().add_channel(scene, "/viewer/scene", "json");
+    if (globe_) fix_schema_ = writer().add_schema("foxglove.LocationFix", "jsonschema", viewing::location_fix_jsonschema());
+  }
+
+  void step(const viewing::StepView& v) {
+    const auto t_ns = ns(v.t_s);
+    put(scene_, t_ns, viewing::scene_update_json(v));
+    if (!globe_) return;
+    put(fix_channel("relay"), t_ns, viewing::location_fix_json(v.t_s, "relay", *globe_, v.relay_m, up_m_));
+    for (const auto& t : v.trackers) {
+      const std::string name = "tracker" + std::to_string(t.id);
+      put(fix_channel(name), t_ns, viewing::location_fix_json(v.t_s, name, *globe_, t.truth_m, up_m_));
+    }
+  }
+
+ private:
+  void put(std::uint16_t channel, std::uint64_t t_ns, const std::string& json) {
+    writer().write(channel, t_ns, t_ns, {reinterpret_cast<const std::uint8_t*>(json.data()), json.size()});
+  }
+  std::uint16_t fix_channel(const std::string& uav) {
+    if (const auto it = fixes_.find(uav); it != fixes_.end()) return it->second;
+    return fixes_.emplace(uav, writer().add_channel(fix_schema_, "/" + uav + "/fix", "json")).first->second;
+  }
+  std::optional<autopilot::LocalProjection> globe_;
+  double up_m_;
+  std::uint16_t scene_ = 0, fix_schema_ = 0;
+  std::map<std::string, std::uint16_t> fixes_;
 };
 
 }  // namespace uavrelay::services

@@ -47,10 +47,17 @@ int main(int argc, char** argv) {
     DurableFile trace(trace_path.string());  // before any DDS: an unwritable out is found first
     trace.write_line(sim::trace_header(N));
     std::unique_ptr<McapRecording> mcap;
+    std::unique_ptr<ViewerRecording> viewer;  // with --mcap: what viewers draw, beside it
     if (!mcap_path.empty()) {
       fs::path mp(mcap_path);
       if (mp.is_relative()) mp = fs::path(m.config.out_dir) / mp;
       mcap = std::make_unique<McapRecording>(mp.string());  // before any DDS too
+      fs::path vp = mp;
+      vp.replace_extension(".viewer.mcap");
+      std::optional<autopilot::LocalProjection> globe;
+      if (m.config.origin) globe.emplace(*m.config.origin);
+      viewer = std::make_unique<ViewerRecording>(vp.string(), globe, m.config.scenario.sensors.altitude_m);
+      if (!globe) spdlog::info("no mission.origin: the viewer recording has no location fixes (Map panel)");
     }
 
     auto p = join_mission(m, "recorder");
@@ -87,6 +94,7 @@ int main(int argc, char** argv) {
     mission::StepCollector collector(cs);
     sim::RunResult run;  // rows kept for the summary
     std::optional<mobility::RelayState> last_state;
+    std::int64_t last_plan_step = -1;  // plans are not part of a row: the recording waits for the last one
     long incomplete_logged = 0;
     spdlog::info("domain {}, writing {}", m.config.domain_id, trace_path.string());
 
@@ -118,8 +126,30 @@ int main(int argc, char** argv) {
       std::ostringstream line;
       sim::write_trace_row(line, r);
       trace.write_line(line.str());
+      if (viewer) {
+        viewing::StepView v;
+        v.step = c.step;
+        v.t_s = r.t_s;
+        v.range_m = m.config.range_m;
+        v.relay_m = r.relay.position_m;
+        v.relay_heading_rad = r.relay.heading_rad;
+        v.graph_connected = r.score.graph_connected;
+        v.star_connected = r.score.star_connected;
+        for (std::size_t i = 0; i < N; ++i) {
+          viewing::TrackerView t{roster[i], r.truth_m[i], std::nullopt, 0.0, r.heard[i]};
+          if (const auto& e = c.estimates[0][i]) {
+            t.estimate_m = e->position_m;
+            t.radius_m = m.run.relay.uncertainty_k_s * e->velocity_mps.norm();
+          }
+          v.trackers.push_back(t);
+        }
+        viewer->step(v);
+      }
       run.rows.push_back(std::move(r));
-      if (mcap) mcap->step_done(c.step);
+      if (mcap) {
+        mcap->step_done(c.step);
+        viewer->step_done(c.step);
+      }
       reporter.done(c.step);
     };
     const auto drain = [&] {
@@ -148,11 +178,12 @@ int main(int argc, char** argv) {
       for (const auto& e : es) {
         if (mcap) mcap->record<msg::TrackerEstimatePubSubType>(m.topics.relay_estimates(), e, e.t_s());
         collector.offer(mission::EstimateIn{"relay", e.step(), e.uav_id(), {e.position_m()[0], e.position_m()[1]}, e.heard(),
-                                            e.sample_age_s()});
+                                            e.sample_age_s(), {e.velocity_mps()[0], e.velocity_mps()[1]}});
       }
       std::vector<msg::RelayPlan> pl;
       plans.take(pl);
       for (const auto& x : pl) {
+        last_plan_step = std::max(last_plan_step, x.step());
         run.plan_ms.push_back(x.compute_ms());
         if (mcap) mcap->record<msg::RelayPlanPubSubType>(m.topics.relay_plan(), x, x.t_s());
       }
@@ -184,6 +215,16 @@ int main(int argc, char** argv) {
       if (stop_requested().load()) status = signal_exit();
       loop.wait(std::chrono::milliseconds(20), awaited);
     }
+    // The relay publishes a step's plan after its state: give the last one a lease to
+    // arrive, so the recording has it too.
+    if (status == cli::kExitOk && mcap && !run.rows.empty()) {
+      const std::int64_t want = run.rows.back().step;
+      for (const double until = wall_s() + m.config.lease_s; last_plan_step < want && wall_s() < until;) {
+        loop.wait(std::chrono::milliseconds(20), 1);
+        drain();
+      }
+      if (last_plan_step < want) spdlog::warn("the relay's plan of step {} did not arrive: the recording ends at step {}'s", want, last_plan_step);
+    }
     // Aborted or stopped: the steps the clock announced are still rows, marked.
     if (status != cli::kExitOk) {
       drain();
@@ -193,7 +234,8 @@ int main(int argc, char** argv) {
     trace.close();
     if (mcap) {
       mcap->close();
-      spdlog::info("{} messages recorded in {}", mcap->messages(), mcap->path());
+      viewer->close();
+      spdlog::info("{} messages recorded in {}, the viewer's in {}", mcap->messages(), mcap->path(), viewer->path());
     }
     row.totals = sim::summarize(run);
     const bool partial = row.totals.steps < steps;

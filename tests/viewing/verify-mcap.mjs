@@ -2,14 +2,18 @@
 // the recorder's trace: @mcap/core (stream and indexed readers: framing, chunk CRCs,
 // summary CRC, indexes, statistics), @foxglove/crc (the data section CRC, which
 // @mcap/core does not check), @foxglove/ros2idl-parser and
-// @foxglove/rosmsg2-serialization (the ros2idl schemas and every CDR message).
-//   node verify-mcap.mjs MISSION.mcap TRACE.csv
+// @foxglove/rosmsg2-serialization (the ros2idl schemas and every CDR message); with a
+// viewer recording, every JSON message against Foxglove's own JSON Schemas
+// (@foxglove/schemas, checked by ajv) and its positions against the trace.
+//   node verify-mcap.mjs MISSION.mcap TRACE.csv [MISSION.viewer.mcap]
 // Exit 0 when every check holds; 1 with the first difference otherwise.
 import fs from "node:fs";
 import { McapIndexedReader, McapStreamReader } from "@mcap/core";
 import { crc32 } from "@foxglove/crc";
 import { parseRos2idl } from "@foxglove/ros2idl-parser";
 import { MessageReader } from "@foxglove/rosmsg2-serialization";
+import * as foxglove from "@foxglove/schemas/jsonschema.js";
+import Ajv from "ajv";
 
 // A reader that throws (a bad CRC, a malformed record) is a failed check, said in one line.
 for (const event of ["uncaughtException", "unhandledRejection"]) {
@@ -19,7 +23,7 @@ for (const event of ["uncaughtException", "unhandledRejection"]) {
   });
 }
 
-const [mcapPath, tracePath] = process.argv.slice(2);
+const [mcapPath, tracePath, viewerPath] = process.argv.slice(2);
 if (!mcapPath || !tracePath) {
   console.error("usage: node verify-mcap.mjs MISSION.mcap TRACE.csv");
   process.exit(2);
@@ -28,7 +32,9 @@ const fail = (msg) => {
   console.error(`verify-mcap: ${msg}`);
   process.exit(1);
 };
-const bytes = new Uint8Array(fs.readFileSync(mcapPath));
+// 1-3 for one file: stream, data CRC, indexed reader. Returns the indexed reader.
+async function openChecked(path) {
+const bytes = new Uint8Array(fs.readFileSync(path));
 
 // 1. The whole file, record by record, as a streaming reader sees it (chunk CRCs on).
 const stream = new McapStreamReader({ validateCrcs: true });
@@ -56,9 +62,14 @@ const readable = {
   read: async (offset, size) => bytes.subarray(Number(offset), Number(offset + size)),
 };
 const reader = await McapIndexedReader.Initialize({ readable });
+if (Number(reader.statistics.messageCount) !== streamed) fail(`${path}: statistics and the stream disagree on the message count`);
+if (reader.chunkIndexes.length !== reader.statistics.chunkCount) fail(`${path}: chunk indexes != statistics.chunkCount`);
+reader.streamed = streamed;
+return reader;
+}
+const reader = await openChecked(mcapPath);
+const streamed = reader.streamed;
 if (reader.header.profile !== "ros2") fail(`profile ${reader.header.profile}`);
-if (Number(reader.statistics.messageCount) !== streamed) fail("statistics and the stream disagree on the message count");
-if (reader.chunkIndexes.length !== reader.statistics.chunkCount) fail("chunk indexes != statistics.chunkCount");
 
 // 4. Every message, decoded with its channel's schema, in log time order.
 const decoders = new Map();
@@ -127,7 +138,81 @@ for (const t of trackers) {
   if (tele.length !== rows.length) fail(`${t.replace("/truth", "/telemetry")}: ${tele.length} samples for ${rows.length} steps`);
 }
 if ((byTopic.get("/relay/plan") ?? []).length !== rows.length) fail("not one plan per step");
+
+// 6. The viewer recording: Foxglove's schemas, the trace's positions, fixes that keep
+// the distances of the mission plane (haversine on the sphere PX4 projects onto).
+let viewerSummary = "";
+if (viewerPath) {
+  const v = await openChecked(viewerPath);
+  const ajv = new Ajv({ allErrors: true, strict: false });
+  const validators = { "foxglove.SceneUpdate": ajv.compile(foxglove.SceneUpdate), "foxglove.LocationFix": ajv.compile(foxglove.LocationFix) };
+  const channels = new Map();
+  for (const [id, ch] of v.channelsById) {
+    const schema = v.schemasById.get(ch.schemaId);
+    if (ch.messageEncoding !== "json" || schema.encoding !== "jsonschema") fail(`${ch.topic}: ${ch.messageEncoding}/${schema.encoding}`);
+    if (!validators[schema.name]) fail(`${ch.topic}: unexpected schema ${schema.name}`);
+    JSON.parse(new TextDecoder().decode(schema.data));  // our schema is JSON
+    channels.set(id, { topic: ch.topic, validate: validators[schema.name] });
+  }
+  const scenes = [];
+  const fixes = new Map();
+  for await (const m of v.readMessages({ validateCrcs: true })) {
+    const ch = channels.get(m.channelId);
+    const msg = JSON.parse(new TextDecoder().decode(m.data));
+    if (!ch.validate(msg)) fail(`${ch.topic}: not a valid ${ch.validate.schema.title}: ${ajv.errorsText(ch.validate.errors)}`);
+    if (ch.topic === "/viewer/scene") scenes.push(msg);
+    else {
+      if (!fixes.has(ch.topic)) fixes.set(ch.topic, []);
+      fixes.get(ch.topic).push(msg);
+    }
+  }
+  if (scenes.length !== rows.length) fail(`${scenes.length} scenes for ${rows.length} steps`);
+  const nearCm = (a, b, what) => {
+    if (!(Math.abs(a - Number(b)) <= 0.0051)) fail(`${what}: viewer ${a}, trace ${b}`);
+  };
+  rows.forEach((r, k) => {
+    const e = new Map(scenes[k].entities.map((x) => [x.id, x]));
+    nearCm(e.get("relay").cubes[0].pose.position.x, r[col("relay_x_m")], `scene ${k} relay x`);
+    trackers.forEach((topic, i) => {
+      const name = topic.split("/")[1];
+      nearCm(e.get(name).spheres[0].pose.position.y, r[col(`tracker${i + 1}_y_m`)], `scene ${k} ${name} y`);
+    });
+    // Every pair of nodes once (relay-tracker and tracker-tracker), a colour per end.
+    const link = e.get("links").lines[0];
+    const n = trackers.length;
+    if (link.points.length !== 2 * (n + (n * (n - 1)) / 2) || link.colors.length !== link.points.length) {
+      fail(`scene ${k}: ${link.points.length} link ends, ${link.colors.length} colours for ${n} trackers`);
+    }
+  });
+  if (fixes.size > 0) {
+    const R = 6371000;
+    const rad = (d) => (d * Math.PI) / 180;
+    const haversine = (a, b) => {
+      const h = Math.sin(rad(b.latitude - a.latitude) / 2) ** 2 +
+        Math.cos(rad(a.latitude)) * Math.cos(rad(b.latitude)) * Math.sin(rad(b.longitude - a.longitude) / 2) ** 2;
+      return 2 * R * Math.asin(Math.sqrt(h));
+    };
+    const relay = fixes.get("/relay/fix");
+    if (!relay || relay.length !== rows.length) fail("not one relay fix per step");
+    let worst = 0;
+    trackers.forEach((topic, i) => {
+      const f = fixes.get(`/${topic.split("/")[1]}/fix`);
+      if (!f || f.length !== rows.length) fail(`not one fix per step for ${topic}`);
+      rows.forEach((r, k) => {
+        const plane = Math.hypot(Number(r[col(`tracker${i + 1}_x_m`)]) - Number(r[col("relay_x_m")]),
+                                 Number(r[col(`tracker${i + 1}_y_m`)]) - Number(r[col("relay_y_m")]));
+        const globe = haversine(relay[k], f[k]);
+        worst = Math.max(worst, Math.abs(globe - plane));
+        if (Math.abs(globe - plane) > 1 + 1e-3 * plane) fail(`step ${k}: relay-${topic} ${globe} m on the globe, ${plane} m in the plane`);
+      });
+    });
+    viewerSummary = `; viewer: ${scenes.length} scenes and ${[...fixes.values()].reduce((n, f) => n + f.length, 0)} fixes valid by Foxglove's schemas, ` +
+      `positions as the trace's, fix distances within ${worst.toFixed(2)} m of the plane's`;
+  } else {
+    viewerSummary = `; viewer: ${scenes.length} scenes valid by Foxglove's schemas, positions as the trace's (no fixes: no origin)`;
+  }
+}
 console.log(
   `verify-mcap: ${streamed} messages on ${reader.channelsById.size} channels in ${reader.chunkIndexes.length} chunks; ` +
-    `CRCs (data, summary, chunks) valid; ${compared} values equal the trace's over ${rows.length} steps`,
+    `CRCs (data, summary, chunks) valid; ${compared} values equal the trace's over ${rows.length} steps${viewerSummary}`,
 );

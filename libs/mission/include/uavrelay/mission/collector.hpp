@@ -42,6 +42,7 @@ struct EstimateIn {
   mobility::Vec2 position_m = mobility::Vec2::Zero();
   bool heard = false;        ///< the relay fused telemetry of this step
   double sample_age_s = 0.0; ///< mission time minus the stamp of the newest fused sample
+  mobility::Vec2 velocity_mps = mobility::Vec2::Zero();  ///< the estimate's (viewers draw its uncertainty k |v|)
 };
 struct TruthIn {
   UavId id = 0;

@@ -1,0 +1,70 @@
+#pragma once
+// What a viewer draws of one mission step, as Foxglove's well-known message types in
+// their JSON encoding (https://docs.foxglove.dev/docs/visualization/message-schemas):
+//  - foxglove.SceneUpdate (3D panel), frame "mission" (the mission's ENU plane, m):
+//    the relay (a cube), each tracker's true position (a sphere) and the relay's
+//    estimate of it (a translucent sphere of radius k |v|, the uncertainty disk the
+//    planner uses), range circles of radius R around the relay and each tracker, and
+//    links coloured by their probability under the paper's model (eq. 22 relay to
+//    tracker, eq. 26-27 tracker to tracker, on the estimates: red 0 .. green 1);
+//  - foxglove.LocationFix (Map panel): each UAV on the globe through the mission's
+//    geodetic origin (PX4's azimuthal equidistant projection, libs/autopilot).
+// Pure: strings in, strings out; the recorder writes them into an MCAP file and the
+// live server streams them. The JSON Schemas given with them are this project's own
+// description of the fields written (tests check the messages against Foxglove's).
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "uavrelay/autopilot/geodetic.hpp"
+
+namespace uavrelay::viewing {
+
+using Vec2 = Eigen::Vector2d;
+
+struct TrackerView {
+  std::uint32_t id = 0;
+  Vec2 truth_m = Vec2::Zero();
+  std::optional<Vec2> estimate_m;  ///< none before the relay's first estimate
+  double radius_m = 0.0;           ///< the estimate's uncertainty radius k |v| (0: certain)
+  bool heard = false;              ///< telemetry fused this step
+};
+
+struct StepView {
+  std::int64_t step = 0;
+  double t_s = 0.0;
+  double range_m = 100000.0;  ///< R
+  Vec2 relay_m = Vec2::Zero();
+  double relay_heading_rad = 0.0;  ///< ENU yaw
+  std::vector<TrackerView> trackers;
+  bool graph_connected = false, star_connected = false;  ///< the step's score (true positions)
+};
+
+/// The links drawn: relay-tracker i (`a` = 0 is the relay, trackers from 1 in order),
+/// tracker-tracker, each with its model probability on the estimates (truth where there
+/// is no estimate yet, with radius 0).
+struct Link {
+  std::size_t a = 0, b = 0;
+  double probability = 0.0;
+};
+[[nodiscard]] std::vector<Link> links(const StepView& v);
+
+/// foxglove.SceneUpdate of one step (entities replace those of the previous step by id).
+[[nodiscard]] std::string scene_update_json(const StepView& v);
+/// foxglove.LocationFix of a UAV at `enu_m` (up: metres above the origin's altitude).
+[[nodiscard]] std::string location_fix_json(double t_s, const std::string& frame_id, const autopilot::LocalProjection& origin,
+                                            const Vec2& enu_m, double up_m);
+/// JSON Schemas (draft 2020-12) of the two messages as written here.
+[[nodiscard]] const std::string& scene_update_jsonschema();
+[[nodiscard]] const std::string& location_fix_jsonschema();
+
+/// An RGBA colour from red (p = 0) through yellow to green (p = 1).
+struct Rgba {
+  double r, g, b, a;
+};
+[[nodiscard]] Rgba probability_color(double p, double alpha = 0.9);
+
+}  // namespace uavrelay::viewing

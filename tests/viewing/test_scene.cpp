@@ -1,0 +1,96 @@
+// The viewer's messages: links and their probabilities against closed forms, the
+// JSON's structure and values, location fixes against the projection's closed form
+// along a meridian. (tests/viewing/verify-mcap.mjs checks the same messages against
+// Foxglove's own JSON Schemas with ajv.)
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <nlohmann/json.hpp>
+
+#include "uavrelay/viewing/scene.hpp"
+
+using namespace uavrelay;
+using nlohmann::json;
+
+namespace {
+viewing::StepView three() {
+  viewing::StepView v;
+  v.step = 7;
+  v.t_s = 14.25;
+  v.range_m = 1000.0;
+  v.relay_m = {0.0, 0.0};
+  v.relay_heading_rad = 0.5;
+  v.trackers = {{1, {900.0, 0.0}, viewing::Vec2(900.0, 0.0), 0.0, true},
+                {2, {0.0, 1500.0}, std::nullopt, 0.0, false},
+                {3, {-400.0, 0.0}, viewing::Vec2(-400.0, 0.0), 500.0, true}};
+  return v;
+}
+}  // namespace
+
+TEST_CASE("viewer links: every pair once, probabilities of the paper's model", "[viewing]") {
+  const auto v = three();
+  const auto l = viewing::links(v);
+  REQUIRE(l.size() == 3 + 3);
+  // Relay to tracker 1: certain estimate 900 m away, R = 1000 m -> 1; tracker 2 has no
+  // estimate: its truth, 1500 m -> 0; tracker 3: the disk of radius 500 around 400 m
+  // lies inside R (400 + 500 <= 1000) -> 1.
+  CHECK(l[0].probability == 1.0);
+  CHECK(l[1].probability == 0.0);
+  CHECK(l[2].probability == 1.0);
+  // Tracker 1 - tracker 3: 1300 m apart, a disk of 500 m: partly in range, strictly between.
+  const auto p13 = std::find_if(l.begin(), l.end(), [](const auto& x) { return x.a == 1 && x.b == 3; });
+  REQUIRE(p13 != l.end());
+  CHECK(p13->probability > 0.0);
+  CHECK(p13->probability < 1.0);
+  const auto c0 = viewing::probability_color(0.0), c1 = viewing::probability_color(1.0);
+  CHECK((c0.r == 1.0 && c0.g == 0.0));
+  CHECK((c1.r == 0.0 && c1.g == 1.0));
+}
+
+TEST_CASE("viewer scene: a SceneUpdate with the relay, each tracker and the links at their positions", "[viewing]") {
+  const auto v = three();
+  const json j = json::parse(viewing::scene_update_json(v));
+  REQUIRE(j["deletions"].empty());
+  const auto& e = j["entities"];
+  REQUIRE(e.size() == 1 + 3 + 1);
+  CHECK(e[0]["id"] == "relay");
+  CHECK(e[0]["frame_id"] == "mission");
+  CHECK(e[0]["timestamp"]["sec"] == 14);
+  CHECK(e[0]["timestamp"]["nsec"] == 250000000);
+  CHECK(e[0]["cubes"][0]["pose"]["orientation"]["z"].get<double>() == Approx(std::sin(0.25)));
+  CHECK(e[0]["lines"][0]["points"].size() == 48);  // the range circle
+  CHECK(std::hypot(e[0]["lines"][0]["points"][10]["x"].get<double>(), e[0]["lines"][0]["points"][10]["y"].get<double>()) ==
+        Approx(1000.0).margin(0.01));
+  CHECK(e[1]["id"] == "tracker1");
+  CHECK(e[1]["spheres"].size() == 2);  // truth and estimate
+  CHECK(e[1]["spheres"][0]["pose"]["position"]["x"] == 900.0);
+  CHECK(e[2]["spheres"].size() == 1);  // no estimate yet
+  CHECK(e[3]["spheres"][1]["size"]["x"] == 1000.0);  // the estimate's uncertainty disk, diameter 2 r
+  const auto& links = e[4];
+  CHECK(links["id"] == "links");
+  CHECK(links["lines"][0]["type"] == 2);  // LINE_LIST
+  CHECK(links["lines"][0]["points"].size() == 12);
+  CHECK(links["lines"][0]["colors"].size() == 12);
+  CHECK(links["metadata"][1]["key"] == "p_relay_tracker2");
+  CHECK(links["metadata"][1]["value"] == "0.0000");
+  CHECK(links["lines"][0]["points"][3]["y"] == 1500.0);  // relay-tracker2 ends at tracker 2's truth
+}
+
+TEST_CASE("viewer fixes: north of the origin along its meridian by the arc length", "[viewing]") {
+  const autopilot::LocalProjection origin({47.0, 8.0, 400.0});
+  const json j = json::parse(viewing::location_fix_json(3.0, "tracker1", origin, {0.0, 10000.0}, 120.0));
+  CHECK(j["frame_id"] == "tracker1");
+  CHECK(j["latitude"].get<double>() == Approx(47.0 + 10000.0 / autopilot::kEarthRadius_m * 180.0 / M_PI).epsilon(1e-12));
+  CHECK(j["longitude"].get<double>() == Approx(8.0).epsilon(1e-12));
+  CHECK(j["altitude"] == 520.0);
+  CHECK(j["position_covariance"].size() == 9);
+  CHECK(j["position_covariance_type"] == 0);
+}
+
+TEST_CASE("viewer schemas are JSON with Foxglove's type names", "[viewing]") {
+  const json s = json::parse(viewing::scene_update_jsonschema());
+  CHECK(s["title"] == "foxglove.SceneUpdate");
+  CHECK(s["properties"]["entities"]["items"]["properties"].contains("lines"));
+  const json f = json::parse(viewing::location_fix_jsonschema());
+  CHECK(f["title"] == "foxglove.LocationFix");
+}

@@ -18,10 +18,23 @@ foreach(svc tracker relay clock recorder ctl)
     DEPS uavrelay::service_common uavrelay::cli fmt::fmt)
 endforeach()
 
+uavrelay_executable(uavrelay-view SOURCES view/main.cpp DEPS uavrelay::service_common uavrelay::cli fmt::fmt)
+target_compile_definitions(uavrelay-view PRIVATE UAVRELAY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# Boost.Asio 1.74's scheduler, inlined at -O3, trips GCC 12's -Wnull-dereference (a
+# false positive in the middle end, reported although the header is a system one).
+target_compile_options(uavrelay-view PRIVATE -Wno-null-dereference)
+
 uavrelay_executable(uavrelay-launch SOURCES launch/main.cpp
   DEPS uavrelay::config uavrelay::cli uavrelay::sim fmt::fmt)
 # The launcher starts its siblings: build them with it.
 add_dependencies(uavrelay-launch uavrelay-tracker uavrelay-relay uavrelay-clock uavrelay-recorder)
 
-install(TARGETS uavrelay-tracker uavrelay-relay uavrelay-clock uavrelay-recorder uavrelay-ctl uavrelay-launch RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT runtime)
+install(TARGETS uavrelay-tracker uavrelay-relay uavrelay-clock uavrelay-recorder uavrelay-ctl uavrelay-launch uavrelay-view RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT runtime)
 install(FILES ${UAVRELAY_DDS_PROFILES} DESTINATION ${CMAKE_INSTALL_DATADIR}/uavrelay/dds COMPONENT runtime)
+# The browser page of uavrelay-view: <bin>/../share/uavrelay/viewer.
+file(GLOB UAVRELAY_VIEWER_FILES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/configs/viewer/*)
+foreach(f ${UAVRELAY_VIEWER_FILES})
+  get_filename_component(n ${f} NAME)
+  configure_file(${f} ${CMAKE_BINARY_DIR}/share/uavrelay/viewer/${n} COPYONLY)
+endforeach()
+install(FILES ${UAVRELAY_VIEWER_FILES} DESTINATION ${CMAKE_INSTALL_DATADIR}/uavrelay/viewer COMPONENT runtime)

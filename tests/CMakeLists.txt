@@ -39,7 +39,7 @@ add_dependencies(test_tools uavrelay-bounds uavrelay-estimator uavrelay-experime
 uavrelay_test(planning SOURCES planning/test_planner.cpp DEPS uavrelay::planning)
 uavrelay_test(mission SOURCES mission/test_protocol.cpp DEPS uavrelay::mission)
 uavrelay_test(mcap SOURCES mcap/test_mcap.cpp DEPS uavrelay::mcap uavrelay::core)
-uavrelay_test(viewing SOURCES viewing/test_scene.cpp DEPS uavrelay::viewing nlohmann_json::nlohmann_json)
+uavrelay_test(viewing SOURCES viewing/test_scene.cpp viewing/test_foxglove_ws.cpp DEPS uavrelay::viewing nlohmann_json::nlohmann_json)
 uavrelay_test(autopilot SOURCES autopilot/test_px4.cpp autopilot/test_px4_msgs.cpp DEPS uavrelay::autopilot uavrelay::core uavrelay::msgs)
 
 # Fast DDS 2.9.1's RTPSReader destructor frees with a sized delete of the wrong size
@@ -47,7 +47,7 @@ uavrelay_test(autopilot SOURCES autopilot/test_px4.cpp autopilot/test_px4_msgs.c
 uavrelay_test(services SOURCES services/test_services.cpp
   DEPS uavrelay::config uavrelay::sim uavrelay::transport uavrelay::msgs uavrelay::service_common
   ENV "ASAN_OPTIONS=new_delete_type_mismatch=0")
-add_dependencies(test_services uavrelay-launch uavrelay-tracker uavrelay-relay uavrelay-clock uavrelay-recorder uavrelay-ctl)
+add_dependencies(test_services uavrelay-launch uavrelay-tracker uavrelay-relay uavrelay-clock uavrelay-recorder uavrelay-ctl uavrelay-view)
 
 # The packages (CPack DEB), their units and an outside project using them. Runs once, in
 # the release pass only (it packages the release build and runs the mission from it).
@@ -85,4 +85,8 @@ if(NOT UAVRELAY_SANITIZE)
   set(viewing_test "viewing: MCAP recordings that @mcap/core, Foxglove's CDR decoders and Foxglove's schemas read as the trace")
   add_test(NAME "${viewing_test}" COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/viewing/test-mcap ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} 187)
   set_tests_properties("${viewing_test}" PROPERTIES LABELS viewing TIMEOUT 600 SKIP_RETURN_CODE 77)
+  # The live server with Foxglove's WebSocket client and the page in headless Chromium.
+  set(live_test "viewing: live Foxglove WebSocket feed and browser map, read by @foxglove/ws-protocol and headless Chromium")
+  add_test(NAME "${live_test}" COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/viewing/test-live ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} 186)
+  set_tests_properties("${live_test}" PROPERTIES LABELS "viewing;browser;heavy" TIMEOUT 600 SKIP_RETURN_CODE 77)
 endif()

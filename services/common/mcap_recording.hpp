@@ -7,8 +7,6 @@
 // and publish time = mission time (t_s) in nanoseconds. Chunks are closed every
 // `flush_every_steps` steps, so a killed recorder loses at most those steps of the
 // recording (the trace CSV loses at most its last line).
-#include <fastdds/rtps/common/SerializedPayload.h>
-
 #include <cmath>
 #include <fstream>
 #include <map>
@@ -18,6 +16,7 @@
 
 #include <optional>
 
+#include "cdr.hpp"
 #include "uavrelay/mcap/writer.hpp"
 #include "uavrelay/msgs/ros2idl_schemas.hpp"
 #include "uavrelay/viewing/scene.hpp"
@@ -67,26 +66,11 @@ class McapRecording : public McapFile {
  public:
   explicit McapRecording(const std::string& path, long flush_every_steps = 10) : McapFile(path, "ros2", flush_every_steps) {}
 
-  /// rt/<name> -> /<name> (ROS 2 hides the DDS prefix).
-  static std::string ros_topic(const std::string& dds_topic) {
-    return dds_topic.rfind("rt/", 0) == 0 ? dds_topic.substr(2) : "/" + dds_topic;
-  }
-  /// uavrelay_msgs::msg::dds_::RelayState_ -> uavrelay_msgs/msg/RelayState.
-  static std::string ros_type(std::string dds_type) {
-    const auto dds = dds_type.find("dds_::");
-    if (dds != std::string::npos) dds_type.erase(dds, 6);
-    if (!dds_type.empty() && dds_type.back() == '_') dds_type.pop_back();
-    for (std::size_t i; (i = dds_type.find("::")) != std::string::npos;) dds_type.replace(i, 2, "/");
-    return dds_type;
-  }
-
   template <class PubSub>
   void record(const std::string& dds_topic, const typename PubSub::type& sample, double t_s) {
-    PubSub type;
-    auto* data = const_cast<typename PubSub::type*>(&sample);  // Fast DDS's serialize takes void*
-    eprosima::fastrtps::rtps::SerializedPayload_t payload(type.getSerializedSizeProvider(data)());
-    if (!type.serialize(data, &payload)) throw std::runtime_error("CDR serialization failed on " + dds_topic);
-    writer().write(channel(dds_topic, type.getName()), ns(t_s), ns(t_s), {payload.data, payload.length});
+    const std::string cdr = to_cdr<PubSub>(sample);
+    writer().write(channel(dds_topic, PubSub().getName()), ns(t_s), ns(t_s),
+                   {reinterpret_cast<const std::uint8_t*>(cdr.data()), cdr.size()});
   }
 
  private:

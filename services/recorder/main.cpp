@@ -135,6 +135,7 @@ int main(int argc, char** argv) {
         v.relay_heading_rad = r.relay.heading_rad;
         v.graph_connected = r.score.graph_connected;
         v.star_connected = r.score.star_connected;
+        v.graph_feasible = r.score.graph_feasible;
         for (std::size_t i = 0; i < N; ++i) {
           viewing::TrackerView t{roster[i], r.truth_m[i], std::nullopt, 0.0, r.heard[i]};
           if (const auto& e = c.estimates[0][i]) {

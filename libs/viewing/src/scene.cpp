@@ -98,6 +98,7 @@ std::string scene_update_json(const StepView& v) {
   relay["metadata"].push_back({{"key", "step"}, {"value", std::to_string(v.step)}});
   relay["metadata"].push_back({{"key", "graph_connected"}, {"value", v.graph_connected ? "true" : "false"}});
   relay["metadata"].push_back({{"key", "star_connected"}, {"value", v.star_connected ? "true" : "false"}});
+  relay["metadata"].push_back({{"key", "graph_feasible"}, {"value", v.graph_feasible ? "true" : "false"}});
   entities.push_back(relay);
   for (const auto& t : v.trackers) {
     const std::string name = "tracker" + std::to_string(t.id);

@@ -41,6 +41,7 @@ struct StepView {
   double relay_heading_rad = 0.0;  ///< ENU yaw
   std::vector<TrackerView> trackers;
   bool graph_connected = false, star_connected = false;  ///< the step's score (true positions)
+  bool graph_feasible = false;  ///< some relay position would connect the graph
 };
 
 /// The links drawn: relay-tracker i (`a` = 0 is the relay, trackers from 1 in order),

@@ -1,0 +1,251 @@
+// uavrelay-view: a mission's live view. Reads the mission's topics over DDS (as the
+// recorder does, without taking part in the steps) and serves, on one port:
+//  - the Foxglove WebSocket protocol (foxglove.websocket.v1): every topic as a CDR
+//    channel with its ros2idl schema, plus what viewers draw (libs/viewing):
+//    /viewer/scene (foxglove.SceneUpdate) and, with mission.origin, /<uav>/fix
+//    (foxglove.LocationFix), both JSON. Foxglove connects to ws://HOST:PORT;
+//  - a browser page at http://HOST:PORT/ (configs/viewer: a live map and a timeline of
+//    connected / feasible steps; plain HTML and JavaScript, no build step, no internet).
+// Bound to 127.0.0.1 unless told otherwise: it bypasses DDS access control (anyone who
+// reaches the port sees the whole mission). It keeps serving the last messages after the
+// mission ends, until stopped (Ctrl-C), or exits with --exit-after-mission.
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <map>
+#include <thread>
+
+#include "../common/cdr.hpp"
+#include "../common/service.hpp"
+#include "uavrelay/cli/cli.hpp"
+#include "uavrelay/msgs/ros2idl_schemas.hpp"
+#include "uavrelay/sim/scoring.hpp"
+#include "uavrelay/viewing/scene.hpp"
+#include "ws_server.hpp"
+
+using namespace uavrelay;
+using namespace uavrelay::services;
+namespace fs = std::filesystem;
+
+namespace {
+
+// The www directory: the checkout's configs/viewer, or the installed share/uavrelay/viewer.
+fs::path default_www(const char* argv0) {
+  const fs::path bin = fs::weakly_canonical(fs::path(argv0)).parent_path();
+  for (const fs::path& p : {bin / "../share/uavrelay/viewer", bin / "../../configs/viewer", fs::path(UAVRELAY_SOURCE_DIR) / "configs/viewer"}) {
+    if (fs::exists(p / "index.html")) return fs::weakly_canonical(p);
+  }
+  return bin / "../share/uavrelay/viewer";
+}
+
+// One step's parts, until the scene can be drawn.
+struct Partial {
+  std::optional<msg::RelayState> state;
+  std::map<std::uint32_t, msg::TrackerEstimate> estimates;
+  std::map<std::uint32_t, msg::SimTruth> truth;
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"Live view of a mission: Foxglove WebSocket server and a browser map on one port.", "uavrelay-view"};
+  MissionOptions mission;
+  std::string address = "127.0.0.1";
+  int port = 8765;
+  double max_rate_hz = 30.0;
+  std::string www;
+  bool exit_after = false;
+  add_mission_options(app, mission, argv[0]);
+  app.add_option("--address", address, "address to listen on (127.0.0.1: this host only; the view bypasses DDS access control)")
+      ->capture_default_str();
+  app.add_option("--port", port, "TCP port (0: any free one, printed)")->check(CLI::Range(0, 65535))->capture_default_str();
+  app.add_option("--max-rate-hz", max_rate_hz, "messages per second per channel and client, at most (a slow client gets the newest)")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  app.add_option("--www", www, "directory of the browser page (default: the installed configs/viewer)");
+  app.add_flag("--exit-after-mission", exit_after, "exit once the mission's last step is shown (default: serve until stopped)");
+  return cli::run_cli(app, argc, argv, [&] {
+    const Mission m = load_mission(mission, argv[0]);
+    setup_logging("view");
+    install_signal_handlers();
+    const auto& roster = m.trajectory.ids;
+    const fs::path www_dir = www.empty() ? default_www(argv[0]) : fs::path(www);
+    if (!fs::exists(www_dir / "index.html")) throw cli::UsageError("no index.html in " + www_dir.string() + " (--www)");
+    boost::system::error_code ec;
+    const auto ip = asio::ip::make_address(address, ec);
+    if (ec) throw CLI::ValidationError("--address", address + " is not an IP address");
+    if (!ip.is_loopback()) spdlog::warn("listening on {}: anyone who reaches it sees the whole mission (no DDS access control here)", address);
+
+    // Channels: every topic the recorder reads, then the viewer's.
+    std::vector<fws::Channel> channels;
+    std::map<std::string, std::uint32_t> channel_of;  // DDS topic or viewer topic -> id
+    const auto add = [&](const std::string& key, const std::string& topic, const std::string& encoding, const std::string& type,
+                         const std::string& schema, const std::string& schema_encoding) {
+      const auto id = static_cast<std::uint32_t>(channels.size() + 1);
+      channels.push_back({id, topic, encoding, type, schema, schema_encoding});
+      channel_of[key] = id;
+    };
+    const auto add_cdr = [&](const std::string& dds_topic, const std::string& dds_type) {
+      const std::string type = ros_type(dds_type);
+      add(dds_topic, ros_topic(dds_topic), "cdr", type, std::string(msgs::ros2idl_schema(type)), "ros2idl");
+    };
+    for (auto id : roster) {
+      add_cdr(m.topics.telemetry(id), msg::TrackerTelemetryPubSubType().getName());
+      add_cdr(m.topics.truth(id), msg::SimTruthPubSubType().getName());
+    }
+    add_cdr(m.topics.relay_state(), msg::RelayStatePubSubType().getName());
+    add_cdr(m.topics.relay_estimates(), msg::TrackerEstimatePubSubType().getName());
+    add_cdr(m.topics.relay_plan(), msg::RelayPlanPubSubType().getName());
+    add("scene", "/viewer/scene", "json", "foxglove.SceneUpdate", viewing::scene_update_jsonschema(), "jsonschema");
+    std::optional<autopilot::LocalProjection> globe;
+    if (m.config.origin) {
+      globe.emplace(*m.config.origin);
+      add("fix:relay", "/relay/fix", "json", "foxglove.LocationFix", viewing::location_fix_jsonschema(), "jsonschema");
+      for (auto id : roster) {
+        const std::string n = "tracker" + std::to_string(id);
+        add("fix:" + n, "/" + n + "/fix", "json", "foxglove.LocationFix", viewing::location_fix_jsonschema(), "jsonschema");
+      }
+    }
+
+    asio::io_context io;
+    WsServer::Settings ws;
+    ws.session_id = std::to_string(static_cast<long long>(wall_s() * 1000));
+    ws.metadata = {{"mission", m.config.file}, {"scenario", m.config.scenario_id}, {"range_m", fmt::format("{:g}", m.config.range_m)},
+                   {"steps", std::to_string(m.trajectory.steps())}, {"step_s", fmt::format("{:g}", m.trajectory.step_s)}};
+    ws.www = www_dir;
+    ws.max_rate_hz = max_rate_hz;
+    WsServer server(io, tcp::endpoint(ip, static_cast<std::uint16_t>(port)), ws, channels);
+    std::thread io_thread([&] { io.run(); });
+    // Printed for people and scripts (with --port 0 the port is only known now).
+    spdlog::info("serving on http://{}:{}/ (browser) and ws://{}:{} (Foxglove, {}), {} channels", address, server.port(), address,
+                 server.port(), fws::kSubprotocol, channels.size());
+
+    auto p = join_mission(m, "viewer");
+    transport::WaitLoop loop;
+    std::vector<transport::Reader<msg::TrackerTelemetryPubSubType>> telemetry;
+    std::vector<transport::Reader<msg::SimTruthPubSubType>> truth;
+    for (auto id : roster) {
+      telemetry.push_back(p->reader<msg::TrackerTelemetryPubSubType>(m.topics.telemetry(id), transport::kTelemetryQos));
+      truth.push_back(p->reader<msg::SimTruthPubSubType>(m.topics.truth(id), transport::kTelemetryQos));
+    }
+    for (auto& r : telemetry) loop.attach(r);
+    for (auto& r : truth) loop.attach(r);
+    auto state = p->reader<msg::RelayStatePubSubType>(m.topics.relay_state(), transport::kRelayStateQos);
+    auto estimates = p->reader<msg::TrackerEstimatePubSubType>(m.topics.relay_estimates(), transport::kRelayOutputQos);
+    auto plans = p->reader<msg::RelayPlanPubSubType>(m.topics.relay_plan(), transport::kRelayOutputQos);
+    auto clock = p->reader<msg::ClockTickPubSubType>(m.topics.clock(), transport::kClockQos);
+    loop.attach(state);
+    loop.attach(estimates);
+    loop.attach(plans);
+    loop.attach(clock);
+
+    const auto ns = [](double t_s) { return t_s > 0.0 ? static_cast<std::uint64_t>(std::llround(t_s * 1e9)) : 0; };
+    std::map<std::int64_t, Partial> partial;
+    std::int64_t shown = -1, last_step = -1;
+    long scenes = 0;
+    // Draws step k once its relay state and all its estimates are in (truth where it
+    // came; the estimate stands in for a tracker without truth, e.g. a PX4 airframe's
+    // before its first fix), or once three newer states passed it.
+    const auto draw_ready = [&] {
+      const std::int64_t newest = partial.empty() ? -1 : partial.rbegin()->first;
+      for (auto it = partial.begin(); it != partial.end();) {
+        const auto& [k, part] = *it;
+        const bool complete = part.state && part.estimates.size() >= part.state->estimate_count() && part.truth.size() == roster.size();
+        if (!(complete || (part.state && newest - k >= 3))) {
+          ++it;
+          continue;
+        }
+        viewing::StepView v;
+        v.step = k;
+        v.t_s = part.state->t_s();
+        v.range_m = m.config.range_m;
+        v.relay_m = {part.state->position_m()[0], part.state->position_m()[1]};
+        v.relay_heading_rad = part.state->heading_rad();
+        std::vector<Eigen::Vector2d> truths;
+        for (auto id : roster) {
+          viewing::TrackerView t;
+          t.id = id;
+          if (const auto e = part.estimates.find(id); e != part.estimates.end()) {
+            t.estimate_m = viewing::Vec2(e->second.position_m()[0], e->second.position_m()[1]);
+            t.radius_m = m.run.relay.uncertainty_k_s * std::hypot(e->second.velocity_mps()[0], e->second.velocity_mps()[1]);
+            t.heard = e->second.heard();
+          }
+          if (const auto tr = part.truth.find(id); tr != part.truth.end()) {
+            t.truth_m = {tr->second.position_m()[0], tr->second.position_m()[1]};
+          } else if (t.estimate_m) {
+            t.truth_m = *t.estimate_m;
+          }
+          truths.push_back(t.truth_m);
+          v.trackers.push_back(t);
+        }
+        const auto score = sim::score_step(v.relay_m, truths, v.range_m);
+        v.graph_connected = score.graph_connected;
+        v.star_connected = score.star_connected;
+        v.graph_feasible = score.graph_feasible;
+        server.publish(channel_of.at("scene"), ns(v.t_s), viewing::scene_update_json(v));
+        if (globe) {
+          const double up = m.config.scenario.sensors.altitude_m;
+          server.publish(channel_of.at("fix:relay"), ns(v.t_s), viewing::location_fix_json(v.t_s, "relay", *globe, v.relay_m, up));
+          for (const auto& t : v.trackers) {
+            const std::string n = "tracker" + std::to_string(t.id);
+            server.publish(channel_of.at("fix:" + n), ns(v.t_s), viewing::location_fix_json(v.t_s, n, *globe, t.truth_m, up));
+          }
+        }
+        shown = std::max(shown, k);
+        ++scenes;
+        it = partial.erase(it);
+      }
+    };
+    const auto drain = [&] {
+      for (std::size_t i = 0; i < roster.size(); ++i) {
+        std::vector<msg::TrackerTelemetry> tl;
+        telemetry[i].take(tl);
+        for (const auto& x : tl) server.publish(channel_of.at(m.topics.telemetry(roster[i])), ns(x.t_s()), to_cdr<msg::TrackerTelemetryPubSubType>(x));
+        std::vector<msg::SimTruth> tr;
+        truth[i].take(tr);
+        for (const auto& x : tr) {
+          server.publish(channel_of.at(m.topics.truth(roster[i])), ns(x.t_s()), to_cdr<msg::SimTruthPubSubType>(x));
+          if (x.step() > shown) partial[x.step()].truth[x.uav_id()] = x;
+        }
+      }
+      std::vector<msg::RelayState> st;
+      state.take(st);
+      for (const auto& x : st) {
+        server.publish(channel_of.at(m.topics.relay_state()), ns(x.t_s()), to_cdr<msg::RelayStatePubSubType>(x));
+        if (x.step() > shown) partial[x.step()].state = x;
+      }
+      std::vector<msg::TrackerEstimate> es;
+      estimates.take(es);
+      for (const auto& x : es) {
+        server.publish(channel_of.at(m.topics.relay_estimates()), ns(x.t_s()), to_cdr<msg::TrackerEstimatePubSubType>(x));
+        if (x.step() > shown) partial[x.step()].estimates[x.uav_id()] = x;
+      }
+      std::vector<msg::RelayPlan> pl;
+      plans.take(pl);
+      for (const auto& x : pl) server.publish(channel_of.at(m.topics.relay_plan()), ns(x.t_s()), to_cdr<msg::RelayPlanPubSubType>(x));
+      std::vector<msg::ClockTick> ticks;
+      clock.take(ticks);
+      for (const auto& t : ticks) {
+        if (t.last()) last_step = t.step();
+      }
+      draw_ready();
+    };
+    spdlog::info("domain {}, {} trackers; showing the mission as it flies", m.config.domain_id, roster.size());
+    long reported = -1;
+    while (!stop_requested().load()) {
+      loop.wait(std::chrono::milliseconds(200));
+      drain();
+      if (scenes / 500 != reported) {
+        reported = scenes / 500;
+        if (scenes > 0) spdlog::info("step {} shown ({} scenes, {} clients so far)", shown, scenes, server.clients_served());
+      }
+      if (exit_after && last_step >= 0 && shown >= last_step) break;
+    }
+    spdlog::info("stopping: {} scenes shown, the last step {}; {} clients served", scenes, shown, server.clients_served());
+    io.stop();
+    io_thread.join();
+    return stop_requested().load() ? signal_exit() : cli::kExitOk;
+  });
+}

@@ -4,7 +4,7 @@
 #   estimation, mobility <- mission (the protocol) <- cli (command conventions)
 #   core <- autopilot (PX4 frames, clocks and setpoints) <- config
 #   mcap (the MCAP container; depends on nothing of ours)
-#   geometry, autopilot <- viewing (what viewers draw, Foxglove JSON)
+#   geometry, autopilot, mcap, sim <- viewing (what viewers draw, Foxglove JSON; its MCAP file)
 add_subdirectory(core)
 add_subdirectory(geometry)
 add_subdirectory(network)

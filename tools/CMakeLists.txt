@@ -13,7 +13,7 @@ uavrelay_executable(uavrelay-estimator SOURCES estimator/main.cpp
   DEPS uavrelay::cli uavrelay::config uavrelay::sim fmt::fmt)
 
 uavrelay_executable(uavrelay-experiment SOURCES experiment/main.cpp
-  DEPS uavrelay::cli uavrelay::config uavrelay::sim fmt::fmt Threads::Threads)
+  DEPS uavrelay::cli uavrelay::config uavrelay::sim uavrelay::viewing fmt::fmt Threads::Threads)
 
 install(TARGETS uavrelay-bounds uavrelay-estimator uavrelay-experiment RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT runtime)
 install(FILES ${UAVRELAY_PLOT_SCRIPTS} DESTINATION ${CMAKE_INSTALL_DATADIR}/uavrelay/plot COMPONENT runtime)

@@ -19,7 +19,7 @@
 #include "cdr.hpp"
 #include "uavrelay/mcap/writer.hpp"
 #include "uavrelay/msgs/ros2idl_schemas.hpp"
-#include "uavrelay/viewing/scene.hpp"
+#include "uavrelay/viewing/recording.hpp"
 
 namespace uavrelay::services {
 
@@ -92,45 +92,33 @@ class McapRecording : public McapFile {
   std::map<std::string, std::uint16_t> schemas_, channels_;
 };
 
-/// What viewers draw, per step, in an MCAP file of its own (profile none, JSON
-/// messages with Foxglove's type names: libs/viewing): /viewer/scene
-/// (foxglove.SceneUpdate) and, with a mission geodetic origin, /<uav>/fix
-/// (foxglove.LocationFix) for the relay and each tracker. A file of its own because
-/// rosbag2 plays only CDR channels whose types it has installed: the ROS 2 recording
-/// stays playable as it is, and Foxglove opens both together.
-class ViewerRecording : public McapFile {
+/// The viewer's MCAP file (libs/viewing/recording.hpp) beside the ROS 2 recording.
+class ViewerRecording {
  public:
   ViewerRecording(const std::string& path, std::optional<autopilot::LocalProjection> globe, double up_m,
                   long flush_every_steps = 10)
-      : McapFile(path, "", flush_every_steps), globe_(std::move(globe)), up_m_(up_m) {
-    const auto scene = writer().add_schema("foxglove.SceneUpdate", "jsonschema", viewing::scene_update_jsonschema());
-    scene_ = writer().add_channel(scene, "/viewer/scene", "json");
-    if (globe_) fix_schema_ = writer().add_schema("foxglove.LocationFix", "jsonschema", viewing::location_fix_jsonschema());
+      : path_(path), file_(path, std::ios::binary | std::ios::trunc), flush_every_(flush_every_steps) {
+    if (!file_) throw std::runtime_error("cannot write " + path);
+    writer_ = std::make_unique<viewing::ViewerWriter>(file_, std::move(globe), up_m, "uavrelay-recorder");
   }
-
-  void step(const viewing::StepView& v) {
-    const auto t_ns = ns(v.t_s);
-    put(scene_, t_ns, viewing::scene_update_json(v));
-    if (!globe_) return;
-    put(fix_channel("relay"), t_ns, viewing::location_fix_json(v.t_s, "relay", *globe_, v.relay_m, up_m_));
-    for (const auto& t : v.trackers) {
-      const std::string name = "tracker" + std::to_string(t.id);
-      put(fix_channel(name), t_ns, viewing::location_fix_json(v.t_s, name, *globe_, t.truth_m, up_m_));
-    }
+  [[nodiscard]] const std::string& path() const { return path_; }
+  void step(const viewing::StepView& v) { writer_->step(v); }
+  void step_done(std::int64_t step) {
+    if (flush_every_ > 0 && (step + 1) % flush_every_ == 0) writer_->flush_chunk();
+  }
+  void close() {
+    if (closed_) return;
+    closed_ = true;
+    writer_->close();
+    file_.close();
   }
 
  private:
-  void put(std::uint16_t channel, std::uint64_t t_ns, const std::string& json) {
-    writer().write(channel, t_ns, t_ns, {reinterpret_cast<const std::uint8_t*>(json.data()), json.size()});
-  }
-  std::uint16_t fix_channel(const std::string& uav) {
-    if (const auto it = fixes_.find(uav); it != fixes_.end()) return it->second;
-    return fixes_.emplace(uav, writer().add_channel(fix_schema_, "/" + uav + "/fix", "json")).first->second;
-  }
-  std::optional<autopilot::LocalProjection> globe_;
-  double up_m_;
-  std::uint16_t scene_ = 0, fix_schema_ = 0;
-  std::map<std::string, std::uint16_t> fixes_;
+  std::string path_;
+  std::ofstream file_;
+  long flush_every_;
+  std::unique_ptr<viewing::ViewerWriter> writer_;
+  bool closed_ = false;
 };
 
 }  // namespace uavrelay::services

@@ -127,24 +127,11 @@ int main(int argc, char** argv) {
       sim::write_trace_row(line, r);
       trace.write_line(line.str());
       if (viewer) {
-        viewing::StepView v;
-        v.step = c.step;
-        v.t_s = r.t_s;
-        v.range_m = m.config.range_m;
-        v.relay_m = r.relay.position_m;
-        v.relay_heading_rad = r.relay.heading_rad;
-        v.graph_connected = r.score.graph_connected;
-        v.star_connected = r.score.star_connected;
-        v.graph_feasible = r.score.graph_feasible;
+        r.estimate_radius_m.assign(N, std::numeric_limits<double>::quiet_NaN());
         for (std::size_t i = 0; i < N; ++i) {
-          viewing::TrackerView t{roster[i], r.truth_m[i], std::nullopt, 0.0, r.heard[i]};
-          if (const auto& e = c.estimates[0][i]) {
-            t.estimate_m = e->position_m;
-            t.radius_m = m.run.relay.uncertainty_k_s * e->velocity_mps.norm();
-          }
-          v.trackers.push_back(t);
+          if (const auto& e = c.estimates[0][i]) r.estimate_radius_m[i] = m.run.relay.uncertainty_k_s * e->velocity_mps.norm();
         }
-        viewer->step(v);
+        viewer->step(viewing::step_view(r, roster, m.config.range_m));
       }
       run.rows.push_back(std::move(r));
       if (mcap) {

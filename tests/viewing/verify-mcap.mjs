@@ -6,6 +6,7 @@
 // viewer recording, every JSON message against Foxglove's own JSON Schemas
 // (@foxglove/schemas, checked by ajv) and its positions against the trace.
 //   node verify-mcap.mjs MISSION.mcap TRACE.csv [MISSION.viewer.mcap]
+//   node verify-mcap.mjs --viewer-only RUN.viewer.mcap TRACE.csv   (uavrelay-experiment --mcap)
 // Exit 0 when every check holds; 1 with the first difference otherwise.
 import fs from "node:fs";
 import { McapIndexedReader, McapStreamReader } from "@mcap/core";
@@ -23,8 +24,10 @@ for (const event of ["uncaughtException", "unhandledRejection"]) {
   });
 }
 
-const [mcapPath, tracePath, viewerPath] = process.argv.slice(2);
-if (!mcapPath || !tracePath) {
+const args = process.argv.slice(2);
+const viewerOnly = args[0] === "--viewer-only";
+const [mcapPath, tracePath, viewerPath] = viewerOnly ? [null, args[2], args[1]] : args;
+if ((!mcapPath && !viewerOnly) || !tracePath || (viewerOnly && !viewerPath)) {
   console.error("usage: node verify-mcap.mjs MISSION.mcap TRACE.csv");
   process.exit(2);
 }
@@ -67,8 +70,25 @@ if (reader.chunkIndexes.length !== reader.statistics.chunkCount) fail(`${path}: 
 reader.streamed = streamed;
 return reader;
 }
+// 5. The same values as the trace (printed to 1 mm there).
+const lines = fs.readFileSync(tracePath, "utf8").trim().split("\n");
+const header = lines[0].split(",");
+const col = (name) => {
+  const i = header.indexOf(name);
+  if (i < 0) fail(`no column ${name} in the trace`);
+  return i;
+};
+const rows = lines.slice(1).map((l) => l.split(","));
+const near = (a, b, what) => {
+  if (!(Math.abs(a - Number(b)) <= 0.0005 + 1e-9)) fail(`${what}: MCAP ${a}, trace ${b}`);
+};
+const trackers = header.filter((h) => /^tracker\d+_x_m$/.test(h)).map((h) => `/${h.replace("_x_m", "")}/truth`);
+let compared = 0, streamed = 0, channelCount = 0, chunkCount = 0;
+if (!viewerOnly) {
 const reader = await openChecked(mcapPath);
-const streamed = reader.streamed;
+streamed = reader.streamed;
+channelCount = reader.channelsById.size;
+chunkCount = reader.chunkIndexes.length;
 if (reader.header.profile !== "ros2") fail(`profile ${reader.header.profile}`);
 
 // 4. Every message, decoded with its channel's schema, in log time order.
@@ -97,24 +117,10 @@ for await (const m of reader.readMessages({ validateCrcs: true })) {
 }
 if (indexed !== streamed) fail(`indexed reader read ${indexed} messages, the stream ${streamed}`);
 
-// 5. The same values as the trace (printed to 1 mm there).
-const lines = fs.readFileSync(tracePath, "utf8").trim().split("\n");
-const header = lines[0].split(",");
-const col = (name) => {
-  const i = header.indexOf(name);
-  if (i < 0) fail(`no column ${name} in the trace`);
-  return i;
-};
-const rows = lines.slice(1).map((l) => l.split(","));
-const near = (a, b, what) => {
-  if (!(Math.abs(a - Number(b)) <= 0.0005 + 1e-9)) fail(`${what}: MCAP ${a}, trace ${b}`);
-};
 const states = byTopic.get("/relay/state") ?? [];
 if (states.length !== rows.length) fail(`${states.length} relay states for ${rows.length} trace rows`);
 const stateAt = new Map(states.map((s) => [Number(s.step), s]));
-const trackers = [...byTopic.keys()].filter((t) => /^\/tracker\d+\/truth$/.test(t)).sort();
 const estimates = byTopic.get("/relay/estimates") ?? [];
-let compared = 0;
 for (const r of rows) {
   const step = Number(r[col("step")]);
   const s = stateAt.get(step);
@@ -139,6 +145,7 @@ for (const t of trackers) {
 }
 if ((byTopic.get("/relay/plan") ?? []).length !== rows.length) fail("not one plan per step");
 
+}
 // 6. The viewer recording: Foxglove's schemas, the trace's positions, fixes that keep
 // the distances of the mission plane (haversine on the sphere PX4 projects onto).
 let viewerSummary = "";
@@ -212,7 +219,7 @@ if (viewerPath) {
     viewerSummary = `; viewer: ${scenes.length} scenes valid by Foxglove's schemas, positions as the trace's (no fixes: no origin)`;
   }
 }
-console.log(
-  `verify-mcap: ${streamed} messages on ${reader.channelsById.size} channels in ${reader.chunkIndexes.length} chunks; ` +
+console.log(viewerOnly ? `verify-mcap${viewerSummary}`.replace("; viewer:", ": viewer:") :
+  `verify-mcap: ${streamed} messages on ${channelCount} channels in ${chunkCount} chunks; ` +
     `CRCs (data, summary, chunks) valid; ${compared} values equal the trace's over ${rows.length} steps${viewerSummary}`,
 );

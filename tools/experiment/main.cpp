@@ -21,6 +21,7 @@
 #include "uavrelay/cli/cli.hpp"
 #include "uavrelay/cli/paths.hpp"
 #include "uavrelay/cli/plot.hpp"
+#include "uavrelay/viewing/recording.hpp"
 
 using namespace uavrelay;
 namespace fs = std::filesystem;
@@ -90,6 +91,8 @@ int main(int argc, char** argv) {
       "uavrelay-experiment"};
   std::string config_file = cli::default_data_file("configs/experiments/paper.yaml", argv[0]);
   std::string out_dir = "results/experiment";
+  bool viewer_mcap = false;
+  std::vector<double> mcap_origin;
   std::string trajectory_file;
   std::string preset;
   std::vector<std::string> scenarios, algorithms;
@@ -119,6 +122,12 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"online", "paper"}));
   app.add_option("--steps", steps, "truncate every run to its first N steps (quick looks)")->check(CLI::Range(1, 100000000));
   app.add_flag("--no-plots", no_plots, "skip the PNG figures");
+  app.add_flag("--mcap", viewer_mcap,
+               "also write each run's viewer recording, mcap/<run>.viewer.mcap (Foxglove's 3D panel; choose the run with "
+               "--scenarios, --ranges-km, --algorithms, --horizons; docs/viewing.md)");
+  app.add_option("--mcap-origin", mcap_origin, "LAT,LON[,ALT]: place the viewer recording on the globe (Foxglove's Map panel)")
+      ->expected(2, 3)
+      ->delimiter(',');
 
   return cli::run_cli(app, argc, argv, [&] {
     config::ExperimentConfig x = config::load_experiment(config_file);
@@ -176,6 +185,13 @@ int main(int argc, char** argv) {
 
     const fs::path out(out_dir);
     fs::create_directories(out / "traces");
+    if (viewer_mcap) {
+      fs::create_directories(out / "mcap");
+      if (grid.size() > 20) std::cerr << fmt::format("note: --mcap writes {} viewer recordings (about 14 kB per step each)\n", grid.size());
+    }
+    if (!mcap_origin.empty() && (std::abs(mcap_origin[0]) > 90.0 || std::abs(mcap_origin[1]) > 180.0)) {
+      throw CLI::ValidationError("--mcap-origin", "latitude within +-90, longitude within +-180 degrees");
+    }
     std::signal(SIGINT, on_signal);
     std::signal(SIGTERM, on_signal);
     const bool tty = cli::stderr_is_tty();
@@ -248,6 +264,20 @@ int main(int argc, char** argv) {
         sim::write_trace(f, run, truth.trackers());
       }
       fs::rename(trace.string() + ".part", trace);
+      if (viewer_mcap) {
+        const fs::path name = fs::path(sim::trace_name(row)).replace_extension(".viewer.mcap");
+        const fs::path file = out / "mcap" / name;
+        {
+          std::ofstream f(file.string() + ".part", std::ios::binary);
+          std::optional<autopilot::LocalProjection> globe;
+          if (!mcap_origin.empty()) globe.emplace(autopilot::Geodetic{mcap_origin[0], mcap_origin[1], mcap_origin.size() > 2 ? mcap_origin[2] : 0.0});
+          viewing::ViewerWriter w(f, globe, x.scenario.sensors.altitude_m, "uavrelay-experiment");
+          for (const auto& r : run.rows) w.step(viewing::step_view(r, truth.ids, job.range_m));
+          w.close();
+          if (!f) throw std::runtime_error("cannot write " + file.string());
+        }
+        fs::rename(file.string() + ".part", file);
+      }
       const std::lock_guard lock(mutex);
       summary << sim::summary_line(row) << "\n" << std::flush;
       rows[g] = std::move(row);

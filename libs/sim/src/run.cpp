@@ -21,6 +21,16 @@ std::vector<Vec2> in_roster_order(const mobility::Trajectory& truth, const Relay
   return out;
 }
 
+// The uncertainty radius k |v| of each estimate, roster order (NaN: none).
+std::vector<double> radii_in_roster_order(const mobility::Trajectory& truth, const RelayStep& s, double k_s) {
+  std::vector<double> out(truth.trackers(), std::numeric_limits<double>::quiet_NaN());
+  for (std::size_t j = 0; j < s.ids.size(); ++j) {
+    const auto it = std::find(truth.ids.begin(), truth.ids.end(), s.ids[j]);
+    if (it != truth.ids.end()) out[static_cast<std::size_t>(it - truth.ids.begin())] = k_s * s.estimates[j].velocity_mps().head<2>().norm();
+  }
+  return out;
+}
+
 }  // namespace
 
 RunResult run_online(const mobility::Trajectory& truth, const RunSettings& settings,
@@ -52,6 +62,7 @@ RunResult run_online(const mobility::Trajectory& truth, const RunSettings& setti
     row.relay = s.state;
     row.truth_m = truth_at(truth, k);
     row.estimate_m = in_roster_order(truth, s);
+    row.estimate_radius_m = radii_in_roster_order(truth, s, rs.uncertainty_k_s);
     row.score = score_step(row.relay.position_m, row.truth_m, rs.range_m);
     row.heard = std::move(heard);
     for (mobility::UavId id : truth.ids) row.sample_age_s.push_back(sample_age_s(relay.bank(), id, t));
@@ -132,6 +143,7 @@ RunResult run_paper(const mobility::Trajectory& truth, const AveragedEstimates& 
     row.relay = state;
     row.truth_m = truth_at(truth, k);
     row.estimate_m = est.position_m[k];
+    for (const Vec2& v : est.velocity_mps[k]) row.estimate_radius_m.push_back(relay.uncertainty_k_s * v.norm());
     row.score = score_step(state.position_m, est.position_m[k], relay.range_m);  // authors score on estimates
     row.heard.assign(truth.trackers(), true);  // the authors' model: every estimate is current
     row.sample_age_s.assign(truth.trackers(), 0.0);

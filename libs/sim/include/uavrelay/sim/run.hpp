@@ -20,6 +20,7 @@ struct TraceRow {
   mobility::RelayState relay;
   std::vector<Vec2> truth_m;     ///< true tracker positions, roster order
   std::vector<Vec2> estimate_m;  ///< the relay's estimates used at this step, roster order
+  std::vector<double> estimate_radius_m;  ///< their uncertainty radii k |v| (viewers; not in the trace CSV)
   StepScore score;
   std::vector<bool> heard;            ///< roster order: the relay fused telemetry of this step
   std::vector<double> sample_age_s;   ///< roster order: t_s minus the newest fused stamp (NaN: none yet)

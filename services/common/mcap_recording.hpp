@@ -23,17 +23,17 @@
 
 namespace uavrelay::services {
 
-/// An MCAP file being written: its stream, its writer, chunks closed every
-/// `flush_every_steps` steps, close() once.
-class McapFile {
+/// A recording file: its stream and its writer W (mcap::Writer, viewing::ViewerWriter,
+/// made by `make` on the stream), a chunk closed every `flush_every_steps` steps, close()
+/// once.
+template <class W>
+class RecordingFile {
  public:
-  McapFile(const std::string& path, const std::string& profile, long flush_every_steps)
+  template <class Make>
+  RecordingFile(const std::string& path, long flush_every_steps, Make&& make)
       : path_(path), file_(path, std::ios::binary | std::ios::trunc), flush_every_(flush_every_steps) {
     if (!file_) throw std::runtime_error("cannot write " + path);
-    mcap::WriterOptions o;
-    o.profile = profile;
-    o.library = "uavrelay-recorder";
-    writer_ = std::make_unique<mcap::Writer>(file_, o);
+    writer_ = make(file_);
   }
   [[nodiscard]] const std::string& path() const { return path_; }
   /// After each recorded step: closes a chunk every flush_every_steps steps.
@@ -48,28 +48,34 @@ class McapFile {
     file_.close();
   }
   [[nodiscard]] std::uint64_t messages() const { return writer_->message_count(); }
-  /// Mission seconds -> MCAP nanoseconds.
-  static std::uint64_t ns(double t_s) { return t_s > 0.0 ? static_cast<std::uint64_t>(std::llround(t_s * 1e9)) : 0; }
 
  protected:
-  mcap::Writer& writer() { return *writer_; }
+  W& writer() { return *writer_; }
 
  private:
   std::string path_;
   std::ofstream file_;
   long flush_every_;
-  std::unique_ptr<mcap::Writer> writer_;
+  std::unique_ptr<W> writer_;
   bool closed_ = false;
 };
 
-class McapRecording : public McapFile {
+/// Mission seconds -> MCAP nanoseconds.
+inline std::uint64_t mcap_ns(double t_s) { return t_s > 0.0 ? static_cast<std::uint64_t>(std::llround(t_s * 1e9)) : 0; }
+
+class McapRecording : public RecordingFile<mcap::Writer> {
  public:
-  explicit McapRecording(const std::string& path, long flush_every_steps = 10) : McapFile(path, "ros2", flush_every_steps) {}
+  explicit McapRecording(const std::string& path, long flush_every_steps = 10)
+      : RecordingFile(path, flush_every_steps, [](std::ostream& out) {
+          mcap::WriterOptions o;
+          o.library = "uavrelay-recorder";  // profile ros2
+          return std::make_unique<mcap::Writer>(out, o);
+        }) {}
 
   template <class PubSub>
   void record(const std::string& dds_topic, const typename PubSub::type& sample, double t_s) {
     const std::string cdr = to_cdr<PubSub>(sample);
-    writer().write(channel(dds_topic, PubSub().getName()), ns(t_s), ns(t_s),
+    writer().write(channel(dds_topic, PubSub().getName()), mcap_ns(t_s), mcap_ns(t_s),
                    {reinterpret_cast<const std::uint8_t*>(cdr.data()), cdr.size()});
   }
 
@@ -93,32 +99,14 @@ class McapRecording : public McapFile {
 };
 
 /// The viewer's MCAP file (libs/viewing/recording.hpp) beside the ROS 2 recording.
-class ViewerRecording {
+class ViewerRecording : public RecordingFile<viewing::ViewerWriter> {
  public:
   ViewerRecording(const std::string& path, std::optional<autopilot::LocalProjection> globe, double up_m,
                   long flush_every_steps = 10)
-      : path_(path), file_(path, std::ios::binary | std::ios::trunc), flush_every_(flush_every_steps) {
-    if (!file_) throw std::runtime_error("cannot write " + path);
-    writer_ = std::make_unique<viewing::ViewerWriter>(file_, std::move(globe), up_m, "uavrelay-recorder");
-  }
-  [[nodiscard]] const std::string& path() const { return path_; }
-  void step(const viewing::StepView& v) { writer_->step(v); }
-  void step_done(std::int64_t step) {
-    if (flush_every_ > 0 && (step + 1) % flush_every_ == 0) writer_->flush_chunk();
-  }
-  void close() {
-    if (closed_) return;
-    closed_ = true;
-    writer_->close();
-    file_.close();
-  }
-
- private:
-  std::string path_;
-  std::ofstream file_;
-  long flush_every_;
-  std::unique_ptr<viewing::ViewerWriter> writer_;
-  bool closed_ = false;
+      : RecordingFile(path, flush_every_steps, [&](std::ostream& out) {
+          return std::make_unique<viewing::ViewerWriter>(out, std::move(globe), up_m, "uavrelay-recorder");
+        }) {}
+  void step(const viewing::StepView& v) { writer().step(v); }
 };
 
 }  // namespace uavrelay::services

@@ -116,8 +116,24 @@ int main(int argc, char** argv) {
                    {"steps", std::to_string(m.trajectory.steps())}, {"step_s", fmt::format("{:g}", m.trajectory.step_s)}};
     ws.www = www_dir;
     ws.max_rate_hz = max_rate_hz;
-    WsServer server(io, tcp::endpoint(ip, static_cast<std::uint16_t>(port)), ws, channels);
+    std::unique_ptr<WsServer> listening;
+    try {
+      listening = std::make_unique<WsServer>(io, tcp::endpoint(ip, static_cast<std::uint16_t>(port)), ws, channels);
+    } catch (const boost::system::system_error& e) {
+      throw cli::UsageError(fmt::format("cannot listen on {}:{} ({}): choose another --port or --address", address, port, e.code().message()));
+    }
+    WsServer& server = *listening;
     std::thread io_thread([&] { io.run(); });
+    // Stops and joins the server's thread on every way out, a throw included (a
+    // joinable std::thread destroyed would terminate the process).
+    struct Joiner {
+      asio::io_context& io;
+      std::thread& t;
+      ~Joiner() {
+        io.stop();
+        if (t.joinable()) t.join();
+      }
+    } joiner{io, io_thread};
     // Printed for people and scripts (with --port 0 the port is only known now).
     spdlog::info("serving on http://{}:{}/ (browser) and ws://{}:{} (Foxglove, {}), {} channels", address, server.port(), address,
                  server.port(), fws::kSubprotocol, channels.size());
@@ -244,8 +260,6 @@ int main(int argc, char** argv) {
       if (exit_after && last_step >= 0 && shown >= last_step) break;
     }
     spdlog::info("stopping: {} scenes shown, the last step {}; {} clients served", scenes, shown, server.clients_served());
-    io.stop();
-    io_thread.join();
     return stop_requested().load() ? signal_exit() : cli::kExitOk;
   });
 }

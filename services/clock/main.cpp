@@ -49,6 +49,10 @@ int main(int argc, char** argv) {
     // The relay waits up to one lease for a dead tracker, the recorder up to two for
     // the relay: give the chain three before declaring anyone lost.
     bs.lost_after_s = 3.0 * m.config.lease_s;
+    // The recorder is waited for twice as long: losing it aborts the mission, and while
+    // a killed relay restarts it waits up to two leases per step for it (under a
+    // sanitizer on a loaded machine three leases were seen to pass).
+    bs.infrastructure_lost_after_s = 6.0 * m.config.lease_s;
     bs.window = m.config.lockstep_window;
     mission::StepBarrier barrier(bs);
     const auto log_events = [&] {

@@ -138,6 +138,30 @@ TEST_CASE("barrier: lockstep waits for everyone live, loses the silent, aborts w
   REQUIRE(b.poll(46.5) == BarrierState::kAbort);
 }
 
+TEST_CASE("barrier: the recorder is waited for longer than a UAV before the mission aborts", "[mission][barrier]") {
+  BarrierSettings s{{"relay", "recorder", "tracker1"}, {"recorder"}, 3.0};
+  s.infrastructure_lost_after_s = 6.0;
+  StepBarrier b(s);
+  for (const char* p : {"relay", "recorder", "tracker1"}) b.on_done(p, -1);
+  // Step 0: the relay died; the recorder waits for it, late but alive.
+  b.ticked(0, 10.0);
+  b.on_done("tracker1", 0);
+  REQUIRE(b.poll(12.9) == BarrierState::kWaiting);
+  REQUIRE(b.poll(13.0) == BarrierState::kWaiting);  // the relay is lost now; the recorder is still waited for
+  auto ev = b.take_events();
+  REQUIRE(ev.size() == 1);
+  REQUIRE(ev[0].name == "relay");
+  b.on_done("recorder", 0);  // after 4 s: slow, not gone
+  REQUIRE(b.poll(14.0) == BarrierState::kAdvance);
+  REQUIRE(b.lost() == std::set<std::string>{"relay"});
+  // Step 1: the recorder is silent for the whole infrastructure wait: abort.
+  b.ticked(1, 20.0);
+  b.on_done("tracker1", 1);
+  REQUIRE(b.poll(25.9) == BarrierState::kWaiting);
+  REQUIRE(b.poll(26.0) == BarrierState::kAbort);
+  REQUIRE(b.take_events().back().name == "recorder");
+}
+
 TEST_CASE("barrier: a window of 2 lets the next tick out while the step before is finishing", "[mission][barrier]") {
   BarrierSettings s{{"relay", "recorder", "tracker1"}, {"recorder"}, 6.0};
   s.window = 2;

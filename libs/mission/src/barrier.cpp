@@ -53,15 +53,21 @@ BarrierState StepBarrier::poll(double now_s) {
   const auto at = ticked_at_s_.find(need);
   const double since_s = at == ticked_at_s_.end() ? 0.0 : at->second;
   if (now_s - since_s < settings_.lost_after_s) return BarrierState::kWaiting;
-  bool abort = false;
+  const double infrastructure_s = std::max(settings_.lost_after_s, settings_.infrastructure_lost_after_s);
+  bool abort = false, wait_for_infrastructure = false;
   for (const auto& p : settings_.participants) {
     if (lost_.count(p) || last_done(p) >= need) continue;
+    if (settings_.infrastructure.count(p) > 0 && now_s - since_s < infrastructure_s) {
+      wait_for_infrastructure = true;  // the rest may be lost by now; this one is waited for
+      continue;
+    }
     lost_.insert(p);
     ever_lost_.insert(p);
     events_.push_back({BarrierEvent::Kind::kLost, p, need});
     abort = abort || settings_.infrastructure.count(p) > 0;
   }
-  return abort ? BarrierState::kAbort : BarrierState::kAdvance;
+  if (abort) return BarrierState::kAbort;
+  return wait_for_infrastructure ? BarrierState::kWaiting : BarrierState::kAdvance;
 }
 
 std::vector<BarrierEvent> StepBarrier::take_events() {

@@ -23,6 +23,9 @@ struct BarrierSettings {
   std::vector<std::string> participants;    ///< every name the clock waits for
   std::set<std::string> infrastructure;     ///< losing one of these aborts ("recorder")
   double lost_after_s = 6.0;                ///< lockstep: silent this long at one step = lost
+  /// Infrastructure is waited for longer (0: as long as the rest): losing it aborts the
+  /// mission, and a recorder that waits for a restarting relay is slow, not gone.
+  double infrastructure_lost_after_s = 0.0;
   int window = 1;                           ///< steps that may be in flight at once (>= 1)
 };
 

@@ -291,8 +291,10 @@ TEST_CASE("malformed telemetry is rejected, counted and never fused", "[services
 TEST_CASE("a killed tracker is predicted, the mission goes on, and it rejoins when restarted", "[services][faults]") {
   const auto dir = fresh_dir("tracker-kill");
   // Lockstep paced at 100 steps/s, so there is time to kill and restart mid-run and
-  // every row is complete whatever the machine's speed.
-  Swarm s{mission_yaml(dir, 203, 600), dir, {}, {}};
+  // every row is complete whatever the machine's speed. 1200 steps: after the restart
+  // (about step 250) the new process has 9 s to join; under ASan 600 steps (4.5 s)
+  // were seen not to be enough (it joined at step 590-599).
+  Swarm s{mission_yaml(dir, 203, 1200), dir, {}, {}};
   Process& clock = s.paced();
   const fs::path trace = dir / "out" / "traces" / "1_100_hybrid_F4.csv";
   REQUIRE(eventually([&] { return count_lines(trace) > 100; }, 60));
@@ -312,7 +314,7 @@ TEST_CASE("a killed tracker is predicted, the mission goes on, and it rejoins wh
   REQUIRE_THAT(relay_log, Contains("predicting it from its filter"));
   REQUIRE_THAT(relay_log, Contains("tracker 2 is back"));
   const auto rows = rows_of(trace);
-  REQUIRE(rows.size() == 600);
+  REQUIRE(rows.size() == 1200);
   // Tracker 2's estimate (columns est2_x_m, est2_y_m) stays defined through the
   // outage and follows the truth again at the end.
   for (std::size_t k = 0; k < rows.size(); ++k) {

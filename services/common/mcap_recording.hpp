@@ -60,9 +60,6 @@ class RecordingFile {
   bool closed_ = false;
 };
 
-/// Mission seconds -> MCAP nanoseconds.
-inline std::uint64_t mcap_ns(double t_s) { return t_s > 0.0 ? static_cast<std::uint64_t>(std::llround(t_s * 1e9)) : 0; }
-
 class McapRecording : public RecordingFile<mcap::Writer> {
  public:
   explicit McapRecording(const std::string& path, long flush_every_steps = 10)
@@ -75,7 +72,7 @@ class McapRecording : public RecordingFile<mcap::Writer> {
   template <class PubSub>
   void record(const std::string& dds_topic, const typename PubSub::type& sample, double t_s) {
     const std::string cdr = to_cdr<PubSub>(sample);
-    writer().write(channel(dds_topic, PubSub().getName()), mcap_ns(t_s), mcap_ns(t_s),
+    writer().write(channel(dds_topic, PubSub().getName()), mcap::timestamp_ns(t_s), mcap::timestamp_ns(t_s),
                    {reinterpret_cast<const std::uint8_t*>(cdr.data()), cdr.size()});
   }
 

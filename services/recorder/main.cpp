@@ -95,6 +95,7 @@ int main(int argc, char** argv) {
     sim::RunResult run;  // rows kept for the summary
     std::optional<mobility::RelayState> last_state;
     std::int64_t last_plan_step = -1;  // plans are not part of a row: the recording waits for the last one
+    bool mcap_incomplete = false;      // ... and a recording without it is not a clean finish
     long incomplete_logged = 0;
     spdlog::info("domain {}, writing {}", m.config.domain_id, trace_path.string());
 
@@ -211,7 +212,10 @@ int main(int argc, char** argv) {
         loop.wait(std::chrono::milliseconds(20), 1);
         drain();
       }
-      if (last_plan_step < want) spdlog::warn("the relay's plan of step {} did not arrive: the recording ends at step {}'s", want, last_plan_step);
+      if (last_plan_step < want) {  // the recording lacks data: not a clean finish
+        spdlog::warn("the relay's plan of step {} did not arrive: the recording ends at step {}'s (status 3)", want, last_plan_step);
+        mcap_incomplete = true;
+      }
     }
     // Aborted or stopped: the steps the clock announced are still rows, marked.
     if (status != cli::kExitOk) {
@@ -240,7 +244,7 @@ int main(int argc, char** argv) {
                  t.steps, steps, t.incomplete_steps, collector.late(), minutes(t.graph_connected_steps),
                  t.steps > 0 ? 100.0 * static_cast<double>(t.graph_connected_steps) / static_cast<double>(t.steps) : 0.0,
                  minutes(t.graph_feasible_steps), minutes(t.star_connected_steps));
-    if (status == cli::kExitOk && t.incomplete_steps > 0) status = cli::kExitIncomplete;
+    if (status == cli::kExitOk && (t.incomplete_steps > 0 || mcap_incomplete)) status = cli::kExitIncomplete;
     if (partial && status == cli::kExitOk) {
       // Stopped early (a STOP command): nothing flown was lost, but the mission is not whole.
       spdlog::warn("status 0: stopped early, {} of {} steps recorded (summary status partial)", t.steps, steps);

@@ -20,6 +20,7 @@
 #include "../common/cdr.hpp"
 #include "../common/service.hpp"
 #include "uavrelay/cli/cli.hpp"
+#include "uavrelay/mcap/writer.hpp"
 #include "uavrelay/msgs/ros2idl_schemas.hpp"
 #include "uavrelay/sim/scoring.hpp"
 #include "uavrelay/viewing/scene.hpp"
@@ -157,7 +158,7 @@ int main(int argc, char** argv) {
     loop.attach(plans);
     loop.attach(clock);
 
-    const auto ns = [](double t_s) { return t_s > 0.0 ? static_cast<std::uint64_t>(std::llround(t_s * 1e9)) : 0; };
+    const auto ns = mcap::timestamp_ns;
     std::map<std::int64_t, Partial> partial;
     std::int64_t shown = -1, last_step = -1;
     long scenes = 0;
@@ -190,8 +191,9 @@ int main(int argc, char** argv) {
           }
           if (const auto tr = part.truth.find(id); tr != part.truth.end()) {
             t.truth_m = {tr->second.position_m()[0], tr->second.position_m()[1]};
-          } else if (t.estimate_m) {
-            t.truth_m = *t.estimate_m;
+          } else {  // drawn without its truth (late or absent): said in the scene
+            t.truth_known = false;
+            if (t.estimate_m) t.truth_m = *t.estimate_m;
           }
           truths.push_back(t.truth_m);
           v.trackers.push_back(t);

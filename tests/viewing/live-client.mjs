@@ -42,7 +42,7 @@ const client = new FoxgloveClient({ ws: new WebSocket(url, [FoxgloveClient.SUPPO
 let info;
 const channels = new Map(); // id -> channel
 const subs = new Map(); // subscription id -> {channel, decode}
-const got = { states: 0, scenes: 0, estimates: 0, telemetry: 0, statuses: [] };
+const got = { states: 0, scenes: 0, estimates: 0, telemetry: 0, withoutTruth: 0, statuses: [] };
 let newestScene = -1;
 const timeout = setTimeout(() => fail(`timed out (states ${got.states}, scenes ${got.scenes}, newest scene ${newestScene})`), 120000);
 
@@ -101,7 +101,10 @@ function check() {
       const r = rows.get(step);
       near(relay.cubes[0].pose.position.x, r[col("relay_x_m")], `scene ${step} relay x`);
       const t1 = m.entities.find((e) => e.id === "tracker1");
-      near(t1.spheres[0].pose.position.x, r[col("tracker1_x_m")], `scene ${step} tracker1 x`);
+      // A scene drawn before tracker 1's truth arrived says so; it must not pass off the estimate.
+      const missing = t1.metadata.some((kv) => kv.key === "truth" && kv.value === "missing");
+      if (!missing) near(t1.spheres[0].pose.position.x, r[col("tracker1_x_m")], `scene ${step} tracker1 x`);
+      else got.withoutTruth++;
       got.scenes++;
     } else if (topic === "/relay/estimates") {
       const r = rows.get(Number(m.step));
@@ -138,7 +141,7 @@ async function finish() {
       }
       clearTimeout(timeout);
       console.log(`live-client (${mode}): ${got.states} relay states, ${got.scenes} scenes, ${got.estimates} estimates, ` +
-        `${got.telemetry} telemetry samples, all equal to the trace; newest scene step ${newestScene}; refusals reported (${texts})`);
+        `${got.telemetry} telemetry samples, all equal to the trace (${got.withoutTruth} scenes marked without tracker 1's truth); newest scene step ${newestScene}; refusals reported (${texts})`);
       ws2.close();
       process.exit(0);
     }

@@ -55,7 +55,7 @@ void ViewerWriter::step(const StepView& v) {
 }
 
 void ViewerWriter::put(std::uint16_t channel, double t_s, const std::string& json) {
-  const auto t_ns = t_s > 0.0 ? static_cast<std::uint64_t>(std::llround(t_s * 1e9)) : 0;
+  const auto t_ns = mcap::timestamp_ns(t_s);
   writer_.write(channel, t_ns, t_ns, {reinterpret_cast<const std::uint8_t*>(json.data()), json.size()});
 }
 

@@ -110,6 +110,7 @@ std::string scene_update_json(const StepView& v) {
     e["texts"].push_back(text(t.truth_m, name, {1, 1, 1, 1}));
     e["lines"].push_back(line(kLineLoop, circle(t.truth_m, v.range_m), 1.0, {0.2, 0.5, 1.0, 0.25}));
     e["metadata"].push_back({{"key", "heard"}, {"value", t.heard ? "true" : "false"}});
+    if (!t.truth_known) e["metadata"].push_back({{"key", "truth"}, {"value", "missing"}});
     entities.push_back(e);
   }
   // Links: one LINE_LIST, a colour per vertex (both ends of a link the same).

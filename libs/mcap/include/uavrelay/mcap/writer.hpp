@@ -11,6 +11,7 @@
 //
 // Pure: it writes bytes to a std::ostream (flushed after each chunk) and knows nothing
 // of DDS or CDR; the caller serializes messages and gives log times in nanoseconds.
+#include <cmath>
 #include <cstdint>
 #include <map>
 #include <memory>
@@ -36,6 +37,11 @@ class Crc32 {
   struct Impl;  // Boost.CRC's crc_32_type, kept out of this header
   std::unique_ptr<Impl> impl_;
 };
+/// Seconds (mission time; negative clamps to 0) as an MCAP Timestamp, nanoseconds.
+[[nodiscard]] inline std::uint64_t timestamp_ns(double t_s) {
+  return t_s > 0.0 ? static_cast<std::uint64_t>(std::llround(t_s * 1e9)) : 0;
+}
+
 /// The CRC-32 of `bytes` at once.
 [[nodiscard]] std::uint32_t crc32(std::span<const std::uint8_t> bytes);
 

@@ -31,6 +31,7 @@ struct TrackerView {
   std::optional<Vec2> estimate_m;  ///< none before the relay's first estimate
   double radius_m = 0.0;           ///< the estimate's uncertainty radius k |v| (0: certain)
   bool heard = false;              ///< telemetry fused this step
+  bool truth_known = true;         ///< false: truth_m stands in from the estimate (metadata truth=missing)
 };
 
 struct StepView {

@@ -85,7 +85,7 @@ int main(int argc, char** argv) {
 
   const pid_t child = fork();
   if (child == 0) {  // publisher
-    transport::Participant p({domain, "latency-pub", qos, "", {}});
+    transport::Participant p({domain, "latency-pub", qos, "", {}, {}});
     auto w = p.writer<Pub>(transport::Topics().telemetry(1), transport::kTelemetryQos);
     while (w.matched() == 0) std::this_thread::sleep_for(std::chrono::milliseconds(10));
     std::this_thread::sleep_for(std::chrono::milliseconds(500));
@@ -103,7 +103,7 @@ int main(int argc, char** argv) {
     (void)p.flush(std::chrono::milliseconds(2000));
     _exit(0);
   }
-  transport::Participant p({domain, "latency-relay", qos, "", {}});
+  transport::Participant p({domain, "latency-relay", qos, "", {}, {}});
   auto r = p.reader<Pub>(transport::Topics().telemetry(1), transport::kTelemetryQos);
   std::vector<double> us;
   const auto give_up = std::chrono::steady_clock::now() + std::chrono::seconds(60);

@@ -4,6 +4,7 @@
 #   estimation, mobility <- mission (the protocol) <- cli (command conventions)
 #   core <- autopilot (PX4 frames, clocks and setpoints) <- config
 #   mcap (the MCAP container; depends on nothing of ours)
+#   security (DDS Security identities checked with OpenSSL; depends on nothing of ours)
 #   geometry, autopilot, mcap, sim <- viewing (what viewers draw, Foxglove JSON; its MCAP file)
 add_subdirectory(core)
 add_subdirectory(geometry)
@@ -20,3 +21,4 @@ add_subdirectory(mission)
 add_subdirectory(cli)
 add_subdirectory(msgs)
 add_subdirectory(transport)
+add_subdirectory(security)

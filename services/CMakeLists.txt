@@ -7,7 +7,7 @@ foreach(f ${UAVRELAY_DDS_PROFILES})
 endforeach()
 
 uavrelay_library(service_common SOURCES common/service.cpp
-  PUBLIC_DEPS uavrelay::transport uavrelay::msgs uavrelay::config uavrelay::sim uavrelay::mission uavrelay::cli uavrelay::mcap uavrelay::viewing
+  PUBLIC_DEPS uavrelay::transport uavrelay::msgs uavrelay::config uavrelay::sim uavrelay::mission uavrelay::cli uavrelay::mcap uavrelay::viewing uavrelay::security
               spdlog::spdlog CLI11::CLI11
   INTERNAL)
 # Tests use the same message conversions: #include "common/service.hpp".
@@ -38,3 +38,6 @@ foreach(f ${UAVRELAY_VIEWER_FILES})
   configure_file(${f} ${CMAKE_BINARY_DIR}/share/uavrelay/viewer/${n} COPYONLY)
 endforeach()
 install(FILES ${UAVRELAY_VIEWER_FILES} DESTINATION ${CMAKE_INSTALL_DATADIR}/uavrelay/viewer COMPONENT runtime)
+# The fleet certificate script (docs/security.md): <share>/uavrelay/security/make-certs.
+install(PROGRAMS ${PROJECT_SOURCE_DIR}/configs/security/make-certs DESTINATION ${CMAKE_INSTALL_DATADIR}/uavrelay/security
+        COMPONENT runtime)

@@ -40,6 +40,7 @@ uavrelay_test(planning SOURCES planning/test_planner.cpp DEPS uavrelay::planning
 uavrelay_test(mission SOURCES mission/test_protocol.cpp DEPS uavrelay::mission)
 uavrelay_test(mcap SOURCES mcap/test_mcap.cpp DEPS uavrelay::mcap uavrelay::core)
 uavrelay_test(viewing SOURCES viewing/test_scene.cpp viewing/test_foxglove_ws.cpp DEPS uavrelay::viewing nlohmann_json::nlohmann_json)
+uavrelay_test(security SOURCES security/test_identity.cpp DEPS uavrelay::security)
 uavrelay_test(autopilot SOURCES autopilot/test_px4.cpp autopilot/test_px4_msgs.cpp DEPS uavrelay::autopilot uavrelay::core uavrelay::msgs)
 
 # Fast DDS 2.9.1's RTPSReader destructor frees with a sized delete of the wrong size
@@ -47,6 +48,14 @@ uavrelay_test(autopilot SOURCES autopilot/test_px4.cpp autopilot/test_px4_msgs.c
 uavrelay_test(services SOURCES services/test_services.cpp
   DEPS uavrelay::config uavrelay::sim uavrelay::transport uavrelay::msgs uavrelay::service_common
   ENV "ASAN_OPTIONS=new_delete_type_mismatch=0")
+# The mission-level DDS Security tests (hidden Catch tag): one entry, DISABLED, because
+# Fast DDS 2.9.1 loses an authentication or endpoint match in about a quarter of secure
+# mission starts on this machine (docs/security.md, "Known limits"); ctest lists it as
+# not run. By hand: build/release/tests/test_services "[security-mission]".
+add_test(NAME "services: security missions: secure trace, outsiders and a forged permissions CA deliver nothing (disabled: Fast DDS 2.9.1 secure start race, docs/security.md)"
+  COMMAND test_services "[security-mission]")
+set_tests_properties("services: security missions: secure trace, outsiders and a forged permissions CA deliver nothing (disabled: Fast DDS 2.9.1 secure start race, docs/security.md)"
+  PROPERTIES DISABLED TRUE LABELS security TIMEOUT 600)
 add_dependencies(test_services uavrelay-launch uavrelay-tracker uavrelay-relay uavrelay-clock uavrelay-recorder uavrelay-ctl uavrelay-view)
 
 # The packages (CPack DEB), their units and an outside project using them. Runs once, in

@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include <fmt/format.h>
+#include <fmt/chrono.h>
 #include <fmt/ranges.h>
 #include <spdlog/sinks/stdout_color_sinks.h>
 
@@ -19,6 +20,7 @@
 
 #include "uavrelay/cli/cli.hpp"
 #include "uavrelay/cli/paths.hpp"
+#include "uavrelay/security/identity.hpp"
 #include "uavrelay/sim/run.hpp"
 
 namespace uavrelay::services {
@@ -113,6 +115,27 @@ Mission load_mission(const MissionOptions& o, const std::string& argv0) {
   return m;
 }
 
+std::string security_identity(const std::string& service) {
+  // uavrelay-ctl joins as ctl-<pid> (several may run at once): one identity for all.
+  return service.rfind("ctl-", 0) == 0 ? "ctl" : service;
+}
+
+transport::SecuritySettings security_settings(const std::string& dir, const std::string& identity) {
+  const auto f = security::fleet_files(dir, identity);
+  const auto now = std::chrono::system_clock::now();
+  const auto problems = security::check_identity(f, std::chrono::duration_cast<std::chrono::seconds>(now.time_since_epoch()).count());
+  if (!problems.empty()) {
+    std::string what;
+    for (const auto& pr : problems) what += fmt::format("\n  {}: {}", pr.file.string(), pr.what);
+    throw cli::UsageError(fmt::format("DDS Security: identity '{}' in {} cannot join:{}", identity, dir, what));
+  }
+  const std::int64_t until = security::certificate_not_after(f.certificate);
+  spdlog::info("DDS Security on: identity {} ({}), certificate valid until {:%Y-%m-%d}", identity,
+               security::certificate_subject(f.certificate), fmt::gmtime(static_cast<std::time_t>(until)));
+  return {f.identity_ca.string(), f.certificate.string(), f.private_key.string(),
+          f.permissions_ca.string(), f.governance.string(), f.permissions.string()};
+}
+
 std::unique_ptr<transport::Participant> join_mission(const Mission& m, const std::string& name) {
   const std::string pname = m.topics.participant(name);
   char host[256] = {0};
@@ -130,8 +153,10 @@ std::unique_ptr<transport::Participant> join_mission(const Mission& m, const std
     // Fast DDS turns every simple-discovery participant into a client when it is set.
     spdlog::warn("ROS_DISCOVERY_SERVER={} is set: Fast DDS discovers through that server, not by multicast", env);
   }
+  transport::SecuritySettings sec;
+  if (!m.config.security_dir.empty()) sec = security_settings(m.config.security_dir, security_identity(name));
   auto p = std::make_unique<transport::Participant>(
-      transport::ParticipantSettings{m.config.domain_id, pname, m.qos_file, me, discovery_settings(d)});
+      transport::ParticipantSettings{m.config.domain_id, pname, m.qos_file, me, discovery_settings(d), sec});
   // Discovery on a LAN answers a new participant within milliseconds; wait a little
   // for another mission's participant with our name (same namespace, another run).
   const double until = wall_s() + 0.5;

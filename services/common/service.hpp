@@ -87,6 +87,11 @@ double wall_s();
 /// (cli::UsageError, exit 2) when another mission's participant of the same name is
 /// on the domain: same namespace, different run (it names the one running).
 std::unique_ptr<transport::Participant> join_mission(const Mission& m, const std::string& name);
+/// The DDS Security identity a service joins with (its name; every uavrelay-ctl is "ctl").
+[[nodiscard]] std::string security_identity(const std::string& service);
+/// The files of `identity` in the fleet directory `dir`, checked (security::check_identity,
+/// now): a problem is a usage error (status 2) naming each file and what is wrong.
+[[nodiscard]] transport::SecuritySettings security_settings(const std::string& dir, const std::string& identity);
 
 /// This process's part of the mission's control plane, on a thread of its own: takes
 /// commands from rt/[<ns>/]mission/command and publishes its health on

@@ -15,6 +15,7 @@
 #include "temp_file.hpp"
 #include "uavrelay/config/scenario_config.hpp"
 #include "uavrelay/mission/airframe.hpp"
+#include "uavrelay/security/identity.hpp"
 #include "uavrelay/sim/report.hpp"
 #include "uavrelay/sim/run.hpp"
 #include "uavrelay/transport/participant.hpp"
@@ -127,7 +128,7 @@ double cpu_seconds(pid_t pid) {
 class Flood {
  public:
   Flood(int domain, std::uint32_t topic_id, double rate_hz)
-      : participant_({domain, "flood", std::string(UAVRELAY_BINARY_DIR) + "/share/uavrelay/dds/uavrelay_qos.xml", "", {}}),
+      : participant_({domain, "flood", std::string(UAVRELAY_BINARY_DIR) + "/share/uavrelay/dds/uavrelay_qos.xml", "", {}, {}}),
         writer_(participant_.writer<uavrelay_msgs::msg::TrackerTelemetryPubSubType>(transport::Topics().telemetry(topic_id),
                                                                                      transport::kTelemetryQos)),
         thread_([this, rate_hz] { run(rate_hz); }) {}
@@ -223,7 +224,7 @@ TEST_CASE("malformed telemetry is rejected, counted and never fused", "[services
   // A rogue publisher on tracker 2's topic, TRANSIENT_LOCAL so the relay gets its
   // samples whenever it matches: NaN and absurd values, a sample claiming another
   // UAV's id, and an exact copy of tracker 2's first sample (a duplicate stamp).
-  transport::Participant rogue({202, "rogue", std::string(UAVRELAY_BINARY_DIR) + "/share/uavrelay/dds/uavrelay_qos.xml", "", {}});
+  transport::Participant rogue({202, "rogue", std::string(UAVRELAY_BINARY_DIR) + "/share/uavrelay/dds/uavrelay_qos.xml", "", {}, {}});
   auto w = rogue.writer<uavrelay_msgs::msg::TrackerTelemetryPubSubType>(transport::Topics().telemetry(2),
                                                                          transport::kTelemetryQos);
   const auto cfg = config::load_mission(m);
@@ -1106,7 +1107,7 @@ class FakePx4 {
  public:
   FakePx4(int domain, const std::string& ns, autopilot::Geodetic origin, autopilot::Geodetic ref, double time_scale)
       : time_scale_(time_scale),
-        participant_({domain, "px4", std::string(UAVRELAY_BINARY_DIR) + "/share/uavrelay/dds/uavrelay_qos.xml", "", {}}),
+        participant_({domain, "px4", std::string(UAVRELAY_BINARY_DIR) + "/share/uavrelay/dds/uavrelay_qos.xml", "", {}, {}}),
         writer_(participant_.writer<px4_msgs::msg::VehicleLocalPositionPubSubType>(
             transport::px4_topic(ns, "out", "vehicle_local_position"), transport::kPx4Qos)),
         frame_(origin, ref),
@@ -1163,7 +1164,7 @@ class FakeRelayPx4 {
     double boot_s;  ///< the fake's boot clock when it arrived
   };
   FakeRelayPx4(int domain, const std::string& ns, autopilot::Geodetic origin, autopilot::Geodetic ref, Eigen::Vector3d start_enu)
-      : participant_({domain, "px4relay", std::string(UAVRELAY_BINARY_DIR) + "/share/uavrelay/dds/uavrelay_qos.xml", "", {}}),
+      : participant_({domain, "px4relay", std::string(UAVRELAY_BINARY_DIR) + "/share/uavrelay/dds/uavrelay_qos.xml", "", {}, {}}),
         writer_(participant_.writer<px4_msgs::msg::VehicleLocalPositionPubSubType>(
             transport::px4_topic(ns, "out", "vehicle_local_position"), transport::kPx4Qos)),
         setpoints_(participant_.reader<px4_msgs::msg::TrajectorySetpointPubSubType>(transport::px4_topic(ns, "in", "trajectory_setpoint"),
@@ -1399,4 +1400,193 @@ TEST_CASE("autopilot: a tracker fed by PX4's vehicle_local_position flies in the
   REQUIRE(placed >= 55);
   REQUIRE(last_x > 1000.0 + 20.0 * 5.0);  // it moved for most of the 12 s
   REQUIRE(heard_rows >= 45);
+}
+
+namespace {
+// A fleet's certificates, governance and permissions (configs/security/make-certs) in
+// dir/`name`; `args` go to the script.
+fs::path make_fleet(const fs::path& dir, const std::string& name = "security", const std::string& args = "") {
+  const auto out = dir / name;
+  const std::string cmd = std::string(UAVRELAY_SOURCE_DIR) + "/configs/security/make-certs --out " + out.string() + " " +
+                          args + " >> " + (dir / "make-certs.log").string() + " 2>&1";
+  INFO(cmd);
+  REQUIRE(std::system(cmd.c_str()) == 0);
+  return out;
+}
+transport::SecuritySettings security_of(const fs::path& fleet, const std::string& identity) {
+  return services::security_settings(fleet.string(), identity);
+}
+void run_shell(const std::string& cmd) {
+  INFO(cmd);
+  REQUIRE(std::system(cmd.c_str()) == 0);
+}
+std::string qos_file() { return std::string(UAVRELAY_BINARY_DIR) + "/share/uavrelay/dds/uavrelay_qos.xml"; }
+using TelemetryPubSub = uavrelay_msgs::msg::TrackerTelemetryPubSubType;
+
+// Writes a sample every 5 ms on `writer` until stopped: `uav_id`, a position 5000 km
+// off every tracker (fused, it would drag the estimate away; the gate would count it).
+class Injector {
+ public:
+  Injector(transport::Writer<TelemetryPubSub>& w, std::uint32_t uav_id) : thread_([this, &w, uav_id] {
+    uavrelay_msgs::msg::TrackerTelemetry m;
+    m.uav_id(uav_id);
+    m.position_m({5.0e6, 5.0e6, 0.0});
+    for (std::int64_t i = 0; !stop_; ++i) {
+      m.step(i % 50);
+      m.t_s(2.0 * static_cast<double>(i % 50));
+      (void)w.write(m);
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    }
+  }) {}
+  ~Injector() { stop(); }
+  void stop() {
+    stop_ = true;
+    if (thread_.joinable()) thread_.join();
+  }
+
+ private:
+  std::atomic<bool> stop_{false};
+  std::thread thread_;
+};
+}  // namespace
+
+// Mission-level security tests: hidden from the default run (a hidden Catch tag) and
+// registered as one DISABLED ctest entry (tests/CMakeLists.txt): Fast DDS 2.9.1 loses
+// an authentication or endpoint match in about a quarter of secure mission starts here
+// (docs/security.md, "Known limits"). Run them by hand: test_services "[security-mission]".
+TEST_CASE("security: a secure mission flies the insecure trace, and a participant without an identity reads nothing and injects nothing",
+          "[services][.security-mission]") {
+  const auto dir = fresh_dir("security");
+  const auto fleet = make_fleet(dir);
+  // The control first: the same outsider next to a mission without security reads
+  // tracker 1's telemetry, and its samples reach the relay's gate (wrong id: rejected).
+  {
+    const auto plain = dir / "plain";
+    fs::create_directories(plain);
+    const std::string m = mission_yaml(plain, 192, 100);
+    transport::Participant outsider({192, "outsider", qos_file(), "", {}, {}});
+    auto reader = outsider.reader<TelemetryPubSub>(transport::Topics().telemetry(1), transport::kTelemetryQos);
+    auto writer = outsider.writer<TelemetryPubSub>(transport::Topics().telemetry(2), transport::kTelemetryQos);
+    Injector inject(writer, 9);
+    Process launch({bin("uavrelay-launch"), m, "--no-plots"}, (plain / "launch.log").string());
+    const int rc = launch.wait(240);
+    inject.stop();
+    std::vector<uavrelay_msgs::msg::TrackerTelemetry> got;
+    reader.take(got);
+    INFO(launch.log());
+    REQUIRE(rc == 0);
+    REQUIRE(got.size() >= 16);  // at least the writer's TRANSIENT_LOCAL history
+    REQUIRE_THAT(slurp(plain / "out" / "relay_samples.csv"), Contains("0,rejected_unknown_id,"));
+  }
+  const std::string m = mission_yaml(dir, 191, 300, "  security: security\n");
+  transport::Participant outsider({191, "outsider", qos_file(), "", {}, {}});
+  auto reader = outsider.reader<TelemetryPubSub>(transport::Topics().telemetry(1), transport::kTelemetryQos);
+  auto writer = outsider.writer<TelemetryPubSub>(transport::Topics().telemetry(2), transport::kTelemetryQos);
+  Injector inject(writer, 9);
+  Process launch({bin("uavrelay-launch"), m, "--no-plots"}, (dir / "launch.log").string());
+  const int rc = launch.wait(240);
+  inject.stop();
+  std::vector<uavrelay_msgs::msg::TrackerTelemetry> got;
+  reader.take(got);
+  const std::string log = launch.log();
+  INFO(log);
+  REQUIRE(rc == 0);
+  for (const char* who : {"clock", "recorder", "relay", "tracker1", "tracker2", "tracker3"}) {
+    REQUIRE_THAT(log, Contains(std::string("DDS Security on: identity ") + who + " (CN=" + who + ",O=uavrelay)"));
+  }
+  CHECK(reader.matched() == 0);
+  CHECK(writer.matched() == 0);
+  REQUIRE(got.empty());
+  REQUIRE_THAT(log, Contains("telemetry samples rejected by the relay: 0"));
+  REQUIRE(slurp(dir / "out" / "traces" / "1_100_hybrid_F4.csv") == in_process_trace(m));
+}
+
+// Tracker 2's permissions widened to tracker 3's telemetry, signed by `signer`.
+std::string widened_permissions(const fs::path& dir, const fs::path& fleet, const fs::path& signer, const fs::path& key,
+                                const std::string& name) {
+  const std::string xml = (dir / "widened.xml").string();
+  run_shell("sed -e 's|<topic>rt/tracker2/telemetry</topic>|&<topic>rt/tracker3/telemetry</topic>|' " +
+            (fleet / "tracker2" / "permissions.xml").string() + " > " + xml + " && grep -q rt/tracker3/telemetry " + xml);
+  const std::string out = (dir / name).string();
+  run_shell("openssl smime -sign -text -in " + xml + " -out " + out + " -signer " + signer.string() + " -inkey " + key.string());
+  return out;
+}
+
+TEST_CASE("security: tracker 2's identity cannot publish tracker 3's telemetry, not with permissions it signed itself either",
+          "[services][security]") {
+  const auto dir = fresh_dir("impostor");
+  const auto fleet = make_fleet(dir);
+  // 1. Its own, valid permissions: the middleware refuses the writer.
+  {
+    transport::Participant tracker2({193, "impostor-1", qos_file(), "", {}, security_of(fleet, "tracker2")});
+    REQUIRE_THROWS_WITH(tracker2.writer<TelemetryPubSub>(transport::Topics().telemetry(3), transport::kTelemetryQos),
+                        Contains("cannot create writer on rt/tracker3/telemetry"));
+    // ... while its own topic is allowed (the refusal is the permissions, not the setup).
+    REQUIRE_NOTHROW(tracker2.writer<TelemetryPubSub>(transport::Topics().telemetry(2), transport::kTelemetryQos));
+  }
+  // 2. Permissions it signed with its own key: refused before joining, by our check and
+  //    by Fast DDS (the permissions CA did not sign them).
+  auto sec = security_of(fleet, "tracker2");
+  sec.permissions = widened_permissions(dir, fleet, fleet / "tracker2" / "cert.pem", fleet / "tracker2" / "key.pem",
+                                        "self-signed.p7s");
+  const auto problems = security::check_identity(
+      security::IdentityFiles{sec.identity_ca, sec.certificate, sec.private_key, sec.permissions_ca, sec.governance,
+                              sec.permissions},
+      std::time(nullptr));
+  REQUIRE(problems.size() == 1);
+  REQUIRE_THAT(problems[0].what, Contains("not signed by the permissions CA"));
+  REQUIRE_THROWS_WITH(transport::Participant({193, "impostor-2", qos_file(), "", {}, sec}), Contains("DDS Security refused"));
+}
+
+TEST_CASE("security: with a permissions CA of its own, tracker 2's identity joins but nothing it writes on tracker 3's topic is delivered",
+          "[services][.security-mission]") {
+  const auto dir = fresh_dir("impostor-ca");
+  const auto fleet = make_fleet(dir);
+  const auto own = make_fleet(dir, "own-ca");  // the impostor's own CAs
+  const std::string m = mission_yaml(dir, 198, 300, "  security: security\n");
+  Process launch({bin("uavrelay-launch"), m, "--no-plots", "--child-args", "clock=--max-steps-per-s 60"},
+                 (dir / "launch.log").string());
+  REQUIRE(eventually([&] { return launch.log().find("participants ready") != std::string::npos; }, 60));
+  // Its local checks pass (it trusts its own permissions CA); no participant of the
+  // mission accepts permissions that CA signed.
+  auto sec = security_of(fleet, "tracker2");
+  sec.permissions_ca = (own / "ca" / "permissions_ca.pem").string();
+  sec.governance = (own / "governance.p7s").string();
+  sec.permissions = widened_permissions(dir, fleet, own / "ca" / "permissions_ca.pem",
+                                        own / "private" / "permissions_ca" / "key.pem", "own-ca-signed.p7s");
+  transport::Participant impostor({198, "impostor-3", qos_file(), "", {}, sec});
+  auto writer = impostor.writer<TelemetryPubSub>(transport::Topics().telemetry(3), transport::kTelemetryQos);
+  Injector inject(writer, 3);
+  const int rc = launch.wait(240);
+  inject.stop();
+  const std::string log = launch.log();
+  INFO(log);
+  REQUIRE(rc == 0);
+  CHECK(writer.matched() == 0);
+  REQUIRE_THAT(log, Contains("telemetry samples rejected by the relay: 0"));
+  REQUIRE(slurp(dir / "out" / "traces" / "1_100_hybrid_F4.csv") == in_process_trace(m));
+}
+
+TEST_CASE("security: an expired or wrongly signed certificate is refused at start with the file and the reason",
+          "[services][security]") {
+  const auto dir = fresh_dir("badcert");
+  const auto fleet = make_fleet(dir);
+  const std::string m = mission_yaml(dir, 194, 50, "  security: security\n");
+  // Tracker 3's identity expired; the relay's certificate signed by another fleet's CA.
+  make_fleet(dir, "security", "--only tracker3 --start 2020-01-01 --end 2020-02-01");
+  const auto other = make_fleet(dir, "other");
+  fs::copy_file(other / "relay" / "cert.pem", fleet / "relay" / "cert.pem", fs::copy_options::overwrite_existing);
+  fs::copy_file(other / "relay" / "key.pem", fleet / "relay" / "key.pem", fs::copy_options::overwrite_existing);
+  Process tracker({bin("uavrelay-tracker"), "--id", "3", "--config", m}, (dir / "tracker3.log").string());
+  REQUIRE(tracker.wait(60) == 2);
+  REQUIRE_THAT(tracker.log(), Contains("identity 'tracker3'"));
+  REQUIRE_THAT(tracker.log(), Contains((fleet / "tracker3" / "cert.pem").string() + ": expired on 2020-02-01 00:00:00 UTC"));
+  Process relay({bin("uavrelay-relay"), "--config", m}, (dir / "relay.log").string());
+  REQUIRE(relay.wait(60) == 2);
+  REQUIRE_THAT(relay.log(), Contains((fleet / "relay" / "cert.pem").string() + ": not signed by the identity CA"));
+  // Fast DDS itself refuses the expired identity too (our check bypassed).
+  auto sec = security_of(fleet, "tracker1");
+  sec.certificate = (fleet / "tracker3" / "cert.pem").string();
+  sec.private_key = (fleet / "tracker3" / "key.pem").string();
+  REQUIRE_THROWS_WITH(transport::Participant({194, "expired", qos_file(), "", {}, sec}), Contains("DDS Security refused"));
 }

@@ -461,6 +461,17 @@ MissionConfig parse_mission(const std::string& yaml, const std::string& file) {
     std::filesystem::path p(v.as_string());
     m.out_dir = p.string();
   }
+  if (auto v = s.at("security"); v.defined()) {
+    // DDS Security: the fleet's directory (configs/security/make-certs; docs/security.md).
+    std::filesystem::path p(v.as_string());
+    if (p.empty()) v.fail("must name a directory (configs/security/make-certs writes one)");
+    if (p.is_relative()) p = std::filesystem::path(file).parent_path() / p;
+    std::error_code ec;
+    if (!std::filesystem::is_directory(p, ec)) {
+      v.fail("no such directory: " + p.string() + " (make one with configs/security/make-certs --out " + p.string() + ")");
+    }
+    m.security_dir = p.string();
+  }
   if (auto v = s.at("namespace"); v.defined()) {
     m.mission_namespace = v.as_string();
     const auto& n = m.mission_namespace;

@@ -2,6 +2,7 @@
 
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/domain/DomainParticipantListener.hpp>
+#include <fastdds/dds/log/Log.hpp>
 #include <fastdds/rtps/attributes/ServerAttributes.h>
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 #include <fastrtps/utils/IPLocator.h>
@@ -10,6 +11,8 @@
 #include <netdb.h>
 
 #include <algorithm>
+#include <cstdlib>
+#include <filesystem>
 #include <mutex>
 #include <sstream>
 
@@ -85,6 +88,26 @@ void apply_discovery(const DiscoverySettings& d, dds::DomainParticipantQos& qos)
     }
   }
 }
+// The builtin plugins' properties (Fast DDS docs, "Security"; names from the DDS
+// Security specification), files as file:// URIs of absolute paths.
+void apply_security(const SecuritySettings& sec, dds::DomainParticipantQos& qos) {
+  if (!sec.enabled()) return;
+  const auto uri = [](const std::string& path) {
+    std::error_code ec;
+    const auto abs = std::filesystem::absolute(path, ec);
+    return "file://" + (ec ? path : abs.string());
+  };
+  auto& props = qos.properties().properties();
+  props.emplace_back("dds.sec.auth.plugin", "builtin.PKI-DH");
+  props.emplace_back("dds.sec.auth.builtin.PKI-DH.identity_ca", uri(sec.identity_ca));
+  props.emplace_back("dds.sec.auth.builtin.PKI-DH.identity_certificate", uri(sec.certificate));
+  props.emplace_back("dds.sec.auth.builtin.PKI-DH.private_key", uri(sec.private_key));
+  props.emplace_back("dds.sec.access.plugin", "builtin.Access-Permissions");
+  props.emplace_back("dds.sec.access.builtin.Access-Permissions.permissions_ca", uri(sec.permissions_ca));
+  props.emplace_back("dds.sec.access.builtin.Access-Permissions.governance", uri(sec.governance));
+  props.emplace_back("dds.sec.access.builtin.Access-Permissions.permissions", uri(sec.permissions));
+  props.emplace_back("dds.sec.crypto.plugin", "builtin.AES-GCM-GMAC");
+}
 }  // namespace
 
 // Discovery callbacks run on a middleware thread: they only record names under a lock.
@@ -116,6 +139,10 @@ class Participant::Discovery : public dds::DomainParticipantListener {
 
 Participant::Participant(const ParticipantSettings& s) {
   auto* factory = dds::DomainParticipantFactory::get_instance();
+  // UAVRELAY_DDS_LOG=warning: Fast DDS's own warnings too (default: its errors only).
+  if (const char* level = std::getenv("UAVRELAY_DDS_LOG"); level != nullptr && std::string(level) == "warning") {
+    eprosima::fastdds::dds::Log::SetVerbosity(eprosima::fastdds::dds::Log::Kind::Warning);
+  }
   if (s.domain_id < 0 || s.domain_id > 230) throw TransportError("domain id must be in 0..230");
   if (!s.profiles_file.empty() && factory->load_XML_profiles_file(s.profiles_file) != ReturnCode_t::RETCODE_OK) {
     throw TransportError("cannot load QoS profiles from " + s.profiles_file);
@@ -126,12 +153,18 @@ Participant::Participant(const ParticipantSettings& s) {
   }
   qos.name(s.name);
   apply_discovery(s.discovery, qos);
+  apply_security(s.security, qos);
   if (!s.user_data.empty()) qos.user_data().data_vec(std::vector<eprosima::fastrtps::rtps::octet>(s.user_data.begin(), s.user_data.end()));
   discovery_ = std::make_unique<Discovery>();
   // Only discovery callbacks: every data status stays with the WaitSets.
   participant_ = factory->create_participant(static_cast<dds::DomainId_t>(s.domain_id), qos, discovery_.get(),
                                              dds::StatusMask::none());
-  if (participant_ == nullptr) throw TransportError("cannot create participant '" + s.name + "'");
+  if (participant_ == nullptr) {
+    throw TransportError("cannot create participant '" + s.name + "'" +
+                         (s.security.enabled() ? " (DDS Security refused its identity, permissions or governance: "
+                                                 "Fast DDS's SECURITY log lines above say which)"
+                                               : ""));
+  }
   publisher_ = participant_->create_publisher(dds::PUBLISHER_QOS_DEFAULT);
   subscriber_ = participant_->create_subscriber(dds::SUBSCRIBER_QOS_DEFAULT);
   if (publisher_ == nullptr || subscriber_ == nullptr) throw TransportError("cannot create publisher/subscriber");

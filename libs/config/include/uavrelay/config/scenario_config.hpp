@@ -144,6 +144,9 @@ struct MissionConfig {
   int lockstep_window = 3;
   std::string qos_file;              ///< XML QoS profiles (empty: <share>/uavrelay/dds/uavrelay_qos.xml)
   std::string out_dir = "results/mission";
+  /// mission.security: DDS Security with the identities in this directory (relative
+  /// paths from the mission file's); empty: off. Layout: security::fleet_files.
+  std::string security_dir;
   /// Topic namespace (ROS 2 name token); empty: rt/tracker1/..., set: rt/<ns>/tracker1/...
   std::string mission_namespace;
   /// The launcher restarts a UAV process (tracker, relay) that died, with back-off.

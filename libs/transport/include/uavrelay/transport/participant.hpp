@@ -56,12 +56,22 @@ struct DiscoverySettings {
 };
 inline constexpr std::uint32_t kPeerParticipants = 24;
 
+/// DDS Security with Fast DDS's builtin plugins (PKI-DH authentication,
+/// Access-Permissions, AES-GCM-GMAC); off while `certificate` is empty. Paths to PEM
+/// certificates and key and to S/MIME signed governance and permissions
+/// (configs/security/make-certs writes them; uavrelay::security checks them first).
+struct SecuritySettings {
+  std::string identity_ca, certificate, private_key, permissions_ca, governance, permissions;
+  [[nodiscard]] bool enabled() const { return !certificate.empty(); }
+};
+
 struct ParticipantSettings {
   int domain_id = 0;           ///< 0..230
   std::string name;            ///< participant name (shows in discovery tools)
   std::string profiles_file;   ///< XML QoS profiles (configs/dds/uavrelay_qos.xml)
   std::string user_data;       ///< announced in discovery (who runs it: mission, run id)
   DiscoverySettings discovery; ///< default: multicast
+  SecuritySettings security;   ///< default: off
 };
 
 /// Another participant seen in discovery.

@@ -2,6 +2,7 @@
 #include <cmath>
 #include <filesystem>
 #include <string>
+#include <unistd.h>
 
 #include "uavrelay/config/scenario_config.hpp"
 
@@ -21,6 +22,7 @@ std::string error_of(Parse parse, const std::string& yaml, const std::string& fi
 }
 std::string where(const std::string& yaml) { return error_of(parse_scenario, yaml, "s.yaml"); }
 std::string where_experiment(const std::string& yaml) { return error_of(parse_experiment, yaml, "x.yaml"); }
+std::string where_mission_file(const std::string& yaml) { return error_of(parse_mission, yaml, "m.yaml"); }
 }  // namespace
 
 TEST_CASE("an empty scenario file gives the published defaults", "[config]") {
@@ -90,10 +92,43 @@ TEST_CASE("experiment files validate algorithms, horizons and presets", "[config
   REQUIRE(x.algorithms == std::vector<uavrelay::sim::Algorithm>{uavrelay::sim::Algorithm::kHybrid});
   REQUIRE(x.horizons == std::vector<int>{1, 8});
   REQUIRE(x.scenario.published.size() == 20);
-  REQUIRE_THAT(where_experiment("experiment:\n  horizons: [0]\n"), Contains("x.yaml:2:14: experiment.horizons[0]: must be >= 1"));
+  REQUIRE_THAT(where_experiment("experiment:\n  horizons: [0]\n"), Contains("x.yaml:2:14: experiment.horizons[0]: must be within 1..8"));
   REQUIRE_THAT(where_experiment("experiment:\n  algorithms: [greedy]\n"), Contains("experiment.algorithms[0]: unknown algorithm 'greedy'"));
   REQUIRE_THAT(where_experiment("experiment:\n  preset: fast\n"), Contains("experiment.preset: must be online or paper"));
   REQUIRE_THAT(where_experiment("experiment:\n  jobs: 1\nextra: 2\n"), Contains("x.yaml:3:1: extra: unknown key"));
+}
+
+TEST_CASE("bad inputs are refused at load: repeated keys and list items, values past the limits, a directory for a file",
+          "[config][errors]") {
+  // A repeated key would keep its first value silently (yaml-cpp answers with the first).
+  REQUIRE_THAT(where_experiment("experiment:\n  jobs: 1\n  jobs: 2\n"),
+               Contains("x.yaml:3:3: experiment.jobs: duplicate key (first at line 2)"));
+  REQUIRE_THAT(where("scenario:\n  steps: 3\nscenario:\n  steps: 4\n"), Contains("s.yaml:3:1: scenario: duplicate key"));
+  // Past config::limits (the CLI checks the same constants).
+  REQUIRE_THAT(where_experiment("experiment:\n  horizons: [50]\n"), Contains("x.yaml:2:14: experiment.horizons[0]: must be within 1..8"));
+  REQUIRE_THAT(where_experiment("experiment:\n  jobs: 100000\n"), Contains("x.yaml:2:9: experiment.jobs: must be within 1..256"));
+  REQUIRE_THAT(where("network:\n  ranges_km: [1e306]\n"), Contains("s.yaml:2:15: network.ranges_km[0]: must be <= 10000 km"));
+  REQUIRE_THAT(where("relay:\n  speeds_mps: [10, 1e300]\n"), Contains("s.yaml:2:20: relay.speeds_mps[1]: must be <= 1000 m/s"));
+  REQUIRE_THAT(where("scenario:\n  source: random\n  random:\n    scenarios: 1000000000\n"),
+               Contains("s.yaml:4:16: scenario.random.scenarios: must be within 1..100000"));
+  REQUIRE_THAT(where("scenario:\n  source: random\n  random:\n    trackers: 1000\n"),
+               Contains("scenario.random.trackers: must be within 1..64"));
+  REQUIRE_THAT(where("scenario:\n  source: random\n  random:\n    speeds_mps: [1e300]\n"),
+               Contains("scenario.random.speeds_mps[0]: must be <= 1000 m/s"));
+  REQUIRE_THAT(where("scenario:\n  steps: 1000000000000\n"), Contains("scenario.steps: must be within 1..100000000"));
+  REQUIRE_THAT(where_mission_file("mission:\n  range_km: 1e306\n"), Contains("m.yaml:2:13: mission.range_km: must be <= 10000 km"));
+  // Repeats in set-like lists, named at the repeat.
+  REQUIRE_THAT(where_experiment("experiment:\n  algorithms: [hybrid, bridge, hybrid]\n"),
+               Contains("x.yaml:2:32: experiment.algorithms[2]: repeats element [0]"));
+  REQUIRE_THAT(where_experiment("experiment:\n  horizons: [1, 4, 4]\n"), Contains("experiment.horizons[2]: repeats element [1]"));
+  REQUIRE_THAT(where("network:\n  ranges_km: [50, 100, 50]\n"), Contains("network.ranges_km[2]: repeats element [0]"));
+  // A directory where a file belongs (it read as an empty file: the defaults ran).
+  const auto dir = std::filesystem::temp_directory_path() / ("uavrelay-config-dir-" + std::to_string(getpid()));
+  std::filesystem::create_directories(dir);
+  REQUIRE_THROWS_WITH(load_scenario(dir.string()), Contains("is a directory, not a file"));
+  REQUIRE_THROWS_WITH(parse_experiment("experiment:\n  scenario_file: " + dir.string() + "\n", "x.yaml"),
+                      Contains("is a directory, not a file"));
+  std::filesystem::remove_all(dir);
 }
 
 TEST_CASE("shipped configs load and build trajectories", "[config]") {
@@ -189,7 +224,7 @@ scenario:
                Contains("m.yaml:2:13: mission.scenario: no scenario '21' in the scenario set (have: 1, 2,"));
   REQUIRE_THAT(where_mission("scenario:\n  source: published\n"),
                Contains("m.yaml:1:1: mission: required section is missing: this is not a mission file"));
-  REQUIRE_THAT(where_mission("mission:\n  horizon: 9\n"), Contains("m.yaml:2:12: mission.horizon: must be <= 8"));
+  REQUIRE_THAT(where_mission("mission:\n  horizon: 9\n"), Contains("m.yaml:2:12: mission.horizon: must be within 1..8"));
   REQUIRE_THAT(where_mission("mission:\n  domain_id: 231\n"), Contains("m.yaml:2:14: mission.domain_id: must be <= 230"));
   REQUIRE_THAT(where_mission("mission:\n  time: fast\n"), Contains("mission.time: must be lockstep or realtime"));
   REQUIRE_THAT(where_mission("mission:\n  algorithm: warp\n"), Contains("mission.algorithm: unknown algorithm 'warp'"));

@@ -18,6 +18,10 @@ using Catch::Contains;
 namespace {
 using Run = uavrelay::test::ToolRun;
 Run run(const std::string& args) { return uavrelay::test::run_tool("" + args); }
+// A directory name under the temp directory (not created: the tool would create it).
+std::string temp_dir(const std::string& name) {
+  return (std::filesystem::temp_directory_path() / ("uavrelay-cli-test-" + name)).string();
+}
 std::string temp_file(const std::string& name, const std::string& text) {
   return uavrelay::test::temp_file("uavrelay-cli-test", name, text);
 }
@@ -61,6 +65,27 @@ TEST_CASE("tools exit 2 on usage and config errors, 0 on --help", "[tools]") {
   const Run log = run("uavrelay-bounds --trajectory " + temp_file("bad.csv", "t_s,id,x_m,y_m\n0,1,0,0\n2,1,x,0\n"));
   REQUIRE(log.code == 2);
   REQUIRE_THAT(log.out, Contains("bad.csv:3:3"));
+}
+
+TEST_CASE("uavrelay-experiment refuses empty and repeated list items, values past the limits and an empty --out, before any run",
+          "[tools][errors]") {
+  const std::string exp = "uavrelay-experiment " + std::string(UAVRELAY_SOURCE_DIR) + "/configs/experiments/paper.yaml --no-plots ";
+  const auto refused = [&](const std::string& args, const std::string& why) {
+    const Run r = run(exp + args);
+    INFO(args << "\n" << r.out);
+    REQUIRE(r.code == 2);
+    REQUIRE_THAT(r.out, Contains(why));
+    REQUIRE_THAT(r.out, !Contains("progress:"));  // refused before any run started
+  };
+  refused("--scenarios 1,,2 --out " + temp_dir("x1"), "--scenarios: '1,,2' has an empty item");
+  refused("--scenarios 1,2,1 --out " + temp_dir("x2"), "--scenarios: '1' is given twice");
+  refused("--algorithms hybrid,hybrid --out " + temp_dir("x3"), "--algorithms: 'hybrid' is given twice");
+  refused("--horizons 4,4 --out " + temp_dir("x4"), "--horizons: '4' is given twice");
+  refused("--ranges-km 100,100 --out " + temp_dir("x5"), "--ranges-km: '100' is given twice");
+  refused("--horizons 50 --out " + temp_dir("x6"), "--horizons");
+  refused("--jobs 100000 --out " + temp_dir("x7"), "--jobs");
+  refused("--ranges-km 1e306 --out " + temp_dir("x8"), "--ranges-km");
+  refused("--out ''", "--out: must name a directory");
 }
 
 TEST_CASE("uavrelay-estimator writes the RMSE CSV", "[tools][estimator]") {

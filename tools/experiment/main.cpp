@@ -14,6 +14,7 @@
 #include <mutex>
 #include <thread>
 
+#include "uavrelay/config/limits.hpp"
 #include "uavrelay/config/scenario_config.hpp"
 #include "uavrelay/sim/algorithm.hpp"
 #include "uavrelay/sim/report.hpp"
@@ -102,12 +103,13 @@ int main(int argc, char** argv) {
   bool no_plots = false;
   app.add_option("config", config_file, "experiment YAML file")->capture_default_str()->check(CLI::ExistingFile);
   app.add_option("--out", out_dir, "output directory")->capture_default_str();
-  app.add_option("--jobs", jobs, "parallel runs (default: the file's experiment.jobs)")->check(CLI::Range(1, 256));
+  app.add_option("--jobs", jobs, "parallel runs (default: the file's experiment.jobs)")->check(CLI::Range(1, config::limits::kMaxJobs));
   app.add_option("--scenarios", scenarios, "scenario ids to run (comma-separated; published: 1..20)")
       ->delimiter(',');
   app.add_option("--ranges-km", ranges_km, "communication ranges in km (comma-separated)")
       ->delimiter(',')
-      ->check(cli::kPositive);
+      ->check(cli::kPositive)
+      ->check(CLI::Range(0.0, config::limits::kMaxRangeKm));
   app.add_option("--algorithms", algorithms, "algorithms (comma-separated): " + [] {
     std::string s;
     for (const auto& a : sim::algorithm_names()) s += (s.empty() ? "" : ", ") + a;
@@ -115,7 +117,7 @@ int main(int argc, char** argv) {
   }())->delimiter(',')->check(CLI::IsMember(sim::algorithm_names()));
   app.add_option("--horizons", horizons, "planning horizons F in steps (comma-separated)")
       ->delimiter(',')
-      ->check(CLI::Range(1, 8));
+      ->check(CLI::Range(1, config::limits::kMaxHorizon));
   app.add_option("--trajectory", trajectory_file, "one recorded flight log CSV instead of the scenarios")
       ->check(CLI::ExistingFile);
   app.add_option("--preset", preset, "information model: online (default) or paper")
@@ -130,6 +132,13 @@ int main(int argc, char** argv) {
       ->delimiter(',');
 
   return cli::run_cli(app, argc, argv, [&] {
+    // Lists are sets: an empty item ("1,,2") or a repeat is a usage error, not a rerun.
+    cli::require_no_empty_items(argc, argv, {"--scenarios", "--algorithms", "--horizons", "--ranges-km"});
+    cli::require_set("--scenarios", scenarios);
+    cli::require_set("--algorithms", algorithms);
+    cli::require_set("--horizons", horizons);
+    cli::require_set("--ranges-km", ranges_km);
+    if (out_dir.empty()) throw CLI::ValidationError("--out", "must name a directory, not be empty");
     config::ExperimentConfig x = config::load_experiment(config_file);
     if (!trajectory_file.empty()) {
       x.scenario.source = config::TrajectorySource::kFlightLog;

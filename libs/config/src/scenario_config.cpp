@@ -5,7 +5,9 @@
 #include <cmath>
 #include <filesystem>
 #include <numbers>
+#include <sstream>
 
+#include "uavrelay/config/limits.hpp"
 #include "uavrelay/mobility/flight_log.hpp"
 #include "uavrelay/sim/algorithm.hpp"
 #include "yaml_reader.hpp"
@@ -39,6 +41,34 @@ int int_at_least(const Node& n, long long min) {
   return static_cast<int>(v);
 }
 
+// n as an integer in [min, max] (config::limits).
+int int_in(const Node& n, long long min, long long max) {
+  const long long v = n.as_int();
+  if (v < min || v > max) n.fail("must be within " + std::to_string(min) + ".." + std::to_string(max));
+  return static_cast<int>(v);
+}
+
+// A positive number at most `max` (`unit` names it in the message).
+double positive_at_most(const Node& n, double max, const std::string& unit) {
+  const double v = positive(n);
+  if (v > max) {
+    std::ostringstream text;
+    text << "must be <= " << max << " " << unit;
+    n.fail(text.str());
+  }
+  return v;
+}
+
+// Set-like lists: the element repeating an earlier one is an error at its place.
+template <class T>
+void no_repeats(const Node& list, const std::vector<T>& values) {
+  for (std::size_t i = 0; i < values.size(); ++i) {
+    for (std::size_t j = 0; j < i; ++j) {
+      if (values[i] == values[j]) list.elements()[i].fail("repeats element [" + std::to_string(j) + "]");
+    }
+  }
+}
+
 std::vector<double> angles_deg(const Node& n) {
   std::vector<double> out;
   const auto items = n.elements();
@@ -51,7 +81,7 @@ std::vector<double> positives(const Node& n) {
   std::vector<double> out;
   const auto items = n.elements();
   if (items.empty()) n.fail("must not be empty");
-  for (const Node& e : items) out.push_back(positive(e));
+  for (const Node& e : items) out.push_back(positive_at_most(e, limits::kMaxSpeedMps, "m/s"));
   return out;
 }
 
@@ -111,7 +141,7 @@ void read_scenario_section(MapReader& top, ScenarioConfig& c) {
     c.seed = static_cast<std::uint64_t>(seed);
   }
   if (auto v = s.at("step_s"); v.defined()) c.step_s = positive(v);
-  if (auto v = s.at("steps"); v.defined()) c.steps = int_at_least(v, 1);
+  if (auto v = s.at("steps"); v.defined()) c.steps = int_in(v, 1, limits::kMaxSteps);
   if (auto v = s.at("turn_interval_steps"); v.defined()) c.turn_interval_steps = int_at_least(v, 1);
   if (auto v = s.at("trackers"); v.defined()) {
     for (const Node& e : v.elements()) c.trackers.push_back(read_tracker(e));
@@ -120,11 +150,14 @@ void read_scenario_section(MapReader& top, ScenarioConfig& c) {
         if (c.trackers[i].id == c.trackers[j].id) v.elements()[i].fail("duplicate tracker id");
       }
     }
+    if (c.trackers.size() > static_cast<std::size_t>(limits::kMaxTrackers)) {
+      v.fail("at most " + std::to_string(limits::kMaxTrackers) + " trackers");
+    }
   }
   if (auto v = s.at("random"); v.defined()) {
     MapReader r(v);
-    if (auto w = r.at("trackers"); w.defined()) c.random.trackers = int_at_least(w, 1);
-    if (auto w = r.at("scenarios"); w.defined()) c.random_scenarios = int_at_least(w, 1);
+    if (auto w = r.at("trackers"); w.defined()) c.random.trackers = int_in(w, 1, limits::kMaxTrackers);
+    if (auto w = r.at("scenarios"); w.defined()) c.random_scenarios = int_in(w, 1, limits::kMaxRandomScenarios);
     if (auto w = r.at("start_radius_m"); w.defined()) c.random.start_radius_m = positive(w, true);
     if (auto w = r.at("speeds_mps"); w.defined()) c.random.speeds_mps = positives(w);
     if (auto w = r.at("turn_set_deg"); w.defined()) c.random.turn_set_rad = angles_deg(w);
@@ -153,8 +186,9 @@ void read_common_sections(MapReader& top, ScenarioConfig& c) {
     MapReader n(top.at("network"));
     if (auto v = n.at("ranges_km"); v.defined()) {
       c.ranges_m.clear();
-      for (const Node& e : v.elements()) c.ranges_m.push_back(positive(e) * 1000.0);
+      for (const Node& e : v.elements()) c.ranges_m.push_back(positive_at_most(e, limits::kMaxRangeKm, "km") * 1000.0);
       if (c.ranges_m.empty()) v.fail("must not be empty");
+      no_repeats(v, c.ranges_m);
     }
     if (auto v = n.at("uncertainty_k_s"); v.defined()) c.uncertainty_k_s = positive(v, true);
     n.done();
@@ -260,18 +294,20 @@ ExperimentConfig parse_experiment(const std::string& yaml, const std::string& fi
     x.algorithms.clear();
     for (const Node& a : v.elements()) x.algorithms.push_back(algorithm_at(a));
     if (x.algorithms.empty()) v.fail("must not be empty");
+    no_repeats(v, x.algorithms);
   }
   if (auto v = e.at("horizons"); v.defined()) {
     x.horizons.clear();
-    for (const Node& h : v.elements()) x.horizons.push_back(int_at_least(h, 1));
+    for (const Node& h : v.elements()) x.horizons.push_back(int_in(h, 1, limits::kMaxHorizon));
     if (x.horizons.empty()) v.fail("must not be empty");
+    no_repeats(v, x.horizons);
   }
   if (auto v = e.at("preset"); v.defined()) {
     const auto p = parse_preset(v.as_string());
     if (!p) v.fail("must be online or paper");
     x.preset = *p;
   }
-  if (auto v = e.at("jobs"); v.defined()) x.jobs = int_at_least(v, 1);
+  if (auto v = e.at("jobs"); v.defined()) x.jobs = int_in(v, 1, limits::kMaxJobs);
   if (auto v = e.at("paper_estimate_runs"); v.defined()) x.paper_estimate_runs = int_at_least(v, 1);
   if (auto v = e.at("seed"); v.defined()) x.seed = static_cast<std::uint64_t>(int_at_least(v, 0));
   e.done();
@@ -424,14 +460,13 @@ MissionConfig parse_mission(const std::string& yaml, const std::string& file) {
   } else if (std::find(names.begin(), names.end(), m.scenario_id) == names.end()) {
     m.scenario_id = names.front();
   }
-  if (auto v = s.at("range_km"); v.defined()) m.range_m = positive(v) * 1000.0;
+  if (auto v = s.at("range_km"); v.defined()) m.range_m = positive_at_most(v, limits::kMaxRangeKm, "km") * 1000.0;
   if (auto v = s.at("algorithm"); v.defined()) m.algorithm = algorithm_at(v);
   if (auto v = s.at("horizon"); v.defined()) {
-    m.horizon = int_at_least(v, 1);
-    if (m.horizon > 8) v.fail("must be <= 8");
+    m.horizon = int_in(v, 1, limits::kMaxHorizon);
   }
   if (auto v = s.at("seed"); v.defined()) m.seed = static_cast<std::uint64_t>(int_at_least(v, 0));
-  if (auto v = s.at("steps"); v.defined()) m.scenario.steps = int_at_least(v, 1);
+  if (auto v = s.at("steps"); v.defined()) m.scenario.steps = int_in(v, 1, limits::kMaxSteps);
   if (auto v = s.at("time"); v.defined()) {
     const std::string t = v.as_string();
     if (t == "lockstep") {

@@ -1,6 +1,8 @@
 #include "yaml_reader.hpp"
 
+#include <filesystem>
 #include <fstream>
+#include <map>
 #include <sstream>
 
 namespace uavrelay::config::detail {
@@ -58,6 +60,19 @@ std::vector<double> Node::as_doubles() const {
 
 MapReader::MapReader(const Node& node) : node_(node) {
   if (node.defined() && !node.is_map()) node.fail("expected a map");
+  if (!node.is_map()) return;
+  // yaml-cpp keeps every pair of a map and node[key] answers with the first: a repeated
+  // key would silently keep its first value.
+  std::map<std::string, YAML::Mark> seen;
+  for (const auto& kv : node.raw()) {
+    const std::string key = kv.first.Scalar();
+    const auto [it, fresh] = seen.emplace(key, kv.first.Mark());
+    if (!fresh) {
+      const std::string path = node_.key_path().empty() ? key : node_.key_path() + "." + key;
+      Node(kv.first, path, node_.file(), node_.mark())
+          .fail("duplicate key (first at line " + std::to_string(it->second.line + 1) + ")");
+    }
+  }
 }
 
 bool MapReader::has(const std::string& key) const {
@@ -101,6 +116,8 @@ Node parse_root(const std::string& yaml, const std::string& file) {
 }
 
 std::string read_file(const std::string& path) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) throw ConfigError(path, 0, 0, "", "is a directory, not a file");
   std::ifstream in(path);
   if (!in) throw ConfigError(path, 0, 0, "", "cannot open file");
   std::stringstream ss;

@@ -6,7 +6,11 @@
 // on signal n.
 #include <CLI/CLI.hpp>
 #include <functional>
+#include <sstream>
 #include <stdexcept>
+#include <string>
+#include <type_traits>
+#include <vector>
 
 #include "uavrelay/mission/exit_status.hpp"
 
@@ -36,6 +40,46 @@ inline const CLI::Validator kPositive(
       return "must be a number > 0, got '" + value + "'";
     },
     "> 0");
+
+/// A comma-separated option meant as a set: an empty item ("1,,2") or a repeated one
+/// is a usage error (CLI::ValidationError, exit 2) naming the option and the item.
+template <class T>
+void require_set(const std::string& option, const std::vector<T>& items) {
+  for (std::size_t i = 0; i < items.size(); ++i) {
+    if constexpr (std::is_same_v<T, std::string>) {
+      if (items[i].empty()) throw CLI::ValidationError(option, "item " + std::to_string(i + 1) + " is empty");
+    }
+    for (std::size_t j = 0; j < i; ++j) {
+      if (items[i] == items[j]) {
+        std::ostringstream v;
+        v << items[i];
+        throw CLI::ValidationError(option, "'" + v.str() + "' is given twice");
+      }
+    }
+  }
+}
+
+/// CLI11 drops empty items of a delimited option ("1,,2" reads as 1, 2): refuse them in
+/// the raw arguments (`--opt VALUE` or `--opt=VALUE`) instead (CLI::ValidationError).
+inline void require_no_empty_items(int argc, char** argv, const std::vector<std::string>& options, char delimiter = ',') {
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    for (const auto& o : options) {
+      std::string value;
+      if (a == o && i + 1 < argc) {
+        value = argv[i + 1];
+      } else if (a.rfind(o + "=", 0) == 0) {
+        value = a.substr(o.size() + 1);
+      } else {
+        continue;
+      }
+      const std::string d(1, delimiter);
+      if (value.empty() || value.front() == delimiter || value.back() == delimiter || value.find(d + d) != std::string::npos) {
+        throw CLI::ValidationError(o, "'" + value + "' has an empty item");
+      }
+    }
+  }
+}
 
 /// Parses argv into `app`, then runs `body`, mapping errors to exit codes.
 int run_cli(CLI::App& app, int argc, char** argv, const std::function<int()>& body);

@@ -1,0 +1,23 @@
+#pragma once
+// The limits of every configuration value, in one place: the YAML loaders and the
+// command lines both check against these (docs/configuration.md, "Limits"). A value
+// outside them is a configuration or usage error (status 2) before any work starts.
+namespace uavrelay::config::limits {
+
+/// Planning horizon F: the exact search visits up to 81^F control sequences.
+inline constexpr int kMaxHorizon = 8;
+/// Parallel runs of an experiment.
+inline constexpr int kMaxJobs = 256;
+/// Communication range R (km): far beyond any UAV radio, and R in metres stays finite.
+inline constexpr double kMaxRangeKm = 10000.0;
+/// Any speed (relay controls, random trackers), m/s.
+inline constexpr double kMaxSpeedMps = 1000.0;
+/// Randomly generated scenarios in one set.
+inline constexpr int kMaxRandomScenarios = 100000;
+/// Trackers of one scenario (random or fleet); the exact multi-hop probability is
+/// O(3^N) when links are uncertain, so large N should plan single-hop.
+inline constexpr int kMaxTrackers = 64;
+/// Steps of one scenario or run.
+inline constexpr long long kMaxSteps = 100000000;
+
+}  // namespace uavrelay::config::limits

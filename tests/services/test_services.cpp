@@ -55,6 +55,7 @@ std::string mission_yaml(const fs::path& dir, int domain, int steps, const std::
   return path;
 }
 
+int ctl(const std::string& mission, std::vector<std::string> args, const fs::path& log);  // below
 using uavrelay::test::slurp;
 using uavrelay::test::split_csv;
 
@@ -220,7 +221,9 @@ TEST_CASE("lockstep multi-process run writes the in-process trace bit for bit", 
 
 TEST_CASE("malformed telemetry is rejected, counted and never fused", "[services][faults]") {
   const auto dir = fresh_dir("malformed");
-  const std::string m = mission_yaml(dir, 202, 300);
+  // start: command, sent once the relay matched the rogue (below): every rogue sample
+  // is then judged before step 0, however late matching is on a loaded machine.
+  const std::string m = mission_yaml(dir, 202, 300, "  start: command\n");
   // A rogue publisher on tracker 2's topic, TRANSIENT_LOCAL so the relay gets its
   // samples whenever it matches: NaN and absurd values, a sample claiming another
   // UAV's id, and an exact copy of tracker 2's first sample (a duplicate stamp).
@@ -264,6 +267,8 @@ TEST_CASE("malformed telemetry is rejected, counted and never fused", "[services
   jump.position_m.x() += 5.0e6;
   publish(jump, 0);
   Process launch({bin("uavrelay-launch"), m, "--no-plots"}, (dir / "launch.log").string());
+  REQUIRE(eventually([&] { return w.matched() >= 1 && launch.log().find("waiting for a START command") != std::string::npos; }, 120));
+  REQUIRE(ctl(m, {"start"}, dir / "start.log") == 0);
   const int rc = launch.wait(240);
   const std::string log = launch.log();
   INFO(log);

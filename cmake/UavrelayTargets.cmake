@@ -12,6 +12,13 @@ function(uavrelay_set_warnings target)
     target_compile_options(${target} PRIVATE -fsanitize=address,undefined -fno-omit-frame-pointer)
     target_link_options(${target} PRIVATE -fsanitize=address,undefined)
   endif()
+  if(UAVRELAY_FUZZ)
+    # Coverage for libFuzzer in our code (fuzzer-no-link: the fuzz targets link the
+    # driver); every UB report aborts, so the fuzzer counts it as a crash.
+    target_compile_options(${target} PRIVATE -fsanitize=fuzzer-no-link,address,undefined
+      -fno-sanitize-recover=all -fno-omit-frame-pointer)
+    target_link_options(${target} PRIVATE -fsanitize=address,undefined)
+  endif()
 endfunction()
 
 # uavrelay_library(NAME SOURCES ... PUBLIC_DEPS ... PRIVATE_DEPS ... [INTERNAL])

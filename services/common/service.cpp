@@ -155,8 +155,13 @@ std::unique_ptr<transport::Participant> join_mission(const Mission& m, const std
   }
   transport::SecuritySettings sec;
   if (!m.config.security_dir.empty()) sec = security_settings(m.config.security_dir, security_identity(name));
-  auto p = std::make_unique<transport::Participant>(
-      transport::ParticipantSettings{m.config.domain_id, pname, m.qos_file, me, discovery_settings(d), sec});
+  std::unique_ptr<transport::Participant> p;
+  try {
+    p = std::make_unique<transport::Participant>(
+        transport::ParticipantSettings{m.config.domain_id, pname, m.qos_file, me, discovery_settings(d), sec});
+  } catch (const transport::ProfilesError& e) {
+    throw cli::UsageError(e.what());  // a configuration error: status 2
+  }
   // Discovery on a LAN answers a new participant within milliseconds; wait a little
   // for another mission's participant with our name (same namespace, another run).
   const double until = wall_s() + 0.5;

@@ -115,7 +115,9 @@ TEST_CASE("bad inputs are refused at load: repeated keys and list items, values 
                Contains("scenario.random.trackers: must be within 1..64"));
   REQUIRE_THAT(where("scenario:\n  source: random\n  random:\n    speeds_mps: [1e300]\n"),
                Contains("scenario.random.speeds_mps[0]: must be <= 1000 m/s"));
-  REQUIRE_THAT(where("scenario:\n  steps: 1000000000000\n"), Contains("scenario.steps: must be within 1..100000000"));
+  REQUIRE_THAT(where("scenario:\n  steps: 1000000000000\n"), Contains("scenario.steps: must be within 1..10000000"));
+  REQUIRE_THAT(where_mission_file("mission:\n  qos_file: /nonexistent/qos.xml\n"),
+               Contains("m.yaml:2:13: mission.qos_file: no such file: /nonexistent/qos.xml"));
   REQUIRE_THAT(where_mission_file("mission:\n  range_km: 1e306\n"), Contains("m.yaml:2:13: mission.range_km: must be <= 10000 km"));
   // Repeats in set-like lists, named at the repeat.
   REQUIRE_THAT(where_experiment("experiment:\n  algorithms: [hybrid, bridge, hybrid]\n"),

@@ -124,3 +124,44 @@ TEST_CASE("innovation gate: a 5000 km jump is refused, a true jump recovers afte
   REQUIRE(bank.ingest(s2) == SampleVerdict::kFused);
   REQUIRE(std::abs(bank.estimate_at(1, t + 10.0)->position_m().y() - 5.0e4) < 50.0);
 }
+
+TEST_CASE("stamps beyond the plausible span are refused, a gap beyond max_gap_s restarts the filter, "
+          "and no sequence of plausible samples makes an estimate non-finite",
+          "[estimation][bank]") {
+  FilterBankSettings settings;
+  FilterBank bank(settings);
+  // The case the telemetry fuzzer found: a first sample stamped -1.8e236 s, then one at
+  // 0 s; predicting across 1.8e236 s overflowed the covariance to inf and NaN.
+  REQUIRE(bank.ingest(sample(1, -1.826153306480648e+236, 0.0)) == SampleVerdict::kRejectedImplausible);
+  REQUIRE(bank.ingest(sample(1, settings.max_abs_stamp_s * 1.5, 0.0)) == SampleVerdict::kRejectedImplausible);
+  REQUIRE(bank.filter(1) == nullptr);
+  // At the edge of the span: accepted; the next, a span later, restarts from itself.
+  REQUIRE(bank.ingest(sample(1, -settings.max_abs_stamp_s, 5.0)) == SampleVerdict::kInitialized);
+  REQUIRE(bank.ingest(sample(1, settings.max_abs_stamp_s, 7.0)) == SampleVerdict::kReinitialized);
+  REQUIRE(bank.filter(1)->estimate().x.allFinite());
+  REQUIRE(bank.filter(1)->estimate().position_m().x() == 7.0);
+  REQUIRE(bank.filter(1)->estimate().P == bank.filter(1)->model().measurement_covariance());
+  // Just within the gap: predicted and fused as usual; just beyond it: restarted.
+  FilterBank b2(settings);
+  REQUIRE(b2.ingest(sample(2, 0.0, 0.0)) == SampleVerdict::kInitialized);
+  REQUIRE(b2.ingest(sample(2, settings.max_gap_s, 10.0 * settings.max_gap_s)) == SampleVerdict::kFused);
+  REQUIRE(b2.ingest(sample(2, 2.0 * settings.max_gap_s + 1.0, 0.0)) == SampleVerdict::kReinitialized);
+  REQUIRE(b2.counters().count(SampleVerdict::kReinitialized) == 1);
+  // Extreme but plausible samples, in every order of magnitude of the gap: always finite.
+  FilterBank b3(settings);
+  double t = -settings.max_abs_stamp_s;
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  for (int k = 0; k < 2000; ++k) {
+    t += std::pow(10.0, 6.0 * (u(rng) + 1.0) / 2.0 - 3.0);  // gaps of 1 ms .. 1000 s
+    TelemetrySample s;
+    s.id = 3;
+    s.stamp_s = t;
+    s.position_m = settings.max_abs_position_m * Vec3(u(rng), u(rng), u(rng));
+    s.velocity_mps = settings.max_speed_mps / 2.0 * Vec3(u(rng), u(rng), u(rng));
+    s.accel_mps2 = settings.max_accel_mps2 / 2.0 * Vec3(u(rng), u(rng), u(rng));
+    (void)b3.ingest(s);
+    REQUIRE(b3.filter(3)->estimate().x.allFinite());
+    REQUIRE(b3.filter(3)->estimate().P.allFinite());
+  }
+}

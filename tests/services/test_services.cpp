@@ -26,6 +26,14 @@
 #include "uavrelay/autopilot/px4.hpp"
 #include "uavrelay_msgs/msg/TrackerTelemetryPubSubTypes.h"
 
+// LeakSanitizer: Fast DDS 2.9.1 leaks the identity handle (and its OpenSSL objects) of
+// a participant that its own access control refuses (PKIDH::get_identity_handle, in
+// libfastrtps, not our code); the refusal tests create such participants in this
+// process. Only that allocation site is suppressed; every other leak still fails.
+extern "C" const char* __lsan_default_suppressions() {
+  return "leak:eprosima::fastrtps::rtps::security::PKIDH::get_identity_handle\n";
+}
+
 using Catch::Contains;
 using uavrelay::test::eventually;
 using uavrelay::test::Process;
@@ -1594,4 +1602,14 @@ TEST_CASE("security: an expired or wrongly signed certificate is refused at star
   sec.certificate = (fleet / "tracker3" / "cert.pem").string();
   sec.private_key = (fleet / "tracker3" / "key.pem").string();
   REQUIRE_THROWS_WITH(transport::Participant({194, "expired", qos_file(), "", {}, sec}), Contains("DDS Security refused"));
+}
+
+TEST_CASE("a QoS profiles file Fast DDS cannot load is a configuration error (status 2), not a failure",
+          "[services][errors]") {
+  const auto dir = fresh_dir("badqos");
+  std::ofstream(dir / "qos.xml") << "<dds><profiles><participant profile_name=";  // cut short
+  const std::string m = mission_yaml(dir, 197, 10, "  qos_file: qos.xml\n");
+  Process tracker({bin("uavrelay-tracker"), "--id", "1", "--config", m}, (dir / "tracker.log").string());
+  REQUIRE(tracker.wait(60) == 2);
+  REQUIRE_THAT(tracker.log(), Contains("cannot load QoS profiles from " + (dir / "qos.xml").string()));
 }

@@ -122,7 +122,7 @@ int main(int argc, char** argv) {
       ->check(CLI::ExistingFile);
   app.add_option("--preset", preset, "information model: online (default) or paper")
       ->check(CLI::IsMember({"online", "paper"}));
-  app.add_option("--steps", steps, "truncate every run to its first N steps (quick looks)")->check(CLI::Range(1, 100000000));
+  app.add_option("--steps", steps, "truncate every run to its first N steps (quick looks)")->check(CLI::Range(1LL, config::limits::kMaxSteps));
   app.add_flag("--no-plots", no_plots, "skip the PNG figures");
   app.add_flag("--mcap", viewer_mcap,
                "also write each run's viewer recording, mcap/<run>.viewer.mcap (Foxglove's 3D panel; choose the run with "
@@ -138,8 +138,8 @@ int main(int argc, char** argv) {
     cli::require_set("--algorithms", algorithms);
     cli::require_set("--horizons", horizons);
     cli::require_set("--ranges-km", ranges_km);
-    if (out_dir.empty()) throw CLI::ValidationError("--out", "must name a directory, not be empty");
     config::ExperimentConfig x = config::load_experiment(config_file);
+    cli::require_writable_dir("--out", out_dir);
     if (!trajectory_file.empty()) {
       x.scenario.source = config::TrajectorySource::kFlightLog;
       x.scenario.flight_log_path = trajectory_file;

@@ -490,6 +490,8 @@ MissionConfig parse_mission(const std::string& yaml, const std::string& file) {
   if (auto v = s.at("qos_file"); v.defined()) {
     std::filesystem::path p(v.as_string());
     if (p.is_relative()) p = std::filesystem::path(file).parent_path() / p;
+    std::error_code ec;
+    if (!std::filesystem::is_regular_file(p, ec)) v.fail("no such file: " + p.string());
     m.qos_file = p.string();
   }
   if (auto v = s.at("out"); v.defined()) {
@@ -645,7 +647,13 @@ std::vector<mobility::Trajectory> build_trajectories(const ScenarioConfig& c) {
       }
       break;
     case TrajectorySource::kFlightLog: {
-      mobility::Trajectory t = mobility::load_flight_log(c.flight_log_path, c.step_s);
+      mobility::FlightLogLimits lim;
+      lim.max_speed_mps = limits::kMaxSpeedMps;
+      lim.max_trackers = static_cast<std::size_t>(limits::kMaxTrackers);
+      lim.max_steps = static_cast<std::size_t>(limits::kMaxSteps);
+      lim.max_samples = static_cast<std::size_t>(limits::kMaxTrackerStates);
+      lim.max_states = static_cast<std::size_t>(limits::kMaxTrackerStates);
+      mobility::Trajectory t = mobility::load_flight_log(c.flight_log_path, c.step_s, lim);
       t.name = scenario_names(c).front();  // the file's stem; ids never hold '_'
       out.push_back(std::move(t));
       break;

@@ -37,7 +37,7 @@ SampleVerdict FilterBank::classify(const TelemetrySample& s) const {
   }
   if (s.position_m.cwiseAbs().maxCoeff() > settings_.max_abs_position_m ||
       s.velocity_mps.norm() > settings_.max_speed_mps ||
-      s.accel_mps2.norm() > settings_.max_accel_mps2) {
+      s.accel_mps2.norm() > settings_.max_accel_mps2 || std::abs(s.stamp_s) > settings_.max_abs_stamp_s) {
     return SampleVerdict::kRejectedImplausible;
   }
   if (settings_.roster && !settings_.roster->contains(s.id)) {
@@ -61,6 +61,13 @@ SampleVerdict FilterBank::ingest(const TelemetrySample& s) {
     Entry e{KalmanFilter(settings_.model), s.stamp_s, s.accel_mps2};
     e.filter.initialize(s.position_m, s.velocity_mps);
     entries_.emplace(s.id, std::move(e));
+  } else if (v == SampleVerdict::kFused && s.stamp_s - entries_.at(s.id).last_stamp_s > settings_.max_gap_s) {
+    Entry& e = entries_.at(s.id);
+    v = SampleVerdict::kReinitialized;
+    e.filter.initialize(s.position_m, s.velocity_mps);
+    e.last_stamp_s = s.stamp_s;
+    e.last_accel_mps2 = s.accel_mps2;
+    e.gated_in_a_row = 0;
   } else if (v == SampleVerdict::kFused) {
     Entry& e = entries_.at(s.id);
     // Predicted once, on a copy: the gate looks at it, the update refines it.

@@ -4,6 +4,9 @@
 // warnings are not silenced as a system header; keep them out of -Werror here.
 #define CSV_IO_NO_THREAD
 #pragma GCC diagnostic push
+#ifdef __clang__
+#pragma clang diagnostic ignored "-Wunknown-warning-option"  // the fuzz build (clang)
+#endif
 #pragma GCC diagnostic ignored "-Wstringop-truncation"
 #pragma GCC diagnostic ignored "-Wold-style-cast"
 #pragma GCC diagnostic ignored "-Wconversion"
@@ -14,8 +17,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <map>
+#include <memory>
+#include <sstream>
 #include <vector>
 
 namespace uavrelay::mobility {
@@ -55,17 +61,22 @@ Vec2 lerp_at(const std::vector<Sample>& s, double t, bool velocity, bool have_ve
   return (b.p - a.p) / (b.t_s - a.t_s);
 }
 
-}  // namespace
+using LogReader = io::CSVReader<6, io::trim_chars<' ', '\t'>, io::no_quote_escape<','>, io::throw_on_overflow,
+                               io::single_line_comment<'#'>>;
 
-Trajectory load_flight_log(const std::string& path, double step_s) {
+// `make_reader()` opens the log (a file or a buffer), `raw` is the same bytes as a
+// stream (for the header line only); `path` names it in messages.
+template <class MakeReader>
+Trajectory read_log(const std::string& path, const MakeReader& make_reader, std::istream& raw, double step_s,
+                    const FlightLogLimits& limits) {
   if (!(step_s > 0.0)) throw FlightLogError(path + ": step_s must be > 0");
   std::map<UavId, std::vector<Sample>> by_id;
   std::vector<std::string> header;
   bool have_velocity = false;
+  std::size_t samples = 0;
   try {
-    io::CSVReader<6, io::trim_chars<' ', '\t'>, io::no_quote_escape<','>, io::throw_on_overflow,
-                  io::single_line_comment<'#'>>
-        in(path);
+    std::unique_ptr<LogReader> reader = make_reader();
+    LogReader& in = *reader;
     in.read_header(io::ignore_missing_column, kColumns[0], kColumns[1], kColumns[2], kColumns[3],
                    kColumns[4], kColumns[5]);
     // fast-cpp-csv-parser keeps the file's column order private; read the header
@@ -73,7 +84,6 @@ Trajectory load_flight_log(const std::string& path, double step_s) {
     // that error messages give.
     int header_line = 0;
     {
-      std::ifstream raw(path);
       std::string first;
       while (std::getline(raw, first)) {
         ++header_line;
@@ -114,11 +124,30 @@ Trajectory load_flight_log(const std::string& path, double step_s) {
       if (id < 0 || id > 0xFFFFFFFFLL) {
         fail(path, line, column_number(header, "id"), "id must be in [0, 2^32)");
       }
+      if (!by_id.contains(static_cast<UavId>(id)) && by_id.size() >= limits.max_trackers) {
+        fail(path, line, column_number(header, "id"), "more than " + std::to_string(limits.max_trackers) + " trackers");
+      }
+      if (have_velocity && std::hypot(vxv, vyv) > limits.max_speed_mps) {
+        fail(path, line, column_number(header, "vx_mps"),
+             "|velocity| = " + std::to_string(std::hypot(vxv, vyv)) + " m/s is more than " +
+                 std::to_string(limits.max_speed_mps) + " m/s");
+      }
       auto& v = by_id[static_cast<UavId>(id)];
       if (!v.empty() && !(t > v.back().t_s)) {
         fail(path, line, column_number(header, "t_s"),
              "t_s of id " + std::to_string(id) + " must increase (previous sample at line " +
                  std::to_string(v.back().line) + ")");
+      }
+      if (!v.empty()) {
+        const double speed = (Vec2(x, y) - v.back().p).norm() / (t - v.back().t_s);
+        if (speed > limits.max_speed_mps) {
+          fail(path, line, column_number(header, "x_m"),
+               "id " + std::to_string(id) + " moves at " + std::to_string(speed) + " m/s since line " +
+                   std::to_string(v.back().line) + ", more than " + std::to_string(limits.max_speed_mps) + " m/s");
+        }
+      }
+      if (++samples > limits.max_samples) {
+        fail(path, line, 1, "more than " + std::to_string(limits.max_samples) + " samples");
       }
       v.push_back({t, Vec2(x, y), Vec2(vxv, vyv), line});
     }
@@ -142,7 +171,19 @@ Trajectory load_flight_log(const std::string& path, double step_s) {
     t1 = std::min(t1, s.back().t_s);
   }
   if (t1 < t0) throw FlightLogError(path + ": the trackers' time spans do not overlap");
-  const auto steps = static_cast<std::size_t>(std::floor((t1 - t0) / step_s + 1e-9)) + 1;
+  const double grid = std::floor((t1 - t0) / step_s + 1e-9) + 1.0;
+  if (grid > static_cast<double>(limits.max_steps)) {
+    throw FlightLogError(path + ": the common time span (" + std::to_string(t1 - t0) + " s) is " +
+                         std::to_string(grid) + " steps of " + std::to_string(step_s) + " s, more than " +
+                         std::to_string(limits.max_steps));
+  }
+  const double states = grid * static_cast<double>(by_id.size());
+  if (states > static_cast<double>(limits.max_states)) {
+    throw FlightLogError(path + ": " + std::to_string(static_cast<long long>(grid)) + " steps of " +
+                         std::to_string(by_id.size()) + " trackers are more than " +
+                         std::to_string(limits.max_states) + " tracker states");
+  }
+  const auto steps = static_cast<std::size_t>(grid);
 
   Trajectory traj;
   traj.name = path;
@@ -163,6 +204,23 @@ Trajectory load_flight_log(const std::string& path, double step_s) {
     ++i;
   }
   return traj;
+}
+
+}  // namespace
+
+Trajectory load_flight_log(const std::string& path, double step_s, const FlightLogLimits& limits) {
+  if (std::filesystem::is_directory(path)) throw FlightLogError(path + ": is a directory, not a flight log");
+  std::ifstream raw(path);
+  if (!raw) throw FlightLogError(path + ": cannot open");
+  return read_log(path, [&] { return std::make_unique<LogReader>(path); }, raw, step_s, limits);
+}
+
+Trajectory parse_flight_log(std::string_view text, const std::string& name, double step_s,
+                            const FlightLogLimits& limits) {
+  std::istringstream raw{std::string(text)};
+  return read_log(
+      name, [&] { return std::make_unique<LogReader>(name, text.data(), text.data() + text.size()); }, raw,
+      step_s, limits);
 }
 
 }  // namespace uavrelay::mobility

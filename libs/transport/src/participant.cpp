@@ -145,7 +145,8 @@ Participant::Participant(const ParticipantSettings& s) {
   }
   if (s.domain_id < 0 || s.domain_id > 230) throw TransportError("domain id must be in 0..230");
   if (!s.profiles_file.empty() && factory->load_XML_profiles_file(s.profiles_file) != ReturnCode_t::RETCODE_OK) {
-    throw TransportError("cannot load QoS profiles from " + s.profiles_file);
+    throw ProfilesError("cannot load QoS profiles from " + s.profiles_file +
+                        " (not a readable Fast DDS XML profiles file: Fast DDS's XMLPARSER lines say where)");
   }
   dds::DomainParticipantQos qos;
   if (factory->get_participant_qos_from_profile(kParticipantProfile, qos) != ReturnCode_t::RETCODE_OK) {

@@ -81,7 +81,12 @@ inline void require_no_empty_items(int argc, char** argv, const std::vector<std:
   }
 }
 
-/// Parses argv into `app`, then runs `body`, mapping errors to exit codes.
+/// Creates `dir` (and parents) and checks a file can be written in it; otherwise a usage
+/// error (CLI::ValidationError, exit 2) naming `option` and why, before any work.
+void require_writable_dir(const std::string& option, const std::string& dir);
+
+/// Parses argv into `app`, then runs `body`, mapping errors to exit codes (an
+/// exhausted memory is a clear message, exit 1).
 int run_cli(CLI::App& app, int argc, char** argv, const std::function<int()>& body);
 
 /// True when standard error is a terminal (progress lines are shown only then).

@@ -17,7 +17,11 @@ inline constexpr int kMaxRandomScenarios = 100000;
 /// Trackers of one scenario (random or fleet); the exact multi-hop probability is
 /// O(3^N) when links are uncertain, so large N should plan single-hop.
 inline constexpr int kMaxTrackers = 64;
-/// Steps of one scenario or run.
-inline constexpr long long kMaxSteps = 100000000;
+/// Steps of one scenario, run or flight log (10 M steps of 2 s are 231 days; a trace of
+/// 3 trackers keeps about 2 GB of states).
+inline constexpr long long kMaxSteps = 10000000;
+/// Tracker states of one trajectory (steps x trackers), and samples of one flight
+/// log: about 1.5 GB at 48 bytes each, so memory runs out as a message, not a crash.
+inline constexpr long long kMaxTrackerStates = 30000000;
 
 }  // namespace uavrelay::config::limits

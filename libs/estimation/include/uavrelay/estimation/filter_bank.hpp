@@ -30,12 +30,12 @@ enum class SampleVerdict {
   kInitialized,        ///< first sample of this id: filter started from it
   kFused,              ///< predicted to the stamp and updated
   kRejectedNonFinite,  ///< a NaN or infinite stamp, position, velocity or acceleration
-  kRejectedImplausible,///< finite but outside the plausibility limits
+  kRejectedImplausible,///< finite but outside the plausibility limits (position, speed, acceleration, |stamp|)
   kRejectedUnknownId,  ///< id not in the configured roster
   kRejectedDuplicate,  ///< same stamp as the last fused sample of this id
   kRejectedOutOfOrder, ///< older than the last fused sample of this id
   kRejectedInnovation, ///< inconsistent with the filter's prediction (innovation gate)
-  kReinitialized,      ///< gated `innovation_reset_after` times in a row: filter restarted from it
+  kReinitialized,      ///< gated `innovation_reset_after` times in a row, or after a gap of more than max_gap_s: filter restarted from it
   kRejectedFutureStamp,///< (relay gate) stamped later than the mission time
   kRejectedFutureStep, ///< (relay gate) a step index beyond the current step
 };
@@ -61,6 +61,12 @@ struct FilterBankSettings {
   double max_speed_mps = 150.0;          ///< faster than any fixed-wing UAV we model
   double max_accel_mps2 = 100.0;         ///< ~10 g
   double max_abs_position_m = 1.0e7;     ///< 10 000 km from the ENU origin
+  double max_abs_stamp_s = 1.0e9;        ///< ~32 years of mission time either side of 0
+  /// A sample this much later than the last fused one restarts its filter
+  /// (kReinitialized) instead of predicting across the gap: an hour-old estimate says
+  /// nothing, and a prediction over a huge gap overflows the covariance (found by
+  /// tests/fuzz/fuzz_telemetry).
+  double max_gap_s = 3600.0;
   std::optional<std::set<UavId>> roster; ///< when set, other ids are rejected
   /// Innovation gate: a sample whose normalised innovation squared
   /// nu^T S^-1 nu (6 degrees of freedom, nu = z - x_pred, S = P_pred + R) exceeds this

@@ -8,8 +8,11 @@
 // tracker has in common (t0 = latest first sample, the end = earliest last sample).
 // Velocities come from the log when given (interpolated), else from the slope of the
 // interpolated segment; accelerations from differences of the grid velocities.
+#include <cstddef>
+#include <limits>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 
 #include "uavrelay/mobility/scenario.hpp"
 
@@ -22,9 +25,26 @@ class FlightLogError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+/// Plausibility and size limits of a log (the callers pass config::limits); the
+/// defaults accept anything.
+struct FlightLogLimits {
+  double max_speed_mps = std::numeric_limits<double>::infinity();  ///< logged velocity, and distance / time between samples
+  std::size_t max_trackers = std::numeric_limits<std::size_t>::max();
+  std::size_t max_steps = std::numeric_limits<std::size_t>::max();  ///< of the resampled grid
+  std::size_t max_samples = std::numeric_limits<std::size_t>::max();  ///< rows of the log
+  std::size_t max_states = std::numeric_limits<std::size_t>::max();  ///< grid steps x trackers
+};
+
 /// Loads and resamples a flight log. Throws FlightLogError for an unreadable file, a
 /// missing column, a bad or non-finite number, a tracker with fewer than two samples,
-/// non-increasing time within a tracker, or trackers with no common time span.
-[[nodiscard]] Trajectory load_flight_log(const std::string& path, double step_s = 2.0);
+/// non-increasing time within a tracker, trackers with no common time span, or a log
+/// past `limits` (a speed, the number of trackers or samples, the steps or states of
+/// the grid), checked before the grid is allocated.
+[[nodiscard]] Trajectory load_flight_log(const std::string& path, double step_s = 2.0, const FlightLogLimits& limits = {});
+
+/// The same for a log held in memory; `name` stands for the file in messages (the
+/// flight-log fuzz target feeds it arbitrary bytes).
+[[nodiscard]] Trajectory parse_flight_log(std::string_view text, const std::string& name, double step_s = 2.0,
+                                          const FlightLogLimits& limits = {});
 
 }  // namespace uavrelay::mobility

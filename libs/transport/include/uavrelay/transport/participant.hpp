@@ -36,6 +36,13 @@ class TransportError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+/// The XML QoS profiles file cannot be loaded (missing, unreadable or not Fast DDS XML):
+/// a configuration error, not a middleware failure.
+class ProfilesError : public TransportError {
+ public:
+  using TransportError::TransportError;
+};
+
 /// How the participant finds the others. Multicast is RTPS simple discovery as the XML
 /// profile has it; the other two send no discovery multicast at all.
 struct DiscoverySettings {

@@ -1,0 +1,4 @@
+scenario:
+  source: random
+  steps: 100
+  steps: 200

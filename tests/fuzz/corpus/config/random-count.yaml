@@ -1,0 +1,4 @@
+scenario:
+  source: random
+  random:
+    scenarios: 1000000000

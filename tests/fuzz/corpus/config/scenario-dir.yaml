@@ -1,0 +1,2 @@
+mission:
+  scenario_file: ../scenarios

@@ -34,8 +34,8 @@ uavrelay_test(sim SOURCES sim/test_estimator_montecarlo.cpp sim/test_sensors.cpp
 uavrelay_test(mobility SOURCES mobility/test_relay.cpp mobility/test_scenario.cpp mobility/test_flight_log.cpp
   DEPS uavrelay::mobility)
 uavrelay_test(config SOURCES config/test_scenario_config.cpp DEPS uavrelay::config)
-uavrelay_test(tools SOURCES tools/test_cli.cpp tools/test_experiment.cpp DEPS uavrelay::config uavrelay::network)
-add_dependencies(test_tools uavrelay-bounds uavrelay-estimator uavrelay-experiment)
+uavrelay_test(tools SOURCES tools/test_cli.cpp tools/test_experiment.cpp tools/test_bad_input.cpp DEPS uavrelay::config uavrelay::network)
+add_dependencies(test_tools uavrelay-bounds uavrelay-estimator uavrelay-experiment uavrelay-launch uavrelay-clock)
 uavrelay_test(planning SOURCES planning/test_planner.cpp DEPS uavrelay::planning)
 uavrelay_test(mission SOURCES mission/test_protocol.cpp DEPS uavrelay::mission)
 uavrelay_test(mcap SOURCES mcap/test_mcap.cpp DEPS uavrelay::mcap uavrelay::core)
@@ -85,6 +85,15 @@ if(NOT UAVRELAY_SANITIZE)
     COMMAND ${PROJECT_SOURCE_DIR}/scripts/test-arm64 --build-dir ${PROJECT_BINARY_DIR} --cache)
   set_tests_properties("${arm64_test}" PROPERTIES
     LABELS "arm64;containers;heavy" TIMEOUT 2400 SKIP_RETURN_CODE 77 RUN_SERIAL TRUE)
+endif()
+
+# The libFuzzer targets (tests/fuzz; their own clang build tree under this one), a minute
+# each: fails on a crash, a leak, a sanitizer report, a timeout or out-of-memory. Once,
+# release pass; exit 77 = skipped without clang 14 and libFuzzer (it says why).
+if(NOT UAVRELAY_SANITIZE)
+  set(fuzz_test "fuzz: YAML loaders, flight-log parser and telemetry ingest, 60 s each under libFuzzer with ASan and UBSan")
+  add_test(NAME "${fuzz_test}" COMMAND ${PROJECT_SOURCE_DIR}/scripts/fuzz --seconds 60 --build-dir ${PROJECT_BINARY_DIR}/fuzz-tree)
+  set_tests_properties("${fuzz_test}" PROPERTIES LABELS "fuzz;heavy" TIMEOUT 1500 SKIP_RETURN_CODE 77)
 endif()
 
 # MCAP recordings read back by readers no one here wrote (npm @mcap/core, Foxglove's

@@ -4,7 +4,9 @@
 #include <string>
 #include <unistd.h>
 
+#include "temp_file.hpp"
 #include "uavrelay/config/scenario_config.hpp"
+#include "uavrelay/mobility/flight_log.hpp"
 
 using namespace uavrelay::config;
 using Catch::Contains;
@@ -129,7 +131,9 @@ TEST_CASE("bad inputs are refused at load: repeated keys and list items, values 
   std::filesystem::create_directories(dir);
   REQUIRE_THROWS_WITH(load_scenario(dir.string()), Contains("is a directory, not a file"));
   REQUIRE_THROWS_WITH(parse_experiment("experiment:\n  scenario_file: " + dir.string() + "\n", "x.yaml"),
-                      Contains("is a directory, not a file"));
+                      Contains("x.yaml:2:18: experiment.scenario_file: is a directory, not a scenario file"));
+  REQUIRE_THROWS_WITH(parse_mission("mission:\n  scenario_file: /nonexistent/s.yaml\n", "m.yaml"),
+                      Contains("m.yaml:2:18: mission.scenario_file: no such file: /nonexistent/s.yaml"));
   std::filesystem::remove_all(dir);
 }
 
@@ -251,4 +255,39 @@ scenario:
     REQUIRE(std::find(names.begin(), names.end(), mm.scenario_id) != names.end());
     REQUIRE(build_trajectories(mm.scenario).size() == names.size());
   }
+}
+
+TEST_CASE("a flight log bounds steps: fewer truncate, more are an error at the steps key, before any run",
+          "[config][errors]") {
+  // 0..10 s every 2 s: 6 steps.
+  const std::string log = uavrelay::test::temp_file("uavrelay-config-steps", "six.csv",
+                                                    "t_s,id,x_m,y_m\n0,1,0,0\n10,1,100,0\n0,2,0,0\n10,2,0,100\n");
+  const std::string dir = std::filesystem::path(log).parent_path().string();
+  const std::string scenario = "scenario:\n  source: flight_log\n  flight_log: " + log + "\n";
+  // Without steps: the whole log.
+  REQUIRE(build_trajectories(parse_scenario(scenario, dir + "/s.yaml")).front().steps() == 6);
+  // Fewer: the first steps, the same states as the whole log's.
+  const auto whole = build_trajectories(parse_scenario(scenario, dir + "/s.yaml")).front();
+  const auto four = build_trajectories(parse_scenario(scenario + "  steps: 4\n", dir + "/s.yaml")).front();
+  REQUIRE(four.steps() == 4);
+  for (std::size_t k = 0; k < 4; ++k) REQUIRE(four.states[k][1].position_m == whole.states[k][1].position_m);
+  // More: refused where steps is written, naming the log and its length.
+  REQUIRE_THAT(error_of(parse_scenario, scenario + "  steps: 7\n", dir + "/s.yaml"),
+               Contains("s.yaml:4:10: scenario.steps: is 7 but the flight log " + log + " has only 6 steps"));
+  // The same for a mission's steps over an inline flight-log scenario.
+  REQUIRE_THAT(error_of(parse_mission, "mission:\n  steps: 100\n" + scenario, dir + "/m.yaml"),
+               Contains("m.yaml:2:10: mission.steps: is 100 but the flight log"));
+  REQUIRE(parse_mission("mission:\n  steps: 6\n" + scenario, dir + "/m.yaml").scenario.steps == 6);
+}
+
+TEST_CASE("a file name too long for the system is a located error, not an exception of another kind",
+          "[config][errors]") {
+  // Found by tests/fuzz/fuzz_config: std::filesystem threw filesystem_error (name too
+  // long), which no caller expects from a loader.
+  const std::string name(5000, 'a');
+  REQUIRE_THAT(error_of(parse_experiment, "experiment:\n  scenario_file: " + name + "\n", "x.yaml"),
+               Contains("x.yaml:2:18: experiment.scenario_file: cannot read"));
+  // A flight log by that name: the loader's own error, when the run's trajectory loads.
+  const auto m = parse_mission("mission:\n  steps: 5\nscenario:\n  source: flight_log\n  flight_log: " + name + "\n", "m.yaml");
+  REQUIRE_THROWS_AS(build_trajectories(m.scenario), uavrelay::mobility::FlightLogError);
 }

@@ -70,10 +70,10 @@ TEST_CASE("flight log limits: implausible speeds, too many trackers and a grid t
   lim.max_steps = 1000;
   // Logged velocity past the limit, at its row and column.
   REQUIRE_THROWS_WITH(load_flight_log(write_log("vfast.csv", "t_s,id,x_m,y_m,vx_mps,vy_mps\n0,1,0,0,0,0\n2,1,0,0,80,80\n"), 2.0, lim),
-                      Catch::Contains("vfast.csv:3:5: |velocity| = 113.1") && Catch::Contains("more than 100.0"));
+                      Catch::Contains("vfast.csv:3:5: |velocity| = 113.137 m/s is more than 100 m/s"));
   // Positions 1000 m/s apart (no velocity columns): the later row is named.
   REQUIRE_THROWS_WITH(load_flight_log(write_log("jump.csv", "t_s,id,x_m,y_m\n0,1,0,0\n2,1,10,0\n4,1,2010,0\n"), 2.0, lim),
-                      Catch::Contains("jump.csv:4:3: id 1 moves at 1000.0") && Catch::Contains("since line 3"));
+                      Catch::Contains("jump.csv:4:3: id 1 moves at 1000 m/s since line 3, more than 100 m/s"));
   // The third tracker, at the row that introduces it.
   REQUIRE_THROWS_WITH(load_flight_log(write_log("three.csv", "t_s,id,x_m,y_m\n0,1,0,0\n0,2,0,0\n0,3,0,0\n"), 2.0, lim),
                       Catch::Contains("three.csv:4:2: more than 2 trackers"));

@@ -134,6 +134,43 @@ double cpu_seconds(pid_t pid) {
 
 // Publishes telemetry with another UAV's id on tracker `topic_id`'s topic, paced at
 // `rate_hz` (in bursts of 100 per millisecond at 100 000/s), until stopped.
+// Resident memory of a process (VmRSS, kB); 0 once it is gone.
+long rss_kb(pid_t pid) {
+  std::ifstream f("/proc/" + std::to_string(pid) + "/status");
+  std::string key;
+  while (f >> key) {
+    if (key == "VmRSS:") {
+      long kb = 0;
+      f >> kb;
+      return kb;
+    }
+    std::getline(f, key);
+  }
+  return 0;
+}
+
+// The largest resident memory of a process while it lives, sampled every 20 ms.
+class PeakRss {
+ public:
+  explicit PeakRss(pid_t pid) : thread_([this, pid] {
+      while (!stop_) {
+        peak_kb_ = std::max(peak_kb_.load(), rss_kb(pid));
+        std::this_thread::sleep_for(std::chrono::milliseconds(20));
+      }
+    }) {}
+  ~PeakRss() { stop(); }
+  void stop() {
+    stop_ = true;
+    if (thread_.joinable()) thread_.join();
+  }
+  [[nodiscard]] long peak_kb() const { return peak_kb_.load(); }
+
+ private:
+  std::atomic<bool> stop_{false};
+  std::atomic<long> peak_kb_{0};
+  std::thread thread_;
+};
+
 class Flood {
  public:
   Flood(int domain, std::uint32_t topic_id, double rate_hz)
@@ -1067,9 +1104,12 @@ TEST_CASE("under a flood of 100 000 samples/s on a tracker's topic the relay pla
   Process& clock = s.paced();
   const fs::path trace = dir / "out" / "traces" / "1_100_hybrid_F4.csv";
   REQUIRE(eventually([&] { return count_lines(trace) > 5; }, 120));
+  const long before_kb = rss_kb(s.by_name["relay"]->pid());
+  PeakRss relay_rss(s.by_name["relay"]->pid());
   Flood flood(216, 2, 100000.0);
   const int rc = clock.wait(600);
   flood.stop();
+  relay_rss.stop();
   const std::string log = s.by_name["relay"]->log();
   INFO(log);
   WARN("flood: " << flood.written() << " samples in " << flood.seconds() << " s ("
@@ -1106,6 +1146,22 @@ TEST_CASE("under a flood of 100 000 samples/s on a tracker's topic the relay pla
   REQUIRE(rejected > 0);
   REQUIRE(rejected <= flood.written());
   REQUIRE_THAT(log, Contains("rejected sample #1 on rt/tracker2/telemetry (uav_id 9"));
+  // Memory stays bounded: rejected samples are counted, not kept (the gate's own
+  // invariant is fuzzed, tests/fuzz/fuzz_telemetry); what the relay holds is the
+  // reader's bounded history. Under ASan freed memory sits in a 256 MB quarantine, so
+  // resident memory says nothing there: only the release pass checks the bound.
+  // The bound: 4 MB of slack for the process's own churn plus 16 bytes per rejected
+  // sample (a kept sample is about 100 bytes: keeping them fails this).
+  const long growth_kb = relay_rss.peak_kb() - before_kb;
+  const long bound_kb = 4 * 1024 + 16 * rejected / 1024;
+  WARN("relay resident memory: " << before_kb << " kB before the flood, peak " << relay_rss.peak_kb()
+                                 << " kB while it rejected " << rejected << " samples (bound: +" << bound_kb << " kB)");
+#if defined(__SANITIZE_ADDRESS__)
+  WARN("memory bound not checked under AddressSanitizer (its quarantine keeps freed memory resident)");
+#else
+  REQUIRE(before_kb > 0);
+  REQUIRE(growth_kb < bound_kb);
+#endif
 }
 
 namespace {

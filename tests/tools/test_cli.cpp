@@ -89,7 +89,7 @@ TEST_CASE("uavrelay-experiment refuses empty and repeated list items, values pas
   refused("--out /proc/uavrelay-nowhere", "--out: cannot create /proc/uavrelay-nowhere");
   // A flight log at 2000 m/s (every estimate NaN and status 0 before).
   const std::string fast = temp_file("fast.csv", "t_s,id,x_m,y_m\n0,1,0,0\n2,1,4000,0\n0,2,0,0\n2,2,0,10\n");
-  refused("--trajectory " + fast + " --ranges-km 1 --out " + temp_dir("x9"), "fast.csv:3:3: id 1 moves at 2000.0");
+  refused("--trajectory " + fast + " --ranges-km 1 --out " + temp_dir("x9"), "fast.csv:3:3: id 1 moves at 2000 m/s since line 2");
 }
 
 TEST_CASE("uavrelay-estimator writes the RMSE CSV", "[tools][estimator]") {

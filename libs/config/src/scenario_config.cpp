@@ -112,6 +112,33 @@ mobility::TrackerSpec read_tracker(const Node& n) {
   return t;
 }
 
+// The whole flight log of a config, within config::limits.
+mobility::Trajectory flight_log_trajectory(const ScenarioConfig& c) {
+  mobility::FlightLogLimits lim;
+  lim.max_speed_mps = limits::kMaxSpeedMps;
+  lim.max_trackers = static_cast<std::size_t>(limits::kMaxTrackers);
+  lim.max_steps = static_cast<std::size_t>(limits::kMaxSteps);
+  lim.max_samples = static_cast<std::size_t>(limits::kMaxTrackerStates);
+  lim.max_states = static_cast<std::size_t>(limits::kMaxTrackerStates);
+  return mobility::load_flight_log(c.flight_log_path, c.step_s, lim);
+}
+
+// A flight log's steps bound `steps` (a run cannot fly past its data): a `steps` key
+// beyond them is an error at that key; fewer steps truncate (build_trajectories).
+void check_steps_within_log(const Node& steps_key, const ScenarioConfig& c) {
+  if (c.source != TrajectorySource::kFlightLog || c.flight_log_path.empty()) return;
+  std::size_t have = 0;
+  try {
+    have = flight_log_trajectory(c).steps();
+  } catch (const mobility::FlightLogError&) {
+    return;  // reported, located in the log, when the log is loaded for the run
+  }
+  if (static_cast<std::size_t>(c.steps) > have) {
+    steps_key.fail("is " + std::to_string(c.steps) + " but the flight log " + c.flight_log_path + " has only " +
+                   std::to_string(have) + " steps of " + (std::ostringstream() << c.step_s).str() + " s");
+  }
+}
+
 void read_scenario_section(MapReader& top, ScenarioConfig& c) {
   MapReader s(top.at("scenario"));
   if (auto v = s.at("source"); v.defined()) {
@@ -176,6 +203,10 @@ void read_scenario_section(MapReader& top, ScenarioConfig& c) {
   }
   if (c.source == TrajectorySource::kFlightLog && c.flight_log_path.empty()) {
     section.fail("source 'flight_log' needs scenario.flight_log");
+  }
+  if (s.has("steps")) {
+    c.steps_set = true;
+    check_steps_within_log(s.at("steps"), c);
   }
   s.done();
 }
@@ -264,6 +295,10 @@ void read_scenario_source(MapReader& top, MapReader& section, const std::string&
         top.at(name).fail("give either " + section.node().key_path() + ".scenario_file or inline sections, not both");
       }
     }
+    // Located at the key that names it (errors inside it are located in it).
+    std::error_code ec;  // (the throwing overloads throw for a name too long: found by fuzz_config)
+    if (std::filesystem::is_directory(p, ec)) v.fail("is a directory, not a scenario file: " + p.string());
+    if (!std::filesystem::exists(p, ec)) v.fail(ec ? "cannot read " + p.string() + ": " + ec.message() : "no such file: " + p.string());
     out = load_scenario(p.string());
   } else {
     read_common_sections(top, out);
@@ -466,7 +501,11 @@ MissionConfig parse_mission(const std::string& yaml, const std::string& file) {
     m.horizon = int_in(v, 1, limits::kMaxHorizon);
   }
   if (auto v = s.at("seed"); v.defined()) m.seed = static_cast<std::uint64_t>(int_at_least(v, 0));
-  if (auto v = s.at("steps"); v.defined()) m.scenario.steps = int_in(v, 1, limits::kMaxSteps);
+  if (auto v = s.at("steps"); v.defined()) {
+    m.scenario.steps = int_in(v, 1, limits::kMaxSteps);
+    m.scenario.steps_set = true;
+    check_steps_within_log(v, m.scenario);
+  }
   if (auto v = s.at("time"); v.defined()) {
     const std::string t = v.as_string();
     if (t == "lockstep") {
@@ -647,13 +686,8 @@ std::vector<mobility::Trajectory> build_trajectories(const ScenarioConfig& c) {
       }
       break;
     case TrajectorySource::kFlightLog: {
-      mobility::FlightLogLimits lim;
-      lim.max_speed_mps = limits::kMaxSpeedMps;
-      lim.max_trackers = static_cast<std::size_t>(limits::kMaxTrackers);
-      lim.max_steps = static_cast<std::size_t>(limits::kMaxSteps);
-      lim.max_samples = static_cast<std::size_t>(limits::kMaxTrackerStates);
-      lim.max_states = static_cast<std::size_t>(limits::kMaxTrackerStates);
-      mobility::Trajectory t = mobility::load_flight_log(c.flight_log_path, c.step_s, lim);
+      mobility::Trajectory t = flight_log_trajectory(c);
+      if (c.steps_set && static_cast<std::size_t>(c.steps) < t.steps()) t.states.resize(static_cast<std::size_t>(c.steps));
       t.name = scenario_names(c).front();  // the file's stem; ids never hold '_'
       out.push_back(std::move(t));
       break;

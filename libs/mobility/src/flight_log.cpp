@@ -19,6 +19,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <iomanip>
 #include <map>
 #include <memory>
 #include <sstream>
@@ -40,6 +41,13 @@ constexpr const char* kColumns[] = {"t_s", "id", "x_m", "y_m", "vx_mps", "vy_mps
   std::string where = path;
   if (line > 0) where += ":" + std::to_string(line) + ":" + std::to_string(std::max(column, 1));
   throw FlightLogError(where + ": " + what);
+}
+
+// A number as people write it (6 significant digits: 1414.21, 1e+12).
+std::string num(double x) {
+  std::ostringstream o;
+  o << std::setprecision(6) << x;
+  return o.str();
 }
 
 int column_number(const std::vector<std::string>& header, const char* name) {
@@ -129,8 +137,7 @@ Trajectory read_log(const std::string& path, const MakeReader& make_reader, std:
       }
       if (have_velocity && std::hypot(vxv, vyv) > limits.max_speed_mps) {
         fail(path, line, column_number(header, "vx_mps"),
-             "|velocity| = " + std::to_string(std::hypot(vxv, vyv)) + " m/s is more than " +
-                 std::to_string(limits.max_speed_mps) + " m/s");
+             "|velocity| = " + num(std::hypot(vxv, vyv)) + " m/s is more than " + num(limits.max_speed_mps) + " m/s");
       }
       auto& v = by_id[static_cast<UavId>(id)];
       if (!v.empty() && !(t > v.back().t_s)) {
@@ -142,8 +149,8 @@ Trajectory read_log(const std::string& path, const MakeReader& make_reader, std:
         const double speed = (Vec2(x, y) - v.back().p).norm() / (t - v.back().t_s);
         if (speed > limits.max_speed_mps) {
           fail(path, line, column_number(header, "x_m"),
-               "id " + std::to_string(id) + " moves at " + std::to_string(speed) + " m/s since line " +
-                   std::to_string(v.back().line) + ", more than " + std::to_string(limits.max_speed_mps) + " m/s");
+               "id " + std::to_string(id) + " moves at " + num(speed) + " m/s since line " +
+                   std::to_string(v.back().line) + ", more than " + num(limits.max_speed_mps) + " m/s");
         }
       }
       if (++samples > limits.max_samples) {
@@ -157,6 +164,10 @@ Trajectory read_log(const std::string& path, const MakeReader& make_reader, std:
     int column = 1;
     if (const auto* wc = dynamic_cast<const io::error::with_column_name*>(&e)) {
       column = std::max(1, column_number(header, wc->column_name));
+    }
+    // fast-cpp-csv-parser calls every number "integer"; say what was wrong instead.
+    if (const auto* nd = dynamic_cast<const io::error::no_digit*>(&e)) {
+      fail(path, line, column, std::string(nd->column_name) + ": '" + nd->column_content + "' is not a number");
     }
     fail(path, line, column, e.what());
   }
@@ -173,9 +184,8 @@ Trajectory read_log(const std::string& path, const MakeReader& make_reader, std:
   if (t1 < t0) throw FlightLogError(path + ": the trackers' time spans do not overlap");
   const double grid = std::floor((t1 - t0) / step_s + 1e-9) + 1.0;
   if (grid > static_cast<double>(limits.max_steps)) {
-    throw FlightLogError(path + ": the common time span (" + std::to_string(t1 - t0) + " s) is " +
-                         std::to_string(grid) + " steps of " + std::to_string(step_s) + " s, more than " +
-                         std::to_string(limits.max_steps));
+    throw FlightLogError(path + ": the common time span (" + num(t1 - t0) + " s) is " + num(grid) + " steps of " +
+                         num(step_s) + " s, more than " + std::to_string(limits.max_steps));
   }
   const double states = grid * static_cast<double>(by_id.size());
   if (states > static_cast<double>(limits.max_states)) {
@@ -209,7 +219,8 @@ Trajectory read_log(const std::string& path, const MakeReader& make_reader, std:
 }  // namespace
 
 Trajectory load_flight_log(const std::string& path, double step_s, const FlightLogLimits& limits) {
-  if (std::filesystem::is_directory(path)) throw FlightLogError(path + ": is a directory, not a flight log");
+  std::error_code ec;  // (the throwing overload throws for a name too long: found by fuzz_config)
+  if (std::filesystem::is_directory(path, ec)) throw FlightLogError(path + ": is a directory, not a flight log");
   std::ifstream raw(path);
   if (!raw) throw FlightLogError(path + ": cannot open");
   return read_log(path, [&] { return std::make_unique<LogReader>(path); }, raw, step_s, limits);

@@ -29,6 +29,9 @@ struct ScenarioConfig {
   std::uint64_t seed = mobility::kPublishedSeed;
   double step_s = 2.0;
   int steps = 5120;
+  /// `steps` was given. A flight log then flies its first `steps` steps, and a `steps`
+  /// beyond the log is a configuration error at that key; otherwise the whole log.
+  bool steps_set = false;
   // source: fleet
   std::vector<mobility::TrackerSpec> trackers;
   int turn_interval_steps = 64;

@@ -1,0 +1,4 @@
+experiment:
+  algorithms: [hybrid, ""]
+scenario:
+  source: published

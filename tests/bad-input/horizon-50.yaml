@@ -1,0 +1,3 @@
+experiment:
+  scenario_file: ../../configs/scenarios/published.yaml
+  horizons: [50]

@@ -1,0 +1,4 @@
+mission:
+  scenario_file: ../../configs/scenarios/published.yaml
+  qos_file: no-such-profiles.xml
+  domain_id: 199

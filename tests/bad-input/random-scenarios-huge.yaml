@@ -1,0 +1,6 @@
+experiment:
+  horizons: [1]
+scenario:
+  source: random
+  random:
+    scenarios: 1000000000

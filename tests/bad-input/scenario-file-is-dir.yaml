@@ -1,0 +1,2 @@
+experiment:
+  scenario_file: ../../configs/scenarios

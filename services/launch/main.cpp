@@ -108,6 +108,13 @@ void spawn(Child& c) {
 }
 
 // Reads what a child wrote and prints complete lines with its name in front.
+// What went wrong goes to stderr (after what stdout holds so far, so a log of both
+// keeps the order); progress, children's output and the summary go to stdout.
+void problem(const std::string& line) {
+  std::cout.flush();
+  std::cerr << line << std::flush;
+}
+
 void pump(Child& c, std::size_t width, bool flush_partial) {
   char buf[4096];
   for (;;) {
@@ -264,7 +271,7 @@ int main(int argc, char** argv) {
           if (c.restart_at > 0.0 && now_s() >= c.restart_at && phase == Phase::kRunning) {
             c.restart_at = -1.0;
             c.argv = restart_argv[ci];
-            std::cout << fmt::format("{}: restarting (restart {} of at most {})\n", c.name, c.restarts, m.restart_limit);
+            problem(fmt::format("{}: restarting (restart {} of at most {})\n", c.name, c.restarts, m.restart_limit));
             spawn(c);
           }
           continue;
@@ -277,12 +284,12 @@ int main(int argc, char** argv) {
         const int code = exit_code(status);
         if (phase != Phase::kRunning) continue;
         if (c.server) {  // matched processes keep talking peer to peer; new ones cannot discover them
-          std::cout << fmt::format("{} died ({}): processes already matched fly on, a restarted one cannot rejoin\n",
-                                   c.name, describe_status(status));
+          problem(fmt::format("{} died ({}): processes already matched fly on, a restarted one cannot rejoin\n",
+                                   c.name, describe_status(status)));
           continue;
         }
         if (code == cli::kExitUsage) {  // services say 2 only before any work (a refusal)
-          std::cout << fmt::format("{} refused to start (exit 2, see its log above): stopping the mission\n", c.name);
+          problem(fmt::format("{} refused to start (exit 2, see its log above): stopping the mission\n", c.name));
           result = cli::kExitUsage;
           stop_all(SIGTERM, 5.0);
         } else if (!c.uav && (code == cli::kExitOk || code == cli::kExitIncomplete)) {
@@ -291,8 +298,8 @@ int main(int argc, char** argv) {
         } else if (c.uav && (code == cli::kExitOk || code == cli::kExitIncomplete)) {
           continue;  // flew its last step (3: having skipped some); the clock's exit follows
         } else if (!c.uav) {
-          std::cout << fmt::format("{} died ({}): the mission cannot go on without it; aborting\n", c.name,
-                                   describe_status(status));
+          problem(fmt::format("{} died ({}): the mission cannot go on without it; aborting\n", c.name,
+                                   describe_status(status)));
           result = cli::kExitAborted;
           stop_all(SIGTERM, 5.0);
         } else {
@@ -301,16 +308,16 @@ int main(int argc, char** argv) {
             const double backoff = std::min(8.0, 0.5 * std::pow(2.0, c.restarts));
             ++c.restarts;
             c.restart_at = now_s() + backoff;
-            std::cout << fmt::format("{} died ({}): the mission flies on; restarting it in {:.1f} s\n", c.name,
-                                     describe_status(status), backoff);
+            problem(fmt::format("{} died ({}): the mission flies on; restarting it in {:.1f} s\n", c.name,
+                                     describe_status(status), backoff));
           } else {
-            std::cout << fmt::format("{} died ({}): the mission flies on without it{}\n", c.name, describe_status(status),
-                                     restarts ? fmt::format(" (gave up after {} restarts)", c.restarts) : "");
+            problem(fmt::format("{} died ({}): the mission flies on without it{}\n", c.name, describe_status(status),
+                                     restarts ? fmt::format(" (gave up after {} restarts)", c.restarts) : ""));
           }
         }
       }
       if (g_interrupted && phase != Phase::kStopping) {
-        std::cout << "interrupted: stopping every process\n";
+        problem("interrupted: stopping every process\n");
         result = 130;
         stop_all(SIGINT, 5.0);
       }
@@ -333,7 +340,7 @@ int main(int argc, char** argv) {
       if (phase != Phase::kRunning && now_s() > stop_deadline && !killed_hard) {
         for (auto& c : children) {
           if (!c.running) continue;
-          std::cout << fmt::format("{} did not stop in time: killing it\n", c.name);
+          problem(fmt::format("{} did not stop in time: killing it\n", c.name));
           kill(c.pid, SIGKILL);
         }
         killed_hard = true;
@@ -384,15 +391,21 @@ int main(int argc, char** argv) {
     }
     std::cout << fmt::format("  telemetry samples rejected by the relay: {} (details: {})\n", rejected,
                              (fs::path(out) / "relay_samples.csv").string());
-    if (!died.empty()) std::cout << fmt::format("  UAV processes that died during the mission: {}\n", fmt::join(died, ", "));
+    if (!died.empty()) problem(fmt::format("  UAV processes that died during the mission: {}\n", fmt::join(died, ", ")));
     if (!no_plots && (result == cli::kExitOk || result == cli::kExitIncomplete)) {
       if (cli::run_plot(argv[0], "experiment_figures.py", {out, m.scenario_id, fmt::format("{}", m.scenario.step_s)})) {
         std::cout << "  trajectories: " << (fs::path(out) / "fig4_trajectories.png").string() << "\n";
       }
     }
-    std::cout << fmt::format("mission status {}: {}{}\n", result, mission::describe_exit(result),
-                             row ? fmt::format(" ({} steps recorded, {} incomplete)", row->totals.steps, row->totals.incomplete_steps)
-                                 : std::string(" (no summary written)"));
+    const std::string status_line =
+        fmt::format("mission status {}: {}{}\n", result, mission::describe_exit(result),
+                    row ? fmt::format(" ({} steps recorded, {} incomplete)", row->totals.steps, row->totals.incomplete_steps)
+                        : std::string(" (no summary written)"));
+    if (result == cli::kExitOk) {
+      std::cout << status_line;
+    } else {
+      problem(status_line);
+    }
     return result;
   });
 }

@@ -487,14 +487,18 @@ TEST_CASE("the launcher flies on when a UAV dies and restarts it, aborts without
   const auto dir = fresh_dir("launch");
   {
     const std::string m = mission_yaml(dir, 205, 400);
+    // The launcher's own failure lines on stderr, the processes' output on stdout.
     Process launch({bin("uavrelay-launch"), m, "--no-plots", "--child-args", "tracker2=--crash-after-step 50"},
-                   (dir / "fail.log").string());
+                   (dir / "fail.log").string(), (dir / "fail.stderr").string());
     const int rc = launch.wait(120);
     const std::string log = launch.log();
-    INFO(log);
+    const std::string err = slurp(dir / "fail.stderr");
+    INFO(log << "\nstderr:\n" << err);
     REQUIRE_THAT(log, Contains("tracker2 | warning: crashing after step 50"));
-    REQUIRE_THAT(log, Contains("tracker2 died (killed by signal 9): the mission flies on; restarting it in 0.5 s"));
-    REQUIRE_THAT(log, Contains("tracker2: restarting"));
+    REQUIRE_THAT(err, Contains("tracker2 died (killed by signal 9): the mission flies on; restarting it in 0.5 s"));
+    REQUIRE_THAT(err, Contains("tracker2: restarting"));
+    REQUIRE_THAT(err, Contains("UAV processes that died during the mission: tracker2"));
+    REQUIRE_THAT(log, !Contains("tracker2 died ("));
     const auto rows = rows_of(dir / "out" / "traces" / "1_100_hybrid_F4.csv");
     REQUIRE(rows.size() == 400);  // the mission flew to the end
     const auto header = rows_header(dir / "out" / "traces" / "1_100_hybrid_F4.csv");
@@ -503,7 +507,7 @@ TEST_CASE("the launcher flies on when a UAV dies and restarts it, aborts without
     const bool incomplete = summary_of(dir / "out").totals.incomplete_steps > 0 ||
                             log.find("clock    | warning: went on without") != std::string::npos;
     REQUIRE(rc == (incomplete ? 3 : 0));
-    REQUIRE_THAT(log, Contains("mission status " + std::to_string(rc)));
+    REQUIRE_THAT(rc == 0 ? log : err, Contains("mission status " + std::to_string(rc)));
   }
   {
     const auto d2 = dir / "recorder-dies";

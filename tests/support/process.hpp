@@ -20,11 +20,17 @@ namespace uavrelay::test {
 
 class Process {
  public:
-  Process(std::vector<std::string> argv, std::string log_path) : log_(std::move(log_path)) {
+  /// Standard output in `log_path`; standard error there too, or in `stderr_path`.
+  Process(std::vector<std::string> argv, std::string log_path, const std::string& stderr_path = "")
+      : log_(std::move(log_path)) {
     posix_spawn_file_actions_t fa;
     posix_spawn_file_actions_init(&fa);
     posix_spawn_file_actions_addopen(&fa, 1, log_.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    posix_spawn_file_actions_adddup2(&fa, 1, 2);
+    if (stderr_path.empty()) {
+      posix_spawn_file_actions_adddup2(&fa, 1, 2);
+    } else {
+      posix_spawn_file_actions_addopen(&fa, 2, stderr_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    }
     posix_spawn_file_actions_addopen(&fa, 0, "/dev/null", O_RDONLY, 0);
     std::vector<char*> args;
     for (auto& a : argv) args.push_back(a.data());

@@ -291,3 +291,30 @@ TEST_CASE("a file name too long for the system is a located error, not an except
   const auto m = parse_mission("mission:\n  steps: 5\nscenario:\n  source: flight_log\n  flight_log: " + name + "\n", "m.yaml");
   REQUIRE_THROWS_AS(build_trajectories(m.scenario), uavrelay::mobility::FlightLogError);
 }
+
+TEST_CASE("multi-hop algorithms are refused at load for more trackers than eq. 28's exact probability supports",
+          "[config][errors]") {
+  using uavrelay::sim::Algorithm;
+  for (const Algorithm a : {Algorithm::kNearestPoint, Algorithm::kMidpoint, Algorithm::kHybrid, Algorithm::kBridge}) {
+    REQUIRE_FALSE(algorithm_fits(a, 19).has_value());
+    REQUIRE(algorithm_fits(a, 20).has_value());
+  }
+  REQUIRE_FALSE(algorithm_fits(Algorithm::kSingleHop, 64).has_value());
+  REQUIRE_FALSE(algorithm_fits(Algorithm::kCenterOfMass, 64).has_value());
+  const std::string twenty = "scenario:\n  source: random\n  random:\n    trackers: 20\n";
+  // The default algorithms include multi-hop ones: refused at the section.
+  REQUIRE_THAT(where_experiment("experiment:\n  horizons: [1]\n" + twenty),
+               Contains("x.yaml:2:3: experiment: nearest-point supports at most 19 trackers") &&
+                   Contains("this scenario has 20: use single-hop or center-of-mass"));
+  // Named ones: at the one that does not fit.
+  REQUIRE_THAT(where_experiment("experiment:\n  algorithms: [single-hop, bridge]\n" + twenty),
+               Contains("x.yaml:2:28: experiment.algorithms[1]: bridge supports at most 19 trackers"));
+  REQUIRE(parse_experiment("experiment:\n  algorithms: [single-hop, center-of-mass]\n" + twenty, "x.yaml").algorithms.size() == 2);
+  REQUIRE(parse_experiment("experiment:\n  algorithms: [bridge]\n" + std::string("scenario:\n  source: random\n  random:\n    trackers: 19\n"), "x.yaml")
+              .algorithms.size() == 1);
+  // A mission: at mission.algorithm, or at the section for the default (hybrid).
+  REQUIRE_THAT(where_mission_file("mission:\n  algorithm: midpoint\n" + twenty),
+               Contains("m.yaml:2:14: mission.algorithm: midpoint supports at most 19 trackers"));
+  REQUIRE_THAT(where_mission_file("mission:\n  horizon: 1\n" + twenty), Contains("m.yaml:2:3: mission: hybrid supports at most 19"));
+  REQUIRE(parse_mission("mission:\n  algorithm: single-hop\n" + twenty, "m.yaml").algorithm == Algorithm::kSingleHop);
+}

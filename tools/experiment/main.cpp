@@ -182,6 +182,14 @@ int main(int argc, char** argv) {
       ordinal = std::move(keep_ordinal);
     }
     const bool paper = x.preset == config::Preset::kPaper;
+    // What the flags chose (--algorithms, --trajectory) fits every scenario, before any run.
+    for (const auto& t : trajs) {
+      for (const auto& a : x.algorithms) {
+        if (const auto why = config::algorithm_fits(a, t.ids.size())) {
+          throw cli::UsageError("scenario " + t.name + ": " + *why);
+        }
+      }
+    }
 
     std::vector<Job> grid;
     for (std::size_t s = 0; s < trajs.size(); ++s) {

@@ -9,6 +9,7 @@
 
 #include "uavrelay/config/limits.hpp"
 #include "uavrelay/mobility/flight_log.hpp"
+#include "uavrelay/network/connectivity.hpp"
 #include "uavrelay/sim/algorithm.hpp"
 #include "yaml_reader.hpp"
 
@@ -136,6 +137,34 @@ void check_steps_within_log(const Node& steps_key, const ScenarioConfig& c) {
   if (static_cast<std::size_t>(c.steps) > have) {
     steps_key.fail("is " + std::to_string(c.steps) + " but the flight log " + c.flight_log_path + " has only " +
                    std::to_string(have) + " steps of " + (std::ostringstream() << c.step_s).str() + " s");
+  }
+}
+
+// Trackers of every trajectory of a config when the loader can tell (a flight log
+// that does not load is reported when the run loads it).
+std::optional<std::size_t> trackers_at_load(const ScenarioConfig& c) {
+  switch (c.source) {
+    case TrajectorySource::kPublished: return std::nullopt;  // three, always within every limit
+    case TrajectorySource::kFleet: return c.trackers.size();
+    case TrajectorySource::kRandom: return static_cast<std::size_t>(c.random.trackers);
+    case TrajectorySource::kFlightLog:
+      try {
+        return flight_log_trajectory(c).ids.size();
+      } catch (const mobility::FlightLogError&) {
+        return std::nullopt;
+      }
+  }
+  return std::nullopt;
+}
+
+// Every algorithm fits the scenario's tracker count; else a located error at `where`
+// (the algorithm's node, or the section when the algorithms are the defaults).
+void check_algorithms_fit(const ScenarioConfig& c, const std::vector<sim::Algorithm>& algorithms,
+                          const std::vector<Node>& where) {
+  const auto n = trackers_at_load(c);
+  if (!n) return;
+  for (std::size_t i = 0; i < algorithms.size(); ++i) {
+    if (const auto why = algorithm_fits(algorithms[i], *n)) where[std::min(i, where.size() - 1)].fail(*why);
   }
 }
 
@@ -317,6 +346,16 @@ sim::Algorithm algorithm_at(const Node& a) {
 }
 }  // namespace
 
+std::optional<std::string> algorithm_fits(sim::Algorithm algorithm, std::size_t trackers) {
+  const bool multi_hop = algorithm == sim::Algorithm::kNearestPoint || algorithm == sim::Algorithm::kMidpoint ||
+                         algorithm == sim::Algorithm::kHybrid || algorithm == sim::Algorithm::kBridge;
+  static_assert(limits::kMaxTrackersMultiHop + 1 == network::kMaxReliabilityNodes);
+  if (!multi_hop || trackers <= static_cast<std::size_t>(limits::kMaxTrackersMultiHop)) return std::nullopt;
+  return std::string(sim::to_string(algorithm)) + " supports at most " + std::to_string(limits::kMaxTrackersMultiHop) +
+         " trackers (eq. 28's exact connectivity probability); this scenario has " + std::to_string(trackers) +
+         ": use single-hop or center-of-mass";
+}
+
 ExperimentConfig parse_experiment(const std::string& yaml, const std::string& file) {
   ExperimentConfig x;
   x.file = file;
@@ -330,6 +369,9 @@ ExperimentConfig parse_experiment(const std::string& yaml, const std::string& fi
     for (const Node& a : v.elements()) x.algorithms.push_back(algorithm_at(a));
     if (x.algorithms.empty()) v.fail("must not be empty");
     no_repeats(v, x.algorithms);
+    check_algorithms_fit(x.scenario, x.algorithms, v.elements());
+  } else {
+    check_algorithms_fit(x.scenario, x.algorithms, {e.node()});
   }
   if (auto v = e.at("horizons"); v.defined()) {
     x.horizons.clear();
@@ -496,7 +538,12 @@ MissionConfig parse_mission(const std::string& yaml, const std::string& file) {
     m.scenario_id = names.front();
   }
   if (auto v = s.at("range_km"); v.defined()) m.range_m = positive_at_most(v, limits::kMaxRangeKm, "km") * 1000.0;
-  if (auto v = s.at("algorithm"); v.defined()) m.algorithm = algorithm_at(v);
+  if (auto v = s.at("algorithm"); v.defined()) {
+    m.algorithm = algorithm_at(v);
+    check_algorithms_fit(m.scenario, {m.algorithm}, {v});
+  } else {
+    check_algorithms_fit(m.scenario, {m.algorithm}, {section});
+  }
   if (auto v = s.at("horizon"); v.defined()) {
     m.horizon = int_in(v, 1, limits::kMaxHorizon);
   }

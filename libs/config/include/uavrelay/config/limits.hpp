@@ -17,6 +17,12 @@ inline constexpr int kMaxRandomScenarios = 100000;
 /// Trackers of one scenario (random or fleet); the exact multi-hop probability is
 /// O(3^N) when links are uncertain, so large N should plan single-hop.
 inline constexpr int kMaxTrackers = 64;
+/// Trackers the multi-hop algorithms (nearest-point, midpoint, hybrid, bridge) support:
+/// their stage cost is eq. 28's exact connectivity probability over the relay and the
+/// trackers, which network::connectivity_probability computes for at most 20 nodes
+/// (O(3^(n-1)); already seconds per plan well before that). single-hop and
+/// center-of-mass take up to kMaxTrackers.
+inline constexpr int kMaxTrackersMultiHop = 19;
 /// Steps of one scenario, run or flight log (10 M steps of 2 s are 231 days; a trace of
 /// 3 trackers keeps about 2 GB of states).
 inline constexpr long long kMaxSteps = 10000000;

@@ -50,6 +50,11 @@ struct ScenarioConfig {
   double bridge_lookahead_s = 600.0;  ///< the bridge planner's anticipation (docs/planner-bridge.md)
 };
 
+/// What is wrong with flying `algorithm` with `trackers` trackers (the multi-hop
+/// algorithms support at most limits::kMaxTrackersMultiHop), or nullopt. The loaders
+/// check it against what a file names; uavrelay-experiment against its flags.
+[[nodiscard]] std::optional<std::string> algorithm_fits(sim::Algorithm algorithm, std::size_t trackers);
+
 /// The trajectories a scenario config describes, one per scenario, named by id.
 [[nodiscard]] std::vector<mobility::Trajectory> build_trajectories(const ScenarioConfig& config);
 

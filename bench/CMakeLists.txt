@@ -1,5 +1,5 @@
 uavrelay_executable(uavrelay-bench SOURCES bench_models.cpp bench_planning.cpp
-  DEPS uavrelay::sim uavrelay::planning uavrelay::network uavrelay::geometry uavrelay::estimation uavrelay::core
+  DEPS uavrelay::sim uavrelay::planning uavrelay::network uavrelay::geometry uavrelay::estimation uavrelay::radio uavrelay::core
        benchmark::benchmark)
 
 uavrelay_executable(uavrelay-dds-latency SOURCES dds_latency.cpp

@@ -10,6 +10,7 @@
 #include "uavrelay/geometry/link_probability.hpp"
 #include "uavrelay/network/bounds.hpp"
 #include "uavrelay/network/connectivity.hpp"
+#include "uavrelay/radio/radio.hpp"
 
 using namespace uavrelay;
 
@@ -88,3 +89,20 @@ static void BM_MultiHopFeasible(benchmark::State& state) {
 BENCHMARK(BM_MultiHopFeasible)->Arg(3)->Arg(8)->Arg(16);
 
 BENCHMARK_MAIN();
+
+// One step of a radio model for N trackers spread over about 2R (issue #12's target:
+// <= 2 us for N = 16). Arg 0: N; arg 1: 0 ideal, 1 disk with 10 % loss, 2 fading.
+static void BM_RadioDeliver(benchmark::State& state) {
+  radio::RadioSettings s;
+  s.kind = state.range(1) == 0 ? radio::RadioKind::kIdeal
+                               : (state.range(1) == 1 ? radio::RadioKind::kDisk : radio::RadioKind::kFading);
+  s.range_m = 1000.0;
+  s.link_loss = state.range(1) == 1 ? 0.1 : 0.0;
+  const radio::Radio r(s);
+  Rng rng(5);
+  std::vector<radio::Vec2> trackers(static_cast<std::size_t>(state.range(0)));
+  for (auto& t : trackers) t = radio::Vec2(rng.uniform(-1000, 1000), rng.uniform(-1000, 1000));
+  std::int64_t step = 0;
+  for (auto _ : state) benchmark::DoNotOptimize(r.deliver(step++, radio::Vec2::Zero(), trackers));
+}
+BENCHMARK(BM_RadioDeliver)->Args({3, 1})->Args({16, 0})->Args({16, 1})->Args({16, 2})->Unit(benchmark::kMicrosecond);

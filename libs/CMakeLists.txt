@@ -5,10 +5,12 @@
 #   core <- autopilot (PX4 frames, clocks and setpoints) <- config
 #   mcap (the MCAP container; depends on nothing of ours)
 #   security (DDS Security identities checked with OpenSSL; depends on nothing of ours)
+#   core <- radio (which telemetry reaches the relay: ideal, disk, fading)
 #   geometry, autopilot, mcap, sim <- viewing (what viewers draw, Foxglove JSON; its MCAP file)
 add_subdirectory(core)
 add_subdirectory(geometry)
 add_subdirectory(network)
+add_subdirectory(radio)
 add_subdirectory(estimation)
 add_subdirectory(mobility)
 add_subdirectory(planning)

@@ -40,6 +40,7 @@ uavrelay_test(planning SOURCES planning/test_planner.cpp DEPS uavrelay::planning
 uavrelay_test(mission SOURCES mission/test_protocol.cpp DEPS uavrelay::mission)
 uavrelay_test(mcap SOURCES mcap/test_mcap.cpp DEPS uavrelay::mcap uavrelay::core)
 uavrelay_test(viewing SOURCES viewing/test_scene.cpp viewing/test_foxglove_ws.cpp DEPS uavrelay::viewing nlohmann_json::nlohmann_json)
+uavrelay_test(radio SOURCES radio/test_radio.cpp DEPS uavrelay::radio uavrelay::network)
 uavrelay_test(security SOURCES security/test_identity.cpp DEPS uavrelay::security)
 uavrelay_test(autopilot SOURCES autopilot/test_px4.cpp autopilot/test_px4_msgs.cpp DEPS uavrelay::autopilot uavrelay::core uavrelay::msgs)
 

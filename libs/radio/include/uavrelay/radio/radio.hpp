@@ -1,0 +1,81 @@
+#pragma once
+// Which tracker telemetry reaches the relay: the radio the paper is about (issue #12).
+//
+// A radio model decides, per step, for every tracker whether its telemetry of that step
+// reaches the relay, over how many hops and after how many steps. Pure and seeded: the
+// draws of step k come from core::derive_seed(seed, k) in a fixed order (one per node
+// pair), so the outcome for (step, tracker) depends neither on which other steps were
+// asked for nor in which order: an in-process run and a DDS radio process agree.
+//
+// Models (nodes: 0 = the relay, 1..N = the trackers):
+//  - ideal: every sample arrives at once (the paper's information model; the default).
+//  - disk: a link i-j exists when |p_i - p_j| <= R, the disk graph the paper scores
+//    (paper-notes §11); with `link_loss` > 0 each link also fails this step with that
+//    probability, drawn per link per step.
+//  - fading: log-distance path loss with log-normal shadowing. The margin of the
+//    received power over the receiver's threshold at distance d is
+//        m(d) = -10 n log10(d / R) + X,   X ~ N(0, sigma_dB^2) per link per step,
+//    and the link delivers when m > 0, so the packet-delivery ratio is
+//        PDR(d) = Phi(-10 n log10(d / R) / sigma_dB):
+//    1/2 at d = R by construction (the calibration the issue asks for), near 1 well
+//    inside R and near 0 well outside, with a transitional region whose width grows
+//    with sigma_dB / n (Zuniga and Krishnamachari, "Analyzing the transitional region
+//    in low power wireless links", SECON 2004). Defaults: n = 2.52, the outdoor fit of
+//    Fink et al. used in the Mox/Kumar line of work on connected robot teams; sigma =
+//    4 dB, within the 2-6 dB those measurements report.
+// In every model trackers forward: a sample arrives when a path of links joins its
+// tracker to the relay, after hops x per_hop_delay_steps steps (hops on the shortest
+// such path).
+#include <Eigen/Core>
+#include <cstdint>
+#include <optional>
+#include <span>
+#include <string_view>
+#include <vector>
+
+namespace uavrelay::radio {
+
+using Vec2 = Eigen::Vector2d;
+
+enum class RadioKind { kIdeal, kDisk, kFading };
+[[nodiscard]] std::string_view to_string(RadioKind kind);
+[[nodiscard]] std::optional<RadioKind> parse_radio_kind(std::string_view name);
+
+struct RadioSettings {
+  RadioKind kind = RadioKind::kIdeal;
+  double range_m = 100000.0;          ///< R: the disk radius, fading's 50 % delivery distance
+  double link_loss = 0.0;             ///< disk: probability a link within R fails in a step
+  int per_hop_delay_steps = 0;        ///< steps a sample spends per hop
+  double path_loss_exponent = 2.52;   ///< fading: n
+  double shadowing_sigma_db = 4.0;    ///< fading: sigma of the log-normal shadowing (dB)
+  std::uint64_t seed = 1;
+};
+
+/// What happened to one tracker's sample of one step.
+struct Delivery {
+  bool delivered = true;
+  int hops = 1;         ///< links on the shortest path to the relay (0 when not delivered)
+  int delay_steps = 0;  ///< hops x per_hop_delay_steps
+};
+
+/// Probability that one link of length `distance_m` delivers in a step. Fading takes
+/// PDR as exactly 0 or 1 beyond 8.3 sigma (|error| < 1e-16), so far links cost no erfc.
+[[nodiscard]] double link_delivery_probability(const RadioSettings& settings, double distance_m);
+
+class Radio {
+ public:
+  /// Throws std::invalid_argument for R <= 0, a loss outside [0, 1), a negative delay,
+  /// n <= 0 or sigma <= 0 (or a non-finite value).
+  explicit Radio(RadioSettings settings);
+
+  /// The deliveries of step `step`, one per tracker, in the order of `trackers_m`.
+  [[nodiscard]] std::vector<Delivery> deliver(std::int64_t step, const Vec2& relay_m,
+                                              std::span<const Vec2> trackers_m) const;
+
+  [[nodiscard]] const RadioSettings& settings() const { return settings_; }
+
+ private:
+  RadioSettings settings_;
+};
+
+}  // namespace uavrelay::radio

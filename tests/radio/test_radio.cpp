@@ -1,0 +1,181 @@
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <random>
+#include <vector>
+
+#include "uavrelay/network/disk_graph.hpp"
+#include "uavrelay/radio/radio.hpp"
+
+using namespace uavrelay::radio;
+
+namespace {
+
+std::vector<Vec2> random_points(std::mt19937_64& g, std::size_t n, double half_width_m) {
+  std::uniform_real_distribution<double> u(-half_width_m, half_width_m);
+  std::vector<Vec2> p(n);
+  for (auto& x : p) x = Vec2(u(g), u(g));
+  return p;
+}
+
+// Hop counts from node 0 by Floyd-Warshall on the disk graph (brute force).
+std::vector<int> hops_brute_force(const std::vector<Vec2>& nodes, double range_m) {
+  const std::size_t n = nodes.size();
+  const int inf = 1 << 20;
+  std::vector<int> d(n * n, inf);
+  for (std::size_t i = 0; i < n; ++i) {
+    d[i * n + i] = 0;
+    for (std::size_t j = 0; j < n; ++j) {
+      if (i != j && (nodes[i] - nodes[j]).norm() <= range_m) d[i * n + j] = 1;
+    }
+  }
+  for (std::size_t k = 0; k < n; ++k)
+    for (std::size_t i = 0; i < n; ++i)
+      for (std::size_t j = 0; j < n; ++j) d[i * n + j] = std::min(d[i * n + j], d[i * n + k] + d[k * n + j]);
+  std::vector<int> out(n);
+  for (std::size_t j = 0; j < n; ++j) out[j] = d[j] >= inf ? -1 : d[j];
+  return out;
+}
+
+double phi(double z) { return 0.5 * std::erfc(-z / std::sqrt(2.0)); }
+
+}  // namespace
+
+TEST_CASE("ideal radio delivers everything at once", "[radio]") {
+  const Radio r({});
+  const std::vector<Vec2> far{Vec2(1e7, 0), Vec2(-1e7, 3e6)};
+  for (const auto& d : r.deliver(5, Vec2::Zero(), far)) {
+    REQUIRE(d.delivered);
+    REQUIRE(d.hops == 1);
+    REQUIRE(d.delay_steps == 0);
+  }
+}
+
+TEST_CASE("disk radio: delivered exactly when the disk graph joins tracker and relay, over the fewest hops",
+          "[radio]") {
+  std::mt19937_64 g(11);
+  RadioSettings s;
+  s.kind = RadioKind::kDisk;
+  s.range_m = 1000.0;
+  s.per_hop_delay_steps = 2;
+  const Radio r(s);
+  long delivered = 0, lost = 0;
+  for (int trial = 0; trial < 2000; ++trial) {
+    const std::size_t n = 1 + static_cast<std::size_t>(trial % 12);
+    const auto trackers = random_points(g, n, 2500.0);
+    const Vec2 relay = random_points(g, 1, 2500.0).front();
+    std::vector<Vec2> nodes{relay};
+    nodes.insert(nodes.end(), trackers.begin(), trackers.end());
+    const auto labels = uavrelay::network::disk_graph_components(nodes, s.range_m);
+    const auto hops = hops_brute_force(nodes, s.range_m);
+    const auto got = r.deliver(trial, relay, trackers);
+    REQUIRE(got.size() == n);
+    for (std::size_t i = 0; i < n; ++i) {
+      INFO("trial " << trial << " tracker " << i);
+      REQUIRE(got[i].delivered == (labels[i + 1] == labels[0]));
+      REQUIRE(got[i].hops == std::max(hops[i + 1], 0));
+      REQUIRE(got[i].delay_steps == 2 * got[i].hops);
+      (got[i].delivered ? delivered : lost) += 1;
+    }
+  }
+  // Both outcomes were exercised.
+  REQUIRE(delivered > 1000);
+  REQUIRE(lost > 1000);
+}
+
+TEST_CASE("disk radio with loss: a link survives with 1 - loss, a two-hop path with (1 - loss)^2 (Monte Carlo)",
+          "[radio]") {
+  RadioSettings s;
+  s.kind = RadioKind::kDisk;
+  s.range_m = 1000.0;
+  s.link_loss = 0.3;
+  const Radio r(s);
+  // Relay at 0, tracker 1 at 900 m, tracker 2 at 1800 m: only the chain 0-1-2.
+  const std::vector<Vec2> trackers{Vec2(900, 0), Vec2(1800, 0)};
+  const int steps = 40000;
+  int one = 0, two = 0;
+  for (int k = 0; k < steps; ++k) {
+    const auto d = r.deliver(k, Vec2::Zero(), trackers);
+    one += d[0].delivered ? 1 : 0;
+    two += d[1].delivered ? 1 : 0;
+    if (d[1].delivered) REQUIRE(d[1].hops == 2);
+  }
+  // Within 5 binomial standard deviations.
+  const auto within = [&](int count, double p) {
+    const double sd = std::sqrt(steps * p * (1 - p));
+    return std::abs(count - steps * p) < 5 * sd;
+  };
+  REQUIRE(within(one, 0.7));
+  REQUIRE(within(two, 0.49));
+}
+
+TEST_CASE("fading radio: PDR is 1/2 at R, follows Phi(-10 n log10(d/R) / sigma), and Monte Carlo agrees",
+          "[radio]") {
+  RadioSettings s;
+  s.kind = RadioKind::kFading;
+  s.range_m = 1000.0;
+  REQUIRE(link_delivery_probability(s, 1000.0) == Approx(0.5).margin(1e-15));
+  double previous = 1.0;
+  for (double d = 10.0; d < 20000.0; d *= 1.1) {
+    const double p = link_delivery_probability(s, d);
+    REQUIRE(p <= previous);  // never better farther away
+    REQUIRE(p == Approx(phi(-10.0 * 2.52 * std::log10(d / 1000.0) / 4.0)).margin(1e-15));
+    previous = p;
+  }
+  REQUIRE(link_delivery_probability(s, 10.0) == 1.0);     // 8.3 sigma inside: certain
+  REQUIRE(link_delivery_probability(s, 1.0e6) == 0.0);    // far outside: never
+  const Radio r(s);
+  for (const double d : {500.0, 1000.0, 1500.0}) {
+    const std::vector<Vec2> one{Vec2(d, 0)};
+    const int steps = 40000;
+    int got = 0;
+    for (int k = 0; k < steps; ++k) got += r.deliver(k, Vec2::Zero(), one)[0].delivered ? 1 : 0;
+    const double p = link_delivery_probability(s, d);
+    INFO("d = " << d << " m, PDR " << p);
+    REQUIRE(std::abs(got - steps * p) < 5 * std::sqrt(steps * p * (1 - p)) + 1);
+  }
+}
+
+TEST_CASE("radio draws are deterministic per (seed, step) and independent of the order steps are asked in",
+          "[radio]") {
+  RadioSettings s;
+  s.kind = RadioKind::kFading;
+  s.range_m = 1000.0;
+  s.seed = 42;
+  const Radio a(s), b(s);
+  std::mt19937_64 g(3);
+  const auto trackers = random_points(g, 8, 1500.0);
+  std::vector<std::vector<bool>> forward, backward(50);
+  for (int k = 0; k < 50; ++k) {
+    std::vector<bool> v;
+    for (const auto& d : a.deliver(k, Vec2::Zero(), trackers)) v.push_back(d.delivered);
+    forward.push_back(v);
+  }
+  for (int k = 49; k >= 0; --k) {
+    for (const auto& d : b.deliver(k, Vec2::Zero(), trackers)) backward[static_cast<std::size_t>(k)].push_back(d.delivered);
+  }
+  REQUIRE(forward == backward);
+  s.seed = 43;
+  const Radio c(s);
+  int differ = 0;
+  for (int k = 0; k < 50; ++k) {
+    std::vector<bool> v;
+    for (const auto& d : c.deliver(k, Vec2::Zero(), trackers)) v.push_back(d.delivered);
+    differ += v != forward[static_cast<std::size_t>(k)] ? 1 : 0;
+  }
+  REQUIRE(differ > 0);
+}
+
+TEST_CASE("radio settings are validated", "[radio]") {
+  const auto bad = [](auto edit) {
+    RadioSettings s;
+    edit(s);
+    return s;
+  };
+  REQUIRE_THROWS_AS(Radio(bad([](RadioSettings& s) { s.range_m = 0; })), std::invalid_argument);
+  REQUIRE_THROWS_AS(Radio(bad([](RadioSettings& s) { s.range_m = NAN; })), std::invalid_argument);
+  REQUIRE_THROWS_AS(Radio(bad([](RadioSettings& s) { s.link_loss = 1.0; })), std::invalid_argument);
+  REQUIRE_THROWS_AS(Radio(bad([](RadioSettings& s) { s.per_hop_delay_steps = -1; })), std::invalid_argument);
+  REQUIRE_THROWS_AS(Radio(bad([](RadioSettings& s) { s.shadowing_sigma_db = 0; })), std::invalid_argument);
+  REQUIRE(parse_radio_kind("disk") == RadioKind::kDisk);
+  REQUIRE_FALSE(parse_radio_kind("wifi").has_value());
+}

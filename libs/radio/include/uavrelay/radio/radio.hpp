@@ -20,9 +20,10 @@
 //    1/2 at d = R by construction (the calibration the issue asks for), near 1 well
 //    inside R and near 0 well outside, with a transitional region whose width grows
 //    with sigma_dB / n (Zuniga and Krishnamachari, "Analyzing the transitional region
-//    in low power wireless links", SECON 2004). Defaults: n = 2.52, the outdoor fit of
-//    Fink et al. used in the Mox/Kumar line of work on connected robot teams; sigma =
-//    4 dB, within the 2-6 dB those measurements report.
+//    in low power wireless links", SECON 2004). Defaults: n = 2.52, the exponent of
+//    Fink's model used by the Mox/Kumar line of work on connected robot teams (as the
+//    issue cites it); sigma = 4 dB is our assumption, not a measurement: set both from
+//    measurements of the radios flown.
 // In every model trackers forward: a sample arrives when a path of links joins its
 // tracker to the relay, after hops x per_hop_delay_steps steps (hops on the shortest
 // such path).

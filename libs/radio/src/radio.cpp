@@ -66,14 +66,19 @@ std::vector<Delivery> Radio::deliver(std::int64_t step, const Vec2& relay_m, std
   }
   const std::size_t n = trackers + 1;
   const auto at = [&](std::size_t i) -> const Vec2& { return i == 0 ? relay_m : trackers_m[i - 1]; };
-  // This step's links: one draw per pair in a fixed order, whatever the geometry.
-  Rng rng(derive_seed(settings_.seed, static_cast<std::uint64_t>(step)));
+  // This step's links. Each link's draw is a hash of (seed, step, i, j): independent of
+  // every other link and of the geometry, costs nothing when the link is certain, and
+  // needs no generator state (seeding a Mersenne Twister per step cost 2.5 us).
+  const std::uint64_t step_key = derive_seed(settings_.seed, static_cast<std::uint64_t>(step));
   std::vector<std::uint8_t> link(n * n, 0);
   for (std::size_t i = 0; i < n; ++i) {
     for (std::size_t j = i + 1; j < n; ++j) {
-      const double u = rng.uniform01();
       const double p = link_delivery_probability(settings_, (at(i) - at(j)).norm());
-      const std::uint8_t up = u < p ? 1 : 0;
+      std::uint8_t up = p >= 1.0 ? 1 : 0;
+      if (p > 0.0 && p < 1.0) {
+        const std::uint64_t h = derive_seed(step_key, (static_cast<std::uint64_t>(i) << 32U) | j);
+        up = static_cast<double>(h >> 11U) * 0x1.0p-53 < p ? 1 : 0;
+      }
       link[i * n + j] = up;
       link[j * n + i] = up;
     }

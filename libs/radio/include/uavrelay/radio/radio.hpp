@@ -3,9 +3,9 @@
 //
 // A radio model decides, per step, for every tracker whether its telemetry of that step
 // reaches the relay, over how many hops and after how many steps. Pure and seeded: the
-// draws of step k come from core::derive_seed(seed, k) in a fixed order (one per node
-// pair), so the outcome for (step, tracker) depends neither on which other steps were
-// asked for nor in which order: an in-process run and a DDS radio process agree.
+// draw of link i-j in step k is a hash of (seed, k, i, j) (core::derive_seed), so the
+// outcome for (step, tracker) depends neither on which other steps were asked for nor
+// in which order: an in-process run and a DDS radio process agree.
 //
 // Models (nodes: 0 = the relay, 1..N = the trackers):
 //  - ideal: every sample arrives at once (the paper's information model; the default).

@@ -1454,11 +1454,14 @@ TEST_CASE("autopilot: a tracker fed by PX4's vehicle_local_position flies in the
   const auto header = rows_header(trace);
   REQUIRE(rows.size() == 60);
   const std::size_t x = col(header, "tracker1_x_m"), y = col(header, "tracker1_y_m"), ex = col(header, "est1_x_m"),
-                    ey = col(header, "est1_y_m"), heard = col(header, "tracker1_heard");
+                    ey = col(header, "est1_y_m"), heard = col(header, "tracker1_heard"), missing = col(header, "missing");
   double last_x = 0.0;
   int heard_rows = 0, placed = 0;
   for (const auto& r : rows) {
     if (r[x].empty() || r[x] == "nan") continue;
+    // A step without a fresh fix (a loaded machine can delay the first ones): the row is
+    // marked "truth1" missing and holds the scenario's truth, not the autopilot's.
+    if (r[missing].find("truth1") != std::string::npos) continue;
     ++placed;
     const double px = std::stod(r[x]), py = std::stod(r[y]);
     REQUIRE(py == Approx(2000.0).margin(0.05));

@@ -4,7 +4,10 @@
 #   podman build -f docker/Dockerfile -t uavrelay .                      # FROM debian:12
 #   podman build -f docker/Dockerfile --build-arg BASE=localhost/debian:12 -t uavrelay .
 # (the second with a base imported from mmdebstrap where there is no registry:
-# scripts/test-containers makes one). Run one process per container (docker/compose.yaml)
+# scripts/test-containers makes one). To package a build tree you already have instead of
+# building in the image, replace the build stage by a directory holding out/*.deb (CPack):
+#   podman build -f docker/Dockerfile --build-context build=DIR -t uavrelay .
+# (docker buildx build takes the same flag). Run one process per container (docker/compose.yaml)
 # or a whole local mission: podman run --rm uavrelay   (uavrelay-launch, the paper mission).
 ARG BASE=debian:12
 

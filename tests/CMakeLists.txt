@@ -23,7 +23,7 @@ function(uavrelay_test name)
   endif()
 endfunction()
 
-uavrelay_test(core SOURCES core/test_rng.cpp DEPS uavrelay::core)
+uavrelay_test(core SOURCES core/test_rng.cpp core/test_format.cpp DEPS uavrelay::core)
 uavrelay_test(geometry SOURCES geometry/test_link_probability.cpp DEPS uavrelay::geometry Boost::boost)
 uavrelay_test(network SOURCES network/test_connectivity.cpp network/test_disk_graph.cpp network/test_bounds.cpp
   DEPS uavrelay::network)
@@ -69,10 +69,11 @@ if(NOT UAVRELAY_SANITIZE)
 endif()
 
 # The container image and compose file with rootful podman (minutes: a base image, an
-# image build, two missions). Once, in the release pass; exit 77 = skipped (it says why).
+# image from this tree's packages, three missions; `scripts/test-containers` without
+# --packages-from-build builds the image's build stage too, eight minutes more). Once, in the release pass; exit 77 = skipped (it says why).
 if(NOT UAVRELAY_SANITIZE)
   add_test(NAME "containers: image, one container per process, compose with a discovery server"
-    COMMAND ${PROJECT_SOURCE_DIR}/scripts/test-containers --build-dir ${PROJECT_BINARY_DIR} --cache)
+    COMMAND ${PROJECT_SOURCE_DIR}/scripts/test-containers --build-dir ${PROJECT_BINARY_DIR} --cache --packages-from-build)
   set_tests_properties("containers: image, one container per process, compose with a discovery server" PROPERTIES
     LABELS "containers;heavy" TIMEOUT 2400 SKIP_RETURN_CODE 77 RUN_SERIAL TRUE)
 endif()

@@ -1,3 +1,3 @@
 uavrelay_library(core
-  SOURCES src/rng.cpp
+  SOURCES src/rng.cpp src/format.cpp
   PUBLIC_DEPS Eigen3::Eigen)

@@ -280,6 +280,27 @@ TEST_CASE("a flight log bounds steps: fewer truncate, more are an error at the s
   REQUIRE(parse_mission("mission:\n  steps: 6\n" + scenario, dir + "/m.yaml").scenario.steps == 6);
 }
 
+TEST_CASE("a flight log is read once: the loader's copy builds the run, the file may go after loading",
+          "[config]") {
+  const std::string log = uavrelay::test::temp_file("uavrelay-config-once", "once.csv",
+                                                    "t_s,id,x_m,y_m\n0,1,0,0\n10,1,100,0\n0,2,0,0\n10,2,0,100\n");
+  const std::string dir = std::filesystem::path(log).parent_path().string();
+  // steps (checked against the log) and an algorithm (checked against its trackers):
+  // both checks and the run share one read of the file.
+  auto m = parse_mission("mission:\n  steps: 5\n  algorithm: hybrid\nscenario:\n  source: flight_log\n  flight_log: " +
+                             log + "\n",
+                         dir + "/m.yaml");
+  const auto whole = uavrelay::mobility::load_flight_log(log, m.scenario.step_s);
+  std::filesystem::remove(log);
+  const auto built = build_trajectories(m.scenario);
+  REQUIRE(built.size() == 1);
+  REQUIRE(built.front().steps() == 5);
+  for (std::size_t k = 0; k < 5; ++k) REQUIRE(built.front().states[k][1].position_m == whole.states[k][1].position_m);
+  // Another step size is another grid: read again (the file is gone: its error).
+  m.scenario.step_s = 1.0;
+  REQUIRE_THROWS_AS(build_trajectories(m.scenario), uavrelay::mobility::FlightLogError);
+}
+
 TEST_CASE("a file name too long for the system is a located error, not an exception of another kind",
           "[config][errors]") {
   // Found by tests/fuzz/fuzz_config: std::filesystem threw filesystem_error (name too

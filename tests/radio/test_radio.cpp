@@ -10,6 +10,14 @@ using namespace uavrelay::radio;
 
 namespace {
 
+// A radio of `kind` with range 1 km, the tests' common start.
+RadioSettings km_radio(RadioKind kind) {
+  RadioSettings s;
+  s.kind = kind;
+  s.range_m = 1000.0;
+  return s;
+}
+
 std::vector<Vec2> random_points(std::mt19937_64& g, std::size_t n, double half_width_m) {
   std::uniform_real_distribution<double> u(-half_width_m, half_width_m);
   std::vector<Vec2> p(n);
@@ -53,9 +61,7 @@ TEST_CASE("ideal radio delivers everything at once", "[radio]") {
 TEST_CASE("disk radio: delivered exactly when the disk graph joins tracker and relay, over the fewest hops",
           "[radio]") {
   std::mt19937_64 g(11);
-  RadioSettings s;
-  s.kind = RadioKind::kDisk;
-  s.range_m = 1000.0;
+  RadioSettings s = km_radio(RadioKind::kDisk);
   s.per_hop_delay_steps = 2;
   const Radio r(s);
   long delivered = 0, lost = 0;
@@ -84,9 +90,7 @@ TEST_CASE("disk radio: delivered exactly when the disk graph joins tracker and r
 
 TEST_CASE("disk radio with loss: a link survives with 1 - loss, a two-hop path with (1 - loss)^2 (Monte Carlo)",
           "[radio]") {
-  RadioSettings s;
-  s.kind = RadioKind::kDisk;
-  s.range_m = 1000.0;
+  RadioSettings s = km_radio(RadioKind::kDisk);
   s.link_loss = 0.3;
   const Radio r(s);
   // Relay at 0, tracker 1 at 900 m, tracker 2 at 1800 m: only the chain 0-1-2.
@@ -110,9 +114,7 @@ TEST_CASE("disk radio with loss: a link survives with 1 - loss, a two-hop path w
 
 TEST_CASE("fading radio: PDR is 1/2 at R, follows Phi(-10 n log10(d/R) / sigma), and Monte Carlo agrees",
           "[radio]") {
-  RadioSettings s;
-  s.kind = RadioKind::kFading;
-  s.range_m = 1000.0;
+  RadioSettings s = km_radio(RadioKind::kFading);
   REQUIRE(link_delivery_probability(s, 1000.0) == Approx(0.5).margin(1e-15));
   double previous = 1.0;
   for (double d = 10.0; d < 20000.0; d *= 1.1) {
@@ -137,9 +139,7 @@ TEST_CASE("fading radio: PDR is 1/2 at R, follows Phi(-10 n log10(d/R) / sigma),
 
 TEST_CASE("radio draws are deterministic per (seed, step) and independent of the order steps are asked in",
           "[radio]") {
-  RadioSettings s;
-  s.kind = RadioKind::kFading;
-  s.range_m = 1000.0;
+  RadioSettings s = km_radio(RadioKind::kFading);
   s.seed = 42;
   const Radio a(s), b(s);
   std::mt19937_64 g(3);

@@ -1156,7 +1156,7 @@ TEST_CASE("under a flood of 100 000 samples/s on a tracker's topic the relay pla
   // resident memory says nothing there: only the release pass checks the bound.
   // The bound: 4 MB of slack for the process's own churn plus 16 bytes per rejected
   // sample (a kept sample is about 100 bytes: keeping them fails this).
-  const long growth_kb = relay_rss.peak_kb() - before_kb;
+  [[maybe_unused]] const long growth_kb = relay_rss.peak_kb() - before_kb;
   const long bound_kb = 4 * 1024 + 16 * rejected / 1024;
   WARN("relay resident memory: " << before_kb << " kB before the flood, peak " << relay_rss.peak_kb()
                                  << " kB while it rejected " << rejected << " samples (bound: +" << bound_kb << " kB)");

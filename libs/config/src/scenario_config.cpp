@@ -5,9 +5,9 @@
 #include <cmath>
 #include <filesystem>
 #include <numbers>
-#include <sstream>
 
 #include "uavrelay/config/limits.hpp"
+#include "uavrelay/core/format.hpp"
 #include "uavrelay/mobility/flight_log.hpp"
 #include "uavrelay/network/connectivity.hpp"
 #include "uavrelay/sim/algorithm.hpp"
@@ -53,9 +53,7 @@ int int_in(const Node& n, long long min, long long max) {
 double positive_at_most(const Node& n, double max, const std::string& unit) {
   const double v = positive(n);
   if (v > max) {
-    std::ostringstream text;
-    text << "must be <= " << max << " " << unit;
-    n.fail(text.str());
+    n.fail("must be <= " + format_number(max) + " " + unit);
   }
   return v;
 }
@@ -124,32 +122,46 @@ mobility::Trajectory flight_log_trajectory(const ScenarioConfig& c) {
   return mobility::load_flight_log(c.flight_log_path, c.step_s, lim);
 }
 
+bool loaded_matches(const ScenarioConfig& c) {
+  const auto& l = c.loaded_flight_log;
+  return l.trajectory && l.path == c.flight_log_path && l.step_s == c.step_s;
+}
+
+// The flight log of a config, read once per path and step (ScenarioConfig::loaded_flight_log).
+const mobility::Trajectory& flight_log_once(ScenarioConfig& c) {
+  if (!loaded_matches(c)) {
+    c.loaded_flight_log = {c.flight_log_path, c.step_s,
+                           std::make_shared<const mobility::Trajectory>(flight_log_trajectory(c))};
+  }
+  return *c.loaded_flight_log.trajectory;
+}
+
 // A flight log's steps bound `steps` (a run cannot fly past its data): a `steps` key
 // beyond them is an error at that key; fewer steps truncate (build_trajectories).
-void check_steps_within_log(const Node& steps_key, const ScenarioConfig& c) {
+void check_steps_within_log(const Node& steps_key, ScenarioConfig& c) {
   if (c.source != TrajectorySource::kFlightLog || c.flight_log_path.empty()) return;
   std::size_t have = 0;
   try {
-    have = flight_log_trajectory(c).steps();
+    have = flight_log_once(c).steps();
   } catch (const mobility::FlightLogError&) {
     return;  // reported, located in the log, when the log is loaded for the run
   }
   if (static_cast<std::size_t>(c.steps) > have) {
     steps_key.fail("is " + std::to_string(c.steps) + " but the flight log " + c.flight_log_path + " has only " +
-                   std::to_string(have) + " steps of " + (std::ostringstream() << c.step_s).str() + " s");
+                   std::to_string(have) + " steps of " + format_number(c.step_s) + " s");
   }
 }
 
 // Trackers of every trajectory of a config when the loader can tell (a flight log
 // that does not load is reported when the run loads it).
-std::optional<std::size_t> trackers_at_load(const ScenarioConfig& c) {
+std::optional<std::size_t> trackers_at_load(ScenarioConfig& c) {
   switch (c.source) {
     case TrajectorySource::kPublished: return std::nullopt;  // three, always within every limit
     case TrajectorySource::kFleet: return c.trackers.size();
     case TrajectorySource::kRandom: return static_cast<std::size_t>(c.random.trackers);
     case TrajectorySource::kFlightLog:
       try {
-        return flight_log_trajectory(c).ids.size();
+        return flight_log_once(c).ids.size();
       } catch (const mobility::FlightLogError&) {
         return std::nullopt;
       }
@@ -159,7 +171,7 @@ std::optional<std::size_t> trackers_at_load(const ScenarioConfig& c) {
 
 // Every algorithm fits the scenario's tracker count; else a located error at `where`
 // (the algorithm's node, or the section when the algorithms are the defaults).
-void check_algorithms_fit(const ScenarioConfig& c, const std::vector<sim::Algorithm>& algorithms,
+void check_algorithms_fit(ScenarioConfig& c, const std::vector<sim::Algorithm>& algorithms,
                           const std::vector<Node>& where) {
   const auto n = trackers_at_load(c);
   if (!n) return;
@@ -733,7 +745,7 @@ std::vector<mobility::Trajectory> build_trajectories(const ScenarioConfig& c) {
       }
       break;
     case TrajectorySource::kFlightLog: {
-      mobility::Trajectory t = flight_log_trajectory(c);
+      mobility::Trajectory t = loaded_matches(c) ? *c.loaded_flight_log.trajectory : flight_log_trajectory(c);
       if (c.steps_set && static_cast<std::size_t>(c.steps) < t.steps()) t.states.resize(static_cast<std::size_t>(c.steps));
       t.name = scenario_names(c).front();  // the file's stem; ids never hold '_'
       out.push_back(std::move(t));

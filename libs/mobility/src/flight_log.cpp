@@ -1,5 +1,7 @@
 #include "uavrelay/mobility/flight_log.hpp"
 
+#include "uavrelay/core/format.hpp"
+
 // fast-cpp-csv-parser (Debian libfccp-dev) lives in /usr/include, so its own
 // warnings are not silenced as a system header; keep them out of -Werror here.
 #define CSV_IO_NO_THREAD
@@ -19,7 +21,6 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
-#include <iomanip>
 #include <map>
 #include <memory>
 #include <sstream>
@@ -44,11 +45,7 @@ constexpr const char* kColumns[] = {"t_s", "id", "x_m", "y_m", "vx_mps", "vy_mps
 }
 
 // A number as people write it (6 significant digits: 1414.21, 1e+12).
-std::string num(double x) {
-  std::ostringstream o;
-  o << std::setprecision(6) << x;
-  return o.str();
-}
+std::string num(double x) { return format_number(x); }
 
 int column_number(const std::vector<std::string>& header, const char* name) {
   const auto it = std::find(header.begin(), header.end(), name);

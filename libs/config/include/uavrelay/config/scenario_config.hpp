@@ -4,6 +4,7 @@
 // value and report the first problem as a ConfigError (file:line:column and key).
 // Schema and defaults: docs/configuration.md.
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -40,6 +41,16 @@ struct ScenarioConfig {
   int random_scenarios = 1;
   // source: flight_log (resolved relative to the file)
   std::string flight_log_path;
+  /// The flight log as the loader read it, with the path and step it was read with, so
+  /// that loading a config and building its trajectories parse the file once. Empty
+  /// when it was not read or did not load; build_trajectories() then reads the file
+  /// (and reports what is wrong with it, located in the log).
+  struct LoadedFlightLog {
+    std::string path;
+    double step_s = 0.0;
+    std::shared_ptr<const mobility::Trajectory> trajectory;
+  };
+  LoadedFlightLog loaded_flight_log;
 
   std::vector<double> ranges_m{50000.0, 100000.0, 150000.0, 200000.0};
   sim::SensorSettings sensors;        ///< true sensor noise

@@ -37,7 +37,7 @@ uavrelay_test(config SOURCES config/test_scenario_config.cpp DEPS uavrelay::conf
 uavrelay_test(tools SOURCES tools/test_cli.cpp tools/test_experiment.cpp tools/test_bad_input.cpp DEPS uavrelay::config uavrelay::network)
 add_dependencies(test_tools uavrelay-bounds uavrelay-estimator uavrelay-experiment uavrelay-launch uavrelay-clock)
 uavrelay_test(planning SOURCES planning/test_planner.cpp DEPS uavrelay::planning)
-uavrelay_test(mission SOURCES mission/test_protocol.cpp DEPS uavrelay::mission)
+uavrelay_test(mission SOURCES mission/test_protocol.cpp mission/test_startup_watch.cpp DEPS uavrelay::mission)
 uavrelay_test(mcap SOURCES mcap/test_mcap.cpp DEPS uavrelay::mcap uavrelay::core)
 uavrelay_test(viewing SOURCES viewing/test_scene.cpp viewing/test_foxglove_ws.cpp DEPS uavrelay::viewing nlohmann_json::nlohmann_json)
 uavrelay_test(radio SOURCES radio/test_radio.cpp DEPS uavrelay::radio uavrelay::network)

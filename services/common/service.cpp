@@ -1,6 +1,7 @@
 #include "service.hpp"
 
 #include <fcntl.h>
+#include <linux/close_range.h>
 #include <sys/prctl.h>
 #include <unistd.h>
 
@@ -13,8 +14,10 @@
 #include <cerrno>
 #include <csignal>
 #include <cstdlib>
+#include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <fstream>
 #include <stdexcept>
 #include <thread>
 
@@ -180,8 +183,54 @@ std::unique_ptr<transport::Participant> join_mission(const Mission& m, const std
   return p;
 }
 
+StartupMatches::StartupMatches(const Mission& m) : on_(!m.config.security_dir.empty()), watch_(wall_s()) {}
+
+namespace {
+// This process's arguments as it was started (/proc/self/cmdline).
+std::vector<std::string> own_arguments() {
+  std::ifstream in("/proc/self/cmdline", std::ios::binary);
+  std::vector<std::string> args;
+  for (std::string a; std::getline(in, a, '\0');) args.push_back(a);
+  return args;
+}
+}  // namespace
+
+void StartupMatches::poll() {
+  if (!on_ || gave_up_ || matched_.empty()) return;
+  std::vector<int> counts;
+  counts.reserve(matched_.size());
+  for (const auto& m : matched_) counts.push_back(m());
+  const auto why = watch_.poll(wall_s(), counts);
+  if (!why) return;
+  const char* env = std::getenv("UAVRELAY_REJOINS");
+  const int done = env != nullptr ? std::atoi(env) : 0;
+  if (done >= kMaxRejoins) {
+    spdlog::error("{}, after {} fresh participants: waiting on (Fast DDS 2.9.1 secure start race, docs/security.md)",
+                  *why, done);
+    gave_up_ = true;
+    return;
+  }
+  spdlog::warn("{}: rejoining with a fresh participant, {} of {} (Fast DDS 2.9.1 secure start race, docs/security.md)",
+               *why, done + 1, kMaxRejoins);
+  spdlog::default_logger()->flush();
+  std::fflush(nullptr);
+  const std::vector<std::string> args = own_arguments();
+  std::vector<char*> argv;
+  for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+  argv.push_back(nullptr);
+  ::setenv("UAVRELAY_REJOINS", std::to_string(done + 1).c_str(), 1);
+  // Nothing of this process but its standard streams goes on: sockets, files, the
+  // participant's ports are closed by the exec.
+  (void)::close_range(3, ~0U, CLOSE_RANGE_CLOEXEC);
+  ::execv("/proc/self/exe", argv.data());
+  spdlog::error("cannot re-execute /proc/self/exe: {}; waiting on", std::strerror(errno));
+  gave_up_ = true;
+}
+
 StepReporter::StepReporter(transport::Participant& p, const Mission& m, std::string name)
-    : writer_(p.writer<msg::StepDonePubSubType>(m.topics.step_done(), transport::kStepDoneQos)), name_(std::move(name)) {}
+    : writer_(p.writer<msg::StepDonePubSubType>(m.topics.step_done(), transport::kStepDoneQos)),
+      topic_(m.topics.step_done()),
+      name_(std::move(name)) {}
 
 void StepReporter::done(std::int64_t step) {
   msg::StepDone d;
@@ -286,8 +335,15 @@ TickSource::TickSource(transport::Participant& p, const Mission& m, StepReporter
       reporter_(reporter),
       loop_(loop),
       follower_(settings, wall_s()),
+      topic_(m.topics.clock()),
       settings_lost_s_(settings.clock_lost_after_s) {
   loop_.attach(reader_);
+}
+
+void TickSource::watch(StartupMatches& startup) {
+  startup_ = &startup;
+  startup.need(reader_, topic_, 1);
+  reporter_.need_clock(startup);
 }
 
 void TickSource::drain() {
@@ -307,6 +363,7 @@ std::optional<mission::Tick> TickSource::next(const std::function<std::size_t()>
     drain();
     const std::size_t awaited = idle ? idle() : 0;
     const std::int64_t before = follower_.current_step();
+    if (startup_ != nullptr && before < 0) startup_->poll();
     // Alive by its writer's liveliness, or still matched (a starved machine can let a
     // 2 s liveliness lease lapse; a dead clock is also unmatched after the 3 s
     // participant lease).

@@ -18,6 +18,7 @@
 
 #include "uavrelay/config/scenario_config.hpp"
 #include "uavrelay/estimation/filter_bank.hpp"
+#include "uavrelay/mission/startup_watch.hpp"
 #include "uavrelay/mission/ticks.hpp"
 #include "uavrelay/mobility/scenario.hpp"
 #include "uavrelay/transport/participant.hpp"
@@ -129,13 +130,48 @@ class ControlChannel {
 };
 
 /// Publishes StepDone{name, step}; logs a refused write.
+/// Secure missions only: the endpoints a process needs matched before the mission
+/// starts (the lockstep protocol's). Fast DDS 2.9.1 with DDS Security leaves about one
+/// participant pair in three secure starts unable to match any endpoint
+/// (docs/security.md, "Known limits"); fresh endpoints do not help, a fresh participant
+/// does. So when one of these stays short of its peers for 10 s before the first tick
+/// (mission::StartupWatch), the process re-executes itself: same pid and arguments
+/// (the launcher and systemd see nothing), a new participant. At most
+/// kMaxRejoins times (UAVRELAY_REJOINS counts them); then the clock's start timeout
+/// says who is missing. Without security every start matches, and a peer that is
+/// missing is that timeout's to report: the watch is off.
+class StartupMatches {
+ public:
+  static constexpr int kMaxRejoins = 3;
+  explicit StartupMatches(const Mission& m);
+  /// `endpoint` (a transport::Writer or Reader, held by reference: it must outlive
+  /// this) on `topic` needs at least `peers` matched.
+  template <class E>
+  void need(E& endpoint, const std::string& topic, int peers) {
+    if (!on_) return;
+    watch_.add(topic, peers);
+    matched_.push_back([&endpoint] { return endpoint.matched(); });
+  }
+  /// Checks now; re-executes this process (does not return) when it should rejoin.
+  void poll();
+
+ private:
+  bool on_;
+  bool gave_up_ = false;
+  mission::StartupWatch watch_;
+  std::vector<std::function<int()>> matched_;
+};
+
 class StepReporter {
  public:
   StepReporter(transport::Participant& p, const Mission& m, std::string name);
   void done(std::int64_t step);
+  /// The clock must read these reports before the mission starts.
+  void need_clock(StartupMatches& startup) { startup.need(writer_, topic_, 1); }
 
  private:
   transport::Writer<msg::StepDonePubSubType> writer_;
+  std::string topic_;
   std::string name_;
 };
 
@@ -164,6 +200,9 @@ class TickSource {
   /// Health follows the ticks: READY while announcing, RUNNING with the step, then
   /// FINISHED or STOPPING.
   void report_to(ControlChannel& control) { control_ = &control; }
+  /// Polls `startup` on every wake-up until the first tick; the ticks and this
+  /// process's reports are among what it needs.
+  void watch(StartupMatches& startup);
   [[nodiscard]] const mission::TickFollower& follower() const { return follower_; }
 
  private:
@@ -173,6 +212,8 @@ class TickSource {
   mission::TickFollower follower_;
   std::function<bool()> ready_;
   ControlChannel* control_ = nullptr;
+  StartupMatches* startup_ = nullptr;
+  std::string topic_;
   double settings_lost_s_;
   int end_ = 0;
 };

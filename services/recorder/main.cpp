@@ -84,6 +84,14 @@ int main(int argc, char** argv) {
     TickSource ticks(*p, m, reporter, loop, follower_settings(m));
     ControlChannel control(*p, m, "recorder");
     ticks.report_to(control);
+    // Secure missions: every tracker's truth and the relay's outputs (besides the ticks
+    // and reports) must match before the start, or this process rejoins.
+    StartupMatches startup(m);
+    for (std::size_t i = 0; i < roster.size(); ++i) startup.need(truth[i], m.topics.truth(roster[i]), 1);
+    startup.need(state, m.topics.relay_state(), 1);
+    startup.need(estimates, m.topics.relay_estimates(), 1);
+    startup.need(plans, m.topics.relay_plan(), 1);
+    ticks.watch(startup);
 
     // Lockstep: the relay may itself wait one lease for a dead tracker before it
     // publishes, so the recorder waits two. Real time: one lease (nobody waits for

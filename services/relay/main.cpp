@@ -148,6 +148,12 @@ int main(int argc, char** argv) {
     TickSource ticks(*p, m, reporter, loop, fs_settings);
     ControlChannel control(*p, m, "relay");
     ticks.report_to(control);
+    StartupMatches startup(m);  // secure missions: the recorder must read these before the start
+    startup.need(state_writer, m.topics.relay_state(), 1);
+    startup.need(plan_writer, m.topics.relay_plan(), 1);
+    startup.need(est_writer, m.topics.relay_estimates(), 1);
+    for (auto& [id, reader] : telemetry) startup.need(reader, m.topics.telemetry(id), 1);
+    ticks.watch(startup);
     ticks.ready_when([&] { return est_writer.matched() > 0 && plan_writer.matched() > 0; });
 
     mission::GateSettings gs;

@@ -55,6 +55,12 @@ int main(int argc, char** argv) {
     TickSource ticks(*p, m, reporter, loop, follower_settings(m));
     ControlChannel control(*p, m, name);
     ticks.report_to(control);
+    // Secure missions: the relay must read the telemetry, the recorder the truth
+    // (besides the ticks and reports) before the start, or this process rejoins.
+    StartupMatches startup(m);
+    startup.need(telemetry, m.topics.telemetry(id), 1);
+    startup.need(truth, m.topics.truth(id), 1);
+    ticks.watch(startup);
     spdlog::info("domain {}, scenario {}, waiting for the clock", m.config.domain_id, m.config.scenario_id);
     std::int64_t step = -1;
     const auto idle = [&]() -> std::size_t {

@@ -1577,6 +1577,38 @@ TEST_CASE("security: a secure mission flies the insecure trace, and a participan
   REQUIRE(slurp(dir / "out" / "traces" / "1_100_hybrid_F4.csv") == in_process_trace(m));
 }
 
+TEST_CASE("security: a process whose protocol endpoints stay unmatched before the start rejoins with a fresh participant, same pid, at most 3 times",
+          "[services][security]") {
+  // The Fast DDS 2.9.1 secure start race (docs/security.md) cannot be provoked at will;
+  // a peer that is not there leaves the same trace: tracker 1 alone on a secure
+  // mission (no relay reads its telemetry, no recorder its truth, no clock ticks).
+  const auto dir = fresh_dir("rejoin");
+  make_fleet(dir);
+  Swarm s{mission_yaml(dir, 206, 100, "  security: security\n"), dir, {}, {}};
+  s.tracker(1);
+  Process& t = *s.by_name["tracker1"];
+  const pid_t pid = t.pid();
+  REQUIRE(eventually([&] { return t.log().find("after 3 fresh participants: waiting on") != std::string::npos; }, 180));
+  const std::string log = t.log();
+  INFO(log);
+  for (int k = 1; k <= 3; ++k) {
+    REQUIRE_THAT(log, Contains("rt/tracker1/telemetry: 0 of 1 peers matched for 10 s: rejoining with a fresh participant, " +
+                               std::to_string(k) + " of 3"));
+  }
+  // Four participants, one after the other, in the same process (the launcher and
+  // systemd see one pid that never exited).
+  std::size_t joins = 0;
+  for (auto at = log.find("DDS Security on: identity tracker1"); at != std::string::npos;
+       at = log.find("DDS Security on: identity tracker1", at + 1)) {
+    ++joins;
+  }
+  REQUIRE(joins == 4);
+  REQUIRE(t.pid() == pid);
+  REQUIRE(::kill(pid, 0) == 0);
+  t.signal(SIGTERM);
+  REQUIRE(t.wait(30) == 143);
+}
+
 // Tracker 2's permissions widened to tracker 3's telemetry, signed by `signer`.
 std::string widened_permissions(const fs::path& dir, const fs::path& fleet, const fs::path& signer, const fs::path& key,
                                 const std::string& name) {

@@ -339,3 +339,41 @@ TEST_CASE("multi-hop algorithms are refused at load for more trackers than eq. 2
   REQUIRE_THAT(where_mission_file("mission:\n  horizon: 1\n" + twenty), Contains("m.yaml:2:3: mission: hybrid supports at most 19"));
   REQUIRE(parse_mission("mission:\n  algorithm: single-hop\n" + twenty, "m.yaml").algorithm == Algorithm::kSingleHop);
 }
+
+TEST_CASE("network.radio: the model and its parameters, each run's R and seed, refused by missions at its key",
+          "[config][radio]") {
+  using uavrelay::radio::RadioKind;
+  const std::string yaml =
+      "network:\n  ranges_km: [50, 100]\n  radio:\n    model: disk\n    link_loss: 0.2\n    per_hop_delay_steps: 2\n";
+  const auto c = parse_scenario(yaml, "s.yaml");
+  REQUIRE(c.radio.kind == RadioKind::kDisk);
+  REQUIRE(c.radio.link_loss == 0.2);
+  REQUIRE(c.radio.per_hop_delay_steps == 2);
+  // R is the run's range; the seed its own stream of the run's, the same for every algorithm.
+  const auto a = run_settings(c, uavrelay::sim::Algorithm::kHybrid, 2, 50000.0, 2.0, 7, 0);
+  const auto b = run_settings(c, uavrelay::sim::Algorithm::kBridge, 4, 100000.0, 2.0, 7, 0);
+  REQUIRE(a.radio.range_m == 50000.0);
+  REQUIRE(b.radio.range_m == 100000.0);
+  REQUIRE(a.radio.seed == b.radio.seed);
+  REQUIRE(a.radio.seed != a.seed);
+  REQUIRE(run_settings(c, uavrelay::sim::Algorithm::kHybrid, 2, 50000.0, 2.0, 7, 1).radio.seed != a.radio.seed);
+  const auto f = parse_scenario("network:\n  radio:\n    model: fading\n    path_loss_exponent: 3\n    shadowing_sigma_db: 6\n",
+                                "s.yaml");
+  REQUIRE(f.radio.kind == RadioKind::kFading);
+  REQUIRE(f.radio.path_loss_exponent == 3.0);
+  REQUIRE(f.radio.shadowing_sigma_db == 6.0);
+  REQUIRE(parse_scenario("scenario:\n  steps: 10\n", "s.yaml").radio.kind == RadioKind::kIdeal);  // the default
+  // Bad values: located.
+  REQUIRE_THAT(error_of(parse_scenario, "network:\n  radio:\n    model: mesh\n", "s.yaml"),
+               Contains("s.yaml:3:12: network.radio.model: must be one of ideal, disk, fading; got 'mesh'"));
+  REQUIRE_THAT(error_of(parse_scenario, "network:\n  radio:\n    link_loss: 1\n", "s.yaml"),
+               Contains("s.yaml:3:16: network.radio.link_loss: must be in [0, 1)"));
+  REQUIRE_THAT(error_of(parse_scenario, "network:\n  radio:\n    per_hop_delay_steps: -1\n", "s.yaml"),
+               Contains("network.radio.per_hop_delay_steps: must be within 0..1000"));
+  REQUIRE_THAT(error_of(parse_scenario, "network:\n  radio:\n    range_km: 5\n", "s.yaml"),
+               Contains("network.radio.range_km"));  // unknown key: R is network.ranges_km
+  // A mission (over DDS) refuses any radio but ideal, at the model's key.
+  REQUIRE_THAT(error_of(parse_mission, "mission:\n  steps: 5\nnetwork:\n  radio:\n    model: disk\n", "m.yaml"),
+               Contains("m.yaml:5:12: network.radio.model: 'disk' runs in process only so far"));
+  REQUIRE_NOTHROW(parse_mission("mission:\n  steps: 5\nnetwork:\n  radio:\n    model: ideal\n", "m.yaml"));
+}

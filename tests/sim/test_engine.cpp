@@ -305,3 +305,57 @@ TEST_CASE("the innovation gate refuses no genuine sample of the published scenar
     REQUIRE(fused == 20L * 3 * 5120);
   }
 }
+
+TEST_CASE("radio in process: a radio that delivers everything is the ideal run, one that delivers nothing leaves only step 0",
+          "[sim][radio]") {
+  const auto truth = short_scenario(1, 300);
+  const RunSettings ideal = settings_for(Algorithm::kHybrid, 2, 100000.0);
+  const auto reference = run_online(truth, ideal);
+  // The disk radio with R far beyond the scenario: every link, every step, no delay.
+  RunSettings everywhere = ideal;
+  everywhere.radio.kind = radio::RadioKind::kDisk;
+  everywhere.radio.range_m = 1.0e9;
+  const auto all = run_online(truth, everywhere);
+  REQUIRE(same_rows(reference, all));
+  for (const auto& row : all.rows) {
+    for (std::size_t i = 0; i < truth.trackers(); ++i) {
+      REQUIRE(row.heard[i]);
+      REQUIRE(row.sample_age_s[i] == 0.0);
+    }
+  }
+  // R = 1 m: after step 0 (the relay starts among the trackers: all arrive) nothing
+  // does; the relay flies on its filters' predictions and its newest samples age.
+  RunSettings nowhere = ideal;
+  nowhere.radio.kind = radio::RadioKind::kDisk;
+  nowhere.radio.range_m = 1.0;
+  const auto none = run_online(truth, nowhere);
+  REQUIRE(none.rows.size() == truth.steps());
+  for (std::size_t k = 0; k < none.rows.size(); ++k) {
+    for (std::size_t i = 0; i < truth.trackers(); ++i) {
+      REQUIRE(none.rows[k].heard[i] == (k == 0));
+      REQUIRE(none.rows[k].sample_age_s[i] == Approx(static_cast<double>(k) * truth.step_s));
+      REQUIRE(std::isfinite(none.rows[k].estimate_m[i].x()));
+    }
+  }
+  REQUIRE_FALSE(same_rows(reference, none));
+}
+
+TEST_CASE("radio in process: a per-hop delay of d steps fuses step k's samples at step k + d", "[sim][radio]") {
+  const auto truth = short_scenario(2, 100);
+  RunSettings s = settings_for(Algorithm::kHybrid, 2, 100000.0);
+  s.radio.kind = radio::RadioKind::kDisk;
+  s.radio.range_m = 1.0e9;  // one hop, always
+  s.radio.per_hop_delay_steps = 3;
+  const auto run = run_online(truth, s);
+  for (std::size_t k = 0; k < run.rows.size(); ++k) {
+    for (std::size_t i = 0; i < truth.trackers(); ++i) {
+      // Step 0's arrive at once; step 1's at 4: nothing new at 1..3, then each step's
+      // sample from 3 steps before.
+      const bool fresh = k == 0 || k >= 4;
+      INFO("step " << k << ", tracker " << i);
+      REQUIRE(run.rows[k].heard[i] == fresh);
+      const double age_s = k == 0 ? 0.0 : (k < 4 ? static_cast<double>(k) : 3.0) * truth.step_s;
+      REQUIRE(run.rows[k].sample_age_s[i] == Approx(age_s));
+    }
+  }
+}

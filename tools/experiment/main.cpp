@@ -96,6 +96,7 @@ int main(int argc, char** argv) {
   std::vector<double> mcap_origin;
   std::string trajectory_file;
   std::string preset;
+  std::string radio_model;
   std::vector<std::string> scenarios, algorithms;
   std::vector<double> ranges_km;
   std::vector<int> horizons;
@@ -122,6 +123,10 @@ int main(int argc, char** argv) {
       ->check(CLI::ExistingFile);
   app.add_option("--preset", preset, "information model: online (default) or paper")
       ->check(CLI::IsMember({"online", "paper"}));
+  app.add_option("--radio", radio_model,
+                 "which telemetry reaches the relay (online preset): ideal (every sample, the paper's grid), "
+                 "disk (a path of links within R), fading (log-distance, shadowing); parameters: network.radio")
+      ->check(CLI::IsMember({"ideal", "disk", "fading"}));
   app.add_option("--steps", steps, "truncate every run to its first N steps (quick looks)")->check(CLI::Range(1LL, config::limits::kMaxSteps));
   app.add_flag("--no-plots", no_plots, "skip the PNG figures");
   app.add_flag("--mcap", viewer_mcap,
@@ -154,6 +159,11 @@ int main(int argc, char** argv) {
     }
     if (!horizons.empty()) x.horizons = horizons;
     if (!preset.empty()) x.preset = *config::parse_preset(preset);  // checked by CLI11
+    if (!radio_model.empty()) x.scenario.radio.kind = *radio::parse_radio_kind(radio_model);  // checked by CLI11
+    if (x.preset == config::Preset::kPaper && x.scenario.radio.kind != radio::RadioKind::kIdeal) {
+      throw cli::UsageError("the radio model (" + std::string(radio::to_string(x.scenario.radio.kind)) +
+                            ") applies to the online preset; the paper preset has every estimate at every step");
+    }
     if (jobs > 0) x.jobs = jobs;
     if (steps > 0) x.scenario.steps = steps;
 
@@ -213,9 +223,10 @@ int main(int argc, char** argv) {
     std::signal(SIGTERM, on_signal);
     const bool tty = cli::stderr_is_tty();
     std::cerr << fmt::format("uavrelay-experiment: {} runs ({} scenario(s) x {} range(s) x {} algorithm(s) x {} "
-                             "horizon(s)), preset {}, {} job(s) -> {}\n",
+                             "horizon(s)), preset {}, radio {}, {} job(s) -> {}\n",
                              grid.size(), trajs.size(), x.scenario.ranges_m.size(), x.algorithms.size(),
-                             x.horizons.size(), config::to_string(x.preset), x.jobs, out.string());
+                             x.horizons.size(), config::to_string(x.preset), radio::to_string(x.scenario.radio.kind),
+                             x.jobs, out.string());
 
     // The paper preset's averaged estimates: once per scenario, in parallel.
     std::vector<sim::AveragedEstimates> averaged(paper ? trajs.size() : 0);

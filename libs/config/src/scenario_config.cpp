@@ -20,6 +20,7 @@ using detail::MapReader;
 using detail::Node;
 
 constexpr double kDeg = std::numbers::pi / 180.0;
+constexpr std::uint64_t kRadioStream = 0x7261646f;  // "rado": the radio's draws, apart from sensor noise
 
 double positive(const Node& n, bool allow_zero = false) {
   const double v = n.as_double();
@@ -53,7 +54,7 @@ int int_in(const Node& n, long long min, long long max) {
 double positive_at_most(const Node& n, double max, const std::string& unit) {
   const double v = positive(n);
   if (v > max) {
-    n.fail("must be <= " + format_number(max) + " " + unit);
+    n.fail("must be <= " + format_number(max) + (unit.empty() ? "" : " " + unit));
   }
   return v;
 }
@@ -82,6 +83,33 @@ std::vector<double> positives(const Node& n) {
   if (items.empty()) n.fail("must not be empty");
   for (const Node& e : items) out.push_back(positive_at_most(e, limits::kMaxSpeedMps, "m/s"));
   return out;
+}
+
+// network.radio (libs/radio: the model and its parameters; R is the run's range).
+void read_radio(const Node& n, ScenarioConfig& c) {
+  radio::RadioSettings& r = c.radio;
+  MapReader m(n);
+  if (auto v = m.at("model"); v.defined()) {
+    const std::string name = v.as_string();
+    const auto kind = radio::parse_radio_kind(name);
+    if (!kind) v.fail("must be one of ideal, disk, fading; got '" + name + "'");
+    r.kind = *kind;
+    if (r.kind != radio::RadioKind::kIdeal) {
+      try {
+        v.fail("'" + name + "' runs in process only so far (uavrelay-experiment); missions over DDS fly the ideal radio");
+      } catch (const ConfigError& e) {
+        c.radio_not_for_missions = std::make_shared<const ConfigError>(e);
+      }
+    }
+  }
+  if (auto v = m.at("link_loss"); v.defined()) {
+    r.link_loss = positive(v, true);
+    if (r.link_loss >= 1.0) v.fail("must be in [0, 1)");
+  }
+  if (auto v = m.at("per_hop_delay_steps"); v.defined()) r.per_hop_delay_steps = int_in(v, 0, limits::kMaxHopDelaySteps);
+  if (auto v = m.at("path_loss_exponent"); v.defined()) r.path_loss_exponent = positive_at_most(v, 10.0, "");
+  if (auto v = m.at("shadowing_sigma_db"); v.defined()) r.shadowing_sigma_db = positive_at_most(v, 100.0, "dB");
+  m.done();
 }
 
 void read_noise(Node n, estimation::NoiseSettings& noise) {
@@ -263,6 +291,7 @@ void read_common_sections(MapReader& top, ScenarioConfig& c) {
       no_repeats(v, c.ranges_m);
     }
     if (auto v = n.at("uncertainty_k_s"); v.defined()) c.uncertainty_k_s = positive(v, true);
+    if (auto v = n.at("radio"); v.defined()) read_radio(v, c);
     n.done();
   }
   {
@@ -538,6 +567,7 @@ MissionConfig parse_mission(const std::string& yaml, const std::string& file) {
   if (!section.defined()) section.fail("required section is missing: this is not a mission file");
   MapReader s(section);
   read_scenario_source(top, s, file, m.scenario);
+  if (m.scenario.radio_not_for_missions) throw *m.scenario.radio_not_for_missions;
   const auto names = scenario_names(m.scenario);
   if (auto v = s.at("scenario"); v.defined()) {
     m.scenario_id = v.as_string();
@@ -674,6 +704,9 @@ sim::RunSettings run_settings(const ScenarioConfig& c, sim::Algorithm algorithm,
   rs.relay = relay_settings(c, algorithm, horizon, range_m, step_s);
   rs.sensors = c.sensors;
   rs.seed = sim::scenario_seed(seed, ordinal);  // the same noise for every algorithm
+  rs.radio = c.radio;
+  rs.radio.range_m = range_m;
+  rs.radio.seed = derive_seed(rs.seed, kRadioStream);  // its own stream, the same for every algorithm
   return rs;
 }
 

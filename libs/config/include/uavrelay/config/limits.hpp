@@ -26,6 +26,8 @@ inline constexpr int kMaxTrackersMultiHop = 19;
 /// Steps of one scenario, run or flight log (10 M steps of 2 s are 231 days; a trace of
 /// 3 trackers keeps about 2 GB of states).
 inline constexpr long long kMaxSteps = 10000000;
+/// network.radio.per_hop_delay_steps: a sample that takes longer is as good as lost.
+inline constexpr int kMaxHopDelaySteps = 1000;
 /// Tracker states of one trajectory (steps x trackers), and samples of one flight
 /// log: about 1.5 GB at 48 bytes each, so memory runs out as a message, not a crash.
 inline constexpr long long kMaxTrackerStates = 30000000;

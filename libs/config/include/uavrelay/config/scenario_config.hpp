@@ -53,6 +53,13 @@ struct ScenarioConfig {
   LoadedFlightLog loaded_flight_log;
 
   std::vector<double> ranges_m{50000.0, 100000.0, 150000.0, 200000.0};
+  /// network.radio: which telemetry reaches the relay (in process; range_m and seed
+  /// are each run's: run_settings sets them). Default ideal: the paper's grid.
+  radio::RadioSettings radio;
+  /// Where a radio other than ideal was chosen, as the error a mission reports: DDS
+  /// missions fly the ideal radio until the radio process exists (issue #12), so a
+  /// mission refuses another one at its key rather than fly a different model.
+  std::shared_ptr<const ConfigError> radio_not_for_missions;
   sim::SensorSettings sensors;        ///< true sensor noise
   estimation::KalmanModel filter;     ///< what the relay's filters assume
   mobility::ControlSet controls;      ///< relay control set (default: the paper's 9)

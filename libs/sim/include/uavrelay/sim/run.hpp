@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "uavrelay/radio/radio.hpp"
 #include "uavrelay/sim/nodes.hpp"
 #include "uavrelay/sim/scoring.hpp"
 
@@ -43,6 +44,9 @@ struct RunSettings {
   RelaySettings relay;
   SensorSettings sensors;
   std::uint64_t seed = 1;  ///< sensor noise: tracker i draws from derive_seed(seed, id_i)
+  /// Which telemetry reaches the relay (run_online only; ideal: all of it, at once).
+  /// Its range_m and seed are the run's: config::run_settings sets them.
+  radio::RadioSettings radio;
 };
 
 /// Sensor-noise seed of the scenario at `ordinal` (0-based place in its scenario
@@ -53,7 +57,12 @@ struct RunSettings {
 }
 
 /// Online model (the default): every step, each tracker senses its truth, the relay
-/// ingests the samples and steps; scored on the true positions.
+/// ingests the samples that reach it and steps; scored on the true positions.
+/// Whether a sample reaches the relay is the radio's (settings.radio): step k's
+/// samples are judged on the trackers' true positions at k and the relay's position
+/// after step k - 1 (step 0: all arrive, the relay starts among the trackers), and one
+/// that arrives after d steps is fused at step k + d, in tracker order. Every tracker
+/// senses every step, heard or not, so its noise draws do not depend on the radio.
 [[nodiscard]] RunResult run_online(const mobility::Trajectory& truth, const RunSettings& settings,
                                    const WallClock& clock = {},
                                    const std::atomic<bool>* stop = nullptr);

@@ -228,9 +228,7 @@ void StartupMatches::poll() {
 }
 
 StepReporter::StepReporter(transport::Participant& p, const Mission& m, std::string name)
-    : writer_(p.writer<msg::StepDonePubSubType>(m.topics.step_done(), transport::kStepDoneQos)),
-      topic_(m.topics.step_done()),
-      name_(std::move(name)) {}
+    : writer_(p.writer<msg::StepDonePubSubType>(m.topics.step_done(), transport::kStepDoneQos)), name_(std::move(name)) {}
 
 void StepReporter::done(std::int64_t step) {
   msg::StepDone d;
@@ -335,14 +333,13 @@ TickSource::TickSource(transport::Participant& p, const Mission& m, StepReporter
       reporter_(reporter),
       loop_(loop),
       follower_(settings, wall_s()),
-      topic_(m.topics.clock()),
       settings_lost_s_(settings.clock_lost_after_s) {
   loop_.attach(reader_);
 }
 
 void TickSource::watch(StartupMatches& startup) {
   startup_ = &startup;
-  startup.need(reader_, topic_, 1);
+  startup.need(reader_, 1);
   reporter_.need_clock(startup);
 }
 

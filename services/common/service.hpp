@@ -129,7 +129,6 @@ class ControlChannel {
   std::thread thread_;
 };
 
-/// Publishes StepDone{name, step}; logs a refused write.
 /// Secure missions only: the endpoints a process needs matched before the mission
 /// starts (the lockstep protocol's). Fast DDS 2.9.1 with DDS Security leaves about one
 /// participant pair in three secure starts unable to match any endpoint
@@ -145,11 +144,11 @@ class StartupMatches {
   static constexpr int kMaxRejoins = 3;
   explicit StartupMatches(const Mission& m);
   /// `endpoint` (a transport::Writer or Reader, held by reference: it must outlive
-  /// this) on `topic` needs at least `peers` matched.
+  /// this) needs at least `peers` matched.
   template <class E>
-  void need(E& endpoint, const std::string& topic, int peers) {
+  void need(E& endpoint, int peers) {
     if (!on_) return;
-    watch_.add(topic, peers);
+    watch_.add(endpoint.topic(), peers);
     matched_.push_back([&endpoint] { return endpoint.matched(); });
   }
   /// Checks now; re-executes this process (does not return) when it should rejoin.
@@ -162,16 +161,16 @@ class StartupMatches {
   std::vector<std::function<int()>> matched_;
 };
 
+/// Publishes StepDone{name, step}; logs a refused write.
 class StepReporter {
  public:
   StepReporter(transport::Participant& p, const Mission& m, std::string name);
   void done(std::int64_t step);
   /// The clock must read these reports before the mission starts.
-  void need_clock(StartupMatches& startup) { startup.need(writer_, topic_, 1); }
+  void need_clock(StartupMatches& startup) { startup.need(writer_, 1); }
 
  private:
   transport::Writer<msg::StepDonePubSubType> writer_;
-  std::string topic_;
   std::string name_;
 };
 
@@ -213,7 +212,6 @@ class TickSource {
   std::function<bool()> ready_;
   ControlChannel* control_ = nullptr;
   StartupMatches* startup_ = nullptr;
-  std::string topic_;
   double settings_lost_s_;
   int end_ = 0;
 };

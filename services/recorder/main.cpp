@@ -87,10 +87,10 @@ int main(int argc, char** argv) {
     // Secure missions: every tracker's truth and the relay's outputs (besides the ticks
     // and reports) must match before the start, or this process rejoins.
     StartupMatches startup(m);
-    for (std::size_t i = 0; i < roster.size(); ++i) startup.need(truth[i], m.topics.truth(roster[i]), 1);
-    startup.need(state, m.topics.relay_state(), 1);
-    startup.need(estimates, m.topics.relay_estimates(), 1);
-    startup.need(plans, m.topics.relay_plan(), 1);
+    for (auto& t : truth) startup.need(t, 1);
+    startup.need(state, 1);
+    startup.need(estimates, 1);
+    startup.need(plans, 1);
     ticks.watch(startup);
 
     // Lockstep: the relay may itself wait one lease for a dead tracker before it

@@ -149,10 +149,10 @@ int main(int argc, char** argv) {
     ControlChannel control(*p, m, "relay");
     ticks.report_to(control);
     StartupMatches startup(m);  // secure missions: the recorder must read these before the start
-    startup.need(state_writer, m.topics.relay_state(), 1);
-    startup.need(plan_writer, m.topics.relay_plan(), 1);
-    startup.need(est_writer, m.topics.relay_estimates(), 1);
-    for (auto& [id, reader] : telemetry) startup.need(reader, m.topics.telemetry(id), 1);
+    startup.need(state_writer, 1);
+    startup.need(plan_writer, 1);
+    startup.need(est_writer, 1);
+    for (auto& entry : telemetry) startup.need(entry.second, 1);
     ticks.watch(startup);
     ticks.ready_when([&] { return est_writer.matched() > 0 && plan_writer.matched() > 0; });
 

@@ -58,8 +58,8 @@ int main(int argc, char** argv) {
     // Secure missions: the relay must read the telemetry, the recorder the truth
     // (besides the ticks and reports) before the start, or this process rejoins.
     StartupMatches startup(m);
-    startup.need(telemetry, m.topics.telemetry(id), 1);
-    startup.need(truth, m.topics.truth(id), 1);
+    startup.need(telemetry, 1);
+    startup.need(truth, 1);
     ticks.watch(startup);
     spdlog::info("domain {}, scenario {}, waiting for the clock", m.config.domain_id, m.config.scenario_id);
     std::int64_t step = -1;

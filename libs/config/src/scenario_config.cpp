@@ -95,11 +95,8 @@ void read_radio(const Node& n, ScenarioConfig& c) {
     if (!kind) v.fail("must be one of ideal, disk, fading; got '" + name + "'");
     r.kind = *kind;
     if (r.kind != radio::RadioKind::kIdeal) {
-      try {
-        v.fail("'" + name + "' runs in process only so far (uavrelay-experiment); missions over DDS fly the ideal radio");
-      } catch (const ConfigError& e) {
-        c.radio_not_for_missions = std::make_shared<const ConfigError>(e);
-      }
+      c.radio_not_for_missions = std::make_shared<const ConfigError>(
+          v.error("'" + name + "' runs in process only so far (uavrelay-experiment); missions over DDS fly the ideal radio"));
     }
   }
   if (auto v = m.at("link_loss"); v.defined()) {

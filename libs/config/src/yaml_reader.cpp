@@ -20,9 +20,9 @@ YAML::Mark Node::mark() const {
   return fallback_;
 }
 
-void Node::fail(const std::string& message) const {
+ConfigError Node::error(const std::string& message) const {
   const YAML::Mark m = mark();
-  throw ConfigError(*file_, m.line + 1, m.column + 1, key_path_, message);
+  return ConfigError(*file_, m.line + 1, m.column + 1, key_path_, message);
 }
 
 template <class T>

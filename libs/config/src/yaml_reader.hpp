@@ -19,7 +19,9 @@ class Node {
   Node(YAML::Node node, std::string key_path, std::shared_ptr<const std::string> file,
        YAML::Mark fallback);
 
-  [[noreturn]] void fail(const std::string& message) const;
+  [[noreturn]] void fail(const std::string& message) const { throw error(message); }
+  /// The error fail() throws: for a check whose verdict depends on who reads the file.
+  [[nodiscard]] ConfigError error(const std::string& message) const;
   [[nodiscard]] bool defined() const { return node_.IsDefined() && !node_.IsNull(); }
   // yaml-cpp's invalid ("zombie") nodes throw from every query but IsDefined().
   [[nodiscard]] bool is_map() const { return node_.IsDefined() && node_.IsMap(); }

@@ -55,24 +55,17 @@ RunResult run_online(const mobility::Trajectory& truth, const RunSettings& setti
     }
     const double t = static_cast<double>(k) * truth.step_s;
     std::vector<bool> heard(trackers.size());
-    if (ideal) {
-      for (std::size_t i = 0; i < trackers.size(); ++i) {
-        heard[i] = estimation::accepted(relay.ingest(trackers[i].sense(truth.states[k][i], t)));
-      }
-    } else {
-      const std::vector<Vec2> at = truth_at(truth, k);
-      std::vector<radio::Delivery> d(trackers.size());
-      if (k > 0) d = link.deliver(static_cast<std::int64_t>(k), out.rows.back().relay.position_m, at);
-      for (std::size_t i = 0; i < trackers.size(); ++i) {
-        const auto sample = trackers[i].sense(truth.states[k][i], t);
-        if (d[i].delivered) in_flight[k + static_cast<std::size_t>(d[i].delay_steps)].emplace_back(i, sample);
-      }
-      if (auto due = in_flight.find(k); due != in_flight.end()) {
-        std::stable_sort(due->second.begin(), due->second.end(),
-                         [](const auto& a, const auto& b) { return a.first < b.first; });
-        for (const auto& [i, sample] : due->second) heard[i] = estimation::accepted(relay.ingest(sample)) || heard[i];
-        in_flight.erase(due);
-      }
+    std::vector<radio::Delivery> d(trackers.size());  // step 0, and the ideal radio: every sample, at once
+    if (!ideal && k > 0) d = link.deliver(static_cast<std::int64_t>(k), out.rows.back().relay.position_m, truth_at(truth, k));
+    for (std::size_t i = 0; i < trackers.size(); ++i) {
+      const auto sample = trackers[i].sense(truth.states[k][i], t);
+      if (d[i].delivered) in_flight[k + static_cast<std::size_t>(d[i].delay_steps)].emplace_back(i, sample);
+    }
+    if (auto due = in_flight.find(k); due != in_flight.end()) {
+      std::stable_sort(due->second.begin(), due->second.end(),
+                       [](const auto& a, const auto& b) { return a.first < b.first; });
+      for (const auto& [i, sample] : due->second) heard[i] = estimation::accepted(relay.ingest(sample)) || heard[i];
+      in_flight.erase(due);
     }
     const double t0 = clock ? clock() : 0.0;
     const RelayStep s = relay.step(t);

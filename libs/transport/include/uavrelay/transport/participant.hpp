@@ -109,6 +109,7 @@ class Writer {
                                                                             static_cast<std::uint32_t>(ns.count()))) ==
            ReturnCode_t::RETCODE_OK;
   }
+  [[nodiscard]] std::string topic() const { return writer_->get_topic()->get_name(); }
   [[nodiscard]] dds::DataWriter* raw() const { return writer_; }
 
  private:
@@ -142,6 +143,7 @@ class Reader {
     return s.current_count;
   }
   [[nodiscard]] dds::StatusCondition& condition() { return reader_->get_statuscondition(); }
+  [[nodiscard]] std::string topic() const { return reader_->get_topicdescription()->get_name(); }
   [[nodiscard]] dds::DataReader* raw() const { return reader_; }
 
  private:

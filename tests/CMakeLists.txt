@@ -29,13 +29,13 @@ uavrelay_test(network SOURCES network/test_connectivity.cpp network/test_disk_gr
   DEPS uavrelay::network)
 uavrelay_test(estimation SOURCES estimation/test_kalman.cpp estimation/test_filter_bank.cpp
   DEPS uavrelay::estimation)
-uavrelay_test(sim SOURCES sim/test_estimator_montecarlo.cpp sim/test_sensors.cpp sim/test_engine.cpp sim/test_golden.cpp
+uavrelay_test(sim SOURCES sim/test_estimator_montecarlo.cpp sim/test_sensors.cpp sim/test_engine.cpp sim/test_golden.cpp sim/test_provenance.cpp
   DEPS uavrelay::sim uavrelay::config Boost::boost)
 uavrelay_test(mobility SOURCES mobility/test_relay.cpp mobility/test_scenario.cpp mobility/test_flight_log.cpp
   DEPS uavrelay::mobility)
 uavrelay_test(config SOURCES config/test_scenario_config.cpp DEPS uavrelay::config)
 uavrelay_test(tools SOURCES tools/test_cli.cpp tools/test_experiment.cpp tools/test_bad_input.cpp DEPS uavrelay::config uavrelay::network)
-add_dependencies(test_tools uavrelay-bounds uavrelay-estimator uavrelay-experiment uavrelay-launch uavrelay-clock)
+add_dependencies(test_tools uavrelay-bounds uavrelay-estimator uavrelay-experiment uavrelay-experiment-merge uavrelay-launch uavrelay-clock)
 uavrelay_test(planning SOURCES planning/test_planner.cpp DEPS uavrelay::planning)
 uavrelay_test(mission SOURCES mission/test_protocol.cpp mission/test_startup_watch.cpp DEPS uavrelay::mission)
 uavrelay_test(mcap SOURCES mcap/test_mcap.cpp DEPS uavrelay::mcap uavrelay::core)
@@ -49,14 +49,6 @@ uavrelay_test(autopilot SOURCES autopilot/test_px4.cpp autopilot/test_px4_msgs.c
 uavrelay_test(services SOURCES services/test_services.cpp
   DEPS uavrelay::config uavrelay::sim uavrelay::transport uavrelay::msgs uavrelay::service_common
   ENV "ASAN_OPTIONS=new_delete_type_mismatch=0")
-# The mission-level DDS Security tests (hidden Catch tag): one entry, DISABLED, because
-# Fast DDS 2.9.1 loses an authentication or endpoint match in about a quarter of secure
-# mission starts on this machine (docs/security.md, "Known limits"); ctest lists it as
-# not run. By hand: build/release/tests/test_services "[security-mission]".
-add_test(NAME "services: security missions: secure trace, outsiders and a forged permissions CA deliver nothing (disabled: Fast DDS 2.9.1 secure start race, docs/security.md)"
-  COMMAND test_services "[security-mission]")
-set_tests_properties("services: security missions: secure trace, outsiders and a forged permissions CA deliver nothing (disabled: Fast DDS 2.9.1 secure start race, docs/security.md)"
-  PROPERTIES DISABLED TRUE LABELS security TIMEOUT 600)
 add_dependencies(test_services uavrelay-launch uavrelay-tracker uavrelay-relay uavrelay-clock uavrelay-recorder uavrelay-ctl uavrelay-view)
 
 # The packages (CPack DEB), their units and an outside project using them. Runs once, in

@@ -12,8 +12,12 @@ uavrelay_executable(uavrelay-bounds SOURCES bounds/main.cpp
 uavrelay_executable(uavrelay-estimator SOURCES estimator/main.cpp
   DEPS uavrelay::cli uavrelay::config uavrelay::sim fmt::fmt)
 
+find_package(OpenSSL 3 REQUIRED)
 uavrelay_executable(uavrelay-experiment SOURCES experiment/main.cpp
-  DEPS uavrelay::cli uavrelay::config uavrelay::sim uavrelay::viewing fmt::fmt Threads::Threads)
+  DEPS uavrelay::cli uavrelay::config uavrelay::sim uavrelay::viewing uavrelay::build_info fmt::fmt Threads::Threads
+       OpenSSL::Crypto)
+uavrelay_executable(uavrelay-experiment-merge SOURCES experiment_merge/main.cpp
+  DEPS uavrelay::cli uavrelay::sim fmt::fmt)
 
-install(TARGETS uavrelay-bounds uavrelay-estimator uavrelay-experiment RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT runtime)
+install(TARGETS uavrelay-bounds uavrelay-estimator uavrelay-experiment uavrelay-experiment-merge RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT runtime)
 install(FILES ${UAVRELAY_PLOT_SCRIPTS} DESTINATION ${CMAKE_INSTALL_DATADIR}/uavrelay/plot COMPONENT runtime)

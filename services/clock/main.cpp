@@ -70,16 +70,25 @@ int main(int argc, char** argv) {
       for (const auto& d : got) barrier.on_done(d.participant(), d.step());
       log_events();
     };
+    // Secure missions: the ticks must reach every participant (a start probe each one
+    // acknowledged), their reports this reader. A participant pair that matches nothing
+    // is the other side's to fix first: the clock waits longest (startup_watch_settings).
+    StartupMatches startup(m, "clock");
+    startup.need(ticks, static_cast<int>(bs.participants.size()));
+    startup.need(done, static_cast<int>(bs.participants.size()));
     // Start when everyone is ready (each announces step -1 until the first tick).
     const double start_deadline = wall_s() + startup_s;
     for (;;) {
       drain();
+      startup.poll();
       const auto missing = barrier.not_ready();
-      if (missing.empty()) break;
+      if (missing.empty() && startup.settled()) break;
       if (stop_requested().load()) return signal_exit();
-      control.set(H::STARTING, "waiting for " + fmt::format("{}", fmt::join(missing, ", ")));
+      const std::string waiting = missing.empty() ? std::string("the clock's start probes (secure start)")
+                                                  : fmt::format("{}", fmt::join(missing, ", "));
+      control.set(H::STARTING, "waiting for " + waiting);
       if (wall_s() > start_deadline) {
-        spdlog::error("participants not ready after {:.0f} s: {}; aborting", startup_s, fmt::join(missing, ", "));
+        spdlog::error("participants not ready after {:.0f} s: {}; aborting", startup_s, waiting);
         return cli::kExitAborted;
       }
       loop.wait(std::chrono::milliseconds(20));

@@ -183,7 +183,23 @@ std::unique_ptr<transport::Participant> join_mission(const Mission& m, const std
   return p;
 }
 
-StartupMatches::StartupMatches(const Mission& m) : on_(!m.config.security_dir.empty()), watch_(wall_s()) {}
+mission::StartupWatchSettings startup_watch_settings(std::string_view role) {
+  mission::StartupWatchSettings s;
+  s.probe_acked_within_s = 10.0;
+  if (role == "clock") {
+    s.rejoin_after_s = 24.0;
+  } else if (role == "recorder") {
+    s.rejoin_after_s = 18.0;
+  } else if (role == "relay") {
+    s.rejoin_after_s = 14.0;
+  } else {
+    s.rejoin_after_s = 10.0;
+  }
+  return s;
+}
+
+StartupMatches::StartupMatches(const Mission& m, std::string_view role)
+    : on_(!m.config.security_dir.empty()), watch_(wall_s(), startup_watch_settings(role)) {}
 
 namespace {
 // This process's arguments as it was started (/proc/self/cmdline).
@@ -196,12 +212,18 @@ std::vector<std::string> own_arguments() {
 }  // namespace
 
 void StartupMatches::poll() {
-  if (!on_ || gave_up_ || matched_.empty()) return;
-  std::vector<int> counts;
-  counts.reserve(matched_.size());
-  for (const auto& m : matched_) counts.push_back(m());
-  const auto why = watch_.poll(wall_s(), counts);
-  if (!why) return;
+  if (!on_) return;
+  std::vector<mission::EndpointState> now;
+  now.reserve(endpoints_.size());
+  for (const auto& e : endpoints_) now.push_back(e.state());
+  const auto v = watch_.poll(wall_s(), now);
+  for (const std::size_t i : v.probe) {
+    if (!endpoints_[i].probe()) spdlog::error("{}: start probe refused by the middleware", endpoints_[i].topic);
+  }
+  if (v.settled && !settled_) spdlog::info("secure start: every endpoint matched, every start probe acknowledged");
+  settled_ = v.settled;
+  const auto& why = v.rejoin;
+  if (!why || gave_up_) return;  // after the last rejoin: probes and matches still count
   const char* env = std::getenv("UAVRELAY_REJOINS");
   const int done = env != nullptr ? std::atoi(env) : 0;
   if (done >= kMaxRejoins) {
@@ -365,7 +387,7 @@ std::optional<mission::Tick> TickSource::next(const std::function<std::size_t()>
     // 2 s liveliness lease lapse; a dead clock is also unmatched after the 3 s
     // participant lease).
     const auto n = follower_.poll(wall_s(), reader_.alive_writers() > 0 || reader_.matched() > 0);
-    if (n.announce_ready && (!ready_ || ready_())) {
+    if (n.announce_ready && (!ready_ || ready_()) && (startup_ == nullptr || startup_->settled())) {
       reporter_.done(-1);
       if (control_ != nullptr) control_->set(msg::ProcessHealth_Constants::READY);
     }

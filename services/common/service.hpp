@@ -15,6 +15,7 @@
 #include <thread>
 #include <optional>
 #include <string>
+#include <string_view>
 
 #include "uavrelay/config/scenario_config.hpp"
 #include "uavrelay/estimation/filter_bank.hpp"
@@ -129,36 +130,64 @@ class ControlChannel {
   std::thread thread_;
 };
 
+/// How long each role waits before rejoining. A participant pair that matches nothing
+/// leaves both sides short; the one that rejoins first usually fixes it for both, so
+/// the roles wait in turn: trackers 10 s, the relay 14, the recorder 18 (it reads
+/// from everyone), the clock 24 (a fresh participant takes a few seconds to match). Probes: 10 s for every role.
+mission::StartupWatchSettings startup_watch_settings(std::string_view role);
+
 /// Secure missions only: the endpoints a process needs matched before the mission
-/// starts (the lockstep protocol's). Fast DDS 2.9.1 with DDS Security leaves about one
-/// participant pair in three secure starts unable to match any endpoint
-/// (docs/security.md, "Known limits"); fresh endpoints do not help, a fresh participant
-/// does. So when one of these stays short of its peers for 10 s before the first tick
-/// (mission::StartupWatch), the process re-executes itself: same pid and arguments
-/// (the launcher and systemd see nothing), a new participant. At most
-/// kMaxRejoins times (UAVRELAY_REJOINS counts them); then the clock's start timeout
-/// says who is missing. Without security every start matches, and a peer that is
-/// missing is that timeout's to report: the watch is off.
+/// starts (the lockstep protocol's), and proof that its writers' streams work. Fast
+/// DDS 2.9.1 with DDS Security loses a stream in some secure starts (docs/security.md,
+/// "Known limits"): a participant pair that matches nothing, or a reader matched to a
+/// writer whose keys it never got. So each writer here writes a start probe once its
+/// readers matched (transport::kProbeStep; readers drop it), and the process reports
+/// ready only when every endpoint has its peers and every probe was acknowledged.
+/// When an endpoint stays short of its peers (for its role's wait), or a probe
+/// unacknowledged for 10 s, before the first tick (mission::StartupWatch), the process re-executes
+/// itself: same pid and arguments (the launcher and systemd see nothing), a new
+/// participant. At most kMaxRejoins times (UAVRELAY_REJOINS counts them); then it
+/// never reports ready and the clock's start timeout says who is missing. Without
+/// security every start matches, and a peer that is missing is that timeout's to
+/// report: the watch is off and settled() always true.
 class StartupMatches {
  public:
   static constexpr int kMaxRejoins = 3;
-  explicit StartupMatches(const Mission& m);
+  StartupMatches(const Mission& m, std::string_view role);
   /// `endpoint` (a transport::Writer or Reader, held by reference: it must outlive
-  /// this) needs at least `peers` matched.
+  /// this) needs at least `peers` matched; a writer also its probe acknowledged.
   template <class E>
   void need(E& endpoint, int peers) {
     if (!on_) return;
-    watch_.add(endpoint.topic(), peers);
-    matched_.push_back([&endpoint] { return endpoint.matched(); });
+    constexpr bool kProbed = requires { endpoint.probe(); };
+    watch_.add(endpoint.topic(), peers, kProbed);
+    Endpoint e;
+    e.state = [&endpoint] {
+      mission::EndpointState s{endpoint.matched(), true};
+      if constexpr (kProbed) s.acked = endpoint.acked();
+      return s;
+    };
+    if constexpr (kProbed) e.probe = [&endpoint] { return endpoint.probe(); };
+    e.topic = endpoint.topic();
+    endpoints_.push_back(std::move(e));
   }
-  /// Checks now; re-executes this process (does not return) when it should rejoin.
+  /// Checks now and writes the probes due; re-executes this process (does not return)
+  /// when it should rejoin.
   void poll();
+  /// Every endpoint matched and every probe acknowledged at the last poll().
+  [[nodiscard]] bool settled() const { return !on_ || settled_; }
 
  private:
+  struct Endpoint {
+    std::function<mission::EndpointState()> state;
+    std::function<bool()> probe;
+    std::string topic;
+  };
   bool on_;
   bool gave_up_ = false;
+  bool settled_ = false;
   mission::StartupWatch watch_;
-  std::vector<std::function<int()>> matched_;
+  std::vector<Endpoint> endpoints_;
 };
 
 /// Publishes StepDone{name, step}; logs a refused write.

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <iostream>
 #include <algorithm>
 #include <atomic>
 #include <map>
@@ -1526,12 +1527,54 @@ class Injector {
 };
 }  // namespace
 
-// Mission-level security tests: hidden from the default run (a hidden Catch tag) and
-// registered as one DISABLED ctest entry (tests/CMakeLists.txt): Fast DDS 2.9.1 loses
-// an authentication or endpoint match in about a quarter of secure mission starts here
-// (docs/security.md, "Known limits"). Run them by hand: test_services "[security-mission]".
+// The reader end of the start-probe test, run as a process of its own (a hidden tag:
+// only ever started by that test): reads tracker 1's telemetry on the domain in
+// UAVRELAY_PROBE_DOMAIN until a sample arrives, then says what take() returned.
+TEST_CASE("start probe reader (started by the start-probe test)", "[.probe-reader]") {
+  const char* domain = std::getenv("UAVRELAY_PROBE_DOMAIN");
+  REQUIRE(domain != nullptr);
+  transport::Participant p({std::atoi(domain), "probe-reader", qos_file(), "", {}, {}});
+  auto reader = p.reader<TelemetryPubSub>(transport::Topics().telemetry(1), transport::kTelemetryQos);
+  std::vector<uavrelay_msgs::msg::TrackerTelemetry> got;
+  REQUIRE(eventually([&] { return reader.take(got) > 0; }, 120));
+  std::cout << "probes dropped: " << reader.probes() << ", samples: " << got.size() << ", first step: " << got[0].step()
+            << std::endl;
+}
+
+TEST_CASE("start probes: a matched reader that cannot acknowledge keeps the probe unacknowledged, and readers drop probes",
+          "[services][transport]") {
+  // A stopped process stands for a reader that can never acknowledge (Fast DDS 2.9.1's
+  // secure start that matched a reader without the writer's keys: docs/security.md).
+  const auto dir = fresh_dir("probe");
+  transport::Participant p({186, "probe-writer", qos_file(), "", {}, {}});
+  auto writer = p.writer<TelemetryPubSub>(transport::Topics().telemetry(1), transport::kTelemetryQos);
+  REQUIRE(writer.acked());  // nothing written: nothing to acknowledge
+  ::setenv("UAVRELAY_PROBE_DOMAIN", "186", 1);
+  Process reader({fs::read_symlink("/proc/self/exe").string(), "[.probe-reader]"}, (dir / "reader.log").string());
+  ::unsetenv("UAVRELAY_PROBE_DOMAIN");
+  REQUIRE(eventually([&] { return writer.matched() == 1; }, 120));
+  reader.signal(SIGSTOP);
+  REQUIRE(writer.probe());
+  // Stopped, the reader cannot acknowledge: the probe stays pending however long.
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  REQUIRE(writer.matched() == 1);
+  REQUIRE_FALSE(writer.acked());
+  reader.signal(SIGCONT);
+  REQUIRE(eventually([&] { return writer.acked(); }, 120));
+  // The probe reached the reader, which dropped and counted it; the real sample after
+  // it is the first take() returns.
+  uavrelay_msgs::msg::TrackerTelemetry m;
+  m.uav_id(1);
+  m.step(5);
+  REQUIRE(writer.write(m));
+  REQUIRE(reader.wait(120) == 0);
+  REQUIRE_THAT(reader.log(), Contains("probes dropped: 1, samples: 1, first step: 5"));
+}
+
+// Mission-level security tests. Until the start probes (docs/security.md, "Known
+// limits") Fast DDS 2.9.1 lost a stream in some secure starts and these were disabled.
 TEST_CASE("security: a secure mission flies the insecure trace, and a participant without an identity reads nothing and injects nothing",
-          "[services][.security-mission]") {
+          "[services][security][security-mission]") {
   const auto dir = fresh_dir("security");
   const auto fleet = make_fleet(dir);
   // The control first: the same outsider next to a mission without security reads
@@ -1647,7 +1690,7 @@ TEST_CASE("security: tracker 2's identity cannot publish tracker 3's telemetry, 
 }
 
 TEST_CASE("security: with a permissions CA of its own, tracker 2's identity joins but nothing it writes on tracker 3's topic is delivered",
-          "[services][.security-mission]") {
+          "[services][security][security-mission]") {
   const auto dir = fresh_dir("impostor-ca");
   const auto fleet = make_fleet(dir);
   const auto own = make_fleet(dir, "own-ca");  // the impostor's own CAs

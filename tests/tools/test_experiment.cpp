@@ -145,6 +145,83 @@ TEST_CASE("experiment: same seed gives the same traces and --jobs does not chang
   }
 }
 
+TEST_CASE("experiment: shards merged give the whole grid's outputs, and shards of another grid are refused",
+          "[tools][experiment]") {
+  const std::string args = config() + " --scenarios 1,2 --ranges-km 50,100 --algorithms hybrid,center-of-mass"
+                                      " --horizons 1 --steps 200 --no-plots";
+  const auto whole = out_dir("shard-whole");
+  REQUIRE(run(args + " --out " + whole.string()).code == 0);
+  std::vector<fs::path> shards;
+  std::string dirs;
+  for (int i = 0; i < 3; ++i) {
+    std::string name = "shard-";
+    name += std::to_string(i);
+    shards.push_back(out_dir(name));
+    std::string shard = " --shard ";
+    shard += std::to_string(i);
+    const Run r = run(args + shard + "/3 --out " + shards.back().string());
+    INFO(r.out);
+    REQUIRE(r.code == 0);
+    REQUIRE_FALSE(fs::exists(shards.back() / "table.md"));  // a share's table would mislead: the merge writes it
+    dirs += ' ';
+    dirs += shards.back().string();
+  }
+  REQUIRE(read_csv(shards[0] / "summary.csv").size() == 3);  // runs 0, 3, 6 of 8
+  REQUIRE(read_csv(shards[2] / "summary.csv").size() == 2);
+  const auto merged = out_dir("shard-merged");
+  const Run m = uavrelay::test::run_tool("uavrelay-experiment-merge" + dirs + " --no-plots --out " + merged.string());
+  INFO(m.out);
+  REQUIRE(m.code == 0);
+  REQUIRE(slurp(merged / "table.md") == slurp(whole / "table.md"));
+  REQUIRE(slurp(merged / "provenance.csv") == slurp(whole / "provenance.csv"));
+  REQUIRE_THAT(slurp(whole / "provenance.csv"), Contains("\nruns,8\nshard,0/1\n"));
+  std::size_t traces = 0;
+  for (const auto& e : fs::directory_iterator(whole / "traces")) {
+    REQUIRE(slurp(e.path()) == slurp(merged / "traces" / e.path().filename()));
+    ++traces;
+  }
+  REQUIRE(traces == 8);
+  // The summary in the same order with the same numbers (plan_ms_* is wall time).
+  const auto a = read_csv(whole / "summary.csv"), b = read_csv(merged / "summary.csv");
+  REQUIRE(a.size() == 8);
+  REQUIRE(b.size() == 8);
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    for (const char* col : {"scenario", "range_m", "algorithm", "horizon", "steps", "star_connected_steps",
+                            "graph_connected_steps", "incomplete_steps", "status"}) {
+      REQUIRE(a[i].at(col) == b[i].at(col));
+    }
+  }
+  // A shard of another seed, a missing shard, an output that is no shard: status 2, why.
+  const auto other = out_dir("shard-other-seed");
+  fs::create_directories(other);
+  const fs::path seed2 = other / "seed2.yaml";  // the same grid, flown with another noise seed
+  std::ofstream(seed2) << "experiment:\n  scenario_file: " << UAVRELAY_SOURCE_DIR
+                       << "/configs/scenarios/published.yaml\n  seed: 2\n";
+  const std::string other_args = seed2.string() + args.substr(config().size());
+  REQUIRE(run(other_args + " --shard 1/3 --out " + (other / "out").string()).code == 0);
+  const Run foreign = uavrelay::test::run_tool("uavrelay-experiment-merge " + shards[0].string() + " " + (other / "out").string() +
+                                               " " + shards[2].string() + " --no-plots --out " + out_dir("shard-bad").string());
+  REQUIRE(foreign.code == 2);
+  REQUIRE_THAT(foreign.out, Contains("are not shards of one grid ("));
+  REQUIRE_THAT(foreign.out, Contains("seed: 1 vs 2"));
+  const Run missing = uavrelay::test::run_tool("uavrelay-experiment-merge " + shards[0].string() + " " + shards[2].string() +
+                                               " --no-plots --out " + out_dir("shard-bad2").string());
+  REQUIRE(missing.code == 2);
+  REQUIRE_THAT(missing.out, Contains("shard 1/3 is missing"));
+  REQUIRE(run(args + " --shard 3/3 --out " + out_dir("shard-bad3").string()).code == 2);
+}
+
+TEST_CASE("experiment: a radio other than ideal is in the trace names and the provenance", "[tools][experiment]") {
+  const auto dir = out_dir("radio-names");
+  const Run r = run(config() + " --scenarios 3 --ranges-km 50 --algorithms hybrid --horizons 1 --steps 50 --radio disk"
+                    " --no-plots --out " + dir.string());
+  INFO(r.out);
+  REQUIRE(r.code == 0);
+  REQUIRE(fs::exists(dir / "traces" / "3_50_hybrid_F1_disk.csv"));
+  REQUIRE_FALSE(fs::exists(dir / "traces" / "3_50_hybrid_F1.csv"));
+  REQUIRE_THAT(slurp(dir / "provenance.csv"), Contains("\nradio,disk\n"));
+}
+
 TEST_CASE("experiment: paper preset and a flight log run", "[tools][experiment]") {
   const auto dir = out_dir("paper");
   const Run r = run(config() + " --preset paper --scenarios 1 --ranges-km 100 --algorithms center-of-mass,hybrid"

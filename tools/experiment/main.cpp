@@ -12,17 +12,23 @@
 #include <iostream>
 #include <map>
 #include <mutex>
+#include <sstream>
 #include <thread>
 
 #include "uavrelay/config/limits.hpp"
+#include "uavrelay/core/format.hpp"
 #include "uavrelay/config/scenario_config.hpp"
 #include "uavrelay/sim/algorithm.hpp"
+#include "uavrelay/sim/provenance.hpp"
 #include "uavrelay/sim/report.hpp"
 #include "uavrelay/sim/run.hpp"
 #include "uavrelay/cli/cli.hpp"
 #include "uavrelay/cli/paths.hpp"
 #include "uavrelay/cli/plot.hpp"
 #include "uavrelay/viewing/recording.hpp"
+#include "uavrelay/build_info/build_info.hpp"
+
+#include <openssl/evp.h>
 
 using namespace uavrelay;
 namespace fs = std::filesystem;
@@ -82,6 +88,51 @@ class Progress {
   int last_decile_ = 0;
 };
 
+
+// Hex SHA-256 of `text` (OpenSSL).
+std::string sha256_hex(const std::string& text) {
+  unsigned char digest[EVP_MAX_MD_SIZE];
+  unsigned int len = 0;
+  if (EVP_Digest(text.data(), text.size(), digest, &len, EVP_sha256(), nullptr) != 1) {
+    throw std::runtime_error("SHA-256 failed (OpenSSL)");
+  }
+  std::string hex;
+  for (unsigned int i = 0; i < len; ++i) hex += fmt::format("{:02x}", digest[i]);
+  return hex;
+}
+
+std::string file_bytes(const std::string& path) {
+  std::ifstream f(path, std::ios::binary);
+  if (!f) throw std::runtime_error("cannot read " + path);
+  std::ostringstream text;
+  text << f.rdbuf();
+  return text.str();
+}
+
+// --shard I/N: which share of the grid this run does.
+struct Shard {
+  std::size_t index = 0, count = 1;
+};
+Shard parse_shard(const std::string& text) {
+  Shard sh;
+  const auto slash = text.find('/');
+  std::size_t used_i = 0, used_n = 0;
+  try {
+    if (slash == std::string::npos) throw std::invalid_argument("no /");
+    sh.index = std::stoul(text.substr(0, slash), &used_i);
+    sh.count = std::stoul(text.substr(slash + 1), &used_n);
+  } catch (const std::exception&) {
+    throw CLI::ValidationError("--shard", "'" + text + "' is not I/N (for example 0/4)");
+  }
+  if (used_i != slash || used_n != text.size() - slash - 1 || text[0] == '-' || text[slash + 1] == '-') {
+    throw CLI::ValidationError("--shard", "'" + text + "' is not I/N (for example 0/4)");
+  }
+  if (sh.count < 1 || sh.count > 100000 || sh.index >= sh.count) {
+    throw CLI::ValidationError("--shard", "'" + text + "': N from 1 to 100000 and 0 <= I < N");
+  }
+  return sh;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -102,6 +153,7 @@ int main(int argc, char** argv) {
   std::vector<int> horizons;
   int jobs = 0, steps = 0;
   bool no_plots = false;
+  std::string shard_text = "0/1";
   app.add_option("config", config_file, "experiment YAML file")->capture_default_str()->check(CLI::ExistingFile);
   app.add_option("--out", out_dir, "output directory")->capture_default_str();
   app.add_option("--jobs", jobs, "parallel runs (default: the file's experiment.jobs)")->check(CLI::Range(1, config::limits::kMaxJobs));
@@ -129,6 +181,10 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"ideal", "disk", "fading"}));
   app.add_option("--steps", steps, "truncate every run to its first N steps (quick looks)")->check(CLI::Range(1LL, config::limits::kMaxSteps));
   app.add_flag("--no-plots", no_plots, "skip the PNG figures");
+  app.add_option("--shard", shard_text,
+                 "I/N: run only every N-th run of the grid from run I (a cluster's array job; combine the N "
+                 "outputs with uavrelay-experiment-merge)")
+      ->capture_default_str();
   app.add_flag("--mcap", viewer_mcap,
                "also write each run's viewer recording, mcap/<run>.viewer.mcap (Foxglove's 3D panel; choose the run with "
                "--scenarios, --ranges-km, --algorithms, --horizons; docs/viewing.md)");
@@ -143,6 +199,7 @@ int main(int argc, char** argv) {
     cli::require_set("--algorithms", algorithms);
     cli::require_set("--horizons", horizons);
     cli::require_set("--ranges-km", ranges_km);
+    const Shard shard = parse_shard(shard_text);
     config::ExperimentConfig x = config::load_experiment(config_file);
     cli::require_writable_dir("--out", out_dir);
     if (!trajectory_file.empty()) {
@@ -209,9 +266,53 @@ int main(int argc, char** argv) {
         }
       }
     }
+    const double step_s = trajs.empty() ? x.scenario.step_s : trajs.front().step_s;
+    const std::string radio_name(radio::to_string(x.scenario.radio.kind));
+    // Provenance: the hash covers the bytes of every file read (experiment, scenario
+    // file, flight log) and the effective grid, preset, radio, seed and steps; not
+    // --out, --jobs, --shard, --no-plots or --mcap*, which change no number.
+    sim::Provenance prov;
+    prov.program = "uavrelay-experiment";
+    prov.version = std::string(build_info::version());
+    prov.commit = std::string(build_info::commit());
+    {
+      std::string h = "uavrelay-experiment provenance 1\n";
+      if (!x.file.empty()) h += "experiment file\n" + file_bytes(x.file) + "\n";
+      if (!x.scenario.file.empty() && x.scenario.file != x.file) h += "scenario file\n" + file_bytes(x.scenario.file) + "\n";
+      if (x.scenario.source == config::TrajectorySource::kFlightLog) {
+        h += "flight log\n" + file_bytes(x.scenario.flight_log_path) + "\n";
+      }
+      h += fmt::format("preset {} radio {} seed {} steps {} step_s {}\n", config::to_string(x.preset), radio_name, x.seed,
+                       steps, format_number(step_s));
+      for (const Job& j : grid) {
+        h += fmt::format("{} {} {} {}\n", trajs[j.trajectory].name, format_number(j.range_m),
+                         sim::to_string(j.algorithm), j.horizon);
+      }
+      prov.config_sha256 = sha256_hex(h);
+    }
+    prov.seed = std::to_string(x.seed);
+    prov.preset = std::string(config::to_string(x.preset));
+    prov.radio = radio_name;
+    prov.step_s = format_number(step_s);
+    prov.runs = grid.size();
+    prov.shard_index = shard.index;
+    prov.shard_count = shard.count;
+    if (shard.count > 1) {
+      std::vector<Job> mine;
+      for (std::size_t g = 0; g < grid.size(); ++g) {
+        if (sim::in_shard(g, shard.index, shard.count)) mine.push_back(grid[g]);
+      }
+      grid = std::move(mine);
+    }
 
     const fs::path out(out_dir);
     fs::create_directories(out / "traces");
+    {
+      std::ofstream f(out / "provenance.csv.part");
+      sim::write_provenance(f, prov);
+      if (!f) throw std::runtime_error("cannot write " + (out / "provenance.csv").string());
+    }
+    fs::rename(out / "provenance.csv.part", out / "provenance.csv");
     if (viewer_mcap) {
       fs::create_directories(out / "mcap");
       if (grid.size() > 20) std::cerr << fmt::format("note: --mcap writes {} viewer recordings (about 14 kB per step each)\n", grid.size());
@@ -224,9 +325,11 @@ int main(int argc, char** argv) {
     const bool tty = cli::stderr_is_tty();
     std::cerr << fmt::format("uavrelay-experiment: {} runs ({} scenario(s) x {} range(s) x {} algorithm(s) x {} "
                              "horizon(s)), preset {}, radio {}, {} job(s) -> {}\n",
-                             grid.size(), trajs.size(), x.scenario.ranges_m.size(), x.algorithms.size(),
-                             x.horizons.size(), config::to_string(x.preset), radio::to_string(x.scenario.radio.kind),
-                             x.jobs, out.string());
+                             prov.runs, trajs.size(), x.scenario.ranges_m.size(), x.algorithms.size(),
+                             x.horizons.size(), config::to_string(x.preset), radio_name, x.jobs, out.string());
+    if (shard.count > 1) {
+      std::cerr << fmt::format("shard {}/{}: {} of the {} runs\n", shard.index, shard.count, grid.size(), prov.runs);
+    }
 
     // The paper preset's averaged estimates: once per scenario, in parallel.
     std::vector<sim::AveragedEstimates> averaged(paper ? trajs.size() : 0);
@@ -258,7 +361,10 @@ int main(int argc, char** argv) {
       sensors.noise = sim::kAuthorsSensorNoise;
       estimation::KalmanModel filter = x.scenario.filter;
       filter.noise = sim::kAuthorsFilterNoise;
+      std::vector<char> needed(trajs.size(), 0);
+      for (const Job& j : grid) needed[j.trajectory] = 1;
       parallel(trajs.size(), [&](std::size_t s) {
+        if (needed[s] == 0) return;  // not in this shard
         averaged[s] = sim::averaged_estimates(trajs[s], sensors, filter, x.paper_estimate_runs,
                                               sim::scenario_seed(x.seed, ordinal[s]));
       });
@@ -286,14 +392,14 @@ int main(int argc, char** argv) {
       if (run.interrupted) return;  // partial runs are not recorded
       sim::SummaryRow row{truth.name, job.range_m, std::string(sim::to_string(job.algorithm)), job.horizon,
                             sim::summarize(run)};
-      const fs::path trace = out / "traces" / sim::trace_name(row);
+      const fs::path trace = out / "traces" / sim::trace_name(row, radio_name);
       {
         std::ofstream f(trace.string() + ".part");
         sim::write_trace(f, run, truth.trackers());
       }
       fs::rename(trace.string() + ".part", trace);
       if (viewer_mcap) {
-        const fs::path name = fs::path(sim::trace_name(row)).replace_extension(".viewer.mcap");
+        const fs::path name = fs::path(sim::trace_name(row, radio_name)).replace_extension(".viewer.mcap");
         const fs::path file = out / "mcap" / name;
         {
           std::ofstream f(file.string() + ".part", std::ios::binary);
@@ -329,7 +435,11 @@ int main(int argc, char** argv) {
       for (const auto& r : done) f << sim::summary_line(r) << "\n";
     }
     fs::rename(summary_path.string() + ".part", summary_path);
-    const double step_s = trajs.empty() ? x.scenario.step_s : trajs.front().step_s;
+    if (shard.count > 1) {  // a share of a grid: its table and figures are the merge's
+      std::cerr << fmt::format("wrote {} and {}/traces (shard {}/{}; uavrelay-experiment-merge combines the {} shards)\n",
+                               summary_path.string(), out.string(), shard.index, shard.count, shard.count);
+      return cli::kExitOk;
+    }
     {
       std::ofstream f(out / "table.md");
       f << sim::table_markdown(done, step_s, std::string(config::to_string(x.preset)));

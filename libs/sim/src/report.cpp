@@ -61,7 +61,10 @@ std::optional<SummaryRow> parse_summary_line(const std::string& line) {
   }
 }
 
-std::string trace_name(const SummaryRow& r) {
+std::string trace_name(const SummaryRow& r, std::string_view radio) {
+  if (radio != "ideal") {
+    return fmt::format("{}_{:g}_{}_F{}_{}.csv", r.scenario, r.range_m / 1000.0, r.algorithm, r.horizon, radio);
+  }
   return fmt::format("{}_{:g}_{}_F{}.csv", r.scenario, r.range_m / 1000.0, r.algorithm, r.horizon);
 }
 

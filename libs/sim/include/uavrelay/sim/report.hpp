@@ -5,6 +5,7 @@
 #include <iosfwd>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "uavrelay/sim/run.hpp"
@@ -41,8 +42,9 @@ inline constexpr const char* kSummaryHeader =
 [[nodiscard]] std::optional<SummaryRow> parse_summary_line(const std::string& line);
 /// The header line of the trace of `trackers` trackers.
 [[nodiscard]] std::string trace_header(std::size_t trackers);
-/// Trace file name: <scenario>_<range_km>_<algorithm>_F<horizon>.csv
-[[nodiscard]] std::string trace_name(const SummaryRow& r);
+/// Trace file name: <scenario>_<range_km>_<algorithm>_F<horizon>.csv, with _<radio>
+/// before .csv when the radio model is not ideal (runs of two radios never collide).
+[[nodiscard]] std::string trace_name(const SummaryRow& r, std::string_view radio = "ideal");
 void write_trace_header(std::ostream& out, std::size_t trackers);
 void write_trace_row(std::ostream& out, const TraceRow& row);
 void write_trace(std::ostream& out, const RunResult& run, std::size_t trackers);

@@ -87,6 +87,13 @@ struct Peer {
   std::string user_data;
 };
 
+/// The step of a start probe: a sample a writer of a secure mission writes once its
+/// readers matched, only to see it acknowledged (Fast DDS 2.9.1 can match a reader that
+/// never gets the writer's keys: docs/security.md, mission::StartupWatch). No protocol
+/// sample has this step (lockstep steps are >= 0, real time uses -1); Reader::take()
+/// drops probes and counts them.
+inline constexpr std::int64_t kProbeStep = -2;
+
 template <class PubSub>
 class Writer {
  public:
@@ -108,6 +115,18 @@ class Writer {
     return writer_->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(static_cast<std::int32_t>(s.count()),
                                                                             static_cast<std::uint32_t>(ns.count()))) ==
            ReturnCode_t::RETCODE_OK;
+  }
+  /// Every sample written so far is acknowledged by every matched reliable reader (no wait).
+  [[nodiscard]] bool acked() const {
+    return writer_->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(0, 0)) == ReturnCode_t::RETCODE_OK;
+  }
+  /// Writes a start probe (kProbeStep, every other field zero); false when refused.
+  [[nodiscard]] bool probe()
+    requires requires(Data& d) { d.step(kProbeStep); }
+  {
+    Data d{};
+    d.step(kProbeStep);
+    return write(d);
   }
   [[nodiscard]] std::string topic() const { return writer_->get_topic()->get_name(); }
   [[nodiscard]] dds::DataWriter* raw() const { return writer_; }
@@ -142,6 +161,8 @@ class Reader {
     reader_->get_subscription_matched_status(s);
     return s.current_count;
   }
+  /// Start probes (kProbeStep) dropped by take() so far.
+  [[nodiscard]] std::size_t probes() const { return probes_; }
   [[nodiscard]] dds::StatusCondition& condition() { return reader_->get_statuscondition(); }
   [[nodiscard]] std::string topic() const { return reader_->get_topicdescription()->get_name(); }
   [[nodiscard]] dds::DataReader* raw() const { return reader_; }
@@ -158,6 +179,12 @@ class Reader {
         throw TransportError("take on " + reader_->get_topicdescription()->get_name() + " failed: code " +
                              std::to_string(rc()));
       }
+      if constexpr (requires(const Data& d) { d.step(); }) {
+        if (info.valid_data && sample.step() == kProbeStep) {
+          ++probes_;
+          continue;
+        }
+      }
       if (info.valid_data) {
         out.push_back(sample);
         if (received_wall_s != nullptr) {
@@ -170,6 +197,7 @@ class Reader {
     return n;
   }
   dds::DataReader* reader_;
+  std::size_t probes_ = 0;
 };
 
 /// One DomainParticipant with one publisher and one subscriber. Destruction deletes

@@ -80,6 +80,19 @@ TEST_CASE("provenance: written and parsed back field by field, and what is not o
   REQUIRE_THAT(why, Contains("I < N"));
 }
 
+TEST_CASE("provenance: a shard is I/N with I < N, nothing else", "[provenance]") {
+  const auto id = parse_shard("3/16");
+  REQUIRE(id);
+  REQUIRE(id->index == 3);
+  REQUIRE(id->count == 16);
+  REQUIRE(parse_shard("0/1"));
+  for (const char* bad : {"", "/", "1/", "/2", "2/2", "0/0", "-1/4", "1/-4", "1/4x", " 1/4", "1.0/4", "1/2/3",
+                          "99999999999999999999999/1"}) {
+    INFO(bad);
+    REQUIRE_FALSE(parse_shard(bad));
+  }
+}
+
 TEST_CASE("provenance: every field but the shard tells grids apart", "[provenance]") {
   const Provenance a = sample();
   Provenance b = a;

@@ -110,27 +110,11 @@ std::string file_bytes(const std::string& path) {
 }
 
 // --shard I/N: which share of the grid this run does.
-struct Shard {
-  std::size_t index = 0, count = 1;
-};
-Shard parse_shard(const std::string& text) {
-  Shard sh;
-  const auto slash = text.find('/');
-  std::size_t used_i = 0, used_n = 0;
-  try {
-    if (slash == std::string::npos) throw std::invalid_argument("no /");
-    sh.index = std::stoul(text.substr(0, slash), &used_i);
-    sh.count = std::stoul(text.substr(slash + 1), &used_n);
-  } catch (const std::exception&) {
-    throw CLI::ValidationError("--shard", "'" + text + "' is not I/N (for example 0/4)");
-  }
-  if (used_i != slash || used_n != text.size() - slash - 1 || text[0] == '-' || text[slash + 1] == '-') {
-    throw CLI::ValidationError("--shard", "'" + text + "' is not I/N (for example 0/4)");
-  }
-  if (sh.count < 1 || sh.count > 100000 || sh.index >= sh.count) {
-    throw CLI::ValidationError("--shard", "'" + text + "': N from 1 to 100000 and 0 <= I < N");
-  }
-  return sh;
+sim::ShardId parse_shard(const std::string& text) {
+  const auto id = sim::parse_shard(text);
+  if (!id) throw CLI::ValidationError("--shard", "'" + text + "' is not I/N with 0 <= I < N (for example 0/4)");
+  if (id->count > 100000) throw CLI::ValidationError("--shard", "'" + text + "': at most 100000 shards");
+  return *id;
 }
 
 }  // namespace
@@ -199,7 +183,7 @@ int main(int argc, char** argv) {
     cli::require_set("--algorithms", algorithms);
     cli::require_set("--horizons", horizons);
     cli::require_set("--ranges-km", ranges_km);
-    const Shard shard = parse_shard(shard_text);
+    const sim::ShardId shard = parse_shard(shard_text);
     config::ExperimentConfig x = config::load_experiment(config_file);
     cli::require_writable_dir("--out", out_dir);
     if (!trajectory_file.empty()) {

@@ -69,22 +69,18 @@ std::optional<Provenance> parse_provenance(std::istream& in, std::string& why) {
   try {
     std::size_t used = 0;
     p.runs = std::stoul(kv["runs"], &used);
-    if (used != kv["runs"].size()) throw std::invalid_argument("runs");
-    const std::string& shard = kv["shard"];
-    const auto slash = shard.find('/');
-    if (slash == std::string::npos) throw std::invalid_argument("shard");
-    p.shard_index = std::stoul(shard.substr(0, slash), &used);
-    if (used != slash) throw std::invalid_argument("shard");
-    p.shard_count = std::stoul(shard.substr(slash + 1), &used);
-    if (used != shard.size() - slash - 1) throw std::invalid_argument("shard");
+    if (used != kv["runs"].size() || kv["runs"][0] == '-') throw std::invalid_argument("runs");
   } catch (const std::exception&) {
-    why = "runs or shard are not numbers (runs " + kv["runs"] + ", shard " + kv["shard"] + ")";
+    why = "runs is not a count (" + kv["runs"] + ")";
     return std::nullopt;
   }
-  if (p.shard_count == 0 || p.shard_index >= p.shard_count) {
+  const auto shard = parse_shard(kv["shard"]);
+  if (!shard) {
     why = "shard " + kv["shard"] + " is not I/N with I < N";
     return std::nullopt;
   }
+  p.shard_index = shard->index;
+  p.shard_count = shard->count;
   return p;
 }
 
@@ -97,6 +93,23 @@ std::vector<std::string> provenance_differences(const Provenance& a, const Prove
   }
   if (a.shard_count != b.shard_count) out.push_back(fmt::format("shard count: {} vs {}", a.shard_count, b.shard_count));
   return out;
+}
+
+std::optional<ShardId> parse_shard(const std::string& text) {
+  const auto slash = text.find('/');
+  if (slash == std::string::npos || slash == 0 || slash + 1 == text.size()) return std::nullopt;
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    if (i != slash && (text[i] < '0' || text[i] > '9')) return std::nullopt;
+  }
+  ShardId id;
+  try {
+    id.index = std::stoul(text.substr(0, slash));
+    id.count = std::stoul(text.substr(slash + 1));
+  } catch (const std::exception&) {  // out of range
+    return std::nullopt;
+  }
+  if (id.count == 0 || id.index >= id.count) return std::nullopt;
+  return id;
 }
 
 bool in_shard(std::size_t grid_index, std::size_t index, std::size_t count) { return grid_index % count == index; }

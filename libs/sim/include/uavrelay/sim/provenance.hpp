@@ -34,6 +34,12 @@ void write_provenance(std::ostream& out, const Provenance& p);
 /// "key: a vs b" for every field that differs, the shard fields excepted.
 [[nodiscard]] std::vector<std::string> provenance_differences(const Provenance& a, const Provenance& b);
 
+/// A shard as written: "I/N", decimal, 0 <= I < N; nullopt for anything else.
+struct ShardId {
+  std::size_t index = 0, count = 1;
+};
+[[nodiscard]] std::optional<ShardId> parse_shard(const std::string& text);
+
 /// The share of a grid of `runs` runs (in grid order) that shard `index` of `count`
 /// runs: every count-th run from `index`, so every shard gets a mix of scenarios,
 /// ranges and algorithms and the shards' summaries interleave back into grid order.

@@ -1,6 +1,8 @@
+#include <algorithm>
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <random>
+#include <utility>
 #include <vector>
 
 #include "uavrelay/network/disk_graph.hpp"
@@ -135,6 +137,28 @@ TEST_CASE("fading radio: PDR is 1/2 at R, follows Phi(-10 n log10(d/R) / sigma),
     INFO("d = " << d << " m, PDR " << p);
     REQUIRE(std::abs(got - steps * p) < 5 * std::sqrt(steps * p * (1 - p)) + 1);
   }
+}
+
+TEST_CASE("fading radio: the table deliver() draws with is within 2e-6 of the exact PDR everywhere", "[radio]") {
+  for (const auto& [n, sigma] : std::vector<std::pair<double, double>>{{2.52, 4.0}, {2.0, 8.0}, {4.0, 1.0}, {0.5, 20.0}}) {
+    RadioSettings s = km_radio(RadioKind::kFading);
+    s.path_loss_exponent = n;
+    s.shadowing_sigma_db = sigma;
+    const Radio r(s);
+    double worst = 0.0;
+    for (double ratio = 1e-4; ratio < 1e4; ratio *= 1.0007) {
+      const double d = 1000.0 * ratio;
+      worst = std::max(worst, std::abs(r.link_probability(d) - link_delivery_probability(s, d)));
+    }
+    INFO("n = " << n << ", sigma = " << sigma << " dB: worst " << worst);
+    REQUIRE(worst < 2e-6);
+    REQUIRE(r.link_probability(0.0) == 1.0);
+    REQUIRE(r.link_probability(1000.0) == Approx(0.5).margin(1e-12));  // a table point: exact
+    REQUIRE(r.link_probability(1e300) == 0.0);
+  }
+  // Disk is not tabulated: the exact probability, to the bit.
+  const Radio disk(km_radio(RadioKind::kDisk));
+  for (double d = 0.0; d < 3000.0; d += 0.25) REQUIRE(disk.link_probability(d) == link_delivery_probability(disk.settings(), d));
 }
 
 TEST_CASE("radio draws are deterministic per (seed, step) and independent of the order steps are asked in",

@@ -1,5 +1,7 @@
 #include "uavrelay/radio/radio.hpp"
 
+#include <algorithm>
+#include <bit>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -55,7 +57,56 @@ Radio::Radio(RadioSettings settings) : settings_(settings) {
   if (settings_.per_hop_delay_steps < 0) bad("per_hop_delay_steps must be >= 0");
   if (!finite_positive(settings_.path_loss_exponent)) bad("path_loss_exponent must be > 0 and finite");
   if (!finite_positive(settings_.shadowing_sigma_db)) bad("shadowing_sigma_db must be > 0 and finite");
+  if (settings_.kind == RadioKind::kFading) fading_ = PdrTable(settings_);
 }
+
+Radio::PdrTable::PdrTable(const RadioSettings& s) {
+  // z = -10 n log10(d / R) / sigma = -5 n log10(rho) / sigma is beyond +-8.3 (PDR 1 or
+  // 0) outside rho = 10^(-+8.3 sigma / 5 n): tabulate the octaves in between.
+  const double log10_edge = kCertainSigmas * s.shadowing_sigma_db / (5.0 * s.path_loss_exponent);
+  // At most the normal doubles' octaves (a very wide region is a shallow one: few
+  // points per octave).
+  const double octaves = std::min(log10_edge * std::log2(10.0), 1021.0);
+  first_octave_ = static_cast<int>(std::floor(-octaves)) - 1;
+  end_octave_ = static_cast<int>(std::ceil(octaves)) + 1;
+  // PDR = Phi(-a t) with t = ln rho, a = 5 n / (sigma ln 10). Linear in rho over a
+  // relative step h of rho errs by at most about h^2 / 8 * (0.242 a^2 + 0.4 a) (the
+  // curvature of Phi in t, and of t = ln rho): h from that for an error of 1e-6.
+  const double a = 5.0 * s.path_loss_exponent / (s.shadowing_sigma_db * std::log(10.0));
+  const double h = std::sqrt(8e-6 / (0.242 * a * a + 0.4 * a));
+  sub_bits_ = static_cast<unsigned>(std::clamp(std::ceil(-std::log2(h)), 1.0, 16.0));
+  const int per_octave = 1 << sub_bits_;
+  p_.reserve(static_cast<std::size_t>((end_octave_ - first_octave_) * per_octave + 1));
+  for (int e = first_octave_; e < end_octave_; ++e) {
+    for (int sub = 0; sub < per_octave; ++sub) {
+      const double rho = std::ldexp(1.0 + static_cast<double>(sub) / per_octave, e);
+      p_.push_back(link_delivery_probability(s, s.range_m * std::sqrt(rho)));
+    }
+  }
+  p_.push_back(link_delivery_probability(s, s.range_m * std::sqrt(std::ldexp(1.0, end_octave_))));
+}
+
+double Radio::PdrTable::operator()(double rho) const {
+  if (!(rho > 0.0)) return 1.0;
+  const auto bits = std::bit_cast<std::uint64_t>(rho);
+  const int e = static_cast<int>((bits >> 52U) & 0x7ffU) - 1023;
+  if (e < first_octave_) return p_.front();  // 1: well inside R (also subnormal rho)
+  if (e >= end_octave_) return p_.back();    // 0: well outside (also inf)
+  const unsigned low_bits = 52U - sub_bits_;
+  const std::uint64_t mantissa = bits & ((std::uint64_t{1} << 52U) - 1U);
+  const std::size_t i = (static_cast<std::size_t>(e - first_octave_) << sub_bits_) +
+                        static_cast<std::size_t>(mantissa >> low_bits);
+  const double frac = static_cast<double>(mantissa & ((std::uint64_t{1} << low_bits) - 1U)) *
+                      std::ldexp(1.0, -static_cast<int>(low_bits));
+  return p_[i] + frac * (p_[i + 1] - p_[i]);
+}
+
+double Radio::squared_link_probability(double distance2_m2) const {
+  if (settings_.kind == RadioKind::kFading) return fading_(distance2_m2 / (settings_.range_m * settings_.range_m));
+  return link_delivery_probability(settings_, std::sqrt(distance2_m2));
+}
+
+double Radio::link_probability(double distance_m) const { return squared_link_probability(distance_m * distance_m); }
 
 std::vector<Delivery> Radio::deliver(std::int64_t step, const Vec2& relay_m, std::span<const Vec2> trackers_m) const {
   const std::size_t trackers = trackers_m.size();
@@ -73,7 +124,7 @@ std::vector<Delivery> Radio::deliver(std::int64_t step, const Vec2& relay_m, std
   std::vector<std::uint8_t> link(n * n, 0);
   for (std::size_t i = 0; i < n; ++i) {
     for (std::size_t j = i + 1; j < n; ++j) {
-      const double p = link_delivery_probability(settings_, (at(i) - at(j)).norm());
+      const double p = squared_link_probability((at(i) - at(j)).squaredNorm());
       std::uint8_t up = p >= 1.0 ? 1 : 0;
       if (p > 0.0 && p < 1.0) {
         const std::uint64_t h = derive_seed(step_key, (static_cast<std::uint64_t>(i) << 32U) | j);

@@ -74,9 +74,31 @@ class Radio {
                                               std::span<const Vec2> trackers_m) const;
 
   [[nodiscard]] const RadioSettings& settings() const { return settings_; }
+  /// The probability deliver() draws a link of `distance_m` with: fading reads it
+  /// from a table of PDR over (d / R)^2, indexed by the bits of the double (no log,
+  /// no erfc, no square root per link); within 2e-6 of link_delivery_probability
+  /// (tested). Disk and ideal: link_delivery_probability itself.
+  [[nodiscard]] double link_probability(double distance_m) const;
 
  private:
+  /// Fading's PDR at rho = (d / R)^2, tabulated over the transitional region at 2^b
+  /// points per octave of rho (b from the steepness n / sigma, for an error below
+  /// about 1e-6), linear in rho between the points.
+  class PdrTable {
+   public:
+    PdrTable() = default;
+    explicit PdrTable(const RadioSettings& s);
+    [[nodiscard]] double operator()(double rho) const;
+
+   private:
+    int first_octave_ = 0;
+    int end_octave_ = 0;
+    unsigned sub_bits_ = 0;
+    std::vector<double> p_;
+  };
+  [[nodiscard]] double squared_link_probability(double distance2_m2) const;
   RadioSettings settings_;
+  PdrTable fading_;
 };
 
 }  // namespace uavrelay::radio

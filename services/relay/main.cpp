@@ -154,7 +154,9 @@ int main(int argc, char** argv) {
     startup.need(est_writer, 1);
     for (auto& entry : telemetry) startup.need(entry.second, 1);
     ticks.watch(startup);
-    ticks.ready_when([&] { return est_writer.matched() > 0 && plan_writer.matched() > 0; });
+    ticks.ready_when([&] {
+      return est_writer.matched() > 0 && plan_writer.matched() > 0 && (!autopilot || autopilot->has_fix());
+    });
 
     mission::GateSettings gs;
     gs.roster = roster;

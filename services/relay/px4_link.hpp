@@ -75,6 +75,13 @@ class Px4RelayLink {
     target_ = next;
   }
 
+  /// A position from the autopilot has arrived (the relay reports ready only then, so
+  /// step 0 starts where the airframe is).
+  [[nodiscard]] bool has_fix() {
+    std::lock_guard lock(mutex_);
+    input_.drain();
+    return input_.latest().has_value();
+  }
   [[nodiscard]] long setpoints_sent() const { return sent_.load(); }
   [[nodiscard]] long stale_steps() const {
     std::lock_guard lock(mutex_);

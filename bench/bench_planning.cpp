@@ -1,4 +1,5 @@
 // One planning step of the relay: N = 3 trackers at the paper's scale, F = 1 and 4.
+#include <algorithm>
 #include <benchmark/benchmark.h>
 
 #include <memory>
@@ -83,6 +84,12 @@ BENCHMARK(BM_PlanBridge)->ArgsProduct({{1, 4}, {0, 1}})->Unit(benchmark::kMicros
 // Longer exact horizons (branch and bound keeps them exact).
 BENCHMARK(BM_PlanMidpoint)->ArgsProduct({{6, 8}, {0, 1}})->Unit(benchmark::kMillisecond);
 
+// The registry index of `a` (benchmark arguments are integers).
+static int algorithm_index(const sim::Algorithm& a) {
+  const auto& names = sim::algorithm_names();
+  return static_cast<int>(std::find(names.begin(), names.end(), a.name()) - names.begin());
+}
+
 // One whole online relay step (filter predictions + plan) inside a real run: the
 // published scenario 1 at R = 100 km, hybrid, F = 4, over its first 1000 steps.
 static void BM_OnlineRun1000Steps(benchmark::State& state) {
@@ -90,13 +97,13 @@ static void BM_OnlineRun1000Steps(benchmark::State& state) {
   spec.steps = 1000;
   const auto truth = mobility::generate_trajectory(spec);
   sim::RunSettings rs;
-  rs.relay.algorithm = static_cast<sim::Algorithm>(state.range(0));
+  rs.relay.algorithm = *sim::parse_algorithm(sim::algorithm_names().at(static_cast<std::size_t>(state.range(0))));
   rs.relay.horizon_steps = 4;
   rs.relay.range_m = 100000.0;
   for (auto _ : state) benchmark::DoNotOptimize(sim::run_online(truth, rs).rows.size());
   state.SetLabel(std::string(sim::to_string(rs.relay.algorithm)));
 }
 BENCHMARK(BM_OnlineRun1000Steps)
-    ->Arg(static_cast<int>(sim::Algorithm::kHybrid))
-    ->Arg(static_cast<int>(sim::Algorithm::kBridge))
+    ->Arg(algorithm_index(sim::Algorithm::kHybrid))
+    ->Arg(algorithm_index(sim::Algorithm::kBridge))
     ->Unit(benchmark::kMillisecond);

@@ -36,7 +36,7 @@ uavrelay_test(mobility SOURCES mobility/test_relay.cpp mobility/test_scenario.cp
 uavrelay_test(config SOURCES config/test_scenario_config.cpp DEPS uavrelay::config)
 uavrelay_test(tools SOURCES tools/test_cli.cpp tools/test_experiment.cpp tools/test_bad_input.cpp DEPS uavrelay::config uavrelay::network)
 add_dependencies(test_tools uavrelay-bounds uavrelay-estimator uavrelay-experiment uavrelay-experiment-merge uavrelay-launch uavrelay-clock)
-uavrelay_test(planning SOURCES planning/test_planner.cpp DEPS uavrelay::planning)
+uavrelay_test(planning SOURCES planning/test_planner.cpp planning/test_algorithms.cpp DEPS uavrelay::planning)
 uavrelay_test(mission SOURCES mission/test_protocol.cpp mission/test_startup_watch.cpp DEPS uavrelay::mission)
 uavrelay_test(mcap SOURCES mcap/test_mcap.cpp DEPS uavrelay::mcap uavrelay::core)
 uavrelay_test(viewing SOURCES viewing/test_scene.cpp viewing/test_foxglove_ws.cpp DEPS uavrelay::viewing nlohmann_json::nlohmann_json)

@@ -3,11 +3,15 @@
 
 usage: experiment_figures.py OUT_DIR FIG4_SCENARIO STEP_S
 
-Reads OUT_DIR/summary.csv and OUT_DIR/traces/, writes into OUT_DIR:
+Reads OUT_DIR/summary.csv, outages.csv, provenance.csv and traces/, writes into OUT_DIR:
   fig4_trajectories.png   trackers, relay and centre of mass, one panel per planner
   fig5_connectivity.png   connected share of the run vs range
   fig6_relative.png       relative connectivity (connected / feasible) vs range
   fig7_relative_box.png   relative multi-hop connectivity over scenarios (box plot)
+  fig8_outage_timeline.png  FIG4_SCENARIO: when the network was connected, and which
+                          trackers the relay heard, per planner (outages in red)
+  fig9_reconnect.png      time to reconnect: the distribution of regained outages'
+                          durations per planner, and how many outages never ended
 """
 import csv
 import os
@@ -19,9 +23,26 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
-ORDER = ["center-of-mass", "single-hop", "nearest-point", "midpoint", "hybrid", "bridge"]
-COLORS = {a: c for a, c in zip(ORDER, ["tab:gray", "tab:blue", "tab:green", "tab:orange", "tab:red", "tab:purple"])}
-MULTI_HOP = ["nearest-point", "midpoint", "hybrid", "bridge"]
+ORDER = ["center-of-mass", "single-hop", "nearest-point", "midpoint", "hybrid", "bridge", "regain"]
+COLORS = {a: c for a, c in zip(ORDER, ["tab:gray", "tab:blue", "tab:green", "tab:orange", "tab:red", "tab:purple",
+                                       "tab:brown"])}
+MULTI_HOP = ["nearest-point", "midpoint", "hybrid", "bridge", "regain"]
+
+
+def radio_of(out):
+    """The radio model from provenance.csv ("ideal" when there is none)."""
+    try:
+        with open(os.path.join(out, "provenance.csv"), newline="") as f:
+            return {r["key"]: r["value"] for r in csv.DictReader(f)}.get("radio", "ideal")
+    except FileNotFoundError:
+        return "ideal"
+
+
+def trace_path(out, scenario, range_m, algorithm, horizon):
+    """As sim::trace_name: _<radio> before .csv when the radio is not ideal."""
+    radio = radio_of(out)
+    suffix = "" if radio == "ideal" else f"_{radio}"
+    return os.path.join(out, "traces", f"{scenario}_{range_m / 1000:g}_{algorithm}_F{horizon}{suffix}.csv")
 
 
 def read_summary(path):
@@ -123,10 +144,9 @@ def read_trace(path):
 
 
 def trajectories_figure(out, rows, scenario, dst):
-    ranges = sorted({float(r["range_m"]) for r in rows if r["scenario"] == scenario})
-    if not ranges:
+    rng = figure_range(rows, scenario)
+    if rng is None:
         return
-    rng = min(ranges, key=lambda x: abs(x - 100000.0))
     horizon = max(int(r["horizon"]) for r in rows)
     algs = [a for a in algorithms_in(rows) if a != "center-of-mass"]
     if not algs:
@@ -135,8 +155,9 @@ def trajectories_figure(out, rows, scenario, dst):
     nrows = (len(algs) + cols - 1) // cols
     fig, axes = plt.subplots(nrows, cols, figsize=(5 * cols, 4.5 * nrows), squeeze=False)
     for ax, a in zip(axes.flat, algs):
-        path = os.path.join(out, "traces", f"{scenario}_{rng / 1000:g}_{a}_F{horizon}.csv")
+        path = trace_path(out, scenario, rng, a, horizon)
         if not os.path.exists(path):
+            print(f"experiment_figures: fig4: no trace {path}", file=sys.stderr)
             ax.set_visible(False)
             continue
         relay, trackers, com = read_trace(path)
@@ -158,8 +179,93 @@ def trajectories_figure(out, rows, scenario, dst):
     plt.close(fig)
 
 
+def figure_range(rows, scenario):
+    """The range fig. 4 and fig. 8 show: the scenario's range nearest 100 km."""
+    ranges = sorted({float(r["range_m"]) for r in rows if r["scenario"] == scenario})
+    return min(ranges, key=lambda x: abs(x - 100000.0)) if ranges else None
+
+
+def outage_timeline_figure(out, rows, scenario, step_s, dst):
+    rng = figure_range(rows, scenario)
+    if rng is None:
+        return
+    horizon = max(int(r["horizon"]) for r in rows)
+    panels = []
+    for a in algorithms_in(rows):
+        path = trace_path(out, scenario, rng, a, horizon)
+        if not os.path.exists(path):
+            print(f"experiment_figures: fig8: no trace {path}", file=sys.stderr)
+            continue
+        with open(path, newline="") as f:
+            panels.append((a, list(csv.DictReader(f))))
+    if not panels:
+        return
+    n = 0
+    while f"tracker{n + 1}_heard" in panels[0][1][0]:
+        n += 1
+    fig, ax = plt.subplots(figsize=(10, 0.9 + 0.35 * len(panels) * (n + 1.5)))
+    y, ticks, labels = 0.0, [], []
+    for a, trace in reversed(panels):
+        minutes = [float(r["t_s"]) / 60.0 for r in trace]
+        width = step_s / 60.0
+        for i in range(n, 0, -1):  # heard: one thin line per tracker
+            spans = [(minutes[k], width) for k, r in enumerate(trace) if r[f"tracker{i}_heard"] == "1"]
+            ax.broken_barh(spans, (y, 0.7), color="tab:blue", alpha=0.45, linewidth=0)
+            ticks.append(y + 0.35)
+            labels.append(f"{a}: tracker {i} heard")
+            y += 1.0
+        up = [(minutes[k], width) for k, r in enumerate(trace) if r["graph_connected"] == "1"]
+        down = [(minutes[k], width) for k, r in enumerate(trace) if r["graph_connected"] == "0"]
+        ax.broken_barh(up, (y, 0.9), color=COLORS.get(a, "k"), linewidth=0)
+        ax.broken_barh(down, (y, 0.9), color="tab:red", alpha=0.8, linewidth=0)
+        ticks.append(y + 0.45)
+        labels.append(f"{a}: network connected")
+        y += 1.6
+    ax.set_yticks(ticks)
+    ax.set_yticklabels(labels, fontsize=7)
+    ax.set_xlabel("mission time [min]")
+    ax.set_title(f"Scenario {scenario}, R = {rng / 1000:g} km, F = {horizon}, radio {radio_of(out)}: "
+                 "outages (red) and telemetry heard (blue)")
+    ax.grid(alpha=0.3, axis="x")
+    fig.tight_layout()
+    fig.savefig(dst, dpi=110)
+    plt.close(fig)
+
+
+def reconnect_figure(out, step_s, dst):
+    path = os.path.join(out, "outages.csv")
+    if not os.path.exists(path):
+        return
+    with open(path, newline="") as f:
+        outages = list(csv.DictReader(f))
+    if not outages:
+        return
+    keys = sorted({(o["algorithm"], int(o["horizon"])) for o in outages},
+                  key=lambda k: (ORDER.index(k[0]) if k[0] in ORDER else len(ORDER), k[0], k[1]))
+    fig, ax = plt.subplots(figsize=(8, 5))
+    styles = ["--", "-", ":", "-."]
+    horizons = sorted({h for _, h in keys})
+    for a, h in keys:
+        mine = [o for o in outages if o["algorithm"] == a and int(o["horizon"]) == h]
+        regained = sorted(int(o["steps"]) * step_s / 60.0 for o in mine if o["regained"] == "1")
+        never = len(mine) - len(regained)
+        if not regained:
+            continue
+        ys = [(i + 1) / len(mine) for i in range(len(regained))]  # share of all outages: the curve ends below 1
+        ax.step(regained, [100.0 * v for v in ys], styles[horizons.index(h) % len(styles)], where="post",
+                color=COLORS.get(a), label=f"{a} F={h}: {len(regained)} regained, {never} never")
+    ax.set_xscale("log")
+    ax.set_xlabel("time to reconnect [min] (log)")
+    ax.set_ylabel("outages regained within that time [% of all outages]")
+    ax.set_title(f"Time to reconnect, radio {radio_of(out)} (over every scenario and range)")
+    ax.grid(alpha=0.3, which="both")
+    ax.legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(dst, dpi=120)
+    plt.close(fig)
+
+
 def main(out, scenario, step_s):
-    del step_s  # shares are step counts; kept for a stable command line
     rows = read_summary(os.path.join(out, "summary.csv"))
     if not rows:
         return
@@ -170,6 +276,8 @@ def main(out, scenario, step_s):
     line_figure(rows, relative, "relative connectivity [%]", "Relative connectivity vs range (cf. paper Fig. 6)",
                 os.path.join(out, "fig6_relative.png"))
     box_figure(rows, os.path.join(out, "fig7_relative_box.png"))
+    outage_timeline_figure(out, rows, scenario, step_s, os.path.join(out, "fig8_outage_timeline.png"))
+    reconnect_figure(out, step_s, os.path.join(out, "fig9_reconnect.png"))
 
 
 if __name__ == "__main__":

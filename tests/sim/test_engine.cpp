@@ -359,3 +359,24 @@ TEST_CASE("radio in process: a per-hop delay of d steps fuses step k's samples a
     }
   }
 }
+
+TEST_CASE("regain in process: with every tracker heard it flies as bridge, under a lossy disk radio it does not",
+          "[sim][radio][regain]") {
+  const auto truth = short_scenario(3, 400);
+  const auto regain = *parse_algorithm("regain");
+  // Ideal radio: every tracker heard every step, the filters' 2 sigma (a few metres)
+  // far below k |v|: the same plan as bridge at every step.
+  REQUIRE(same_rows(run_online(truth, settings_for(regain, 2, 20000.0)),
+                    run_online(truth, settings_for(Algorithm::kBridge, 2, 20000.0))));
+  // The disk radio at R = 15 km loses trackers; their covariance grows and regain plans
+  // on it (the scenario is one where the trackers drift apart within 400 steps).
+  RunSettings a = settings_for(regain, 2, 15000.0), b = settings_for(Algorithm::kBridge, 2, 15000.0);
+  a.radio.kind = b.radio.kind = radio::RadioKind::kDisk;
+  a.radio.range_m = b.radio.range_m = 15000.0;
+  const RunResult ra = run_online(truth, a), rb = run_online(truth, b);
+  long unheard = 0;
+  for (const auto& row : rb.rows) unheard += std::count(row.heard.begin(), row.heard.end(), false);
+  REQUIRE(unheard > 0);
+  REQUIRE_FALSE(same_rows(ra, rb));
+  REQUIRE(same_rows(ra, run_online(truth, a)));  // deterministic
+}

@@ -68,9 +68,13 @@ TEST_CASE("experiment: summary, traces and table agree with a recomputation", "[
   std::getline(sf, header);
   REQUIRE(header ==
           "scenario,range_m,algorithm,horizon,steps,star_connected_steps,graph_connected_steps,star_feasible_steps,"
-          "graph_feasible_steps,plan_ms_median,plan_ms_max,incomplete_steps,status,trace_schema");
+          "graph_feasible_steps,plan_ms_median,plan_ms_max,incomplete_steps,outages,regained_outages,reconnect_steps,"
+          "status,trace_schema");
   const auto rows = read_csv(dir / "summary.csv");
   REQUIRE(rows.size() == 2 * 1 * 4 * 2);
+  const auto outage_rows = read_csv(dir / "outages.csv");
+  std::size_t next_outage = 0;  // outages.csv is in grid order, like summary.csv
+  long regained_somewhere = 0;
   REQUIRE(rows.front().at("scenario") == "2");  // grid order
   long connected_somewhere = 0, lost_somewhere = 0;
   for (const auto& s : rows) {
@@ -81,6 +85,43 @@ TEST_CASE("experiment: summary, traces and table agree with a recomputation", "[
     REQUIRE(t.front().count("tracker3_y_m") == 1);
     REQUIRE(t.front().count("est3_x_m") == 1);
     long star = 0, graph = 0, star_f = 0, graph_f = 0;
+    // Outages recomputed from the trace's graph_connected column: maximal runs of 0.
+    struct Seen {
+      long first, steps, feasible;
+      bool regained;
+    };
+    std::vector<Seen> seen;
+    bool in_outage = false;
+    for (const auto& row : t) {
+      if (row.at("graph_connected") == "0") {
+        if (!in_outage) seen.push_back({std::stol(row.at("step")), 0, 0, false});
+        in_outage = true;
+        ++seen.back().steps;
+        seen.back().feasible += row.at("graph_feasible") == "1";
+      } else {
+        if (in_outage) seen.back().regained = true;
+        in_outage = false;
+      }
+    }
+    long regained = 0, reconnect = 0;
+    for (const Seen& o : seen) {
+      INFO("outage from step " << o.first);
+      REQUIRE(next_outage < outage_rows.size());
+      const auto& row = outage_rows[next_outage++];
+      REQUIRE(row.at("scenario") == s.at("scenario"));
+      REQUIRE(row.at("algorithm") == s.at("algorithm"));
+      REQUIRE(row.at("horizon") == s.at("horizon"));
+      REQUIRE(std::stol(row.at("first_step")) == o.first);
+      REQUIRE(std::stol(row.at("steps")) == o.steps);
+      REQUIRE(std::stol(row.at("feasible_steps")) == o.feasible);
+      REQUIRE(row.at("regained") == (o.regained ? "1" : "0"));
+      regained += o.regained;
+      reconnect += o.regained ? o.steps : 0;
+    }
+    REQUIRE(std::stol(s.at("outages")) == static_cast<long>(seen.size()));
+    REQUIRE(std::stol(s.at("regained_outages")) == regained);
+    REQUIRE(std::stol(s.at("reconnect_steps")) == reconnect);
+    regained_somewhere += regained;
     for (const auto& row : t) {
       // Recompute every flag from the positions in the trace.
       const Eigen::Vector2d relay(std::stod(row.at("relay_x_m")), std::stod(row.at("relay_y_m")));
@@ -121,6 +162,8 @@ TEST_CASE("experiment: summary, traces and table agree with a recomputation", "[
   }
   REQUIRE(connected_somewhere > 0);
   REQUIRE(lost_somewhere > 0);  // 25 km and 700 steps span the loss of the network
+  REQUIRE(next_outage == outage_rows.size());  // no outage row without its run
+  REQUIRE(regained_somewhere > 0);
   const std::string table = slurp(dir / "table.md");
   REQUIRE_THAT(table, Contains("## R = 25 km"));
   REQUIRE_THAT(table, Contains("| bridge |"));
@@ -147,7 +190,7 @@ TEST_CASE("experiment: same seed gives the same traces and --jobs does not chang
 
 TEST_CASE("experiment: shards merged give the whole grid's outputs, and shards of another grid are refused",
           "[tools][experiment]") {
-  const std::string args = config() + " --scenarios 1,2 --ranges-km 50,100 --algorithms hybrid,center-of-mass"
+  const std::string args = config() + " --scenarios 1,2 --ranges-km 10,100 --algorithms hybrid,center-of-mass"
                                       " --horizons 1 --steps 200 --no-plots";
   const auto whole = out_dir("shard-whole");
   REQUIRE(run(args + " --out " + whole.string()).code == 0);
@@ -174,6 +217,8 @@ TEST_CASE("experiment: shards merged give the whole grid's outputs, and shards o
   REQUIRE(m.code == 0);
   REQUIRE(slurp(merged / "table.md") == slurp(whole / "table.md"));
   REQUIRE(slurp(merged / "provenance.csv") == slurp(whole / "provenance.csv"));
+  REQUIRE(slurp(merged / "outages.csv") == slurp(whole / "outages.csv"));
+  REQUIRE(read_csv(whole / "outages.csv").size() > 1);  // runs with outages from more than one shard
   REQUIRE_THAT(slurp(whole / "provenance.csv"), Contains("\nruns,8\nshard,0/1\n"));
   std::size_t traces = 0;
   for (const auto& e : fs::directory_iterator(whole / "traces")) {
@@ -295,4 +340,20 @@ TEST_CASE("experiment: Ctrl-C keeps the rows already written", "[tools][experime
                                          "_" + row.at("algorithm") + "_F1.csv")));
   }
   for (const auto& e : fs::directory_iterator(dir / "traces")) REQUIRE(e.path().extension() == ".csv");
+}
+
+TEST_CASE("experiment: every figure is drawn, from the disk radio's trace names too", "[tools][experiment][figures]") {
+  const auto dir = out_dir("figures");
+  const Run r = run(config() + " --scenarios 3 --ranges-km 15 --algorithms center-of-mass,bridge,regain --horizons 1"
+                    " --steps 300 --radio disk --out " + dir.string());
+  INFO(r.out);
+  REQUIRE(r.code == 0);
+  REQUIRE_THAT(r.out, !Contains("warning") && !Contains("no trace"));  // the script found every trace it drew
+  for (const char* f : {"fig4_trajectories.png", "fig5_connectivity.png", "fig6_relative.png", "fig7_relative_box.png",
+                        "fig8_outage_timeline.png", "fig9_reconnect.png"}) {
+    INFO(f);
+    REQUIRE(fs::exists(dir / f));
+    REQUIRE(fs::file_size(dir / f) > 10000);  // a drawn figure, not an empty canvas's few kB
+  }
+  REQUIRE(read_csv(dir / "outages.csv").size() > 0);  // fig9 had outages to draw
 }

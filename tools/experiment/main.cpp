@@ -109,6 +109,37 @@ std::string file_bytes(const std::string& path) {
   return text.str();
 }
 
+// Provenance: the hash covers the bytes of every file read (experiment, scenario
+// file, flight log) and the effective grid, preset, radio, seed and steps; not --out,
+// --jobs, --shard, --no-plots or --mcap*, which change no number. The whole grid's
+// (the shard fields are the caller's).
+sim::Provenance provenance_of(const config::ExperimentConfig& x, const std::vector<mobility::Trajectory>& trajs,
+                              const std::vector<Job>& grid, int steps, double step_s, const std::string& radio_name) {
+  sim::Provenance prov;
+  prov.program = "uavrelay-experiment";
+  prov.version = std::string(build_info::version());
+  prov.commit = std::string(build_info::commit());
+  std::string h = "uavrelay-experiment provenance 1\n";
+  if (!x.file.empty()) h += "experiment file\n" + file_bytes(x.file) + "\n";
+  if (!x.scenario.file.empty() && x.scenario.file != x.file) h += "scenario file\n" + file_bytes(x.scenario.file) + "\n";
+  if (x.scenario.source == config::TrajectorySource::kFlightLog) {
+    h += "flight log\n" + file_bytes(x.scenario.flight_log_path) + "\n";
+  }
+  h += fmt::format("preset {} radio {} seed {} steps {} step_s {}\n", config::to_string(x.preset), radio_name, x.seed,
+                   steps, format_number(step_s));
+  for (const Job& j : grid) {
+    h += fmt::format("{} {} {} {}\n", trajs[j.trajectory].name, format_number(j.range_m), sim::to_string(j.algorithm),
+                     j.horizon);
+  }
+  prov.config_sha256 = sha256_hex(h);
+  prov.seed = std::to_string(x.seed);
+  prov.preset = std::string(config::to_string(x.preset));
+  prov.radio = radio_name;
+  prov.step_s = format_number(step_s);
+  prov.runs = grid.size();
+  return prov;
+}
+
 // --shard I/N: which share of the grid this run does.
 sim::ShardId parse_shard(const std::string& text) {
   const auto id = sim::parse_shard(text);
@@ -252,33 +283,7 @@ int main(int argc, char** argv) {
     }
     const double step_s = trajs.empty() ? x.scenario.step_s : trajs.front().step_s;
     const std::string radio_name(radio::to_string(x.scenario.radio.kind));
-    // Provenance: the hash covers the bytes of every file read (experiment, scenario
-    // file, flight log) and the effective grid, preset, radio, seed and steps; not
-    // --out, --jobs, --shard, --no-plots or --mcap*, which change no number.
-    sim::Provenance prov;
-    prov.program = "uavrelay-experiment";
-    prov.version = std::string(build_info::version());
-    prov.commit = std::string(build_info::commit());
-    {
-      std::string h = "uavrelay-experiment provenance 1\n";
-      if (!x.file.empty()) h += "experiment file\n" + file_bytes(x.file) + "\n";
-      if (!x.scenario.file.empty() && x.scenario.file != x.file) h += "scenario file\n" + file_bytes(x.scenario.file) + "\n";
-      if (x.scenario.source == config::TrajectorySource::kFlightLog) {
-        h += "flight log\n" + file_bytes(x.scenario.flight_log_path) + "\n";
-      }
-      h += fmt::format("preset {} radio {} seed {} steps {} step_s {}\n", config::to_string(x.preset), radio_name, x.seed,
-                       steps, format_number(step_s));
-      for (const Job& j : grid) {
-        h += fmt::format("{} {} {} {}\n", trajs[j.trajectory].name, format_number(j.range_m),
-                         sim::to_string(j.algorithm), j.horizon);
-      }
-      prov.config_sha256 = sha256_hex(h);
-    }
-    prov.seed = std::to_string(x.seed);
-    prov.preset = std::string(config::to_string(x.preset));
-    prov.radio = radio_name;
-    prov.step_s = format_number(step_s);
-    prov.runs = grid.size();
+    sim::Provenance prov = provenance_of(x, trajs, grid, steps, step_s, radio_name);
     prov.shard_index = shard.index;
     prov.shard_count = shard.count;
     if (shard.count > 1) {
@@ -291,12 +296,7 @@ int main(int argc, char** argv) {
 
     const fs::path out(out_dir);
     fs::create_directories(out / "traces");
-    {
-      std::ofstream f(out / "provenance.csv.part");
-      sim::write_provenance(f, prov);
-      if (!f) throw std::runtime_error("cannot write " + (out / "provenance.csv").string());
-    }
-    fs::rename(out / "provenance.csv.part", out / "provenance.csv");
+    cli::write_file_atomically(out / "provenance.csv", [&](std::ostream& f) { sim::write_provenance(f, prov); });
     if (viewer_mcap) {
       fs::create_directories(out / "mcap");
       if (grid.size() > 20) std::cerr << fmt::format("note: --mcap writes {} viewer recordings (about 14 kB per step each)\n", grid.size());
@@ -359,6 +359,7 @@ int main(int argc, char** argv) {
     summary << sim::kSummaryHeader << "\n" << std::flush;
     std::mutex mutex;
     std::vector<std::optional<sim::SummaryRow>> rows(grid.size());
+    std::vector<std::vector<sim::Outage>> outages(grid.size());
     Progress progress(grid.size(), tty);
     parallel(grid.size(), [&](std::size_t g) {
       const Job& job = grid[g];
@@ -377,27 +378,21 @@ int main(int argc, char** argv) {
       sim::SummaryRow row{truth.name, job.range_m, std::string(sim::to_string(job.algorithm)), job.horizon,
                             sim::summarize(run)};
       const fs::path trace = out / "traces" / sim::trace_name(row, radio_name);
-      {
-        std::ofstream f(trace.string() + ".part");
-        sim::write_trace(f, run, truth.trackers());
-      }
-      fs::rename(trace.string() + ".part", trace);
+      cli::write_file_atomically(trace, [&](std::ostream& f) { sim::write_trace(f, run, truth.trackers()); });
       if (viewer_mcap) {
         const fs::path name = fs::path(sim::trace_name(row, radio_name)).replace_extension(".viewer.mcap");
         const fs::path file = out / "mcap" / name;
-        {
-          std::ofstream f(file.string() + ".part", std::ios::binary);
+        cli::write_file_atomically(file, [&](std::ostream& f) {
           std::optional<autopilot::LocalProjection> globe;
           if (!mcap_origin.empty()) globe.emplace(autopilot::Geodetic{mcap_origin[0], mcap_origin[1], mcap_origin.size() > 2 ? mcap_origin[2] : 0.0});
           viewing::ViewerWriter w(f, globe, x.scenario.sensors.altitude_m, "uavrelay-experiment");
           for (const auto& r : run.rows) w.step(viewing::step_view(r, truth.ids, job.range_m));
           w.close();
-          if (!f) throw std::runtime_error("cannot write " + file.string());
-        }
-        fs::rename(file.string() + ".part", file);
+        }, true);
       }
       const std::lock_guard lock(mutex);
       summary << sim::summary_line(row) << "\n" << std::flush;
+      outages[g] = sim::find_outages(run);
       rows[g] = std::move(row);
       progress.done_one();
     });
@@ -413,22 +408,26 @@ int main(int argc, char** argv) {
                                summary_path.string());
       return 130;
     }
-    {  // rewrite in grid order, so the file does not depend on --jobs
-      std::ofstream f(summary_path.string() + ".part");
+    // Rewritten in grid order, so the files do not depend on --jobs.
+    cli::write_file_atomically(summary_path, [&](std::ostream& f) {
       f << sim::kSummaryHeader << "\n";
       for (const auto& r : done) f << sim::summary_line(r) << "\n";
-    }
-    fs::rename(summary_path.string() + ".part", summary_path);
+    });
+    cli::write_file_atomically(out / "outages.csv", [&](std::ostream& f) {
+      f << sim::kOutagesHeader << "\n";
+      for (std::size_t g = 0; g < grid.size(); ++g) {
+        if (!rows[g]) continue;
+        for (const sim::Outage& o : outages[g]) f << sim::outage_line(*rows[g], o) << "\n";
+      }
+    });
     if (shard.count > 1) {  // a share of a grid: its table and figures are the merge's
       std::cerr << fmt::format("wrote {} and {}/traces (shard {}/{}; uavrelay-experiment-merge combines the {} shards)\n",
                                summary_path.string(), out.string(), shard.index, shard.count, shard.count);
       return cli::kExitOk;
     }
-    {
-      std::ofstream f(out / "table.md");
-      f << sim::table_markdown(done, step_s, std::string(config::to_string(x.preset)));
-    }
-    std::cout << sim::table_markdown(done, step_s, std::string(config::to_string(x.preset)));
+    const std::string table = sim::table_markdown(done, step_s, std::string(config::to_string(x.preset)));
+    cli::write_file_atomically(out / "table.md", [&](std::ostream& f) { f << table; });
+    std::cout << table;
     if (!no_plots) {
       const std::string fig4_scenario = trajs.empty() ? "" : trajs.front().name;
       (void)cli::run_plot(argv[0], "experiment_figures.py",

@@ -1,16 +1,19 @@
 // uavrelay-experiment-merge: combines the outputs of `uavrelay-experiment --shard I/N`
 // (one directory per shard) into what one run of the whole grid writes: summary.csv
-// in grid order, traces/, mcap/, table.md, provenance.csv and the figures. Refuses
+// and outages.csv in grid order, traces/, mcap/, table.md, provenance.csv and the
+// figures. Refuses
 // shards of different provenance, a missing, repeated or incomplete shard.
 #include <fmt/format.h>
 
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <map>
 #include <string>
 #include <vector>
 
 #include "uavrelay/cli/cli.hpp"
+#include "uavrelay/cli/paths.hpp"
 #include "uavrelay/cli/plot.hpp"
 #include "uavrelay/sim/provenance.hpp"
 #include "uavrelay/sim/report.hpp"
@@ -40,6 +43,18 @@ sim::ShardOutput read_shard(const fs::path& dir) {
     s.summary_lines.push_back(line);
   }
   return s;
+}
+
+// A shard's outages.csv without its header.
+std::vector<std::string> read_outages(const fs::path& dir) {
+  std::ifstream f(dir / "outages.csv");
+  std::string line;
+  if (!f || !std::getline(f, line) || line != sim::kOutagesHeader) {
+    throw cli::UsageError((dir / "outages.csv").string() + ": missing, or not the outages header of this version");
+  }
+  std::vector<std::string> out;
+  while (std::getline(f, line)) out.push_back(line);
+  return out;
 }
 
 // Copies every file of `from` into `to` (created), refusing to overwrite a file that
@@ -94,23 +109,26 @@ int main(int argc, char** argv) {
       copy_files(fs::path(d) / "mcap", out / "mcap");
     }
     std::vector<sim::SummaryRow> rows;
-    {
-      std::ofstream f(out / "summary.csv.part");
-      f << sim::kSummaryHeader << "\n";
+    for (const auto& l : merged.summary_lines) rows.push_back(*sim::parse_summary_line(l));
+    // Outages in grid order: each run's rows where its summary line is.
+    std::map<std::string, std::vector<std::string>> outages_of;
+    for (const auto& d : shard_dirs) {
+      for (auto& l : read_outages(d)) outages_of[sim::run_key(l)].push_back(std::move(l));
+    }
+    cli::write_file_atomically(out / "outages.csv", [&](std::ostream& f) {
+      f << sim::kOutagesHeader << "\n";
       for (const auto& l : merged.summary_lines) {
-        f << l << "\n";
-        rows.push_back(*sim::parse_summary_line(l));
+        for (const auto& o : outages_of[sim::run_key(l)]) f << o << "\n";
       }
-      if (!f) throw std::runtime_error("cannot write " + (out / "summary.csv").string());
-    }
-    fs::rename(out / "summary.csv.part", out / "summary.csv");
-    {
-      std::ofstream f(out / "provenance.csv");
-      sim::write_provenance(f, merged.provenance);
-    }
+    });
+    cli::write_file_atomically(out / "summary.csv", [&](std::ostream& f) {
+      f << sim::kSummaryHeader << "\n";
+      for (const auto& l : merged.summary_lines) f << l << "\n";
+    });
+    cli::write_file_atomically(out / "provenance.csv", [&](std::ostream& f) { sim::write_provenance(f, merged.provenance); });
     const double step_s = std::stod(merged.provenance.step_s);
     const std::string table = sim::table_markdown(rows, step_s, merged.provenance.preset);
-    std::ofstream(out / "table.md") << table;
+    cli::write_file_atomically(out / "table.md", [&](std::ostream& f) { f << table; });
     std::cout << table;
     if (!no_plots && !rows.empty()) {
       (void)cli::run_plot(argv[0], "experiment_figures.py", {out.string(), rows.front().scenario, fmt::format("{}", step_s)});

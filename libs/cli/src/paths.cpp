@@ -1,5 +1,8 @@
 #include "uavrelay/cli/paths.hpp"
 
+#include <fstream>
+#include <stdexcept>
+
 namespace uavrelay::cli {
 
 std::filesystem::path share_dir(const std::string& argv0) {
@@ -15,6 +18,19 @@ std::string default_data_file(const std::string& relative, const std::string& ar
   const auto installed = share_dir(argv0) / relative;
   if (std::filesystem::exists(installed, ec)) return installed.string();
   return relative;
+}
+
+void write_file_atomically(const std::filesystem::path& path, const std::function<void(std::ostream&)>& write,
+                           bool binary) {
+  const std::filesystem::path part = path.string() + ".part";
+  {
+    std::ofstream f(part, binary ? std::ios::out | std::ios::binary : std::ios::out);
+    if (!f) throw std::runtime_error("cannot create " + part.string());
+    write(f);
+    f.close();
+    if (f.fail()) throw std::runtime_error("cannot write " + path.string());
+  }
+  std::filesystem::rename(part, path);
 }
 
 }  // namespace uavrelay::cli

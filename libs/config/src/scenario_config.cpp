@@ -385,8 +385,7 @@ sim::Algorithm algorithm_at(const Node& a) {
 }  // namespace
 
 std::optional<std::string> algorithm_fits(sim::Algorithm algorithm, std::size_t trackers) {
-  const bool multi_hop = algorithm == sim::Algorithm::kNearestPoint || algorithm == sim::Algorithm::kMidpoint ||
-                         algorithm == sim::Algorithm::kHybrid || algorithm == sim::Algorithm::kBridge;
+  const bool multi_hop = algorithm.info().multi_hop;
   static_assert(limits::kMaxTrackersMultiHop + 1 == network::kMaxReliabilityNodes);
   if (!multi_hop || trackers <= static_cast<std::size_t>(limits::kMaxTrackersMultiHop)) return std::nullopt;
   return std::string(sim::to_string(algorithm)) + " supports at most " + std::to_string(limits::kMaxTrackersMultiHop) +

@@ -24,6 +24,18 @@ void HorizonPrediction::validate() const {
   for (const Vec2& c : lookahead_centers_m) {
     if (!c.allFinite()) throw std::invalid_argument("horizon prediction: non-finite look-ahead centre");
   }
+  const auto bad_value = [](double v) { return !(v >= 0.0) || !std::isfinite(v); };
+  if (!position_sigma_m.empty()) {
+    if (position_sigma_m.size() != centers_m.size()) throw std::invalid_argument("horizon prediction: sigma needs every step");
+    for (const auto& row : position_sigma_m) {
+      if (row.size() != n || std::any_of(row.begin(), row.end(), bad_value)) {
+        throw std::invalid_argument("horizon prediction: sigma needs every tracker, finite and >= 0");
+      }
+    }
+  }
+  if (!sample_age_s.empty() && (sample_age_s.size() != n || std::any_of(sample_age_s.begin(), sample_age_s.end(), bad_value))) {
+    throw std::invalid_argument("horizon prediction: sample ages need every tracker, finite and >= 0");
+  }
   for (std::size_t t = 0; t < centers_m.size(); ++t) {
     if (centers_m[t].size() != n || radii_m[t].size() != n) {
       throw std::invalid_argument("horizon prediction: every step needs all trackers");
@@ -34,6 +46,13 @@ void HorizonPrediction::validate() const {
       }
     }
   }
+}
+
+double largest_sigma_m(const Eigen::Matrix2d& c) {
+  const double mean = 0.5 * (c(0, 0) + c(1, 1));
+  const double half_diff = 0.5 * (c(0, 0) - c(1, 1));
+  const double off = 0.5 * (c(0, 1) + c(1, 0));
+  return std::sqrt(std::max(0.0, mean + std::hypot(half_diff, off)));
 }
 
 std::size_t furthest_tracker(const std::vector<Vec2>& c) {

@@ -206,6 +206,7 @@ PlanResult plan_hybrid(const mobility::RelayState& start, const HorizonPredictio
   double sum = 0.0;  // summed product of rho_i along the single-hop optimum
   for (double v : r.stage_values) sum += v;
   used_single_hop = sum > 0.0;
+  r.single_hop = used_single_hop;
   if (used_single_hop) return r;
   MultiHopObjective midpoint(MultiHopTerminal::kMidpoint);
   return plan(start, midpoint, prediction, settings);

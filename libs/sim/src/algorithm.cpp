@@ -1,42 +1,36 @@
 #include "uavrelay/sim/algorithm.hpp"
 
-#include <array>
+#include <stdexcept>
 
 namespace uavrelay::sim {
-namespace {
-constexpr std::array<std::pair<Algorithm, std::string_view>, 6> kNames{{
-    {Algorithm::kCenterOfMass, "center-of-mass"},
-    {Algorithm::kSingleHop, "single-hop"},
-    {Algorithm::kNearestPoint, "nearest-point"},
-    {Algorithm::kMidpoint, "midpoint"},
-    {Algorithm::kHybrid, "hybrid"},
-    {Algorithm::kBridge, "bridge"},
-}};
-}  // namespace
 
-std::string_view to_string(Algorithm a) {
-  for (const auto& [alg, name] : kNames) {
-    if (alg == a) return name;
-  }
-  return "unknown";
+const planning::AlgorithmEntry& Algorithm::entry() const {
+  const planning::AlgorithmEntry* e = planning::find_algorithm(name_);
+  if (e == nullptr) throw std::logic_error("algorithm " + std::string(name_) + " is not registered");
+  return *e;
 }
 
 std::optional<Algorithm> parse_algorithm(std::string_view name) {
-  for (const auto& [alg, n] : kNames) {
-    if (n == name) return alg;
-  }
-  return std::nullopt;
+  const planning::AlgorithmEntry* e = planning::find_algorithm(name);
+  if (e == nullptr) return std::nullopt;
+  return Algorithm(e->info.name);
 }
 
 const std::vector<std::string>& algorithm_names() {
   static const std::vector<std::string> names = [] {
     std::vector<std::string> v;
-    for (const auto& entry : kNames) v.emplace_back(entry.second);
+    for (const auto& e : planning::algorithms()) v.emplace_back(e.info.name);
     return v;
   }();
   return names;
 }
 
-bool scored_single_hop(Algorithm a) { return a == Algorithm::kSingleHop; }
+std::vector<Algorithm> paper_algorithms() {
+  std::vector<Algorithm> v;
+  for (const auto& e : planning::algorithms()) {
+    if (e.info.paper) v.push_back(*parse_algorithm(e.info.name));
+  }
+  return v;
+}
 
 }  // namespace uavrelay::sim

@@ -12,34 +12,10 @@ estimation::TelemetrySample TrackerNode::sense(const mobility::TrackerState& tru
   return sim::sense(truth, id_, t_s, sensors_, rng_);
 }
 
-std::unique_ptr<planning::Objective> make_objective(Algorithm algorithm,
-                                                    planning::SingleHopAggregation aggregation) {
-  switch (algorithm) {
-    case Algorithm::kSingleHop:
-      return std::make_unique<planning::SingleHopObjective>(planning::kDefaultEpsilonPerM, aggregation);
-    case Algorithm::kNearestPoint:
-      return std::make_unique<planning::MultiHopObjective>(planning::MultiHopTerminal::kNearestPoint);
-    case Algorithm::kMidpoint:
-      return std::make_unique<planning::MultiHopObjective>(planning::MultiHopTerminal::kMidpoint);
-    case Algorithm::kBridge:
-      return std::make_unique<planning::BridgeObjective>();
-    case Algorithm::kCenterOfMass:
-    case Algorithm::kHybrid:
-      return nullptr;
-  }
-  return nullptr;
-}
-
-planning::PlanResult plan_for(Algorithm algorithm, planning::Objective* objective,
-                              const mobility::RelayState& start,
-                              const planning::HorizonPrediction& prediction,
-                              const planning::PlannerSettings& settings, bool& single_hop_mode) {
-  single_hop_mode = algorithm == Algorithm::kSingleHop;
-  if (algorithm == Algorithm::kHybrid) {
-    return planning::plan_hybrid(start, prediction, settings, single_hop_mode);
-  }
-  if (objective == nullptr) throw std::logic_error("plan_for: the algorithm needs an objective");
-  return planning::plan(start, *objective, prediction, settings);
+std::unique_ptr<planning::RelayPlanner> make_planner(const Algorithm& algorithm,
+                                                     const planning::PlannerSettings& settings) {
+  const planning::AlgorithmEntry& e = algorithm.entry();
+  return e.make ? e.make(settings) : nullptr;
 }
 
 std::vector<Vec2> RelayStep::positions_m() const {
@@ -56,7 +32,14 @@ RelayNode::RelayNode(RelaySettings settings, std::vector<mobility::UavId> roster
         f.roster = std::set<mobility::UavId>(roster.begin(), roster.end());
         return f;
       }()),
-      objective_(make_objective(settings_.algorithm)) {
+      planner_settings_([&] {
+        planning::PlannerSettings ps;
+        ps.range_m = settings_.range_m;
+        ps.step_s = settings_.step_s;
+        ps.controls = settings_.controls;
+        return ps;
+      }()),
+      planner_(make_planner(settings_.algorithm, planner_settings_)) {
   if (settings_.horizon_steps < 1) throw std::invalid_argument("RelayNode: horizon_steps must be >= 1");
   if (!(settings_.step_s > 0.0)) throw std::invalid_argument("RelayNode: step_s must be > 0");
   settings_.controls.validate();
@@ -86,42 +69,53 @@ RelayStep RelayNode::step(double t_s, const planning::StopRule& stop) {
     }
     state_ = mobility::RelayState{planning::center_of_mass(positions), settings_.start_heading_rad, 0.0};
   }
-  if (settings_.algorithm == Algorithm::kCenterOfMass && have) {
+  const planning::AlgorithmInfo& algorithm = settings_.algorithm.info();
+  if (algorithm.centroid && have) {
     state_->position_m = planning::center_of_mass(positions);  // the paper's baseline
   }
   out.state = *state_;
   if (!have) {  // lost every tracker: hold course at the slowest speed
     out.next = mobility::step_relay(*state_, {settings_.controls.speeds_mps.front(), 0.0}, settings_.step_s);
-  } else if (settings_.algorithm == Algorithm::kCenterOfMass) {
+  } else if (algorithm.centroid) {
     out.next = *state_;
   } else {
     const int F = settings_.horizon_steps;
     planning::HorizonPrediction pred;
     pred.centers_m.resize(static_cast<std::size_t>(F));
     pred.radii_m.resize(static_cast<std::size_t>(F));
-    // Constant-velocity prediction of the states one step at a time (the planner
-    // needs no covariance: the radius is k |v|, eq. 2 with zero acceleration).
+    if (algorithm.covariance) pred.position_sigma_m.resize(static_cast<std::size_t>(F));
+    // Constant-velocity prediction of the states one step at a time; the paper's
+    // radius is k |v| (eq. 2 with zero acceleration). Planners that ask also get the
+    // filter's covariance propagated the same way (eq. 9 with the model's Q).
+    const estimation::KalmanModel& model = settings_.filter.model;
     const estimation::Cov transition = estimation::KalmanModel::transition(settings_.step_s);
-    for (const auto& e : out.estimates) {
+    const estimation::Cov q = model.process_covariance(settings_.step_s);
+    for (std::size_t j = 0; j < out.estimates.size(); ++j) {
+      const estimation::Estimate& e = out.estimates[j];
       estimation::State x = e.x;
+      estimation::Cov p = e.P;
       for (int tau = 1; tau <= F; ++tau) {
+        const auto t = static_cast<std::size_t>(tau - 1);
         x = transition * x;
-        pred.centers_m[static_cast<std::size_t>(tau - 1)].emplace_back(x.head<2>());
-        pred.radii_m[static_cast<std::size_t>(tau - 1)].push_back(settings_.uncertainty_k_s * x.segment<2>(3).norm());
+        pred.centers_m[t].emplace_back(x.head<2>());
+        pred.radii_m[t].push_back(settings_.uncertainty_k_s * x.segment<2>(3).norm());
+        if (algorithm.covariance) {
+          p = transition * p * transition.transpose() + q;
+          pred.position_sigma_m[t].push_back(planning::largest_sigma_m(p.topLeftCorner<2, 2>()));
+        }
       }
+      if (algorithm.covariance) pred.sample_age_s.push_back(t_s - *bank_.last_stamp_s(out.ids[j]));
     }
-    if (settings_.algorithm == Algorithm::kBridge) {
+    if (algorithm.lookahead) {
       const double ahead_s = std::max(settings_.bridge_lookahead_s, F * settings_.step_s);
       for (const auto& e : out.estimates) {
         pred.lookahead_centers_m.emplace_back((e.position_m() + ahead_s * e.velocity_mps()).head<2>());
       }
     }
-    planning::PlannerSettings ps;
-    ps.range_m = settings_.range_m;
-    ps.step_s = settings_.step_s;
-    ps.controls = settings_.controls;
+    planning::PlannerSettings ps = planner_settings_;
     ps.stop = stop;
-    out.plan = plan_for(settings_.algorithm, objective_.get(), *state_, pred, ps, out.single_hop_mode);
+    out.plan = planner_->plan(*state_, pred, ps);
+    out.single_hop_mode = out.plan->single_hop;
     out.next = out.plan->waypoints.front();
   }
   state_ = out.next;

@@ -25,17 +25,31 @@ const char* to_string(RunStatus s) {
 
 std::string summary_line(const SummaryRow& r) {
   const auto& t = r.totals;
-  return fmt::format("{},{:.0f},{},{},{},{},{},{},{},{:.4f},{:.4f},{},{},{}", r.scenario, r.range_m, r.algorithm,
-                     r.horizon, t.steps, t.star_connected_steps, t.graph_connected_steps,
+  return fmt::format("{},{:.0f},{},{},{},{},{},{},{},{:.4f},{:.4f},{},{},{},{},{},{}", r.scenario, r.range_m,
+                     r.algorithm, r.horizon, t.steps, t.star_connected_steps, t.graph_connected_steps,
                      t.star_feasible_steps, t.graph_feasible_steps, t.plan_ms_median, t.plan_ms_max,
-                     t.incomplete_steps, to_string(r.status), kTraceSchemaVersion);
+                     t.incomplete_steps, t.outages, t.regained_outages, t.reconnect_steps, to_string(r.status),
+                     kTraceSchemaVersion);
+}
+
+std::string outage_line(const SummaryRow& r, const Outage& o) {
+  return fmt::format("{},{:.0f},{},{},{},{},{},{}", r.scenario, r.range_m, r.algorithm, r.horizon, o.first_step, o.steps,
+                     o.regained ? 1 : 0, o.feasible_steps);
+}
+
+std::string run_key(const std::string& line) {
+  std::size_t at = 0;
+  for (int field = 0; field < 4 && at != std::string::npos; ++field) {
+    at = line.find(',', field == 0 ? 0 : at + 1);
+  }
+  return at == std::string::npos ? line : line.substr(0, at);
 }
 
 std::optional<SummaryRow> parse_summary_line(const std::string& line) {
   std::vector<std::string> v;
   std::stringstream ls(line);
   for (std::string x; std::getline(ls, x, ',');) v.push_back(x);
-  if (v.size() != 14) return std::nullopt;
+  if (v.size() != 17) return std::nullopt;
   try {
     SummaryRow r;
     r.scenario = v[0];
@@ -50,11 +64,14 @@ std::optional<SummaryRow> parse_summary_line(const std::string& line) {
     r.totals.plan_ms_median = std::stod(v[9]);
     r.totals.plan_ms_max = std::stod(v[10]);
     r.totals.incomplete_steps = std::stol(v[11]);
-    if (v[12] == "complete") r.status = RunStatus::kComplete;
-    else if (v[12] == "incomplete") r.status = RunStatus::kIncomplete;
-    else if (v[12] == "partial") r.status = RunStatus::kPartial;
+    r.totals.outages = std::stol(v[12]);
+    r.totals.regained_outages = std::stol(v[13]);
+    r.totals.reconnect_steps = std::stol(v[14]);
+    if (v[15] == "complete") r.status = RunStatus::kComplete;
+    else if (v[15] == "incomplete") r.status = RunStatus::kIncomplete;
+    else if (v[15] == "partial") r.status = RunStatus::kPartial;
     else return std::nullopt;
-    if (std::stoi(v[13]) != kTraceSchemaVersion) return std::nullopt;
+    if (std::stoi(v[16]) != kTraceSchemaVersion) return std::nullopt;
     return r;
   } catch (const std::exception&) {
     return std::nullopt;

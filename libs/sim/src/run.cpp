@@ -130,13 +130,14 @@ RunResult run_paper(const mobility::Trajectory& truth, const AveragedEstimates& 
   }
   relay.controls.validate();
   const int F = relay.horizon_steps;
-  auto objective = make_objective(relay.algorithm, planning::SingleHopAggregation::kMin);
   planning::PlannerSettings ps;
   ps.range_m = relay.range_m;
   ps.step_s = truth.step_s;
   ps.controls = relay.controls;
   ps.method = planning::SearchMethod::kGreedySpeed;
   ps.single_hop_aggregation = planning::SingleHopAggregation::kMin;
+  const planning::AlgorithmInfo& algorithm = relay.algorithm.info();
+  const auto planner = make_planner(relay.algorithm, ps);
 
   RunResult out;
   mobility::RelayState state{planning::center_of_mass(est.position_m[0]), relay.start_heading_rad, 0.0};
@@ -148,7 +149,7 @@ RunResult run_paper(const mobility::Trajectory& truth, const AveragedEstimates& 
       break;
     }
     const double t0 = clock ? clock() : 0.0;
-    if (relay.algorithm == Algorithm::kCenterOfMass) {
+    if (algorithm.centroid) {
       state.position_m = planning::center_of_mass(est.position_m[k]);
     }
     TraceRow row;
@@ -161,7 +162,7 @@ RunResult run_paper(const mobility::Trajectory& truth, const AveragedEstimates& 
     row.score = score_step(state.position_m, est.position_m[k], relay.range_m);  // authors score on estimates
     row.heard.assign(truth.trackers(), true);  // the authors' model: every estimate is current
     row.sample_age_s.assign(truth.trackers(), 0.0);
-    if (relay.algorithm != Algorithm::kCenterOfMass) {
+    if (!algorithm.centroid) {
       if (block_pos == block.size()) {  // plan a new block of F steps
         planning::HorizonPrediction pred;
         for (int tau = 1; tau <= F; ++tau) {
@@ -172,12 +173,11 @@ RunResult run_paper(const mobility::Trajectory& truth, const AveragedEstimates& 
           for (const Vec2& v : est.velocity_mps[at]) r.push_back(relay.uncertainty_k_s * v.norm());
           pred.radii_m.push_back(std::move(r));
         }
-        if (relay.algorithm == Algorithm::kBridge) {  // perfect look-ahead here too
+        if (algorithm.lookahead) {  // perfect look-ahead here too
           const auto ahead = static_cast<std::size_t>(std::llround(relay.bridge_lookahead_s / truth.step_s));
           pred.lookahead_centers_m = est.position_m[std::min(K - 1, k + ahead)];
         }
-        bool single = false;
-        block = plan_for(relay.algorithm, objective.get(), state, pred, ps, single).waypoints;
+        block = planner->plan(state, pred, ps).waypoints;
         block_pos = 0;
       }
       state = block[block_pos++];
@@ -198,6 +198,13 @@ RunSummary summarize(const RunResult& run) {
     s.graph_feasible_steps += r.score.graph_feasible ? 1 : 0;
     s.incomplete_steps += r.missing.empty() ? 0 : 1;
   }
+  for (const Outage& o : find_outages(run)) {
+    ++s.outages;
+    if (o.regained) {
+      ++s.regained_outages;
+      s.reconnect_steps += o.steps;
+    }
+  }
   if (!run.plan_ms.empty()) {
     std::vector<double> t = run.plan_ms;
     const auto mid = t.begin() + static_cast<long>(t.size() / 2);
@@ -209,6 +216,23 @@ RunSummary summarize(const RunResult& run) {
     s.plan_ms_max = *std::max_element(t.begin(), t.end());
   }
   return s;
+}
+
+std::vector<Outage> find_outages(const RunResult& run) {
+  std::vector<Outage> out;
+  bool in_outage = false;
+  for (const TraceRow& r : run.rows) {
+    if (r.score.graph_connected) {
+      if (in_outage) out.back().regained = true;
+      in_outage = false;
+      continue;
+    }
+    if (!in_outage) out.push_back(Outage{r.step, 0, false, 0});
+    in_outage = true;
+    ++out.back().steps;
+    out.back().feasible_steps += r.score.graph_feasible ? 1 : 0;
+  }
+  return out;
 }
 
 }  // namespace uavrelay::sim

@@ -102,9 +102,7 @@ enum class Preset { kOnline, kPaper };
 struct ExperimentConfig {
   std::string file;
   ScenarioConfig scenario;
-  std::vector<sim::Algorithm> algorithms{sim::Algorithm::kCenterOfMass, sim::Algorithm::kSingleHop,
-                                         sim::Algorithm::kNearestPoint, sim::Algorithm::kMidpoint,
-                                         sim::Algorithm::kHybrid};
+  std::vector<sim::Algorithm> algorithms = sim::paper_algorithms();
   std::vector<int> horizons{1, 4};
   Preset preset = Preset::kOnline;
   int jobs = 1;

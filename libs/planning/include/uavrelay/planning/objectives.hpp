@@ -22,9 +22,16 @@ struct HorizonPrediction {
   /// Optional: tracker centres predicted further ahead than the horizon (the bridge
   /// objective's anticipation); empty means the last horizon step.
   std::vector<Vec2> lookahead_centers_m;
+  /// Optional (planners whose AlgorithmInfo::covariance asks): [tau - 1][tracker], the
+  /// 1-sigma of the predicted position along its most uncertain axis (the filter's
+  /// covariance propagated with the model's process noise), and per tracker the age of
+  /// the newest sample fused (0: heard this step). Empty: not given.
+  std::vector<std::vector<double>> position_sigma_m;
+  std::vector<double> sample_age_s;
   [[nodiscard]] int steps() const { return static_cast<int>(centers_m.size()); }
   /// Throws std::invalid_argument unless both tables are F x N with N >= 1,
-  /// finite centres and radii >= 0.
+  /// finite centres and radii >= 0, and the optional tables, when given, F x N and N
+  /// of finite values >= 0.
   void validate() const;
 };
 
@@ -49,6 +56,10 @@ class Objective {
     return 0.0;
   }
 };
+
+/// The largest standard deviation of a 2-D position covariance: sqrt of its largest
+/// eigenvalue (closed form for a symmetric 2x2 matrix).
+[[nodiscard]] double largest_sigma_m(const Eigen::Matrix2d& covariance_m2);
 
 /// Small weight of the distance terms, per metre (eq. 24; the authors use 1e-12).
 inline constexpr double kDefaultEpsilonPerM = 1e-12;

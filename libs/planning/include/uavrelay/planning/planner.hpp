@@ -35,6 +35,9 @@ struct PlanResult {
   std::vector<mobility::RelayControl> controls;   ///< u_1..u_F
   std::vector<mobility::RelayState> waypoints;    ///< p_1..p_F
   long nodes_expanded = 0;                 ///< search tree nodes evaluated
+  /// The plan maximised the single-hop stage (eq. 23): single-hop, and hybrid when it
+  /// flew its single-hop plan; set by the algorithm's planner, not by plan().
+  bool single_hop = false;
 };
 
 enum class SearchMethod {

@@ -89,20 +89,13 @@ class RelayNode {
   RelaySettings settings_;
   estimation::FilterBank bank_;
   std::optional<mobility::RelayState> state_;
-  std::unique_ptr<planning::Objective> objective_;
+  planning::PlannerSettings planner_settings_;
+  std::unique_ptr<planning::RelayPlanner> planner_;
 };
 
-/// Plans one step for `algorithm` (not the baseline) from `start` on `prediction`.
+/// The planner `algorithm` plans with for `settings` (nullptr for a centroid rule).
 /// Shared by the online relay and the `paper` preset.
-planning::PlanResult plan_for(Algorithm algorithm, planning::Objective* objective,
-                              const mobility::RelayState& start,
-                              const planning::HorizonPrediction& prediction,
-                              const planning::PlannerSettings& settings, bool& single_hop_mode);
-
-/// The objective object an algorithm plans with (nullptr for the baseline and hybrid,
-/// which builds its own).
-std::unique_ptr<planning::Objective> make_objective(Algorithm algorithm,
-                                                    planning::SingleHopAggregation aggregation =
-                                                        planning::SingleHopAggregation::kProduct);
+[[nodiscard]] std::unique_ptr<planning::RelayPlanner> make_planner(const Algorithm& algorithm,
+                                                                   const planning::PlannerSettings& settings);
 
 }  // namespace uavrelay::sim

@@ -34,9 +34,18 @@ struct SummaryRow {
 inline constexpr int kTraceSchemaVersion = 2;
 inline constexpr const char* kSummaryHeader =
     "scenario,range_m,algorithm,horizon,steps,star_connected_steps,graph_connected_steps,"
-    "star_feasible_steps,graph_feasible_steps,plan_ms_median,plan_ms_max,incomplete_steps,status,trace_schema";
+    "star_feasible_steps,graph_feasible_steps,plan_ms_median,plan_ms_max,incomplete_steps,outages,regained_outages,"
+    "reconnect_steps,status,trace_schema";
 
 [[nodiscard]] std::string summary_line(const SummaryRow& r);
+
+/// outages.csv: one row per outage (find_outages) of every run, in grid order, keyed
+/// like summary.csv; `regained` is 1 when the network reconnected, 0 when the run
+/// ended in the outage.
+inline constexpr const char* kOutagesHeader = "scenario,range_m,algorithm,horizon,first_step,steps,regained,feasible_steps";
+[[nodiscard]] std::string outage_line(const SummaryRow& run, const Outage& o);
+/// The run keys of an outages.csv or summary.csv line: its first four fields.
+[[nodiscard]] std::string run_key(const std::string& line);
 /// Parses one summary_line (the inverse, to the printed precision); nullopt if it
 /// is not one (wrong column count, not numbers where numbers belong).
 [[nodiscard]] std::optional<SummaryRow> parse_summary_line(const std::string& line);

@@ -96,7 +96,22 @@ struct RunSummary {
   double plan_ms_median = 0.0;
   double plan_ms_max = 0.0;
   long incomplete_steps = 0;  ///< rows recorded with something missing (TraceRow::missing)
+  long outages = 0;           ///< find_outages(run).size()
+  long regained_outages = 0;  ///< of those, the ones the network recovered from
+  long reconnect_steps = 0;   ///< their steps summed: mean time to reconnect = this / regained_outages
 };
 [[nodiscard]] RunSummary summarize(const RunResult& run);
+
+/// A maximal run of steps at which the network of relay and trackers (true positions,
+/// disk graph of radius R) is not connected: the steps at which, with the disk radio,
+/// some tracker cannot be heard at all.
+struct Outage {
+  int first_step = 0;
+  int steps = 0;           ///< its length: the time to reconnect when regained
+  bool regained = false;   ///< a connected step follows (false: the run ended in it)
+  int feasible_steps = 0;  ///< of its steps, those at which some relay position connects (Section VI)
+};
+/// Every outage of `run`, in step order.
+[[nodiscard]] std::vector<Outage> find_outages(const RunResult& run);
 
 }  // namespace uavrelay::sim

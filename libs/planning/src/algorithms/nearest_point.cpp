@@ -1,0 +1,18 @@
+// Nearest point (paper Sec. V-B, eq. 30): multi-hop, Mayer term towards the tracker
+// furthest from the others.
+#include "uavrelay/planning/algorithms.hpp"
+
+using namespace uavrelay::planning;
+
+UAVRELAY_ALGORITHM(nearest_point) {
+  AlgorithmEntry e;
+  e.info.name = "nearest-point";
+  e.info.summary = "eq. 30: multi-hop connectivity, then the point nearest the most isolated tracker";
+  e.info.order = 20;
+  e.info.paper = true;
+  e.info.multi_hop = true;
+  e.make = [](const PlannerSettings&) {
+    return std::make_unique<ObjectivePlanner>(std::make_unique<MultiHopObjective>(MultiHopTerminal::kNearestPoint));
+  };
+  return e;
+}

@@ -73,7 +73,7 @@ int main(int argc, char** argv) {
     // Secure missions: the ticks must reach every participant (a start probe each one
     // acknowledged), their reports this reader. A participant pair that matches nothing
     // is the other side's to fix first: the clock waits longest (startup_watch_settings).
-    StartupMatches startup(m, "clock");
+    StartupMatches startup(m, Role::kClock);
     startup.need(ticks, static_cast<int>(bs.participants.size()));
     startup.need(done, static_cast<int>(bs.participants.size()));
     // Start when everyone is ready (each announces step -1 until the first tick).

@@ -183,22 +183,27 @@ std::unique_ptr<transport::Participant> join_mission(const Mission& m, const std
   return p;
 }
 
-mission::StartupWatchSettings startup_watch_settings(std::string_view role) {
+mission::StartupWatchSettings startup_watch_settings(Role role) {
   mission::StartupWatchSettings s;
   s.probe_acked_within_s = 10.0;
-  if (role == "clock") {
-    s.rejoin_after_s = 24.0;
-  } else if (role == "recorder") {
-    s.rejoin_after_s = 18.0;
-  } else if (role == "relay") {
-    s.rejoin_after_s = 14.0;
-  } else {
-    s.rejoin_after_s = 10.0;
+  switch (role) {
+    case Role::kTracker:
+      s.rejoin_after_s = 10.0;
+      break;
+    case Role::kRelay:
+      s.rejoin_after_s = 14.0;
+      break;
+    case Role::kRecorder:
+      s.rejoin_after_s = 18.0;
+      break;
+    case Role::kClock:
+      s.rejoin_after_s = 24.0;
+      break;
   }
   return s;
 }
 
-StartupMatches::StartupMatches(const Mission& m, std::string_view role)
+StartupMatches::StartupMatches(const Mission& m, Role role)
     : on_(!m.config.security_dir.empty()), watch_(wall_s(), startup_watch_settings(role)) {}
 
 namespace {

@@ -134,7 +134,8 @@ class ControlChannel {
 /// leaves both sides short; the one that rejoins first usually fixes it for both, so
 /// the roles wait in turn: trackers 10 s, the relay 14, the recorder 18 (it reads
 /// from everyone), the clock 24 (a fresh participant takes a few seconds to match). Probes: 10 s for every role.
-mission::StartupWatchSettings startup_watch_settings(std::string_view role);
+enum class Role { kTracker, kRelay, kRecorder, kClock };
+mission::StartupWatchSettings startup_watch_settings(Role role);
 
 /// Secure missions only: the endpoints a process needs matched before the mission
 /// starts (the lockstep protocol's), and proof that its writers' streams work. Fast
@@ -153,7 +154,7 @@ mission::StartupWatchSettings startup_watch_settings(std::string_view role);
 class StartupMatches {
  public:
   static constexpr int kMaxRejoins = 3;
-  StartupMatches(const Mission& m, std::string_view role);
+  StartupMatches(const Mission& m, Role role);
   /// `endpoint` (a transport::Writer or Reader, held by reference: it must outlive
   /// this) needs at least `peers` matched; a writer also its probe acknowledged.
   template <class E>

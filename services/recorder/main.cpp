@@ -86,7 +86,7 @@ int main(int argc, char** argv) {
     ticks.report_to(control);
     // Secure missions: every tracker's truth and the relay's outputs (besides the ticks
     // and reports) must match before the start, or this process rejoins.
-    StartupMatches startup(m, "recorder");
+    StartupMatches startup(m, Role::kRecorder);
     for (auto& t : truth) startup.need(t, 1);
     startup.need(state, 1);
     startup.need(estimates, 1);

@@ -148,7 +148,7 @@ int main(int argc, char** argv) {
     TickSource ticks(*p, m, reporter, loop, fs_settings);
     ControlChannel control(*p, m, "relay");
     ticks.report_to(control);
-    StartupMatches startup(m, "relay");  // secure missions: the recorder must read these before the start
+    StartupMatches startup(m, Role::kRelay);  // secure missions: the recorder must read these before the start
     startup.need(state_writer, 1);
     startup.need(plan_writer, 1);
     startup.need(est_writer, 1);

@@ -57,7 +57,7 @@ int main(int argc, char** argv) {
     ticks.report_to(control);
     // Secure missions: the relay must read the telemetry, the recorder the truth
     // (besides the ticks and reports) before the start, or this process rejoins.
-    StartupMatches startup(m, "tracker");
+    StartupMatches startup(m, Role::kTracker);
     startup.need(telemetry, 1);
     startup.need(truth, 1);
     ticks.watch(startup);

@@ -357,3 +357,46 @@ TEST_CASE("experiment: every figure is drawn, from the disk radio's trace names 
   }
   REQUIRE(read_csv(dir / "outages.csv").size() > 0);  // fig9 had outages to draw
 }
+
+// The authors' own scenario 15 trajectory (tests/data/authors-scenario15.csv, from
+// their MATLAB code; ../shared/reference) and what their code computes on it at
+// R = 100 km (docs/results.md, "The `paper` preset against the authors' code").
+TEST_CASE("experiment: the paper preset on the authors' scenario 15 gives their connected steps",
+          "[tools][experiment][paper-reference]") {
+  const auto dir = out_dir("authors15");
+  const Run r = run(config() + " --trajectory " + std::string(UAVRELAY_SOURCE_DIR) +
+                    "/tests/data/authors-scenario15.csv --preset paper --ranges-km 100 --horizons 1,4 --no-plots --out " +
+                    dir.string());
+  INFO(r.out);
+  REQUIRE(r.code == 0);
+  struct Want {
+    const char* algorithm;
+    int horizon;
+    const char* column;
+    double authors;
+    double within;  ///< relative
+  };
+  // Matched within 0.2 % (F = 1) and 1.5 % (F = 4, the issue's bar). Nearest point and
+  // hybrid at F = 4 are not matched (+3.4 %, -2.8 %): docs/results.md says what was
+  // tried; they are checked only to stay where the docs say they are.
+  const Want want[] = {
+      {"center-of-mass", 1, "graph_connected_steps", 1527, 0.0},
+      {"single-hop", 1, "star_connected_steps", 1909, 0.002},
+      {"nearest-point", 1, "graph_connected_steps", 1890, 0.002},
+      {"midpoint", 1, "graph_connected_steps", 2049, 0.002},
+      {"hybrid", 1, "graph_connected_steps", 2032, 0.002},
+      {"single-hop", 4, "star_connected_steps", 1904, 0.015},
+      {"midpoint", 4, "graph_connected_steps", 2046, 0.015},
+      {"nearest-point", 4, "graph_connected_steps", 2047, 0.04},
+      {"hybrid", 4, "graph_connected_steps", 1957, 0.03},
+  };
+  const auto rows = read_csv(dir / "summary.csv");
+  for (const Want& w : want) {
+    INFO(w.algorithm << " F=" << w.horizon);
+    const auto it = std::find_if(rows.begin(), rows.end(), [&](const auto& row) {
+      return row.at("algorithm") == w.algorithm && std::stoi(row.at("horizon")) == w.horizon;
+    });
+    REQUIRE(it != rows.end());
+    REQUIRE(std::abs(std::stod(it->at(w.column)) - w.authors) <= w.within * w.authors);
+  }
+}

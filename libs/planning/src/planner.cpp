@@ -162,8 +162,8 @@ PlanResult plan_greedy_speed(const mobility::RelayState& start, Objective& objec
       best.status = PlanStatus::kStoppedBestSoFar;
       break;
     }
-    long rest = seq;  // most significant digit first: lexicographic heading order
-    for (int k = F - 1; k >= 0; --k) {
+    long rest = seq;  // the first step's heading varies fastest (MATLAB's column-major order)
+    for (int k = 0; k < F; ++k) {
       digits[static_cast<std::size_t>(k)] = static_cast<std::size_t>(rest % static_cast<long>(turns.size()));
       rest /= static_cast<long>(turns.size());
     }
@@ -176,7 +176,7 @@ PlanResult plan_greedy_speed(const mobility::RelayState& start, Objective& objec
         const mobility::RelayControl u{v, turns[digits[static_cast<std::size_t>(k)]]};
         const mobility::RelayState next = mobility::step_relay(state, u, settings.step_s);
         const double stage = objective.stage(tau, next.position_m);
-        const double own = stage + (tau == F ? objective.terminal(next.position_m) : 0.0);
+        const double own = stage + objective.greedy_step_term(tau, F, next.position_m);
         ++best.nodes_expanded;
         if (own > step_best) {
           step_best = own;

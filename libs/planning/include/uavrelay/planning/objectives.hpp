@@ -48,6 +48,12 @@ class Objective {
   [[nodiscard]] virtual double stage(int tau, const Vec2& relay_m) const = 0;
   /// Mayer term at the last step.
   [[nodiscard]] virtual double terminal(const Vec2& relay_m) const = 0;
+  /// The greedy-speed search (plan_greedy_speed, the authors' code) picks the speed of
+  /// step tau of F by stage(tau) plus this, and sums both into J. Default: terminal()
+  /// at the last step, 0 before it.
+  [[nodiscard]] virtual double greedy_step_term(int tau, int horizon, const Vec2& relay_m) const {
+    return tau == horizon ? terminal(relay_m) : 0.0;
+  }
   /// An upper bound of terminal(q) over every q with |q - relay_m| <= reach_m (the
   /// planner's branch and bound uses it). The default, 0, is always valid.
   [[nodiscard]] virtual double terminal_bound(const Vec2& relay_m, double reach_m) const {
@@ -67,7 +73,7 @@ inline constexpr double kDefaultEpsilonPerM = 1e-12;
 /// How the single-hop stage combines the relay-tracker links.
 enum class SingleHopAggregation {
   kProduct,  ///< prod_i rho_i: the probability that every link is up (eq. 23, the text)
-  kMin,      ///< min_i rho_i (the authors' code; the `paper` preset)
+  kMin,      ///< min_i rho_i (the authors' code; the `paper` preset); see greedy_step_term
 };
 
 /// Single-hop (eq. 23-25): prod_i rho_i - eps max_i d_i at the last step.
@@ -81,6 +87,11 @@ class SingleHopObjective final : public Objective {
   double stage(int tau, const Vec2& relay_m) const override;
   double terminal(const Vec2& relay_m) const override;
   double terminal_bound(const Vec2& relay_m, double reach_m) const override;
+  /// The authors' single-hop (kMin) adds its distance term at every step of the greedy
+  /// search, not only at the last (docs/results.md, "The `paper` preset against the authors' code").
+  double greedy_step_term(int tau, int horizon, const Vec2& relay_m) const override {
+    return aggregation_ == SingleHopAggregation::kMin ? terminal(relay_m) : Objective::greedy_step_term(tau, horizon, relay_m);
+  }
 
  private:
   double eps_;

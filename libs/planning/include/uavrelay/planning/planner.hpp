@@ -69,10 +69,13 @@ struct PlannerSettings {
                               const HorizonPrediction& prediction, const PlannerSettings& settings);
 
 /// The authors' search (paper-notes §9, the `paper` preset): every |turns|^F heading
-/// sequence, the speed chosen greedily per step (the speed with the best stage value,
-/// plus the terminal term at the last step; ties to the first speed), the best
-/// sequence by J (ties to the first in heading order). A heuristic: status
-/// kGreedySpeedHeuristic.
+/// sequence, enumerated with the first step's heading varying fastest (MATLAB's
+/// column-major order), the speed chosen greedily per step (the speed with the best
+/// stage value plus Objective::greedy_step_term: the terminal term at the last step,
+/// and the authors' single-hop's distance term at every step; ties to the first
+/// speed), the best sequence by the sum of those (ties to the first in enumeration
+/// order). Both orders were found against the authors' own counts (docs/results.md,
+/// "The `paper` preset against the authors' code"). A heuristic: status kGreedySpeedHeuristic.
 [[nodiscard]] PlanResult plan_greedy_speed(const mobility::RelayState& start, Objective& objective,
                                            const HorizonPrediction& prediction,
                                            const PlannerSettings& settings);

@@ -1,7 +1,7 @@
 // One planning step of the relay: N = 3 trackers at the paper's scale, F = 1 and 4.
-#include <algorithm>
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <memory>
 
 #include "uavrelay/planning/planner.hpp"
@@ -106,4 +106,32 @@ static void BM_OnlineRun1000Steps(benchmark::State& state) {
 BENCHMARK(BM_OnlineRun1000Steps)
     ->Arg(algorithm_index(sim::Algorithm::kHybrid))
     ->Arg(algorithm_index(sim::Algorithm::kBridge))
+    ->Arg(algorithm_index(*sim::parse_algorithm("regain")))
+    ->Unit(benchmark::kMillisecond);
+
+// The same under the disk radio at R = 15 km (published scenario 3, 1000 steps, F = 4):
+// trackers are lost and regain plans on their grown disks (docs/planner-regain.md).
+static void BM_DiskRadioRun1000Steps(benchmark::State& state) {
+  auto spec = mobility::published_scenario(3);
+  spec.steps = 1000;
+  const auto truth = mobility::generate_trajectory(spec);
+  sim::RunSettings rs;
+  rs.relay.algorithm = *sim::parse_algorithm(sim::algorithm_names().at(static_cast<std::size_t>(state.range(0))));
+  rs.relay.horizon_steps = 4;
+  rs.relay.range_m = 15000.0;
+  rs.radio.kind = radio::RadioKind::kDisk;
+  rs.radio.range_m = 15000.0;
+  long unheard = 0;
+  for (auto _ : state) {
+    const auto run = sim::run_online(truth, rs);
+    unheard = 0;
+    for (const auto& row : run.rows) unheard += std::count(row.heard.begin(), row.heard.end(), false);
+    benchmark::DoNotOptimize(run.rows.size());
+  }
+  state.counters["unheard_tracker_steps"] = static_cast<double>(unheard);
+  state.SetLabel(std::string(sim::to_string(rs.relay.algorithm)));
+}
+BENCHMARK(BM_DiskRadioRun1000Steps)
+    ->Arg(algorithm_index(sim::Algorithm::kBridge))
+    ->Arg(algorithm_index(*sim::parse_algorithm("regain")))
     ->Unit(benchmark::kMillisecond);

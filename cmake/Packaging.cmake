@@ -23,6 +23,15 @@ install(FILES ${PROJECT_BINARY_DIR}/uavrelayConfig.cmake ${PROJECT_BINARY_DIR}/u
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/configs/missions ${PROJECT_SOURCE_DIR}/configs/scenarios
                   ${PROJECT_SOURCE_DIR}/configs/experiments ${PROJECT_SOURCE_DIR}/configs/flight-logs
         DESTINATION ${CMAKE_INSTALL_DATADIR}/uavrelay/configs COMPONENT runtime)
+# The build tree has the same layout (<build>/share/uavrelay/configs), so its binaries
+# find their default configurations from any working directory, as installed ones do.
+foreach(dir missions scenarios experiments flight-logs)
+  file(GLOB UAVRELAY_CONFIG_FILES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/configs/${dir}/*)
+  foreach(f ${UAVRELAY_CONFIG_FILES})
+    get_filename_component(n ${f} NAME)
+    configure_file(${f} ${PROJECT_BINARY_DIR}/share/uavrelay/configs/${dir}/${n} COPYONLY)
+  endforeach()
+endforeach()
 # systemd units, the system user, the units' settings (a conffile: /etc is kept on upgrade).
 file(GLOB UAVRELAY_UNITS ${PROJECT_SOURCE_DIR}/configs/systemd/*.service)
 install(FILES ${UAVRELAY_UNITS} DESTINATION lib/systemd/system COMPONENT runtime)

@@ -13,6 +13,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <set>
 #include <sstream>
 #include <string>
 #include <thread>
@@ -340,6 +341,21 @@ TEST_CASE("experiment: Ctrl-C keeps the rows already written", "[tools][experime
                                          "_" + row.at("algorithm") + "_F1.csv")));
   }
   for (const auto& e : fs::directory_iterator(dir / "traces")) REQUIRE(e.path().extension() == ".csv");
+  // The finished runs' outages are written too, and only theirs.
+  std::set<std::string> finished;
+  for (const auto& row : rows) finished.insert(row.at("scenario") + "," + row.at("algorithm"));
+  for (const auto& o : read_csv(dir / "outages.csv")) REQUIRE(finished.count(o.at("scenario") + "," + o.at("algorithm")) == 1);
+}
+
+TEST_CASE("experiment: the build tree's binary finds its default configuration from any working directory",
+          "[tools][experiment]") {
+  const auto dir = out_dir("elsewhere");
+  const auto r = uavrelay::test::run_shell("cd / && " + std::string(UAVRELAY_BINARY_DIR) +
+                                           "/bin/uavrelay-experiment --scenarios 1 --ranges-km 50 --algorithms hybrid"
+                                           " --horizons 1 --steps 20 --no-plots --out " + dir.string() + " 2>&1");
+  INFO(r.out);
+  REQUIRE(r.code == 0);
+  REQUIRE(read_csv(dir / "summary.csv").size() == 1);
 }
 
 TEST_CASE("experiment: every figure is drawn, from the disk radio's trace names too", "[tools][experiment][figures]") {

@@ -403,22 +403,23 @@ int main(int argc, char** argv) {
     for (auto& r : rows) {
       if (r) done.push_back(*r);
     }
-    if (g_stop.load()) {
-      std::cerr << fmt::format("interrupted: {} of {} runs are in {}\n", done.size(), grid.size(),
-                               summary_path.string());
-      return 130;
-    }
-    // Rewritten in grid order, so the files do not depend on --jobs.
-    cli::write_file_atomically(summary_path, [&](std::ostream& f) {
-      f << sim::kSummaryHeader << "\n";
-      for (const auto& r : done) f << sim::summary_line(r) << "\n";
-    });
+    // The finished runs' outages, in grid order (also when interrupted, like summary.csv).
     cli::write_file_atomically(out / "outages.csv", [&](std::ostream& f) {
       f << sim::kOutagesHeader << "\n";
       for (std::size_t g = 0; g < grid.size(); ++g) {
         if (!rows[g]) continue;
         for (const sim::Outage& o : outages[g]) f << sim::outage_line(*rows[g], o) << "\n";
       }
+    });
+    if (g_stop.load()) {
+      std::cerr << fmt::format("interrupted: {} of {} runs are in {}\n", done.size(), grid.size(),
+                               summary_path.string());
+      return 130;
+    }
+    // Rewritten in grid order, so the file does not depend on --jobs.
+    cli::write_file_atomically(summary_path, [&](std::ostream& f) {
+      f << sim::kSummaryHeader << "\n";
+      for (const auto& r : done) f << sim::summary_line(r) << "\n";
     });
     if (shard.count > 1) {  // a share of a grid: its table and figures are the merge's
       std::cerr << fmt::format("wrote {} and {}/traces (shard {}/{}; uavrelay-experiment-merge combines the {} shards)\n",

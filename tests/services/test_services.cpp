@@ -547,11 +547,12 @@ TEST_CASE("the launcher flies on when a UAV dies and restarts it, aborts without
     // Its children notice (PR_SET_PDEATHSIG) and stop: no orphans.
     REQUIRE(eventually([] { return std::system("pgrep -f -- '[-]-domain 209' > /dev/null") != 0; }, 20));
   }
-  // Every child is gone: nothing on these test domains is left running.
-  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  // Every child is gone: nothing on these test domains is left running (a child being
+  // stopped may take a moment to exit on a loaded machine: waited for, not timed).
   for (const char* domain : {"[-]-domain 205", "[-]-domain 206", "[-]-domain 208"}) {  // [-]: the pattern does not match pgrep's shell
     const std::string cmd = std::string("pgrep -f -- '") + domain + "' > /dev/null";
-    REQUIRE(std::system(cmd.c_str()) != 0);
+    INFO(domain);
+    REQUIRE(eventually([&] { return std::system(cmd.c_str()) != 0; }, 20));
   }
 }
 

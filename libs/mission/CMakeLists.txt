@@ -4,5 +4,5 @@
 # decision takes the time it is made at, so the protocol is tested deterministically.
 uavrelay_library(mission
   SOURCES src/exit_status.cpp src/airframe.cpp src/ticks.cpp src/barrier.cpp src/gate.cpp src/collector.cpp src/startup_watch.cpp
-  PUBLIC_DEPS uavrelay::estimation uavrelay::mobility
+  PUBLIC_DEPS uavrelay::estimation uavrelay::mobility uavrelay::radio
   PRIVATE_DEPS fmt::fmt)

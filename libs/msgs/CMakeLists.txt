@@ -5,7 +5,7 @@
 find_program(FASTDDSGEN fastddsgen REQUIRED)
 set(IDL_ROOT ${PROJECT_SOURCE_DIR}/idl)
 set(GEN ${CMAKE_CURRENT_BINARY_DIR}/gen)
-set(UAVRELAY_MSG_TYPES ClockTick MissionCommand ProcessHealth RelayPlan RelayState SimTruth StepDone TrackerEstimate TrackerTelemetry)
+set(UAVRELAY_MSG_TYPES ClockTick MissionCommand ProcessHealth RadioDelivery RelayPlan RelayState SimTruth StepDone TrackerEstimate TrackerTelemetry)
 
 set(generated)
 # builtin_interfaces: one command for Time.idl.

@@ -2,7 +2,10 @@
 // and no transport. Every fault of the distributed mission has a case here.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
+#include <map>
+#include <random>
 #include <set>
 
 #include "uavrelay/mission/airframe.hpp"
@@ -468,4 +471,134 @@ TEST_CASE("exit statuses: one table, the worst part decides a mission's status",
   REQUIRE(worst_exit(130, 4) == 130);
   REQUIRE(worst_exit(2, 130) == 2);
   REQUIRE(describe_exit(3) == "completed with incomplete steps");
+}
+
+// The radio's side of the gate against the in-process engine's rule (sim::run_online):
+// samples of step k delivered with delay d are fused at step k + d, in roster order and
+// step order, "heard" at that step; undelivered ones never. Decisions and samples reach
+// the gate in random orders (a sample before or after its decision, early or just in
+// time), as they may over DDS; the fused sequence must not depend on it.
+TEST_CASE("gate with a radio: drops the undelivered, holds the delayed, fuses as the in-process run, in any arrival order",
+          "[mission][gate][radio]") {
+  constexpr int kSteps = 60;
+  const std::vector<UavId> roster{1, 2, 3, 4};
+  for (std::uint64_t seed = 1; seed <= 40; ++seed) {
+    std::mt19937_64 rng(seed);
+    // The decisions: delivered with probability 0.7, delay 0..3 steps.
+    std::vector<std::vector<radio::Delivery>> decision(kSteps);
+    std::map<std::int64_t, std::vector<std::pair<std::size_t, std::int64_t>>> due;  // the reference: arrival -> (tracker, step)
+    long not_delivered = 0;
+    for (std::int64_t k = 0; k < kSteps; ++k) {
+      for (std::size_t i = 0; i < roster.size(); ++i) {
+        radio::Delivery d;
+        d.delivered = std::uniform_real_distribution<double>(0, 1)(rng) < 0.7;
+        d.delay_steps = d.delivered ? static_cast<int>(rng() % 4) : 0;
+        d.hops = d.delivered ? 1 : 0;
+        decision[static_cast<std::size_t>(k)].push_back(d);
+        if (d.delivered) {
+          due[k + d.delay_steps].emplace_back(i, k);
+        } else {
+          ++not_delivered;
+        }
+      }
+    }
+    GateSettings gs;
+    gs.roster = roster;
+    gs.wait_s = 1e9;  // lockstep: nobody is lost, the gate must know when it has everything
+    gs.radio = true;
+    gs.future_step_tolerance = 1;
+    TelemetryGate g(gs);
+    struct Item {
+      bool is_decision;
+      std::size_t tracker;
+      std::int64_t step;
+    };
+    std::vector<Item> pool;  // published, not yet arrived
+    for (std::int64_t k = 0; k < kSteps; ++k) {
+      pool.push_back({true, 0, k});
+      for (std::size_t i = 0; i < roster.size(); ++i) pool.push_back({false, i, k});
+      g.begin_step(k, 0.0, false);
+      const double t = 2.0 * static_cast<double>(k);
+      for (;;) {
+        if (g.ready(0.0)) break;
+        REQUIRE_FALSE(pool.empty());  // it waits for something that is on its way
+        REQUIRE(g.awaiting() > 0);
+        const std::size_t pick = rng() % pool.size();
+        const Item it = pool[pick];
+        pool.erase(pool.begin() + static_cast<std::ptrdiff_t>(pick));
+        if (it.is_decision) {
+          REQUIRE(g.decide(it.step, decision[static_cast<std::size_t>(it.step)]));
+        } else {
+          const auto v = g.offer(sample(roster[it.tracker], it.step, 2.0 * static_cast<double>(it.step)), k, t);
+          const bool delivered = decision[static_cast<std::size_t>(it.step)][it.tracker].delivered;
+          // Dropped at once when its decision is known already, else when it comes.
+          REQUIRE((v == GateVerdict::kQueued || (v == GateVerdict::kNotDelivered && !delivered)));
+        }
+      }
+      std::vector<std::pair<std::size_t, std::int64_t>> fused;
+      const auto heard = g.fuse([&](const IncomingSample& s) {
+        fused.emplace_back(static_cast<std::size_t>(s.topic_id - 1), s.step);
+        return estimation::SampleVerdict::kFused;
+      });
+      auto want = due[k];
+      std::stable_sort(want.begin(), want.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+      INFO("seed " << seed << " step " << k);
+      REQUIRE(fused == want);
+      std::vector<bool> want_heard(roster.size(), false);
+      for (const auto& [i, step] : want) want_heard[i] = true;
+      REQUIRE(heard == want_heard);
+      REQUIRE_FALSE(g.decide(k, decision[static_cast<std::size_t>(k)]));  // a repeat changes nothing
+    }
+    for (const auto& it : pool) {  // the rest arrives after the mission
+      if (it.is_decision) continue;
+      (void)g.offer(sample(roster[it.tracker], it.step, 2.0 * static_cast<double>(it.step)), kSteps, 2.0 * kSteps);
+    }
+    REQUIRE(g.undelivered() == not_delivered);
+    REQUIRE(g.take_events().empty());  // nobody lost: not delivered is not silent
+  }
+}
+
+TEST_CASE("gate with a radio: waits for the decision, loses a tracker whose due sample never comes", "[mission][gate][radio]") {
+  GateSettings gs;
+  gs.roster = {1, 2};
+  gs.wait_s = 1.0;
+  gs.radio = true;
+  TelemetryGate g(gs);
+  g.begin_step(0, 0.0, false);
+  REQUIRE(g.offer(sample(1, 0, 0.0), 0, 0.0) == GateVerdict::kQueued);
+  REQUIRE(g.offer(sample(2, 0, 0.0), 0, 0.0) == GateVerdict::kQueued);
+  REQUIRE_FALSE(g.decided(0));
+  REQUIRE(g.awaiting() == 1);       // the decision
+  REQUIRE_FALSE(g.ready(100.0));    // however long: without it nobody knows who is due
+  // Tracker 2's sample is not delivered; tracker 1's arrives two steps later.
+  REQUIRE(g.decide(0, {radio::Delivery{true, 2, 2}, radio::Delivery{false, 0, 0}}));
+  REQUIRE(g.undelivered() == 1);
+  REQUIRE(g.ready(0.0));            // nothing is due at step 0
+  REQUIRE(g.fuse([](const IncomingSample&) { return estimation::SampleVerdict::kFused; }) == std::vector<bool>{false, false});
+  REQUIRE(g.queued() == 1);         // held
+  // Step 1: both delivered at once; tracker 2's never comes: lost after the wait.
+  g.begin_step(1, 10.0, false);
+  REQUIRE(g.decide(1, {radio::Delivery{true, 1, 0}, radio::Delivery{true, 1, 0}}));
+  REQUIRE(g.offer(sample(1, 1, 2.0), 1, 2.0) == GateVerdict::kQueued);
+  REQUIRE(g.awaiting() == 1);
+  REQUIRE_FALSE(g.ready(10.5));
+  REQUIRE(g.ready(11.0));
+  const auto ev = g.take_events();
+  REQUIRE(ev.size() == 1);
+  REQUIRE(ev[0].kind == GateEvent::Kind::kLostSilent);
+  REQUIRE(ev[0].id == 2);
+  REQUIRE(g.fuse([](const IncomingSample&) { return estimation::SampleVerdict::kFused; }) == std::vector<bool>{true, false});
+  // Step 2: the held sample of step 0 arrives and is heard; a sample the radio did not
+  // deliver, arriving after its decision, is dropped at once.
+  g.begin_step(2, 20.0, false);
+  REQUIRE(g.decide(2, {radio::Delivery{false, 0, 0}, radio::Delivery{false, 0, 0}}));
+  REQUIRE(g.offer(sample(1, 2, 4.0), 2, 4.0) == GateVerdict::kNotDelivered);
+  REQUIRE(g.ready(20.0));
+  std::vector<std::int64_t> steps;
+  REQUIRE(g.fuse([&](const IncomingSample& s) {
+    steps.push_back(s.step);
+    return estimation::SampleVerdict::kFused;
+  }) == std::vector<bool>{true, false});
+  REQUIRE(steps == std::vector<std::int64_t>{0});
+  REQUIRE(g.undelivered() == 2);
 }

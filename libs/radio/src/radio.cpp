@@ -155,4 +155,10 @@ std::vector<Delivery> Radio::deliver(std::int64_t step, const Vec2& relay_m, std
   return out;
 }
 
+std::vector<Delivery> step_deliveries(const Radio& radio, std::int64_t step, const Vec2& relay_before_m,
+                                      std::span<const Vec2> trackers_m) {
+  if (radio.settings().kind == RadioKind::kIdeal || step <= 0) return std::vector<Delivery>(trackers_m.size());
+  return radio.deliver(step, relay_before_m, trackers_m);
+}
+
 }  // namespace uavrelay::radio

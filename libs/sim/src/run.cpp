@@ -42,7 +42,6 @@ RunResult run_online(const mobility::Trajectory& truth, const RunSettings& setti
   RelayNode relay(rs, truth.ids);
   std::vector<TrackerNode> trackers;
   for (mobility::UavId id : truth.ids) trackers.emplace_back(id, settings.sensors, settings.seed);
-  const bool ideal = settings.radio.kind == radio::RadioKind::kIdeal;
   const radio::Radio link(settings.radio);
   // Samples in flight: arrival step -> (tracker index, sample), in the order sent.
   std::map<std::size_t, std::vector<std::pair<std::size_t, estimation::TelemetrySample>>> in_flight;
@@ -55,8 +54,9 @@ RunResult run_online(const mobility::Trajectory& truth, const RunSettings& setti
     }
     const double t = static_cast<double>(k) * truth.step_s;
     std::vector<bool> heard(trackers.size());
-    std::vector<radio::Delivery> d(trackers.size());  // step 0, and the ideal radio: every sample, at once
-    if (!ideal && k > 0) d = link.deliver(static_cast<std::int64_t>(k), out.rows.back().relay.position_m, truth_at(truth, k));
+    std::vector<Vec2> truth_k = truth_at(truth, k);
+    const auto d = radio::step_deliveries(link, static_cast<std::int64_t>(k),
+                                          k > 0 ? out.rows.back().relay.position_m : Vec2::Zero(), truth_k);
     for (std::size_t i = 0; i < trackers.size(); ++i) {
       const auto sample = trackers[i].sense(truth.states[k][i], t);
       if (d[i].delivered) in_flight[k + static_cast<std::size_t>(d[i].delay_steps)].emplace_back(i, sample);
@@ -74,7 +74,7 @@ RunResult run_online(const mobility::Trajectory& truth, const RunSettings& setti
     row.step = static_cast<int>(k);
     row.t_s = t;
     row.relay = s.state;
-    row.truth_m = truth_at(truth, k);
+    row.truth_m = std::move(truth_k);
     row.estimate_m = in_roster_order(truth, s);
     row.estimate_radius_m = radii_in_roster_order(truth, s, rs.uncertainty_k_s);
     row.score = score_step(row.relay.position_m, row.truth_m, rs.range_m);

@@ -13,15 +13,27 @@
 // A lost tracker is not waited for until a sample of it arrives again; "lost" is an
 // event (out of range is normal in the field), not an incomplete recording.
 //
-// Hooks: `expect` (the radio model: a tracker out of the network is not waited for)
-// and the relay namespace in the caller's topic names (several relays).
+// With a simulated radio (`radio`: uavrelay-radio, libs/radio) the relay hears only
+// what the radio delivers: decide() gives, per step, which trackers' samples of that
+// step reach the relay and after how many steps. A sample not delivered is dropped
+// (kNotDelivered: an event, not a refusal); a delivered one is held until its arrival
+// step and fused there; at each step the gate waits exactly for the samples due then
+// (a tracker with none due is not waited for, and not lost). "Heard at step k" means
+// a sample arriving at step k was fused at k, as in the in-process run
+// (sim::run_online), so lockstep missions with a radio give its trace bit for bit.
+// Without a radio every sample arrives at its own step.
+//
+// Hooks: `expect` (a tracker not expected at a step is not waited for) and the relay
+// namespace in the caller's topic names (several relays).
 #include <cstdint>
 #include <functional>
 #include <map>
 #include <optional>
+#include <set>
 #include <vector>
 
 #include "uavrelay/estimation/filter_bank.hpp"
+#include "uavrelay/radio/radio.hpp"
 
 namespace uavrelay::mission {
 
@@ -37,6 +49,9 @@ struct GateSettings {
   std::int64_t future_step_tolerance = 1;
   /// Whether telemetry of `id` is expected at `step` (default: always).
   std::function<bool(UavId, std::int64_t)> expect;
+  /// Deliveries are decided by a simulated radio (decide()); a sample waits for its
+  /// step's decision before it can be fused.
+  bool radio = false;
 };
 
 struct IncomingSample {
@@ -45,7 +60,7 @@ struct IncomingSample {
   estimation::TelemetrySample sample;
 };
 
-enum class GateVerdict { kQueued, kWrongId, kFutureStep, kFutureStamp, kUnknownTopic };
+enum class GateVerdict { kQueued, kWrongId, kFutureStep, kFutureStamp, kUnknownTopic, kNotDelivered };
 [[nodiscard]] const char* to_string(GateVerdict v);
 /// The filter-bank verdict a refusal is counted as in relay_samples.csv.
 [[nodiscard]] estimation::SampleVerdict counted_as(GateVerdict v);
@@ -62,14 +77,24 @@ class TelemetryGate {
 
   /// A sample as it arrives; the newest tick known bounds step and stamp.
   GateVerdict offer(const IncomingSample& s, std::int64_t newest_tick, double newest_tick_t_s);
+  /// The radio's decision of step `step`, one delivery per roster tracker (radio mode):
+  /// queued samples of that step not delivered are dropped, the others get their
+  /// arrival step. A second decision of the same step is ignored (returns false).
+  bool decide(std::int64_t step, const std::vector<radio::Delivery>& deliveries);
+  /// Whether the radio's decision of `step` is known (always true without a radio).
+  [[nodiscard]] bool decided(std::int64_t step) const;
+  /// Samples dropped because the radio did not deliver them.
+  [[nodiscard]] long undelivered() const { return undelivered_; }
+
   /// Transport liveliness of a tracker's writer (false: it died or left).
   void set_alive(UavId id, bool alive);
 
   /// Starts step `step` at `now_s`; `behind`: a newer tick is already waiting, so
   /// nobody is waited for (the relay catches up instead of falling further behind).
   void begin_step(std::int64_t step, double now_s, bool behind);
-  /// True when every expected tracker not lost has sent this step, or the wait is
-  /// over (those still missing are lost from now on).
+  /// True when every expected tracker not lost has sent this step (radio: every sample
+  /// due at this step arrived), or the wait is over (those still missing are lost from
+  /// now on). Radio: never before the step's decision is known.
   bool ready(double now_s);
 
   /// Fuses this step's samples (and older ones that came late) through `fuse_one`,
@@ -87,19 +112,31 @@ class TelemetryGate {
   [[nodiscard]] std::size_t queued() const;
 
  private:
+  struct Queued {
+    IncomingSample in;
+    std::optional<std::int64_t> arrival_step;  ///< unknown until the radio decided
+  };
   struct Tracker {
     std::int64_t newest_step = -1;
     bool lost = false;
     bool alive = true;
-    std::vector<IncomingSample> queue;
+    std::vector<Queued> queue;
+    /// Radio: the step each decided sample arrives at (nullopt: not delivered), until
+    /// that sample is fused or dropped.
+    std::map<std::int64_t, std::optional<std::int64_t>> arrival;
   };
   [[nodiscard]] bool expected(UavId id) const;
+  /// Samples due at the current step that have not arrived yet (radio mode); without a
+  /// radio, 1 while this step's sample is missing.
+  [[nodiscard]] std::size_t missing(const Tracker& t) const;
 
   GateSettings settings_;
   std::map<UavId, Tracker> trackers_;
   std::vector<GateEvent> events_;
   std::int64_t step_ = -1;
   double deadline_s_ = 0.0;
+  std::set<std::int64_t> decided_;  ///< radio: steps decided (pruned behind the current step)
+  long undelivered_ = 0;
 };
 
 }  // namespace uavrelay::mission

@@ -101,4 +101,13 @@ class Radio {
   PdrTable fading_;
 };
 
+/// The deliveries of step `step` as a mission applies them, the one rule the in-process
+/// run (sim::run_online) and the DDS radio process (uavrelay-radio) share: the ideal
+/// radio, and step 0 (there is no relay position of the step before yet), deliver
+/// every sample at once; otherwise Radio::deliver with the relay where it was at step
+/// `step - 1` (`relay_before_m`: the relay sends its plan, and hears, from there) and
+/// the trackers where they are at `step`.
+[[nodiscard]] std::vector<Delivery> step_deliveries(const Radio& radio, std::int64_t step, const Vec2& relay_before_m,
+                                                    std::span<const Vec2> trackers_m);
+
 }  // namespace uavrelay::radio

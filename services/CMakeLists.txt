@@ -13,7 +13,7 @@ uavrelay_library(service_common SOURCES common/service.cpp
 # Tests use the same message conversions: #include "common/service.hpp".
 target_include_directories(uavrelay_service_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 
-foreach(svc tracker relay clock recorder ctl)
+foreach(svc tracker relay clock recorder radio ctl)
   uavrelay_executable(uavrelay-${svc} SOURCES ${svc}/main.cpp
     DEPS uavrelay::service_common uavrelay::cli fmt::fmt)
 endforeach()
@@ -27,9 +27,9 @@ target_compile_options(uavrelay-view PRIVATE -Wno-null-dereference)
 uavrelay_executable(uavrelay-launch SOURCES launch/main.cpp
   DEPS uavrelay::config uavrelay::cli uavrelay::sim fmt::fmt)
 # The launcher starts its siblings: build them with it.
-add_dependencies(uavrelay-launch uavrelay-tracker uavrelay-relay uavrelay-clock uavrelay-recorder)
+add_dependencies(uavrelay-launch uavrelay-tracker uavrelay-relay uavrelay-clock uavrelay-recorder uavrelay-radio)
 
-install(TARGETS uavrelay-tracker uavrelay-relay uavrelay-clock uavrelay-recorder uavrelay-ctl uavrelay-launch uavrelay-view RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT runtime)
+install(TARGETS uavrelay-tracker uavrelay-relay uavrelay-clock uavrelay-recorder uavrelay-radio uavrelay-ctl uavrelay-launch uavrelay-view RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT runtime)
 install(FILES ${UAVRELAY_DDS_PROFILES} DESTINATION ${CMAKE_INSTALL_DATADIR}/uavrelay/dds COMPONENT runtime)
 # The browser page of uavrelay-view: <bin>/../share/uavrelay/viewer.
 file(GLOB UAVRELAY_VIEWER_FILES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/configs/viewer/*)

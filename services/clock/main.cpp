@@ -30,7 +30,10 @@ int main(int argc, char** argv) {
       ->check(CLI::NonNegativeNumber);
   return cli::run_cli(app, argc, argv, [&] {
     Mission m = load_mission(mission, argv[0]);
-    if (realtime) m.config.time = config::TimeMode::kRealTime;
+    if (realtime) {
+      m.config.time = config::TimeMode::kRealTime;
+      config::check_radio_time(m.config);
+    }
     const bool lockstep = m.lockstep();
     setup_logging("clock");
     install_signal_handlers();
@@ -46,6 +49,12 @@ int main(int argc, char** argv) {
     bs.participants = {"relay", "recorder"};
     for (auto id : m.trajectory.ids) bs.participants.push_back(transport::tracker_namespace(id));
     bs.infrastructure = {"recorder"};
+    // A simulated radio (uavrelay-radio) is infrastructure too: without its decisions
+    // the relay cannot know what it hears.
+    if (m.run.radio.kind != radio::RadioKind::kIdeal) {
+      bs.participants.push_back("radio");
+      bs.infrastructure.insert("radio");
+    }
     // The relay waits up to one lease for a dead tracker, the recorder up to two for
     // the relay: give the chain three before declaring anyone lost.
     bs.lost_after_s = 3.0 * m.config.lease_s;
@@ -135,7 +144,10 @@ int main(int argc, char** argv) {
           const auto state = barrier.poll(wall_s());
           log_events();
           if (state == mission::BarrierState::kAbort) {
-            spdlog::error("the recorder is lost at step {}: nothing would be recorded; aborting", k);
+            std::string gone;
+            for (const auto& n : barrier.lost()) gone += bs.infrastructure.count(n) != 0 ? (gone.empty() ? "" : ", ") + n : "";
+            spdlog::error("{} lost at step {}: {}; aborting", gone, k,
+                          gone == "radio" ? "the relay cannot know what it hears" : "nothing would be recorded");
             return cli::kExitAborted;
           }
           if (state == mission::BarrierState::kAdvance || stop_requested().load()) break;

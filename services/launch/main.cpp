@@ -1,9 +1,9 @@
 // uavrelay-launch: starts one process per UAV plus the clock and the recorder,
 // prefixes every child's log lines with its name and forwards Ctrl-C. A UAV process
 // (tracker, relay) that dies is logged and, with the restart policy, started again
-// with back-off while the mission flies on; the infrastructure (clock, recorder)
-// dying aborts the mission (status 4). Its children stop when it dies. At the end it
-// prints the connectivity summary and the mission's exit status.
+// with back-off while the mission flies on; the infrastructure (clock, recorder, the
+// simulated radio) dying aborts the mission (status 4). Its children stop when it
+// dies. At the end it prints the connectivity summary and the mission's exit status.
 #include <fcntl.h>
 #include <poll.h>
 #include <signal.h>
@@ -185,6 +185,10 @@ int main(int argc, char** argv) {
   app.add_option("--child-args", inject, "testing: NAME=ARGS appended to one child's first command line")->group("");
   return cli::run_cli(app, argc, argv, [&] {
     config::MissionConfig m = config::load_mission(mission_file);
+    if (time_scale > 0.0) {
+      m.time = config::TimeMode::kRealTime;
+      config::check_radio_time(m);  // a simulated radio flies in lockstep only
+    }
     if (auto why = config::override_discovery(discovery_servers, peers, m.discovery)) throw cli::UsageError(*why);
     if (start_server && m.discovery.mode != config::DiscoveryMode::kServer) {
       throw cli::UsageError("--start-discovery-server needs server discovery (mission.discovery: server or --discovery-server)");
@@ -214,6 +218,10 @@ int main(int argc, char** argv) {
     if (record_mcap) recorder.insert(recorder.end(), {"--mcap", "mission.mcap"});
     children.emplace_back("recorder", common(recorder), false);
     children.emplace_back("relay", common({(bin / "uavrelay-relay").string(), "--out", out}), true);
+    // The simulated radio (network.radio other than ideal): infrastructure, as the recorder.
+    if (m.scenario.radio.kind != radio::RadioKind::kIdeal) {
+      children.emplace_back("radio", common({(bin / "uavrelay-radio").string()}), false);
+    }
     // Tracker ids come from the scenario (build it once, here).
     auto trajs = config::build_trajectories(m.scenario);
     const auto traj = std::find_if(trajs.begin(), trajs.end(), [&](const auto& t) { return t.name == m.scenario_id; });
@@ -355,7 +363,7 @@ int main(int argc, char** argv) {
     for (const auto& c : children) {
       const int code = exit_code(c.status);
       if (code > cli::kExitAborted) continue;
-      if (c.name == "recorder") result = mission::worst_exit(result, code);
+      if (c.name == "recorder" || c.name == "radio") result = mission::worst_exit(result, code);
       if (c.name == "clock") result = mission::worst_exit(result, code == cli::kExitIncomplete ? code : (code == 0 ? 0 : cli::kExitAborted));
       if (c.uav && code == cli::kExitIncomplete) result = mission::worst_exit(result, code);
     }

@@ -43,7 +43,8 @@ int main(int argc, char** argv) {
     const std::size_t N = roster.size();
     sim::SummaryRow row{m.config.scenario_id, m.config.range_m, std::string(sim::to_string(m.config.algorithm)), m.config.horizon, {}, {}};
     fs::create_directories(fs::path(m.config.out_dir) / "traces");
-    const fs::path trace_path = fs::path(m.config.out_dir) / "traces" / sim::trace_name(row);
+    const fs::path trace_path =
+        fs::path(m.config.out_dir) / "traces" / sim::trace_name(row, radio::to_string(m.run.radio.kind));  // as the experiment names it
     DurableFile trace(trace_path.string());  // before any DDS: an unwritable out is found first
     trace.write_line(sim::trace_header(N));
     std::unique_ptr<McapRecording> mcap;

@@ -28,6 +28,7 @@
 #include "uavrelay/mission/gate.hpp"
 #include "uavrelay/sim/nodes.hpp"
 #include "uavrelay/sim/run.hpp"
+#include "uavrelay_msgs/msg/RadioDeliveryPubSubTypes.h"
 
 using namespace uavrelay;
 using namespace uavrelay::services;
@@ -153,6 +154,14 @@ int main(int argc, char** argv) {
     startup.need(plan_writer, 1);
     startup.need(est_writer, 1);
     for (auto& entry : telemetry) startup.need(entry.second, 1);
+    // A simulated radio (uavrelay-radio) decides which telemetry arrives, and when.
+    const bool radio_on = m.run.radio.kind != radio::RadioKind::kIdeal;
+    std::optional<transport::Reader<msg::RadioDeliveryPubSubType>> decisions;
+    if (radio_on) {
+      decisions.emplace(p->reader<msg::RadioDeliveryPubSubType>(m.topics.radio(), transport::kRadioQos));
+      loop.attach(*decisions);
+      startup.need(*decisions, 1);
+    }
     ticks.watch(startup);
     ticks.ready_when([&] {
       return est_writer.matched() > 0 && plan_writer.matched() > 0 && (!autopilot || autopilot->has_fix());
@@ -167,7 +176,28 @@ int main(int argc, char** argv) {
     const int window = m.lockstep() ? m.config.lockstep_window : 1;
     gs.future_step_tolerance = window;
     gs.future_stamp_tolerance_s = static_cast<double>(gs.future_step_tolerance) * m.trajectory.step_s;
+    gs.radio = radio_on;
     mission::TelemetryGate gate(gs);
+    // The radio's decisions, into the gate (roster order; a decision naming other
+    // trackers is a mission mismatch, refused loudly).
+    const auto drain_decisions = [&] {
+      if (!decisions) return;
+      std::vector<msg::RadioDelivery> got;
+      decisions->take(got);
+      for (const auto& d : got) {
+        if (d.uav_ids() != roster || d.delivered().size() != roster.size() || d.hops().size() != roster.size() ||
+            d.delay_steps().size() != roster.size()) {
+          throw std::runtime_error(fmt::format("radio decision of step {} is not for this mission's trackers ({}): another "
+                                               "mission's radio on this domain?", d.step(), fmt::join(d.uav_ids(), ", ")));
+        }
+        std::vector<radio::Delivery> per;
+        for (std::size_t i = 0; i < roster.size(); ++i) {
+          if (d.delay_steps()[i] < 0) throw std::runtime_error(fmt::format("radio decision of step {}: negative delay", d.step()));
+          per.push_back({d.delivered()[i], d.hops()[i], d.delay_steps()[i]});
+        }
+        (void)gate.decide(d.step(), per);  // a repeat (a restarted relay's history) changes nothing
+      }
+    };
     std::map<std::uint32_t, long> rejections_logged;
     const auto log_rejection = [&](std::uint32_t topic_id, std::uint32_t uav_id, std::int64_t step, const std::string& why) {
       const long n = ++rejections_logged[topic_id];
@@ -181,6 +211,7 @@ int main(int argc, char** argv) {
     std::vector<mission::IncomingSample> early;
     const auto drain_telemetry = [&]() -> std::size_t {
       ticks.drain();
+      drain_decisions();
       const auto& f = ticks.follower();
       for (auto& [id, reader] : telemetry) {
         std::vector<msg::TrackerTelemetry> got;
@@ -190,7 +221,7 @@ int main(int argc, char** argv) {
       if (f.newest_step() >= 0) {
         for (const auto& in : early) {
           const auto v = gate.offer(in, std::max(f.newest_step(), f.current_step()), f.newest_t_s());
-          if (v == mission::GateVerdict::kQueued) continue;
+          if (v == mission::GateVerdict::kQueued || v == mission::GateVerdict::kNotDelivered) continue;
           // Samples claiming another UAV's id are counted under id 0 (not a tracker).
           node.reject(v == mission::GateVerdict::kWrongId ? 0 : in.topic_id, mission::counted_as(v));
           log_rejection(in.topic_id, in.sample.id, in.step,
@@ -238,10 +269,24 @@ int main(int argc, char** argv) {
       // Behind: more ticks wait than the window allows (the clock went on without this
       // relay, or real time outran it): catch up instead of waiting.
       gate.begin_step(step, wall_s(), ticks.follower().backlog() >= static_cast<std::size_t>(window));
+      // The radio's decision is waited for as long as the clock waits for the radio
+      // (infrastructure: six leases); past that the mission is over without it.
+      const double decision_deadline_s = wall_s() + 7.0 * m.config.lease_s;
+      bool radio_silent = false;
       for (;;) {  // gather this step's telemetry from every tracker not known lost
         drain_telemetry();
         if (gate.ready(wall_s()) || stop_requested().load()) break;
+        if (!gate.decided(step) && wall_s() > decision_deadline_s) {
+          radio_silent = true;
+          break;
+        }
         loop.wait(std::chrono::milliseconds(20), gate.awaiting());  // sleep until the last awaited sample
+      }
+      if (radio_silent) {
+        spdlog::error("step {}: no decision from the simulated radio (uavrelay-radio, {}) within {:g} s: aborting", step,
+                      m.topics.radio(), 7.0 * m.config.lease_s);
+        status = cli::kExitAborted;
+        break;
       }
       drain_telemetry();  // events of the last ready()
       if (stop_requested().load()) {
@@ -361,9 +406,10 @@ int main(int argc, char** argv) {
       autopilot->log_summary();
       autopilot.reset();  // stops the setpoint stream
     }
-    spdlog::info("{} at step {}; samples fused {}, rejected {}",
+    spdlog::info("{} at step {}; samples fused {}, rejected {}{}",
                  mission::describe_exit(status), step,
-                 node.bank().counters().accepted_count(), node.bank().counters().rejected());
+                 node.bank().counters().accepted_count(), node.bank().counters().rejected(),
+                 radio_on ? fmt::format(", not delivered by the radio {}", gate.undelivered()) : "");
     if (!p->flush(std::chrono::milliseconds(2000))) spdlog::warn("not every reader acknowledged the last samples");
     return status;
   });

@@ -608,6 +608,49 @@ TEST_CASE("missions on one domain: a second one with the same namespace is refus
   }
 }
 
+// The simulated radio (uavrelay-radio): wandering trackers at R = 5 km, the disk radio
+// with link loss and a delay of one step per hop, so samples are dropped, delayed by
+// one to three steps and fused late; the relay hears only what the radio delivers.
+TEST_CASE("lockstep with the disk radio: the radio process drops and delays telemetry, the trace is the in-process one bit for bit",
+          "[services][lockstep][radio]") {
+  const auto dir = fresh_dir("radio");
+  const auto scenario = dir / "wandering-lossy.yaml";
+  std::ofstream(scenario) << "scenario:\n  source: random\n  seed: 12\n  step_s: 2.0\n  steps: 5120\n  turn_interval_steps: 32\n"
+                          << "  random:\n    trackers: 3\n    scenarios: 20\n    start_radius_m: 3000\n"
+                          << "    speeds_mps: [15, 20, 25]\n    turn_set_deg: [-90, -45, 0, 45, 90]\n"
+                          << "network:\n  ranges_km: [5]\n  radio:\n    model: disk\n    link_loss: 0.05\n"
+                          << "    per_hop_delay_steps: 1\n";
+  const auto m = (dir / "mission.yaml").string();
+  std::ofstream(m) << "mission:\n  scenario_file: " << scenario.string() << "\n  scenario: \"3\"\n  range_km: 5\n"
+                   << "  algorithm: regain\n  horizon: 2\n  seed: 1\n  steps: 300\n  domain_id: 195\n  lease_s: 1.0\n"
+                   << "  out: " << (dir / "out").string() << "\n";
+  Process launch({bin("uavrelay-launch"), m, "--no-plots"}, (dir / "launch.log").string());
+  REQUIRE(launch.wait(240) == 0);
+  INFO(launch.log());
+  REQUIRE_THAT(launch.log(), Contains("radio    | info: domain 195, radio disk"));
+  const fs::path trace = dir / "out" / "traces" / "3_5_regain_F2_disk.csv";  // the radio in the name, as experiments
+  REQUIRE(fs::exists(trace));
+  REQUIRE(slurp(trace) == in_process_trace(m));
+  // And the radio did something: steps where a tracker was not heard, samples fused
+  // late (age above one step while heard), and outages in the summary.
+  const auto header = rows_header(trace);
+  long not_heard = 0, late = 0;
+  for (const auto& r : rows_of(trace)) {
+    for (int i = 1; i <= 3; ++i) {
+      const bool heard = r[col(header, "tracker" + std::to_string(i) + "_heard")] == "1";
+      not_heard += heard ? 0 : 1;
+      late += heard && std::stod(r[col(header, "tracker" + std::to_string(i) + "_age_s")]) >= 2.0 ? 1 : 0;
+    }
+  }
+  CHECK(not_heard > 30);
+  CHECK(late > 100);
+  REQUIRE_THAT(launch.log(), Contains("not delivered by the radio"));
+  // A simulated radio in real time is refused before anything starts.
+  Process rt({bin("uavrelay-launch"), m, "--no-plots", "--time-scale", "10"}, (dir / "rt.log").string());
+  REQUIRE(rt.wait(60) == 2);
+  REQUIRE_THAT(rt.log(), Contains("network.radio.model: 'disk' decides delivery step by step"));
+}
+
 TEST_CASE("real time records every step, also when a tracker is frozen and resumes", "[services][realtime]") {
   const auto dir = fresh_dir("realtime");
   // 300 steps at x40: 50 ms per step, 15 s.

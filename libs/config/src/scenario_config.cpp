@@ -95,8 +95,9 @@ void read_radio(const Node& n, ScenarioConfig& c) {
     if (!kind) v.fail("must be one of ideal, disk, fading; got '" + name + "'");
     r.kind = *kind;
     if (r.kind != radio::RadioKind::kIdeal) {
-      c.radio_not_for_missions = std::make_shared<const ConfigError>(
-          v.error("'" + name + "' runs in process only so far (uavrelay-experiment); missions over DDS fly the ideal radio"));
+      c.radio_needs_lockstep = std::make_shared<const ConfigError>(
+          v.error("'" + name + "' decides delivery step by step from the simulation's truth: missions fly it in lockstep "
+                  "only (mission.time: lockstep, no --time-scale); in real time the network itself loses links"));
     }
   }
   if (auto v = m.at("link_loss"); v.defined()) {
@@ -563,7 +564,6 @@ MissionConfig parse_mission(const std::string& yaml, const std::string& file) {
   if (!section.defined()) section.fail("required section is missing: this is not a mission file");
   MapReader s(section);
   read_scenario_source(top, s, file, m.scenario);
-  if (m.scenario.radio_not_for_missions) throw *m.scenario.radio_not_for_missions;
   const auto names = scenario_names(m.scenario);
   if (auto v = s.at("scenario"); v.defined()) {
     m.scenario_id = v.as_string();
@@ -674,7 +674,12 @@ MissionConfig parse_mission(const std::string& yaml, const std::string& file) {
   }
   s.done();
   top.done();
+  check_radio_time(m);
   return m;
+}
+
+void check_radio_time(const MissionConfig& m) {
+  if (m.time == TimeMode::kRealTime && m.scenario.radio_needs_lockstep) throw *m.scenario.radio_needs_lockstep;
 }
 
 MissionConfig load_mission(const std::string& path) { return parse_mission(detail::read_file(path), path); }

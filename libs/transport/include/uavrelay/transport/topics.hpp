@@ -28,6 +28,8 @@ class Topics {
   [[nodiscard]] std::string relay_estimates(const std::string& relay = "relay") const { return name(relay + "/estimates"); }
   [[nodiscard]] std::string clock() const { return name("sim/clock"); }
   [[nodiscard]] std::string step_done() const { return name("sim/step_done"); }
+  /// Simulation only: the simulated radio's delivery decisions (uavrelay-radio).
+  [[nodiscard]] std::string radio() const { return name("sim/radio"); }
   /// Commands to the whole mission (start, stop, abort) and every process's health.
   [[nodiscard]] std::string command() const { return name("mission/command"); }
   [[nodiscard]] std::string health() const { return name("mission/health"); }
@@ -49,6 +51,9 @@ inline constexpr const char* kRelayStateQos = "relay_state";
 inline constexpr const char* kRelayOutputQos = "relay_output";  ///< plan and estimates
 inline constexpr const char* kClockQos = "clock";
 inline constexpr const char* kStepDoneQos = "step_done";
+/// The radio's decisions: as the relay state (RELIABLE, TRANSIENT_LOCAL, depth 64, a
+/// liveliness lease), so none is lost and a dead radio is noticed.
+inline constexpr const char* kRadioQos = "relay_state";
 inline constexpr const char* kCommandQos = "command";
 inline constexpr const char* kHealthQos = "health";
 /// PX4's uXRCE-DDS topics (best effort, volatile: they match PX4's writers and readers).

@@ -1,0 +1,126 @@
+// uavrelay-radio: the simulated radio of a lockstep mission (libs/radio). On every
+// clock tick k it decides, for each tracker, whether that tracker's telemetry of step k
+// reaches the relay, over how many hops and after how many steps, and publishes the
+// decision on rt/[<ns>/]sim/radio; the relay's telemetry gate drops what is not
+// delivered and holds what is delayed (libs/mission/gate.hpp). It decides from the
+// truth (the mission's trajectory, which the simulated trackers fly) and the relay's
+// state of step k - 1, exactly as the in-process run does (radio::step_deliveries), so
+// a lockstep mission with a radio gives the in-process trace bit for bit. It never
+// sends positions, and the recorder stays an observer outside it.
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+
+#include <map>
+
+#include "../common/service.hpp"
+#include "uavrelay/cli/cli.hpp"
+#include "uavrelay/mission/exit_status.hpp"
+#include "uavrelay/radio/radio.hpp"
+#include "uavrelay_msgs/msg/RadioDeliveryPubSubTypes.h"
+
+using namespace uavrelay;
+using namespace uavrelay::services;
+
+int main(int argc, char** argv) {
+  CLI::App app{"The simulated radio of a lockstep mission: which telemetry reaches the relay (rt/[<ns>/]sim/radio).",
+               "uavrelay-radio"};
+  MissionOptions mission;
+  add_mission_options(app, mission, argv[0]);
+  return cli::run_cli(app, argc, argv, [&] {
+    const Mission m = load_mission(mission, argv[0]);
+    if (m.run.radio.kind == radio::RadioKind::kIdeal) {
+      throw cli::UsageError("the mission's radio is ideal (network.radio.model): every sample arrives, there is nothing to "
+                            "decide; uavrelay-launch starts this process only for disk and fading");
+    }
+    if (!m.lockstep()) throw cli::UsageError("the simulated radio runs in lockstep missions only");  // (the loader refuses first)
+    setup_logging("radio");
+    install_signal_handlers();
+    const radio::Radio model(m.run.radio);
+    const auto& roster = m.trajectory.ids;
+    auto p = join_mission(m, "radio");
+    auto decisions = p->writer<msg::RadioDeliveryPubSubType>(m.topics.radio(), transport::kRadioQos);
+    auto relay_state = p->reader<msg::RelayStatePubSubType>(m.topics.relay_state(), transport::kRelayStateQos);
+    transport::WaitLoop loop;
+    loop.attach(relay_state);
+    StepReporter reporter(*p, m, "radio");
+    TickSource ticks(*p, m, reporter, loop, follower_settings(m));
+    ControlChannel control(*p, m, "radio");
+    ticks.report_to(control);
+    StartupMatches startup(m, Role::kRecorder);  // infrastructure, as the recorder
+    startup.need(decisions, 1);
+    startup.need(relay_state, 1);
+    ticks.watch(startup);
+    // The relay must read the decisions from step 0 on.
+    ticks.ready_when([&] { return decisions.matched() > 0; });
+
+    std::map<std::int64_t, radio::Vec2> relay_at;  // step -> the relay's position (the last few)
+    const auto drain = [&]() -> std::size_t {
+      ticks.drain();
+      std::vector<msg::RelayState> got;
+      relay_state.take(got);
+      for (const auto& s : got) relay_at[s.step()] = radio::Vec2(s.position_m()[0], s.position_m()[1]);
+      while (relay_at.size() > 64) relay_at.erase(relay_at.begin());
+      return 0;
+    };
+    spdlog::info("domain {}, radio {} (R {:g} km, link loss {:g}, {} step(s) per hop), {} trackers; waiting for the clock",
+                 m.config.domain_id, radio::to_string(m.run.radio.kind), m.run.radio.range_m / 1000.0, m.run.radio.link_loss,
+                 m.run.radio.per_hop_delay_steps, roster.size());
+    // A relay silent this long at one step is deciding from its newest known state (the
+    // clock goes on without a lost relay; so does the radio, and says so).
+    const double relay_wait_s = 3.0 * m.config.lease_s;
+    long stale_relay_steps = 0, undelivered = 0, delivered = 0, delayed = 0;
+    std::int64_t step = -1;
+    int status = cli::kExitOk;
+    while (const auto tick = ticks.next(drain)) {
+      step = tick->step;
+      // The relay's position of step k - 1: published before it reported k - 1 done, so
+      // in lockstep it is here or on its way.
+      radio::Vec2 relay_before = radio::Vec2::Zero();
+      if (step > 0) {
+        const double deadline = wall_s() + relay_wait_s;
+        while (relay_at.count(step - 1) == 0 && wall_s() < deadline && !stop_requested().load()) {
+          loop.wait(std::chrono::milliseconds(20), 1);
+          drain();
+        }
+        if (stop_requested().load()) {
+          status = signal_exit();
+          break;
+        }
+        if (const auto it = relay_at.find(step - 1); it != relay_at.end()) {
+          relay_before = it->second;
+        } else if (!relay_at.empty()) {
+          relay_before = relay_at.rbegin()->second;
+          if (++stale_relay_steps <= 10 || stale_relay_steps % 1000 == 0) {
+            spdlog::warn("step {}: no relay state of step {} within {:g} s: deciding from its state of step {} (#{})", step,
+                         step - 1, relay_wait_s, relay_at.rbegin()->first, stale_relay_steps);
+          }
+        } else {
+          throw std::runtime_error(fmt::format("step {}: no relay state heard at all within {:g} s", step, relay_wait_s));
+        }
+      }
+      const auto d = radio::step_deliveries(model, step, relay_before, m.trajectory.positions_at(static_cast<std::size_t>(step)));
+      msg::RadioDelivery out;
+      transport::to_stamp(tick->t_s, out.stamp());
+      out.t_s(tick->t_s);
+      out.step(step);
+      out.model(std::string(radio::to_string(m.run.radio.kind)));
+      for (std::size_t i = 0; i < d.size(); ++i) {
+        out.uav_ids().push_back(roster[i]);
+        out.delivered().push_back(d[i].delivered);
+        out.hops().push_back(d[i].hops);
+        out.delay_steps().push_back(d[i].delay_steps);
+        undelivered += d[i].delivered ? 0 : 1;
+        delivered += d[i].delivered ? 1 : 0;
+        delayed += d[i].delivered && d[i].delay_steps > 0 ? 1 : 0;
+      }
+      if (!decisions.write(out)) throw std::runtime_error(fmt::format("step {}: decision write refused by the middleware", step));
+      reporter.done(step);
+    }
+    if (status == cli::kExitOk) status = ticks.end_status(true);
+    spdlog::info("{} at step {}: {} samples delivered ({} delayed), {} not delivered{}", mission::describe_exit(status), step,
+                 delivered, delayed, undelivered,
+                 stale_relay_steps > 0 ? fmt::format("; {} steps decided from an older relay state", stale_relay_steps) : "");
+    if (!p->flush(std::chrono::milliseconds(2000))) spdlog::warn("not every reader acknowledged the last decisions");
+    return status;
+  });
+}

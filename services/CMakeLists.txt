@@ -15,7 +15,7 @@ target_include_directories(uavrelay_service_common PUBLIC ${CMAKE_CURRENT_SOURCE
 
 foreach(svc tracker relay clock recorder radio ctl)
   uavrelay_executable(uavrelay-${svc} SOURCES ${svc}/main.cpp
-    DEPS uavrelay::service_common uavrelay::cli fmt::fmt)
+    DEPS uavrelay::service_common uavrelay::cli uavrelay::build_info fmt::fmt)
 endforeach()
 
 uavrelay_executable(uavrelay-view SOURCES view/main.cpp DEPS uavrelay::service_common uavrelay::cli fmt::fmt)

@@ -15,9 +15,14 @@
 
 #include "../common/mcap_recording.hpp"
 #include "../common/service.hpp"
+#include "uavrelay/build_info/build_info.hpp"
 #include "uavrelay/cli/cli.hpp"
+#include "uavrelay/cli/digest.hpp"
+#include "uavrelay/cli/paths.hpp"
+#include "uavrelay/core/format.hpp"
 #include "uavrelay/mission/collector.hpp"
 #include "uavrelay/sim/algorithm.hpp"
+#include "uavrelay/sim/provenance.hpp"
 #include "uavrelay/sim/report.hpp"
 
 using namespace uavrelay;
@@ -46,6 +51,28 @@ int main(int argc, char** argv) {
     const fs::path trace_path =
         fs::path(m.config.out_dir) / "traces" / sim::trace_name(row, radio::to_string(m.run.radio.kind));  // as the experiment names it
     DurableFile trace(trace_path.string());  // before any DDS: an unwritable out is found first
+    // Where this recording came from, as an experiment records it (docs/formats.md): the
+    // hash covers the mission file, its scenario file and flight log, and the run.
+    {
+      sim::Provenance prov;
+      prov.program = "uavrelay-recorder";
+      prov.version = std::string(build_info::version());
+      prov.commit = std::string(build_info::commit());
+      std::string h = "uavrelay-recorder provenance 1\nmission file\n" + cli::file_bytes(m.config.file) + "\n";
+      const auto& sc = m.config.scenario;
+      if (!sc.file.empty() && sc.file != m.config.file) h += "scenario file\n" + cli::file_bytes(sc.file) + "\n";
+      if (sc.source == config::TrajectorySource::kFlightLog) h += "flight log\n" + cli::file_bytes(sc.flight_log_path) + "\n";
+      h += fmt::format("{} {} {} {} seed {} steps {} radio {}\n", m.config.scenario_id, format_number(m.config.range_m), row.algorithm,
+                       m.config.horizon, m.config.seed, m.trajectory.steps(), radio::to_string(m.run.radio.kind));
+      prov.config_sha256 = cli::sha256_hex(h);
+      prov.seed = std::to_string(m.config.seed);
+      prov.preset = "online";  // missions fly the online information model
+      prov.radio = std::string(radio::to_string(m.run.radio.kind));
+      prov.step_s = format_number(m.trajectory.step_s);
+      prov.runs = 1;
+      cli::write_file_atomically(fs::path(m.config.out_dir) / "provenance.csv",
+                                 [&](std::ostream& out) { sim::write_provenance(out, prov); });
+    }
     trace.write_line(sim::trace_header(N));
     std::unique_ptr<McapRecording> mcap;
     std::unique_ptr<ViewerRecording> viewer;  // with --mcap: what viewers draw, beside it

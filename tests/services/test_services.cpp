@@ -645,6 +645,11 @@ TEST_CASE("lockstep with the disk radio: the radio process drops and delays tele
   CHECK(not_heard > 30);
   CHECK(late > 100);
   REQUIRE_THAT(launch.log(), Contains("not delivered by the radio"));
+  // The recording says where it came from, the radio too (as an experiment's outputs).
+  const std::string prov = slurp(dir / "out" / "provenance.csv");
+  REQUIRE_THAT(prov, Contains("program,uavrelay-recorder\n"));
+  REQUIRE_THAT(prov, Contains("radio,disk\n"));
+  REQUIRE_THAT(prov, Contains("seed,1\n"));
   // A simulated radio in real time is refused before anything starts.
   Process rt({bin("uavrelay-launch"), m, "--no-plots", "--time-scale", "10"}, (dir / "rt.log").string());
   REQUIRE(rt.wait(60) == 2);

@@ -28,7 +28,7 @@
 #include "uavrelay/viewing/recording.hpp"
 #include "uavrelay/build_info/build_info.hpp"
 
-#include <openssl/evp.h>
+#include "uavrelay/cli/digest.hpp"
 
 using namespace uavrelay;
 namespace fs = std::filesystem;
@@ -89,26 +89,6 @@ class Progress {
 };
 
 
-// Hex SHA-256 of `text` (OpenSSL).
-std::string sha256_hex(const std::string& text) {
-  unsigned char digest[EVP_MAX_MD_SIZE];
-  unsigned int len = 0;
-  if (EVP_Digest(text.data(), text.size(), digest, &len, EVP_sha256(), nullptr) != 1) {
-    throw std::runtime_error("SHA-256 failed (OpenSSL)");
-  }
-  std::string hex;
-  for (unsigned int i = 0; i < len; ++i) hex += fmt::format("{:02x}", digest[i]);
-  return hex;
-}
-
-std::string file_bytes(const std::string& path) {
-  std::ifstream f(path, std::ios::binary);
-  if (!f) throw std::runtime_error("cannot read " + path);
-  std::ostringstream text;
-  text << f.rdbuf();
-  return text.str();
-}
-
 // Provenance: the hash covers the bytes of every file read (experiment, scenario
 // file, flight log) and the effective grid, preset, radio, seed and steps; not --out,
 // --jobs, --shard, --no-plots or --mcap*, which change no number. The whole grid's
@@ -120,10 +100,10 @@ sim::Provenance provenance_of(const config::ExperimentConfig& x, const std::vect
   prov.version = std::string(build_info::version());
   prov.commit = std::string(build_info::commit());
   std::string h = "uavrelay-experiment provenance 1\n";
-  if (!x.file.empty()) h += "experiment file\n" + file_bytes(x.file) + "\n";
-  if (!x.scenario.file.empty() && x.scenario.file != x.file) h += "scenario file\n" + file_bytes(x.scenario.file) + "\n";
+  if (!x.file.empty()) h += "experiment file\n" + cli::file_bytes(x.file) + "\n";
+  if (!x.scenario.file.empty() && x.scenario.file != x.file) h += "scenario file\n" + cli::file_bytes(x.scenario.file) + "\n";
   if (x.scenario.source == config::TrajectorySource::kFlightLog) {
-    h += "flight log\n" + file_bytes(x.scenario.flight_log_path) + "\n";
+    h += "flight log\n" + cli::file_bytes(x.scenario.flight_log_path) + "\n";
   }
   h += fmt::format("preset {} radio {} seed {} steps {} step_s {}\n", config::to_string(x.preset), radio_name, x.seed,
                    steps, format_number(step_s));
@@ -131,7 +111,7 @@ sim::Provenance provenance_of(const config::ExperimentConfig& x, const std::vect
     h += fmt::format("{} {} {} {}\n", trajs[j.trajectory].name, format_number(j.range_m), sim::to_string(j.algorithm),
                      j.horizon);
   }
-  prov.config_sha256 = sha256_hex(h);
+  prov.config_sha256 = cli::sha256_hex(h);
   prov.seed = std::to_string(x.seed);
   prov.preset = std::string(config::to_string(x.preset));
   prov.radio = radio_name;

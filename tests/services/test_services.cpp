@@ -16,6 +16,7 @@
 #include "temp_file.hpp"
 #include "uavrelay/config/scenario_config.hpp"
 #include "uavrelay/mission/airframe.hpp"
+#include "uavrelay/radio/radio.hpp"
 #include "uavrelay/security/identity.hpp"
 #include "uavrelay/sim/report.hpp"
 #include "uavrelay/sim/run.hpp"
@@ -65,6 +66,17 @@ std::string mission_yaml(const fs::path& dir, int domain, int steps, const std::
 }
 
 int ctl(const std::string& mission, std::vector<std::string> args, const fs::path& log);  // below
+
+// configs/scenarios/wandering.yaml's trackers (links come and go) at one range, with
+// `network_extra` (indented keys of network:) after it; written to dir/wandering.yaml.
+fs::path wandering_scenario(const fs::path& dir, int range_km, const std::string& network_extra) {
+  const auto path = dir / "wandering.yaml";
+  std::ofstream(path) << "scenario:\n  source: random\n  seed: 12\n  step_s: 2.0\n  steps: 5120\n  turn_interval_steps: 32\n"
+                      << "  random:\n    trackers: 3\n    scenarios: 20\n    start_radius_m: 3000\n"
+                      << "    speeds_mps: [15, 20, 25]\n    turn_set_deg: [-90, -45, 0, 45, 90]\n"
+                      << "network:\n  ranges_km: [" << range_km << "]\n" << network_extra;
+  return path;
+}
 using uavrelay::test::slurp;
 using uavrelay::test::split_csv;
 
@@ -614,12 +626,8 @@ TEST_CASE("missions on one domain: a second one with the same namespace is refus
 TEST_CASE("lockstep with the disk radio: the radio process drops and delays telemetry, the trace is the in-process one bit for bit",
           "[services][lockstep][radio]") {
   const auto dir = fresh_dir("radio");
-  const auto scenario = dir / "wandering-lossy.yaml";
-  std::ofstream(scenario) << "scenario:\n  source: random\n  seed: 12\n  step_s: 2.0\n  steps: 5120\n  turn_interval_steps: 32\n"
-                          << "  random:\n    trackers: 3\n    scenarios: 20\n    start_radius_m: 3000\n"
-                          << "    speeds_mps: [15, 20, 25]\n    turn_set_deg: [-90, -45, 0, 45, 90]\n"
-                          << "network:\n  ranges_km: [5]\n  radio:\n    model: disk\n    link_loss: 0.05\n"
-                          << "    per_hop_delay_steps: 1\n";
+  const auto scenario =
+      wandering_scenario(dir, 5, "  radio:\n    model: disk\n    link_loss: 0.05\n    per_hop_delay_steps: 1\n");
   const auto m = (dir / "mission.yaml").string();
   std::ofstream(m) << "mission:\n  scenario_file: " << scenario.string() << "\n  scenario: \"3\"\n  range_km: 5\n"
                    << "  algorithm: regain\n  horizon: 2\n  seed: 1\n  steps: 300\n  domain_id: 195\n  lease_s: 1.0\n"
@@ -817,9 +825,11 @@ struct Hub {
     return o;
   }
   /// Multicast packets nft dropped in host i (0-based), both directions.
-  long dropped(std::size_t i) const {
-    const std::string f = (fs::temp_directory_path() / ("uvr-nft-" + tag + ".txt")).string();
-    (void)std::system(("ip netns exec " + hosts[i] + " nft list table ip uavrelay_test > " + f + " 2>&1").c_str());
+  long dropped(std::size_t i) const { return packets_counted(hosts[i], "uavrelay_test"); }
+  /// The sum of the counters of nft table `table` in namespace `netns`.
+  static long packets_counted(const std::string& netns, const std::string& table) {
+    const std::string f = (fs::temp_directory_path() / ("uvr-nft-" + netns + ".txt")).string();
+    (void)std::system(("ip netns exec " + netns + " nft list table ip " + table + " > " + f + " 2>&1").c_str());
     std::istringstream in(slurp(f));
     fs::remove(f);
     long n = 0;
@@ -833,6 +843,19 @@ struct Hub {
 
 bool can_make_namespaces() {
   return geteuid() == 0 && std::system("command -v ip > /dev/null && command -v nft > /dev/null") == 0;
+}
+
+// Six hosts on one switch, or none (said in the test's output) without root, iproute2
+// and nft.
+std::unique_ptr<Hub> six_hosts() {
+  if (!can_make_namespaces()) {
+    WARN("needs root, iproute2 and nft to create network namespaces: not run");
+    return nullptr;
+  }
+  auto hub = std::make_unique<Hub>(static_cast<int>(getpid() % 200) + 20, 6);
+  INFO("setup failed at: " << hub->failed);
+  REQUIRE(hub->ok);
+  return hub;
 }
 
 // The mission's six processes, each in its own host namespace of `hub`: clock and
@@ -867,13 +890,9 @@ struct SpreadMission {
 TEST_CASE("no multicast: six hosts on one switch, multicast dropped by nft, a discovery server or unicast peers "
           "give the in-process trace, multicast discovery finds nobody",
           "[services][multihost][discovery]") {
-  if (!can_make_namespaces()) {
-    WARN("needs root, iproute2 and nft to create network namespaces: not run");
-    return;
-  }
-  const Hub hub(static_cast<int>(getpid() % 200) + 20, 6);
-  INFO("setup failed at: " << hub.failed);
-  REQUIRE(hub.ok);
+  const auto hubp = six_hosts();
+  if (!hubp) return;
+  const Hub& hub = *hubp;
   SECTION("multicast discovery (the control): nobody is found, nft drops the announcements") {
     const auto dir = fresh_dir("nomcast-control");
     const std::string m = mission_yaml(dir, 217, 50);
@@ -910,6 +929,157 @@ TEST_CASE("no multicast: six hosts on one switch, multicast dropped by nft, a di
     INFO(s.clock->log());
     REQUIRE(slurp(dir / "out" / "traces" / "1_100_hybrid_F4.csv") == in_process_trace(m));
   }
+}
+
+namespace {
+// Cuts the relay's host off from tracker hosts with an nft address set (both
+// directions), as a radio link going out of range does; the recorder's and the
+// clock's hosts keep hearing everyone.
+struct LinkCutter {
+  const Hub& hub;
+  std::size_t relay_host;
+  bool ok = true;
+  LinkCutter(const Hub& h, std::size_t relay) : hub(h), relay_host(relay) {
+    ok = nft("add table ip uvr_cut") && nft("add set ip uvr_cut cut { type ipv4_addr; }") &&
+         nft("add chain ip uvr_cut in { type filter hook input priority 0; }") &&
+         nft("add chain ip uvr_cut out { type filter hook output priority 0; }") &&
+         nft("add rule ip uvr_cut in ip saddr @cut counter drop") && nft("add rule ip uvr_cut out ip daddr @cut counter drop");
+  }
+  bool nft(const std::string& args) const {
+    return std::system(("ip netns exec " + hub.hosts[relay_host] + " nft '" + args + "' > /dev/null 2>&1").c_str()) == 0;
+  }
+  bool cut(const std::string& address, bool on) const {
+    return nft(std::string(on ? "add" : "delete") + " element ip uvr_cut cut { " + address + " }");
+  }
+  /// Packets the relay's host dropped (both directions).
+  long dropped() const { return Hub::packets_counted(hub.hosts[relay_host], "uvr_cut"); }
+};
+
+// The newest complete row of a trace being written (empty when there is none yet).
+std::vector<std::string> last_row(const fs::path& trace) {
+  const std::string text = slurp(trace);
+  const auto end = text.rfind('\n');
+  if (end == std::string::npos || end == 0) return {};
+  const auto begin = text.rfind('\n', end - 1);
+  if (begin == std::string::npos) return {};  // only the header
+  return split_csv(text.substr(begin + 1, end - begin - 1));
+}
+}  // namespace
+
+// Real time over a real (namespaced) network whose links follow the true positions:
+// the recorder's trace gives the relay's and the trackers' true positions step by step;
+// a tracker with no path of links within R to the relay (the disk graph, trackers
+// forwarding: libs/radio's disk model) is cut off from the relay's host by nft until
+// it has one again. What docs/architecture.md ("Links cut in real time") says happens:
+// the relay loses the tracker at the first step it misses (after the step's wait),
+// flies on its prediction, is not held up by it, and hears it again once the link is
+// back; the recording (its host hears everyone) stays complete.
+TEST_CASE("real time, links cut by nft between namespaces as the true positions say: lost, predicted, back, and the mission "
+          "completes",
+          "[services][multihost][realtime][linkcut]") {
+  const auto hubp = six_hosts();
+  if (!hubp) return;
+  const Hub& hub = *hubp;
+  const LinkCutter cutter(hub, 2);  // the relay's host (SpreadMission)
+  REQUIRE(cutter.ok);
+  const auto dir = fresh_dir("linkcut");
+  const auto scenario = wandering_scenario(dir, 3, "");
+  // 260 steps at x20: 100 ms per step, 26 s. At R = 3 km scenario 5's trackers leave
+  // the relay's network and come back (in process: trackers 1 and 3 at steps 60-105).
+  const auto m = (dir / "mission.yaml").string();
+  std::ofstream(m) << "mission:\n  scenario_file: " << scenario.string() << "\n  scenario: \"5\"\n  range_km: 3\n"
+                   << "  algorithm: regain\n  horizon: 2\n  seed: 1\n  steps: 260\n  domain_id: 196\n  lease_s: 1.0\n"
+                   << "  time: realtime\n  time_scale: 20\n  out: " << (dir / "out").string() << "\n";
+  std::vector<std::string> peers;
+  for (const auto& a : hub.addresses) peers.insert(peers.end(), {"--peer", a});
+  SpreadMission s;
+  s.start(hub, dir, m, peers, false, "30");
+  const fs::path trace = dir / "out" / "traces" / "5_3_regain_F2.csv";
+  // The links, from the newest recorded row, until the clock is done.
+  radio::RadioSettings rs;
+  rs.kind = radio::RadioKind::kDisk;
+  rs.range_m = 3000.0;
+  const radio::Radio disk(rs);
+  struct Cut {
+    int tracker;
+    long from_step, to_step;  // recorded step when cut / restored (-1: still cut at the end)
+  };
+  std::vector<Cut> cuts;
+  std::map<int, std::size_t> open;  // tracker -> index into cuts
+  bool cut_ok = true;
+  long last_step = -1;
+  while (s.clock->running()) {
+    const auto row = last_row(trace);
+    if (row.size() > 20 && std::stol(row[0]) != last_step) {
+      last_step = std::stol(row[0]);
+      const radio::Vec2 relay(std::stod(row[2]), std::stod(row[3]));
+      std::vector<radio::Vec2> trackers;
+      for (int i = 0; i < 3; ++i) {
+        trackers.emplace_back(std::stod(row[static_cast<std::size_t>(6 + 4 * i)]), std::stod(row[static_cast<std::size_t>(7 + 4 * i)]));
+      }
+      const auto d = disk.deliver(last_step, relay, trackers);
+      for (int i = 0; i < 3; ++i) {
+        const int id = i + 1;
+        const bool reachable = d[static_cast<std::size_t>(i)].delivered;
+        if (!reachable && open.count(id) == 0) {
+          cut_ok = cutter.cut(hub.addresses[static_cast<std::size_t>(3 + i)], true) && cut_ok;
+          open[id] = cuts.size();
+          cuts.push_back({id, last_step, -1});
+        } else if (reachable && open.count(id) != 0) {
+          cut_ok = cutter.cut(hub.addresses[static_cast<std::size_t>(3 + i)], false) && cut_ok;
+          cuts[open[id]].to_step = last_step;
+          open.erase(id);
+        }
+      }
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  REQUIRE(cut_ok);
+  REQUIRE(s.clock->wait(60) == 0);
+  REQUIRE(s.recorder->wait(60) == 0);  // its host heard everyone: complete
+  for (auto& p : s.procs) {
+    const int rc = p->wait(60);
+    REQUIRE((rc == 0 || rc == 3));  // a tracker may skip a step on a loaded machine (3); lost is not a failure
+  }
+  std::ostringstream said;
+  for (const auto& c : cuts) said << "tracker " << c.tracker << ": steps " << c.from_step << " .. " << c.to_step << "\n";
+  const std::string relay_log = slurp(dir / "relay.log");
+  INFO("cuts (recorded step at cut / restore):\n" << said.str() << "relay log:\n" << relay_log);
+  REQUIRE(cutter.dropped() > 0);
+  const auto rows = rows_of(trace);
+  REQUIRE(rows.size() == 260);
+  const auto header = rows_header(trace);
+  // At least one long cut that was restored before the end: what the test is about.
+  // (A link back for less than 3 s may be cut again before rediscovery: not judged.)
+  long restored = 0;
+  for (std::size_t ci = 0; ci < cuts.size(); ++ci) {
+    const Cut& c = cuts[ci];
+    long up_until = 260;
+    for (std::size_t later = ci + 1; later < cuts.size(); ++later) {
+      if (cuts[later].tracker == c.tracker) {
+        up_until = cuts[later].from_step;
+        break;
+      }
+    }
+    if (c.to_step < 0 || c.to_step - c.from_step < 30 || up_until - c.to_step < 30) continue;
+    ++restored;
+    const std::string t = "tracker" + std::to_string(c.tracker);
+    const std::size_t heard = col(header, t + "_heard"), age = col(header, t + "_age_s");
+    // Cut: from a few steps after the cut was applied (the recorder writes behind the
+    // relay) to the restore, nothing of this tracker is heard and its newest sample ages.
+    for (long k = c.from_step + 10; k < c.to_step; ++k) {
+      INFO(t << " step " << k);
+      REQUIRE(rows[static_cast<std::size_t>(k)][heard] == "0");
+    }
+    REQUIRE(std::stod(rows[static_cast<std::size_t>(c.to_step - 1)][age]) >= 2.0 * static_cast<double>(c.to_step - c.from_step - 12));
+    // Back: heard again after the link returns (rediscovery takes about a second).
+    bool back = false;
+    for (long k = c.to_step; k < up_until && !back; ++k) back = rows[static_cast<std::size_t>(k)][heard] == "1";
+    REQUIRE(back);
+    REQUIRE_THAT(relay_log, Contains("tracker " + std::to_string(c.tracker) + " silent for"));
+    REQUIRE_THAT(relay_log, Contains("tracker " + std::to_string(c.tracker) + " is back"));
+  }
+  REQUIRE(restored >= 1);
 }
 
 namespace {

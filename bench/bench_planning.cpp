@@ -73,8 +73,7 @@ static void BM_PlanHybrid(benchmark::State& state) {
   PlannerSettings s;
   s.range_m = 100000.0;
   const mobility::RelayState start = start_for(layout);
-  bool single = false;
-  for (auto _ : state) benchmark::DoNotOptimize(plan_hybrid(start, pred, s, single).objective_value);
+  for (auto _ : state) benchmark::DoNotOptimize(plan_hybrid(start, pred, s).objective_value);
 }
 BENCHMARK(BM_PlanSingleHop)->ArgsProduct({{1, 4}, {0, 1}})->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_PlanNearestPoint)->ArgsProduct({{1, 4}, {0, 1}})->Unit(benchmark::kMicrosecond);
@@ -90,37 +89,18 @@ static int algorithm_index(const sim::Algorithm& a) {
   return static_cast<int>(std::find(names.begin(), names.end(), a.name()) - names.begin());
 }
 
-// One whole online relay step (filter predictions + plan) inside a real run: the
-// published scenario 1 at R = 100 km, hybrid, F = 4, over its first 1000 steps.
-static void BM_OnlineRun1000Steps(benchmark::State& state) {
-  auto spec = mobility::published_scenario(1);
+// 1000 steps of published scenario `scenario` at F = 4 and range `range_m` with the
+// given radio: planning, estimation and scoring together, as uavrelay-experiment runs them.
+static void run_1000_steps(benchmark::State& state, int scenario, double range_m, radio::RadioKind radio_kind) {
+  auto spec = mobility::published_scenario(scenario);
   spec.steps = 1000;
   const auto truth = mobility::generate_trajectory(spec);
   sim::RunSettings rs;
   rs.relay.algorithm = *sim::parse_algorithm(sim::algorithm_names().at(static_cast<std::size_t>(state.range(0))));
   rs.relay.horizon_steps = 4;
-  rs.relay.range_m = 100000.0;
-  for (auto _ : state) benchmark::DoNotOptimize(sim::run_online(truth, rs).rows.size());
-  state.SetLabel(std::string(sim::to_string(rs.relay.algorithm)));
-}
-BENCHMARK(BM_OnlineRun1000Steps)
-    ->Arg(algorithm_index(sim::Algorithm::kHybrid))
-    ->Arg(algorithm_index(sim::Algorithm::kBridge))
-    ->Arg(algorithm_index(*sim::parse_algorithm("regain")))
-    ->Unit(benchmark::kMillisecond);
-
-// The same under the disk radio at R = 15 km (published scenario 3, 1000 steps, F = 4):
-// trackers are lost and regain plans on their grown disks (docs/planner-regain.md).
-static void BM_DiskRadioRun1000Steps(benchmark::State& state) {
-  auto spec = mobility::published_scenario(3);
-  spec.steps = 1000;
-  const auto truth = mobility::generate_trajectory(spec);
-  sim::RunSettings rs;
-  rs.relay.algorithm = *sim::parse_algorithm(sim::algorithm_names().at(static_cast<std::size_t>(state.range(0))));
-  rs.relay.horizon_steps = 4;
-  rs.relay.range_m = 15000.0;
-  rs.radio.kind = radio::RadioKind::kDisk;
-  rs.radio.range_m = 15000.0;
+  rs.relay.range_m = range_m;
+  rs.radio.kind = radio_kind;
+  rs.radio.range_m = range_m;
   long unheard = 0;
   for (auto _ : state) {
     const auto run = sim::run_online(truth, rs);
@@ -128,9 +108,22 @@ static void BM_DiskRadioRun1000Steps(benchmark::State& state) {
     for (const auto& row : run.rows) unheard += std::count(row.heard.begin(), row.heard.end(), false);
     benchmark::DoNotOptimize(run.rows.size());
   }
-  state.counters["unheard_tracker_steps"] = static_cast<double>(unheard);
+  if (radio_kind != radio::RadioKind::kIdeal) state.counters["unheard_tracker_steps"] = static_cast<double>(unheard);
   state.SetLabel(std::string(sim::to_string(rs.relay.algorithm)));
 }
+
+// Whole online relay steps (filter predictions + plan) in a real run: published
+// scenario 1 at R = 100 km, the ideal radio.
+static void BM_OnlineRun1000Steps(benchmark::State& state) { run_1000_steps(state, 1, 100000.0, radio::RadioKind::kIdeal); }
+BENCHMARK(BM_OnlineRun1000Steps)
+    ->Arg(algorithm_index(sim::Algorithm::kHybrid))
+    ->Arg(algorithm_index(sim::Algorithm::kBridge))
+    ->Arg(algorithm_index(*sim::parse_algorithm("regain")))
+    ->Unit(benchmark::kMillisecond);
+
+// The same under the disk radio at R = 15 km (published scenario 3): trackers are lost
+// and regain plans on their grown disks (docs/planner-regain.md).
+static void BM_DiskRadioRun1000Steps(benchmark::State& state) { run_1000_steps(state, 3, 15000.0, radio::RadioKind::kDisk); }
 BENCHMARK(BM_DiskRadioRun1000Steps)
     ->Arg(algorithm_index(sim::Algorithm::kBridge))
     ->Arg(algorithm_index(*sim::parse_algorithm("regain")))

@@ -180,9 +180,8 @@ TEST_CASE("hybrid switches to midpoint exactly when single-hop has zero probabil
   HorizonPrediction near;
   near.centers_m = {{Vec2(300, 0), Vec2(-300, 0), Vec2(0, 300)}};
   near.radii_m = {{100, 100, 100}};
-  bool single = false;
-  const PlanResult a = plan_hybrid({}, near, s, single);
-  REQUIRE(single);
+  const PlanResult a = plan_hybrid({}, near, s);
+  REQUIRE(a.single_hop);
   SingleHopObjective sh;
   REQUIRE(a.objective_value == plan({}, sh, near, s).objective_value);
   // Trackers 2 and 3 are 2600 m apart: no point is within 1000 m of both, so the
@@ -193,8 +192,8 @@ TEST_CASE("hybrid switches to midpoint exactly when single-hop has zero probabil
   mobility::RelayState start;
   start.position_m = Vec2(-800, 0);
   start.heading_rad = 3.14159;
-  const PlanResult b = plan_hybrid(start, far, s, single);
-  REQUIRE_FALSE(single);
+  const PlanResult b = plan_hybrid(start, far, s);
+  REQUIRE_FALSE(b.single_hop);
   MultiHopObjective mid(MultiHopTerminal::kMidpoint);
   REQUIRE(b.objective_value == plan(start, mid, far, s).objective_value);
   REQUIRE(b.predicted_connectivity > 0.5);
@@ -488,8 +487,7 @@ TEST_CASE("a stop rule ends the greedy search after whole sequences, and hybrid'
   h.range_m = 1000.0;
   h.branch_and_bound = false;  // 819 nodes: past the first check
   h.stop = [](long) { return true; };
-  bool single = false;
-  const PlanResult hy = plan_hybrid({}, pred, h, single);
+  const PlanResult hy = plan_hybrid({}, pred, h);
   REQUIRE(hy.status == PlanStatus::kStoppedBestSoFar);
   REQUIRE(hy.controls.size() == 3);
 }

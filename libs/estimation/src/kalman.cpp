@@ -79,12 +79,11 @@ double KalmanFilter::innovation_nis(const State& z) const {
 
 Estimate propagate(const Estimate& e, const KalmanModel& model, int steps, double step_s) {
   if (steps < 0) throw std::invalid_argument("propagate: steps must be >= 0");
-  const Cov F = KalmanModel::transition(step_s);
-  const Cov Q = model.process_covariance(step_s);
+  const StepPropagation one(model, step_s);
   Estimate out = e;
   for (int k = 0; k < steps; ++k) {
-    out.x = F * out.x;
-    out.P = F * out.P * F.transpose() + Q;
+    one.mean(out.x);
+    one.covariance(out.P);
   }
   return out;
 }

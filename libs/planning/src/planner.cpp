@@ -200,14 +200,13 @@ PlanResult plan_greedy_speed(const mobility::RelayState& start, Objective& objec
 }
 
 PlanResult plan_hybrid(const mobility::RelayState& start, const HorizonPrediction& prediction,
-                       const PlannerSettings& settings, bool& used_single_hop) {
+                       const PlannerSettings& settings) {
   SingleHopObjective single(kDefaultEpsilonPerM, settings.single_hop_aggregation);
   PlanResult r = plan(start, single, prediction, settings);
   double sum = 0.0;  // summed product of rho_i along the single-hop optimum
   for (double v : r.stage_values) sum += v;
-  used_single_hop = sum > 0.0;
-  r.single_hop = used_single_hop;
-  if (used_single_hop) return r;
+  r.single_hop = sum > 0.0;
+  if (r.single_hop) return r;
   MultiHopObjective midpoint(MultiHopTerminal::kMidpoint);
   return plan(start, midpoint, prediction, settings);
 }

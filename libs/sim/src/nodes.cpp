@@ -87,20 +87,18 @@ RelayStep RelayNode::step(double t_s, const planning::StopRule& stop) {
     // Constant-velocity prediction of the states one step at a time; the paper's
     // radius is k |v| (eq. 2 with zero acceleration). Planners that ask also get the
     // filter's covariance propagated the same way (eq. 9 with the model's Q).
-    const estimation::KalmanModel& model = settings_.filter.model;
-    const estimation::Cov transition = estimation::KalmanModel::transition(settings_.step_s);
-    const estimation::Cov q = model.process_covariance(settings_.step_s);
+    const estimation::StepPropagation one(settings_.filter.model, settings_.step_s);
     for (std::size_t j = 0; j < out.estimates.size(); ++j) {
       const estimation::Estimate& e = out.estimates[j];
       estimation::State x = e.x;
       estimation::Cov p = e.P;
       for (int tau = 1; tau <= F; ++tau) {
         const auto t = static_cast<std::size_t>(tau - 1);
-        x = transition * x;
+        one.mean(x);
         pred.centers_m[t].emplace_back(x.head<2>());
         pred.radii_m[t].push_back(settings_.uncertainty_k_s * x.segment<2>(3).norm());
         if (algorithm.covariance) {
-          p = transition * p * transition.transpose() + q;
+          one.covariance(p);
           pred.position_sigma_m[t].push_back(planning::largest_sigma_m(p.topLeftCorner<2, 2>()));
         }
       }

@@ -9,8 +9,7 @@ class HybridPlanner final : public RelayPlanner {
  public:
   PlanResult plan(const uavrelay::mobility::RelayState& start, const HorizonPrediction& prediction,
                   const PlannerSettings& settings) override {
-    bool single = false;
-    return plan_hybrid(start, prediction, settings, single);
+    return plan_hybrid(start, prediction, settings);
   }
 };
 }  // namespace

@@ -82,6 +82,16 @@ class KalmanFilter {
   bool initialized_ = false;
 };
 
+/// One constant-velocity step of `step_s` (eq. 9 with zero acceleration), for callers
+/// that propagate step by step: mean x <- F x, covariance P <- F P F^T + Q.
+struct StepPropagation {
+  StepPropagation(const KalmanModel& model, double step_s)
+      : F(KalmanModel::transition(step_s)), Q(model.process_covariance(step_s)) {}
+  void mean(State& x) const { x = F * x; }
+  void covariance(Cov& P) const { P = F * P * F.transpose() + Q; }
+  Cov F, Q;
+};
+
 /// Propagates an estimate `steps` steps of `step_s` with zero acceleration.
 [[nodiscard]] Estimate propagate(const Estimate& e, const KalmanModel& model, int steps,
                                  double step_s);

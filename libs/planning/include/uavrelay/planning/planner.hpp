@@ -81,11 +81,11 @@ struct PlannerSettings {
                                            const PlannerSettings& settings);
 
 /// Hybrid (paper Sec. V-B, paper-notes §8): the single-hop plan when its optimum has a
-/// positive summed product of rho_i, else the midpoint plan. `used_single_hop` tells which.
+/// positive summed product of rho_i, else the midpoint plan; PlanResult::single_hop tells which.
 /// A stop rule applies to both searches (a stopped single-hop search decides on its best
 /// so far; the midpoint search then asks the rule again from its own first incumbent).
 [[nodiscard]] PlanResult plan_hybrid(const mobility::RelayState& start,
                                      const HorizonPrediction& prediction,
-                                     const PlannerSettings& settings, bool& used_single_hop);
+                                     const PlannerSettings& settings);
 
 }  // namespace uavrelay::planning

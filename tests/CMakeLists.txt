@@ -25,7 +25,7 @@ endfunction()
 
 uavrelay_test(core SOURCES core/test_rng.cpp core/test_format.cpp DEPS uavrelay::core)
 uavrelay_test(geometry SOURCES geometry/test_link_probability.cpp DEPS uavrelay::geometry Boost::boost)
-uavrelay_test(network SOURCES network/test_connectivity.cpp network/test_disk_graph.cpp network/test_bounds.cpp
+uavrelay_test(network SOURCES network/test_connectivity.cpp network/test_disk_graph.cpp network/test_bounds.cpp network/test_relay_bounds.cpp
   DEPS uavrelay::network)
 uavrelay_test(estimation SOURCES estimation/test_kalman.cpp estimation/test_filter_bank.cpp
   DEPS uavrelay::estimation)

@@ -12,6 +12,7 @@
 #include "temp_file.hpp"
 #include "uavrelay/config/scenario_config.hpp"
 #include "uavrelay/network/bounds.hpp"
+#include "uavrelay/network/relay_bounds.hpp"
 
 using Catch::Contains;
 
@@ -45,6 +46,25 @@ TEST_CASE("uavrelay-bounds csv equals a direct recomputation", "[tools][bounds]"
                           "," + std::to_string(b.multi_hop_feasible_steps));
     }
   }
+}
+
+TEST_CASE("uavrelay-bounds --relays adds the K-relay bound per row, as the library computes it", "[tools][bounds][relays]") {
+  const Run r = run("uavrelay-bounds --format csv --scenarios 4 --ranges-km 50 --relays 2,3");
+  REQUIRE(r.code == 0);
+  std::istringstream in(r.out);
+  std::string header, line;
+  std::getline(in, header);
+  std::getline(in, line);
+  REQUIRE(header == "range_m,steps,single_hop_feasible_steps,multi_hop_feasible_steps,relays2_feasible_steps,relays3_feasible_steps");
+  const auto pos = uavrelay::mobility::generate_trajectory(uavrelay::mobility::published_scenario(4)).positions();
+  const auto b = uavrelay::network::lifetime_bound(pos, 50000.0);
+  const long two = uavrelay::network::relays_feasible_steps(pos, 50000.0, 2);
+  const long three = uavrelay::network::relays_feasible_steps(pos, 50000.0, 3);
+  REQUIRE(line == "50000," + std::to_string(b.steps) + "," + std::to_string(b.single_hop_feasible_steps) + "," +
+                      std::to_string(b.multi_hop_feasible_steps) + "," + std::to_string(two) + "," + std::to_string(three));
+  REQUIRE(b.multi_hop_feasible_steps <= two);  // a second relay never hurts
+  REQUIRE(two <= three);
+  REQUIRE(run("uavrelay-bounds --relays 1").code == 2);  // K = 1 is the multi-hop column already
 }
 
 TEST_CASE("uavrelay-bounds reads a flight log: one step per row per tracker", "[tools][bounds]") {

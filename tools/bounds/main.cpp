@@ -9,6 +9,7 @@
 
 #include "uavrelay/config/scenario_config.hpp"
 #include "uavrelay/network/bounds.hpp"
+#include "uavrelay/network/relay_bounds.hpp"
 #include "uavrelay/cli/cli.hpp"
 
 using namespace uavrelay;
@@ -24,6 +25,7 @@ int main(int argc, char** argv) {
   std::vector<int> scenarios;
   std::string format = "table";
   double step_s = 0.0;
+  std::vector<int> relays;
   app.add_option("scenario", scenario_file, "scenario YAML file (default: the published set)")
       ->check(CLI::ExistingFile);
   app.add_option("--trajectory", trajectory_file,
@@ -37,6 +39,11 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(1, 20));
   app.add_option("--step-s", step_s, "resampling step for --trajectory (default 2 s)")
       ->check(cli::kPositive);
+  app.add_option("--relays", relays,
+                 "also the bound for K relays, comma-separated K >= 2 (K = 2 exact, K >= 3 an upper bound that ignores "
+                 "relay-relay links; network/relay_bounds.hpp); slow beyond about 8 trackers")
+      ->delimiter(',')
+      ->check(CLI::Range(2, 8));
   app.add_option("--format", format, "table (for people) or csv (for machines)")
       ->check(CLI::IsMember({"table", "csv"}));
 
@@ -66,12 +73,14 @@ int main(int argc, char** argv) {
       double range_m;
       network::LifetimeBound b;
       double step_s;
+      std::vector<long> relays_feasible_steps;  ///< per --relays K
     };
     std::vector<Row> rows;
     for (std::size_t s = 0; s < trajs.size(); ++s) {
       const auto positions = trajs[s].positions();
       for (double r : cfg.ranges_m) {
-        rows.push_back({trajs[s].name, r, network::lifetime_bound(positions, r), trajs[s].step_s});
+        rows.push_back({trajs[s].name, r, network::lifetime_bound(positions, r), trajs[s].step_s, {}});
+        for (int k : relays) rows.back().relays_feasible_steps.push_back(network::relays_feasible_steps(positions, r, k));
       }
       if (cli::stderr_is_tty()) {
         std::cerr << fmt::format("\rscenario {}/{}", s + 1, trajs.size()) << std::flush;
@@ -81,36 +90,46 @@ int main(int argc, char** argv) {
 
     if (format == "csv") {
       std::cout << (several ? "scenario," : "")
-                << "range_m,steps,single_hop_feasible_steps,multi_hop_feasible_steps\n";
+                << "range_m,steps,single_hop_feasible_steps,multi_hop_feasible_steps";
+      for (int k : relays) std::cout << fmt::format(",relays{}_feasible_steps", k);
+      std::cout << "\n";
       for (const Row& row : rows) {
         if (several) std::cout << row.scenario << ",";
-        std::cout << fmt::format("{},{},{},{}\n", row.range_m, row.b.steps,
-                                 row.b.single_hop_feasible_steps, row.b.multi_hop_feasible_steps);
+        std::cout << fmt::format("{},{},{},{}", row.range_m, row.b.steps, row.b.single_hop_feasible_steps,
+                                 row.b.multi_hop_feasible_steps);
+        for (long n : row.relays_feasible_steps) std::cout << "," << n;
+        std::cout << "\n";
       }
       return cli::kExitOk;
     }
     std::cout << fmt::format("Maximum network lifetime (paper Section VI), {} scenario(s)", trajs.size())
               << (several ? ", mean over scenarios" : "") << "\n\n";
-    std::cout << fmt::format("{:>9}  {:>7}  {:>10} {:>8} {:>7}  {:>10} {:>8} {:>7}\n", "range_km",
+    std::cout << fmt::format("{:>9}  {:>7}  {:>10} {:>8} {:>7}  {:>10} {:>8} {:>7}", "range_km",
                              "steps", "single_st", "min", "%run", "multi_st", "min", "%run");
+    for (int k : relays) std::cout << fmt::format("  {:>10} {:>7}", fmt::format("K={}_st", k), "%run");
+    std::cout << "\n";
     for (double r : cfg.ranges_m) {
       double steps = 0, single = 0, multi = 0, minutes_per_step = 0;
+      std::vector<double> with_relays(relays.size(), 0.0);
       int n = 0;
       for (const Row& row : rows) {
         if (row.range_m != r) continue;
         steps += static_cast<double>(row.b.steps);
         single += static_cast<double>(row.b.single_hop_feasible_steps);
         multi += static_cast<double>(row.b.multi_hop_feasible_steps);
+        for (std::size_t k = 0; k < relays.size(); ++k) with_relays[k] += static_cast<double>(row.relays_feasible_steps[k]);
         minutes_per_step = row.step_s / 60.0;
         ++n;
       }
       steps /= n;
       single /= n;
       multi /= n;
-      std::cout << fmt::format("{:>9g}  {:>7.0f}  {:>10.1f} {:>8.1f} {:>6.1f}%  {:>10.1f} {:>8.1f} {:>6.1f}%\n",
+      std::cout << fmt::format("{:>9g}  {:>7.0f}  {:>10.1f} {:>8.1f} {:>6.1f}%  {:>10.1f} {:>8.1f} {:>6.1f}%",
                                r / 1000.0, steps, single, single * minutes_per_step,
                                100.0 * single / steps, multi, multi * minutes_per_step,
                                100.0 * multi / steps);
+      for (double k : with_relays) std::cout << fmt::format("  {:>10.1f} {:>6.1f}%", k / n, 100.0 * k / n / steps);
+      std::cout << "\n";
     }
     return cli::kExitOk;
   });

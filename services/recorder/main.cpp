@@ -3,8 +3,9 @@
 // summary.csv, docs/formats.md), from the truth, relay state and estimate topics.
 // Every step is a row, in order, written as soon as it is collected (the mission
 // protocol's step collector, libs/mission): incomplete rows are marked, not dropped.
-// With --mcap it also records every sample it reads, and the trackers' telemetry, into
-// an MCAP file that rosbag2 and Foxglove open (services/common/mcap_recording.hpp).
+// With --mcap it also records every sample it reads, the trackers' telemetry and the
+// simulated radio's decisions, into an MCAP file that rosbag2 and Foxglove open
+// (services/common/mcap_recording.hpp).
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
@@ -23,6 +24,7 @@
 #include "uavrelay/mission/collector.hpp"
 #include "uavrelay/sim/algorithm.hpp"
 #include "uavrelay/sim/provenance.hpp"
+#include "uavrelay_msgs/msg/RadioDeliveryPubSubTypes.h"
 #include "uavrelay/sim/report.hpp"
 
 using namespace uavrelay;
@@ -102,10 +104,15 @@ int main(int argc, char** argv) {
     loop.attach(estimates);
     loop.attach(plans);
     std::vector<transport::Reader<msg::TrackerTelemetryPubSubType>> telemetry;  // only for the recording
+    std::optional<transport::Reader<msg::RadioDeliveryPubSubType>> radio_decisions;  // only for the recording
     if (mcap) {
       for (auto id : roster) {
         telemetry.push_back(p->reader<msg::TrackerTelemetryPubSubType>(m.topics.telemetry(id), transport::kTelemetryQos));
         loop.attach(telemetry.back());
+      }
+      if (m.run.radio.kind != radio::RadioKind::kIdeal) {  // the simulated radio's decisions too
+        radio_decisions.emplace(p->reader<msg::RadioDeliveryPubSubType>(m.topics.radio(), transport::kRadioQos));
+        loop.attach(*radio_decisions);
       }
     }
     StepReporter reporter(*p, m, "recorder");
@@ -190,6 +197,11 @@ int main(int argc, char** argv) {
         std::vector<msg::TrackerTelemetry> got;
         telemetry[i].take(got);
         for (const auto& g : got) mcap->record<msg::TrackerTelemetryPubSubType>(m.topics.telemetry(roster[i]), g, g.t_s());
+      }
+      if (radio_decisions) {
+        std::vector<msg::RadioDelivery> got;
+        radio_decisions->take(got);
+        for (const auto& g : got) mcap->record<msg::RadioDeliveryPubSubType>(m.topics.radio(), g, g.t_s());
       }
       std::vector<msg::RelayState> st;
       state.take(st);

@@ -249,7 +249,7 @@ scenario:
   REQUIRE_THAT(where_mission("mission:\n  origin: {lat_deg: 1, lon_deg: 2, alt_m: 3, datum: wgs84}\n"),
                Contains("mission.origin.datum: unknown key"));
   const std::string root = UAVRELAY_SOURCE_DIR;
-  for (const char* f : {"paper", "eight-trackers", "sixteen-trackers"}) {
+  for (const char* f : {"paper", "eight-trackers", "sixteen-trackers", "radio"}) {
     const auto mm = load_mission(root + "/configs/missions/" + f + ".yaml");
     const auto names = scenario_names(mm.scenario);
     REQUIRE(std::find(names.begin(), names.end(), mm.scenario_id) != names.end());

@@ -632,10 +632,14 @@ TEST_CASE("lockstep with the disk radio: the radio process drops and delays tele
   std::ofstream(m) << "mission:\n  scenario_file: " << scenario.string() << "\n  scenario: \"3\"\n  range_km: 5\n"
                    << "  algorithm: regain\n  horizon: 2\n  seed: 1\n  steps: 300\n  domain_id: 195\n  lease_s: 1.0\n"
                    << "  out: " << (dir / "out").string() << "\n";
-  Process launch({bin("uavrelay-launch"), m, "--no-plots"}, (dir / "launch.log").string());
+  Process launch({bin("uavrelay-launch"), m, "--no-plots", "--mcap"}, (dir / "launch.log").string());
   REQUIRE(launch.wait(240) == 0);
   INFO(launch.log());
   REQUIRE_THAT(launch.log(), Contains("radio    | info: domain 195, radio disk"));
+  // The recording holds the radio's decisions beside the other topics (channel and schema).
+  const std::string mcap = slurp(dir / "out" / "mission.mcap");
+  REQUIRE(mcap.find("/sim/radio") != std::string::npos);
+  REQUIRE(mcap.find("uavrelay_msgs/msg/RadioDelivery") != std::string::npos);
   const fs::path trace = dir / "out" / "traces" / "3_5_regain_F2_disk.csv";  // the radio in the name, as experiments
   REQUIRE(fs::exists(trace));
   REQUIRE(slurp(trace) == in_process_trace(m));

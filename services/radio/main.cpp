@@ -117,6 +117,9 @@ int main(int argc, char** argv) {
       reporter.done(step);
     }
     if (status == cli::kExitOk) status = ticks.end_status(true);
+    // Decisions from an older relay state are not the run's radio: the mission is complete
+    // only if none was (status 3 says how many, as the relay's own incomplete steps do).
+    if (status == cli::kExitOk && stale_relay_steps > 0) status = cli::kExitIncomplete;
     spdlog::info("{} at step {}: {} samples delivered ({} delayed), {} not delivered{}", mission::describe_exit(status), step,
                  delivered, delayed, undelivered,
                  stale_relay_steps > 0 ? fmt::format("; {} steps decided from an older relay state", stale_relay_steps) : "");

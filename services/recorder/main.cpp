@@ -60,10 +60,7 @@ int main(int argc, char** argv) {
       prov.program = "uavrelay-recorder";
       prov.version = std::string(build_info::version());
       prov.commit = std::string(build_info::commit());
-      std::string h = "uavrelay-recorder provenance 1\nmission file\n" + cli::file_bytes(m.config.file) + "\n";
-      const auto& sc = m.config.scenario;
-      if (!sc.file.empty() && sc.file != m.config.file) h += "scenario file\n" + cli::file_bytes(sc.file) + "\n";
-      if (sc.source == config::TrajectorySource::kFlightLog) h += "flight log\n" + cli::file_bytes(sc.flight_log_path) + "\n";
+      std::string h = "uavrelay-recorder provenance 1\n" + cli::config_files_text("mission", m.config.file, m.config.scenario);
       h += fmt::format("{} {} {} {} seed {} steps {} radio {}\n", m.config.scenario_id, format_number(m.config.range_m), row.algorithm,
                        m.config.horizon, m.config.seed, m.trajectory.steps(), radio::to_string(m.run.radio.kind));
       prov.config_sha256 = cli::sha256_hex(h);

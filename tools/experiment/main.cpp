@@ -99,12 +99,7 @@ sim::Provenance provenance_of(const config::ExperimentConfig& x, const std::vect
   prov.program = "uavrelay-experiment";
   prov.version = std::string(build_info::version());
   prov.commit = std::string(build_info::commit());
-  std::string h = "uavrelay-experiment provenance 1\n";
-  if (!x.file.empty()) h += "experiment file\n" + cli::file_bytes(x.file) + "\n";
-  if (!x.scenario.file.empty() && x.scenario.file != x.file) h += "scenario file\n" + cli::file_bytes(x.scenario.file) + "\n";
-  if (x.scenario.source == config::TrajectorySource::kFlightLog) {
-    h += "flight log\n" + cli::file_bytes(x.scenario.flight_log_path) + "\n";
-  }
+  std::string h = "uavrelay-experiment provenance 1\n" + cli::config_files_text("experiment", x.file, x.scenario);
   h += fmt::format("preset {} radio {} seed {} steps {} step_s {}\n", config::to_string(x.preset), radio_name, x.seed,
                    steps, format_number(step_s));
   for (const Job& j : grid) {

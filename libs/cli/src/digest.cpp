@@ -1,5 +1,7 @@
 #include "uavrelay/cli/digest.hpp"
 
+#include "uavrelay/config/scenario_config.hpp"
+
 #include <fmt/format.h>
 #include <openssl/evp.h>
 
@@ -26,6 +28,14 @@ std::string file_bytes(const std::filesystem::path& path) {
   std::ostringstream text;
   text << f.rdbuf();
   return text.str();
+}
+
+std::string config_files_text(std::string_view label, const std::string& own_file, const config::ScenarioConfig& scenario) {
+  std::string h;
+  if (!own_file.empty()) h += fmt::format("{} file\n", label) + file_bytes(own_file) + "\n";
+  if (!scenario.file.empty() && scenario.file != own_file) h += "scenario file\n" + file_bytes(scenario.file) + "\n";
+  if (scenario.source == config::TrajectorySource::kFlightLog) h += "flight log\n" + file_bytes(scenario.flight_log_path) + "\n";
+  return h;
 }
 
 }  // namespace uavrelay::cli

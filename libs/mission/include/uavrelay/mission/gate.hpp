@@ -117,6 +117,8 @@ class TelemetryGate {
     std::optional<std::int64_t> arrival_step;  ///< unknown until the radio decided
   };
   struct Tracker {
+    /// The newest step offered. Both modes: "heard at all" for the liveliness rule; without
+    /// a radio also whether this step's sample is in (missing()).
     std::int64_t newest_step = -1;
     bool lost = false;
     bool alive = true;

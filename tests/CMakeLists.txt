@@ -29,14 +29,14 @@ uavrelay_test(network SOURCES network/test_connectivity.cpp network/test_disk_gr
   DEPS uavrelay::network)
 uavrelay_test(estimation SOURCES estimation/test_kalman.cpp estimation/test_filter_bank.cpp
   DEPS uavrelay::estimation)
-uavrelay_test(sim SOURCES sim/test_estimator_montecarlo.cpp sim/test_sensors.cpp sim/test_engine.cpp sim/test_golden.cpp sim/test_provenance.cpp
+uavrelay_test(sim SOURCES sim/test_estimator_montecarlo.cpp sim/test_sensors.cpp sim/test_engine.cpp sim/test_fleet.cpp sim/test_golden.cpp sim/test_provenance.cpp
   DEPS uavrelay::sim uavrelay::config Boost::boost)
 uavrelay_test(mobility SOURCES mobility/test_relay.cpp mobility/test_scenario.cpp mobility/test_flight_log.cpp
   DEPS uavrelay::mobility)
 uavrelay_test(config SOURCES config/test_scenario_config.cpp DEPS uavrelay::config)
 uavrelay_test(tools SOURCES tools/test_cli.cpp tools/test_experiment.cpp tools/test_bad_input.cpp DEPS uavrelay::config uavrelay::network)
 add_dependencies(test_tools uavrelay-bounds uavrelay-estimator uavrelay-experiment uavrelay-experiment-merge uavrelay-launch uavrelay-clock)
-uavrelay_test(planning SOURCES planning/test_planner.cpp planning/test_algorithms.cpp DEPS uavrelay::planning)
+uavrelay_test(planning SOURCES planning/test_planner.cpp planning/test_algorithms.cpp planning/test_joint.cpp DEPS uavrelay::planning)
 uavrelay_test(mission SOURCES mission/test_protocol.cpp mission/test_startup_watch.cpp DEPS uavrelay::mission)
 uavrelay_test(mcap SOURCES mcap/test_mcap.cpp DEPS uavrelay::mcap uavrelay::core)
 uavrelay_test(viewing SOURCES viewing/test_scene.cpp viewing/test_foxglove_ws.cpp DEPS uavrelay::viewing nlohmann_json::nlohmann_json)

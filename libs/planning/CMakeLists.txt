@@ -16,6 +16,6 @@ endforeach()
 configure_file(src/registered_algorithms.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/registered_algorithms.cpp @ONLY)
 
 uavrelay_library(planning
-  SOURCES src/objectives.cpp src/planner.cpp src/algorithms.cpp ${UAVRELAY_ALGORITHM_SOURCES}
+  SOURCES src/objectives.cpp src/planner.cpp src/algorithms.cpp src/joint.cpp ${UAVRELAY_ALGORITHM_SOURCES}
           ${CMAKE_CURRENT_BINARY_DIR}/registered_algorithms.cpp
   PUBLIC_DEPS uavrelay::network uavrelay::geometry uavrelay::mobility Eigen3::Eigen)

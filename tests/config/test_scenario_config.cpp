@@ -385,3 +385,26 @@ TEST_CASE("network.radio: the model and its parameters, each run's R and seed, r
   REQUIRE_THROWS_WITH(check_radio_time(lockstep), Contains("'fading' decides delivery"));
   REQUIRE_NOTHROW(parse_mission("mission:\n  steps: 5\n  time: realtime\nnetwork:\n  radio:\n    model: ideal\n", "m.yaml"));
 }
+
+TEST_CASE("relay.count and relay.coordination: several relays in process, refused where they do not fly yet", "[config][errors][fleet]") {
+  const ScenarioConfig c = parse_scenario("relay:\n  count: 3\n", "s.yaml");
+  REQUIRE(c.relays == 3);
+  REQUIRE(c.coordination == uavrelay::sim::Coordination::kSequential);
+  const auto rs = run_settings(c, uavrelay::sim::Algorithm::kBridge, 1, 1000.0, 2.0, 1, 0);
+  REQUIRE(rs.fleet.relays == 3);
+  REQUIRE(parse_scenario("relay:\n  count: 2\n  coordination: joint\n", "s.yaml").coordination ==
+          uavrelay::sim::Coordination::kJoint);
+  REQUIRE_THAT(where("relay:\n  count: 0\n"), Contains("s.yaml:2:10: relay.count: must be within 1..4"));
+  REQUIRE_THAT(where("relay:\n  count: 3\n  coordination: joint\n"), Contains("s.yaml:3:17: relay.coordination: joint plans exactly two relays"));
+  REQUIRE_THAT(where("relay:\n  coordination: vote\n"), Contains("relay.coordination: must be sequential or joint"));
+  REQUIRE_THAT(where("network:\n  radio: {model: disk}\nrelay:\n  count: 2\n"),
+               Contains("s.yaml:4:10: relay.count: several relays fly the ideal radio only"));
+  REQUIRE_THAT(where_experiment("experiment:\n  preset: paper\nrelay:\n  count: 2\n"),
+               Contains("experiment.preset: the paper preset flies one relay"));
+  // Each relay plans on the trackers and the others: 18 trackers and 2 relays are 19 other nodes (allowed), 3 relays 20.
+  REQUIRE_FALSE(algorithm_fits(uavrelay::sim::Algorithm::kBridge, 18, 2).has_value());
+  REQUIRE(algorithm_fits(uavrelay::sim::Algorithm::kBridge, 18, 3).has_value());
+  // Missions fly one relay so far: refused at the key, before any work.
+  REQUIRE_THAT(where_mission_file("mission:\n  algorithm: bridge\nrelay:\n  count: 2\n"),
+               Contains("m.yaml:4:10: relay.count: missions fly one relay so far"));
+}

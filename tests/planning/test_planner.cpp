@@ -9,31 +9,13 @@
 #include "uavrelay/network/connectivity.hpp"
 #include "uavrelay/network/disk_graph.hpp"
 #include "uavrelay/planning/planner.hpp"
+#include "prediction.hpp"
 
 using namespace uavrelay;
 using namespace uavrelay::planning;
 
 namespace {
-HorizonPrediction random_prediction(Rng& rng, int horizon, int n, double spread_m) {
-  HorizonPrediction p;
-  std::vector<Vec2> c;
-  std::vector<Vec2> v;
-  for (int i = 0; i < n; ++i) {
-    c.emplace_back(rng.uniform(-spread_m, spread_m), rng.uniform(-spread_m, spread_m));
-    v.emplace_back(rng.uniform(-30, 30), rng.uniform(-30, 30));
-  }
-  for (int t = 1; t <= horizon; ++t) {
-    std::vector<Vec2> ct;
-    std::vector<double> rt;
-    for (int i = 0; i < n; ++i) {
-      ct.push_back(c[static_cast<std::size_t>(i)] + 2.0 * t * v[static_cast<std::size_t>(i)]);
-      rt.push_back(10.0 * v[static_cast<std::size_t>(i)].norm());
-    }
-    p.centers_m.push_back(ct);
-    p.radii_m.push_back(rt);
-  }
-  return p;
-}
+using uavrelay::test::random_prediction;
 
 // Brute force over all |U|^F sequences in lexicographic order; first maximum wins.
 PlanResult brute_force(const mobility::RelayState& start, Objective& obj, const HorizonPrediction& pred,

@@ -416,3 +416,28 @@ TEST_CASE("experiment: the paper preset on the authors' scenario 15 gives their 
     REQUIRE(std::abs(std::stod(it->at(w.column)) - w.authors) <= w.within * w.authors);
   }
 }
+
+TEST_CASE("experiment: --relays K writes every relay's columns under a _K<k> name and refuses what it cannot fly",
+          "[tools][experiment][fleet]") {
+  const std::string relays_config = std::string(UAVRELAY_SOURCE_DIR) + "/configs/experiments/relays.yaml";
+  const auto dir = out_dir("relays");
+  const Run r = run(relays_config + " --scenarios 2 --ranges-km 50 --horizons 1 --steps 80 --relays 3 --no-plots --out " + dir.string());
+  INFO(r.out);
+  REQUIRE(r.code == 0);
+  REQUIRE_THAT(r.out, Contains("3 relay(s) (sequential)"));
+  const auto rows = read_csv(dir / "traces" / "2_50_bridge_F1_K3.csv");
+  REQUIRE(rows.size() == 80);
+  for (const auto& row : rows) {
+    REQUIRE(row.at("relay_alive") == "1");
+    REQUIRE(row.at("relay3_alive") == "1");
+    REQUIRE(row.count("relay2_x_m") == 1);
+  }
+  const auto joint = out_dir("relays-joint");
+  REQUIRE(run(relays_config + " --scenarios 2 --ranges-km 50 --horizons 1 --steps 20 --relays 2 --coordination joint --no-plots --out " +
+              joint.string()).code == 0);
+  REQUIRE(fs::exists(joint / "traces" / "2_50_bridge_F1_K2-joint.csv"));
+  const Run bad = run(relays_config + " --steps 5 --relays 3 --coordination joint --no-plots --out " + out_dir("relays-bad").string());
+  REQUIRE(bad.code == 2);
+  REQUIRE_THAT(bad.out, Contains("joint plans exactly two relays"));
+  REQUIRE(run(relays_config + " --steps 5 --relays 2 --radio disk --no-plots --out " + out_dir("relays-bad2").string()).code == 2);
+}

@@ -102,6 +102,9 @@ sim::Provenance provenance_of(const config::ExperimentConfig& x, const std::vect
   std::string h = "uavrelay-experiment provenance 1\n" + cli::config_files_text("experiment", x.file, x.scenario);
   h += fmt::format("preset {} radio {} seed {} steps {} step_s {}\n", config::to_string(x.preset), radio_name, x.seed,
                    steps, format_number(step_s));
+  if (x.scenario.relays > 1) {  // (one relay: the hash as before)
+    h += fmt::format("relays {} coordination {}\n", x.scenario.relays, sim::to_string(x.scenario.coordination));
+  }
   for (const Job& j : grid) {
     h += fmt::format("{} {} {} {}\n", trajs[j.trajectory].name, format_number(j.range_m), sim::to_string(j.algorithm),
                      j.horizon);
@@ -138,6 +141,8 @@ int main(int argc, char** argv) {
   std::string trajectory_file;
   std::string preset;
   std::string radio_model;
+  int relays = 0;  // 0: the file's relay.count
+  std::string coordination;
   std::vector<std::string> scenarios, algorithms;
   std::vector<double> ranges_km;
   std::vector<int> horizons;
@@ -169,6 +174,13 @@ int main(int argc, char** argv) {
                  "which telemetry reaches the relay (online preset): ideal (every sample, the paper's grid), "
                  "disk (a path of links within R), fading (log-distance, shadowing); parameters: network.radio")
       ->check(CLI::IsMember({"ideal", "disk", "fading"}));
+  app.add_option("--relays", relays,
+                 "K relays, each planning for itself on the others' announced plans (relay.count; ideal radio, online "
+                 "preset; docs/architecture.md, \"Several relays\")")
+      ->check(CLI::Range(1, config::limits::kMaxRelays));
+  app.add_option("--coordination", coordination,
+                 "sequential (each relay on the others' plans) or joint (the centralised reference, two relays; relay.coordination)")
+      ->check(CLI::IsMember({"sequential", "joint"}));
   app.add_option("--steps", steps, "truncate every run to its first N steps (quick looks)")->check(CLI::Range(1LL, config::limits::kMaxSteps));
   app.add_flag("--no-plots", no_plots, "skip the PNG figures");
   app.add_option("--shard", shard_text,
@@ -211,6 +223,16 @@ int main(int argc, char** argv) {
       throw cli::UsageError("the radio model (" + std::string(radio::to_string(x.scenario.radio.kind)) +
                             ") applies to the online preset; the paper preset has every estimate at every step");
     }
+    if (relays > 0) x.scenario.relays = relays;
+    if (!coordination.empty()) {
+      x.scenario.coordination = coordination == "joint" ? sim::Coordination::kJoint : sim::Coordination::kSequential;
+    }
+    if (x.scenario.relays > 1 && (x.preset == config::Preset::kPaper || x.scenario.radio.kind != radio::RadioKind::kIdeal)) {
+      throw cli::UsageError(fmt::format("{} relays fly the online preset with the ideal radio only", x.scenario.relays));
+    }
+    if (x.scenario.coordination == sim::Coordination::kJoint && x.scenario.relays != 2) {
+      throw cli::UsageError("--coordination joint plans exactly two relays (--relays 2)");
+    }
     if (jobs > 0) x.jobs = jobs;
     if (steps > 0) x.scenario.steps = steps;
 
@@ -242,7 +264,7 @@ int main(int argc, char** argv) {
     // What the flags chose (--algorithms, --trajectory) fits every scenario, before any run.
     for (const auto& t : trajs) {
       for (const auto& a : x.algorithms) {
-        if (const auto why = config::algorithm_fits(a, t.ids.size())) {
+        if (const auto why = config::algorithm_fits(a, t.ids.size(), x.scenario.relays)) {
           throw cli::UsageError("scenario " + t.name + ": " + *why);
         }
       }
@@ -259,6 +281,14 @@ int main(int argc, char** argv) {
     const double step_s = trajs.empty() ? x.scenario.step_s : trajs.front().step_s;
     const std::string radio_name(radio::to_string(x.scenario.radio.kind));
     sim::Provenance prov = provenance_of(x, trajs, grid, steps, step_s, radio_name);
+    // Trace names carry what makes a run different from the paper's: its radio, and K relays
+    // ("_K2", "_K2-joint" for the centralised reference), so grids of both never collide.
+    std::string trace_tag = radio_name;
+    if (x.scenario.relays > 1) {
+      const std::string k = fmt::format("K{}{}", x.scenario.relays,
+                                        x.scenario.coordination == sim::Coordination::kJoint ? "-joint" : "");
+      trace_tag = radio_name == "ideal" ? k : radio_name + "_" + k;
+    }
     prov.shard_index = shard.index;
     prov.shard_count = shard.count;
     if (shard.count > 1) {
@@ -283,9 +313,11 @@ int main(int argc, char** argv) {
     std::signal(SIGTERM, on_signal);
     const bool tty = cli::stderr_is_tty();
     std::cerr << fmt::format("uavrelay-experiment: {} runs ({} scenario(s) x {} range(s) x {} algorithm(s) x {} "
-                             "horizon(s)), preset {}, radio {}, {} job(s) -> {}\n",
+                             "horizon(s)), preset {}, radio {}, {} relay(s){}, {} job(s) -> {}\n",
                              prov.runs, trajs.size(), x.scenario.ranges_m.size(), x.algorithms.size(),
-                             x.horizons.size(), config::to_string(x.preset), radio_name, x.jobs, out.string());
+                             x.horizons.size(), config::to_string(x.preset), radio_name, x.scenario.relays,
+                             x.scenario.relays > 1 ? fmt::format(" ({})", sim::to_string(x.scenario.coordination)) : "",
+                             x.jobs, out.string());
     if (shard.count > 1) {
       std::cerr << fmt::format("shard {}/{}: {} of the {} runs\n", shard.index, shard.count, grid.size(), prov.runs);
     }
@@ -352,10 +384,10 @@ int main(int argc, char** argv) {
       if (run.interrupted) return;  // partial runs are not recorded
       sim::SummaryRow row{truth.name, job.range_m, std::string(sim::to_string(job.algorithm)), job.horizon,
                             sim::summarize(run)};
-      const fs::path trace = out / "traces" / sim::trace_name(row, radio_name);
+      const fs::path trace = out / "traces" / sim::trace_name(row, trace_tag);
       cli::write_file_atomically(trace, [&](std::ostream& f) { sim::write_trace(f, run, truth.trackers()); });
       if (viewer_mcap) {
-        const fs::path name = fs::path(sim::trace_name(row, radio_name)).replace_extension(".viewer.mcap");
+        const fs::path name = fs::path(sim::trace_name(row, trace_tag)).replace_extension(".viewer.mcap");
         const fs::path file = out / "mcap" / name;
         cli::write_file_atomically(file, [&](std::ostream& f) {
           std::optional<autopilot::LocalProjection> globe;

@@ -202,7 +202,7 @@ void check_algorithms_fit(ScenarioConfig& c, const std::vector<sim::Algorithm>& 
   const auto n = trackers_at_load(c);
   if (!n) return;
   for (std::size_t i = 0; i < algorithms.size(); ++i) {
-    if (const auto why = algorithm_fits(algorithms[i], *n)) where[std::min(i, where.size() - 1)].fail(*why);
+    if (const auto why = algorithm_fits(algorithms[i], *n, c.relays)) where[std::min(i, where.size() - 1)].fail(*why);
   }
 }
 
@@ -322,6 +322,27 @@ void read_common_sections(MapReader& top, ScenarioConfig& c) {
     }
     if (auto v = r.at("start_heading_deg"); v.defined()) c.relay_start_heading_rad = finite(v) * kDeg;
     if (auto v = r.at("bridge_lookahead_s"); v.defined()) c.bridge_lookahead_s = positive(v, true);
+    const Node count = r.at("count");
+    if (count.defined()) {
+      c.relays = int_in(count, 1, limits::kMaxRelays);
+      if (c.relays > 1 && c.radio.kind != radio::RadioKind::kIdeal) {
+        count.fail("several relays fly the ideal radio only (network.radio models the links to one relay)");
+      }
+      if (c.relays > 1) {
+        c.several_relays_error = std::make_shared<const ConfigError>(count.error(
+            "missions fly one relay so far: several relays run in process (uavrelay-experiment); their services are "
+            "issue 14's next step"));
+      }
+    }
+    if (auto v = r.at("coordination"); v.defined()) {
+      const std::string name = v.as_string();
+      if (name == "sequential") c.coordination = sim::Coordination::kSequential;
+      else if (name == "joint") c.coordination = sim::Coordination::kJoint;
+      else v.fail("must be sequential or joint; got '" + name + "'");
+      if (c.coordination == sim::Coordination::kJoint && c.relays != 2) {
+        v.fail("joint plans exactly two relays (relay.count: 2): the centralised reference of 81^F sequences");
+      }
+    }
     r.done();
   }
 }
@@ -385,10 +406,17 @@ sim::Algorithm algorithm_at(const Node& a) {
 }
 }  // namespace
 
-std::optional<std::string> algorithm_fits(sim::Algorithm algorithm, std::size_t trackers) {
+std::optional<std::string> algorithm_fits(sim::Algorithm algorithm, std::size_t trackers, int relays) {
   const bool multi_hop = algorithm.info().multi_hop;
   static_assert(limits::kMaxTrackersMultiHop + 1 == network::kMaxReliabilityNodes);
-  if (!multi_hop || trackers <= static_cast<std::size_t>(limits::kMaxTrackersMultiHop)) return std::nullopt;
+  // Each relay plans on the trackers and the other relays (certain nodes): N + K - 1 "trackers".
+  const std::size_t nodes = trackers + static_cast<std::size_t>(std::max(1, relays)) - 1;
+  if (!multi_hop || nodes <= static_cast<std::size_t>(limits::kMaxTrackersMultiHop)) return std::nullopt;
+  if (relays > 1) {
+    return std::string(sim::to_string(algorithm)) + " plans on at most " + std::to_string(limits::kMaxTrackersMultiHop) +
+           " other nodes (eq. 28's exact connectivity probability); " + std::to_string(trackers) + " trackers and " +
+           std::to_string(relays - 1) + " other relays are " + std::to_string(nodes);
+  }
   return std::string(sim::to_string(algorithm)) + " supports at most " + std::to_string(limits::kMaxTrackersMultiHop) +
          " trackers (eq. 28's exact connectivity probability); this scenario has " + std::to_string(trackers) +
          ": use single-hop or center-of-mass";
@@ -421,6 +449,7 @@ ExperimentConfig parse_experiment(const std::string& yaml, const std::string& fi
     const auto p = parse_preset(v.as_string());
     if (!p) v.fail("must be online or paper");
     x.preset = *p;
+    if (x.preset == Preset::kPaper && x.scenario.relays > 1) v.fail("the paper preset flies one relay (relay.count: 1)");
   }
   if (auto v = e.at("jobs"); v.defined()) x.jobs = int_in(v, 1, limits::kMaxJobs);
   if (auto v = e.at("paper_estimate_runs"); v.defined()) x.paper_estimate_runs = int_at_least(v, 1);
@@ -675,6 +704,7 @@ MissionConfig parse_mission(const std::string& yaml, const std::string& file) {
   s.done();
   top.done();
   check_radio_time(m);
+  if (m.scenario.several_relays_error) throw *m.scenario.several_relays_error;  // before any work
   return m;
 }
 
@@ -708,6 +738,8 @@ sim::RunSettings run_settings(const ScenarioConfig& c, sim::Algorithm algorithm,
   rs.radio = c.radio;
   rs.radio.range_m = range_m;
   rs.radio.seed = derive_seed(rs.seed, kRadioStream);  // its own stream, the same for every algorithm
+  rs.fleet.relays = c.relays;
+  rs.fleet.coordination = c.coordination;
   return rs;
 }
 

@@ -12,6 +12,20 @@
 
 namespace uavrelay::planning {
 
+void add_certain_nodes(HorizonPrediction& prediction, const std::vector<std::vector<Vec2>>& nodes_m) {
+  const std::size_t F = prediction.centers_m.size();
+  for (const auto& node : nodes_m) {
+    if (node.empty()) throw std::invalid_argument("add_certain_nodes: a relay without positions");
+    for (std::size_t t = 0; t < F; ++t) {
+      prediction.centers_m[t].push_back(node[std::min(t, node.size() - 1)]);
+      prediction.radii_m[t].push_back(0.0);
+      if (!prediction.position_sigma_m.empty()) prediction.position_sigma_m[t].push_back(0.0);
+    }
+    if (!prediction.sample_age_s.empty()) prediction.sample_age_s.push_back(0.0);
+    if (!prediction.lookahead_centers_m.empty()) prediction.lookahead_centers_m.push_back(node[std::min(F, node.size()) - 1]);
+  }
+}
+
 void HorizonPrediction::validate() const {
   if (centers_m.empty() || centers_m.size() != radii_m.size()) {
     throw std::invalid_argument("horizon prediction: need F >= 1 steps of centres and radii");
@@ -281,6 +295,8 @@ void BridgeObjective::prepare(const HorizonPrediction& prediction, double range_
   stage_.prepare(prediction, range_m);
   anchor_ = prediction.lookahead_centers_m.empty() ? prediction.centers_m.back()
                                                    : prediction.lookahead_centers_m;
+  // Several relays: the others' last planned positions are anchors too, so the cut is
+  // that of the graph they are part of (a relay can extend another's chain across a gap).
   group_ = weakest_cut_groups(anchor_, range_m);
   group_count_ = 0;
   for (int g : group_) group_count_ = std::max(group_count_, g + 1);

@@ -3,6 +3,8 @@
 #include <set>
 #include <stdexcept>
 
+#include "uavrelay/planning/joint.hpp"
+
 namespace uavrelay::sim {
 
 TrackerNode::TrackerNode(mobility::UavId id, SensorSettings sensors, std::uint64_t run_seed)
@@ -49,8 +51,7 @@ estimation::SampleVerdict RelayNode::ingest(const estimation::TelemetrySample& s
   return bank_.ingest(sample);
 }
 
-RelayStep RelayNode::step(double t_s, const planning::StopRule& stop) {
-  RelayStep out;
+bool RelayNode::observe(double t_s, RelayStep& out) {
   for (mobility::UavId id : bank_.ids()) {
     const auto last = bank_.last_stamp_s(id);
     if (!last || *last > t_s) continue;  // only what was measured by now
@@ -65,7 +66,7 @@ RelayStep RelayNode::step(double t_s, const planning::StopRule& stop) {
     if (!have) {  // nothing known yet: wait at the origin
       out.state = mobility::RelayState{Vec2::Zero(), settings_.start_heading_rad, 0.0};
       out.next = out.state;
-      return out;
+      return false;
     }
     state_ = mobility::RelayState{planning::center_of_mass(positions), settings_.start_heading_rad, 0.0};
   }
@@ -78,45 +79,96 @@ RelayStep RelayNode::step(double t_s, const planning::StopRule& stop) {
     out.next = mobility::step_relay(*state_, {settings_.controls.speeds_mps.front(), 0.0}, settings_.step_s);
   } else if (algorithm.centroid) {
     out.next = *state_;
-  } else {
-    const int F = settings_.horizon_steps;
-    planning::HorizonPrediction pred;
-    pred.centers_m.resize(static_cast<std::size_t>(F));
-    pred.radii_m.resize(static_cast<std::size_t>(F));
-    if (algorithm.covariance) pred.position_sigma_m.resize(static_cast<std::size_t>(F));
-    // Constant-velocity prediction of the states one step at a time; the paper's
-    // radius is k |v| (eq. 2 with zero acceleration). Planners that ask also get the
-    // filter's covariance propagated the same way (eq. 9 with the model's Q).
-    const estimation::StepPropagation one(settings_.filter.model, settings_.step_s);
-    for (std::size_t j = 0; j < out.estimates.size(); ++j) {
-      const estimation::Estimate& e = out.estimates[j];
-      estimation::State x = e.x;
-      estimation::Cov p = e.P;
-      for (int tau = 1; tau <= F; ++tau) {
-        const auto t = static_cast<std::size_t>(tau - 1);
-        one.mean(x);
-        pred.centers_m[t].emplace_back(x.head<2>());
-        pred.radii_m[t].push_back(settings_.uncertainty_k_s * x.segment<2>(3).norm());
-        if (algorithm.covariance) {
-          one.covariance(p);
-          pred.position_sigma_m[t].push_back(planning::largest_sigma_m(p.topLeftCorner<2, 2>()));
-        }
-      }
-      if (algorithm.covariance) pred.sample_age_s.push_back(t_s - *bank_.last_stamp_s(out.ids[j]));
-    }
-    if (algorithm.lookahead) {
-      const double ahead_s = std::max(settings_.bridge_lookahead_s, F * settings_.step_s);
-      for (const auto& e : out.estimates) {
-        pred.lookahead_centers_m.emplace_back((e.position_m() + ahead_s * e.velocity_mps()).head<2>());
-      }
-    }
-    planning::PlannerSettings ps = planner_settings_;
-    ps.stop = stop;
-    out.plan = planner_->plan(*state_, pred, ps);
-    out.single_hop_mode = out.plan->single_hop;
-    out.next = out.plan->waypoints.front();
   }
+  if (!have || algorithm.centroid) {
+    state_ = out.next;
+    return false;
+  }
+  return true;
+}
+
+planning::HorizonPrediction RelayNode::predict(double t_s, const RelayStep& out, const std::vector<PeerPlan>& peers) const {
+  const planning::AlgorithmInfo& algorithm = settings_.algorithm.info();
+  const int F = settings_.horizon_steps;
+  planning::HorizonPrediction pred;
+  pred.centers_m.resize(static_cast<std::size_t>(F));
+  pred.radii_m.resize(static_cast<std::size_t>(F));
+  if (algorithm.covariance) pred.position_sigma_m.resize(static_cast<std::size_t>(F));
+  // Constant-velocity prediction of the states one step at a time; the paper's
+  // radius is k |v| (eq. 2 with zero acceleration). Planners that ask also get the
+  // filter's covariance propagated the same way (eq. 9 with the model's Q).
+  const estimation::StepPropagation one(settings_.filter.model, settings_.step_s);
+  for (std::size_t j = 0; j < out.estimates.size(); ++j) {
+    const estimation::Estimate& e = out.estimates[j];
+    estimation::State x = e.x;
+    estimation::Cov p = e.P;
+    for (int tau = 1; tau <= F; ++tau) {
+      const auto t = static_cast<std::size_t>(tau - 1);
+      one.mean(x);
+      pred.centers_m[t].emplace_back(x.head<2>());
+      pred.radii_m[t].push_back(settings_.uncertainty_k_s * x.segment<2>(3).norm());
+      if (algorithm.covariance) {
+        one.covariance(p);
+        pred.position_sigma_m[t].push_back(planning::largest_sigma_m(p.topLeftCorner<2, 2>()));
+      }
+    }
+    if (algorithm.covariance) pred.sample_age_s.push_back(t_s - *bank_.last_stamp_s(out.ids[j]));
+  }
+  if (algorithm.lookahead) {
+    const double ahead_s = std::max(settings_.bridge_lookahead_s, F * settings_.step_s);
+    for (const auto& e : out.estimates) {
+      pred.lookahead_centers_m.emplace_back((e.position_m() + ahead_s * e.velocity_mps()).head<2>());
+    }
+  }
+  if (!peers.empty()) {
+    std::vector<std::vector<Vec2>> nodes;
+    for (const PeerPlan& peer : peers) nodes.push_back(peer.positions_m);
+    planning::add_certain_nodes(pred, nodes);
+  }
+  return pred;
+}
+
+RelayStep RelayNode::step(double t_s, const planning::StopRule& stop, const std::vector<PeerPlan>& peers) {
+  RelayStep out;
+  if (!observe(t_s, out)) return out;
+  const planning::HorizonPrediction pred = predict(t_s, out, peers);
+  planning::PlannerSettings ps = planner_settings_;
+  ps.stop = stop;
+  out.plan = planner_->plan(*state_, pred, ps);
+  out.single_hop_mode = out.plan->single_hop;
+  out.next = out.plan->waypoints.front();
   state_ = out.next;
+  return out;
+}
+
+RelayStep RelayNode::step_joint(double t_s, RelayNode& partner, RelayStep& partner_out) {
+  RelayStep out;
+  partner_out = RelayStep{};
+  const bool mine = observe(t_s, out);
+  const bool theirs = partner.observe(t_s, partner_out);
+  if (!mine || !theirs) {  // one of them cannot plan: each plans alone on the other's hold
+    if (mine) {
+      const auto pred = predict(t_s, out, {PeerPlan{{partner_out.next.position_m}}});
+      out.plan = planner_->plan(*state_, pred, planner_settings_);
+      out.next = out.plan->waypoints.front();
+      state_ = out.next;
+    }
+    if (theirs) {
+      const auto pred = partner.predict(t_s, partner_out, {PeerPlan{{out.next.position_m}}});
+      partner_out.plan = partner.planner_->plan(*partner.state_, pred, partner.planner_settings_);
+      partner_out.next = partner_out.plan->waypoints.front();
+      partner.state_ = partner_out.next;
+    }
+    return out;
+  }
+  const planning::HorizonPrediction pred = predict(t_s, out, {});
+  planning::JointPlan joint = planning::plan_joint_pair(*state_, *partner.state_, *planner_, pred, planner_settings_);
+  out.plan = std::move(joint.a);
+  partner_out.plan = std::move(joint.b);
+  out.next = out.plan->waypoints.front();
+  partner_out.next = partner_out.plan->waypoints.front();
+  state_ = out.next;
+  partner.state_ = partner_out.next;
   return out;
 }
 

@@ -85,8 +85,14 @@ std::string trace_name(const SummaryRow& r, std::string_view radio) {
   return fmt::format("{}_{:g}_{}_F{}.csv", r.scenario, r.range_m / 1000.0, r.algorithm, r.horizon);
 }
 
-std::string trace_header(std::size_t trackers) {
+std::string trace_header(std::size_t trackers, std::size_t relays) {
   std::string line = "step,t_s,relay_x_m,relay_y_m,relay_heading_rad,relay_speed_mps";
+  if (relays > 1) {
+    line += ",relay_alive";
+    for (std::size_t k = 2; k <= relays; ++k) {
+      line += fmt::format(",relay{0}_x_m,relay{0}_y_m,relay{0}_heading_rad,relay{0}_speed_mps,relay{0}_alive", k);
+    }
+  }
   for (std::size_t i = 1; i <= trackers; ++i) {
     line += fmt::format(",tracker{0}_x_m,tracker{0}_y_m,est{0}_x_m,est{0}_y_m", i);
   }
@@ -96,11 +102,21 @@ std::string trace_header(std::size_t trackers) {
   return line;
 }
 
-void write_trace_header(std::ostream& out, std::size_t trackers) { out << trace_header(trackers) << "\n"; }
+void write_trace_header(std::ostream& out, std::size_t trackers, std::size_t relays) {
+  out << trace_header(trackers, relays) << "\n";
+}
 
 void write_trace_row(std::ostream& out, const TraceRow& r) {
   std::string line = fmt::format("{},{:g},{:.3f},{:.3f},{:.6f},{:g}", r.step, r.t_s, r.relay.position_m.x(),
                                  r.relay.position_m.y(), r.relay.heading_rad, r.relay.speed_mps);
+  if (r.relays.size() > 1) {
+    line += fmt::format(",{:d}", r.relay_alive.at(0) ? 1 : 0);
+    for (std::size_t k = 1; k < r.relays.size(); ++k) {
+      const auto& q = r.relays[k];
+      line += fmt::format(",{:.3f},{:.3f},{:.6f},{:g},{:d}", q.position_m.x(), q.position_m.y(), q.heading_rad, q.speed_mps,
+                          r.relay_alive.at(k) ? 1 : 0);
+    }
+  }
   for (std::size_t i = 0; i < r.truth_m.size(); ++i) {
     line += fmt::format(",{:.3f},{:.3f},{:.3f},{:.3f}", r.truth_m[i].x(), r.truth_m[i].y(), r.estimate_m[i].x(),
                         r.estimate_m[i].y());
@@ -119,7 +135,7 @@ void write_trace_row(std::ostream& out, const TraceRow& r) {
 }
 
 void write_trace(std::ostream& out, const RunResult& run, std::size_t trackers) {
-  write_trace_header(out, trackers);
+  write_trace_header(out, trackers, run.rows.empty() ? 1 : std::max<std::size_t>(1, run.rows.front().relays.size()));
   for (const auto& r : run.rows) write_trace_row(out, r);
 }
 

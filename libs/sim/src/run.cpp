@@ -11,6 +11,11 @@ namespace {
 std::vector<Vec2> truth_at(const mobility::Trajectory& t, std::size_t k) { return t.positions_at(k); }
 
 bool stopped(const std::atomic<bool>* stop) { return stop != nullptr && stop->load(std::memory_order_relaxed); }
+// Marks `out` interrupted when the stop flag is set (the engines' per-step check).
+bool stop_here(const std::atomic<bool>* stop, RunResult& out) {
+  out.interrupted = out.interrupted || stopped(stop);
+  return out.interrupted;
+}
 
 // Relay estimates in roster order (trackers it does not know yet: NaN).
 std::vector<Vec2> in_roster_order(const mobility::Trajectory& truth, const RelayStep& s) {
@@ -32,11 +37,97 @@ std::vector<double> radii_in_roster_order(const mobility::Trajectory& truth, con
   return out;
 }
 
+// Several relays (sim/fleet.hpp), ideal radio: each relay its own node, fed every sample.
+RunResult run_fleet(const mobility::Trajectory& truth, const RunSettings& settings, const WallClock& clock,
+                    const std::atomic<bool>* stop) {
+  const FleetSettings& fleet = settings.fleet;
+  if (fleet.relays < 1) throw std::invalid_argument("run_online: at least one relay");
+  if (settings.radio.kind != radio::RadioKind::kIdeal) {
+    throw std::invalid_argument("run_online: several relays fly the ideal radio only (the radio models one relay)");
+  }
+  if (fleet.coordination == Coordination::kJoint && fleet.relays != 2) {
+    throw std::invalid_argument("run_online: joint coordination plans exactly two relays");
+  }
+  const auto K = static_cast<std::size_t>(fleet.relays);
+  RelaySettings rs = settings.relay;
+  rs.step_s = truth.step_s;
+  std::vector<RelayNode> relays;
+  for (std::size_t r = 0; r < K; ++r) relays.emplace_back(rs, truth.ids);
+  std::vector<TrackerNode> trackers;
+  for (mobility::UavId id : truth.ids) trackers.emplace_back(id, settings.sensors, settings.seed);
+  std::vector<AnnouncedPlan> board(K);
+  std::vector<mobility::RelayState> last(K);  // a dead relay's airframe loiters here
+  RunResult out;
+  out.rows.reserve(truth.steps());
+  for (std::size_t k = 0; k < truth.steps(); ++k) {
+    if (stop_here(stop, out)) break;
+    const double t = static_cast<double>(k) * truth.step_s;
+    const auto step = static_cast<std::int64_t>(k);
+    for (std::size_t r = 0; r < K; ++r) {
+      const auto dies = fleet.dies_at_step.find(static_cast<int>(r + 1));
+      board[r].alive = dies == fleet.dies_at_step.end() || step < dies->second;
+    }
+    std::vector<std::vector<bool>> heard(K, std::vector<bool>(trackers.size()));  // [relay][tracker]
+    std::vector<Vec2> truth_k = truth_at(truth, k);
+    for (std::size_t i = 0; i < trackers.size(); ++i) {
+      const auto sample = trackers[i].sense(truth.states[k][i], t);
+      for (std::size_t r = 0; r < K; ++r) {
+        if (board[r].alive) heard[r][i] = estimation::accepted(relays[r].ingest(sample));
+      }
+    }
+    const double t0 = clock ? clock() : 0.0;
+    std::vector<RelayStep> steps(K);
+    if (fleet.coordination == Coordination::kJoint && board[0].alive && board[1].alive) {
+      steps[0] = relays[0].step_joint(t, relays[1], steps[1]);
+      for (std::size_t r = 0; r < K; ++r) board[r] = announce(steps[r], step);
+    } else {
+      for (std::size_t r = 0; r < K; ++r) {
+        if (!board[r].alive) continue;
+        steps[r] = relays[r].step(t, {}, peers_for(r, step, board));
+        board[r] = announce(steps[r], step);
+      }
+    }
+    if (clock) out.plan_ms.push_back(1000.0 * (clock() - t0));
+    TraceRow row;
+    row.step = static_cast<int>(k);
+    row.t_s = t;
+    std::vector<Vec2> live;
+    std::size_t lead = K;  // the first live relay: its estimates go into the row
+    for (std::size_t r = 0; r < K; ++r) {
+      if (board[r].alive) {
+        last[r] = steps[r].state;
+        live.push_back(last[r].position_m);
+        if (lead == K) lead = r;
+      } else {
+        last[r].speed_mps = 0.0;  // loitering where it was
+      }
+      row.relays.push_back(last[r]);
+      row.relay_alive.push_back(board[r].alive);
+    }
+    row.relay = row.relays.front();
+    row.truth_m = std::move(truth_k);
+    if (lead < K) {
+      row.estimate_m = in_roster_order(truth, steps[lead]);
+      row.estimate_radius_m = radii_in_roster_order(truth, steps[lead], rs.uncertainty_k_s);
+      for (mobility::UavId id : truth.ids) row.sample_age_s.push_back(sample_age_s(relays[lead].bank(), id, t));
+    } else {
+      row.estimate_m.assign(truth.trackers(), Vec2::Constant(std::numeric_limits<double>::quiet_NaN()));
+      row.estimate_radius_m.assign(truth.trackers(), std::numeric_limits<double>::quiet_NaN());
+      row.sample_age_s.assign(truth.trackers(), std::numeric_limits<double>::quiet_NaN());
+    }
+    row.score = score_fleet(live, row.truth_m, rs.range_m);
+    row.heard = lead < K ? heard[lead] : std::vector<bool>(truth.trackers(), false);
+    out.rows.push_back(std::move(row));
+  }
+  return out;
+}
+
 }  // namespace
 
 RunResult run_online(const mobility::Trajectory& truth, const RunSettings& settings,
                      const WallClock& clock, const std::atomic<bool>* stop) {
   if (truth.steps() == 0 || truth.trackers() == 0) throw std::invalid_argument("run_online: empty trajectory");
+  if (settings.fleet.relays != 1 || !settings.fleet.dies_at_step.empty()) return run_fleet(truth, settings, clock, stop);
   RelaySettings rs = settings.relay;
   rs.step_s = truth.step_s;
   RelayNode relay(rs, truth.ids);
@@ -48,10 +139,7 @@ RunResult run_online(const mobility::Trajectory& truth, const RunSettings& setti
   RunResult out;
   out.rows.reserve(truth.steps());
   for (std::size_t k = 0; k < truth.steps(); ++k) {
-    if (stopped(stop)) {
-      out.interrupted = true;
-      break;
-    }
+    if (stop_here(stop, out)) break;
     const double t = static_cast<double>(k) * truth.step_s;
     std::vector<bool> heard(trackers.size());
     std::vector<Vec2> truth_k = truth_at(truth, k);
@@ -144,10 +232,7 @@ RunResult run_paper(const mobility::Trajectory& truth, const AveragedEstimates& 
   std::vector<mobility::RelayState> block;  // the F waypoints being flown
   std::size_t block_pos = 0;
   for (std::size_t k = 0; k < K; ++k) {
-    if (stopped(stop)) {
-      out.interrupted = true;
-      break;
-    }
+    if (stop_here(stop, out)) break;
     const double t0 = clock ? clock() : 0.0;
     if (algorithm.centroid) {
       state.position_m = planning::center_of_mass(est.position_m[k]);

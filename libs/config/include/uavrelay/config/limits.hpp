@@ -23,6 +23,8 @@ inline constexpr int kMaxTrackers = 64;
 /// (O(3^(n-1)); already seconds per plan well before that). single-hop and
 /// center-of-mass take up to kMaxTrackers.
 inline constexpr int kMaxTrackersMultiHop = 19;
+/// relay.count: relays per scenario (multi-hop planners: trackers + relays - 1 <= kMaxTrackersMultiHop).
+inline constexpr int kMaxRelays = 4;
 /// Steps of one scenario, run or flight log (10 M steps of 2 s are 231 days; a trace of
 /// 3 trackers keeps about 2 GB of states).
 inline constexpr long long kMaxSteps = 10000000;

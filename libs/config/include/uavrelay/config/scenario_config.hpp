@@ -67,12 +67,18 @@ struct ScenarioConfig {
   double relay_start_heading_rad = 0.7853981633974483;  ///< 45 deg (authors' code)
   double uncertainty_k_s = 10.0;      ///< r_i = k |v_i| (paper-notes §2)
   double bridge_lookahead_s = 600.0;  ///< the bridge planner's anticipation (docs/planner-bridge.md)
+  /// relay.count and relay.coordination: K relays (sim/fleet.hpp; issue 14). K > 1
+  /// flies the ideal radio only, in process only so far: a mission refuses it at this
+  /// key (several_relays_error).
+  int relays = 1;
+  sim::Coordination coordination = sim::Coordination::kSequential;
+  std::shared_ptr<const ConfigError> several_relays_error;
 };
 
 /// What is wrong with flying `algorithm` with `trackers` trackers (the multi-hop
 /// algorithms support at most limits::kMaxTrackersMultiHop), or nullopt. The loaders
 /// check it against what a file names; uavrelay-experiment against its flags.
-[[nodiscard]] std::optional<std::string> algorithm_fits(sim::Algorithm algorithm, std::size_t trackers);
+[[nodiscard]] std::optional<std::string> algorithm_fits(sim::Algorithm algorithm, std::size_t trackers, int relays = 1);
 
 /// The trajectories a scenario config describes, one per scenario, named by id.
 [[nodiscard]] std::vector<mobility::Trajectory> build_trajectories(const ScenarioConfig& config);

@@ -35,6 +35,15 @@ struct HorizonPrediction {
   void validate() const;
 };
 
+/// Appends other relays to `prediction` as certain nodes (several relays, issue 14):
+/// `nodes_m[j]` is relay j's announced positions at tau = 1..F (a shorter list holds
+/// its last position; it must not be empty). A relay is where it says it will be:
+/// radius 0, sigma 0, heard now, its look-ahead centre its last position. Links to it
+/// use the same range model as every other link (geometry::link_probability with its
+/// radius 0), so eq. 28's connectivity becomes that of the N + K nodes, and every
+/// objective plans on the joint graph without knowing which nodes are relays.
+void add_certain_nodes(HorizonPrediction& prediction, const std::vector<std::vector<Vec2>>& nodes_m);
+
 /// Contract: prepare() is called once per plan with the prediction; stage() and
 /// terminal() are then pure functions of the relay position. stage() is in [0, 1];
 /// terminal() <= 0. The prediction must outlive the calls that follow prepare(); an

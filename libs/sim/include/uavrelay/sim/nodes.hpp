@@ -59,6 +59,13 @@ struct RelayStep {
   mobility::RelayState next;          ///< where it will be at t_s + step_s
 };
 
+/// Another relay's announced plan, as this relay plans with it (several relays,
+/// sim/fleet.hpp): its positions at t_s + tau step_s, tau = 1..F (a shorter list holds
+/// its last position).
+struct PeerPlan {
+  std::vector<Vec2> positions_m;
+};
+
 /// The relay: a filter bank fed by telemetry, and the planner.
 class RelayNode {
  public:
@@ -76,7 +83,16 @@ class RelayNode {
   /// move to t_s + step_s. Online model: the planner sees the filters' predictions
   /// for t_s + tau step_s, tau = 1..F, with radii k |v|. `stop` ends the planner's
   /// search early (a planning deadline: the plan's status says so); empty = none.
-  RelayStep step(double t_s, const planning::StopRule& stop = {});
+  ///
+  /// `peers`: the other relays' announced plans (several relays). They enter the
+  /// prediction as certain nodes (planning::add_certain_nodes), so the plan maximises
+  /// the connectivity of the joint graph; empty: the one-relay plan, unchanged.
+  RelayStep step(double t_s, const planning::StopRule& stop = {}, const std::vector<PeerPlan>& peers = {});
+
+  /// The centralised reference for two relays (planning::plan_joint_pair): this relay
+  /// and `partner` planned together on this relay's estimates, both moved. `partner`
+  /// must have the same settings; its RelayStep is written to `partner_out`.
+  RelayStep step_joint(double t_s, RelayNode& partner, RelayStep& partner_out);
 
   /// Continues from a known state (a restarted relay resumes from the state it last
   /// published) instead of starting at the centroid.
@@ -86,6 +102,12 @@ class RelayNode {
   [[nodiscard]] const RelaySettings& settings() const { return settings_; }
 
  private:
+  /// The estimates known at t_s and the relay's position now (first step: placed at
+  /// their centroid); false when there is nothing to plan on (`out.next` then set).
+  bool observe(double t_s, RelayStep& out);
+  /// The planner's view of the horizon from `out`'s estimates, with `peers` added.
+  [[nodiscard]] planning::HorizonPrediction predict(double t_s, const RelayStep& out, const std::vector<PeerPlan>& peers) const;
+
   RelaySettings settings_;
   estimation::FilterBank bank_;
   std::optional<mobility::RelayState> state_;

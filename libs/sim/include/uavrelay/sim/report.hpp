@@ -49,12 +49,14 @@ inline constexpr const char* kOutagesHeader = "scenario,range_m,algorithm,horizo
 /// Parses one summary_line (the inverse, to the printed precision); nullopt if it
 /// is not one (wrong column count, not numbers where numbers belong).
 [[nodiscard]] std::optional<SummaryRow> parse_summary_line(const std::string& line);
-/// The header line of the trace of `trackers` trackers.
-[[nodiscard]] std::string trace_header(std::size_t trackers);
+/// The header line of the trace of `trackers` trackers. With several relays, after
+/// relay 1's columns: relay_alive, then relay<k>_x_m, _y_m, _heading_rad, _speed_mps,
+/// _alive for k = 2..K (one relay: no such column, the trace as before).
+[[nodiscard]] std::string trace_header(std::size_t trackers, std::size_t relays = 1);
 /// Trace file name: <scenario>_<range_km>_<algorithm>_F<horizon>.csv, with _<radio>
 /// before .csv when the radio model is not ideal (runs of two radios never collide).
 [[nodiscard]] std::string trace_name(const SummaryRow& r, std::string_view radio = "ideal");
-void write_trace_header(std::ostream& out, std::size_t trackers);
+void write_trace_header(std::ostream& out, std::size_t trackers, std::size_t relays = 1);
 void write_trace_row(std::ostream& out, const TraceRow& row);
 void write_trace(std::ostream& out, const RunResult& run, std::size_t trackers);
 

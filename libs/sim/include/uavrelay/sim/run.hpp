@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "uavrelay/radio/radio.hpp"
+#include "uavrelay/sim/fleet.hpp"
 #include "uavrelay/sim/nodes.hpp"
 #include "uavrelay/sim/scoring.hpp"
 
@@ -26,6 +27,10 @@ struct TraceRow {
   std::vector<bool> heard;            ///< roster order: the relay fused telemetry of this step
   std::vector<double> sample_age_s;   ///< roster order: t_s minus the newest fused stamp (NaN: none yet)
   std::vector<std::string> missing;   ///< what the recording of this step lacks (empty: complete)
+  /// Several relays (FleetSettings::relays > 1; empty with one): every relay's state,
+  /// relay 1 first (`relay` is relay 1's), and whether its software was alive.
+  std::vector<mobility::RelayState> relays;
+  std::vector<bool> relay_alive;
 };
 
 /// t_s minus the stamp of the newest sample `bank` fused for `id` (NaN: none yet).
@@ -47,6 +52,9 @@ struct RunSettings {
   /// Which telemetry reaches the relay (run_online only; ideal: all of it, at once).
   /// Its range_m and seed are the run's: config::run_settings sets them.
   radio::RadioSettings radio;
+  /// How many relays, how they coordinate, and injected relay faults (sim/fleet.hpp).
+  /// One relay and no fault: the one-relay engine, byte for byte as before.
+  FleetSettings fleet;
 };
 
 /// Sensor-noise seed of the scenario at `ordinal` (0-based place in its scenario
@@ -63,6 +71,9 @@ struct RunSettings {
 /// after step k - 1 (step 0: all arrive, the relay starts among the trackers), and one
 /// that arrives after d steps is fused at step k + d, in tracker order. Every tracker
 /// senses every step, heard or not, so its noise draws do not depend on the radio.
+/// Several relays (settings.fleet): every relay hears every sample (ideal radio only:
+/// std::invalid_argument otherwise), steps by the rules of sim/fleet.hpp, and the row's
+/// estimates, heard and ages are those of the first live relay.
 [[nodiscard]] RunResult run_online(const mobility::Trajectory& truth, const RunSettings& settings,
                                    const WallClock& clock = {},
                                    const std::atomic<bool>* stop = nullptr);

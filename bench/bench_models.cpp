@@ -35,6 +35,42 @@ static void BM_ConnectivityProbabilityBinary(benchmark::State& state) {
 }
 BENCHMARK(BM_ConnectivityProbabilityBinary)->Arg(4)->Arg(16);
 
+// eq. 28 over n nodes as the planner meets it with several relays: most links certain
+// (0 or 1), arg 2 the percentage uncertain. Arg 1: 0 the exact recurrence, 1 the
+// bounded one with its default 14 super-nodes (network::connectivity_probability_bounded);
+// the bounded run reports its error against the exact value and its stated bound.
+static Eigen::MatrixXd planner_like(int n, double fractional, std::uint64_t seed) {
+  Rng rng(seed);
+  Eigen::MatrixXd p = Eigen::MatrixXd::Zero(n, n);
+  for (int a = 0; a < n; ++a) {
+    for (int b = a + 1; b < n; ++b) {
+      const double u = rng.uniform01();
+      p(a, b) = p(b, a) = u < fractional ? rng.uniform(0.05, 0.95) : (u < fractional + 0.25 ? 1.0 : 0.0);
+    }
+  }
+  return p;
+}
+static void BM_ConnectivityMostlyCertain(benchmark::State& state) {
+  const int n = static_cast<int>(state.range(0));
+  const Eigen::MatrixXd p = planner_like(n, static_cast<double>(state.range(2)) / 100.0, 19);
+  const bool bounded = state.range(1) == 1;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(bounded ? network::connectivity_probability_bounded(p).value
+                                     : network::connectivity_probability(p));
+  }
+  if (bounded) {  // the error against the exact value, and the bound the function states
+    const network::BoundedConnectivity b = network::connectivity_probability_bounded(p);
+    state.counters["error"] = b.value - network::connectivity_probability(p);
+    state.counters["stated_bound"] = b.error_bound;
+    state.counters["super_nodes_solved"] = b.nodes_solved;
+  }
+  state.SetLabel(bounded ? "bounded (contract certain links, 14 super-nodes exact)" : "exact recurrence");
+}
+BENCHMARK(BM_ConnectivityMostlyCertain)
+    ->Args({12, 0, 10})->Args({12, 1, 10})->Args({16, 0, 10})->Args({16, 1, 10})->Args({19, 1, 10})
+    ->Args({16, 0, 75})->Args({16, 1, 75})->Args({16, 0, 100})->Args({16, 1, 100})
+    ->Unit(benchmark::kMicrosecond);
+
 static void BM_RelayLinkProbability(benchmark::State& state) {
   // The paper's regime near the range limit, where the lens formula is evaluated.
   double d = 99800.0;

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <memory>
 
+#include "uavrelay/core/rng.hpp"
 #include "uavrelay/planning/planner.hpp"
 #include "uavrelay/sim/run.hpp"
 
@@ -128,3 +129,39 @@ BENCHMARK(BM_DiskRadioRun1000Steps)
     ->Arg(algorithm_index(sim::Algorithm::kBridge))
     ->Arg(algorithm_index(*sim::parse_algorithm("regain")))
     ->Unit(benchmark::kMillisecond);
+
+// One relay's planning step among several (issue 14): bridge, F = 4, N trackers in a
+// 200 km square at R = 100 km and K - 1 other relays' plans as certain nodes.
+// Args: N, K, radii (0: certain tracker positions, every link 0 or 1, the common case
+// at these ranges; 1: the paper's radii k |v|, links near R uncertain, eq. 28 exact
+// over N + K nodes).
+static void BM_FleetPlanBridge(benchmark::State& state) {
+  const int n = static_cast<int>(state.range(0)), relays = static_cast<int>(state.range(1));
+  const double k_s = state.range(2) == 0 ? 0.0 : 10.0;
+  Rng rng(14);
+  HorizonPrediction pred;
+  std::vector<Vec2> c, v;
+  for (int i = 0; i < n; ++i) {
+    c.emplace_back(rng.uniform(-100000, 100000), rng.uniform(-100000, 100000));
+    v.emplace_back(rng.uniform(-30, 30), rng.uniform(-30, 30));
+  }
+  for (int t = 1; t <= 4; ++t) {
+    std::vector<Vec2> ct;
+    std::vector<double> rt;
+    for (std::size_t i = 0; i < c.size(); ++i) {
+      ct.push_back(c[i] + 2.0 * t * v[i]);
+      rt.push_back(k_s * v[i].norm());
+    }
+    pred.centers_m.push_back(ct);
+    pred.radii_m.push_back(rt);
+  }
+  std::vector<std::vector<Vec2>> others;
+  for (int k = 1; k < relays; ++k) others.push_back({Vec2(rng.uniform(-50000, 50000), rng.uniform(-50000, 50000))});
+  add_certain_nodes(pred, others);
+  PlannerSettings s;
+  s.range_m = 100000.0;
+  BridgeObjective obj;
+  const mobility::RelayState start{Vec2(0, 0), 0.0, 30.0};
+  for (auto _ : state) benchmark::DoNotOptimize(plan(start, obj, pred, s).objective_value);
+}
+BENCHMARK(BM_FleetPlanBridge)->Args({16, 3, 0})->Args({8, 3, 0})->Args({8, 3, 1})->Args({3, 2, 1})->Unit(benchmark::kMillisecond);

@@ -14,6 +14,7 @@ Reads OUT_DIR/summary.csv, outages.csv, provenance.csv and traces/, writes into 
                           durations per planner, and how many outages never ended
 """
 import csv
+import glob
 import os
 import sys
 from collections import defaultdict
@@ -39,10 +40,17 @@ def radio_of(out):
 
 
 def trace_path(out, scenario, range_m, algorithm, horizon):
-    """As sim::trace_name: _<radio> before .csv when the radio is not ideal."""
+    """As sim::trace_name: _<radio> before .csv when the radio is not ideal; with several
+    relays the experiment adds _K<k> (or _K2-joint), so take the one trace of that run."""
     radio = radio_of(out)
     suffix = "" if radio == "ideal" else f"_{radio}"
-    return os.path.join(out, "traces", f"{scenario}_{range_m / 1000:g}_{algorithm}_F{horizon}{suffix}.csv")
+    base = f"{scenario}_{range_m / 1000:g}_{algorithm}_F{horizon}"
+    path = os.path.join(out, "traces", f"{base}{suffix}.csv")
+    if not os.path.exists(path):
+        fleet = sorted(glob.glob(os.path.join(glob.escape(os.path.join(out, "traces")), f"{glob.escape(base + suffix)}_K*.csv")))
+        if len(fleet) == 1:
+            return fleet[0]
+    return path
 
 
 def read_summary(path):
@@ -133,6 +141,12 @@ def read_trace(path):
     while rows and f"tracker{n + 1}_x_m" in rows[0]:
         n += 1
     relay = [(float(r["relay_x_m"]) / 1000, float(r["relay_y_m"]) / 1000) for r in rows]
+    # Several relays: relay<k> columns for k >= 2 (sim::trace_header).
+    others = []
+    k = 2
+    while rows and f"relay{k}_x_m" in rows[0]:
+        others.append([(float(r[f"relay{k}_x_m"]) / 1000, float(r[f"relay{k}_y_m"]) / 1000) for r in rows])
+        k += 1
     trackers = [[(float(r[f"tracker{i}_x_m"]) / 1000, float(r[f"tracker{i}_y_m"]) / 1000) for r in rows]
                 for i in range(1, n + 1)]
     com = []
@@ -140,7 +154,7 @@ def read_trace(path):
         xs = [float(r[f"est{i}_x_m"]) for i in range(1, n + 1)]
         ys = [float(r[f"est{i}_y_m"]) for i in range(1, n + 1)]
         com.append((sum(xs) / n / 1000, sum(ys) / n / 1000))
-    return relay, trackers, com
+    return relay, trackers, com, others
 
 
 def trajectories_figure(out, rows, scenario, dst):
@@ -151,7 +165,7 @@ def trajectories_figure(out, rows, scenario, dst):
     algs = [a for a in algorithms_in(rows) if a != "center-of-mass"]
     if not algs:
         return
-    cols = 2 if len(algs) <= 4 else 3
+    cols = 1 if len(algs) == 1 else (2 if len(algs) <= 4 else 3)
     nrows = (len(algs) + cols - 1) // cols
     fig, axes = plt.subplots(nrows, cols, figsize=(5 * cols, 4.5 * nrows), squeeze=False)
     for ax, a in zip(axes.flat, algs):
@@ -160,11 +174,15 @@ def trajectories_figure(out, rows, scenario, dst):
             print(f"experiment_figures: fig4: no trace {path}", file=sys.stderr)
             ax.set_visible(False)
             continue
-        relay, trackers, com = read_trace(path)
+        relay, trackers, com, others = read_trace(path)
         for i, t in enumerate(trackers):
             ax.plot([p[0] for p in t], [p[1] for p in t], lw=1, label=f"tracker {i + 1}")
         ax.plot([p[0] for p in com], [p[1] for p in com], "k:", lw=1, label="centre of mass")
-        ax.plot([p[0] for p in relay], [p[1] for p in relay], color=COLORS.get(a, "k"), lw=1.5, label="relay")
+        ax.plot([p[0] for p in relay], [p[1] for p in relay], color=COLORS.get(a, "k"), lw=1.5,
+                label="relay 1" if others else "relay")
+        for k, o in enumerate(others, start=2):
+            ax.plot([p[0] for p in o], [p[1] for p in o], color=COLORS.get(a, "k"), lw=1.5, ls=["--", "-.", ":"][(k - 2) % 3],
+                    label=f"relay {k}")
         ax.set_title(f"{a}, F={horizon}")
         ax.set_xlabel("east [km]")
         ax.set_ylabel("north [km]")

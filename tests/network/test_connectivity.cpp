@@ -118,3 +118,37 @@ TEST_CASE("connectivity rejects malformed input", "[network][reliability]") {
   p(0, 2) = p(2, 0) = 1.5;
   REQUIRE_THROWS_AS(connectivity_probability(p), std::invalid_argument);  // out of range
 }
+
+TEST_CASE("bounded connectivity: exact after contracting certain links, and within its stated bound beyond",
+          "[network][fleet]") {
+  uavrelay::Rng rng(2014);
+  double worst_error = 0.0, worst_bound_used = 0.0;
+  for (int trial = 0; trial < 300; ++trial) {
+    const int n = 3 + trial % 5;  // 3..7 nodes: the enumeration is the reference
+    Eigen::MatrixXd p = Eigen::MatrixXd::Zero(n, n);
+    for (int a = 0; a < n; ++a) {
+      for (int b = a + 1; b < n; ++b) {
+        // The regime of the planner: most links certain (0 or 1), a few uncertain.
+        const double u = rng.uniform(0.0, 1.0);
+        const double x = u < 0.35 ? 1.0 : (u < 0.6 ? 0.0 : rng.uniform(0.0, 1.0));
+        p(a, b) = p(b, a) = x;
+      }
+    }
+    const double exact = uavrelay::network::connectivity_probability_enumerate(p);
+    const auto full = uavrelay::network::connectivity_probability_bounded(p, 20);
+    REQUIRE(full.error_bound == 0.0);
+    REQUIRE(full.value == Approx(exact).margin(1e-12));
+    for (int cap = 2; cap < n; ++cap) {
+      const auto b = uavrelay::network::connectivity_probability_bounded(p, cap);
+      REQUIRE(b.nodes_solved <= cap);
+      REQUIRE(b.value >= exact - 1e-12);
+      REQUIRE(b.value - b.error_bound <= exact + 1e-12);
+      worst_error = std::max(worst_error, b.value - exact);
+      worst_bound_used = std::max(worst_bound_used, b.error_bound);
+    }
+  }
+  // The bound is used (the test exercises step 2), and it is not vacuous everywhere.
+  REQUIRE(worst_bound_used > 0.0);
+  REQUIRE(worst_error > 0.0);
+  REQUIRE_THROWS_AS(uavrelay::network::connectivity_probability_bounded(Eigen::MatrixXd::Zero(3, 3), 1), std::invalid_argument);
+}

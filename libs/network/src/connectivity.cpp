@@ -86,6 +86,77 @@ double connectivity_probability(const Eigen::Ref<const Eigen::MatrixXd>& p) {
   return std::clamp(1.0 - acc[full], 0.0, 1.0);
 }
 
+BoundedConnectivity connectivity_probability_bounded(const Eigen::Ref<const Eigen::MatrixXd>& p, int max_exact_nodes) {
+  if (max_exact_nodes < 2 || max_exact_nodes > kMaxReliabilityNodes) {
+    throw std::invalid_argument("connectivity_probability_bounded: max_exact_nodes must be in [2, " +
+                                std::to_string(kMaxReliabilityNodes) + "]");
+  }
+  validate(p, 64);
+  const auto n = static_cast<std::size_t>(p.rows());
+  BoundedConnectivity out;
+  // (1) Super-nodes of the certain links; the possible links must connect the graph.
+  UnionFind certain(n), possible(n);
+  for (std::size_t a = 0; a < n; ++a) {
+    for (std::size_t b = a + 1; b < n; ++b) {
+      const double x = p(static_cast<Eigen::Index>(a), static_cast<Eigen::Index>(b));
+      if (x == 1.0) certain.unite(a, b);
+      if (x > 0.0) possible.unite(a, b);
+    }
+  }
+  if (possible.set_count() != 1) return out;  // 0, exactly
+  std::vector<std::size_t> label(n, n);
+  std::size_t m = 0;
+  for (std::size_t a = 0; a < n; ++a) {
+    const std::size_t root = certain.find(a);
+    if (label[root] == n) label[root] = m++;
+    label[a] = label[root];
+  }
+  // absent(A, B) = prod of (1 - p) over the links between super-nodes A and B.
+  Eigen::MatrixXd absent = Eigen::MatrixXd::Ones(static_cast<Eigen::Index>(m), static_cast<Eigen::Index>(m));
+  for (std::size_t a = 0; a < n; ++a) {
+    for (std::size_t b = a + 1; b < n; ++b) {
+      const auto A = static_cast<Eigen::Index>(label[a]), B = static_cast<Eigen::Index>(label[b]);
+      if (A == B) continue;
+      const double x = p(static_cast<Eigen::Index>(a), static_cast<Eigen::Index>(b));
+      absent(A, B) *= 1.0 - x;
+      absent(B, A) = absent(A, B);
+    }
+  }
+  // (2) Contract the most probable link while too many super-nodes remain.
+  while (absent.rows() > max_exact_nodes) {
+    const Eigen::Index k = absent.rows();
+    Eigen::Index ba = 0, bb = 1;
+    for (Eigen::Index a = 0; a < k; ++a) {
+      for (Eigen::Index b = a + 1; b < k; ++b) {
+        if (absent(a, b) < absent(ba, bb)) {
+          ba = a;
+          bb = b;
+        }
+      }
+    }
+    out.error_bound += absent(ba, bb);
+    // Merge bb into ba: the links to a third node combine; then drop bb.
+    for (Eigen::Index c = 0; c < k; ++c) {
+      if (c == ba || c == bb) continue;
+      absent(ba, c) *= absent(bb, c);
+      absent(c, ba) = absent(ba, c);
+    }
+    const Eigen::Index last = k - 1;
+    if (bb != last) {
+      absent.row(bb) = absent.row(last);
+      absent.col(bb) = absent.col(last);
+      absent(bb, bb) = 1.0;
+    }
+    absent.conservativeResize(last, last);
+  }
+  out.nodes_solved = static_cast<int>(absent.rows());
+  Eigen::MatrixXd q = Eigen::MatrixXd::Ones(absent.rows(), absent.cols()) - absent;
+  q.diagonal().setZero();
+  out.value = out.nodes_solved == 1 ? 1.0 : connectivity_probability(q);
+  out.error_bound = std::min(out.error_bound, out.value);
+  return out;
+}
+
 double connectivity_probability_enumerate(const Eigen::Ref<const Eigen::MatrixXd>& p) {
   validate(p, 7);
   const auto n = static_cast<std::size_t>(p.rows());

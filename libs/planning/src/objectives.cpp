@@ -216,7 +216,12 @@ double MultiHopObjective::stage(int tau, const Vec2& relay) const {
     m(0, static_cast<Eigen::Index>(i + 1)) = rho;
     m(static_cast<Eigen::Index>(i + 1), 0) = rho;
   }
-  return network::connectivity_probability(m);  // eq. 28
+  // eq. 28. Many nodes (several relays, large fleets): exact after contracting the
+  // certain links, bounded beyond kExactSuperNodes super-nodes (an overestimate by at
+  // most the bound; network::connectivity_probability_bounded). Small graphs: the direct
+  // recurrence, bit for bit as before.
+  if (m.rows() >= kContractFromNodes) return network::connectivity_probability_bounded(m, kExactSuperNodes).value;
+  return network::connectivity_probability(m);
 }
 
 double MultiHopObjective::terminal(const Vec2& relay) const {

@@ -26,6 +26,26 @@ inline constexpr int kMaxReliabilityNodes = 20;
 /// [0, 1] and symmetric; the diagonal is ignored.
 [[nodiscard]] double connectivity_probability(const Eigen::Ref<const Eigen::MatrixXd>& p);
 
+/// eq. 28 for larger graphs (several relays: N + K nodes), with a stated error.
+struct BoundedConnectivity {
+  double value = 0.0;        ///< never below the exact probability
+  double error_bound = 0.0;  ///< the exact probability is in [value - error_bound, value]
+  int nodes_solved = 0;      ///< super-nodes left for the exact recurrence
+};
+/// Two steps. (1) Exact: the nodes joined by certain links (p = 1) are one super-node
+/// (they are always connected), and the links between two super-nodes are one link of
+/// probability 1 - prod(1 - p) (present iff one of them is); a graph whose possible
+/// links (p > 0) do not connect it gives 0. This changes nothing in the probability.
+/// (2) Bounded, only while more than `max_exact_nodes` super-nodes remain: the most
+/// probable remaining link is taken as present and contracted too. Each such step can
+/// only raise the result, by at most 1 - p of that link (the probability that it is
+/// absent), so error_bound is the sum of those. Then the exact recurrence of
+/// connectivity_probability on what is left. Accepts up to 64 nodes; max_exact_nodes in
+/// 2..kMaxReliabilityNodes. At the ranges of the experiments most links are certain and
+/// step (2) rarely runs (docs/performance.md).
+[[nodiscard]] BoundedConnectivity connectivity_probability_bounded(const Eigen::Ref<const Eigen::MatrixXd>& p,
+                                                                   int max_exact_nodes = 14);
+
 /// Reference implementation by enumeration of all 2^(n(n-1)/2) edge subsets
 /// (eq. 28 as the paper states it). For tests and n <= 7 only.
 [[nodiscard]] double connectivity_probability_enumerate(const Eigen::Ref<const Eigen::MatrixXd>& p);

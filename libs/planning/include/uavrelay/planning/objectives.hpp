@@ -112,6 +112,12 @@ class SingleHopObjective final : public Objective {
 /// Which Mayer term a multi-hop objective uses (eq. 29 / eq. 33).
 enum class MultiHopTerminal { kNearestPoint, kMidpoint };
 
+/// From this many nodes (relay included) the multi-hop stage contracts certain links
+/// before eq. 28's recurrence, and solves at most kExactSuperNodes super-nodes exactly
+/// (network::connectivity_probability_bounded; docs/performance.md measures both).
+inline constexpr int kContractFromNodes = 12;
+inline constexpr int kExactSuperNodes = 14;
+
 /// Multi-hop (eq. 26-28, 30, 34): probability that the graph of relay and trackers
 /// is connected (exact, network::connectivity_probability), tracker-tracker link
 /// probabilities computed once per horizon step in prepare(). S1 = the tracker with

@@ -164,4 +164,4 @@ static void BM_FleetPlanBridge(benchmark::State& state) {
   const mobility::RelayState start{Vec2(0, 0), 0.0, 30.0};
   for (auto _ : state) benchmark::DoNotOptimize(plan(start, obj, pred, s).objective_value);
 }
-BENCHMARK(BM_FleetPlanBridge)->Args({16, 3, 0})->Args({8, 3, 0})->Args({8, 3, 1})->Args({3, 2, 1})->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_FleetPlanBridge)->Args({16, 3, 0})->Args({16, 3, 1})->Args({8, 3, 0})->Args({8, 3, 1})->Args({3, 2, 1})->Unit(benchmark::kMillisecond);

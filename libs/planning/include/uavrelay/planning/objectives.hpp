@@ -115,7 +115,7 @@ enum class MultiHopTerminal { kNearestPoint, kMidpoint };
 /// From this many nodes (relay included) the multi-hop stage contracts certain links
 /// before eq. 28's recurrence, and solves at most kExactSuperNodes super-nodes exactly
 /// (network::connectivity_probability_bounded; docs/performance.md measures both).
-inline constexpr int kContractFromNodes = 12;
+inline constexpr int kContractFromNodes = 9;
 inline constexpr int kExactSuperNodes = 14;
 
 /// Multi-hop (eq. 26-28, 30, 34): probability that the graph of relay and trackers

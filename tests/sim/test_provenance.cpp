@@ -140,3 +140,23 @@ TEST_CASE("shards: a missing, repeated, incomplete or foreign shard is refused b
   REQUIRE_THROWS_WITH(merge_shards({s[0], other_split[1]}), Contains("shard count: 3 vs 2"));
   REQUIRE_THROWS(merge_shards({}));
 }
+
+TEST_CASE("provenance: several relays are written and compared, one relay leaves the file as before", "[sim][provenance][fleet]") {
+  uavrelay::sim::Provenance a;
+  a.program = "uavrelay-experiment";
+  a.runs = 4;
+  std::ostringstream one;
+  uavrelay::sim::write_provenance(one, a);
+  REQUIRE(one.str().find("relays") == std::string::npos);
+  uavrelay::sim::Provenance b = a;
+  b.relays = "2 sequential";
+  std::ostringstream two;
+  uavrelay::sim::write_provenance(two, b);
+  REQUIRE(two.str().find("\nrelays,2 sequential\n") != std::string::npos);
+  std::string why;
+  std::istringstream in_one(one.str()), in_two(two.str());
+  REQUIRE(uavrelay::sim::parse_provenance(in_one, why)->relays == "1");
+  REQUIRE(uavrelay::sim::parse_provenance(in_two, why)->relays == "2 sequential");
+  const auto diff = uavrelay::sim::provenance_differences(a, b);
+  REQUIRE(diff == std::vector<std::string>{"relays: 1 vs 2 sequential"});
+}

@@ -425,6 +425,7 @@ TEST_CASE("experiment: --relays K writes every relay's columns under a _K<k> nam
   INFO(r.out);
   REQUIRE(r.code == 0);
   REQUIRE_THAT(r.out, Contains("3 relay(s) (sequential)"));
+  REQUIRE_THAT(slurp(dir / "provenance.csv"), Contains("\nrelays,3 sequential\n"));
   const auto rows = read_csv(dir / "traces" / "2_50_bridge_F1_K3.csv");
   REQUIRE(rows.size() == 80);
   for (const auto& row : rows) {

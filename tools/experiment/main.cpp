@@ -114,6 +114,7 @@ sim::Provenance provenance_of(const config::ExperimentConfig& x, const std::vect
   prov.preset = std::string(config::to_string(x.preset));
   prov.radio = radio_name;
   prov.step_s = format_number(step_s);
+  if (x.scenario.relays > 1) prov.relays = fmt::format("{} {}", x.scenario.relays, sim::to_string(x.scenario.coordination));
   prov.runs = grid.size();
   return prov;
 }

@@ -10,6 +10,7 @@
 namespace uavrelay::sim {
 
 namespace {
+// Every field, `relays` last; as written, `relays` is left out when it is "1" (written()).
 std::vector<std::pair<std::string, std::string>> fields(const Provenance& p) {
   return {{"program", p.program},
           {"version", p.version},
@@ -20,13 +21,19 @@ std::vector<std::pair<std::string, std::string>> fields(const Provenance& p) {
           {"radio", p.radio},
           {"step_s", p.step_s},
           {"runs", std::to_string(p.runs)},
-          {"shard", fmt::format("{}/{}", p.shard_index, p.shard_count)}};
+          {"shard", fmt::format("{}/{}", p.shard_index, p.shard_count)},
+          {"relays", p.relays}};
+}
+std::vector<std::pair<std::string, std::string>> written(const Provenance& p) {
+  auto f = fields(p);
+  if (p.relays == "1") f.pop_back();  // one relay: the file as before
+  return f;
 }
 }  // namespace
 
 void write_provenance(std::ostream& out, const Provenance& p) {
   out << kProvenanceHeader << "\n";
-  for (const auto& [k, v] : fields(p)) {
+  for (const auto& [k, v] : written(p)) {
     if (v.find_first_of(",\n") != std::string::npos) throw std::invalid_argument("provenance " + k + ": ',' or newline");
     out << k << "," << v << "\n";
   }
@@ -52,7 +59,7 @@ std::optional<Provenance> parse_provenance(std::istream& in, std::string& why) {
     }
   }
   Provenance p;
-  for (const auto& [k, unused] : fields(p)) {
+  for (const auto& [k, unused] : written(p)) {  // (a default Provenance: every key but relays)
     if (!kv.contains(k)) {
       why = "no '" + k + "'";
       return std::nullopt;
@@ -66,6 +73,7 @@ std::optional<Provenance> parse_provenance(std::istream& in, std::string& why) {
   p.preset = kv["preset"];
   p.radio = kv["radio"];
   p.step_s = kv["step_s"];
+  if (const auto r = kv.find("relays"); r != kv.end()) p.relays = r->second;
   try {
     std::size_t used = 0;
     p.runs = std::stoul(kv["runs"], &used);

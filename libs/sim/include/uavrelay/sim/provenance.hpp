@@ -21,6 +21,9 @@ struct Provenance {
   std::string preset;
   std::string radio;
   std::string step_s;         ///< the scenarios' step (table.md and the figures need it)
+  /// K relays and their coordination ("2 sequential", "2 joint"); "1" is not written
+  /// (a one-relay file is as before) and is what a file without the key means.
+  std::string relays = "1";
   std::size_t runs = 0;       ///< runs of the whole grid (not of this shard)
   std::size_t shard_index = 0;
   std::size_t shard_count = 1;  ///< 1: the whole grid

@@ -442,3 +442,30 @@ TEST_CASE("experiment: --relays K writes every relay's columns under a _K<k> nam
   REQUIRE_THAT(bad.out, Contains("joint plans exactly two relays"));
   REQUIRE(run(relays_config + " --steps 5 --relays 2 --radio disk --no-plots --out " + out_dir("relays-bad2").string()).code == 2);
 }
+
+TEST_CASE("experiment: the figures find the _K<k> traces and the relays figure draws K against range", "[tools][experiment][figures][fleet]") {
+  const std::string relays_config = std::string(UAVRELAY_SOURCE_DIR) + "/configs/experiments/relays.yaml";
+  std::string args;
+  for (int k : {1, 2}) {
+    const auto dir = out_dir("relays-fig" + std::to_string(k));
+    const Run r = run(relays_config + " --scenarios 1 --ranges-km 50,100 --horizons 1 --steps 120 --relays " + std::to_string(k) +
+                      " --out " + dir.string());
+    INFO(r.out);
+    REQUIRE(r.code == 0);
+    REQUIRE_THAT(r.out, !Contains("warning") && !Contains("no trace"));
+    REQUIRE(fs::file_size(dir / "fig4_trajectories.png") > 10000);
+    std::ostringstream item;  // (not string +: GCC 12's -Wrestrict false positive)
+    item << ' ' << k << '=' << dir.string();
+    args += item.str();
+  }
+  const auto fig = out_dir("relays-figure");
+  fs::create_directories(fig);
+  const Run p = uavrelay::test::run_shell("/usr/bin/python3 " + std::string(UAVRELAY_SOURCE_DIR) + "/scripts/plot/relays_figure.py --png " +
+                                          (fig / "relays.png").string() + " --csv " + (fig / "relays.csv").string() + args + " 2>&1");
+  INFO(p.out);
+  REQUIRE(p.code == 0);
+  REQUIRE(fs::file_size(fig / "relays.png") > 10000);
+  const auto rows = read_csv(fig / "relays.csv");
+  REQUIRE(rows.size() == 4);  // K = 1, 2 x two ranges, one horizon
+  for (const auto& row : rows) REQUIRE(std::stod(row.at("connected_min")) <= std::stod(row.at("feasible_min")) + 1e-9);
+}

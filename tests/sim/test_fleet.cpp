@@ -166,6 +166,27 @@ TEST_CASE("the centralised reference plans both relays and is run for two relays
   const RunResult j = run_online(truth, s);
   REQUIRE(j.rows.size() == 200);
   for (const TraceRow& r : j.rows) REQUIRE((!r.score.graph_connected || r.score.graph_feasible));
+  // Both relays fly the control set (one move of eq. 13-16 per step) ...
+  const auto moves = s.relay.controls.controls();
+  for (std::size_t k = 2; k < j.rows.size(); ++k) {
+    for (std::size_t r = 0; r < 2; ++r) {
+      const auto& from = j.rows[k - 1].relays[r];
+      const auto& to = j.rows[k].relays[r];
+      REQUIRE(std::any_of(moves.begin(), moves.end(), [&](const mobility::RelayControl& u) {
+        return (mobility::step_relay(from, u, truth.step_s).position_m - to.position_m).norm() < 1e-6;
+      }));
+    }
+  }
+  // ... and the joint search is what moved them: the sequential relays fly otherwise.
+  RunSettings seq = s;
+  seq.fleet.coordination = Coordination::kSequential;
+  const RunResult q = run_online(truth, seq);
+  bool differs = false;
+  for (std::size_t k = 0; k < j.rows.size(); ++k) {
+    differs = differs || j.rows[k].relays[0].position_m != q.rows[k].relays[0].position_m ||
+              j.rows[k].relays[1].position_m != q.rows[k].relays[1].position_m;
+  }
+  REQUIRE(differs);
   s.fleet.relays = 3;
   REQUIRE_THROWS_AS(run_online(truth, s), std::invalid_argument);
   RunSettings radio = fleet_settings(2, 1, 3000.0);

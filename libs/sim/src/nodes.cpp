@@ -128,16 +128,18 @@ planning::HorizonPrediction RelayNode::predict(double t_s, const RelayStep& out,
   return pred;
 }
 
-RelayStep RelayNode::step(double t_s, const planning::StopRule& stop, const std::vector<PeerPlan>& peers) {
-  RelayStep out;
-  if (!observe(t_s, out)) return out;
-  const planning::HorizonPrediction pred = predict(t_s, out, peers);
+void RelayNode::fly(RelayStep& out, const planning::HorizonPrediction& pred, const planning::StopRule& stop) {
   planning::PlannerSettings ps = planner_settings_;
   ps.stop = stop;
   out.plan = planner_->plan(*state_, pred, ps);
   out.single_hop_mode = out.plan->single_hop;
   out.next = out.plan->waypoints.front();
   state_ = out.next;
+}
+
+RelayStep RelayNode::step(double t_s, const planning::StopRule& stop, const std::vector<PeerPlan>& peers) {
+  RelayStep out;
+  if (observe(t_s, out)) fly(out, predict(t_s, out, peers), stop);
   return out;
 }
 
@@ -147,18 +149,8 @@ RelayStep RelayNode::step_joint(double t_s, RelayNode& partner, RelayStep& partn
   const bool mine = observe(t_s, out);
   const bool theirs = partner.observe(t_s, partner_out);
   if (!mine || !theirs) {  // one of them cannot plan: each plans alone on the other's hold
-    if (mine) {
-      const auto pred = predict(t_s, out, {PeerPlan{{partner_out.next.position_m}}});
-      out.plan = planner_->plan(*state_, pred, planner_settings_);
-      out.next = out.plan->waypoints.front();
-      state_ = out.next;
-    }
-    if (theirs) {
-      const auto pred = partner.predict(t_s, partner_out, {PeerPlan{{out.next.position_m}}});
-      partner_out.plan = partner.planner_->plan(*partner.state_, pred, partner.planner_settings_);
-      partner_out.next = partner_out.plan->waypoints.front();
-      partner.state_ = partner_out.next;
-    }
+    if (mine) fly(out, predict(t_s, out, {PeerPlan{{partner_out.next.position_m}}}), {});
+    if (theirs) partner.fly(partner_out, partner.predict(t_s, partner_out, {PeerPlan{{out.next.position_m}}}), {});
     return out;
   }
   const planning::HorizonPrediction pred = predict(t_s, out, {});

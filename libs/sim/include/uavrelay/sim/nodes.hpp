@@ -107,6 +107,8 @@ class RelayNode {
   bool observe(double t_s, RelayStep& out);
   /// The planner's view of the horizon from `out`'s estimates, with `peers` added.
   [[nodiscard]] planning::HorizonPrediction predict(double t_s, const RelayStep& out, const std::vector<PeerPlan>& peers) const;
+  /// Plans on `pred` and flies the plan's first move (`out.plan`, `out.next`, the state).
+  void fly(RelayStep& out, const planning::HorizonPrediction& pred, const planning::StopRule& stop);
 
   RelaySettings settings_;
   estimation::FilterBank bank_;

@@ -124,7 +124,10 @@ TEST_CASE("bounded connectivity: exact after contracting certain links, and with
   uavrelay::Rng rng(2014);
   double worst_error = 0.0, worst_bound_used = 0.0;
   for (int trial = 0; trial < 300; ++trial) {
-    const int n = 3 + trial % 5;  // 3..7 nodes: the enumeration is the reference
+    // 3..10 nodes. The reference is the exact recurrence, itself checked against the
+    // enumeration above; up to 6 nodes the enumeration is checked here too (7 nodes'
+    // 2^21 subsets per trial made this test time out under the sanitizers).
+    const int n = 3 + trial % 8;
     Eigen::MatrixXd p = Eigen::MatrixXd::Zero(n, n);
     for (int a = 0; a < n; ++a) {
       for (int b = a + 1; b < n; ++b) {
@@ -134,7 +137,8 @@ TEST_CASE("bounded connectivity: exact after contracting certain links, and with
         p(a, b) = p(b, a) = x;
       }
     }
-    const double exact = uavrelay::network::connectivity_probability_enumerate(p);
+    const double exact = uavrelay::network::connectivity_probability(p);
+    if (n <= 6) REQUIRE(exact == Approx(uavrelay::network::connectivity_probability_enumerate(p)).margin(1e-12));
     const auto full = uavrelay::network::connectivity_probability_bounded(p, 20);
     REQUIRE(full.error_bound == 0.0);
     REQUIRE(full.value == Approx(exact).margin(1e-12));

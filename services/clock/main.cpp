@@ -11,6 +11,7 @@
 #include "../common/service.hpp"
 #include "uavrelay/cli/cli.hpp"
 #include "uavrelay/mission/barrier.hpp"
+#include "uavrelay/sim/fleet.hpp"
 
 using namespace uavrelay;
 using namespace uavrelay::services;
@@ -46,7 +47,8 @@ int main(int argc, char** argv) {
     namespace H = msg::ProcessHealth_Constants;
 
     mission::BarrierSettings bs;
-    bs.participants = {"relay", "recorder"};
+    bs.participants = {"recorder"};
+    for (int k = 1; k <= m.run.fleet.relays; ++k) bs.participants.push_back(sim::relay_namespace(k, m.run.fleet.relays));
     for (auto id : m.trajectory.ids) bs.participants.push_back(transport::tracker_namespace(id));
     bs.infrastructure = {"recorder"};
     // A simulated radio (uavrelay-radio) is infrastructure too: without its decisions

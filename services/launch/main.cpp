@@ -31,6 +31,7 @@
 #include "uavrelay/cli/cli.hpp"
 #include "uavrelay/cli/paths.hpp"
 #include "uavrelay/cli/plot.hpp"
+#include "uavrelay/sim/fleet.hpp"
 #include "uavrelay/sim/report.hpp"
 
 extern char** environ;
@@ -217,7 +218,13 @@ int main(int argc, char** argv) {
     std::vector<std::string> recorder{(bin / "uavrelay-recorder").string(), "--out", out};
     if (record_mcap) recorder.insert(recorder.end(), {"--mcap", "mission.mcap"});
     children.emplace_back("recorder", common(recorder), false);
-    children.emplace_back("relay", common({(bin / "uavrelay-relay").string(), "--out", out}), true);
+    // One process per relay (relay.count K): "relay", or relay1..relayK, each with its own
+    // restart policy (a UAV process).
+    for (int k = 1; k <= m.scenario.relays; ++k) {
+      std::vector<std::string> a{(bin / "uavrelay-relay").string(), "--out", out};
+      if (m.scenario.relays > 1) a.insert(a.end(), {"--relay-index", std::to_string(k)});
+      children.emplace_back(sim::relay_namespace(k, m.scenario.relays), common(a), true);
+    }
     // The simulated radio (network.radio other than ideal): infrastructure, as the recorder.
     if (m.scenario.radio.kind != radio::RadioKind::kIdeal) {
       children.emplace_back("radio", common({(bin / "uavrelay-radio").string()}), false);
@@ -248,8 +255,10 @@ int main(int argc, char** argv) {
     sa.sa_handler = on_signal;
     sigaction(SIGINT, &sa, nullptr);
     sigaction(SIGTERM, &sa, nullptr);
-    std::cout << fmt::format("launching {} processes on DDS domain {} ({} trackers, {} F={} R={:g} km), outputs in {}\n",
-                             children.size(), dom, traj->ids.size(), sim::to_string(m.algorithm), m.horizon, m.range_m / 1000.0, out);
+    std::cout << fmt::format("launching {} processes on DDS domain {} ({} trackers, {}{} F={} R={:g} km), outputs in {}\n",
+                             children.size(), dom, traj->ids.size(),
+                             m.scenario.relays > 1 ? fmt::format("{} relays, ", m.scenario.relays) : std::string(),
+                             sim::to_string(m.algorithm), m.horizon, m.range_m / 1000.0, out);
     for (auto& c : children) spawn(c);
 
     enum class Phase { kRunning, kFinishing, kStopping } phase = Phase::kRunning;
@@ -391,14 +400,20 @@ int main(int argc, char** argv) {
                                  t.incomplete_steps, t.steps);
       }
     }
-    std::ifstream samples(fs::path(out) / "relay_samples.csv");
+    // Every relay's sample verdicts (relay_samples.csv; relay<k>_samples.csv with several).
     long rejected = 0;
-    std::getline(samples, header);
-    for (std::string l; std::getline(samples, l);) {
-      if (l.find("rejected") != std::string::npos) rejected += std::stol(l.substr(l.rfind(',') + 1));
+    std::vector<std::string> sample_files;
+    for (int k = 1; k <= m.scenario.relays; ++k) {
+      const fs::path file = fs::path(out) / (sim::relay_namespace(k, m.scenario.relays) + "_samples.csv");
+      sample_files.push_back(file.string());
+      std::ifstream samples(file);
+      std::getline(samples, header);
+      for (std::string l; std::getline(samples, l);) {
+        if (l.find("rejected") != std::string::npos) rejected += std::stol(l.substr(l.rfind(',') + 1));
+      }
     }
-    std::cout << fmt::format("  telemetry samples rejected by the relay: {} (details: {})\n", rejected,
-                             (fs::path(out) / "relay_samples.csv").string());
+    std::cout << fmt::format("  telemetry samples rejected by the relay{}: {} (details: {})\n", m.scenario.relays > 1 ? "s" : "",
+                             rejected, fmt::join(sample_files, ", "));
     if (!died.empty()) problem(fmt::format("  UAV processes that died during the mission: {}\n", fmt::join(died, ", ")));
     if (!no_plots && (result == cli::kExitOk || result == cli::kExitIncomplete)) {
       if (cli::run_plot(argv[0], "experiment_figures.py", {out, m.scenario_id, fmt::format("{}", m.scenario.step_s)})) {

@@ -23,6 +23,7 @@
 #include "uavrelay/core/format.hpp"
 #include "uavrelay/mission/collector.hpp"
 #include "uavrelay/sim/algorithm.hpp"
+#include "uavrelay/sim/fleet.hpp"
 #include "uavrelay/sim/provenance.hpp"
 #include "uavrelay_msgs/msg/RadioDeliveryPubSubTypes.h"
 #include "uavrelay/sim/report.hpp"
@@ -48,10 +49,15 @@ int main(int argc, char** argv) {
     install_signal_handlers();
     const auto& roster = m.trajectory.ids;
     const std::size_t N = roster.size();
+    // Several relays (relay.count K > 1): relay1..relayK, the trace's relay<k> columns.
+    const int K = m.run.fleet.relays;
+    std::vector<std::string> relays;
+    for (int k = 1; k <= K; ++k) relays.push_back(sim::relay_namespace(k, K));
     sim::SummaryRow row{m.config.scenario_id, m.config.range_m, std::string(sim::to_string(m.config.algorithm)), m.config.horizon, {}, {}};
     fs::create_directories(fs::path(m.config.out_dir) / "traces");
-    const fs::path trace_path =
-        fs::path(m.config.out_dir) / "traces" / sim::trace_name(row, radio::to_string(m.run.radio.kind));  // as the experiment names it
+    // Named as the experiment names it (several relays: "_K2"; they fly the ideal radio).
+    const std::string trace_tag = K > 1 ? fmt::format("K{}", K) : std::string(radio::to_string(m.run.radio.kind));
+    const fs::path trace_path = fs::path(m.config.out_dir) / "traces" / sim::trace_name(row, trace_tag);
     DurableFile trace(trace_path.string());  // before any DDS: an unwritable out is found first
     // Where this recording came from, as an experiment records it (docs/formats.md): the
     // hash covers the mission file, its scenario file and flight log, and the run.
@@ -63,16 +69,18 @@ int main(int argc, char** argv) {
       std::string h = "uavrelay-recorder provenance 1\n" + cli::config_files_text("mission", m.config.file, m.config.scenario);
       h += fmt::format("{} {} {} {} seed {} steps {} radio {}\n", m.config.scenario_id, format_number(m.config.range_m), row.algorithm,
                        m.config.horizon, m.config.seed, m.trajectory.steps(), radio::to_string(m.run.radio.kind));
+      if (K > 1) h += fmt::format("relays {} coordination {}\n", K, sim::to_string(m.run.fleet.coordination));
       prov.config_sha256 = cli::sha256_hex(h);
       prov.seed = std::to_string(m.config.seed);
       prov.preset = "online";  // missions fly the online information model
       prov.radio = std::string(radio::to_string(m.run.radio.kind));
       prov.step_s = format_number(m.trajectory.step_s);
       prov.runs = 1;
+      if (K > 1) prov.relays = fmt::format("{} {}", K, sim::to_string(m.run.fleet.coordination));
       cli::write_file_atomically(fs::path(m.config.out_dir) / "provenance.csv",
                                  [&](std::ostream& out) { sim::write_provenance(out, prov); });
     }
-    trace.write_line(sim::trace_header(N));
+    trace.write_line(sim::trace_header(N, relays.size()));
     std::unique_ptr<McapRecording> mcap;
     std::unique_ptr<ViewerRecording> viewer;  // with --mcap: what viewers draw, beside it
     if (!mcap_path.empty()) {
@@ -94,12 +102,20 @@ int main(int argc, char** argv) {
       truth.push_back(p->reader<msg::SimTruthPubSubType>(m.topics.truth(id), transport::kTelemetryQos));
       loop.attach(truth.back());
     }
-    auto state = p->reader<msg::RelayStatePubSubType>(m.topics.relay_state(), transport::kRelayStateQos);
-    auto estimates = p->reader<msg::TrackerEstimatePubSubType>(m.topics.relay_estimates(), transport::kRelayOutputQos);
-    auto plans = p->reader<msg::RelayPlanPubSubType>(m.topics.relay_plan(), transport::kRelayOutputQos);
-    loop.attach(state);
-    loop.attach(estimates);
-    loop.attach(plans);
+    // Per relay (settings order of the collector): its state, estimates and plans.
+    std::vector<transport::Reader<msg::RelayStatePubSubType>> state;
+    std::vector<transport::Reader<msg::TrackerEstimatePubSubType>> estimates;
+    std::vector<transport::Reader<msg::RelayPlanPubSubType>> plans;
+    for (const auto& r : relays) {
+      state.push_back(p->reader<msg::RelayStatePubSubType>(m.topics.relay_state(r), transport::kRelayStateQos));
+      estimates.push_back(p->reader<msg::TrackerEstimatePubSubType>(m.topics.relay_estimates(r), transport::kRelayOutputQos));
+      plans.push_back(p->reader<msg::RelayPlanPubSubType>(m.topics.relay_plan(r), transport::kRelayOutputQos));
+    }
+    for (std::size_t r = 0; r < relays.size(); ++r) {
+      loop.attach(state[r]);
+      loop.attach(estimates[r]);
+      loop.attach(plans[r]);
+    }
     std::vector<transport::Reader<msg::TrackerTelemetryPubSubType>> telemetry;  // only for the recording
     std::optional<transport::Reader<msg::RadioDeliveryPubSubType>> radio_decisions;  // only for the recording
     if (mcap) {
@@ -120,9 +136,11 @@ int main(int argc, char** argv) {
     // and reports) must match before the start, or this process rejoins.
     StartupMatches startup(m, Role::kRecorder);
     for (auto& t : truth) startup.need(t, 1);
-    startup.need(state, 1);
-    startup.need(estimates, 1);
-    startup.need(plans, 1);
+    for (std::size_t r = 0; r < relays.size(); ++r) {
+      startup.need(state[r], 1);
+      startup.need(estimates[r], 1);
+      startup.need(plans[r], 1);
+    }
     ticks.watch(startup);
 
     // Lockstep: the relay may itself wait one lease for a dead tracker before it
@@ -130,11 +148,12 @@ int main(int argc, char** argv) {
     // the recorder there, so a late relay state costs only recording latency).
     mission::CollectorSettings cs;
     cs.roster = roster;
+    cs.relays = relays;
     cs.wait_s = m.lockstep() ? 2.0 * m.config.lease_s : m.config.lease_s;
     mission::StepCollector collector(cs);
     sim::RunResult run;  // rows kept for the summary
-    std::optional<mobility::RelayState> last_state;
-    std::int64_t last_plan_step = -1;  // plans are not part of a row: the recording waits for the last one
+    std::vector<std::optional<mobility::RelayState>> last_state(relays.size());
+    std::vector<std::int64_t> last_plan_step(relays.size(), -1);  // plans are not part of a row: the recording waits for the last ones
     bool mcap_incomplete = false;      // ... and a recording without it is not a clean finish
     long incomplete_logged = 0;
     spdlog::info("domain {}, writing {}", m.config.domain_id, trace_path.string());
@@ -143,8 +162,30 @@ int main(int argc, char** argv) {
       sim::TraceRow r;
       r.step = static_cast<int>(c.step);
       r.t_s = static_cast<double>(c.step) * m.trajectory.step_s;
-      if (c.relay[0]) last_state = c.relay[0]->state;
-      if (last_state) r.relay = *last_state;  // held while the relay did not step
+      // Each relay's state, held while it did not step. With several relays one whose
+      // state did not come is not alive in the row (sim/fleet.hpp: its airframe loiters
+      // where it was, speed 0), and the first one alive gives the row its estimates.
+      std::size_t lead = relays.size();
+      std::vector<mobility::Vec2> live;
+      for (std::size_t k = 0; k < relays.size(); ++k) {
+        if (c.relay[k]) last_state[k] = c.relay[k]->state;
+        mobility::RelayState held = last_state[k].value_or(mobility::RelayState{});
+        if (K > 1) {
+          if (c.relay[k]) {
+            live.push_back(held.position_m);
+            if (lead == relays.size()) lead = k;
+          } else {
+            held.speed_mps = 0.0;
+            if (last_state[k]) last_state[k]->speed_mps = 0.0;
+          }
+          r.relays.push_back(held);
+          r.relay_alive.push_back(c.relay[k].has_value());
+        } else if (last_state[k]) {
+          r.relay = held;
+        }
+      }
+      if (K == 1) lead = 0;
+      if (K > 1) r.relay = r.relays.front();
       // The mission's truth where a tracker's truth topic was silent (marked missing).
       r.truth_m = m.trajectory.positions_at(static_cast<std::size_t>(c.step));
       r.estimate_m.assign(N, mobility::Vec2::Constant(std::numeric_limits<double>::quiet_NaN()));
@@ -152,14 +193,16 @@ int main(int argc, char** argv) {
       r.sample_age_s.assign(N, std::numeric_limits<double>::quiet_NaN());
       for (std::size_t i = 0; i < N; ++i) {
         if (c.truth[i]) r.truth_m[i] = c.truth[i]->position_m;
-        if (const auto& e = c.estimates[0][i]) {
+        if (lead >= relays.size()) continue;
+        if (const auto& e = c.estimates[lead][i]) {
           r.estimate_m[i] = e->position_m;
           r.heard[i] = e->heard;
           r.sample_age_s[i] = e->sample_age_s;
         }
       }
       r.missing = c.missing;
-      r.score = sim::score_step(r.relay.position_m, r.truth_m, m.config.range_m);
+      r.score = K > 1 ? sim::score_fleet(live, r.truth_m, m.config.range_m)
+                      : sim::score_step(r.relay.position_m, r.truth_m, m.config.range_m);
       if (!c.complete() && (++incomplete_logged <= 5 || incomplete_logged % 100 == 0)) {
         spdlog::warn("step {}: recorded incomplete (missing {}; holding the last relay state, the mission's truth)", c.step,
                      fmt::join(c.missing, ", "));
@@ -170,7 +213,8 @@ int main(int argc, char** argv) {
       if (viewer) {
         r.estimate_radius_m.assign(N, std::numeric_limits<double>::quiet_NaN());
         for (std::size_t i = 0; i < N; ++i) {
-          if (const auto& e = c.estimates[0][i]) r.estimate_radius_m[i] = m.run.relay.uncertainty_k_s * e->velocity_mps.norm();
+          if (lead >= relays.size()) continue;
+          if (const auto& e = c.estimates[lead][i]) r.estimate_radius_m[i] = m.run.relay.uncertainty_k_s * e->velocity_mps.norm();
         }
         viewer->step(viewing::step_view(r, roster, m.config.range_m));
       }
@@ -200,26 +244,29 @@ int main(int argc, char** argv) {
         radio_decisions->take(got);
         for (const auto& g : got) mcap->record<msg::RadioDeliveryPubSubType>(m.topics.radio(), g, g.t_s());
       }
-      std::vector<msg::RelayState> st;
-      state.take(st);
-      for (const auto& x : st) {
-        if (mcap) mcap->record<msg::RelayStatePubSubType>(m.topics.relay_state(), x, x.t_s());
-        collector.offer(mission::RelayStateIn{"relay", x.step(), {{x.position_m()[0], x.position_m()[1]}, x.heading_rad(), x.speed_mps()},
-                                              x.estimate_count()});
-      }
-      std::vector<msg::TrackerEstimate> es;
-      estimates.take(es);
-      for (const auto& e : es) {
-        if (mcap) mcap->record<msg::TrackerEstimatePubSubType>(m.topics.relay_estimates(), e, e.t_s());
-        collector.offer(mission::EstimateIn{"relay", e.step(), e.uav_id(), {e.position_m()[0], e.position_m()[1]}, e.heard(),
-                                            e.sample_age_s(), {e.velocity_mps()[0], e.velocity_mps()[1]}});
-      }
-      std::vector<msg::RelayPlan> pl;
-      plans.take(pl);
-      for (const auto& x : pl) {
-        last_plan_step = std::max(last_plan_step, x.step());
-        run.plan_ms.push_back(x.compute_ms());
-        if (mcap) mcap->record<msg::RelayPlanPubSubType>(m.topics.relay_plan(), x, x.t_s());
+      for (std::size_t k = 0; k < relays.size(); ++k) {
+        const std::string& name = relays[k];
+        std::vector<msg::RelayState> st;
+        state[k].take(st);
+        for (const auto& x : st) {
+          if (mcap) mcap->record<msg::RelayStatePubSubType>(m.topics.relay_state(name), x, x.t_s());
+          collector.offer(mission::RelayStateIn{name, x.step(), {{x.position_m()[0], x.position_m()[1]}, x.heading_rad(), x.speed_mps()},
+                                                x.estimate_count()});
+        }
+        std::vector<msg::TrackerEstimate> es;
+        estimates[k].take(es);
+        for (const auto& e : es) {
+          if (mcap) mcap->record<msg::TrackerEstimatePubSubType>(m.topics.relay_estimates(name), e, e.t_s());
+          collector.offer(mission::EstimateIn{name, e.step(), e.uav_id(), {e.position_m()[0], e.position_m()[1]}, e.heard(),
+                                              e.sample_age_s(), {e.velocity_mps()[0], e.velocity_mps()[1]}});
+        }
+        std::vector<msg::RelayPlan> pl;
+        plans[k].take(pl);
+        for (const auto& x : pl) {
+          last_plan_step[k] = std::max(last_plan_step[k], x.step());
+          run.plan_ms.push_back(x.compute_ms());  // every relay's planning time
+          if (mcap) mcap->record<msg::RelayPlanPubSubType>(m.topics.relay_plan(name), x, x.t_s());
+        }
       }
       for (const auto& ev : collector.take_events()) {
         if (ev.kind == mission::CollectorEvent::Kind::kLost) {
@@ -253,12 +300,13 @@ int main(int argc, char** argv) {
     // arrive, so the recording has it too.
     if (status == cli::kExitOk && mcap && !run.rows.empty()) {
       const std::int64_t want = run.rows.back().step;
-      for (const double until = wall_s() + m.config.lease_s; last_plan_step < want && wall_s() < until;) {
+      const auto oldest = [&] { return *std::min_element(last_plan_step.begin(), last_plan_step.end()); };
+      for (const double until = wall_s() + m.config.lease_s; oldest() < want && wall_s() < until;) {
         loop.wait(std::chrono::milliseconds(20), 1);
         drain();
       }
-      if (last_plan_step < want) {  // the recording lacks data: not a clean finish
-        spdlog::warn("the relay's plan of step {} did not arrive: the recording ends at step {}'s (status 3)", want, last_plan_step);
+      if (oldest() < want) {  // the recording lacks data: not a clean finish
+        spdlog::warn("a relay's plan of step {} did not arrive: the recording ends at step {}'s (status 3)", want, oldest());
         mcap_incomplete = true;
       }
     }

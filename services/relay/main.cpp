@@ -26,6 +26,8 @@
 #include "uavrelay/cli/cli.hpp"
 #include "uavrelay/mission/airframe.hpp"
 #include "uavrelay/mission/gate.hpp"
+#include "uavrelay/mission/plan_exchange.hpp"
+#include "uavrelay/sim/fleet.hpp"
 #include "uavrelay/sim/nodes.hpp"
 #include "uavrelay/sim/run.hpp"
 #include "uavrelay_msgs/msg/RadioDeliveryPubSubTypes.h"
@@ -71,7 +73,12 @@ int main(int argc, char** argv) {
   Px4Options px4_options;
   double setpoint_hz = 10.0;
   double plan_budget_ms = -1.0;
+  int relay_index = 1;
   add_mission_options(app, mission, argv[0]);
+  app.add_option("--relay-index", relay_index,
+                 "which of the mission's relay.count relays this is (1..K): namespace relay<k> and priority k when K > 1")
+      ->check(CLI::Range(1, 4))
+      ->capture_default_str();
   app.add_option("--out", out_dir, "where relay_samples.csv and the airframe record go (default: the mission's out)");
   add_px4_options(app, px4_options,
                   "where the relay's own state comes from: sim (it flies its plan exactly) or px4 (its autopilot's "
@@ -86,7 +93,15 @@ int main(int argc, char** argv) {
   return cli::run_cli(app, argc, argv, [&] {
     Mission m = load_mission(mission, argv[0]);
     if (!out_dir.empty()) m.config.out_dir = out_dir;
-    setup_logging("relay");
+    const int relay_count = m.run.fleet.relays;
+    if (relay_index > relay_count) {
+      throw cli::UsageError(fmt::format("--relay-index {}: the mission flies {} relay{} (relay.count)", relay_index, relay_count,
+                                        relay_count == 1 ? "" : "s"));
+    }
+    // One relay keeps the names "relay", relay/state, relay_samples.csv; relay k of K > 1
+    // is "relay<k>" everywhere (topics, participant, step reports, files).
+    const std::string self = sim::relay_namespace(relay_index, relay_count);
+    setup_logging(self);
     install_signal_handlers();
     const auto& sc = m.config.scenario;
     const sim::RelaySettings& rs = m.run.relay;
@@ -98,7 +113,7 @@ int main(int argc, char** argv) {
     const double budget_ms = plan_budget_ms >= 0.0 ? plan_budget_ms : (m.lockstep() ? 0.0 : 500.0 * m.period_s());
 
     // The simulated airframe's record (libs/mission/airframe.hpp).
-    const fs::path airframe = fs::path(m.config.out_dir) / "relay_airframe.state";
+    const fs::path airframe = fs::path(m.config.out_dir) / (self + "_airframe.state");
     fs::create_directories(m.config.out_dir);
     std::optional<mission::AirframeRecord> record;
     if (std::ifstream in(airframe); in) {
@@ -126,7 +141,7 @@ int main(int argc, char** argv) {
       }
     };
 
-    auto p = join_mission(m, "relay");
+    auto p = join_mission(m, self);
     std::unique_ptr<Px4RelayLink> autopilot;
     if (px4_options.px4()) {
       const auto& ns = px4_options.px4_namespace;
@@ -140,20 +155,31 @@ int main(int argc, char** argv) {
       auto [it, ok] = telemetry.emplace(id, p->reader<msg::TrackerTelemetryPubSubType>(m.topics.telemetry(id), transport::kTelemetryQos));
       loop.attach(it->second);
     }
-    auto state_writer = p->writer<msg::RelayStatePubSubType>(m.topics.relay_state(), transport::kRelayStateQos);
-    auto plan_writer = p->writer<msg::RelayPlanPubSubType>(m.topics.relay_plan(), transport::kRelayOutputQos);
-    auto est_writer = p->writer<msg::TrackerEstimatePubSubType>(m.topics.relay_estimates(), transport::kRelayOutputQos);
-    StepReporter reporter(*p, m, "relay");
+    auto state_writer = p->writer<msg::RelayStatePubSubType>(m.topics.relay_state(self), transport::kRelayStateQos);
+    auto plan_writer = p->writer<msg::RelayPlanPubSubType>(m.topics.relay_plan(self), transport::kRelayOutputQos);
+    auto est_writer = p->writer<msg::TrackerEstimatePubSubType>(m.topics.relay_estimates(self), transport::kRelayOutputQos);
+    // Several relays: the others' plans (rt/relay<j>/plan), exchanged by sim/fleet.hpp's
+    // rules (libs/mission/plan_exchange.hpp). Index j - 1 for relay j; none for K = 1.
+    std::map<std::size_t, transport::Reader<msg::RelayPlanPubSubType>> peer_plans;
+    for (int j = 1; j <= relay_count && relay_count > 1; ++j) {
+      if (j == relay_index) continue;
+      auto [it, ok] = peer_plans.emplace(static_cast<std::size_t>(j - 1),
+                                         p->reader<msg::RelayPlanPubSubType>(m.topics.relay_plan(sim::relay_namespace(j, relay_count)),
+                                                                             transport::kRelayOutputQos));
+      loop.attach(it->second);
+    }
+    StepReporter reporter(*p, m, self);
     auto fs_settings = follower_settings(m);
     fs_settings.start_at_zero = !record.has_value();  // a restart starts at the newest tick
     TickSource ticks(*p, m, reporter, loop, fs_settings);
-    ControlChannel control(*p, m, "relay");
+    ControlChannel control(*p, m, self);
     ticks.report_to(control);
     StartupMatches startup(m, Role::kRelay);  // secure missions: the recorder must read these before the start
     startup.need(state_writer, 1);
     startup.need(plan_writer, 1);
     startup.need(est_writer, 1);
     for (auto& entry : telemetry) startup.need(entry.second, 1);
+    for (auto& entry : peer_plans) startup.need(entry.second, 1);
     // A simulated radio (uavrelay-radio) decides which telemetry arrives, and when.
     const bool radio_on = m.run.radio.kind != radio::RadioKind::kIdeal;
     std::optional<transport::Reader<msg::RadioDeliveryPubSubType>> decisions;
@@ -164,7 +190,10 @@ int main(int argc, char** argv) {
     }
     ticks.watch(startup);
     ticks.ready_when([&] {
-      return est_writer.matched() > 0 && plan_writer.matched() > 0 && (!autopilot || autopilot->has_fix());
+      // The plans are VOLATILE: a relay that starts before its peers' plan writers matched
+      // would miss their first plans.
+      const bool peers_matched = std::all_of(peer_plans.begin(), peer_plans.end(), [](auto& e) { return e.second.matched() > 0; });
+      return est_writer.matched() > 0 && plan_writer.matched() > 0 && peers_matched && (!autopilot || autopilot->has_fix());
     });
 
     mission::GateSettings gs;
@@ -178,6 +207,7 @@ int main(int argc, char** argv) {
     gs.future_stamp_tolerance_s = static_cast<double>(gs.future_step_tolerance) * m.trajectory.step_s;
     gs.radio = radio_on;
     mission::TelemetryGate gate(gs);
+    mission::PlanExchange exchange({static_cast<std::size_t>(relay_count), static_cast<std::size_t>(relay_index - 1), gs.wait_s});
     // The radio's decisions, into the gate (roster order; a decision naming other
     // trackers is a mission mismatch, refused loudly).
     const auto drain_decisions = [&] {
@@ -234,6 +264,28 @@ int main(int argc, char** argv) {
       }
       for (auto& [id, reader] : telemetry) {
         gate.set_alive(id, reader.alive_writers() > 0 || reader.matched() > 0);
+      }
+      for (auto& [j, reader] : peer_plans) {
+        std::vector<msg::RelayPlan> got;
+        reader.take(got);
+        for (const auto& g : got) {
+          mission::PlanIn in{j, g.step(), {}};
+          for (std::size_t w = 0; w < g.waypoints_x_m().size() && w < g.waypoints_y_m().size(); ++w) {
+            in.positions_m.emplace_back(g.waypoints_x_m()[w], g.waypoints_y_m()[w]);
+          }
+          (void)exchange.offer(in);
+        }
+        if (f.newest_step() >= 0) exchange.set_alive(j, reader.alive_writers() > 0 || reader.matched() > 0);
+      }
+      for (const auto& e : exchange.take_events()) {
+        const std::string peer = sim::relay_namespace(static_cast<int>(e.relay) + 1, relay_count);
+        if (e.kind == mission::PeerEvent::Kind::kBack) {
+          spdlog::info("{} is back (its plan of step {}): planning with it again", peer, e.step);
+        } else if (e.kind == mission::PeerEvent::Kind::kLostLiveliness) {
+          spdlog::warn("{} left (its plan writer is gone) at step {}: planning without it, its airframe loiters", peer, e.step);
+        } else {
+          spdlog::warn("{} silent for {:.3f} s at step {}: planning without it, its airframe loiters", peer, gs.wait_s, e.step);
+        }
       }
       for (const auto& e : gate.take_events()) {
         if (e.kind == mission::GateEvent::Kind::kBack) {
@@ -306,10 +358,29 @@ int main(int argc, char** argv) {
                        px4_options.max_age_s, own_state_missing);
         }
       }
+      // Several relays: the plans this step is planned on (sim::peers_for), waited for up
+      // to one wait each (PlanExchange).
+      std::vector<sim::PeerPlan> peers;
+      if (relay_count > 1) {
+        exchange.begin_step(step, wall_s());
+        for (;;) {
+          drain_telemetry();
+          if (exchange.ready(wall_s()) || stop_requested().load()) break;
+          loop.wait(std::chrono::milliseconds(20), exchange.awaiting());
+        }
+        drain_telemetry();  // events of the last ready()
+        if (stop_requested().load()) {
+          status = signal_exit();
+          break;
+        }
+        std::vector<sim::AnnouncedPlan> board;
+        for (const auto& b : exchange.board()) board.push_back({b.alive, b.step, b.positions_m});
+        peers = sim::peers_for(static_cast<std::size_t>(relay_index - 1), step, board);
+      }
       const double t0 = wall_s();
       planning::StopRule stop;
       if (budget_ms > 0.0) stop = [deadline = t0 + budget_ms / 1000.0](long) { return wall_s() >= deadline; };
-      const sim::RelayStep rstep = node.step(tick.t_s, stop);
+      const sim::RelayStep rstep = node.step(tick.t_s, stop, peers);
       const double compute_ms = 1000.0 * (wall_s() - t0);
       if (autopilot) autopilot->fly_to(rstep.next);
       if (rstep.plan && rstep.plan->status == planning::PlanStatus::kStoppedBestSoFar &&
@@ -376,6 +447,11 @@ int main(int argc, char** argv) {
       } else {
         plan.mode(msg::RelayPlan_Constants::MODE_BASELINE);
         plan.status(msg::RelayPlan_Constants::STATUS_NO_PLAN);
+        // Where it will be next: what the other relays plan with (sim::announce).
+        plan.waypoints_x_m().push_back(rstep.next.position_m.x());
+        plan.waypoints_y_m().push_back(rstep.next.position_m.y());
+        plan.waypoints_heading_rad().push_back(rstep.next.heading_rad);
+        plan.waypoints_speed_mps().push_back(rstep.next.speed_mps);
       }
       if (!plan_writer.write(plan)) spdlog::error("plan write refused by the middleware (step {})", step);
       save_airframe({step, rstep.state, rstep.next});
@@ -389,7 +465,7 @@ int main(int argc, char** argv) {
     ::close(airframe_fd);
     if ((status == cli::kExitOk || status == cli::kExitIncomplete) && step >= 0) fs::remove(airframe);  // mission complete: the next one starts fresh
     // Sample verdicts, per tracker: in the log and next to the recorder's outputs.
-    std::ofstream f(fs::path(m.config.out_dir) / "relay_samples.csv");
+    std::ofstream f(fs::path(m.config.out_dir) / (self + "_samples.csv"));
     f << "uav_id,verdict,count\n";
     std::vector<std::uint32_t> ids(roster.begin(), roster.end());
     ids.push_back(0);  // samples on a topic that did not match their uav_id

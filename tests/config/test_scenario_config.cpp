@@ -386,7 +386,7 @@ TEST_CASE("network.radio: the model and its parameters, each run's R and seed, r
   REQUIRE_NOTHROW(parse_mission("mission:\n  steps: 5\n  time: realtime\nnetwork:\n  radio:\n    model: ideal\n", "m.yaml"));
 }
 
-TEST_CASE("relay.count and relay.coordination: several relays in process, refused where they do not fly yet", "[config][errors][fleet]") {
+TEST_CASE("relay.count and relay.coordination: several relays, refused where they do not fly", "[config][errors][fleet]") {
   const ScenarioConfig c = parse_scenario("relay:\n  count: 3\n", "s.yaml");
   REQUIRE(c.relays == 3);
   REQUIRE(c.coordination == uavrelay::sim::Coordination::kSequential);
@@ -404,7 +404,12 @@ TEST_CASE("relay.count and relay.coordination: several relays in process, refuse
   // Each relay plans on the trackers and the others: 18 trackers and 2 relays are 19 other nodes (allowed), 3 relays 20.
   REQUIRE_FALSE(algorithm_fits(uavrelay::sim::Algorithm::kBridge, 18, 2).has_value());
   REQUIRE(algorithm_fits(uavrelay::sim::Algorithm::kBridge, 18, 3).has_value());
-  // Missions fly one relay so far: refused at the key, before any work.
-  REQUIRE_THAT(where_mission_file("mission:\n  algorithm: bridge\nrelay:\n  count: 2\n"),
-               Contains("m.yaml:4:10: relay.count: missions fly one relay so far"));
+  // Missions fly K relays as K processes; refused at the key, before any work: the joint
+  // reference (in process only) and several relays with DDS Security (one relay identity).
+  const auto two = parse_mission("mission:\n  algorithm: bridge\nrelay:\n  count: 2\n", "m.yaml");
+  REQUIRE(two.scenario.relays == 2);
+  REQUIRE_THAT(where_mission_file("mission:\n  algorithm: bridge\nrelay:\n  count: 2\n  coordination: joint\n"),
+               Contains("m.yaml:5:17: relay.coordination: joint is the centralised reference, in process only"));
+  REQUIRE_THAT(where_mission_file("mission:\n  algorithm: bridge\n  security: /\nrelay:\n  count: 2\n"),
+               Contains("m.yaml:5:10: relay.count: a secure mission flies one relay so far"));
 }

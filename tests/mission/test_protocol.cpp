@@ -13,6 +13,7 @@
 #include "uavrelay/mission/collector.hpp"
 #include "uavrelay/mission/exit_status.hpp"
 #include "uavrelay/mission/gate.hpp"
+#include "uavrelay/mission/plan_exchange.hpp"
 #include "uavrelay/mission/ticks.hpp"
 
 using namespace uavrelay;
@@ -601,4 +602,72 @@ TEST_CASE("gate with a radio: waits for the decision, loses a tracker whose due 
   }) == std::vector<bool>{true, false});
   REQUIRE(steps == std::vector<std::int64_t>{0});
   REQUIRE(g.undelivered() == 2);
+}
+
+namespace {
+PlanIn plan_of(std::size_t relay, std::int64_t step, double x) { return {relay, step, {mobility::Vec2(x, 0.0)}}; }
+}  // namespace
+
+TEST_CASE("plan exchange: relay k waits for the plans before it of this step and after it of the step before",
+          "[mission][plans]") {
+  PlanExchange x({3, 1, 2.0});  // relay 2 of 3
+  x.begin_step(0, 0.0);
+  REQUIRE(x.awaiting() == 1);  // step 0: relay 1's plan of step 0 only (relay 3 has made none)
+  REQUIRE_FALSE(x.ready(0.5));
+  REQUIRE_FALSE(x.offer(plan_of(1, 0, 9.0)));  // its own: ignored
+  REQUIRE_FALSE(x.offer(plan_of(3, 0, 9.0)));  // no such relay
+  REQUIRE(x.offer(plan_of(2, 0, 30.0)));       // relay 3's plan of step 0: not needed before step 1
+  REQUIRE(x.awaiting() == 1);
+  REQUIRE(x.offer(plan_of(0, 0, 10.0)));
+  REQUIRE(x.ready(0.6));
+  auto b = x.board();
+  REQUIRE(b[0].step == 0);
+  REQUIRE(b[0].positions_m.front().x() == 10.0);
+  REQUIRE(b[2].step == -1);  // relay 3's plan of step 0 is not known at step 0 in the engine's order
+  REQUIRE(b[2].alive);
+
+  x.begin_step(1, 1.0);
+  REQUIRE(x.awaiting() == 1);  // relay 3's of step 0 is in; relay 1's of step 1 is not
+  REQUIRE(x.offer(plan_of(2, 1, 31.0)));  // relay 3 ahead (a later step): not used at step 1
+  REQUIRE(x.offer(plan_of(0, 1, 11.0)));
+  REQUIRE(x.ready(1.1));
+  b = x.board();
+  REQUIRE(b[0].step == 1);
+  REQUIRE(b[2].step == 0);
+  REQUIRE(b[2].positions_m.front().x() == 30.0);
+  REQUIRE(x.take_events().empty());
+}
+
+TEST_CASE("plan exchange: a silent peer is lost after one wait, not waited for, and back with its next plan",
+          "[mission][plans][faults]") {
+  PlanExchange x({2, 1, 2.0});  // relay 2 of 2
+  x.begin_step(0, 0.0);
+  REQUIRE(x.offer(plan_of(0, 0, 1.0)));
+  REQUIRE(x.ready(0.0));
+  x.begin_step(1, 10.0);
+  REQUIRE_FALSE(x.ready(11.9));
+  REQUIRE(x.ready(12.0));  // the wait is over: relay 1 is lost
+  auto ev = x.take_events();
+  REQUIRE(ev.size() == 1);
+  REQUIRE(ev[0].kind == PeerEvent::Kind::kLostSilent);
+  REQUIRE(ev[0].relay == 0);
+  REQUIRE(ev[0].step == 1);
+  REQUIRE_FALSE(x.board()[0].alive);  // not a node: planned around, never with
+  x.begin_step(2, 20.0);
+  REQUIRE(x.awaiting() == 0);  // lost: not waited for
+  REQUIRE(x.ready(20.0));
+  REQUIRE(x.offer(plan_of(0, 2, 3.0)));  // it plans again
+  ev = x.take_events();
+  REQUIRE(ev.size() == 1);
+  REQUIRE(ev[0].kind == PeerEvent::Kind::kBack);
+  x.begin_step(3, 30.0);
+  REQUIRE(x.awaiting() == 1);  // waited for again
+  REQUIRE(x.board()[0].alive);
+  REQUIRE(x.board()[0].step == 2);  // its newest until step 3's comes
+  x.set_alive(0, false);  // its writer left: lost at once, no wait
+  REQUIRE(x.awaiting() == 0);
+  ev = x.take_events();
+  REQUIRE(ev.size() == 1);
+  REQUIRE(ev[0].kind == PeerEvent::Kind::kLostLiveliness);
+  REQUIRE_THROWS_AS(PlanExchange({2, 2, 1.0}), std::invalid_argument);
 }

@@ -277,6 +277,99 @@ TEST_CASE("lockstep multi-process run writes the in-process trace bit for bit", 
   REQUIRE_THAT(summary, Contains("1,100000,hybrid,4,400,"));
 }
 
+namespace {
+// A mission of published scenario 5 (three trackers that spread) flying `relays` relays
+// (relay.count in a copy of the published scenario file), bridge F = 2 at 100 km.
+std::string relays_mission(const fs::path& dir, int domain, int steps, int relays) {
+  const auto scenario = dir / "published-relays.yaml";
+  std::ofstream(scenario) << slurp(fs::path(UAVRELAY_SOURCE_DIR) / "configs/scenarios/published.yaml") << "  count: " << relays << "\n";
+  const auto path = (dir / "mission.yaml").string();
+  std::ofstream(path) << "mission:\n  scenario_file: " << scenario.string() << "\n  scenario: \"5\"\n  range_km: 100\n"
+                      << "  algorithm: bridge\n  horizon: 2\n  seed: 1\n  steps: " << steps << "\n  domain_id: " << domain
+                      << "\n  lease_s: 1.0\n  out: " << (dir / "out").string() << "\n";
+  return path;
+}
+}  // namespace
+
+TEST_CASE("two relays in lockstep: two processes exchanging plans write the in-process trace bit for bit",
+          "[services][lockstep][fleet]") {
+  const auto dir = fresh_dir("relays-lockstep");
+  const std::string m = relays_mission(dir, 200, 400, 2);
+  Process launch({bin("uavrelay-launch"), m, "--no-plots"}, (dir / "launch.log").string());
+  REQUIRE(launch.wait(240) == 0);
+  INFO(launch.log());
+  REQUIRE_THAT(launch.log(), Contains("relay1   | info: complete at step 399"));
+  REQUIRE_THAT(launch.log(), Contains("relay2   | info: complete at step 399"));
+  const fs::path trace = dir / "out" / "traces" / "5_100_bridge_F2_K2.csv";
+  REQUIRE(fs::exists(trace));
+  REQUIRE(count_lines(trace) == 401);
+  REQUIRE(slurp(trace) == in_process_trace(m));
+  // Not two copies of one relay: they fly apart (relay 2 plans on relay 1's plan).
+  const auto rows = rows_of(trace);
+  const auto header = rows_header(trace);
+  const auto& last = rows.back();
+  const double apart = std::hypot(std::stod(last[col(header, "relay_x_m")]) - std::stod(last[col(header, "relay2_x_m")]),
+                                  std::stod(last[col(header, "relay_y_m")]) - std::stod(last[col(header, "relay2_y_m")]));
+  REQUIRE(apart > 5000.0);
+  REQUIRE(fs::exists(dir / "out" / "relay1_samples.csv"));
+  REQUIRE(fs::exists(dir / "out" / "relay2_samples.csv"));
+  REQUIRE_THAT(slurp(dir / "out" / "provenance.csv"), Contains("relays,2 sequential"));
+}
+
+TEST_CASE("two relays: when relay 1 dies relay 2 flies on without it, its airframe loiters in the trace, the logs say so",
+          "[services][faults][fleet]") {
+  const auto dir = fresh_dir("relays-handover");
+  const std::string m = relays_mission(dir, 183, 1200, 2);
+  Swarm s{m, dir, {}, {}};
+  s.start("recorder", {bin("uavrelay-recorder"), "--config", m});
+  s.start("relay1", {bin("uavrelay-relay"), "--config", m, "--relay-index", "1"});
+  s.start("relay2", {bin("uavrelay-relay"), "--config", m, "--relay-index", "2"});
+  for (int i = 1; i <= 3; ++i) s.tracker(i);
+  Process& clock = s.clock({"--max-steps-per-s", "100"});
+  const fs::path trace = dir / "out" / "traces" / "5_100_bridge_F2_K2.csv";
+  REQUIRE(eventually([&] { return count_lines(trace) > 300; }, 60));
+  s.by_name["relay1"]->signal(SIGKILL);  // not restarted: no launcher here
+  REQUIRE(s.by_name["relay1"]->wait(5) == 128 + SIGKILL);
+  // The clock went on without relay 1: completed with incomplete steps.
+  REQUIRE(clock.wait(240) == 3);
+  REQUIRE_THAT(clock.log(), Contains("went on without relay1"));
+  REQUIRE(s.by_name["recorder"]->wait(60) == 3);
+  const int relay2_rc = s.by_name["relay2"]->wait(60);
+  REQUIRE((relay2_rc == 0 || relay2_rc == 3));  // 3 if the clock went on without it too
+  const std::string log2 = s.by_name["relay2"]->log();
+  INFO(log2);
+  REQUIRE_THAT(log2, Contains("relay1 silent for") || Contains("relay1 left"));
+  REQUIRE_THAT(log2, Contains("planning without it, its airframe loiters"));
+  REQUIRE_THAT(s.by_name["recorder"]->log(), Contains("relay1 silent for"));
+  const auto rows = rows_of(trace);
+  REQUIRE(rows.size() == 1200);  // every step is a row
+  const auto header = rows_header(trace);
+  const auto c1 = col(header, "relay_alive"), c2 = col(header, "relay2_alive"), x1 = col(header, "relay_x_m"),
+             y1 = col(header, "relay_y_m"), v1 = col(header, "relay_speed_mps"), x2 = col(header, "relay2_x_m");
+  // Relay 1 alive, then dead to the end (marked: its state is missing), loitering where it
+  // was, speed 0; relay 2 alive at the end and still flying.
+  std::size_t died = rows.size();
+  for (std::size_t k = 0; k < rows.size(); ++k) {
+    if (rows[k][c1] == "0") {
+      died = k;
+      break;
+    }
+  }
+  REQUIRE(died >= 300);
+  REQUIRE(died < rows.size() - 100);
+  for (std::size_t k = died; k < rows.size(); ++k) {
+    INFO("step " << k);
+    REQUIRE(rows[k][c1] == "0");
+    REQUIRE(rows[k][x1] == rows[died][x1]);
+    REQUIRE(rows[k][y1] == rows[died][y1]);
+    REQUIRE(rows[k][v1] == "0");
+    REQUIRE_THAT(rows[k][col(header, "missing")], Contains("relay1_state"));
+  }
+  REQUIRE(rows.back()[c2] == "1");
+  REQUIRE(rows.back()[x2] != rows[rows.size() - 50][x2]);
+  REQUIRE(summary_of(dir / "out").totals.incomplete_steps >= static_cast<long>(rows.size() - died));
+}
+
 TEST_CASE("malformed telemetry is rejected, counted and never fused", "[services][faults]") {
   const auto dir = fresh_dir("malformed");
   // start: command, sent once the relay matched the rogue (below): every rogue sample

@@ -329,9 +329,9 @@ void read_common_sections(MapReader& top, ScenarioConfig& c) {
         count.fail("several relays fly the ideal radio only (network.radio models the links to one relay)");
       }
       if (c.relays > 1) {
-        c.several_relays_error = std::make_shared<const ConfigError>(count.error(
-            "missions fly one relay so far: several relays run in process (uavrelay-experiment); their services are "
-            "issue 14's next step"));
+        c.several_relays_security_error = std::make_shared<const ConfigError>(count.error(
+            "a secure mission flies one relay so far: configs/security/make-certs writes the identity and permissions "
+            "of 'relay' only, none for relay1..relay" + std::to_string(c.relays)));
       }
     }
     if (auto v = r.at("coordination"); v.defined()) {
@@ -341,6 +341,11 @@ void read_common_sections(MapReader& top, ScenarioConfig& c) {
       else v.fail("must be sequential or joint; got '" + name + "'");
       if (c.coordination == sim::Coordination::kJoint && c.relays != 2) {
         v.fail("joint plans exactly two relays (relay.count: 2): the centralised reference of 81^F sequences");
+      }
+      if (c.coordination == sim::Coordination::kJoint) {
+        c.joint_mission_error = std::make_shared<const ConfigError>(v.error(
+            "joint is the centralised reference, in process only (uavrelay-experiment): a mission's relays are separate "
+            "processes, each planning for itself (sequential)"));
       }
     }
     r.done();
@@ -704,7 +709,9 @@ MissionConfig parse_mission(const std::string& yaml, const std::string& file) {
   s.done();
   top.done();
   check_radio_time(m);
-  if (m.scenario.several_relays_error) throw *m.scenario.several_relays_error;  // before any work
+  // Before any work: what the services cannot fly.
+  if (m.scenario.joint_mission_error) throw *m.scenario.joint_mission_error;
+  if (m.scenario.several_relays_security_error && !m.security_dir.empty()) throw *m.scenario.several_relays_security_error;
   return m;
 }
 

@@ -124,11 +124,12 @@ CollectedStep StepCollector::emit(bool expired) {
   CollectedStep out;
   out.step = k;
   for (std::size_t r = 0; r < settings_.relays.size(); ++r) {
-    const std::string prefix = settings_.relays.size() == 1 ? "" : settings_.relays[r] + "_";
+    // "relay_state" with one relay, "relay2_state" with several.
+    const std::string& name = settings_.relays.size() == 1 ? std::string("relay") : settings_.relays[r];
     if (!p.relay[r]) {
-      out.missing.push_back(prefix + "relay_state");
+      out.missing.push_back(name + "_state");
     } else if (!estimates_complete(p.relay[r], p.estimates[r])) {
-      out.missing.push_back(prefix + "relay_estimates");
+      out.missing.push_back(name + "_estimates");
     }
   }
   for (std::size_t i = 0; i < settings_.roster.size(); ++i) {

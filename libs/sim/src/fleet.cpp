@@ -15,6 +15,8 @@ std::string_view to_string(Coordination c) {
   return "?";
 }
 
+std::string relay_namespace(int k, int count) { return count <= 1 ? std::string("relay") : "relay" + std::to_string(k); }
+
 std::vector<PeerPlan> peers_for(std::size_t self, std::int64_t step, std::span<const AnnouncedPlan> board) {
   std::vector<PeerPlan> out;
   for (std::size_t j = 0; j < board.size(); ++j) {

@@ -56,7 +56,8 @@ struct CollectedStep {
   std::vector<std::optional<RelayStateIn>> relay;
   std::vector<std::vector<std::optional<EstimateIn>>> estimates;  ///< [relay][tracker]
   std::vector<std::optional<TruthIn>> truth;
-  /// What is missing ("relay_state", "relay_estimates", "truth2"); empty = complete.
+  /// What is missing ("relay_state", "relay_estimates", "truth2"; with several relays
+  /// "relay2_state", "relay2_estimates"); empty = complete.
   std::vector<std::string> missing;
   [[nodiscard]] bool complete() const { return missing.empty(); }
 };

@@ -14,6 +14,7 @@
 #include <cstdint>
 #include <map>
 #include <span>
+#include <string>
 #include <string_view>
 #include <vector>
 
@@ -35,6 +36,11 @@ struct FleetSettings {
   /// is dead (it neither plans nor relays; its airframe loiters).
   std::map<int, int> dies_at_step;
 };
+
+/// Namespace of relay `k` (1-based) of a fleet of `count`: "relay" for a single relay
+/// (its topics rt/relay/..., files relay_samples.csv), "relay<k>" with several
+/// (rt/relay<k>/plan, relay<k>_samples.csv, the trace's relay<k>_ columns).
+[[nodiscard]] std::string relay_namespace(int k, int count);
 
 /// The newest plan a relay announced: the step it was made at and its positions at
 /// that step + tau, tau = 1..F.

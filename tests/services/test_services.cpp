@@ -81,12 +81,15 @@ using uavrelay::test::slurp;
 using uavrelay::test::split_csv;
 
 // The in-process engine's trace for the same mission: what the services must reproduce.
-std::string in_process_trace(const std::string& mission_file) {
+// `dies_at_step`: relay k's software dies at that step (several relays, sim/fleet.hpp).
+std::string in_process_trace(const std::string& mission_file, const std::map<int, int>& dies_at_step = {}) {
   const auto m = config::load_mission(mission_file);
   auto trajs = config::build_trajectories(m.scenario);
   std::size_t ordinal = 0;
   while (trajs[ordinal].name != m.scenario_id) ++ordinal;
-  const auto run = sim::run_online(trajs[ordinal], config::run_settings(m, trajs[ordinal].step_s, ordinal));
+  auto settings = config::run_settings(m, trajs[ordinal].step_s, ordinal);
+  settings.fleet.dies_at_step = dies_at_step;
+  const auto run = sim::run_online(trajs[ordinal], settings);
   std::ostringstream out;
   sim::write_trace(out, run, trajs[ordinal].trackers());
   return out.str();
@@ -316,7 +319,7 @@ TEST_CASE("two relays in lockstep: two processes exchanging plans write the in-p
   REQUIRE_THAT(slurp(dir / "out" / "provenance.csv"), Contains("relays,2 sequential"));
 }
 
-TEST_CASE("two relays: when relay 1 dies relay 2 flies on without it, its airframe loiters in the trace, the logs say so",
+TEST_CASE("two relays: when relay 1 dies relay 2 flies on without it as the engine does, its airframe loiters in the trace, the logs say so",
           "[services][faults][fleet]") {
   const auto dir = fresh_dir("relays-handover");
   const std::string m = relays_mission(dir, 183, 1200, 2);
@@ -368,6 +371,37 @@ TEST_CASE("two relays: when relay 1 dies relay 2 flies on without it, its airfra
   REQUIRE(rows.back()[c2] == "1");
   REQUIRE(rows.back()[x2] != rows[rows.size() - 50][x2]);
   REQUIRE(summary_of(dir / "out").totals.incomplete_steps >= static_cast<long>(rows.size() - died));
+  // The handover is the engine's: relay 2 planned without relay 1 from the step it found
+  // it silent, and the trace is the in-process run where relay 1 dies at that step, every
+  // column but the marks (the engine knows the dead relay; the recorder misses its state).
+  long silent_at = -1;
+  for (const char* what : {"relay1 silent for", "relay1 left"}) {
+    if (const auto at = log2.find(what); at != std::string::npos) {
+      const auto step_at = log2.find("at step ", at);
+      REQUIRE(step_at != std::string::npos);
+      silent_at = std::stol(log2.substr(step_at + 8));
+    }
+  }
+  REQUIRE(silent_at > 0);
+  std::istringstream engine(in_process_trace(m, {{1, static_cast<int>(silent_at)}}));
+  std::string line;
+  std::getline(engine, line);  // header
+  REQUIRE(split_csv(line) == header);
+  // Relay 1 killed between publishing a step's state and its plan (a few microseconds of
+  // each step) would make the recorder see it alive one step longer than relay 2 did.
+  const auto silent_step = static_cast<std::size_t>(silent_at);
+  const std::size_t same = died == silent_step ? rows.size() : std::min(died, silent_step);
+  if (died != silent_step) {
+    WARN("the recorder saw relay 1 die at step " << died << ", relay 2 at " << silent_at << ": compared up to the first");
+  }
+  for (std::size_t k = 0; k < rows.size() && k < same && std::getline(engine, line); ++k) {
+    INFO("step " << k);
+    auto want = split_csv(line);
+    auto got = rows[k];
+    want.resize(want.size() - 2);  // complete, missing
+    got.resize(got.size() - 2);
+    REQUIRE(got == want);
+  }
 }
 
 TEST_CASE("malformed telemetry is rejected, counted and never fused", "[services][faults]") {

@@ -408,6 +408,15 @@ TEST_CASE("relay.count and relay.coordination: several relays, refused where the
   // reference (in process only) and several relays with DDS Security (one relay identity).
   const auto two = parse_mission("mission:\n  algorithm: bridge\nrelay:\n  count: 2\n", "m.yaml");
   REQUIRE(two.scenario.relays == 2);
+  // mission.relays: the mission's K, over the scenario's relay.count.
+  REQUIRE(parse_mission("mission:\n  algorithm: bridge\n  relays: 3\n", "m.yaml").scenario.relays == 3);
+  REQUIRE(parse_mission("mission:\n  algorithm: bridge\n  relays: 1\nrelay:\n  count: 2\n", "m.yaml").scenario.relays == 1);
+  REQUIRE_NOTHROW(parse_mission("mission:\n  algorithm: bridge\n  relays: 1\n  security: /\nrelay:\n  count: 2\n", "m.yaml"));
+  REQUIRE_THAT(where_mission_file("mission:\n  relays: 5\n"), Contains("m.yaml:2:11: mission.relays: must be within 1..4"));
+  REQUIRE_THAT(where_mission_file("mission:\n  relays: 2\nnetwork:\n  radio: {model: disk}\n"),
+               Contains("m.yaml:2:11: mission.relays: several relays fly the ideal radio only"));
+  REQUIRE_THAT(where_mission_file("mission:\n  algorithm: bridge\n  relays: 2\n  security: /\n"),
+               Contains("m.yaml:3:11: mission.relays: a secure mission flies one relay so far"));
   REQUIRE_THAT(where_mission_file("mission:\n  algorithm: bridge\nrelay:\n  count: 2\n  coordination: joint\n"),
                Contains("m.yaml:5:17: relay.coordination: joint is the centralised reference, in process only"));
   REQUIRE_THAT(where_mission_file("mission:\n  algorithm: bridge\n  security: /\nrelay:\n  count: 2\n"),

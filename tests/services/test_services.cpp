@@ -282,15 +282,9 @@ TEST_CASE("lockstep multi-process run writes the in-process trace bit for bit", 
 
 namespace {
 // A mission of published scenario 5 (three trackers that spread) flying `relays` relays
-// (relay.count in a copy of the published scenario file), bridge F = 2 at 100 km.
+// (mission.relays), bridge F = 2 at 100 km.
 std::string relays_mission(const fs::path& dir, int domain, int steps, int relays) {
-  const auto scenario = dir / "published-relays.yaml";
-  std::ofstream(scenario) << slurp(fs::path(UAVRELAY_SOURCE_DIR) / "configs/scenarios/published.yaml") << "  count: " << relays << "\n";
-  const auto path = (dir / "mission.yaml").string();
-  std::ofstream(path) << "mission:\n  scenario_file: " << scenario.string() << "\n  scenario: \"5\"\n  range_km: 100\n"
-                      << "  algorithm: bridge\n  horizon: 2\n  seed: 1\n  steps: " << steps << "\n  domain_id: " << domain
-                      << "\n  lease_s: 1.0\n  out: " << (dir / "out").string() << "\n";
-  return path;
+  return mission_yaml(dir, domain, steps, "  relays: " + std::to_string(relays) + "\n", "bridge", 2, 5);
 }
 }  // namespace
 

@@ -278,6 +278,13 @@ void read_scenario_section(MapReader& top, ScenarioConfig& c) {
   s.done();
 }
 
+std::shared_ptr<const ConfigError> several_relays_security_error(const Node& at, int relays) {
+  if (relays <= 1) return nullptr;
+  return std::make_shared<const ConfigError>(at.error(
+      "a secure mission flies one relay so far: configs/security/make-certs writes the identity and permissions "
+      "of 'relay' only, none for relay1..relay" + std::to_string(relays)));
+}
+
 void read_common_sections(MapReader& top, ScenarioConfig& c) {
   read_scenario_section(top, c);
   {
@@ -328,11 +335,7 @@ void read_common_sections(MapReader& top, ScenarioConfig& c) {
       if (c.relays > 1 && c.radio.kind != radio::RadioKind::kIdeal) {
         count.fail("several relays fly the ideal radio only (network.radio models the links to one relay)");
       }
-      if (c.relays > 1) {
-        c.several_relays_security_error = std::make_shared<const ConfigError>(count.error(
-            "a secure mission flies one relay so far: configs/security/make-certs writes the identity and permissions "
-            "of 'relay' only, none for relay1..relay" + std::to_string(c.relays)));
-      }
+      c.several_relays_security_error = several_relays_security_error(count, c.relays);
     }
     if (auto v = r.at("coordination"); v.defined()) {
       const std::string name = v.as_string();
@@ -610,6 +613,16 @@ MissionConfig parse_mission(const std::string& yaml, const std::string& file) {
     m.scenario_id = names.front();
   }
   if (auto v = s.at("range_km"); v.defined()) m.range_m = positive_at_most(v, limits::kMaxRangeKm, "km") * 1000.0;
+  if (auto v = s.at("relays"); v.defined()) {  // this mission's K: the scenario's relay.count, overridden
+    m.scenario.relays = int_in(v, 1, limits::kMaxRelays);
+    if (m.scenario.relays > 1 && m.scenario.radio.kind != radio::RadioKind::kIdeal) {
+      v.fail("several relays fly the ideal radio only (network.radio models the links to one relay)");
+    }
+    if (m.scenario.coordination == sim::Coordination::kJoint && m.scenario.relays != 2) {
+      v.fail("the scenario's relay.coordination joint plans exactly two relays");
+    }
+    m.scenario.several_relays_security_error = several_relays_security_error(v, m.scenario.relays);
+  }
   if (auto v = s.at("algorithm"); v.defined()) {
     m.algorithm = algorithm_at(v);
     check_algorithms_fit(m.scenario, {m.algorithm}, {v});

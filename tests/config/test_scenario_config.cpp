@@ -404,21 +404,16 @@ TEST_CASE("relay.count and relay.coordination: several relays, refused where the
   // Each relay plans on the trackers and the others: 18 trackers and 2 relays are 19 other nodes (allowed), 3 relays 20.
   REQUIRE_FALSE(algorithm_fits(uavrelay::sim::Algorithm::kBridge, 18, 2).has_value());
   REQUIRE(algorithm_fits(uavrelay::sim::Algorithm::kBridge, 18, 3).has_value());
-  // Missions fly K relays as K processes; refused at the key, before any work: the joint
-  // reference (in process only) and several relays with DDS Security (one relay identity).
+  // Missions fly K relays as K processes; the joint reference (in process only) is
+  // refused at its key, before any work.
   const auto two = parse_mission("mission:\n  algorithm: bridge\nrelay:\n  count: 2\n", "m.yaml");
   REQUIRE(two.scenario.relays == 2);
   // mission.relays: the mission's K, over the scenario's relay.count.
   REQUIRE(parse_mission("mission:\n  algorithm: bridge\n  relays: 3\n", "m.yaml").scenario.relays == 3);
   REQUIRE(parse_mission("mission:\n  algorithm: bridge\n  relays: 1\nrelay:\n  count: 2\n", "m.yaml").scenario.relays == 1);
-  REQUIRE_NOTHROW(parse_mission("mission:\n  algorithm: bridge\n  relays: 1\n  security: /\nrelay:\n  count: 2\n", "m.yaml"));
   REQUIRE_THAT(where_mission_file("mission:\n  relays: 5\n"), Contains("m.yaml:2:11: mission.relays: must be within 1..4"));
   REQUIRE_THAT(where_mission_file("mission:\n  relays: 2\nnetwork:\n  radio: {model: disk}\n"),
                Contains("m.yaml:2:11: mission.relays: several relays fly the ideal radio only"));
-  REQUIRE_THAT(where_mission_file("mission:\n  algorithm: bridge\n  relays: 2\n  security: /\n"),
-               Contains("m.yaml:3:11: mission.relays: a secure mission flies one relay so far"));
   REQUIRE_THAT(where_mission_file("mission:\n  algorithm: bridge\nrelay:\n  count: 2\n  coordination: joint\n"),
                Contains("m.yaml:5:17: relay.coordination: joint is the centralised reference, in process only"));
-  REQUIRE_THAT(where_mission_file("mission:\n  algorithm: bridge\n  security: /\nrelay:\n  count: 2\n"),
-               Contains("m.yaml:5:10: relay.count: a secure mission flies one relay so far"));
 }

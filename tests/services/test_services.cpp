@@ -1964,6 +1964,29 @@ TEST_CASE("security: a secure mission flies the insecure trace, and a participan
   REQUIRE(slurp(dir / "out" / "traces" / "1_100_hybrid_F4.csv") == in_process_trace(m));
 }
 
+TEST_CASE("security: two relays, each with its own identity, fly the insecure trace; relay 2 cannot publish relay 1's plan",
+          "[services][security][fleet]") {
+  const auto dir = fresh_dir("security-relays");
+  const auto fleet = make_fleet(dir, "security", "--relays 2");
+  {
+    using PlanPubSub = uavrelay_msgs::msg::RelayPlanPubSubType;
+    transport::Participant relay2({184, "impostor-relay", qos_file(), "", {}, security_of(fleet, "relay2")});
+    REQUIRE_THROWS_WITH(relay2.writer<PlanPubSub>(transport::Topics().relay_plan("relay1"), transport::kRelayOutputQos),
+                        Contains("cannot create writer on rt/relay1/plan"));
+    REQUIRE_NOTHROW(relay2.writer<PlanPubSub>(transport::Topics().relay_plan("relay2"), transport::kRelayOutputQos));
+  }
+  const std::string m = mission_yaml(dir, 184, 200, "  relays: 2\n  security: security\n", "bridge", 2, 5);
+  Process launch({bin("uavrelay-launch"), m, "--no-plots"}, (dir / "launch.log").string());
+  const int rc = launch.wait(240);
+  const std::string log = launch.log();
+  INFO(log);
+  REQUIRE(rc == 0);
+  for (const char* who : {"relay1", "relay2", "recorder", "clock"}) {
+    REQUIRE_THAT(log, Contains(std::string("DDS Security on: identity ") + who + " (CN=" + who + ",O=uavrelay)"));
+  }
+  REQUIRE(slurp(dir / "out" / "traces" / "5_100_bridge_F2_K2.csv") == in_process_trace(m));
+}
+
 TEST_CASE("security: a process whose protocol endpoints stay unmatched before the start rejoins with a fresh participant, same pid, at most 3 times",
           "[services][security]") {
   // The Fast DDS 2.9.1 secure start race (docs/security.md) cannot be provoked at will;

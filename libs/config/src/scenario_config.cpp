@@ -278,13 +278,6 @@ void read_scenario_section(MapReader& top, ScenarioConfig& c) {
   s.done();
 }
 
-std::shared_ptr<const ConfigError> several_relays_security_error(const Node& at, int relays) {
-  if (relays <= 1) return nullptr;
-  return std::make_shared<const ConfigError>(at.error(
-      "a secure mission flies one relay so far: configs/security/make-certs writes the identity and permissions "
-      "of 'relay' only, none for relay1..relay" + std::to_string(relays)));
-}
-
 void read_common_sections(MapReader& top, ScenarioConfig& c) {
   read_scenario_section(top, c);
   {
@@ -335,7 +328,6 @@ void read_common_sections(MapReader& top, ScenarioConfig& c) {
       if (c.relays > 1 && c.radio.kind != radio::RadioKind::kIdeal) {
         count.fail("several relays fly the ideal radio only (network.radio models the links to one relay)");
       }
-      c.several_relays_security_error = several_relays_security_error(count, c.relays);
     }
     if (auto v = r.at("coordination"); v.defined()) {
       const std::string name = v.as_string();
@@ -621,7 +613,6 @@ MissionConfig parse_mission(const std::string& yaml, const std::string& file) {
     if (m.scenario.coordination == sim::Coordination::kJoint && m.scenario.relays != 2) {
       v.fail("the scenario's relay.coordination joint plans exactly two relays");
     }
-    m.scenario.several_relays_security_error = several_relays_security_error(v, m.scenario.relays);
   }
   if (auto v = s.at("algorithm"); v.defined()) {
     m.algorithm = algorithm_at(v);
@@ -724,7 +715,6 @@ MissionConfig parse_mission(const std::string& yaml, const std::string& file) {
   check_radio_time(m);
   // Before any work: what the services cannot fly.
   if (m.scenario.joint_mission_error) throw *m.scenario.joint_mission_error;
-  if (m.scenario.several_relays_security_error && !m.security_dir.empty()) throw *m.scenario.several_relays_security_error;
   return m;
 }
 

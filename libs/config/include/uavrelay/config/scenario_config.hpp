@@ -67,15 +67,12 @@ struct ScenarioConfig {
   double relay_start_heading_rad = 0.7853981633974483;  ///< 45 deg (authors' code)
   double uncertainty_k_s = 10.0;      ///< r_i = k |v_i| (paper-notes §2)
   double bridge_lookahead_s = 600.0;  ///< the bridge planner's anticipation (docs/planner-bridge.md)
-  /// relay.count and relay.coordination: K relays (sim/fleet.hpp; issue 14). K > 1
-  /// flies the ideal radio only. A mission refuses what its services cannot fly, at
-  /// the key: the joint reference (in process only; joint_mission_error) and several
-  /// relays with DDS Security (make-certs writes one relay identity;
-  /// several_relays_security_error, thrown when the mission names security).
+  /// relay.count and relay.coordination: K relays (sim/fleet.hpp; issue 14; a mission's
+  /// mission.relays overrides the count). K > 1 flies the ideal radio only. A mission
+  /// refuses the joint reference at its key (in process only; joint_mission_error).
   int relays = 1;
   sim::Coordination coordination = sim::Coordination::kSequential;
   std::shared_ptr<const ConfigError> joint_mission_error;
-  std::shared_ptr<const ConfigError> several_relays_security_error;
 };
 
 /// What is wrong with flying `algorithm` with `trackers` trackers (the multi-hop

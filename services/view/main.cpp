@@ -19,6 +19,7 @@
 
 #include "../common/cdr.hpp"
 #include "../common/service.hpp"
+#include "uavrelay/sim/fleet.hpp"
 #include "uavrelay/cli/cli.hpp"
 #include "uavrelay/mcap/writer.hpp"
 #include "uavrelay/msgs/ros2idl_schemas.hpp"
@@ -72,6 +73,12 @@ int main(int argc, char** argv) {
     setup_logging("view");
     install_signal_handlers();
     const auto& roster = m.trajectory.ids;
+    // Several relays: the view draws relay 1 (relay1's topics; docs/architecture.md,
+    // "Several relays", says what is not drawn yet).
+    const std::string relay = sim::relay_namespace(1, m.run.fleet.relays);
+    if (m.run.fleet.relays > 1) {
+      spdlog::warn("{} relays fly: this view shows relay1 only (its state, estimates and plan)", m.run.fleet.relays);
+    }
     const fs::path www_dir = www.empty() ? default_www(argv[0]) : fs::path(www);
     if (!fs::exists(www_dir / "index.html")) throw cli::UsageError("no index.html in " + www_dir.string() + " (--www)");
     boost::system::error_code ec;
@@ -96,9 +103,9 @@ int main(int argc, char** argv) {
       add_cdr(m.topics.telemetry(id), msg::TrackerTelemetryPubSubType().getName());
       add_cdr(m.topics.truth(id), msg::SimTruthPubSubType().getName());
     }
-    add_cdr(m.topics.relay_state(), msg::RelayStatePubSubType().getName());
-    add_cdr(m.topics.relay_estimates(), msg::TrackerEstimatePubSubType().getName());
-    add_cdr(m.topics.relay_plan(), msg::RelayPlanPubSubType().getName());
+    add_cdr(m.topics.relay_state(relay), msg::RelayStatePubSubType().getName());
+    add_cdr(m.topics.relay_estimates(relay), msg::TrackerEstimatePubSubType().getName());
+    add_cdr(m.topics.relay_plan(relay), msg::RelayPlanPubSubType().getName());
     add("scene", "/viewer/scene", "json", "foxglove.SceneUpdate", viewing::scene_update_jsonschema(), "jsonschema");
     std::optional<autopilot::LocalProjection> globe;
     if (m.config.origin) {
@@ -149,9 +156,9 @@ int main(int argc, char** argv) {
     }
     for (auto& r : telemetry) loop.attach(r);
     for (auto& r : truth) loop.attach(r);
-    auto state = p->reader<msg::RelayStatePubSubType>(m.topics.relay_state(), transport::kRelayStateQos);
-    auto estimates = p->reader<msg::TrackerEstimatePubSubType>(m.topics.relay_estimates(), transport::kRelayOutputQos);
-    auto plans = p->reader<msg::RelayPlanPubSubType>(m.topics.relay_plan(), transport::kRelayOutputQos);
+    auto state = p->reader<msg::RelayStatePubSubType>(m.topics.relay_state(relay), transport::kRelayStateQos);
+    auto estimates = p->reader<msg::TrackerEstimatePubSubType>(m.topics.relay_estimates(relay), transport::kRelayOutputQos);
+    auto plans = p->reader<msg::RelayPlanPubSubType>(m.topics.relay_plan(relay), transport::kRelayOutputQos);
     auto clock = p->reader<msg::ClockTickPubSubType>(m.topics.clock(), transport::kClockQos);
     loop.attach(state);
     loop.attach(estimates);
@@ -231,18 +238,18 @@ int main(int argc, char** argv) {
       std::vector<msg::RelayState> st;
       state.take(st);
       for (const auto& x : st) {
-        server.publish(channel_of.at(m.topics.relay_state()), ns(x.t_s()), to_cdr<msg::RelayStatePubSubType>(x));
+        server.publish(channel_of.at(m.topics.relay_state(relay)), ns(x.t_s()), to_cdr<msg::RelayStatePubSubType>(x));
         if (x.step() > shown) partial[x.step()].state = x;
       }
       std::vector<msg::TrackerEstimate> es;
       estimates.take(es);
       for (const auto& x : es) {
-        server.publish(channel_of.at(m.topics.relay_estimates()), ns(x.t_s()), to_cdr<msg::TrackerEstimatePubSubType>(x));
+        server.publish(channel_of.at(m.topics.relay_estimates(relay)), ns(x.t_s()), to_cdr<msg::TrackerEstimatePubSubType>(x));
         if (x.step() > shown) partial[x.step()].estimates[x.uav_id()] = x;
       }
       std::vector<msg::RelayPlan> pl;
       plans.take(pl);
-      for (const auto& x : pl) server.publish(channel_of.at(m.topics.relay_plan()), ns(x.t_s()), to_cdr<msg::RelayPlanPubSubType>(x));
+      for (const auto& x : pl) server.publish(channel_of.at(m.topics.relay_plan(relay)), ns(x.t_s()), to_cdr<msg::RelayPlanPubSubType>(x));
       std::vector<msg::ClockTick> ticks;
       clock.take(ticks);
       for (const auto& t : ticks) {

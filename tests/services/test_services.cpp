@@ -281,10 +281,14 @@ TEST_CASE("lockstep multi-process run writes the in-process trace bit for bit", 
 }
 
 namespace {
-// A mission of published scenario 5 (three trackers that spread) flying `relays` relays
-// (mission.relays), bridge F = 2 at 100 km.
-std::string relays_mission(const fs::path& dir, int domain, int steps, int relays) {
-  return mission_yaml(dir, domain, steps, "  relays: " + std::to_string(relays) + "\n", "bridge", 2, 5);
+// A mission of published scenario `scenario` flying `relays` relays (mission.relays),
+// bridge F = 2 at `range_km`.
+std::string relays_mission(const fs::path& dir, int domain, int steps, int relays, int scenario = 5, int range_km = 100) {
+  const std::string path = mission_yaml(dir, domain, steps, "  relays: " + std::to_string(relays) + "\n", "bridge", 2, scenario);
+  std::string text = slurp(path);
+  text.replace(text.find("range_km: 100"), 13, "range_km: " + std::to_string(range_km));
+  std::ofstream(path) << text;
+  return path;
 }
 }  // namespace
 
@@ -313,18 +317,22 @@ TEST_CASE("two relays in lockstep: two processes exchanging plans write the in-p
   REQUIRE_THAT(slurp(dir / "out" / "provenance.csv"), Contains("relays,2 sequential"));
 }
 
-TEST_CASE("two relays: when relay 1 dies relay 2 flies on without it as the engine does, its airframe loiters in the trace, the logs say so",
+TEST_CASE("two relays: when relay 1 dies relay 2 flies on without it as the engine does and the network reconnects, its airframe "
+          "loiters in the trace, the logs say so",
           "[services][faults][fleet]") {
   const auto dir = fresh_dir("relays-handover");
-  const std::string m = relays_mission(dir, 183, 1200, 2);
+  // Published scenario 4 at R = 20 km: around step 300 the two relays keep the network
+  // connected and it breaks when relay 1 dies (at any step of 280..360, in process); the
+  // survivor reconnects it within about 15..115 steps.
+  const std::string m = relays_mission(dir, 183, 1200, 2, 4, 20);
   Swarm s{m, dir, {}, {}};
   s.start("recorder", {bin("uavrelay-recorder"), "--config", m});
   s.start("relay1", {bin("uavrelay-relay"), "--config", m, "--relay-index", "1"});
   s.start("relay2", {bin("uavrelay-relay"), "--config", m, "--relay-index", "2"});
   for (int i = 1; i <= 3; ++i) s.tracker(i);
   Process& clock = s.clock({"--max-steps-per-s", "100"});
-  const fs::path trace = dir / "out" / "traces" / "5_100_bridge_F2_K2.csv";
-  REQUIRE(eventually([&] { return count_lines(trace) > 300; }, 60));
+  const fs::path trace = dir / "out" / "traces" / "4_20_bridge_F2_K2.csv";
+  REQUIRE(eventually([&] { return count_lines(trace) > 290; }, 60));
   s.by_name["relay1"]->signal(SIGKILL);  // not restarted: no launcher here
   REQUIRE(s.by_name["relay1"]->wait(5) == 128 + SIGKILL);
   // The clock went on without relay 1: completed with incomplete steps.
@@ -352,7 +360,7 @@ TEST_CASE("two relays: when relay 1 dies relay 2 flies on without it as the engi
       break;
     }
   }
-  REQUIRE(died >= 300);
+  REQUIRE(died >= 290);
   REQUIRE(died < rows.size() - 100);
   for (std::size_t k = died; k < rows.size(); ++k) {
     INFO("step " << k);
@@ -365,6 +373,15 @@ TEST_CASE("two relays: when relay 1 dies relay 2 flies on without it as the engi
   REQUIRE(rows.back()[c2] == "1");
   REQUIRE(rows.back()[x2] != rows[rows.size() - 50][x2]);
   REQUIRE(summary_of(dir / "out").totals.incomplete_steps >= static_cast<long>(rows.size() - died));
+  // Connectivity: it held with both relays up to the death, broke with it, and relay 2
+  // alone connected the network again.
+  const auto connected = col(header, "graph_connected");
+  REQUIRE(rows[died - 1][connected] == "1");
+  REQUIRE(rows[died][connected] == "0");
+  std::size_t back = died;
+  while (back < rows.size() && rows[back][connected] == "0") ++back;
+  INFO("disconnected from step " << died << " to " << back);
+  REQUIRE(back < died + 200);
   // The handover is the engine's: relay 2 planned without relay 1 from the step it found
   // it silent, and the trace is the in-process run where relay 1 dies at that step, every
   // column but the marks (the engine knows the dead relay; the recorder misses its state).

@@ -44,8 +44,9 @@ fs::path default_www(const char* argv0) {
 
 // One step's parts, until the scene can be drawn.
 struct Partial {
-  std::optional<msg::RelayState> state;
-  std::map<std::uint32_t, msg::TrackerEstimate> estimates;
+  explicit Partial(std::size_t relays = 1) : state(relays), estimates(relays) {}
+  std::vector<std::optional<msg::RelayState>> state;  ///< per relay
+  std::vector<std::map<std::uint32_t, msg::TrackerEstimate>> estimates;  ///< per relay
   std::map<std::uint32_t, msg::SimTruth> truth;
 };
 
@@ -73,12 +74,11 @@ int main(int argc, char** argv) {
     setup_logging("view");
     install_signal_handlers();
     const auto& roster = m.trajectory.ids;
-    // Several relays: the view draws relay 1 (relay1's topics; docs/architecture.md,
-    // "Several relays", says what is not drawn yet).
-    const std::string relay = sim::relay_namespace(1, m.run.fleet.relays);
-    if (m.run.fleet.relays > 1) {
-      spdlog::warn("{} relays fly: this view shows relay1 only (its state, estimates and plan)", m.run.fleet.relays);
-    }
+    // Several relays: relay1..relayK, each drawn; the estimates shown are the first
+    // live relay's (as the trace's).
+    const int K = m.run.fleet.relays;
+    std::vector<std::string> relays;
+    for (int k = 1; k <= K; ++k) relays.push_back(sim::relay_namespace(k, K));
     const fs::path www_dir = www.empty() ? default_www(argv[0]) : fs::path(www);
     if (!fs::exists(www_dir / "index.html")) throw cli::UsageError("no index.html in " + www_dir.string() + " (--www)");
     boost::system::error_code ec;
@@ -103,14 +103,18 @@ int main(int argc, char** argv) {
       add_cdr(m.topics.telemetry(id), msg::TrackerTelemetryPubSubType().getName());
       add_cdr(m.topics.truth(id), msg::SimTruthPubSubType().getName());
     }
-    add_cdr(m.topics.relay_state(relay), msg::RelayStatePubSubType().getName());
-    add_cdr(m.topics.relay_estimates(relay), msg::TrackerEstimatePubSubType().getName());
-    add_cdr(m.topics.relay_plan(relay), msg::RelayPlanPubSubType().getName());
+    for (const auto& relay : relays) {
+      add_cdr(m.topics.relay_state(relay), msg::RelayStatePubSubType().getName());
+      add_cdr(m.topics.relay_estimates(relay), msg::TrackerEstimatePubSubType().getName());
+      add_cdr(m.topics.relay_plan(relay), msg::RelayPlanPubSubType().getName());
+    }
     add("scene", "/viewer/scene", "json", "foxglove.SceneUpdate", viewing::scene_update_jsonschema(), "jsonschema");
     std::optional<autopilot::LocalProjection> globe;
     if (m.config.origin) {
       globe.emplace(*m.config.origin);
-      add("fix:relay", "/relay/fix", "json", "foxglove.LocationFix", viewing::location_fix_jsonschema(), "jsonschema");
+      for (const auto& relay : relays) {
+        add("fix:" + relay, "/" + relay + "/fix", "json", "foxglove.LocationFix", viewing::location_fix_jsonschema(), "jsonschema");
+      }
       for (auto id : roster) {
         const std::string n = "tracker" + std::to_string(id);
         add("fix:" + n, "/" + n + "/fix", "json", "foxglove.LocationFix", viewing::location_fix_jsonschema(), "jsonschema");
@@ -156,42 +160,74 @@ int main(int argc, char** argv) {
     }
     for (auto& r : telemetry) loop.attach(r);
     for (auto& r : truth) loop.attach(r);
-    auto state = p->reader<msg::RelayStatePubSubType>(m.topics.relay_state(relay), transport::kRelayStateQos);
-    auto estimates = p->reader<msg::TrackerEstimatePubSubType>(m.topics.relay_estimates(relay), transport::kRelayOutputQos);
-    auto plans = p->reader<msg::RelayPlanPubSubType>(m.topics.relay_plan(relay), transport::kRelayOutputQos);
+    std::vector<transport::Reader<msg::RelayStatePubSubType>> state;
+    std::vector<transport::Reader<msg::TrackerEstimatePubSubType>> estimates;
+    std::vector<transport::Reader<msg::RelayPlanPubSubType>> plans;
+    for (const auto& relay : relays) {
+      state.push_back(p->reader<msg::RelayStatePubSubType>(m.topics.relay_state(relay), transport::kRelayStateQos));
+      estimates.push_back(p->reader<msg::TrackerEstimatePubSubType>(m.topics.relay_estimates(relay), transport::kRelayOutputQos));
+      plans.push_back(p->reader<msg::RelayPlanPubSubType>(m.topics.relay_plan(relay), transport::kRelayOutputQos));
+    }
     auto clock = p->reader<msg::ClockTickPubSubType>(m.topics.clock(), transport::kClockQos);
-    loop.attach(state);
-    loop.attach(estimates);
-    loop.attach(plans);
+    for (std::size_t k = 0; k < relays.size(); ++k) {
+      loop.attach(state[k]);
+      loop.attach(estimates[k]);
+      loop.attach(plans[k]);
+    }
     loop.attach(clock);
 
     const auto ns = mcap::timestamp_ns;
     std::map<std::int64_t, Partial> partial;
+    const auto part_of = [&](std::int64_t k) -> Partial& { return partial.try_emplace(k, relays.size()).first->second; };
+    std::vector<std::optional<msg::RelayState>> last_state(relays.size());  // a relay without a state at a step: held
     std::int64_t shown = -1, last_step = -1;
     long scenes = 0;
-    // Draws step k once its relay state and all its estimates are in (truth where it
-    // came; the estimate stands in for a tracker without truth, e.g. a PX4 airframe's
-    // before its first fix), or once three newer states passed it.
+    // Draws the steps in order: step k once every relay's state and the first one's
+    // estimates are in (truth where it came; the estimate stands in for a tracker without
+    // truth, e.g. a PX4 airframe's before its first fix), or with what it has once a relay
+    // state three steps newer came or the mission's last step did. A relay without a
+    // state at k is drawn dead where it last was (the trace's rule); a step no state
+    // reached holds every relay where it last was.
+    std::int64_t newest_state = -1;
     const auto draw_ready = [&] {
-      const std::int64_t newest = partial.empty() ? -1 : partial.rbegin()->first;
       for (auto it = partial.begin(); it != partial.end();) {
         const auto& [k, part] = *it;
-        const bool complete = part.state && part.estimates.size() >= part.state->estimate_count() && part.truth.size() == roster.size();
-        if (!(complete || (part.state && newest - k >= 3))) {
-          ++it;
-          continue;
+        const auto lead_it = std::find_if(part.state.begin(), part.state.end(), [](const auto& x) { return x.has_value(); });
+        const auto lead = static_cast<std::size_t>(lead_it - part.state.begin());  // relays.size(): none
+        const bool all_states = std::all_of(part.state.begin(), part.state.end(), [](const auto& x) { return x.has_value(); });
+        const bool complete = all_states && part.estimates[lead].size() >= part.state[lead]->estimate_count() &&
+                              part.truth.size() == roster.size();
+        const bool passed = newest_state - k >= 3 || (last_step >= 0 && newest_state >= last_step);
+        if (!complete && !passed) break;  // in order: a later step waits for this one
+        for (std::size_t r = 0; r < relays.size(); ++r) {
+          if (part.state[r]) last_state[r] = part.state[r];
         }
         viewing::StepView v;
         v.step = k;
-        v.t_s = part.state->t_s();
+        v.t_s = static_cast<double>(k) * m.trajectory.step_s;
         v.range_m = m.config.range_m;
-        v.relay_m = {part.state->position_m()[0], part.state->position_m()[1]};
-        v.relay_heading_rad = part.state->heading_rad();
+        std::vector<Eigen::Vector2d> live;
+        for (std::size_t r = 0; r < relays.size(); ++r) {
+          const auto& st = last_state[r];
+          const Eigen::Vector2d at = st ? Eigen::Vector2d(st->position_m()[0], st->position_m()[1]) : Eigen::Vector2d::Zero();
+          const double heading = st ? st->heading_rad() : 0.0;
+          const bool alive = part.state[r].has_value();
+          if (alive) live.push_back(at);
+          if (r == 0) {
+            v.relay_m = at;
+            v.relay_heading_rad = heading;
+            v.relay_alive = alive;
+          } else {
+            v.more_relays.push_back({relays[r], at, heading, alive});
+          }
+        }
         std::vector<Eigen::Vector2d> truths;
         for (auto id : roster) {
           viewing::TrackerView t;
           t.id = id;
-          if (const auto e = part.estimates.find(id); e != part.estimates.end()) {
+          if (lead >= relays.size()) {
+            // no relay state at this step: no estimates drawn
+          } else if (const auto e = part.estimates[lead].find(id); e != part.estimates[lead].end()) {
             t.estimate_m = viewing::Vec2(e->second.position_m()[0], e->second.position_m()[1]);
             t.radius_m = m.run.relay.uncertainty_k_s * std::hypot(e->second.velocity_mps()[0], e->second.velocity_mps()[1]);
             t.heard = e->second.heard();
@@ -205,14 +241,17 @@ int main(int argc, char** argv) {
           truths.push_back(t.truth_m);
           v.trackers.push_back(t);
         }
-        const auto score = sim::score_step(v.relay_m, truths, v.range_m);
+        const auto score = K > 1 ? sim::score_fleet(live, truths, v.range_m) : sim::score_step(v.relay_m, truths, v.range_m);
         v.graph_connected = score.graph_connected;
         v.star_connected = score.star_connected;
         v.graph_feasible = score.graph_feasible;
         server.publish(channel_of.at("scene"), ns(v.t_s), viewing::scene_update_json(v));
         if (globe) {
           const double up = m.config.scenario.sensors.altitude_m;
-          server.publish(channel_of.at("fix:relay"), ns(v.t_s), viewing::location_fix_json(v.t_s, "relay", *globe, v.relay_m, up));
+          server.publish(channel_of.at("fix:" + relays[0]), ns(v.t_s), viewing::location_fix_json(v.t_s, relays[0], *globe, v.relay_m, up));
+          for (const auto& r : v.more_relays) {
+            server.publish(channel_of.at("fix:" + r.name), ns(v.t_s), viewing::location_fix_json(v.t_s, r.name, *globe, r.position_m, up));
+          }
           for (const auto& t : v.trackers) {
             const std::string n = "tracker" + std::to_string(t.id);
             server.publish(channel_of.at("fix:" + n), ns(v.t_s), viewing::location_fix_json(v.t_s, n, *globe, t.truth_m, up));
@@ -232,24 +271,28 @@ int main(int argc, char** argv) {
         truth[i].take(tr);
         for (const auto& x : tr) {
           server.publish(channel_of.at(m.topics.truth(roster[i])), ns(x.t_s()), to_cdr<msg::SimTruthPubSubType>(x));
-          if (x.step() > shown) partial[x.step()].truth[x.uav_id()] = x;
+          if (x.step() > shown) part_of(x.step()).truth[x.uav_id()] = x;
         }
       }
-      std::vector<msg::RelayState> st;
-      state.take(st);
-      for (const auto& x : st) {
-        server.publish(channel_of.at(m.topics.relay_state(relay)), ns(x.t_s()), to_cdr<msg::RelayStatePubSubType>(x));
-        if (x.step() > shown) partial[x.step()].state = x;
+      for (std::size_t r = 0; r < relays.size(); ++r) {
+        const std::string& relay = relays[r];
+        std::vector<msg::RelayState> st;
+        state[r].take(st);
+        for (const auto& x : st) {
+          server.publish(channel_of.at(m.topics.relay_state(relay)), ns(x.t_s()), to_cdr<msg::RelayStatePubSubType>(x));
+          if (x.step() > shown) part_of(x.step()).state[r] = x;
+          newest_state = std::max(newest_state, x.step());
+        }
+        std::vector<msg::TrackerEstimate> es;
+        estimates[r].take(es);
+        for (const auto& x : es) {
+          server.publish(channel_of.at(m.topics.relay_estimates(relay)), ns(x.t_s()), to_cdr<msg::TrackerEstimatePubSubType>(x));
+          if (x.step() > shown) part_of(x.step()).estimates[r][x.uav_id()] = x;
+        }
+        std::vector<msg::RelayPlan> pl;
+        plans[r].take(pl);
+        for (const auto& x : pl) server.publish(channel_of.at(m.topics.relay_plan(relay)), ns(x.t_s()), to_cdr<msg::RelayPlanPubSubType>(x));
       }
-      std::vector<msg::TrackerEstimate> es;
-      estimates.take(es);
-      for (const auto& x : es) {
-        server.publish(channel_of.at(m.topics.relay_estimates(relay)), ns(x.t_s()), to_cdr<msg::TrackerEstimatePubSubType>(x));
-        if (x.step() > shown) partial[x.step()].estimates[x.uav_id()] = x;
-      }
-      std::vector<msg::RelayPlan> pl;
-      plans.take(pl);
-      for (const auto& x : pl) server.publish(channel_of.at(m.topics.relay_plan(relay)), ns(x.t_s()), to_cdr<msg::RelayPlanPubSubType>(x));
       std::vector<msg::ClockTick> ticks;
       clock.take(ticks);
       for (const auto& t : ticks) {

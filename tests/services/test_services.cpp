@@ -415,6 +415,20 @@ TEST_CASE("two relays: when relay 1 dies relay 2 flies on without it as the engi
   }
 }
 
+TEST_CASE("two relays: the live view draws every step with both relays", "[services][fleet][viewing]") {
+  const auto dir = fresh_dir("relays-view");
+  const std::string m = relays_mission(dir, 185, 200, 2);
+  Process view({bin("uavrelay-view"), "--config", m, "--port", "0", "--exit-after-mission"}, (dir / "view.log").string());
+  REQUIRE(eventually([&] { return view.log().find("showing the mission") != std::string::npos; }, 60));
+  Process launch({bin("uavrelay-launch"), m, "--no-plots"}, (dir / "launch.log").string());
+  REQUIRE(launch.wait(240) == 0);
+  REQUIRE(view.wait(60) == 0);
+  INFO(view.log());
+  // Each step drawn once its two relay states and relay 1's estimates were in.
+  REQUIRE_THAT(view.log(), Contains("stopping: 200 scenes shown, the last step 199"));
+  REQUIRE_THAT(view.log(), Contains("channels"));
+}
+
 TEST_CASE("malformed telemetry is rejected, counted and never fused", "[services][faults]") {
   const auto dir = fresh_dir("malformed");
   // start: command, sent once the relay matched the rogue (below): every rogue sample

@@ -76,6 +76,40 @@ TEST_CASE("viewer scene: a SceneUpdate with the relay, each tracker and the link
   CHECK(links["lines"][0]["points"][3]["y"] == 1500.0);  // relay-tracker2 ends at tracker 2's truth
 }
 
+TEST_CASE("viewer with several relays: every live relay linked to the trackers and the others, a dead one grey and unlinked",
+          "[viewing][fleet]") {
+  auto v = three();
+  v.more_relays = {{"relay2", {1000.0, 1500.0}, 0.0, true}, {"relay3", {5000.0, 5000.0}, 1.0, false}};
+  const auto l = viewing::links(v);
+  // Live relays 1 and 2 (nodes 0 and 4): 2 x 3 relay-tracker links, 3 tracker-tracker, 1 relay-relay.
+  REQUIRE(l.size() == 6 + 3 + 1);
+  const auto find = [&](std::size_t a, std::size_t b) {
+    const auto it = std::find_if(l.begin(), l.end(), [&](const auto& x) { return x.a == a && x.b == b; });
+    REQUIRE(it != l.end());
+    return it->probability;
+  };
+  CHECK(find(2, 4) == 1.0);  // relay 2 - tracker 2 (its truth, no estimate): exactly R apart
+  CHECK(find(1, 4) == 0.0);  // relay 2 - tracker 1 (its estimate at (900, 0)): 1503 m, beyond R
+  CHECK(find(0, 4) == 0.0);  // relay 1 - relay 2: 1803 m, certain positions
+  for (const auto& x : l) CHECK(x.b != 5);  // relay 3 is dead: no links
+  const json j = json::parse(viewing::scene_update_json(v));
+  const auto& e = j["entities"];
+  REQUIRE(e.size() == 3 + 3 + 1);
+  CHECK(e[0]["texts"][0]["text"] == "relay1");
+  CHECK(e[1]["id"] == "relay2");
+  CHECK(e[1]["cubes"][0]["pose"]["position"]["y"] == 1500.0);
+  CHECK(e[1]["lines"].size() == 1);  // its range circle
+  CHECK(e[2]["id"] == "relay3");
+  CHECK(e[2]["texts"][0]["text"] == "relay3 (dead)");
+  CHECK(e[2]["lines"].empty());
+  CHECK(e[2]["cubes"][0]["color"]["r"] == 0.5);
+  CHECK(e[2]["metadata"][0]["value"] == "false");
+  CHECK(e[6]["lines"][0]["points"].size() == 20);  // ten links, two ends each
+  // Relay 1 dead too: only relay 2's links and the trackers' own remain.
+  v.relay_alive = false;
+  CHECK(viewing::links(v).size() == 3 + 3);
+}
+
 TEST_CASE("viewer fixes: north of the origin along its meridian by the arc length", "[viewing]") {
   const autopilot::LocalProjection origin({47.0, 8.0, 400.0});
   const json j = json::parse(viewing::location_fix_json(3.0, "tracker1", origin, {0.0, 10000.0}, 120.0));

@@ -11,6 +11,13 @@ StepView step_view(const sim::TraceRow& row, const std::vector<std::uint32_t>& i
   v.range_m = range_m;
   v.relay_m = row.relay.position_m;
   v.relay_heading_rad = row.relay.heading_rad;
+  if (row.relays.size() > 1) {  // several relays: relay 1 is row.relay, the others after it
+    v.relay_alive = !row.relay_alive.empty() && row.relay_alive[0];
+    for (std::size_t k = 1; k < row.relays.size(); ++k) {
+      v.more_relays.push_back({"relay" + std::to_string(k + 1), row.relays[k].position_m, row.relays[k].heading_rad,
+                               k < row.relay_alive.size() && row.relay_alive[k]});
+    }
+  }
   v.graph_connected = row.score.graph_connected;
   v.star_connected = row.score.star_connected;
   v.graph_feasible = row.score.graph_feasible;

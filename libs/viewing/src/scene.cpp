@@ -73,14 +73,30 @@ Rgba probability_color(double p, double alpha) {
 
 std::vector<Link> links(const StepView& v) {
   std::vector<Link> out;
-  for (std::size_t i = 0; i < v.trackers.size(); ++i) {
-    const auto& t = v.trackers[i];
-    out.push_back({0, i + 1, geometry::relay_link_probability(v.range_m, radius(t), (where(t) - v.relay_m).norm())});
+  const std::size_t n = v.trackers.size();
+  // The live relays as (node index, position): relay 1 is node 0, relay k node N + k - 1.
+  std::vector<std::pair<std::size_t, Vec2>> relays;
+  if (v.relay_alive) relays.emplace_back(0, v.relay_m);
+  for (std::size_t r = 0; r < v.more_relays.size(); ++r) {
+    if (v.more_relays[r].alive) relays.emplace_back(n + 1 + r, v.more_relays[r].position_m);
   }
-  for (std::size_t i = 0; i < v.trackers.size(); ++i) {
-    for (std::size_t j = i + 1; j < v.trackers.size(); ++j) {
+  for (const auto& [node, at] : relays) {
+    for (std::size_t i = 0; i < n; ++i) {
+      const auto& t = v.trackers[i];
+      out.push_back({std::min(node, i + 1), std::max(node, i + 1),
+                     geometry::relay_link_probability(v.range_m, radius(t), (where(t) - at).norm())});
+    }
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    for (std::size_t j = i + 1; j < n; ++j) {
       const auto &a = v.trackers[i], &b = v.trackers[j];
       out.push_back({i + 1, j + 1, geometry::tracker_link_probability(v.range_m, where(a), radius(a), where(b), radius(b))});
+    }
+  }
+  for (std::size_t a = 0; a < relays.size(); ++a) {
+    for (std::size_t b = a + 1; b < relays.size(); ++b) {
+      out.push_back({relays[a].first, relays[b].first,
+                     geometry::relay_link_probability(v.range_m, 0.0, (relays[a].second - relays[b].second).norm())});
     }
   }
   return out;
@@ -89,17 +105,26 @@ std::vector<Link> links(const StepView& v) {
 std::string scene_update_json(const StepView& v) {
   const double size_m = std::max(50.0, v.range_m / 60.0);  // markers visible at the scale of R
   json entities = json::array();
-  json relay = entity("relay", v.t_s);
-  relay["cubes"].push_back({{"pose", pose(v.relay_m.x(), v.relay_m.y(), v.relay_heading_rad)},
-                            {"size", vec3(2.0 * size_m, size_m, size_m)},
-                            {"color", color({0.95, 0.55, 0.1, 1.0})}});
-  relay["texts"].push_back(text(v.relay_m, "relay", {1, 1, 1, 1}));
-  relay["lines"].push_back(line(kLineLoop, circle(v.relay_m, v.range_m), 1.5, {0.95, 0.55, 0.1, 0.6}));
+  // A relay: a cube along its heading, its range circle; grey, unlabelled "(dead)" and
+  // without a circle once its software died (several relays: the airframe loiters).
+  const auto relay_entity = [&](const std::string& id, const std::string& label, const Vec2& at, double heading_rad, bool alive) {
+    json e = entity(id, v.t_s);
+    e["cubes"].push_back({{"pose", pose(at.x(), at.y(), heading_rad)},
+                          {"size", vec3(2.0 * size_m, size_m, size_m)},
+                          {"color", color(alive ? Rgba{0.95, 0.55, 0.1, 1.0} : Rgba{0.5, 0.5, 0.5, 1.0})}});
+    e["texts"].push_back(text(at, alive ? label : label + " (dead)", {1, 1, 1, 1}));
+    if (alive) e["lines"].push_back(line(kLineLoop, circle(at, v.range_m), 1.5, {0.95, 0.55, 0.1, 0.6}));
+    if (!v.more_relays.empty()) e["metadata"].push_back({{"key", "alive"}, {"value", alive ? "true" : "false"}});
+    return e;
+  };
+  // Relay 1 is entity "relay" (labelled relay1 among several) and carries the step's score.
+  json relay = relay_entity("relay", v.more_relays.empty() ? "relay" : "relay1", v.relay_m, v.relay_heading_rad, v.relay_alive);
   relay["metadata"].push_back({{"key", "step"}, {"value", std::to_string(v.step)}});
   relay["metadata"].push_back({{"key", "graph_connected"}, {"value", v.graph_connected ? "true" : "false"}});
   relay["metadata"].push_back({{"key", "star_connected"}, {"value", v.star_connected ? "true" : "false"}});
   relay["metadata"].push_back({{"key", "graph_feasible"}, {"value", v.graph_feasible ? "true" : "false"}});
   entities.push_back(relay);
+  for (const auto& r : v.more_relays) entities.push_back(relay_entity(r.name, r.name, r.position_m, r.heading_rad, r.alive));
   for (const auto& t : v.trackers) {
     const std::string name = "tracker" + std::to_string(t.id);
     json e = entity(name, v.t_s);
@@ -117,14 +142,19 @@ std::string scene_update_json(const StepView& v) {
   std::vector<Vec2> pts;
   std::vector<Rgba> cols;
   json link_entity = entity("links", v.t_s);
-  const auto at = [&](std::size_t k) { return k == 0 ? v.relay_m : v.trackers[k - 1].truth_m; };
+  const std::size_t n = v.trackers.size();
+  const auto at = [&](std::size_t k) {
+    return k == 0 ? v.relay_m : (k <= n ? v.trackers[k - 1].truth_m : v.more_relays[k - n - 1].position_m);
+  };
+  const auto name_of = [&](std::size_t k) {
+    return k == 0 ? std::string("relay") : (k <= n ? "tracker" + std::to_string(v.trackers[k - 1].id) : v.more_relays[k - n - 1].name);
+  };
   for (const auto& l : links(v)) {
     pts.push_back(at(l.a));
     pts.push_back(at(l.b));
     cols.push_back(probability_color(l.probability));
     cols.push_back(probability_color(l.probability));
-    const std::string a = l.a == 0 ? "relay" : "tracker" + std::to_string(v.trackers[l.a - 1].id);
-    const std::string b = "tracker" + std::to_string(v.trackers[l.b - 1].id);
+    const std::string a = name_of(l.a), b = name_of(l.b);
     char p[32];
     std::snprintf(p, sizeof p, "%.4f", l.probability);
     link_entity["metadata"].push_back({{"key", "p_" + a + "_" + b}, {"value", p}});

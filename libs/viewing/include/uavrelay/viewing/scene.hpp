@@ -34,12 +34,23 @@ struct TrackerView {
   bool truth_known = true;         ///< false: truth_m stands in from the estimate (metadata truth=missing)
 };
 
+/// Relay 2..K of several (sim/fleet.hpp): drawn like relay 1, greyed and without links
+/// once its software died (its airframe loiters there).
+struct RelayView {
+  std::string name;  ///< "relay2"
+  Vec2 position_m = Vec2::Zero();
+  double heading_rad = 0.0;
+  bool alive = true;
+};
+
 struct StepView {
   std::int64_t step = 0;
   double t_s = 0.0;
   double range_m = 100000.0;  ///< R
-  Vec2 relay_m = Vec2::Zero();
+  Vec2 relay_m = Vec2::Zero();  ///< relay 1 (the only one unless more_relays)
   double relay_heading_rad = 0.0;  ///< ENU yaw
+  bool relay_alive = true;         ///< relay 1's software lives (several relays)
+  std::vector<RelayView> more_relays;  ///< relays 2..K, empty for one relay
   std::vector<TrackerView> trackers;
   bool graph_connected = false, star_connected = false;  ///< the step's score (true positions)
   bool graph_feasible = false;  ///< some relay position would connect the graph
@@ -47,7 +58,9 @@ struct StepView {
 
 /// The links drawn: relay-tracker i (`a` = 0 is the relay, trackers from 1 in order),
 /// tracker-tracker, each with its model probability on the estimates (truth where there
-/// is no estimate yet, with radius 0).
+/// is no estimate yet, with radius 0). With several relays, relay k (k >= 2) is node
+/// N + k - 1: its links to the trackers and relay-relay links (certain positions: the
+/// same model with radius 0, so 1 within R, else 0); a dead relay has none.
 struct Link {
   std::size_t a = 0, b = 0;
   double probability = 0.0;

@@ -1995,7 +1995,7 @@ TEST_CASE("security: a secure mission flies the insecure trace, and a participan
   REQUIRE(slurp(dir / "out" / "traces" / "1_100_hybrid_F4.csv") == in_process_trace(m));
 }
 
-TEST_CASE("security: two relays, each with its own identity, fly the insecure trace; relay 2 cannot publish relay 1's plan",
+TEST_CASE("security: two relays, each with its own identity, fly the insecure trace, and relay 2 cannot publish relay 1's plan",
           "[services][security][fleet]") {
   const auto dir = fresh_dir("security-relays");
   const auto fleet = make_fleet(dir, "security", "--relays 2");

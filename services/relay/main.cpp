@@ -208,6 +208,7 @@ int main(int argc, char** argv) {
     gs.radio = radio_on;
     mission::TelemetryGate gate(gs);
     mission::PlanExchange exchange({static_cast<std::size_t>(relay_count), static_cast<std::size_t>(relay_index - 1), gs.wait_s});
+    long plans_refused = 0;
     // The radio's decisions, into the gate (roster order; a decision naming other
     // trackers is a mission mismatch, refused loudly).
     const auto drain_decisions = [&] {
@@ -273,7 +274,10 @@ int main(int argc, char** argv) {
           for (std::size_t w = 0; w < g.waypoints_x_m().size() && w < g.waypoints_y_m().size(); ++w) {
             in.positions_m.emplace_back(g.waypoints_x_m()[w], g.waypoints_y_m()[w]);
           }
-          (void)exchange.offer(in);
+          if (!exchange.offer(in) && (++plans_refused <= 10 || plans_refused % 1000 == 0)) {
+            spdlog::warn("refused plan #{} on {} (step {}): a position not finite, no waypoints, or a step far ahead", plans_refused,
+                         m.topics.relay_plan(sim::relay_namespace(static_cast<int>(j) + 1, relay_count)), g.step());
+          }
         }
         if (f.newest_step() >= 0) exchange.set_alive(j, reader.alive_writers() > 0 || reader.matched() > 0);
       }

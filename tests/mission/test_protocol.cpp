@@ -616,6 +616,8 @@ TEST_CASE("plan exchange: relay k waits for the plans before it of this step and
   REQUIRE_FALSE(x.ready(0.5));
   REQUIRE_FALSE(x.offer(plan_of(1, 0, 9.0)));  // its own: ignored
   REQUIRE_FALSE(x.offer(plan_of(3, 0, 9.0)));  // no such relay
+  REQUIRE_FALSE(x.offer(plan_of(0, 0, std::nan(""))));  // not a place: refused, never a node
+  REQUIRE_FALSE(x.offer({0, 0, {}}));                   // no positions
   REQUIRE(x.offer(plan_of(2, 0, 30.0)));       // relay 3's plan of step 0: not needed before step 1
   REQUIRE(x.awaiting() == 1);
   REQUIRE(x.offer(plan_of(0, 0, 10.0)));
@@ -626,6 +628,7 @@ TEST_CASE("plan exchange: relay k waits for the plans before it of this step and
   REQUIRE(b[2].step == -1);  // relay 3's plan of step 0 is not known at step 0 in the engine's order
   REQUIRE(b[2].alive);
 
+  REQUIRE_FALSE(x.offer(plan_of(0, 1000, 9.0)));  // far beyond this step: refused
   x.begin_step(1, 1.0);
   REQUIRE(x.awaiting() == 1);  // relay 3's of step 0 is in; relay 1's of step 1 is not
   REQUIRE(x.offer(plan_of(2, 1, 31.0)));  // relay 3 ahead (a later step): not used at step 1

@@ -1,5 +1,7 @@
 #include "uavrelay/mission/plan_exchange.hpp"
 
+#include <algorithm>
+#include <iterator>
 #include <stdexcept>
 
 namespace uavrelay::mission {
@@ -19,6 +21,14 @@ PlanExchange::PlanExchange(PlanExchangeSettings settings) : settings_(settings),
 
 bool PlanExchange::offer(const PlanIn& plan) {
   if (plan.relay >= settings_.relays || plan.relay == settings_.self || plan.positions_m.empty()) return false;
+  // A plan no relay could have made: positions not finite, or a step far beyond this
+  // relay's (one would enter the planner as a node; many would only fill memory).
+  for (const auto& x : plan.positions_m) {
+    if (!x.allFinite()) return false;
+  }
+  // (Before the first step any step is kept: a restarted relay hears the others' plans
+  // of the mission's current step before its own first tick.)
+  if (step_ >= 0 && plan.step > step_ + kKeepSteps) return false;
   Peer& p = peers_[plan.relay];
   if (plan.step < step_ - kKeepSteps) return true;  // long gone: changes nothing
   p.plans[plan.step] = plan.positions_m;
@@ -51,6 +61,7 @@ void PlanExchange::begin_step(std::int64_t step, double now_s) {
   deadline_s_ = now_s + settings_.wait_s;
   for (auto& p : peers_) {
     while (!p.plans.empty() && p.plans.begin()->first < step - kKeepSteps) p.plans.erase(p.plans.begin());
+    while (!p.plans.empty() && p.plans.rbegin()->first > step + kKeepSteps) p.plans.erase(std::prev(p.plans.end()));
   }
 }
 

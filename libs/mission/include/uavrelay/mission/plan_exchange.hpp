@@ -50,8 +50,10 @@ struct PeerEvent {
 class PlanExchange {
  public:
   explicit PlanExchange(PlanExchangeSettings settings);
-  /// A plan as it arrives (any order, repeats harmless). Returns false for one that is
-  /// not a peer's (this relay's own, an index beyond K, no positions): ignored.
+  /// A plan as it arrives (any order, repeats harmless). Returns false for one refused:
+  /// not a peer's (this relay's own, an index beyond K), no positions, a position not
+  /// finite, or (once stepping) a step more than 64 beyond this relay's. The caller
+  /// counts and logs it.
   bool offer(const PlanIn& plan);
   /// Transport liveliness of peer `relay`'s plan writer (false: it died or left).
   void set_alive(std::size_t relay, bool alive);

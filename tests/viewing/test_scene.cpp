@@ -7,7 +7,10 @@
 #include <cmath>
 #include <nlohmann/json.hpp>
 
+#include "uavrelay/viewing/recording.hpp"
 #include "uavrelay/viewing/scene.hpp"
+
+#include <sstream>
 
 using namespace uavrelay;
 using nlohmann::json;
@@ -108,6 +111,39 @@ TEST_CASE("viewer with several relays: every live relay linked to the trackers a
   // Relay 1 dead too: only relay 2's links and the trackers' own remain.
   v.relay_alive = false;
   CHECK(viewing::links(v).size() == 3 + 3);
+}
+
+TEST_CASE("viewer recording of a two-relay trace row: relay 2 drawn from its columns, alive as the row says, with its own fix",
+          "[viewing][fleet]") {
+  sim::TraceRow row;
+  row.step = 3;
+  row.t_s = 6.0;
+  row.relays = {{{10.0, 20.0}, 0.1, 30.0}, {{-500.0, 40.0}, 0.2, 0.0}};
+  row.relay = row.relays.front();
+  row.relay_alive = {true, false};
+  row.truth_m = {{0.0, 0.0}};
+  row.estimate_m = {{1.0, 1.0}};
+  row.heard = {true};
+  const auto v = viewing::step_view(row, {1}, 1000.0);
+  CHECK(v.relay_alive);
+  REQUIRE(v.more_relays.size() == 1);
+  CHECK(v.more_relays[0].name == "relay2");
+  CHECK(v.more_relays[0].position_m == viewing::Vec2(-500.0, 40.0));
+  CHECK_FALSE(v.more_relays[0].alive);
+  // One relay: nothing more (the one-relay row leaves `relays` empty).
+  sim::TraceRow one = row;
+  one.relays.clear();
+  one.relay_alive.clear();
+  CHECK(viewing::step_view(one, {1}, 1000.0).more_relays.empty());
+  // The viewer file gives each relay its location fix channel.
+  std::ostringstream out;
+  {
+    viewing::ViewerWriter w(out, autopilot::LocalProjection({47.0, 8.0, 400.0}), 0.0, "test");
+    w.step(v);
+    w.close();
+  }
+  CHECK(out.str().find("/relay/fix") != std::string::npos);
+  CHECK(out.str().find("/relay2/fix") != std::string::npos);
 }
 
 TEST_CASE("viewer fixes: north of the origin along its meridian by the arc length", "[viewing]") {

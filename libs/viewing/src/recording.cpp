@@ -55,6 +55,7 @@ void ViewerWriter::step(const StepView& v) {
   put(scene_, v.t_s, scene_update_json(v));
   if (!globe_) return;
   put(fix_channel("relay"), v.t_s, location_fix_json(v.t_s, "relay", *globe_, v.relay_m, up_m_));
+  for (const auto& r : v.more_relays) put(fix_channel(r.name), v.t_s, location_fix_json(v.t_s, r.name, *globe_, r.position_m, up_m_));
   for (const auto& t : v.trackers) {
     const std::string name = "tracker" + std::to_string(t.id);
     put(fix_channel(name), v.t_s, location_fix_json(v.t_s, name, *globe_, t.truth_m, up_m_));

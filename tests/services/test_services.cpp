@@ -415,6 +415,37 @@ TEST_CASE("two relays: when relay 1 dies relay 2 flies on without it as the engi
   }
 }
 
+TEST_CASE("two relays under the launcher: a killed relay is restarted, resumes where its airframe is and plans with the other again",
+          "[services][faults][fleet][launch]") {
+  const auto dir = fresh_dir("relays-restart");
+  const std::string m = relays_mission(dir, 182, 1500, 2);
+  Process launch({bin("uavrelay-launch"), m, "--no-plots", "--child-args", "clock=--max-steps-per-s 100"},
+                 (dir / "launch.log").string(), (dir / "launch.stderr").string());
+  const fs::path trace = dir / "out" / "traces" / "5_100_bridge_F2_K2.csv";
+  REQUIRE(eventually([&] { return count_lines(trace) > 300; }, 60));
+  REQUIRE(std::system("pkill -KILL -f -- 'uavrelay-relay.*[-]-relay-index 1 .*[-]-domain 182'") == 0);
+  const int rc = launch.wait(240);
+  const std::string log = launch.log(), err = slurp(dir / "launch.stderr");
+  INFO(log << "\nstderr:\n" << err);
+  REQUIRE((rc == 0 || rc == 3));  // 3: the clock went on without relay 1 for some steps (marked)
+  REQUIRE_THAT(err, Contains("relay1 died (killed by signal 9): the mission flies on; restarting it in 0.5 s"));
+  REQUIRE_THAT(err, Contains("relay1: restarting"));
+  REQUIRE_THAT(log, Contains("resuming at step"));  // from relay1_airframe.state
+  REQUIRE_THAT(log, Contains("relay1   | info: complete at step 1499") ||
+                        Contains("relay1   | info: completed with incomplete steps at step 1499"));
+  const auto rows = rows_of(trace);
+  REQUIRE(rows.size() == 1500);
+  const auto header = rows_header(trace);
+  // Both alive at the end, relay 1 flying again (it planned after the restart).
+  REQUIRE(rows.back()[col(header, "relay_alive")] == "1");
+  REQUIRE(rows.back()[col(header, "relay2_alive")] == "1");
+  REQUIRE(rows.back()[col(header, "relay_x_m")] != rows[rows.size() - 100][col(header, "relay_x_m")]);
+  // Relay 2 planned with relay 1 again: either it never gave relay 1 up (the restart
+  // was quicker than its wait) or it logged relay 1 back.
+  const bool gave_up = log.find("relay2   | warning: relay1 silent") != std::string::npos;
+  if (gave_up) REQUIRE_THAT(log, Contains("relay2   | info: relay1 is back"));
+}
+
 TEST_CASE("two relays: the live view draws every step with both relays", "[services][fleet][viewing]") {
   const auto dir = fresh_dir("relays-view");
   const std::string m = relays_mission(dir, 185, 200, 2);

@@ -187,7 +187,8 @@ int main(int argc, char** argv) {
     // truth, e.g. a PX4 airframe's before its first fix), or with what it has once a relay
     // state three steps newer came or the mission's last step did. A relay without a
     // state at k is drawn dead where it last was (the trace's rule); a step no state
-    // reached holds every relay where it last was.
+    // reached holds every relay where it last was (and is not drawn before any relay
+    // state came: nowhere to draw the relays).
     std::int64_t newest_state = -1;
     const auto draw_ready = [&] {
       for (auto it = partial.begin(); it != partial.end();) {
@@ -199,6 +200,11 @@ int main(int argc, char** argv) {
                               part.truth.size() == roster.size();
         const bool passed = newest_state - k >= 3 || (last_step >= 0 && newest_state >= last_step);
         if (!complete && !passed) break;  // in order: a later step waits for this one
+        const bool seen_relay = std::any_of(last_state.begin(), last_state.end(), [](const auto& x) { return x.has_value(); });
+        if (lead >= relays.size() && !seen_relay) {  // (a view that joined late: older truth than any relay state)
+          it = partial.erase(it);
+          continue;
+        }
         for (std::size_t r = 0; r < relays.size(); ++r) {
           if (part.state[r]) last_state[r] = part.state[r];
         }

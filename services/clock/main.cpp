@@ -47,8 +47,8 @@ int main(int argc, char** argv) {
     namespace H = msg::ProcessHealth_Constants;
 
     mission::BarrierSettings bs;
-    bs.participants = {"recorder"};
-    for (int k = 1; k <= m.run.fleet.relays; ++k) bs.participants.push_back(sim::relay_namespace(k, m.run.fleet.relays));
+    bs.participants = sim::relay_names(m.run.fleet.relays);
+    bs.participants.push_back("recorder");
     for (auto id : m.trajectory.ids) bs.participants.push_back(transport::tracker_namespace(id));
     bs.infrastructure = {"recorder"};
     // A simulated radio (uavrelay-radio) is infrastructure too: without its decisions

@@ -1,5 +1,7 @@
 #include "service.hpp"
 
+#include "uavrelay/sim/fleet.hpp"
+
 #include <fcntl.h>
 #include <linux/close_range.h>
 #include <sys/prctl.h>
@@ -486,6 +488,21 @@ void DurableFile::close() {
   ::fsync(fd_);
   ::close(fd_);
   fd_ = -1;
+}
+
+std::vector<RelayReaders> relay_readers(transport::Participant& p, const Mission& m, transport::WaitLoop& loop) {
+  std::vector<RelayReaders> out;
+  for (const auto& name : sim::relay_names(m.run.fleet.relays)) {
+    out.push_back({name, p.reader<msg::RelayStatePubSubType>(m.topics.relay_state(name), transport::kRelayStateQos),
+                   p.reader<msg::TrackerEstimatePubSubType>(m.topics.relay_estimates(name), transport::kRelayOutputQos),
+                   p.reader<msg::RelayPlanPubSubType>(m.topics.relay_plan(name), transport::kRelayOutputQos)});
+  }
+  for (auto& r : out) {  // (attached once the vector no longer moves)
+    loop.attach(r.state);
+    loop.attach(r.estimates);
+    loop.attach(r.plans);
+  }
+  return out;
 }
 
 }  // namespace uavrelay::services

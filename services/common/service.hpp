@@ -272,4 +272,15 @@ class DurableFile {
   std::string path_;
 };
 
+/// What the recorder and the viewer read of one relay: its state, estimates and plans
+/// (rt/[<ns>/]<relay>/...), attached to `loop`.
+struct RelayReaders {
+  std::string name;  ///< "relay", "relay2"
+  transport::Reader<msg::RelayStatePubSubType> state;
+  transport::Reader<msg::TrackerEstimatePubSubType> estimates;
+  transport::Reader<msg::RelayPlanPubSubType> plans;
+};
+/// One RelayReaders per relay of the mission (sim::relay_names), relay 1 first.
+std::vector<RelayReaders> relay_readers(transport::Participant& p, const Mission& m, transport::WaitLoop& loop);
+
 }  // namespace uavrelay::services

@@ -407,6 +407,10 @@ int main(int argc, char** argv) {
       const fs::path file = fs::path(out) / (sim::relay_namespace(k, m.scenario.relays) + "_samples.csv");
       sample_files.push_back(file.string());
       std::ifstream samples(file);
+      if (!samples) {  // a relay that never finished writes none: say so, not 0
+        problem(fmt::format("  {} is missing: that relay's rejected samples are not counted\n", file.string()));
+        continue;
+      }
       std::getline(samples, header);
       for (std::string l; std::getline(samples, l);) {
         if (l.find("rejected") != std::string::npos) rejected += std::stol(l.substr(l.rfind(',') + 1));

@@ -51,8 +51,7 @@ int main(int argc, char** argv) {
     const std::size_t N = roster.size();
     // Several relays (relay.count K > 1): relay1..relayK, the trace's relay<k> columns.
     const int K = m.run.fleet.relays;
-    std::vector<std::string> relays;
-    for (int k = 1; k <= K; ++k) relays.push_back(sim::relay_namespace(k, K));
+    const std::vector<std::string> relays = sim::relay_names(K);
     sim::SummaryRow row{m.config.scenario_id, m.config.range_m, std::string(sim::to_string(m.config.algorithm)), m.config.horizon, {}, {}};
     fs::create_directories(fs::path(m.config.out_dir) / "traces");
     // Named as the experiment names it (several relays: "_K2"; they fly the ideal radio).
@@ -102,20 +101,7 @@ int main(int argc, char** argv) {
       truth.push_back(p->reader<msg::SimTruthPubSubType>(m.topics.truth(id), transport::kTelemetryQos));
       loop.attach(truth.back());
     }
-    // Per relay (settings order of the collector): its state, estimates and plans.
-    std::vector<transport::Reader<msg::RelayStatePubSubType>> state;
-    std::vector<transport::Reader<msg::TrackerEstimatePubSubType>> estimates;
-    std::vector<transport::Reader<msg::RelayPlanPubSubType>> plans;
-    for (const auto& r : relays) {
-      state.push_back(p->reader<msg::RelayStatePubSubType>(m.topics.relay_state(r), transport::kRelayStateQos));
-      estimates.push_back(p->reader<msg::TrackerEstimatePubSubType>(m.topics.relay_estimates(r), transport::kRelayOutputQos));
-      plans.push_back(p->reader<msg::RelayPlanPubSubType>(m.topics.relay_plan(r), transport::kRelayOutputQos));
-    }
-    for (std::size_t r = 0; r < relays.size(); ++r) {
-      loop.attach(state[r]);
-      loop.attach(estimates[r]);
-      loop.attach(plans[r]);
-    }
+    auto relay_in = relay_readers(*p, m, loop);  // per relay, the collector's order
     std::vector<transport::Reader<msg::TrackerTelemetryPubSubType>> telemetry;  // only for the recording
     std::optional<transport::Reader<msg::RadioDeliveryPubSubType>> radio_decisions;  // only for the recording
     if (mcap) {
@@ -136,10 +122,10 @@ int main(int argc, char** argv) {
     // and reports) must match before the start, or this process rejoins.
     StartupMatches startup(m, Role::kRecorder);
     for (auto& t : truth) startup.need(t, 1);
-    for (std::size_t r = 0; r < relays.size(); ++r) {
-      startup.need(state[r], 1);
-      startup.need(estimates[r], 1);
-      startup.need(plans[r], 1);
+    for (auto& r : relay_in) {
+      startup.need(r.state, 1);
+      startup.need(r.estimates, 1);
+      startup.need(r.plans, 1);
     }
     ticks.watch(startup);
 
@@ -247,21 +233,21 @@ int main(int argc, char** argv) {
       for (std::size_t k = 0; k < relays.size(); ++k) {
         const std::string& name = relays[k];
         std::vector<msg::RelayState> st;
-        state[k].take(st);
+        relay_in[k].state.take(st);
         for (const auto& x : st) {
           if (mcap) mcap->record<msg::RelayStatePubSubType>(m.topics.relay_state(name), x, x.t_s());
           collector.offer(mission::RelayStateIn{name, x.step(), {{x.position_m()[0], x.position_m()[1]}, x.heading_rad(), x.speed_mps()},
                                                 x.estimate_count()});
         }
         std::vector<msg::TrackerEstimate> es;
-        estimates[k].take(es);
+        relay_in[k].estimates.take(es);
         for (const auto& e : es) {
           if (mcap) mcap->record<msg::TrackerEstimatePubSubType>(m.topics.relay_estimates(name), e, e.t_s());
           collector.offer(mission::EstimateIn{name, e.step(), e.uav_id(), {e.position_m()[0], e.position_m()[1]}, e.heard(),
                                               e.sample_age_s(), {e.velocity_mps()[0], e.velocity_mps()[1]}});
         }
         std::vector<msg::RelayPlan> pl;
-        plans[k].take(pl);
+        relay_in[k].plans.take(pl);
         for (const auto& x : pl) {
           last_plan_step[k] = std::max(last_plan_step[k], x.step());
           run.plan_ms.push_back(x.compute_ms());  // every relay's planning time

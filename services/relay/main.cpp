@@ -486,10 +486,11 @@ int main(int argc, char** argv) {
       autopilot->log_summary();
       autopilot.reset();  // stops the setpoint stream
     }
-    spdlog::info("{} at step {}; samples fused {}, rejected {}{}",
+    spdlog::info("{} at step {}; samples fused {}, rejected {}{}{}",
                  mission::describe_exit(status), step,
                  node.bank().counters().accepted_count(), node.bank().counters().rejected(),
-                 radio_on ? fmt::format(", not delivered by the radio {}", gate.undelivered()) : "");
+                 radio_on ? fmt::format(", not delivered by the radio {}", gate.undelivered()) : "",
+                 plans_refused > 0 ? fmt::format(", other relays' plans refused {}", plans_refused) : "");
     if (!p->flush(std::chrono::milliseconds(2000))) spdlog::warn("not every reader acknowledged the last samples");
     return status;
   });

@@ -77,8 +77,7 @@ int main(int argc, char** argv) {
     // Several relays: relay1..relayK, each drawn; the estimates shown are the first
     // live relay's (as the trace's).
     const int K = m.run.fleet.relays;
-    std::vector<std::string> relays;
-    for (int k = 1; k <= K; ++k) relays.push_back(sim::relay_namespace(k, K));
+    const std::vector<std::string> relays = sim::relay_names(K);
     const fs::path www_dir = www.empty() ? default_www(argv[0]) : fs::path(www);
     if (!fs::exists(www_dir / "index.html")) throw cli::UsageError("no index.html in " + www_dir.string() + " (--www)");
     boost::system::error_code ec;
@@ -160,20 +159,8 @@ int main(int argc, char** argv) {
     }
     for (auto& r : telemetry) loop.attach(r);
     for (auto& r : truth) loop.attach(r);
-    std::vector<transport::Reader<msg::RelayStatePubSubType>> state;
-    std::vector<transport::Reader<msg::TrackerEstimatePubSubType>> estimates;
-    std::vector<transport::Reader<msg::RelayPlanPubSubType>> plans;
-    for (const auto& relay : relays) {
-      state.push_back(p->reader<msg::RelayStatePubSubType>(m.topics.relay_state(relay), transport::kRelayStateQos));
-      estimates.push_back(p->reader<msg::TrackerEstimatePubSubType>(m.topics.relay_estimates(relay), transport::kRelayOutputQos));
-      plans.push_back(p->reader<msg::RelayPlanPubSubType>(m.topics.relay_plan(relay), transport::kRelayOutputQos));
-    }
+    auto relay_in = relay_readers(*p, m, loop);
     auto clock = p->reader<msg::ClockTickPubSubType>(m.topics.clock(), transport::kClockQos);
-    for (std::size_t k = 0; k < relays.size(); ++k) {
-      loop.attach(state[k]);
-      loop.attach(estimates[k]);
-      loop.attach(plans[k]);
-    }
     loop.attach(clock);
 
     const auto ns = mcap::timestamp_ns;
@@ -283,20 +270,20 @@ int main(int argc, char** argv) {
       for (std::size_t r = 0; r < relays.size(); ++r) {
         const std::string& relay = relays[r];
         std::vector<msg::RelayState> st;
-        state[r].take(st);
+        relay_in[r].state.take(st);
         for (const auto& x : st) {
           server.publish(channel_of.at(m.topics.relay_state(relay)), ns(x.t_s()), to_cdr<msg::RelayStatePubSubType>(x));
           if (x.step() > shown) part_of(x.step()).state[r] = x;
           newest_state = std::max(newest_state, x.step());
         }
         std::vector<msg::TrackerEstimate> es;
-        estimates[r].take(es);
+        relay_in[r].estimates.take(es);
         for (const auto& x : es) {
           server.publish(channel_of.at(m.topics.relay_estimates(relay)), ns(x.t_s()), to_cdr<msg::TrackerEstimatePubSubType>(x));
           if (x.step() > shown) part_of(x.step()).estimates[r][x.uav_id()] = x;
         }
         std::vector<msg::RelayPlan> pl;
-        plans[r].take(pl);
+        relay_in[r].plans.take(pl);
         for (const auto& x : pl) server.publish(channel_of.at(m.topics.relay_plan(relay)), ns(x.t_s()), to_cdr<msg::RelayPlanPubSubType>(x));
       }
       std::vector<msg::ClockTick> ticks;

@@ -446,7 +446,7 @@ TEST_CASE("two relays under the launcher: a killed relay is restarted, resumes w
   if (gave_up) REQUIRE_THAT(log, Contains("relay2   | info: relay1 is back"));
 }
 
-TEST_CASE("two relays: the live view draws every step with both relays", "[services][fleet][viewing]") {
+TEST_CASE("two relays: the live view serves both relays' topics and draws every step", "[services][fleet][viewing]") {
   const auto dir = fresh_dir("relays-view");
   const std::string m = relays_mission(dir, 185, 200, 2);
   Process view({bin("uavrelay-view"), "--config", m, "--port", "0", "--exit-after-mission"}, (dir / "view.log").string());
@@ -457,7 +457,8 @@ TEST_CASE("two relays: the live view draws every step with both relays", "[servi
   INFO(view.log());
   // Each step drawn once its two relay states and relay 1's estimates were in.
   REQUIRE_THAT(view.log(), Contains("stopping: 200 scenes shown, the last step 199"));
-  REQUIRE_THAT(view.log(), Contains("channels"));
+  // Both relays' state, estimates and plan topics are served: 3 trackers x 2 + 2 relays x 3 + the scene.
+  REQUIRE_THAT(view.log(), Contains("13 channels"));
 }
 
 TEST_CASE("malformed telemetry is rejected, counted and never fused", "[services][faults]") {

@@ -278,6 +278,17 @@ void read_scenario_section(MapReader& top, ScenarioConfig& c) {
   s.done();
 }
 
+// K relays (relay.count, mission.relays) fly the ideal radio only, and the joint
+// reference plans exactly two; refused at the key that set K.
+void check_relays_fly(const Node& at, const ScenarioConfig& c) {
+  if (c.relays > 1 && c.radio.kind != radio::RadioKind::kIdeal) {
+    at.fail("several relays fly the ideal radio only (network.radio models the links to one relay)");
+  }
+  if (c.coordination == sim::Coordination::kJoint && c.relays != 2) {
+    at.fail("relay.coordination joint plans exactly two relays");
+  }
+}
+
 void read_common_sections(MapReader& top, ScenarioConfig& c) {
   read_scenario_section(top, c);
   {
@@ -325,9 +336,7 @@ void read_common_sections(MapReader& top, ScenarioConfig& c) {
     const Node count = r.at("count");
     if (count.defined()) {
       c.relays = int_in(count, 1, limits::kMaxRelays);
-      if (c.relays > 1 && c.radio.kind != radio::RadioKind::kIdeal) {
-        count.fail("several relays fly the ideal radio only (network.radio models the links to one relay)");
-      }
+      check_relays_fly(count, c);
     }
     if (auto v = r.at("coordination"); v.defined()) {
       const std::string name = v.as_string();
@@ -607,12 +616,7 @@ MissionConfig parse_mission(const std::string& yaml, const std::string& file) {
   if (auto v = s.at("range_km"); v.defined()) m.range_m = positive_at_most(v, limits::kMaxRangeKm, "km") * 1000.0;
   if (auto v = s.at("relays"); v.defined()) {  // this mission's K: the scenario's relay.count, overridden
     m.scenario.relays = int_in(v, 1, limits::kMaxRelays);
-    if (m.scenario.relays > 1 && m.scenario.radio.kind != radio::RadioKind::kIdeal) {
-      v.fail("several relays fly the ideal radio only (network.radio models the links to one relay)");
-    }
-    if (m.scenario.coordination == sim::Coordination::kJoint && m.scenario.relays != 2) {
-      v.fail("the scenario's relay.coordination joint plans exactly two relays");
-    }
+    check_relays_fly(v, m.scenario);
   }
   if (auto v = s.at("algorithm"); v.defined()) {
     m.algorithm = algorithm_at(v);

@@ -17,6 +17,12 @@ std::string_view to_string(Coordination c) {
 
 std::string relay_namespace(int k, int count) { return count <= 1 ? std::string("relay") : "relay" + std::to_string(k); }
 
+std::vector<std::string> relay_names(int count) {
+  std::vector<std::string> names;
+  for (int k = 1; k <= std::max(count, 1); ++k) names.push_back(relay_namespace(k, count));
+  return names;
+}
+
 std::vector<PeerPlan> peers_for(std::size_t self, std::int64_t step, std::span<const AnnouncedPlan> board) {
   std::vector<PeerPlan> out;
   for (std::size_t j = 0; j < board.size(); ++j) {

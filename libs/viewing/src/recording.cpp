@@ -1,5 +1,7 @@
 #include "uavrelay/viewing/recording.hpp"
 
+#include "uavrelay/sim/fleet.hpp"
+
 #include <cmath>
 
 namespace uavrelay::viewing {
@@ -14,7 +16,7 @@ StepView step_view(const sim::TraceRow& row, const std::vector<std::uint32_t>& i
   if (row.relays.size() > 1) {  // several relays: relay 1 is row.relay, the others after it
     v.relay_alive = !row.relay_alive.empty() && row.relay_alive[0];
     for (std::size_t k = 1; k < row.relays.size(); ++k) {
-      v.more_relays.push_back({"relay" + std::to_string(k + 1), row.relays[k].position_m, row.relays[k].heading_rad,
+      v.more_relays.push_back({sim::relay_namespace(static_cast<int>(k + 1), static_cast<int>(row.relays.size())), row.relays[k].position_m, row.relays[k].heading_rad,
                                k < row.relay_alive.size() && row.relay_alive[k]});
     }
   }

@@ -68,7 +68,6 @@ class PlanExchange {
   /// or before the step it is needed at, alive unless lost. sim::peers_for turns it
   /// into the peers to plan with.
   [[nodiscard]] std::vector<BoardEntry> board() const;
-  [[nodiscard]] bool lost(std::size_t relay) const { return peers_.at(relay).lost; }
   std::vector<PeerEvent> take_events();
 
  private:

@@ -41,6 +41,8 @@ struct FleetSettings {
 /// (its topics rt/relay/..., files relay_samples.csv), "relay<k>" with several
 /// (rt/relay<k>/plan, relay<k>_samples.csv, the trace's relay<k>_ columns).
 [[nodiscard]] std::string relay_namespace(int k, int count);
+/// Every relay's namespace, relay 1 first: {"relay"} or {"relay1", ..., "relay<count>"}.
+[[nodiscard]] std::vector<std::string> relay_names(int count);
 
 /// The newest plan a relay announced: the step it was made at and its positions at
 /// that step + tau, tau = 1..F.

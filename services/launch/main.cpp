@@ -6,6 +6,7 @@
 // dies. At the end it prints the connectivity summary and the mission's exit status.
 #include <fcntl.h>
 #include <poll.h>
+#include <sched.h>
 #include <signal.h>
 #include <spawn.h>
 #include <sys/wait.h>
@@ -70,6 +71,16 @@ const std::string& run_id() {
 }
 
 double now_s() { return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count(); }
+
+// How the children are scheduled (--scheduling). A lockstep mission is a throughput job:
+// its processes hand each step's samples to one another, and under SCHED_OTHER every
+// hand-off lets the woken reader preempt the writer (wake-up preemption), which on a
+// few cores more than doubles the context switches. SCHED_BATCH tasks never preempt on
+// wake-up: the writer runs on to its next wait (docs/performance.md). Real time keeps
+// the launcher's own policy: there a sample's latency matters, not the wall time.
+// Children inherit the launcher's policy (glibc's posix_spawn does not apply
+// POSIX_SPAWN_SETSCHEDULER here), so the launcher sets its own; it only polls pipes.
+enum class Scheduling { kAuto, kBatch, kNormal };
 
 void spawn(Child& c) {
   int fds[2];
@@ -169,6 +180,7 @@ int main(int argc, char** argv) {
   std::vector<std::string> inject;
   std::vector<std::string> discovery_servers, peers;
   bool start_server = false;
+  Scheduling scheduling = Scheduling::kAuto;
   app.add_option("mission", mission_file, "mission YAML")->capture_default_str()->check(CLI::ExistingFile);
   app.add_option("--out", out_dir, "output directory (default: the mission's out)");
   app.add_option("--domain", domain, "DDS domain id (overrides the mission)")->check(CLI::Range(0, 230));
@@ -183,6 +195,12 @@ int main(int argc, char** argv) {
       ->excludes(server_opt);
   app.add_flag("--start-discovery-server", start_server,
                "start fast-discovery-server (id 0) on the first discovery server's address and port, stop it at the end");
+  app.add_option("--scheduling", scheduling,
+                 "auto (batch in lockstep, normal in real time), batch (SCHED_BATCH: fewer context switches) "
+                 "or normal (the policy the launcher runs under)")
+      ->transform(CLI::CheckedTransformer(std::map<std::string, Scheduling>{
+          {"auto", Scheduling::kAuto}, {"batch", Scheduling::kBatch}, {"normal", Scheduling::kNormal}}))
+      ->default_str("auto");
   app.add_option("--child-args", inject, "testing: NAME=ARGS appended to one child's first command line")->group("");
   return cli::run_cli(app, argc, argv, [&] {
     config::MissionConfig m = config::load_mission(mission_file);
@@ -255,10 +273,17 @@ int main(int argc, char** argv) {
     sa.sa_handler = on_signal;
     sigaction(SIGINT, &sa, nullptr);
     sigaction(SIGTERM, &sa, nullptr);
-    std::cout << fmt::format("launching {} processes on DDS domain {} ({} trackers, {}{} F={} R={:g} km), outputs in {}\n",
+    const bool batch = scheduling == Scheduling::kBatch ||
+                       (scheduling == Scheduling::kAuto && m.time == config::TimeMode::kLockstep);
+    // normal: the policy the launcher was started with (SCHED_OTHER unless chrt said otherwise).
+    if (const sched_param param{}; batch && sched_setscheduler(0, SCHED_BATCH, &param) != 0) {
+      throw std::runtime_error(std::string("cannot set the scheduling policy SCHED_BATCH: ") + std::strerror(errno));
+    }
+    std::cout << fmt::format("launching {} processes on DDS domain {} ({} trackers, {}{} F={} R={:g} km, scheduling {}), outputs in {}\n",
                              children.size(), dom, traj->ids.size(),
                              m.scenario.relays > 1 ? fmt::format("{} relays, ", m.scenario.relays) : std::string(),
-                             sim::to_string(m.algorithm), m.horizon, m.range_m / 1000.0, out);
+                             sim::to_string(m.algorithm), m.horizon, m.range_m / 1000.0,
+                             batch ? "batch" : "normal", out);
     for (auto& c : children) spawn(c);
 
     enum class Phase { kRunning, kFinishing, kStopping } phase = Phase::kRunning;

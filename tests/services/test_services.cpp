@@ -1,5 +1,7 @@
 // Integration tests over loopback DDS: one process per UAV, a unique domain per
 // test, every process started here killed and reaped by pid when the test ends.
+#include <sched.h>
+
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <filesystem>
@@ -8,11 +10,13 @@
 #include <algorithm>
 #include <atomic>
 #include <map>
+#include <set>
 #include <thread>
 #include <sstream>
 
 #include "common/service.hpp"
 #include "process.hpp"
+#include "run_tool.hpp"
 #include "temp_file.hpp"
 #include "uavrelay/config/scenario_config.hpp"
 #include "uavrelay/mission/airframe.hpp"
@@ -44,6 +48,24 @@ using namespace uavrelay;
 
 namespace {
 std::string bin(const std::string& name) { return std::string(UAVRELAY_BINARY_DIR) + "/bin/" + name; }
+
+// The kernel's scheduling policy of every thread of every process whose command line
+// matches `pattern` (pgrep -f), and how many processes matched.
+std::pair<std::set<int>, int> policies_of(const std::string& pattern) {
+  const auto pids = uavrelay::test::run_shell("pgrep -f -- '" + pattern + "'").out;
+  std::set<int> policies;
+  int processes = 0;
+  std::istringstream in(pids);
+  for (std::string pid; in >> pid;) {
+    ++processes;
+    std::error_code ec;
+    for (const auto& task : fs::directory_iterator(fs::path("/proc") / pid / "task", ec)) {
+      const int policy = sched_getscheduler(std::stoi(task.path().filename().string()));
+      if (policy >= 0) policies.insert(policy & ~SCHED_RESET_ON_FORK);
+    }
+  }
+  return {policies, processes};
+}
 
 fs::path fresh_dir(const std::string& name) {
   const auto d = fs::temp_directory_path() / ("uavrelay-svc-" + name + "-" + std::to_string(getpid()));
@@ -680,7 +702,7 @@ TEST_CASE("a restarted relay resumes from where its airframe is", "[services][fa
   REQUIRE(rows.back()[2] != rows[rows.size() - 100][2]);
 }
 
-TEST_CASE("the launcher flies on when a UAV dies and restarts it, aborts without the recorder, and on Ctrl-C", "[services][launch]") {
+TEST_CASE("the launcher flies on when a UAV dies and restarts it, aborts without the recorder, and on Ctrl-C, lockstep children under SCHED_BATCH", "[services][launch]") {
   const auto dir = fresh_dir("launch");
   {
     const std::string m = mission_yaml(dir, 205, 400);
@@ -713,6 +735,10 @@ TEST_CASE("the launcher flies on when a UAV dies and restarts it, aborts without
     Process launch({bin("uavrelay-launch"), m, "--no-plots", "--child-args", "clock=--max-steps-per-s 100"},
                    (d2 / "launch.log").string());
     REQUIRE(eventually([&] { return count_lines(d2 / "out" / "traces" / "1_100_hybrid_F4.csv") > 20; }, 60));
+    // Lockstep: every thread of the six processes runs under SCHED_BATCH (--scheduling auto).
+    const auto [policies, processes] = policies_of("uavrelay-[a-z]*.*[-]-domain 208");
+    REQUIRE(processes == 6);
+    REQUIRE(policies == std::set<int>{SCHED_BATCH});
     REQUIRE(std::system("pkill -KILL -f -- 'uavrelay-recorder.*[-]-domain 208'") == 0);
     REQUIRE(launch.wait(60) == 4);
     INFO(launch.log());
@@ -724,6 +750,11 @@ TEST_CASE("the launcher flies on when a UAV dies and restarts it, aborts without
     const std::string m = mission_yaml(d2, 206, 5000, "  time: realtime\n  time_scale: 20\n");
     Process launch({bin("uavrelay-launch"), m, "--no-plots"}, (d2 / "launch.log").string());
     REQUIRE(eventually([&] { return launch.log().find("participants ready") != std::string::npos; }, 60));
+    // Real time: the policy the launcher was started with (this test's, SCHED_OTHER
+    // unless the test itself runs under chrt).
+    const auto [policies, processes] = policies_of("uavrelay-[a-z]*.*[-]-domain 206");
+    REQUIRE(processes == 6);
+    REQUIRE(policies == std::set<int>{sched_getscheduler(0)});
     std::this_thread::sleep_for(std::chrono::milliseconds(500));
     launch.signal(SIGINT);
     REQUIRE(launch.wait(30) == 130);

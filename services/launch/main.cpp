@@ -273,11 +273,14 @@ int main(int argc, char** argv) {
     sa.sa_handler = on_signal;
     sigaction(SIGINT, &sa, nullptr);
     sigaction(SIGTERM, &sa, nullptr);
-    const bool batch = scheduling == Scheduling::kBatch ||
-                       (scheduling == Scheduling::kAuto && m.time == config::TimeMode::kLockstep);
+    bool batch = scheduling == Scheduling::kBatch ||
+                 (scheduling == Scheduling::kAuto && m.time == config::TimeMode::kLockstep);
     // normal: the policy the launcher was started with (SCHED_OTHER unless chrt said otherwise).
+    // A sandbox that forbids the change costs speed, not data: say so and fly on.
     if (const sched_param param{}; batch && sched_setscheduler(0, SCHED_BATCH, &param) != 0) {
-      throw std::runtime_error(std::string("cannot set the scheduling policy SCHED_BATCH: ") + std::strerror(errno));
+      problem(fmt::format("cannot run the processes under SCHED_BATCH ({}): they keep the launcher's policy\n",
+                          std::strerror(errno)));
+      batch = false;
     }
     std::cout << fmt::format("launching {} processes on DDS domain {} ({} trackers, {}{} F={} R={:g} km, scheduling {}), outputs in {}\n",
                              children.size(), dom, traj->ids.size(),

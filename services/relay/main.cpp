@@ -174,9 +174,11 @@ int main(int argc, char** argv) {
     TickSource ticks(*p, m, reporter, loop, fs_settings);
     ControlChannel control(*p, m, self);
     ticks.report_to(control);
-    StartupMatches startup(m, Role::kRelay);  // secure missions: the recorder must read these before the start
+    // Secure missions: the recorder must read these before the start, and the plan the
+    // other relays too (recorder + K - 1).
+    StartupMatches startup(m, Role::kRelay);
     startup.need(state_writer, 1);
-    startup.need(plan_writer, 1);
+    startup.need(plan_writer, relay_count);
     startup.need(est_writer, 1);
     for (auto& entry : telemetry) startup.need(entry.second, 1);
     for (auto& entry : peer_plans) startup.need(entry.second, 1);

@@ -2,6 +2,8 @@
 // and its true state (in simulation; from a PX4 autopilot, the autopilot's own
 // estimate), then reports the step done.
 #include <CLI/CLI.hpp>
+
+#include <algorithm>
 #include <signal.h>
 #include <unistd.h>
 
@@ -55,10 +57,11 @@ int main(int argc, char** argv) {
     TickSource ticks(*p, m, reporter, loop, follower_settings(m));
     ControlChannel control(*p, m, name);
     ticks.report_to(control);
-    // Secure missions: the relay must read the telemetry, the recorder the truth
-    // (besides the ticks and reports) before the start, or this process rejoins.
+    // Secure missions: every relay must read the telemetry, the recorder the truth
+    // (besides the ticks and reports) before the start, or this process rejoins (one
+    // relay matched is not enough: the other would never hear this tracker).
     StartupMatches startup(m, Role::kTracker);
-    startup.need(telemetry, 1);
+    startup.need(telemetry, std::max(1, m.run.fleet.relays));
     startup.need(truth, 1);
     ticks.watch(startup);
     spdlog::info("domain {}, scenario {}, waiting for the clock", m.config.domain_id, m.config.scenario_id);

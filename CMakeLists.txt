@@ -16,9 +16,24 @@ if(UAVRELAY_FUZZ AND NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
   message(FATAL_ERROR "UAVRELAY_FUZZ needs clang (libFuzzer): use the fuzz preset or scripts/fuzz")
 endif()
 
+# ccache when installed (scripts/bootstrap installs it): a cache that outlives a clone.
+# BASEDIR at this tree and no hash of the working directory, so a fresh clone at another
+# path (CI clones anew each run) hits the objects an earlier clone compiled; the cache
+# lives where ccache keeps it ($XDG_CACHE_HOME/ccache, else ~/.cache/ccache; CCACHE_DIR
+# overrides). Never needed for correctness: UAVRELAY_CCACHE=OFF compiles without it.
+option(UAVRELAY_CCACHE "Compile through ccache when it is installed" ON)
+if(UAVRELAY_CCACHE AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
+  find_program(UAVRELAY_CCACHE_PROGRAM ccache)
+  if(UAVRELAY_CCACHE_PROGRAM)
+    set(CMAKE_CXX_COMPILER_LAUNCHER ${CMAKE_COMMAND} -E env CCACHE_BASEDIR=${CMAKE_CURRENT_SOURCE_DIR}
+        CCACHE_NOHASHDIR=true ${UAVRELAY_CCACHE_PROGRAM})
+  endif()
+endif()
+
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(GNUInstallDirs)
 include(UavrelayTargets)
+include(TestDomains)
 
 find_package(Threads REQUIRED)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)

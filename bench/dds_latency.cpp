@@ -69,7 +69,7 @@ class TakeListener : public eprosima::fastdds::dds::DataReaderListener {
 
 int main(int argc, char** argv) {
   CLI::App app{"DDS telemetry latency, publisher process -> relay-style reader process, loopback.", "uavrelay-dds-latency"};
-  int domain = 219, samples = 2000;
+  int domain = 230, samples = 2000;  // bench_latency in tests/dds-domains.txt
   double rate_hz = 500.0;
   std::string qos = std::string(UAVRELAY_BINARY_DIR) + "/share/uavrelay/dds/uavrelay_qos.xml";
   app.add_option("--domain", domain, "DDS domain id")->capture_default_str();

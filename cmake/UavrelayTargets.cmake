@@ -9,7 +9,10 @@ function(uavrelay_set_warnings target)
     target_compile_options(${target} PRIVATE -Werror)
   endif()
   if(UAVRELAY_SANITIZE)
-    target_compile_options(${target} PRIVATE -fsanitize=address,undefined -fno-omit-frame-pointer)
+    # -fno-sanitize-recover=all: a UBSan report aborts the process, so it fails its test
+    # (by default UBSan prints and goes on; tests/sanitizer_canary.cpp proves it does not).
+    target_compile_options(${target} PRIVATE -fsanitize=address,undefined -fno-sanitize-recover=all
+      -fno-omit-frame-pointer)
     target_link_options(${target} PRIVATE -fsanitize=address,undefined)
   endif()
   if(UAVRELAY_FUZZ)

@@ -1,7 +1,14 @@
 include(Catch)
 
-add_library(uavrelay_catch_main OBJECT catch_main.cpp)
+add_library(uavrelay_catch_main OBJECT catch_main.cpp test_paths.cpp)
 target_link_libraries(uavrelay_catch_main PUBLIC Catch2::Catch2)
+set_source_files_properties(test_paths.cpp PROPERTIES COMPILE_DEFINITIONS
+  "UAVRELAY_TEST_SOURCE_DIR=\"${PROJECT_SOURCE_DIR}\";UAVRELAY_TEST_BINARY_DIR=\"${PROJECT_BINARY_DIR}\"")
+
+# A test that cannot run here prints "SKIPPED: <why>" (tests/support/skip.hpp; the shell
+# tests through scripts/lib/skip.sh) and is reported skipped, never passed; with
+# UAVRELAY_REQUIRE_ALL=1 (CI) it fails instead.
+set(UAVRELAY_SKIP_REGEX "SKIPPED: ")
 
 # uavrelay_test(NAME LIBS... SOURCES...): one Catch2 executable per library folder;
 # every TEST_CASE becomes its own ctest entry.
@@ -9,17 +16,17 @@ function(uavrelay_test name)
   cmake_parse_arguments(ARG "" "ENV" "SOURCES;DEPS" ${ARGN})
   add_executable(test_${name} ${ARG_SOURCES} $<TARGET_OBJECTS:uavrelay_catch_main>)
   target_link_libraries(test_${name} PRIVATE Catch2::Catch2 ${ARG_DEPS})
-  target_include_directories(test_${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
+  target_include_directories(test_${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support ${PROJECT_BINARY_DIR}/generated)
+  target_compile_options(test_${name} PRIVATE -include ${CMAKE_CURRENT_SOURCE_DIR}/support/test_paths.hpp)
   uavrelay_set_warnings(test_${name})
-  target_compile_definitions(test_${name} PRIVATE
-    UAVRELAY_SOURCE_DIR="${PROJECT_SOURCE_DIR}" UAVRELAY_BINARY_DIR="${PROJECT_BINARY_DIR}")
   # -w NoTests: a ctest entry whose filter matches no test case fails instead of
   # passing silently (a ';' in a test name splits it into entries that match nothing).
   if(ARG_ENV)
     catch_discover_tests(test_${name} TEST_PREFIX "${name}: " EXTRA_ARGS -w NoTests
-      PROPERTIES TIMEOUT 300 ENVIRONMENT "${ARG_ENV}")
+      PROPERTIES TIMEOUT 300 SKIP_REGULAR_EXPRESSION "${UAVRELAY_SKIP_REGEX}" ENVIRONMENT "${ARG_ENV}")
   else()
-    catch_discover_tests(test_${name} TEST_PREFIX "${name}: " EXTRA_ARGS -w NoTests PROPERTIES TIMEOUT 300)
+    catch_discover_tests(test_${name} TEST_PREFIX "${name}: " EXTRA_ARGS -w NoTests
+      PROPERTIES TIMEOUT 300 SKIP_REGULAR_EXPRESSION "${UAVRELAY_SKIP_REGEX}")
   endif()
 endfunction()
 
@@ -37,11 +44,26 @@ uavrelay_test(config SOURCES config/test_scenario_config.cpp DEPS uavrelay::conf
 uavrelay_test(tools SOURCES tools/test_cli.cpp tools/test_experiment.cpp tools/test_bad_input.cpp DEPS uavrelay::config uavrelay::network)
 add_dependencies(test_tools uavrelay-bounds uavrelay-estimator uavrelay-experiment uavrelay-experiment-merge uavrelay-launch uavrelay-clock)
 uavrelay_test(planning SOURCES planning/test_planner.cpp planning/test_algorithms.cpp planning/test_joint.cpp DEPS uavrelay::planning)
-uavrelay_test(mission SOURCES mission/test_protocol.cpp mission/test_startup_watch.cpp DEPS uavrelay::mission)
+uavrelay_test(mission SOURCES mission/test_protocol.cpp mission/test_startup_watch.cpp mission/test_history.cpp DEPS uavrelay::mission uavrelay::config)
 uavrelay_test(mcap SOURCES mcap/test_mcap.cpp DEPS uavrelay::mcap uavrelay::core)
 uavrelay_test(viewing SOURCES viewing/test_scene.cpp viewing/test_foxglove_ws.cpp DEPS uavrelay::viewing nlohmann_json::nlohmann_json)
 uavrelay_test(radio SOURCES radio/test_radio.cpp DEPS uavrelay::radio uavrelay::network)
 uavrelay_test(security SOURCES security/test_identity.cpp DEPS uavrelay::security)
+# The sanitizer pass's canary: a program with a signed overflow must be stopped by
+# UBSan (WILL_FAIL). With recovery on, it exits 0 and this entry fails.
+if(UAVRELAY_SANITIZE)
+  add_executable(sanitizer_canary sanitizer_canary.cpp)
+  uavrelay_set_warnings(sanitizer_canary)
+  target_compile_options(sanitizer_canary PRIVATE -Wno-error)
+  add_test(NAME "sanitizers: a UBSan report (a signed overflow) fails the program" COMMAND sanitizer_canary)
+  set_tests_properties("sanitizers: a UBSan report (a signed overflow) fails the program" PROPERTIES WILL_FAIL TRUE TIMEOUT 60)
+endif()
+
+# The one table of DDS domains (tests/dds-domains.txt) has no domain twice: configuring
+# checks it (cmake/TestDomains.cmake), and so does this entry on the table as it is now.
+add_test(NAME "domains: every DDS domain of the tests and benchmarks is used once"
+  COMMAND ${PROJECT_SOURCE_DIR}/scripts/lib/domain --check)
+
 uavrelay_test(autopilot SOURCES autopilot/test_px4.cpp autopilot/test_px4_msgs.cpp DEPS uavrelay::autopilot uavrelay::core uavrelay::msgs)
 
 # Fast DDS 2.9.1's RTPSReader destructor frees with a sized delete of the wrong size
@@ -49,13 +71,22 @@ uavrelay_test(autopilot SOURCES autopilot/test_px4.cpp autopilot/test_px4_msgs.c
 uavrelay_test(services SOURCES services/test_services.cpp
   DEPS uavrelay::config uavrelay::sim uavrelay::transport uavrelay::msgs uavrelay::service_common
   ENV "ASAN_OPTIONS=new_delete_type_mismatch=0")
+# The swarm-scale test (hidden from the discovered tests): 35 processes, so alone
+# (RUN_SERIAL), and in the release pass only (under ASan 35 processes take ~20 GB).
+if(NOT UAVRELAY_SANITIZE)
+  set(scale_test "swarm scale: 32 tracker processes in lockstep fly every step complete with nobody declared silent and the in-process trace")
+  add_test(NAME "services: ${scale_test}" COMMAND test_services "${scale_test}" -w NoTests)
+  # COST: first, before the heavy tests start (a RUN_SERIAL test waits for every running one).
+  set_tests_properties("services: ${scale_test}" PROPERTIES LABELS "scale" RUN_SERIAL TRUE TIMEOUT 900 COST 10000
+    SKIP_REGULAR_EXPRESSION "${UAVRELAY_SKIP_REGEX}")
+endif()
 add_dependencies(test_services uavrelay-launch uavrelay-tracker uavrelay-relay uavrelay-clock uavrelay-recorder uavrelay-radio uavrelay-ctl uavrelay-view)
 
 # The packages (CPack DEB), their units and an outside project using them. Runs once, in
 # the release pass only (it packages the release build and runs the mission from it).
 if(NOT UAVRELAY_SANITIZE)
   add_test(NAME "deploy: Debian packages, units and find_package consumer"
-    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/deploy/test-package ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} 220)
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/deploy/test-package ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} ${UAVRELAY_DOMAIN_deploy_package})
   set_tests_properties("deploy: Debian packages, units and find_package consumer" PROPERTIES
     LABELS deploy TIMEOUT 600)
 endif()
@@ -63,11 +94,13 @@ endif()
 # The container image and compose file with rootful podman (minutes: a base image, an
 # image from this tree's packages, three missions; `scripts/test-containers` without
 # --packages-from-build builds the image's build stage too, eight minutes more). Once, in the release pass; exit 77 = skipped (it says why).
+# The heavy tests share nothing but the base image's cache (a lock): they run beside
+# the others (COST: they start first), not one after the other at the end.
 if(NOT UAVRELAY_SANITIZE)
   add_test(NAME "containers: image, one container per process, compose with a discovery server"
     COMMAND ${PROJECT_SOURCE_DIR}/scripts/test-containers --build-dir ${PROJECT_BINARY_DIR} --cache --packages-from-build)
   set_tests_properties("containers: image, one container per process, compose with a discovery server" PROPERTIES
-    LABELS "containers;heavy" TIMEOUT 2400 SKIP_RETURN_CODE 77 RUN_SERIAL TRUE)
+    LABELS "containers;heavy" TIMEOUT 2400 SKIP_RETURN_CODE 77 COST 2000)
 endif()
 
 # The arm64 packages (a cross build in a container, minutes) and their relay and one
@@ -78,7 +111,7 @@ if(NOT UAVRELAY_SANITIZE)
   add_test(NAME "${arm64_test}"
     COMMAND ${PROJECT_SOURCE_DIR}/scripts/test-arm64 --build-dir ${PROJECT_BINARY_DIR} --cache)
   set_tests_properties("${arm64_test}" PROPERTIES
-    LABELS "arm64;containers;heavy" TIMEOUT 2400 SKIP_RETURN_CODE 77 RUN_SERIAL TRUE)
+    LABELS "arm64;containers;heavy" TIMEOUT 2400 SKIP_RETURN_CODE 77 COST 3000)
 endif()
 
 # The libFuzzer targets (tests/fuzz; their own clang build tree under this one), a minute
@@ -87,7 +120,7 @@ endif()
 if(NOT UAVRELAY_SANITIZE)
   set(fuzz_test "fuzz: YAML loaders, flight-log parser and telemetry ingest, 60 s each under libFuzzer with ASan and UBSan")
   add_test(NAME "${fuzz_test}" COMMAND ${PROJECT_SOURCE_DIR}/scripts/fuzz --seconds 60 --build-dir ${PROJECT_BINARY_DIR}/fuzz-tree)
-  set_tests_properties("${fuzz_test}" PROPERTIES LABELS "fuzz;heavy" TIMEOUT 1500 SKIP_RETURN_CODE 77)
+  set_tests_properties("${fuzz_test}" PROPERTIES LABELS "fuzz;heavy" TIMEOUT 1500 SKIP_RETURN_CODE 77 COST 1500)
 endif()
 
 # MCAP recordings read back by readers no one here wrote (npm @mcap/core, Foxglove's
@@ -95,10 +128,10 @@ endif()
 # npm registry (it says why).
 if(NOT UAVRELAY_SANITIZE)
   set(viewing_test "viewing: MCAP recordings that @mcap/core, Foxglove's CDR decoders and Foxglove's schemas read as the trace")
-  add_test(NAME "${viewing_test}" COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/viewing/test-mcap ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} 187)
+  add_test(NAME "${viewing_test}" COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/viewing/test-mcap ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} ${UAVRELAY_DOMAIN_viewing_mcap})
   set_tests_properties("${viewing_test}" PROPERTIES LABELS viewing TIMEOUT 600 SKIP_RETURN_CODE 77)
   # The live server with Foxglove's WebSocket client and the page in headless Chromium.
   set(live_test "viewing: live Foxglove WebSocket feed and browser map, read by @foxglove/ws-protocol and headless Chromium")
-  add_test(NAME "${live_test}" COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/viewing/test-live ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} 186)
+  add_test(NAME "${live_test}" COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/viewing/test-live ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} ${UAVRELAY_DOMAIN_viewing_live})
   set_tests_properties("${live_test}" PROPERTIES LABELS "viewing;browser;heavy" TIMEOUT 600 SKIP_RETURN_CODE 77)
 endif()

@@ -40,7 +40,7 @@ int main(int argc, char** argv) {
     install_signal_handlers();
     auto p = join_mission(m, "clock");
     auto ticks = p->writer<msg::ClockTickPubSubType>(m.topics.clock(), transport::kClockQos);
-    auto done = p->reader<msg::StepDonePubSubType>(m.topics.step_done(), transport::kStepDoneQos);
+    auto done = p->reader<msg::StepDonePubSubType>(m.topics.step_done(), transport::kStepDoneQos, m.step_done_history());
     transport::WaitLoop loop;
     loop.attach(done);
     ControlChannel control(*p, m, "clock");

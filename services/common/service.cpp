@@ -111,6 +111,14 @@ Mission load_mission(const MissionOptions& o, const std::string& argv0) {
   m.qos_file = m.config.qos_file;
   if (m.qos_file.empty()) m.qos_file = (cli::share_dir(argv0) / "dds" / "uavrelay_qos.xml").string();
   m.topics = transport::Topics(m.config.mission_namespace);
+  // The shared topics' histories follow the fleet (issue #33): refused here, before any
+  // participant exists, when no history could hold what the fleet puts in flight.
+  const mission::FleetShape shape{m.trajectory.ids.size(), static_cast<std::size_t>(std::max(1, m.run.fleet.relays)),
+                                  m.run.radio.kind != radio::RadioKind::kIdeal, m.config.lockstep_window};
+  if (auto why = mission::check_shared_histories(shape)) {
+    throw cli::UsageError(fmt::format("{}: {}", m.config.file, *why));
+  }
+  m.histories = mission::shared_histories(shape);
   if (const char* id = std::getenv("UAVRELAY_RUN_ID"); id != nullptr && *id != '\0') {
     m.run_id = id;
   } else {
@@ -258,7 +266,7 @@ void StartupMatches::poll() {
 }
 
 StepReporter::StepReporter(transport::Participant& p, const Mission& m, std::string name)
-    : writer_(p.writer<msg::StepDonePubSubType>(m.topics.step_done(), transport::kStepDoneQos)), name_(std::move(name)) {}
+    : writer_(p.writer<msg::StepDonePubSubType>(m.topics.step_done(), transport::kStepDoneQos, m.step_done_history())), name_(std::move(name)) {}
 
 void StepReporter::done(std::int64_t step) {
   msg::StepDone d;
@@ -494,7 +502,7 @@ std::vector<RelayReaders> relay_readers(transport::Participant& p, const Mission
   std::vector<RelayReaders> out;
   for (const auto& name : sim::relay_names(m.run.fleet.relays)) {
     out.push_back({name, p.reader<msg::RelayStatePubSubType>(m.topics.relay_state(name), transport::kRelayStateQos),
-                   p.reader<msg::TrackerEstimatePubSubType>(m.topics.relay_estimates(name), transport::kRelayOutputQos),
+                   p.reader<msg::TrackerEstimatePubSubType>(m.topics.relay_estimates(name), transport::kRelayOutputQos, m.estimates_history()),
                    p.reader<msg::RelayPlanPubSubType>(m.topics.relay_plan(name), transport::kRelayOutputQos)});
   }
   for (auto& r : out) {  // (attached once the vector no longer moves)

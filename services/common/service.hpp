@@ -22,6 +22,7 @@
 #include "uavrelay/mission/startup_watch.hpp"
 #include "uavrelay/mission/ticks.hpp"
 #include "uavrelay/mobility/scenario.hpp"
+#include "uavrelay/mission/history.hpp"
 #include "uavrelay/transport/participant.hpp"
 #include "uavrelay/transport/topics.hpp"
 #include "uavrelay_msgs/msg/ClockTickPubSubTypes.h"
@@ -46,6 +47,12 @@ struct Mission {
   std::string qos_file;             ///< resolved
   transport::Topics topics;         ///< this mission's topic names (its namespace)
   std::string run_id;               ///< who runs it: the launcher's id, or manual:<out dir>
+  /// The depths the fleet needs on its shared topics (mission::shared_histories, from the
+  /// trackers, relays, radio and the configured lockstep window).
+  mission::SharedHistories histories;
+  [[nodiscard]] transport::History step_done_history() const { return {histories.step_done}; }
+  [[nodiscard]] transport::History estimates_history() const { return {histories.relay_estimates}; }
+  [[nodiscard]] transport::History health_history() const { return {histories.health}; }
   [[nodiscard]] bool lockstep() const { return config.time == config::TimeMode::kLockstep; }
   /// Wall seconds per step.
   [[nodiscard]] double period_s() const { return trajectory.step_s / config.time_scale; }

@@ -55,7 +55,7 @@ int main(int argc, char** argv) {
     install_signal_handlers();
     auto p = join_mission(m, fmt::format("ctl-{}", getpid()));
     if (status->parsed()) {
-      auto reader = p->reader<msg::ProcessHealthPubSubType>(m.topics.health(), transport::kHealthQos);
+      auto reader = p->reader<msg::ProcessHealthPubSubType>(m.topics.health(), transport::kHealthQos, m.health_history());
       std::map<std::string, msg::ProcessHealth> last;
       const double until = wall_s() + wait_s;
       while (wall_s() < until && !stop_requested().load()) {

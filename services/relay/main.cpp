@@ -157,7 +157,7 @@ int main(int argc, char** argv) {
     }
     auto state_writer = p->writer<msg::RelayStatePubSubType>(m.topics.relay_state(self), transport::kRelayStateQos);
     auto plan_writer = p->writer<msg::RelayPlanPubSubType>(m.topics.relay_plan(self), transport::kRelayOutputQos);
-    auto est_writer = p->writer<msg::TrackerEstimatePubSubType>(m.topics.relay_estimates(self), transport::kRelayOutputQos);
+    auto est_writer = p->writer<msg::TrackerEstimatePubSubType>(m.topics.relay_estimates(self), transport::kRelayOutputQos, m.estimates_history());
     // Several relays: the others' plans (rt/relay<j>/plan), exchanged by sim/fleet.hpp's
     // rules (libs/mission/plan_exchange.hpp). Index j - 1 for relay j; none for K = 1.
     std::map<std::size_t, transport::Reader<msg::RelayPlanPubSubType>> peer_plans;

@@ -17,7 +17,9 @@
 #include "common/service.hpp"
 #include "process.hpp"
 #include "run_tool.hpp"
+#include "skip.hpp"
 #include "temp_file.hpp"
+#include "uavrelay_test_domains.hpp"
 #include "uavrelay/config/scenario_config.hpp"
 #include "uavrelay/mission/airframe.hpp"
 #include "uavrelay/radio/radio.hpp"
@@ -44,6 +46,7 @@ using Catch::Contains;
 using uavrelay::test::eventually;
 using uavrelay::test::Process;
 namespace fs = std::filesystem;
+namespace domain = uavrelay_test::domain;
 using namespace uavrelay;
 
 namespace {
@@ -285,7 +288,7 @@ struct Swarm {
 
 TEST_CASE("lockstep multi-process run writes the in-process trace bit for bit", "[services][lockstep]") {
   const auto dir = fresh_dir("lockstep");
-  const std::string m = mission_yaml(dir, 201, 400);
+  const std::string m = mission_yaml(dir, domain::lockstep_trace, 400);
   Process launch({bin("uavrelay-launch"), m, "--no-plots"}, (dir / "launch.log").string());
   REQUIRE(launch.wait(240) == 0);
   INFO(launch.log());
@@ -317,7 +320,7 @@ std::string relays_mission(const fs::path& dir, int domain, int steps, int relay
 TEST_CASE("two relays in lockstep: two processes exchanging plans write the in-process trace bit for bit",
           "[services][lockstep][fleet]") {
   const auto dir = fresh_dir("relays-lockstep");
-  const std::string m = relays_mission(dir, 200, 400, 2);
+  const std::string m = relays_mission(dir, domain::two_relays_lockstep, 400, 2);
   Process launch({bin("uavrelay-launch"), m, "--no-plots"}, (dir / "launch.log").string());
   REQUIRE(launch.wait(240) == 0);
   INFO(launch.log());
@@ -346,7 +349,7 @@ TEST_CASE("two relays: when relay 1 dies relay 2 flies on without it as the engi
   // Published scenario 4 at R = 20 km: around step 300 the two relays keep the network
   // connected and it breaks when relay 1 dies (at any step of 280..360, in process); the
   // survivor reconnects it within about 15..115 steps.
-  const std::string m = relays_mission(dir, 183, 1200, 2, 4, 20);
+  const std::string m = relays_mission(dir, domain::two_relays_relay_dies, 1200, 2, 4, 20);
   Swarm s{m, dir, {}, {}};
   s.start("recorder", {bin("uavrelay-recorder"), "--config", m});
   s.start("relay1", {bin("uavrelay-relay"), "--config", m, "--relay-index", "1"});
@@ -440,12 +443,12 @@ TEST_CASE("two relays: when relay 1 dies relay 2 flies on without it as the engi
 TEST_CASE("two relays under the launcher: a killed relay is restarted, resumes where its airframe is and plans with the other again",
           "[services][faults][fleet][launch]") {
   const auto dir = fresh_dir("relays-restart");
-  const std::string m = relays_mission(dir, 182, 1500, 2);
+  const std::string m = relays_mission(dir, domain::two_relays_launcher, 1500, 2);
   Process launch({bin("uavrelay-launch"), m, "--no-plots", "--child-args", "clock=--max-steps-per-s 100"},
                  (dir / "launch.log").string(), (dir / "launch.stderr").string());
   const fs::path trace = dir / "out" / "traces" / "5_100_bridge_F2_K2.csv";
   REQUIRE(eventually([&] { return count_lines(trace) > 300; }, 60));
-  REQUIRE(std::system("pkill -KILL -f -- 'uavrelay-relay.*[-]-relay-index 1 .*[-]-domain 182'") == 0);
+  REQUIRE(std::system(("pkill -KILL -f -- 'uavrelay-relay.*[-]-relay-index 1 .*[-]-domain " + std::to_string(domain::two_relays_launcher) + "'").c_str()) == 0);
   const int rc = launch.wait(240);
   const std::string log = launch.log(), err = slurp(dir / "launch.stderr");
   INFO(log << "\nstderr:\n" << err);
@@ -470,7 +473,7 @@ TEST_CASE("two relays under the launcher: a killed relay is restarted, resumes w
 
 TEST_CASE("two relays: the live view serves both relays' topics and draws every step", "[services][fleet][viewing]") {
   const auto dir = fresh_dir("relays-view");
-  const std::string m = relays_mission(dir, 185, 200, 2);
+  const std::string m = relays_mission(dir, domain::two_relays_view, 200, 2);
   Process view({bin("uavrelay-view"), "--config", m, "--port", "0", "--exit-after-mission"}, (dir / "view.log").string());
   REQUIRE(eventually([&] { return view.log().find("showing the mission") != std::string::npos; }, 60));
   Process launch({bin("uavrelay-launch"), m, "--no-plots"}, (dir / "launch.log").string());
@@ -487,11 +490,11 @@ TEST_CASE("malformed telemetry is rejected, counted and never fused", "[services
   const auto dir = fresh_dir("malformed");
   // start: command, sent once the relay matched the rogue (below): every rogue sample
   // is then judged before step 0, however late matching is on a loaded machine.
-  const std::string m = mission_yaml(dir, 202, 300, "  start: command\n");
+  const std::string m = mission_yaml(dir, domain::malformed_telemetry, 300, "  start: command\n");
   // A rogue publisher on tracker 2's topic, TRANSIENT_LOCAL so the relay gets its
   // samples whenever it matches: NaN and absurd values, a sample claiming another
   // UAV's id, and an exact copy of tracker 2's first sample (a duplicate stamp).
-  transport::Participant rogue({202, "rogue", std::string(UAVRELAY_BINARY_DIR) + "/share/uavrelay/dds/uavrelay_qos.xml", "", {}, {}});
+  transport::Participant rogue({domain::malformed_telemetry, "rogue", std::string(UAVRELAY_BINARY_DIR) + "/share/uavrelay/dds/uavrelay_qos.xml", "", {}, {}});
   auto w = rogue.writer<uavrelay_msgs::msg::TrackerTelemetryPubSubType>(transport::Topics().telemetry(2),
                                                                          transport::kTelemetryQos);
   const auto cfg = config::load_mission(m);
@@ -564,7 +567,7 @@ TEST_CASE("a killed tracker is predicted, the mission goes on, and it rejoins wh
   // every row is complete whatever the machine's speed. 1200 steps: after the restart
   // (about step 250) the new process has 9 s to join; under ASan 600 steps (4.5 s)
   // were seen not to be enough (it joined at step 590-599).
-  Swarm s{mission_yaml(dir, 203, 1200), dir, {}, {}};
+  Swarm s{mission_yaml(dir, domain::killed_tracker, 1200), dir, {}, {}};
   Process& clock = s.paced();
   const fs::path trace = dir / "out" / "traces" / "1_100_hybrid_F4.csv";
   REQUIRE(eventually([&] { return count_lines(trace) > 100; }, 60));
@@ -634,7 +637,7 @@ TEST_CASE("a restarted relay resumes from where its airframe is", "[services][fa
   // Lockstep paced at 100 steps/s: 9 s of mission are left after the kill, far more
   // than a relay needs to join, and lockstep means the recorder sees every state it
   // publishes.
-  Swarm s{mission_yaml(dir, 204, 1200), dir, {}, {}};
+  Swarm s{mission_yaml(dir, domain::restarted_relay, 1200), dir, {}, {}};
   Process& clock = s.paced();
   const fs::path trace = dir / "out" / "traces" / "1_100_hybrid_F4.csv";
   REQUIRE(eventually([&] { return count_lines(trace) > 300; }, 60));
@@ -705,7 +708,7 @@ TEST_CASE("a restarted relay resumes from where its airframe is", "[services][fa
 TEST_CASE("the launcher flies on when a UAV dies and restarts it, aborts without the recorder, and on Ctrl-C, lockstep children under SCHED_BATCH", "[services][launch]") {
   const auto dir = fresh_dir("launch");
   {
-    const std::string m = mission_yaml(dir, 205, 400);
+    const std::string m = mission_yaml(dir, domain::launcher_restarts, 400);
     // The launcher's own failure lines on stderr, the processes' output on stdout.
     Process launch({bin("uavrelay-launch"), m, "--no-plots", "--child-args", "tracker2=--crash-after-step 50"},
                    (dir / "fail.log").string(), (dir / "fail.stderr").string());
@@ -731,15 +734,15 @@ TEST_CASE("the launcher flies on when a UAV dies and restarts it, aborts without
   {
     const auto d2 = dir / "recorder-dies";
     fs::create_directories(d2);
-    const std::string m = mission_yaml(d2, 208, 3000);
+    const std::string m = mission_yaml(d2, domain::launcher_no_recorder, 3000);
     Process launch({bin("uavrelay-launch"), m, "--no-plots", "--child-args", "clock=--max-steps-per-s 100"},
                    (d2 / "launch.log").string());
     REQUIRE(eventually([&] { return count_lines(d2 / "out" / "traces" / "1_100_hybrid_F4.csv") > 20; }, 60));
     // Lockstep: every thread of the six processes runs under SCHED_BATCH (--scheduling auto).
-    const auto [policies, processes] = policies_of("uavrelay-[a-z]*.*[-]-domain 208");
+    const auto [policies, processes] = policies_of("uavrelay-[a-z]*.*[-]-domain " + std::to_string(domain::launcher_no_recorder));
     REQUIRE(processes == 6);
     REQUIRE(policies == std::set<int>{SCHED_BATCH});
-    REQUIRE(std::system("pkill -KILL -f -- 'uavrelay-recorder.*[-]-domain 208'") == 0);
+    REQUIRE(std::system(("pkill -KILL -f -- 'uavrelay-recorder.*[-]-domain " + std::to_string(domain::launcher_no_recorder) + "'").c_str()) == 0);
     REQUIRE(launch.wait(60) == 4);
     INFO(launch.log());
     REQUIRE_THAT(launch.log(), Contains("recorder died (killed by signal 9): the mission cannot go on without it; aborting"));
@@ -747,12 +750,12 @@ TEST_CASE("the launcher flies on when a UAV dies and restarts it, aborts without
   {
     const auto d2 = dir / "ctrl-c";
     fs::create_directories(d2);
-    const std::string m = mission_yaml(d2, 206, 5000, "  time: realtime\n  time_scale: 20\n");
+    const std::string m = mission_yaml(d2, domain::launcher_realtime_policy, 5000, "  time: realtime\n  time_scale: 20\n");
     Process launch({bin("uavrelay-launch"), m, "--no-plots"}, (d2 / "launch.log").string());
     REQUIRE(eventually([&] { return launch.log().find("participants ready") != std::string::npos; }, 60));
     // Real time: the policy the launcher was started with (this test's, SCHED_OTHER
     // unless the test itself runs under chrt).
-    const auto [policies, processes] = policies_of("uavrelay-[a-z]*.*[-]-domain 206");
+    const auto [policies, processes] = policies_of("uavrelay-[a-z]*.*[-]-domain " + std::to_string(domain::launcher_realtime_policy));
     REQUIRE(processes == 6);
     REQUIRE(policies == std::set<int>{sched_getscheduler(0)});
     std::this_thread::sleep_for(std::chrono::milliseconds(500));
@@ -765,18 +768,19 @@ TEST_CASE("the launcher flies on when a UAV dies and restarts it, aborts without
   {
     const auto d2 = dir / "launcher-killed";
     fs::create_directories(d2);
-    const std::string m = mission_yaml(d2, 209, 3000);
+    const std::string m = mission_yaml(d2, domain::launcher_interrupt, 3000);
     Process launch({bin("uavrelay-launch"), m, "--no-plots", "--child-args", "clock=--max-steps-per-s 100"},
                    (d2 / "launch.log").string());
     REQUIRE(eventually([&] { return launch.log().find("participants ready") != std::string::npos; }, 60));
     launch.signal(SIGKILL);
     REQUIRE(launch.wait(10) == 128 + SIGKILL);
     // Its children notice (PR_SET_PDEATHSIG) and stop: no orphans.
-    REQUIRE(eventually([] { return std::system("pgrep -f -- '[-]-domain 209' > /dev/null") != 0; }, 20));
+    REQUIRE(eventually([] { return std::system(("pgrep -f -- '[-]-domain " + std::to_string(domain::launcher_interrupt) + "' > /dev/null").c_str()) != 0; }, 20));
   }
   // Every child is gone: nothing on these test domains is left running (a child being
   // stopped may take a moment to exit on a loaded machine: waited for, not timed).
-  for (const char* domain : {"[-]-domain 205", "[-]-domain 206", "[-]-domain 208"}) {  // [-]: the pattern does not match pgrep's shell
+  for (const int d : {domain::launcher_restarts, domain::launcher_realtime_policy, domain::launcher_no_recorder}) {
+    const std::string domain = "[-]-domain " + std::to_string(d);  // [-]: the pattern does not match pgrep's shell
     const std::string cmd = std::string("pgrep -f -- '") + domain + "' > /dev/null";
     INFO(domain);
     REQUIRE(eventually([&] { return std::system(cmd.c_str()) != 0; }, 20));
@@ -785,7 +789,7 @@ TEST_CASE("the launcher flies on when a UAV dies and restarts it, aborts without
 
 TEST_CASE("hand-started services abort (status 4) when the clock dies", "[services][faults]") {
   const auto dir = fresh_dir("clock-dies");
-  Swarm s{mission_yaml(dir, 210, 3000), dir, {}, {}};
+  Swarm s{mission_yaml(dir, domain::clock_dies, 3000), dir, {}, {}};
   Process& clock = s.paced();
   const fs::path trace = dir / "out" / "traces" / "1_100_hybrid_F4.csv";
   REQUIRE(eventually([&] { return count_lines(trace) > 20; }, 60));
@@ -810,22 +814,22 @@ TEST_CASE("missions on one domain: a second one with the same namespace is refus
   fs::create_directories(a);
   fs::create_directories(b);
   {
-    const std::string ma = mission_yaml(a, 211, 300);
+    const std::string ma = mission_yaml(a, domain::same_namespace_refused, 300);
     Process first({bin("uavrelay-launch"), ma, "--no-plots", "--child-args", "clock=--max-steps-per-s 30"},
                   (a / "launch.log").string());
     REQUIRE(eventually([&] { return first.log().find("participants ready") != std::string::npos; }, 60));
-    const std::string mb = mission_yaml(b, 211, 300);
+    const std::string mb = mission_yaml(b, domain::same_namespace_refused, 300);
     Process second({bin("uavrelay-launch"), mb, "--no-plots"}, (b / "launch.log").string());
     REQUIRE(second.wait(60) == 2);
     INFO(second.log());
-    REQUIRE_THAT(second.log(), Contains("another mission is running on DDS domain 211"));
+    REQUIRE_THAT(second.log(), Contains("another mission is running on DDS domain " + std::to_string(domain::same_namespace_refused)));
     REQUIRE_THAT(second.log(), Contains((a / "mission.yaml").string()));  // names the one running
     REQUIRE(first.wait(120) == 0);  // untouched
     REQUIRE(slurp(a / "out" / "traces" / "1_100_hybrid_F4.csv") == in_process_trace(ma));
   }
   {
-    const std::string ma = mission_yaml(a, 212, 300, "  namespace: alpha\n");
-    const std::string mb = mission_yaml(b, 212, 300, "  namespace: bravo\n", "bridge", 2, 6);
+    const std::string ma = mission_yaml(a, domain::namespaces_side_by_side, 300, "  namespace: alpha\n");
+    const std::string mb = mission_yaml(b, domain::namespaces_side_by_side, 300, "  namespace: bravo\n", "bridge", 2, 6);
     Process first({bin("uavrelay-launch"), ma, "--no-plots"}, (a / "ns.log").string());
     Process second({bin("uavrelay-launch"), mb, "--no-plots"}, (b / "ns.log").string());
     REQUIRE(first.wait(120) == 0);
@@ -845,12 +849,12 @@ TEST_CASE("lockstep with the disk radio: the radio process drops and delays tele
       wandering_scenario(dir, 5, "  radio:\n    model: disk\n    link_loss: 0.05\n    per_hop_delay_steps: 1\n");
   const auto m = (dir / "mission.yaml").string();
   std::ofstream(m) << "mission:\n  scenario_file: " << scenario.string() << "\n  scenario: \"3\"\n  range_km: 5\n"
-                   << "  algorithm: regain\n  horizon: 2\n  seed: 1\n  steps: 300\n  domain_id: 195\n  lease_s: 1.0\n"
+                   << "  algorithm: regain\n  horizon: 2\n  seed: 1\n  steps: 300\n  domain_id: " << domain::lockstep_radio << "\n  lease_s: 1.0\n"
                    << "  out: " << (dir / "out").string() << "\n";
   Process launch({bin("uavrelay-launch"), m, "--no-plots", "--mcap"}, (dir / "launch.log").string());
   REQUIRE(launch.wait(240) == 0);
   INFO(launch.log());
-  REQUIRE_THAT(launch.log(), Contains("radio    | info: domain 195, radio disk"));
+  REQUIRE_THAT(launch.log(), Contains("radio    | info: domain " + std::to_string(domain::lockstep_radio) + ", radio disk"));
   // The recording holds the radio's decisions beside the other topics (channel and schema).
   const std::string mcap = slurp(dir / "out" / "mission.mcap");
   REQUIRE(mcap.find("/sim/radio") != std::string::npos);
@@ -886,7 +890,7 @@ TEST_CASE("lockstep with the disk radio: the radio process drops and delays tele
 TEST_CASE("real time records every step, also when a tracker is frozen and resumes", "[services][realtime]") {
   const auto dir = fresh_dir("realtime");
   // 300 steps at x40: 50 ms per step, 15 s.
-  Swarm s{mission_yaml(dir, 213, 300, "  time: realtime\n  time_scale: 40\n"), dir, {}, {}};
+  Swarm s{mission_yaml(dir, domain::realtime_frozen_tracker, 300, "  time: realtime\n  time_scale: 40\n"), dir, {}, {}};
   s.all_but_clock();
   Process& clock = s.clock();
   const fs::path trace = dir / "out" / "traces" / "1_100_hybrid_F4.csv";
@@ -966,11 +970,10 @@ struct NamespacePair {
 
 TEST_CASE("two hosts: trackers and relay in separate network namespaces, same trace", "[services][multihost]") {
   if (geteuid() != 0 || std::system("command -v ip > /dev/null") != 0) {
-    WARN("needs root and iproute2 to create network namespaces: not run");
-    return;
+    UAVRELAY_SKIP("needs root and iproute2 to create network namespaces");
   }
   const auto dir = fresh_dir("multihost");
-  const std::string m = mission_yaml(dir, 207, 300);
+  const std::string m = mission_yaml(dir, domain::two_hosts, 300);
   const NamespacePair ns(static_cast<int>(getpid() % 200) + 10);
   REQUIRE(ns.ok);
   // "Host" a flies the trackers; "host" b runs the relay, the recorder and the clock.
@@ -1064,13 +1067,10 @@ bool can_make_namespaces() {
   return geteuid() == 0 && std::system("command -v ip > /dev/null && command -v nft > /dev/null") == 0;
 }
 
-// Six hosts on one switch, or none (said in the test's output) without root, iproute2
+// Six hosts on one switch; the test is skipped (UAVRELAY_SKIP) without root, iproute2
 // and nft.
+constexpr const char* kNeedsNamespaces = "needs root, iproute2 and nft to create network namespaces";
 std::unique_ptr<Hub> six_hosts() {
-  if (!can_make_namespaces()) {
-    WARN("needs root, iproute2 and nft to create network namespaces: not run");
-    return nullptr;
-  }
   auto hub = std::make_unique<Hub>(static_cast<int>(getpid() % 200) + 20, 6);
   INFO("setup failed at: " << hub->failed);
   REQUIRE(hub->ok);
@@ -1109,12 +1109,12 @@ struct SpreadMission {
 TEST_CASE("no multicast: six hosts on one switch, multicast dropped by nft, a discovery server or unicast peers "
           "give the in-process trace, multicast discovery finds nobody",
           "[services][multihost][discovery]") {
+  if (!can_make_namespaces()) UAVRELAY_SKIP(kNeedsNamespaces);
   const auto hubp = six_hosts();
-  if (!hubp) return;
   const Hub& hub = *hubp;
   SECTION("multicast discovery (the control): nobody is found, nft drops the announcements") {
     const auto dir = fresh_dir("nomcast-control");
-    const std::string m = mission_yaml(dir, 217, 50);
+    const std::string m = mission_yaml(dir, domain::six_hosts_multicast, 50);
     SpreadMission s;
     s.start(hub, dir, m, {}, false, "4");
     REQUIRE(s.clock->wait(60) != 0);
@@ -1127,7 +1127,7 @@ TEST_CASE("no multicast: six hosts on one switch, multicast dropped by nft, a di
   }
   SECTION("a Fast DDS Discovery Server in host 1") {
     const auto dir = fresh_dir("nomcast-server");
-    const std::string m = mission_yaml(dir, 218, 300);
+    const std::string m = mission_yaml(dir, domain::six_hosts_server, 300);
     SpreadMission s;
     s.start(hub, dir, m, {"--discovery-server", hub.addresses[0] + ":11811"}, true, "30");
     REQUIRE(s.clock->wait(90) == 0);
@@ -1138,7 +1138,7 @@ TEST_CASE("no multicast: six hosts on one switch, multicast dropped by nft, a di
   }
   SECTION("unicast initial peers: every host's address, no port") {
     const auto dir = fresh_dir("nomcast-peers");
-    const std::string m = mission_yaml(dir, 219, 300);
+    const std::string m = mission_yaml(dir, domain::six_hosts_peers, 300);
     std::vector<std::string> peers;
     for (const auto& a : hub.addresses) peers.insert(peers.end(), {"--peer", a});
     SpreadMission s;
@@ -1196,8 +1196,8 @@ std::vector<std::string> last_row(const fs::path& trace) {
 TEST_CASE("real time, links cut by nft between namespaces as the true positions say: lost, predicted, back, and the mission "
           "completes",
           "[services][multihost][realtime][linkcut]") {
+  if (!can_make_namespaces()) UAVRELAY_SKIP(kNeedsNamespaces);
   const auto hubp = six_hosts();
-  if (!hubp) return;
   const Hub& hub = *hubp;
   const LinkCutter cutter(hub, 2);  // the relay's host (SpreadMission)
   REQUIRE(cutter.ok);
@@ -1207,7 +1207,7 @@ TEST_CASE("real time, links cut by nft between namespaces as the true positions 
   // the relay's network and come back (in process: trackers 1 and 3 at steps 60-105).
   const auto m = (dir / "mission.yaml").string();
   std::ofstream(m) << "mission:\n  scenario_file: " << scenario.string() << "\n  scenario: \"5\"\n  range_km: 3\n"
-                   << "  algorithm: regain\n  horizon: 2\n  seed: 1\n  steps: 260\n  domain_id: 196\n  lease_s: 1.0\n"
+                   << "  algorithm: regain\n  horizon: 2\n  seed: 1\n  steps: 260\n  domain_id: " << domain::realtime_link_cut << "\n  lease_s: 1.0\n"
                    << "  time: realtime\n  time_scale: 20\n  out: " << (dir / "out").string() << "\n";
   std::vector<std::string> peers;
   for (const auto& a : hub.addresses) peers.insert(peers.end(), {"--peer", a});
@@ -1319,14 +1319,13 @@ std::map<std::pair<int, std::string>, long> verdicts(const fs::path& file) {
 TEST_CASE("real time across hosts: wall clocks an hour apart change nothing (mission time in messages)",
           "[services][realtime][clock-offset]") {
   if (std::system("command -v faketime > /dev/null") != 0) {
-    WARN("faketime is not installed (scripts/bootstrap installs it): not run");
-    return;
+    UAVRELAY_SKIP("faketime is not installed (scripts/bootstrap installs it)");
   }
   const auto dir = fresh_dir("clock-offset");
   // 200 steps at x40: 50 ms per step. Tracker 2's host is an hour ahead, the relay's
   // half an hour behind (CLOCK_REALTIME only, as an unsynchronised host; their
   // monotonic clocks, which time leases and waits, are their own anyway).
-  Swarm s{mission_yaml(dir, 223, 200, "  time: realtime\n  time_scale: 40\n"), dir, {}, {}};
+  Swarm s{mission_yaml(dir, domain::realtime_clock_offset, 200, "  time: realtime\n  time_scale: 40\n"), dir, {}, {}};
   const auto skewed = [&](const std::string& offset, std::vector<std::string> argv) {
     // ASan must come first among preloaded libraries; faketime is preloaded before it.
     argv.insert(argv.begin(), {"/usr/bin/env", "FAKETIME_DONT_FAKE_MONOTONIC=1",
@@ -1375,7 +1374,7 @@ int ctl(const std::string& mission, std::vector<std::string> args, const fs::pat
 TEST_CASE("fleet control by topic: every process's health, STOP ends the mission early with the in-process prefix",
           "[services][fleet]") {
   const auto dir = fresh_dir("fleet-stop");
-  Swarm s{mission_yaml(dir, 225, 3000), dir, {}, {}};
+  Swarm s{mission_yaml(dir, domain::fleet_stop, 3000), dir, {}, {}};
   Process& clock = s.paced();  // 100 steps/s: 30 s if nobody stops it
   const fs::path trace = dir / "out" / "traces" / "1_100_hybrid_F4.csv";
   REQUIRE(eventually([&] { return count_lines(trace) > 50; }, 60));
@@ -1422,7 +1421,7 @@ TEST_CASE("fleet control by topic: every process's health, STOP ends the mission
 
 TEST_CASE("fleet control by topic: ABORT stops every process at once with status 4", "[services][fleet]") {
   const auto dir = fresh_dir("fleet-abort");
-  Swarm s{mission_yaml(dir, 226, 3000), dir, {}, {}};
+  Swarm s{mission_yaml(dir, domain::fleet_abort, 3000), dir, {}, {}};
   Process& clock = s.paced();
   REQUIRE(eventually([&] { return count_lines(dir / "out" / "traces" / "1_100_hybrid_F4.csv") > 50; }, 60));
   REQUIRE(ctl(s.mission, {"abort", "--reason", "geofence"}, dir / "abort.log") == 0);
@@ -1444,7 +1443,7 @@ TEST_CASE("fleet control by topic: ABORT stops every process at once with status
 
 TEST_CASE("fleet control by topic: a mission with start: command waits, ready, for START", "[services][fleet]") {
   const auto dir = fresh_dir("fleet-start");
-  Swarm s{mission_yaml(dir, 227, 200, "  start: command\n"), dir, {}, {}};
+  Swarm s{mission_yaml(dir, domain::fleet_start_command, 200, "  start: command\n"), dir, {}, {}};
   s.all_but_clock();
   Process& clock = s.clock();
   REQUIRE(eventually([&] { return clock.log().find("waiting for a START command") != std::string::npos; }, 60));
@@ -1461,7 +1460,7 @@ TEST_CASE("fleet control by topic: a mission with start: command waits, ready, f
 
 TEST_CASE("a killed recorder loses no row it reported, at most the rows in flight", "[services][faults]") {
   const auto dir = fresh_dir("recorder-kill");
-  Swarm s{mission_yaml(dir, 214, 3000), dir, {}, {}};
+  Swarm s{mission_yaml(dir, domain::killed_recorder, 3000), dir, {}, {}};
   s.all_but_clock();
   Process& clock = s.clock();
   const fs::path trace = dir / "out" / "traces" / "1_100_hybrid_F4.csv";
@@ -1503,7 +1502,7 @@ TEST_CASE("a killed recorder loses no row it reported, at most the rows in fligh
 TEST_CASE("waiting services do not spin, also while telemetry keeps arriving", "[services][faults]") {
   const auto dir = fresh_dir("no-spin");
   // A long lease: nobody gives up on the stopped clock during the measurement.
-  std::string m = mission_yaml(dir, 215, 400);
+  std::string m = mission_yaml(dir, domain::waiting_no_spin, 400);
   {
     std::string text = slurp(m);
     text.replace(text.find("lease_s: 1.0"), 12, "lease_s: 30");
@@ -1516,7 +1515,7 @@ TEST_CASE("waiting services do not spin, also while telemetry keeps arriving", "
   // Freeze the clock between two steps: every other service now waits for a tick,
   // the relay with a tracker topic that keeps triggering (one rogue sample per ms).
   clock.signal(SIGSTOP);
-  Flood trickle(215, 2, 1000.0);
+  Flood trickle(domain::waiting_no_spin, 2, 1000.0);
   std::this_thread::sleep_for(std::chrono::milliseconds(300));
   std::map<std::string, double> before;
   for (const char* who : {"relay", "recorder", "tracker1", "tracker2", "tracker3"}) before[who] = cpu_seconds(s.by_name[who]->pid());
@@ -1543,13 +1542,13 @@ TEST_CASE("under a flood of 100 000 samples/s on a tracker's topic the relay pla
           "[services][faults]") {
   const auto dir = fresh_dir("flood");
   // Paced at 100 steps/s: the flood runs for at least the 2 s of the mission.
-  Swarm s{mission_yaml(dir, 216, 200), dir, {}, {}};
+  Swarm s{mission_yaml(dir, domain::flood, 200), dir, {}, {}};
   Process& clock = s.paced();
   const fs::path trace = dir / "out" / "traces" / "1_100_hybrid_F4.csv";
   REQUIRE(eventually([&] { return count_lines(trace) > 5; }, 120));
   const long before_kb = rss_kb(s.by_name["relay"]->pid());
   PeakRss relay_rss(s.by_name["relay"]->pid());
-  Flood flood(216, 2, 100000.0);
+  Flood flood(domain::flood, 2, 100000.0);
   const int rc = clock.wait(600);
   flood.stop();
   relay_rss.stop();
@@ -1753,11 +1752,11 @@ TEST_CASE("autopilot: the relay flies from its PX4's position, streams its plan 
   const std::string extra = "  time: realtime\n  time_scale: 10\n  origin: {lat_deg: 47.3977, lon_deg: 8.5456, alt_m: 488}\n";
   {
     // Without mission.origin, or in lockstep, the relay refuses to start (status 2).
-    Process no_origin({bin("uavrelay-relay"), "--source", "px4", "--config", mission_yaml(dir, 188, 60)}, (dir / "no-origin.log").string());
+    Process no_origin({bin("uavrelay-relay"), "--source", "px4", "--config", mission_yaml(dir, domain::px4_relay, 60)}, (dir / "no-origin.log").string());
     REQUIRE(no_origin.wait(60) == 2);
     REQUIRE_THAT(no_origin.log(), Contains("--source px4 needs mission.origin"));
     Process lockstep({bin("uavrelay-relay"), "--source", "px4", "--config",
-                      mission_yaml(dir, 188, 60, "  origin: {lat_deg: 47.3977, lon_deg: 8.5456, alt_m: 488}\n")},
+                      mission_yaml(dir, domain::px4_relay, 60, "  origin: {lat_deg: 47.3977, lon_deg: 8.5456, alt_m: 488}\n")},
                      (dir / "lockstep.log").string());
     REQUIRE(lockstep.wait(60) == 2);
     REQUIRE_THAT(lockstep.log(), Contains("--source px4 flies in real time"));
@@ -1767,8 +1766,8 @@ TEST_CASE("autopilot: the relay flies from its PX4's position, streams its plan 
   // px4_9, its EKF origin 2 km from the mission's, starting 5 km east and 3 km south of
   // the trackers' area (the simulated relay would start at their centroid).
   const Eigen::Vector3d start_enu(5000.0, -3000.0, 100.0);
-  Swarm s{mission_yaml(dir, 188, 60, extra, "hybrid", 6), dir, {}, {}};
-  FakeRelayPx4 px4(188, "px4_9", origin, {47.4100, 8.5300, 470.0}, start_enu);
+  Swarm s{mission_yaml(dir, domain::px4_relay, 60, extra, "hybrid", 6), dir, {}, {}};
+  FakeRelayPx4 px4(domain::px4_relay, "px4_9", origin, {47.4100, 8.5300, 470.0}, start_enu);
   s.start("recorder", {bin("uavrelay-recorder"), "--config", s.mission});
   s.start("relay", {bin("uavrelay-relay"), "--config", s.mission, "--source", "px4", "--px4-namespace", "px4_9",
                     "--plan-budget-ms", "0.000001"});
@@ -1854,21 +1853,21 @@ TEST_CASE("autopilot: a tracker fed by PX4's vehicle_local_position flies in the
   // 60 steps of 2 s at x10: 12 s. Tracker 1 is the PX4 vehicle px4_1, whose EKF origin
   // is 1.3 km north-west of the mission's (1.1 km north, 0.75 km west) and 12 m higher.
   const std::string extra = "  time: realtime\n  time_scale: 10\n  origin: {lat_deg: 47.3977, lon_deg: 8.5456, alt_m: 488}\n";
-  Swarm s{mission_yaml(dir, 189, 60, extra), dir, {}, {}};
+  Swarm s{mission_yaml(dir, domain::px4_tracker, 60, extra), dir, {}, {}};
   {
     // Without mission.origin, or in lockstep, the adapter refuses to start (status 2).
-    Process no_origin({bin("uavrelay-tracker"), "--id", "1", "--source", "px4", "--config", mission_yaml(dir, 189, 60)},
+    Process no_origin({bin("uavrelay-tracker"), "--id", "1", "--source", "px4", "--config", mission_yaml(dir, domain::px4_tracker, 60)},
                       (dir / "no-origin.log").string());
     REQUIRE(no_origin.wait(60) == 2);
     REQUIRE_THAT(no_origin.log(), Contains("--source px4 needs mission.origin"));
     Process lockstep({bin("uavrelay-tracker"), "--id", "1", "--source", "px4", "--config",
-                      mission_yaml(dir, 189, 60, "  origin: {lat_deg: 47.3977, lon_deg: 8.5456, alt_m: 488}\n")},
+                      mission_yaml(dir, domain::px4_tracker, 60, "  origin: {lat_deg: 47.3977, lon_deg: 8.5456, alt_m: 488}\n")},
                      (dir / "lockstep.log").string());
     REQUIRE(lockstep.wait(60) == 2);
     REQUIRE_THAT(lockstep.log(), Contains("--source px4 flies in real time"));
   }
-  s.mission = mission_yaml(dir, 189, 60, extra);
-  FakePx4 px4(189, "px4_1", origin, {47.4077, 8.5356, 500.0}, 10.0);
+  s.mission = mission_yaml(dir, domain::px4_tracker, 60, extra);
+  FakePx4 px4(domain::px4_tracker, "px4_1", origin, {47.4077, 8.5356, 500.0}, 10.0);
   s.start("recorder", {bin("uavrelay-recorder"), "--config", s.mission});
   s.relay();
   s.start("tracker1", {bin("uavrelay-tracker"), "--id", "1", "--config", s.mission, "--source", "px4", "--px4-namespace", "px4_1"});
@@ -1984,10 +1983,10 @@ TEST_CASE("start probes: a matched reader that cannot acknowledge keeps the prob
   // A stopped process stands for a reader that can never acknowledge (Fast DDS 2.9.1's
   // secure start that matched a reader without the writer's keys: docs/security.md).
   const auto dir = fresh_dir("probe");
-  transport::Participant p({186, "probe-writer", qos_file(), "", {}, {}});
+  transport::Participant p({domain::start_probe, "probe-writer", qos_file(), "", {}, {}});
   auto writer = p.writer<TelemetryPubSub>(transport::Topics().telemetry(1), transport::kTelemetryQos);
   REQUIRE(writer.acked());  // nothing written: nothing to acknowledge
-  ::setenv("UAVRELAY_PROBE_DOMAIN", "186", 1);
+  ::setenv("UAVRELAY_PROBE_DOMAIN", std::to_string(domain::start_probe).c_str(), 1);
   Process reader({fs::read_symlink("/proc/self/exe").string(), "[.probe-reader]"}, (dir / "reader.log").string());
   ::unsetenv("UAVRELAY_PROBE_DOMAIN");
   REQUIRE(eventually([&] { return writer.matched() == 1; }, 120));
@@ -2020,8 +2019,8 @@ TEST_CASE("security: a secure mission flies the insecure trace, and a participan
   {
     const auto plain = dir / "plain";
     fs::create_directories(plain);
-    const std::string m = mission_yaml(plain, 192, 100);
-    transport::Participant outsider({192, "outsider", qos_file(), "", {}, {}});
+    const std::string m = mission_yaml(plain, domain::secure_plain_mission, 100);
+    transport::Participant outsider({domain::secure_plain_mission, "outsider", qos_file(), "", {}, {}});
     auto reader = outsider.reader<TelemetryPubSub>(transport::Topics().telemetry(1), transport::kTelemetryQos);
     auto writer = outsider.writer<TelemetryPubSub>(transport::Topics().telemetry(2), transport::kTelemetryQos);
     Injector inject(writer, 9);
@@ -2035,8 +2034,8 @@ TEST_CASE("security: a secure mission flies the insecure trace, and a participan
     REQUIRE(got.size() >= 16);  // at least the writer's TRANSIENT_LOCAL history
     REQUIRE_THAT(slurp(plain / "out" / "relay_samples.csv"), Contains("0,rejected_unknown_id,"));
   }
-  const std::string m = mission_yaml(dir, 191, 300, "  security: security\n");
-  transport::Participant outsider({191, "outsider", qos_file(), "", {}, {}});
+  const std::string m = mission_yaml(dir, domain::secure_mission, 300, "  security: security\n");
+  transport::Participant outsider({domain::secure_mission, "outsider", qos_file(), "", {}, {}});
   auto reader = outsider.reader<TelemetryPubSub>(transport::Topics().telemetry(1), transport::kTelemetryQos);
   auto writer = outsider.writer<TelemetryPubSub>(transport::Topics().telemetry(2), transport::kTelemetryQos);
   Injector inject(writer, 9);
@@ -2064,12 +2063,12 @@ TEST_CASE("security: two relays, each with its own identity, fly the insecure tr
   const auto fleet = make_fleet(dir, "security", "--relays 2");
   {
     using PlanPubSub = uavrelay_msgs::msg::RelayPlanPubSubType;
-    transport::Participant relay2({184, "impostor-relay", qos_file(), "", {}, security_of(fleet, "relay2")});
+    transport::Participant relay2({domain::secure_two_relays, "impostor-relay", qos_file(), "", {}, security_of(fleet, "relay2")});
     REQUIRE_THROWS_WITH(relay2.writer<PlanPubSub>(transport::Topics().relay_plan("relay1"), transport::kRelayOutputQos),
                         Contains("cannot create writer on rt/relay1/plan"));
     REQUIRE_NOTHROW(relay2.writer<PlanPubSub>(transport::Topics().relay_plan("relay2"), transport::kRelayOutputQos));
   }
-  const std::string m = mission_yaml(dir, 184, 200, "  relays: 2\n  security: security\n", "bridge", 2, 5);
+  const std::string m = mission_yaml(dir, domain::secure_two_relays, 200, "  relays: 2\n  security: security\n", "bridge", 2, 5);
   Process launch({bin("uavrelay-launch"), m, "--no-plots"}, (dir / "launch.log").string());
   const int rc = launch.wait(240);
   const std::string log = launch.log();
@@ -2088,7 +2087,7 @@ TEST_CASE("security: a process whose protocol endpoints stay unmatched before th
   // mission (no relay reads its telemetry, no recorder its truth, no clock ticks).
   const auto dir = fresh_dir("rejoin");
   make_fleet(dir);
-  Swarm s{mission_yaml(dir, 206, 100, "  security: security\n"), dir, {}, {}};
+  Swarm s{mission_yaml(dir, domain::secure_start_rejoin, 100, "  security: security\n"), dir, {}, {}};
   s.tracker(1);
   Process& t = *s.by_name["tracker1"];
   const pid_t pid = t.pid();
@@ -2130,7 +2129,7 @@ TEST_CASE("security: tracker 2's identity cannot publish tracker 3's telemetry, 
   const auto fleet = make_fleet(dir);
   // 1. Its own, valid permissions: the middleware refuses the writer.
   {
-    transport::Participant tracker2({193, "impostor-1", qos_file(), "", {}, security_of(fleet, "tracker2")});
+    transport::Participant tracker2({domain::secure_impostor_telemetry, "impostor-1", qos_file(), "", {}, security_of(fleet, "tracker2")});
     REQUIRE_THROWS_WITH(tracker2.writer<TelemetryPubSub>(transport::Topics().telemetry(3), transport::kTelemetryQos),
                         Contains("cannot create writer on rt/tracker3/telemetry"));
     // ... while its own topic is allowed (the refusal is the permissions, not the setup).
@@ -2147,7 +2146,7 @@ TEST_CASE("security: tracker 2's identity cannot publish tracker 3's telemetry, 
       std::time(nullptr));
   REQUIRE(problems.size() == 1);
   REQUIRE_THAT(problems[0].what, Contains("not signed by the permissions CA"));
-  REQUIRE_THROWS_WITH(transport::Participant({193, "impostor-2", qos_file(), "", {}, sec}), Contains("DDS Security refused"));
+  REQUIRE_THROWS_WITH(transport::Participant({domain::secure_impostor_telemetry, "impostor-2", qos_file(), "", {}, sec}), Contains("DDS Security refused"));
 }
 
 TEST_CASE("security: with a permissions CA of its own, tracker 2's identity joins but nothing it writes on tracker 3's topic is delivered",
@@ -2155,7 +2154,7 @@ TEST_CASE("security: with a permissions CA of its own, tracker 2's identity join
   const auto dir = fresh_dir("impostor-ca");
   const auto fleet = make_fleet(dir);
   const auto own = make_fleet(dir, "own-ca");  // the impostor's own CAs
-  const std::string m = mission_yaml(dir, 198, 300, "  security: security\n");
+  const std::string m = mission_yaml(dir, domain::secure_own_permissions_ca, 300, "  security: security\n");
   Process launch({bin("uavrelay-launch"), m, "--no-plots", "--child-args", "clock=--max-steps-per-s 60"},
                  (dir / "launch.log").string());
   REQUIRE(eventually([&] { return launch.log().find("participants ready") != std::string::npos; }, 60));
@@ -2166,7 +2165,7 @@ TEST_CASE("security: with a permissions CA of its own, tracker 2's identity join
   sec.governance = (own / "governance.p7s").string();
   sec.permissions = widened_permissions(dir, fleet, own / "ca" / "permissions_ca.pem",
                                         own / "private" / "permissions_ca" / "key.pem", "own-ca-signed.p7s");
-  transport::Participant impostor({198, "impostor-3", qos_file(), "", {}, sec});
+  transport::Participant impostor({domain::secure_own_permissions_ca, "impostor-3", qos_file(), "", {}, sec});
   auto writer = impostor.writer<TelemetryPubSub>(transport::Topics().telemetry(3), transport::kTelemetryQos);
   Injector inject(writer, 3);
   const int rc = launch.wait(240);
@@ -2183,7 +2182,7 @@ TEST_CASE("security: an expired or wrongly signed certificate is refused at star
           "[services][security]") {
   const auto dir = fresh_dir("badcert");
   const auto fleet = make_fleet(dir);
-  const std::string m = mission_yaml(dir, 194, 50, "  security: security\n");
+  const std::string m = mission_yaml(dir, domain::secure_bad_certificate, 50, "  security: security\n");
   // Tracker 3's identity expired; the relay's certificate signed by another fleet's CA.
   make_fleet(dir, "security", "--only tracker3 --start 2020-01-01 --end 2020-02-01");
   const auto other = make_fleet(dir, "other");
@@ -2200,15 +2199,43 @@ TEST_CASE("security: an expired or wrongly signed certificate is refused at star
   auto sec = security_of(fleet, "tracker1");
   sec.certificate = (fleet / "tracker3" / "cert.pem").string();
   sec.private_key = (fleet / "tracker3" / "key.pem").string();
-  REQUIRE_THROWS_WITH(transport::Participant({194, "expired", qos_file(), "", {}, sec}), Contains("DDS Security refused"));
+  REQUIRE_THROWS_WITH(transport::Participant({domain::secure_bad_certificate, "expired", qos_file(), "", {}, sec}), Contains("DDS Security refused"));
 }
 
 TEST_CASE("a QoS profiles file Fast DDS cannot load is a configuration error (status 2), not a failure",
           "[services][errors]") {
   const auto dir = fresh_dir("badqos");
   std::ofstream(dir / "qos.xml") << "<dds><profiles><participant profile_name=";  // cut short
-  const std::string m = mission_yaml(dir, 197, 10, "  qos_file: qos.xml\n");
+  const std::string m = mission_yaml(dir, domain::qos_unloadable, 10, "  qos_file: qos.xml\n");
   Process tracker({bin("uavrelay-tracker"), "--id", "1", "--config", m}, (dir / "tracker.log").string());
   REQUIRE(tracker.wait(60) == 2);
   REQUIRE_THAT(tracker.log(), Contains("cannot load QoS profiles from " + (dir / "qos.xml").string()));
+}
+
+// The largest swarm the suite flies: 32 tracker processes, the relay, the recorder and
+// the clock (35 participants) in lockstep with the default window of 3. Before the
+// shared topics' histories followed the fleet (mission::shared_histories) this mission
+// stalled: 102 step reports and 96 estimates in flight overflowed histories of 64, the
+// clock declared trackers silent every few steps and rows were recorded incomplete.
+// Hidden from the discovered tests ([.]): its own ctest entry (tests/CMakeLists.txt)
+// runs it alone, in the release pass only. Lease 2 s (the mission file's).
+TEST_CASE("swarm scale: 32 tracker processes in lockstep fly every step complete with nobody declared silent and the in-process trace",
+          "[.scale]") {
+  const auto dir = fresh_dir("scale-32");
+  const auto path = (dir / "mission.yaml").string();
+  std::ofstream(path) << "mission:\n  scenario_file: " << UAVRELAY_SOURCE_DIR << "/configs/scenarios/thirty-two-trackers.yaml\n"
+                      << "  scenario: \"1\"\n  range_km: 100\n  algorithm: single-hop\n  horizon: 1\n  seed: 1\n  steps: 300\n"
+                      << "  time: lockstep\n  domain_id: " << domain::scale_32_trackers << "\n  lease_s: 2.0\n"
+                      << "  out: " << (dir / "out").string() << "\n";
+  Process launch({bin("uavrelay-launch"), path, "--no-plots"}, (dir / "launch.log").string());
+  REQUIRE(launch.wait(600) == 0);
+  const std::string log = launch.log();
+  INFO(log.substr(log.size() > 6000 ? log.size() - 6000 : 0));
+  REQUIRE_THAT(log, !Contains("going on without it"));
+  REQUIRE_THAT(log, !Contains("recorded incomplete"));
+  REQUIRE_THAT(log, Contains("300 of 300 steps recorded (0 incomplete"));
+  const fs::path trace = dir / "out" / "traces" / "1_100_single-hop_F1.csv";
+  REQUIRE(fs::exists(trace));
+  REQUIRE(count_lines(trace) == 301);
+  REQUIRE(slurp(trace) == in_process_trace(path));
 }

@@ -204,14 +204,50 @@ dds::Topic* Participant::create_topic(const std::string& name, const std::string
   return t;
 }
 
-dds::DataWriter* Participant::create_writer(dds::Topic* topic, const std::string& profile) {
-  dds::DataWriter* w = publisher_->create_datawriter_with_profile(topic, profile);
+namespace {
+// KEEP_LAST depth at least `min_depth`, and resource limits that allow it (a depth above
+// max_samples_per_instance is an inconsistent QoS in Fast DDS). KEEP_ALL is left alone.
+template <class Qos>
+void deepen(Qos& qos, History history) {
+  if (history.min_depth <= 0 || qos.history().kind != dds::KEEP_LAST_HISTORY_QOS) return;
+  if (qos.history().depth >= history.min_depth) return;
+  qos.history().depth = history.min_depth;
+  auto& limits = qos.resource_limits();
+  if (limits.max_samples_per_instance > 0 && limits.max_samples_per_instance < history.min_depth) {
+    limits.max_samples_per_instance = history.min_depth;
+  }
+  if (limits.max_samples > 0 && limits.max_samples < history.min_depth) limits.max_samples = history.min_depth;
+}
+}  // namespace
+
+dds::DataWriter* Participant::create_writer(dds::Topic* topic, const std::string& profile, History history) {
+  dds::DataWriter* w = nullptr;
+  if (history.min_depth > 0) {
+    dds::DataWriterQos qos;
+    if (publisher_->get_datawriter_qos_from_profile(profile, qos) != ReturnCode_t::RETCODE_OK) {
+      throw TransportError("no writer profile " + profile + " in the QoS profiles");
+    }
+    deepen(qos, history);
+    w = publisher_->create_datawriter(topic, qos);
+  } else {
+    w = publisher_->create_datawriter_with_profile(topic, profile);
+  }
   if (w == nullptr) throw TransportError("cannot create writer on " + topic->get_name() + " with profile " + profile);
   return w;
 }
 
-dds::DataReader* Participant::create_reader(dds::Topic* topic, const std::string& profile) {
-  dds::DataReader* r = subscriber_->create_datareader_with_profile(topic, profile);
+dds::DataReader* Participant::create_reader(dds::Topic* topic, const std::string& profile, History history) {
+  dds::DataReader* r = nullptr;
+  if (history.min_depth > 0) {
+    dds::DataReaderQos qos;
+    if (subscriber_->get_datareader_qos_from_profile(profile, qos) != ReturnCode_t::RETCODE_OK) {
+      throw TransportError("no reader profile " + profile + " in the QoS profiles");
+    }
+    deepen(qos, history);
+    r = subscriber_->create_datareader(topic, qos);
+  } else {
+    r = subscriber_->create_datareader_with_profile(topic, profile);
+  }
   if (r == nullptr) throw TransportError("cannot create reader on " + topic->get_name() + " with profile " + profile);
   return r;
 }

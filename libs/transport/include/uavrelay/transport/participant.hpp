@@ -200,6 +200,14 @@ class Reader {
   std::size_t probes_ = 0;
 };
 
+/// A history deeper than the QoS profile's, for topics whose samples in flight grow with
+/// the fleet (mission::shared_histories: step reports, per-tracker estimates, health).
+/// The KEEP_LAST depth becomes max(profile depth, min_depth), and the resource limits
+/// grow with it (Fast DDS refuses a depth above max_samples_per_instance). 0: the profile.
+struct History {
+  int min_depth = 0;
+};
+
 /// One DomainParticipant with one publisher and one subscriber. Destruction deletes
 /// every contained entity, then the participant.
 class Participant {
@@ -209,15 +217,15 @@ class Participant {
   Participant(const Participant&) = delete;
   Participant& operator=(const Participant&) = delete;
 
-  /// A writer on `topic` with QoS profile `<qos>_writer`.
+  /// A writer on `topic` with QoS profile `<qos>_writer` (its history at least `history`).
   template <class PubSub>
-  Writer<PubSub> writer(const std::string& topic, const std::string& qos) {
-    return Writer<PubSub>(create_writer(topic_for<PubSub>(topic), qos + "_writer"));
+  Writer<PubSub> writer(const std::string& topic, const std::string& qos, History history = {}) {
+    return Writer<PubSub>(create_writer(topic_for<PubSub>(topic), qos + "_writer", history));
   }
-  /// A reader on `topic` with QoS profile `<qos>_reader`.
+  /// A reader on `topic` with QoS profile `<qos>_reader` (its history at least `history`).
   template <class PubSub>
-  Reader<PubSub> reader(const std::string& topic, const std::string& qos) {
-    return Reader<PubSub>(create_reader(topic_for<PubSub>(topic), qos + "_reader"));
+  Reader<PubSub> reader(const std::string& topic, const std::string& qos, History history = {}) {
+    return Reader<PubSub>(create_reader(topic_for<PubSub>(topic), qos + "_reader", history));
   }
   [[nodiscard]] dds::DomainParticipant* raw() const { return participant_; }
   /// Waits until every matched reliable reader acknowledged every writer's samples,
@@ -237,8 +245,8 @@ class Participant {
     return topics_[name] = create_topic(name, type.get_type_name());
   }
   dds::Topic* create_topic(const std::string& name, const std::string& type_name);
-  dds::DataWriter* create_writer(dds::Topic* topic, const std::string& profile);
-  dds::DataReader* create_reader(dds::Topic* topic, const std::string& profile);
+  dds::DataWriter* create_writer(dds::Topic* topic, const std::string& profile, History history);
+  dds::DataReader* create_reader(dds::Topic* topic, const std::string& profile, History history);
 
   class Discovery;
   std::unique_ptr<Discovery> discovery_;

@@ -1989,7 +1989,13 @@ TEST_CASE("start probes: a matched reader that cannot acknowledge keeps the prob
   ::setenv("UAVRELAY_PROBE_DOMAIN", std::to_string(domain::start_probe).c_str(), 1);
   Process reader({fs::read_symlink("/proc/self/exe").string(), "[.probe-reader]"}, (dir / "reader.log").string());
   ::unsetenv("UAVRELAY_PROBE_DOMAIN");
-  REQUIRE(eventually([&] { return writer.matched() == 1; }, 120));
+  // The one reader is the child (its own domain, tests/dds-domains.txt: this test once
+  // shared 186 with the live-view test, whose readers of rt/tracker1/telemetry would
+  // make the count 3). A child that died is said at once, with its log, not after 120 s.
+  REQUIRE(eventually([&] { return writer.matched() >= 1 || !reader.running(); }, 120));
+  INFO("reader: " << reader.log());
+  REQUIRE(reader.running());
+  REQUIRE(writer.matched() == 1);
   reader.signal(SIGSTOP);
   REQUIRE(writer.probe());
   // Stopped, the reader cannot acknowledge: the probe stays pending however long.

@@ -11,6 +11,7 @@
 #include "../common/service.hpp"
 #include "uavrelay/cli/cli.hpp"
 #include "uavrelay/mission/barrier.hpp"
+#include "uavrelay/mission/step_timing.hpp"
 #include "uavrelay/sim/fleet.hpp"
 
 using namespace uavrelay;
@@ -75,10 +76,20 @@ int main(int argc, char** argv) {
         }
       }
     };
+    // Where each step's time goes (mission::StepTiming): the reports' reception times,
+    // stamped by the middleware on this host's system clock, against the tick's.
+    mission::StepTiming timing(bs.window);
+    const auto system_s = [] {
+      return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
+    };
     const auto drain = [&] {
       std::vector<msg::StepDone> got;
-      done.take(got);
-      for (const auto& d : got) barrier.on_done(d.participant(), d.step());
+      std::vector<double> received_s;
+      done.take(got, received_s);
+      for (std::size_t i = 0; i < got.size(); ++i) {
+        barrier.on_done(got[i].participant(), got[i].step());
+        timing.reported(got[i].participant(), got[i].step(), received_s[i]);
+      }
       log_events();
     };
     // Secure missions: the ticks must reach every participant (a start probe each one
@@ -140,6 +151,7 @@ int main(int argc, char** argv) {
         return cli::kExitFailure;
       }
       barrier.ticked(k, wall_s());
+      timing.ticked(k, system_s());
       if (lockstep) {
         for (;;) {
           drain();
@@ -191,6 +203,15 @@ int main(int argc, char** argv) {
     }
     const double el = wall_s() - t_start;
     spdlog::info("finished {} steps in {:.2f} s wall ({:.0f} steps/s)", k, el, static_cast<double>(k) / std::max(el, 1e-9));
+    if (lockstep) {
+      timing.finish();
+      for (const auto& st : timing.summary()) {
+        spdlog::info("step timing: {} {} ms median, {} p90, {} p99, {} mean over {} steps{}", st.kind,
+                     fmt::format("{:.3f}", st.median_ms), fmt::format("{:.3f}", st.p90_ms), fmt::format("{:.3f}", st.p99_ms),
+                     fmt::format("{:.3f}", st.mean_ms), st.steps,
+                     st.kind == "tick interval" ? "" : " (from the tick to the last report of that kind)");
+      }
+    }
     control.set(H::FINISHED, stopped_by_command ? fmt::format("stopped by command after {} of {} steps", k, steps) : "");
     if (!p->flush(std::chrono::milliseconds(2000))) spdlog::warn("not every reader acknowledged the last ticks");
     if (!barrier.ever_lost().empty()) {  // steps went out without them: not a complete run

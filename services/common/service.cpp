@@ -119,6 +119,7 @@ Mission load_mission(const MissionOptions& o, const std::string& argv0) {
     throw cli::UsageError(fmt::format("{}: {}", m.config.file, *why));
   }
   m.histories = mission::shared_histories(shape);
+  m.udp_receive_buffer_bytes = mission::udp_receive_buffer_bytes(shape);
   if (const char* id = std::getenv("UAVRELAY_RUN_ID"); id != nullptr && *id != '\0') {
     m.run_id = id;
   } else {
@@ -171,11 +172,12 @@ std::unique_ptr<transport::Participant> join_mission(const Mission& m, const std
   if (!m.config.security_dir.empty()) sec = security_settings(m.config.security_dir, security_identity(name));
   std::unique_ptr<transport::Participant> p;
   try {
-    p = std::make_unique<transport::Participant>(
-        transport::ParticipantSettings{m.config.domain_id, pname, m.qos_file, me, discovery_settings(d), sec});
+    p = std::make_unique<transport::Participant>(transport::ParticipantSettings{
+        m.config.domain_id, pname, m.qos_file, me, discovery_settings(d), sec, m.udp_receive_buffer_bytes});
   } catch (const transport::ProfilesError& e) {
     throw cli::UsageError(e.what());  // a configuration error: status 2
   }
+  for (const auto& w : p->warnings()) spdlog::warn("{}", w);
   // Discovery on a LAN answers a new participant within milliseconds; wait a little
   // for another mission's participant with our name (same namespace, another run).
   const double until = wall_s() + 0.5;

@@ -50,6 +50,7 @@ struct Mission {
   /// The depths the fleet needs on its shared topics (mission::shared_histories, from the
   /// trackers, relays, radio and the configured lockstep window).
   mission::SharedHistories histories;
+  int udp_receive_buffer_bytes = 0;  ///< mission::udp_receive_buffer_bytes (0: the kernel's default)
   [[nodiscard]] transport::History step_done_history() const { return {histories.step_done}; }
   [[nodiscard]] transport::History estimates_history() const { return {histories.relay_estimates}; }
   [[nodiscard]] transport::History health_history() const { return {histories.health}; }

@@ -2245,3 +2245,22 @@ TEST_CASE("swarm scale: 32 tracker processes in lockstep fly every step complete
   REQUIRE(count_lines(trace) == 301);
   REQUIRE(slurp(trace) == in_process_trace(path));
 }
+
+TEST_CASE("UDP receive buffers: a fleet's request above net.core.rmem_max is said, one within it is not",
+          "[services][transport]") {
+  long long rmem_max = 0;
+  std::ifstream("/proc/sys/net/core/rmem_max") >> rmem_max;
+  REQUIRE(rmem_max > 0);
+  const int within = static_cast<int>(std::min<long long>(rmem_max, 1 << 20));
+  transport::Participant fits({domain::socket_buffers, "buffers-fit", qos_file(), "", {}, {}, within});
+  CHECK(fits.warnings().empty());
+  const int beyond = static_cast<int>(std::min<long long>(rmem_max * 2, 1LL << 30));
+  REQUIRE(beyond > rmem_max);
+  transport::Participant refused({domain::socket_buffers, "buffers-refused", qos_file(), "", {}, {}, beyond});
+  REQUIRE(refused.warnings().size() == 1);
+  CHECK_THAT(refused.warnings()[0], Contains("needs " + std::to_string(beyond) + " bytes per socket") &&
+                                         Contains("at most " + std::to_string(rmem_max) + " (net.core.rmem_max)"));
+  // A fleet of 16 trackers asks for nothing; 64 for 32 KiB per participant.
+  CHECK(mission::udp_receive_buffer_bytes({16, 1, false, 3}) == 0);
+  CHECK(mission::udp_receive_buffer_bytes({64, 1, false, 3}) == 67 * 32 * 1024);
+}

@@ -18,6 +18,11 @@ SharedHistories shared_histories(const FleetShape& fleet) {
   return h;
 }
 
+int udp_receive_buffer_bytes(const FleetShape& fleet) {
+  if (fleet.trackers <= 16) return 0;
+  return static_cast<int>(std::min<std::size_t>((step_reporters(fleet) + 1) * 32 * 1024, 64U << 20));
+}
+
 std::optional<std::string> check_shared_histories(const FleetShape& fleet) {
   const SharedHistories h = shared_histories(fleet);
   const std::size_t steps = static_cast<std::size_t>(std::max(1, fleet.window)) + 1;

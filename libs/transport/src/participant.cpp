@@ -13,6 +13,7 @@
 #include <algorithm>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <mutex>
 #include <sstream>
 
@@ -88,6 +89,30 @@ void apply_discovery(const DiscoverySettings& d, dds::DomainParticipantQos& qos)
     }
   }
 }
+// Every UDPv4 descriptor's receive buffer at least `bytes` (a copy: the profile's
+// descriptor is shared). The kernel silently caps SO_RCVBUF at net.core.rmem_max (root's
+// SO_RCVBUFFORCE is not what Fast DDS uses), so a request above it is said here.
+void apply_receive_buffer(int bytes, dds::DomainParticipantQos& qos, std::vector<std::string>& warnings) {
+  bool any = false;
+  for (auto& t : qos.transport().user_transports) {
+    if (auto udp = std::dynamic_pointer_cast<eprosima::fastdds::rtps::UDPv4TransportDescriptor>(t)) {
+      if (udp->receiveBufferSize >= static_cast<std::uint32_t>(bytes)) continue;
+      auto copy = std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>(*udp);
+      copy->receiveBufferSize = static_cast<std::uint32_t>(bytes);
+      t = copy;
+      any = true;
+    }
+  }
+  if (!any) return;
+  long long rmem_max = 0;
+  if (std::ifstream f("/proc/sys/net/core/rmem_max"); f >> rmem_max && rmem_max < bytes) {
+    warnings.push_back("UDP receive buffers: this fleet needs " + std::to_string(bytes) +
+                       " bytes per socket and the kernel gives at most " + std::to_string(rmem_max) +
+                       " (net.core.rmem_max): discovery datagrams may be dropped and matching slowed; raise it with "
+                       "sysctl -w net.core.rmem_max=" + std::to_string(bytes) + " (docs/deploy.md)");
+  }
+}
+
 // The builtin plugins' properties (Fast DDS docs, "Security"; names from the DDS
 // Security specification), files as file:// URIs of absolute paths.
 void apply_security(const SecuritySettings& sec, dds::DomainParticipantQos& qos) {
@@ -154,6 +179,7 @@ Participant::Participant(const ParticipantSettings& s) {
   }
   qos.name(s.name);
   apply_discovery(s.discovery, qos);
+  if (s.receive_buffer_bytes > 0) apply_receive_buffer(s.receive_buffer_bytes, qos, warnings_);
   apply_security(s.security, qos);
   if (!s.user_data.empty()) qos.user_data().data_vec(std::vector<eprosima::fastrtps::rtps::octet>(s.user_data.begin(), s.user_data.end()));
   discovery_ = std::make_unique<Discovery>();

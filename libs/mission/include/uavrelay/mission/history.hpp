@@ -44,6 +44,13 @@ inline constexpr int kMaxSharedHistory = 4096;
 /// The depths `fleet` needs (at least the profile's 64 are kept: this gives minimums).
 [[nodiscard]] SharedHistories shared_histories(const FleetShape& fleet);
 
+/// The UDP receive buffer every participant of `fleet` should ask for (0: the kernel's
+/// default is enough). Discovery is the burst: each of P + 1 participants announces itself
+/// and its endpoints to every other at once, and at 64 trackers the default 208 KiB
+/// buffers dropped tens of thousands of discovery datagrams (docs/performance.md, "Swarm
+/// scale"). 32 KiB per participant above 16 trackers.
+[[nodiscard]] int udp_receive_buffer_bytes(const FleetShape& fleet);
+
 /// Why `fleet` cannot fly without losing samples (a depth above kMaxSharedHistory), with
 /// the numbers; nullopt when it can.
 [[nodiscard]] std::optional<std::string> check_shared_histories(const FleetShape& fleet);

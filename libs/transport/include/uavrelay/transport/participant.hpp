@@ -79,6 +79,10 @@ struct ParticipantSettings {
   std::string user_data;       ///< announced in discovery (who runs it: mission, run id)
   DiscoverySettings discovery; ///< default: multicast
   SecuritySettings security;   ///< default: off
+  /// > 0: every UDP socket's receive buffer at least this many bytes (SO_RCVBUF), for
+  /// fleets whose discovery bursts overflow the kernel's default (mission::udp_receive_buffer_bytes).
+  /// The kernel caps it at net.core.rmem_max: warnings() then says so.
+  int receive_buffer_bytes = 0;
 };
 
 /// Another participant seen in discovery.
@@ -233,6 +237,9 @@ class Participant {
   bool flush(std::chrono::milliseconds timeout);
   /// Participants discovered so far (alive ones), from discovery.
   [[nodiscard]] std::vector<Peer> peers() const;
+  /// What the host refused at creation (a receive buffer above net.core.rmem_max), one
+  /// sentence each, for the service to log.
+  [[nodiscard]] const std::vector<std::string>& warnings() const { return warnings_; }
 
  private:
   template <class PubSub>
@@ -254,6 +261,7 @@ class Participant {
   dds::Publisher* publisher_ = nullptr;
   dds::Subscriber* subscriber_ = nullptr;
   std::map<std::string, dds::Topic*> topics_;
+  std::vector<std::string> warnings_;
 };
 
 /// Waits for samples on the attached readers. A listener on each reader only counts

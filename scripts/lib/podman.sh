@@ -112,9 +112,16 @@ podman_cross_arm64() {
         || fail "podman save $image_tar"
     fi
   fi
-  "${P[@]}" run --rm --network none -v "$here:/src:ro" -v "$ccache_dir:/ccache" -v "$tmp/export:/export" \
-    -e CCACHE_DIR=/ccache -e CCACHE_MAXSIZE=2G localhost/uavrelay-cross:arm64 \
-    /src/docker/cross-build-packages /src /build /export/out >> "$out/build.log" 2>&1 \
-    || { tail -40 "$out/build.log"; fail "docker/cross-build-packages in the cross image"; }
+  # Not --rm: podman 4.3 can lose a --rm container's exit code to its own cleanup
+  # ("getting exit code of container ... from DB: no such exit code", seen here with the
+  # packages already written); the exit code is read with `podman wait` instead.
+  "${P[@]}" run -d --name uavrelay-cross-build --network none -v "$here:/src:ro" -v "$ccache_dir:/ccache" \
+    -v "$tmp/export:/export" -e CCACHE_DIR=/ccache -e CCACHE_MAXSIZE=2G localhost/uavrelay-cross:arm64 \
+    /src/docker/cross-build-packages /src /build /export/out > /dev/null || fail "podman run of the cross build"
+  local rc
+  rc="$("${P[@]}" wait uavrelay-cross-build)" || rc="podman wait failed"
+  "${P[@]}" logs uavrelay-cross-build >> "$out/build.log" 2>&1 || true
+  "${P[@]}" rm -f uavrelay-cross-build > /dev/null 2>&1 || true
+  [ "$rc" = 0 ] || { tail -40 "$out/build.log"; fail "docker/cross-build-packages in the cross image: exit $rc"; }
   cp "$tmp"/export/out/*.deb "$out/"
 }

@@ -280,6 +280,15 @@ void StepReporter::done(std::int64_t step) {
 mission::FollowerSettings follower_settings(const Mission& m) {
   mission::FollowerSettings f;
   f.clock_lost_after_s = 4.0 * m.config.lease_s + 5.0;
+  // Readiness is announced by every participant until the first tick. Above 40
+  // participants (more than 36 trackers) it slows down with the fleet, to about 40
+  // announcements a second in all at the clock: at 64 trackers 20 a second each (1300 a
+  // second of reliable samples) kept the clock's and the relay's discovery from
+  // finishing within a minute (docs/performance.md, "Swarm scale").
+  const std::size_t reporters = mission::step_reporters({m.trajectory.ids.size(),
+                                                         static_cast<std::size_t>(std::max(1, m.run.fleet.relays)),
+                                                         m.run.radio.kind != radio::RadioKind::kIdeal, 1});
+  if (reporters > 40) f.ready_period_s = 0.05 * static_cast<double>(reporters) / 2.0;
   return f;
 }
 

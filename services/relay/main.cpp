@@ -195,7 +195,14 @@ int main(int argc, char** argv) {
       // The plans are VOLATILE: a relay that starts before its peers' plan writers matched
       // would miss their first plans.
       const bool peers_matched = std::all_of(peer_plans.begin(), peer_plans.end(), [](auto& e) { return e.second.matched() > 0; });
-      return est_writer.matched() > 0 && plan_writer.matched() > 0 && peers_matched && (!autopilot || autopilot->has_fix());
+      // Lockstep: every tracker's telemetry writer matched. A tracker is ready once its
+      // writer exists, but the relay may not have discovered it yet (64 trackers: seconds),
+      // and at step 0 it would wait one lease and fly on without it.
+      const bool trackers_matched = !m.lockstep() || std::all_of(telemetry.begin(), telemetry.end(), [](auto& e) {
+        return e.second.matched() > 0;
+      });
+      return est_writer.matched() > 0 && plan_writer.matched() > 0 && peers_matched && trackers_matched &&
+             (!autopilot || autopilot->has_fix());
     });
 
     mission::GateSettings gs;

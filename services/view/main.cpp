@@ -15,7 +15,6 @@
 #include <algorithm>
 #include <filesystem>
 #include <map>
-#include <optional>
 #include <thread>
 
 #include "../common/cdr.hpp"
@@ -178,7 +177,6 @@ int main(int argc, char** argv) {
     // reached holds every relay where it last was (and is not drawn before any relay
     // state came: nowhere to draw the relays).
     std::int64_t newest_state = -1;
-    std::optional<double> last_state_at_s;  // when the last step's relay state came (wall)
     const auto draw_ready = [&] {
       for (auto it = partial.begin(); it != partial.end();) {
         const auto& [k, part] = *it;
@@ -187,15 +185,7 @@ int main(int argc, char** argv) {
         const bool all_states = std::all_of(part.state.begin(), part.state.end(), [](const auto& x) { return x.has_value(); });
         const bool complete = all_states && part.estimates[lead].size() >= part.state[lead]->estimate_count() &&
                               part.truth.size() == roster.size();
-        // The mission's last steps have no newer state to pass them: their late parts (a
-        // tracker's truth, the estimates) are waited for one lease after the last state
-        // came, then they are drawn with what came (drawing at once drew a tracker whose
-        // truth was a few milliseconds behind the relay's last state at its estimate).
-        bool passed = newest_state - k >= 3;
-        if (!passed && last_step >= 0 && newest_state >= last_step) {
-          if (!last_state_at_s) last_state_at_s = wall_s();
-          passed = wall_s() - *last_state_at_s >= m.config.lease_s;
-        }
+        const bool passed = newest_state - k >= 3 || (last_step >= 0 && newest_state >= last_step);
         if (!complete && !passed) break;  // in order: a later step waits for this one
         const bool seen_relay = std::any_of(last_state.begin(), last_state.end(), [](const auto& x) { return x.has_value(); });
         if (lead >= relays.size() && !seen_relay) {  // (a view that joined late: older truth than any relay state)

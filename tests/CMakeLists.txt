@@ -80,6 +80,13 @@ if(NOT UAVRELAY_SANITIZE)
   set_tests_properties("services: ${scale_test}" PROPERTIES LABELS "scale" RUN_SERIAL TRUE TIMEOUT 900 COST 10000
     SKIP_REGULAR_EXPRESSION "${UAVRELAY_SKIP_REGEX}")
 endif()
+# The real-time link-cut test (hidden from the discovered tests, [.linkcut]) runs alone:
+# in real time its closed loop needs the CPU on time, and beside the others at twice the
+# cores it sometimes left no restored cut to judge (its own entry, both passes).
+add_test(NAME "services: real time, links cut by nft between namespaces as the true positions say (alone)"
+  COMMAND test_services "[.linkcut]" -w NoTests)
+set_tests_properties("services: real time, links cut by nft between namespaces as the true positions say (alone)" PROPERTIES
+  RUN_SERIAL TRUE TIMEOUT 300 SKIP_REGULAR_EXPRESSION "${UAVRELAY_SKIP_REGEX}" ENVIRONMENT "ASAN_OPTIONS=new_delete_type_mismatch=0")
 add_dependencies(test_services uavrelay-launch uavrelay-tracker uavrelay-relay uavrelay-clock uavrelay-recorder uavrelay-radio uavrelay-ctl uavrelay-view)
 
 # The packages (CPack DEB), their units and an outside project using them. Runs once, in
@@ -133,5 +140,7 @@ if(NOT UAVRELAY_SANITIZE)
   # The live server with Foxglove's WebSocket client and the page in headless Chromium.
   set(live_test "viewing: live Foxglove WebSocket feed and browser map, read by @foxglove/ws-protocol and headless Chromium")
   add_test(NAME "${live_test}" COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/viewing/test-live ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} ${UAVRELAY_DOMAIN_viewing_live})
-  set_tests_properties("${live_test}" PROPERTIES LABELS "viewing;browser;heavy" TIMEOUT 600 SKIP_RETURN_CODE 77)
+  # Alone: under the load of the other tests at twice the cores its view drew the last
+  # steps before a tracker's truth came (3 of 4 CI runs; 14 of 14 alone).
+  set_tests_properties("${live_test}" PROPERTIES LABELS "viewing;browser;heavy" TIMEOUT 600 SKIP_RETURN_CODE 77 RUN_SERIAL TRUE)
 endif()

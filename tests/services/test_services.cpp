@@ -1195,7 +1195,7 @@ std::vector<std::string> last_row(const fs::path& trace) {
 // back; the recording (its host hears everyone) stays complete.
 TEST_CASE("real time, links cut by nft between namespaces as the true positions say: lost, predicted, back, and the mission "
           "completes",
-          "[services][multihost][realtime][linkcut]") {
+          "[services][multihost][realtime][.linkcut]") {
   if (!can_make_namespaces()) UAVRELAY_SKIP(kNeedsNamespaces);
   const auto hubp = six_hosts();
   const Hub& hub = *hubp;

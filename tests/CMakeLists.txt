@@ -101,13 +101,15 @@ endif()
 # The container image and compose file with rootful podman (minutes: a base image, an
 # image from this tree's packages, three missions; `scripts/test-containers` without
 # --packages-from-build builds the image's build stage too, eight minutes more). Once, in the release pass; exit 77 = skipped (it says why).
-# The heavy tests share nothing but the base image's cache (a lock): they run beside
-# the others (COST: they start first), not one after the other at the end.
+# The heavy tests run beside the light ones (COST: they start first), not alone at the
+# end. The two podman tests not beside each other (RESOURCE_LOCK podman): their sandboxes
+# have their own storage, but podman's lock memory and /run/libpod/alive are per host, and
+# one sandbox's reset made the other "refresh" its running containers.
 if(NOT UAVRELAY_SANITIZE)
   add_test(NAME "containers: image, one container per process, compose with a discovery server"
     COMMAND ${PROJECT_SOURCE_DIR}/scripts/test-containers --build-dir ${PROJECT_BINARY_DIR} --cache --packages-from-build)
   set_tests_properties("containers: image, one container per process, compose with a discovery server" PROPERTIES
-    LABELS "containers;heavy" TIMEOUT 2400 SKIP_RETURN_CODE 77 COST 2000)
+    LABELS "containers;heavy" TIMEOUT 2400 SKIP_RETURN_CODE 77 COST 2000 RESOURCE_LOCK podman)
 endif()
 
 # The arm64 packages (a cross build in a container, minutes) and their relay and one
@@ -118,7 +120,7 @@ if(NOT UAVRELAY_SANITIZE)
   add_test(NAME "${arm64_test}"
     COMMAND ${PROJECT_SOURCE_DIR}/scripts/test-arm64 --build-dir ${PROJECT_BINARY_DIR} --cache)
   set_tests_properties("${arm64_test}" PROPERTIES
-    LABELS "arm64;containers;heavy" TIMEOUT 2400 SKIP_RETURN_CODE 77 COST 3000)
+    LABELS "arm64;containers;heavy" TIMEOUT 2400 SKIP_RETURN_CODE 77 COST 3000 RESOURCE_LOCK podman)
 endif()
 
 # The libFuzzer targets (tests/fuzz; their own clang build tree under this one), a minute

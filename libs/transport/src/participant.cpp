@@ -248,11 +248,10 @@ void deepen(Qos& qos, History history) {
 
 dds::DataWriter* Participant::create_writer(dds::Topic* topic, const std::string& profile, History history) {
   dds::DataWriter* w = nullptr;
-  if (history.min_depth > 0) {
-    dds::DataWriterQos qos;
-    if (publisher_->get_datawriter_qos_from_profile(profile, qos) != ReturnCode_t::RETCODE_OK) {
-      throw TransportError("no writer profile " + profile + " in the QoS profiles");
-    }
+  dds::DataWriterQos qos;
+  // The profile's own path unless the fleet needs a deeper history than it has.
+  if (history.min_depth > 0 && publisher_->get_datawriter_qos_from_profile(profile, qos) == ReturnCode_t::RETCODE_OK &&
+      qos.history().kind == dds::KEEP_LAST_HISTORY_QOS && qos.history().depth < history.min_depth) {
     deepen(qos, history);
     w = publisher_->create_datawriter(topic, qos);
   } else {
@@ -264,11 +263,9 @@ dds::DataWriter* Participant::create_writer(dds::Topic* topic, const std::string
 
 dds::DataReader* Participant::create_reader(dds::Topic* topic, const std::string& profile, History history) {
   dds::DataReader* r = nullptr;
-  if (history.min_depth > 0) {
-    dds::DataReaderQos qos;
-    if (subscriber_->get_datareader_qos_from_profile(profile, qos) != ReturnCode_t::RETCODE_OK) {
-      throw TransportError("no reader profile " + profile + " in the QoS profiles");
-    }
+  dds::DataReaderQos qos;
+  if (history.min_depth > 0 && subscriber_->get_datareader_qos_from_profile(profile, qos) == ReturnCode_t::RETCODE_OK &&
+      qos.history().kind == dds::KEEP_LAST_HISTORY_QOS && qos.history().depth < history.min_depth) {
     deepen(qos, history);
     r = subscriber_->create_datareader(topic, qos);
   } else {

@@ -113,13 +113,13 @@ Mission load_mission(const MissionOptions& o, const std::string& argv0) {
   m.topics = transport::Topics(m.config.mission_namespace);
   // The shared topics' histories follow the fleet (issue #33): refused here, before any
   // participant exists, when no history could hold what the fleet puts in flight.
-  const mission::FleetShape shape{m.trajectory.ids.size(), static_cast<std::size_t>(std::max(1, m.run.fleet.relays)),
-                                  m.run.radio.kind != radio::RadioKind::kIdeal, m.config.lockstep_window};
-  if (auto why = mission::check_shared_histories(shape)) {
+  m.fleet = {m.trajectory.ids.size(), static_cast<std::size_t>(std::max(1, m.run.fleet.relays)),
+             m.run.radio.kind != radio::RadioKind::kIdeal, m.config.lockstep_window};
+  if (auto why = mission::check_shared_histories(m.fleet)) {
     throw cli::UsageError(fmt::format("{}: {}", m.config.file, *why));
   }
-  m.histories = mission::shared_histories(shape);
-  m.udp_receive_buffer_bytes = mission::udp_receive_buffer_bytes(shape);
+  m.histories = mission::shared_histories(m.fleet);
+  m.udp_receive_buffer_bytes = mission::udp_receive_buffer_bytes(m.fleet);
   if (const char* id = std::getenv("UAVRELAY_RUN_ID"); id != nullptr && *id != '\0') {
     m.run_id = id;
   } else {
@@ -285,9 +285,7 @@ mission::FollowerSettings follower_settings(const Mission& m) {
   // announcements a second in all at the clock: at 64 trackers 20 a second each (1300 a
   // second of reliable samples) kept the clock's and the relay's discovery from
   // finishing within a minute (docs/performance.md, "Swarm scale").
-  const std::size_t reporters = mission::step_reporters({m.trajectory.ids.size(),
-                                                         static_cast<std::size_t>(std::max(1, m.run.fleet.relays)),
-                                                         m.run.radio.kind != radio::RadioKind::kIdeal, 1});
+  const std::size_t reporters = mission::step_reporters(m.fleet);
   if (reporters > 40) f.ready_period_s = 0.05 * static_cast<double>(reporters) / 2.0;
   return f;
 }

@@ -49,6 +49,7 @@ struct Mission {
   std::string run_id;               ///< who runs it: the launcher's id, or manual:<out dir>
   /// The depths the fleet needs on its shared topics (mission::shared_histories, from the
   /// trackers, relays, radio and the configured lockstep window).
+  mission::FleetShape fleet;  ///< trackers, relays, radio, lockstep window (load_mission)
   mission::SharedHistories histories;
   int udp_receive_buffer_bytes = 0;  ///< mission::udp_receive_buffer_bytes (0: the kernel's default)
   [[nodiscard]] transport::History step_done_history() const { return {histories.step_done}; }

@@ -170,13 +170,27 @@ int main(int argc, char** argv) {
     std::int64_t shown = -1, last_step = -1;
     long scenes = 0;
     // Draws the steps in order: step k once every relay's state and the first one's
-    // estimates are in (truth where it came; the estimate stands in for a tracker without
-    // truth, e.g. a PX4 airframe's before its first fix), or with what it has once a relay
-    // state three steps newer came or the mission's last step did. A relay without a
-    // state at k is drawn dead where it last was (the trace's rule); a step no state
-    // reached holds every relay where it last was (and is not drawn before any relay
-    // state came: nowhere to draw the relays).
+    // estimates are in and every tracker's truth (the estimate stands in for a tracker
+    // without truth, e.g. a PX4 airframe's before its first fix, and the scene says so),
+    // or with what it has once nothing more can come for it: a relay state three steps
+    // newer came, or every writer whose part is missing has left (a tracker that ended or
+    // died, the relay; one never seen, once the clock has left). No wall-clock wait:
+    // the last step is drawn whole once its truths are in, whatever the machine's load.
+    // A relay without a state at k is drawn dead where it last was (the trace's rule); a
+    // step no state reached holds every relay where it last was (and is not drawn before
+    // any relay state came: nowhere to draw the relays).
     std::int64_t newest_state = -1;
+    // Writers that have left: a reader matched once and matched no more. Read before the
+    // samples are taken, so that everything such a writer sent is already in the reader.
+    struct Presence {
+      bool seen = false, gone = false;
+      void update(int matched) {
+        gone = seen && matched == 0;
+        seen = seen || matched > 0;
+      }
+    };
+    std::vector<Presence> truth_writer(roster.size()), state_writer(relays.size()), estimate_writer(relays.size());
+    Presence clock_writer;
     const auto draw_ready = [&] {
       for (auto it = partial.begin(); it != partial.end();) {
         const auto& [k, part] = *it;
@@ -185,7 +199,21 @@ int main(int argc, char** argv) {
         const bool all_states = std::all_of(part.state.begin(), part.state.end(), [](const auto& x) { return x.has_value(); });
         const bool complete = all_states && part.estimates[lead].size() >= part.state[lead]->estimate_count() &&
                               part.truth.size() == roster.size();
-        const bool passed = newest_state - k >= 3 || (last_step >= 0 && newest_state >= last_step);
+        // Every writer whose part of step k is missing has left (or, the clock gone, never came).
+        const auto left = [&](const Presence& w) { return w.gone || (!w.seen && clock_writer.gone); };
+        const auto nothing_more = [&] {
+          for (std::size_t r = 0; r < relays.size(); ++r) {
+            if (!part.state[r] && !left(state_writer[r])) return false;
+          }
+          if (lead < relays.size() && part.estimates[lead].size() < part.state[lead]->estimate_count() && !left(estimate_writer[lead])) {
+            return false;
+          }
+          for (std::size_t i = 0; i < roster.size(); ++i) {
+            if (!part.truth.count(roster[i]) && !left(truth_writer[i])) return false;
+          }
+          return true;
+        };
+        const bool passed = newest_state - k >= 3 || nothing_more();
         if (!complete && !passed) break;  // in order: a later step waits for this one
         const bool seen_relay = std::any_of(last_state.begin(), last_state.end(), [](const auto& x) { return x.has_value(); });
         if (lead >= relays.size() && !seen_relay) {  // (a view that joined late: older truth than any relay state)
@@ -256,6 +284,12 @@ int main(int argc, char** argv) {
       }
     };
     const auto drain = [&] {
+      for (std::size_t i = 0; i < roster.size(); ++i) truth_writer[i].update(truth[i].matched());
+      for (std::size_t r = 0; r < relays.size(); ++r) {
+        state_writer[r].update(relay_in[r].state.matched());
+        estimate_writer[r].update(relay_in[r].estimates.matched());
+      }
+      clock_writer.update(clock.matched());
       for (std::size_t i = 0; i < roster.size(); ++i) {
         std::vector<msg::TrackerTelemetry> tl;
         telemetry[i].take(tl);
@@ -302,7 +336,8 @@ int main(int argc, char** argv) {
         reported = scenes / 500;
         if (scenes > 0) spdlog::info("step {} shown ({} scenes, {} clients so far)", shown, scenes, server.clients_served());
       }
-      if (exit_after && last_step >= 0 && shown >= last_step) break;
+      // Over: the last tick's step shown, or the clock gone and nothing left to draw.
+      if (exit_after && ((last_step >= 0 && shown >= last_step) || (clock_writer.gone && partial.empty()))) break;
     }
     spdlog::info("stopping: {} scenes shown, the last step {}; {} clients served", scenes, shown, server.clients_served());
     return stop_requested().load() ? signal_exit() : cli::kExitOk;

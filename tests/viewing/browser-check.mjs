@@ -43,15 +43,13 @@ try {
   };
   near(s.relay.x, v("relay_x_m"), "relay x");
   near(s.relay.y, v("relay_y_m"), "relay y");
-  // Each tracker where the scene puts it: its truth or, in a scene that says the truth
-  // had not come when it was drawn (metadata "truth": "missing", the view's rule for a
-  // late truth), the relay's estimate of it (the trace's est<i>).
+  // Each tracker at its truth: the view draws the last step only once every truth is in
+  // or its writer has left, and in a lockstep mission every tracker's truth comes.
   for (let i = 1; i <= Object.keys(s.trackers).length; i++) {
     const t = s.trackers[`tracker${i}`];
-    const col = t.truthMissing ? `est${i}` : `tracker${i}`;
-    if (t.truthMissing) console.log(`browser-check: the last scene drew tracker${i} without its truth (late): checked at its estimate`);
-    near(t.x, v(`${col}_x_m`), `tracker${i} x (${col})`);
-    near(t.y, v(`${col}_y_m`), `tracker${i} y (${col})`);
+    if (t.truthMissing) fail(`the last scene drew tracker${i} without its truth`);
+    near(t.x, v(`tracker${i}_x_m`), `tracker${i} x`);
+    near(t.y, v(`tracker${i}_y_m`), `tracker${i} y`);
   }
   // Pixels: the relay's orange at the relay, the trackers' blue at each tracker not
   // drawn under another node (within 12 px).

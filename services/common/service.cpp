@@ -482,7 +482,11 @@ DurableFile::DurableFile(const std::string& path, int sync_every) : sync_every_(
   if (fd_ < 0) throw std::runtime_error("cannot write " + path + ": " + std::strerror(errno));
 }
 
-DurableFile::~DurableFile() { close(); }
+DurableFile::~DurableFile() {
+  // A destructor cannot report: close() is the checked way out; this one only frees the
+  // descriptor on an error path that is already failing.
+  if (fd_ >= 0) ::close(fd_);
+}
 
 void DurableFile::write_line(const std::string& line) {
   std::string l = line;
@@ -495,16 +499,25 @@ void DurableFile::write_line(const std::string& line) {
     off += static_cast<std::size_t>(n);
   }
   if (++since_sync_ >= sync_every_) {
-    ::fsync(fd_);
+    sync();
     since_sync_ = 0;
   }
 }
 
+void DurableFile::sync() {
+  if (::fsync(fd_) != 0) throw std::runtime_error("cannot make " + path_ + " durable (fsync): " + std::strerror(errno));
+}
+
 void DurableFile::close() {
   if (fd_ < 0) return;
-  ::fsync(fd_);
-  ::close(fd_);
+  const int fd = fd_;
   fd_ = -1;
+  if (::fsync(fd) != 0) {
+    const int e = errno;
+    ::close(fd);
+    throw std::runtime_error("cannot make " + path_ + " durable (fsync): " + std::strerror(e));
+  }
+  if (::close(fd) != 0) throw std::runtime_error("cannot close " + path_ + ": " + std::strerror(errno));
 }
 
 std::vector<RelayReaders> relay_readers(transport::Participant& p, const Mission& m, transport::WaitLoop& loop) {

@@ -264,7 +264,9 @@ msg::TrackerTelemetry to_message(const estimation::TelemetrySample& s, std::int6
 
 /// A text file whose every line reaches the kernel as it is written (a crash of the
 /// writer loses at most the line in flight) and is fsync'ed every `sync_every` lines
-/// and at close (a crash of the machine loses at most those).
+/// and at close (a crash of the machine loses at most those). A failed write, fsync or
+/// close throws std::runtime_error naming the file: call close() on the way out (the
+/// destructor, which cannot report, only frees the descriptor).
 class DurableFile {
  public:
   explicit DurableFile(const std::string& path, int sync_every = 256);
@@ -275,6 +277,8 @@ class DurableFile {
   void close();
 
  private:
+  void sync();
+
   int fd_ = -1;
   int sync_every_;
   int since_sync_ = 0;

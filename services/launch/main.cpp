@@ -452,8 +452,13 @@ int main(int argc, char** argv) {
         std::cout << "  trajectories: " << (fs::path(out) / "fig4_trajectories.png").string() << "\n";
       }
     }
+    // A STOP keeps status 0, but the mission is not complete: it says where it stopped.
+    const bool partial = row && row->status == sim::RunStatus::kPartial;
+    const std::string what = result == cli::kExitOk && partial
+                                 ? fmt::format("stopped at step {} (partial)", row->totals.steps - 1)
+                                 : std::string(mission::describe_exit(result));
     const std::string status_line =
-        fmt::format("mission status {}: {}{}\n", result, mission::describe_exit(result),
+        fmt::format("mission status {}: {}{}\n", result, what,
                     row ? fmt::format(" ({} steps recorded, {} incomplete)", row->totals.steps, row->totals.incomplete_steps)
                         : std::string(" (no summary written)"));
     if (result == cli::kExitOk) {

@@ -94,8 +94,11 @@ int main(int argc, char** argv) {
             spdlog::warn("step {}: no relay state of step {} within {:g} s: deciding from its state of step {} (#{})", step,
                          step - 1, relay_wait_s, relay_at.rbegin()->first, stale_relay_steps);
           }
-        } else {
-          throw std::runtime_error(fmt::format("step {}: no relay state heard at all within {:g} s", step, relay_wait_s));
+        } else {  // nothing to decide from: the mission cannot go on with this radio (aborted, not an internal error)
+          spdlog::error("step {}: no relay state heard at all within {:g} s ({}): aborting", step, relay_wait_s,
+                        m.topics.relay_state(sim::relay_namespace(1, m.run.fleet.relays)));
+          status = cli::kExitAborted;
+          break;
         }
       }
       const auto d = radio::step_deliveries(model, step, relay_before, m.trajectory.positions_at(static_cast<std::size_t>(step)));

@@ -136,6 +136,7 @@ int main(int argc, char** argv) {
     cs.roster = roster;
     cs.relays = relays;
     cs.wait_s = m.lockstep() ? 2.0 * m.config.lease_s : m.config.lease_s;
+    cs.telemetry_must_arrive = m.lockstep();  // the README's rule, by mode
     mission::StepCollector collector(cs);
     sim::RunResult run;  // rows kept for the summary
     std::vector<std::optional<mobility::RelayState>> last_state(relays.size());
@@ -237,7 +238,7 @@ int main(int argc, char** argv) {
         for (const auto& x : st) {
           if (mcap) mcap->record<msg::RelayStatePubSubType>(m.topics.relay_state(name), x, x.t_s());
           collector.offer(mission::RelayStateIn{name, x.step(), {{x.position_m()[0], x.position_m()[1]}, x.heading_rad(), x.speed_mps()},
-                                                x.estimate_count()});
+                                                x.estimate_count(), {x.missed_uav_ids().begin(), x.missed_uav_ids().end()}});
         }
         std::vector<msg::TrackerEstimate> es;
         relay_in[k].estimates.take(es);
@@ -316,6 +317,7 @@ int main(int argc, char** argv) {
       DurableFile f((fs::path(m.config.out_dir) / "summary.csv").string());
       f.write_line(sim::kSummaryHeader);
       f.write_line(sim::summary_line(row));
+      f.close();
     }
     const auto& t = row.totals;
     const auto minutes = [&](long n) { return static_cast<double>(n) * m.trajectory.step_s / 60.0; };

@@ -315,6 +315,11 @@ int main(int argc, char** argv) {
                  sim::to_string(m.config.algorithm), m.config.horizon, m.config.range_m / 1000.0, roster.size());
     if (budget_ms > 0.0) spdlog::info("planning deadline {:g} ms per step", budget_ms);
     long deadline_steps = 0, own_state_missing = 0;
+    // Telemetry due at a step that had not arrived when the relay fused it, per tracker
+    // (TelemetryGate::missed): in lockstep each makes its step incomplete (the recorder
+    // marks the row, this relay exits 3); in real time an event.
+    std::map<std::uint32_t, long> missed_by_tracker;
+    long missed_steps = 0;
 
     std::int64_t step = -1;
     int resumed_logs = 0;
@@ -363,6 +368,17 @@ int main(int argc, char** argv) {
         if (!estimation::accepted(v)) log_rejection(s.topic_id, s.sample.id, s.step, describe(s.sample, v, node.bank().settings()));
         return v;
       });
+      std::vector<std::uint32_t> missed_ids;
+      for (std::size_t i = 0; i < roster.size(); ++i) {
+        if (gate.missed()[i]) missed_ids.push_back(roster[i]);
+      }
+      if (!missed_ids.empty()) {
+        for (auto id : missed_ids) ++missed_by_tracker[id];
+        if (++missed_steps <= 10 || missed_steps % 1000 == 0) {
+          spdlog::warn("step {}: telemetry of tracker {} not here when the step was fused{} (#{})", step, fmt::join(missed_ids, ", "),
+                       m.lockstep() ? ": the step is incomplete" : "", missed_steps);
+        }
+      }
       if (autopilot) {  // where the airframe is, not where the plan said it would be
         if (const auto own = autopilot->state_at(tick_wall_s, m.config.time_scale)) {
           node.resume(*own);
@@ -436,6 +452,7 @@ int main(int argc, char** argv) {
       st.heading_rad(rstep.state.heading_rad);
       st.speed_mps(rstep.state.speed_mps);
       st.estimate_count(count);
+      st.missed_uav_ids(missed_ids);
       if (!state_writer.write(st)) spdlog::error("state write refused by the middleware (step {})", step);
       msg::RelayPlan plan;
       transport::to_stamp(tick.t_s, plan.stamp());
@@ -475,7 +492,17 @@ int main(int argc, char** argv) {
       reporter.done(step);
     }
     if (status == cli::kExitOk) status = ticks.end_status(true);
-    ::close(airframe_fd);
+    std::vector<std::string> missed_text;
+    for (const auto& [id, n] : missed_by_tracker) missed_text.push_back(fmt::format("tracker {} at {} steps", id, n));
+    if (!missed_text.empty()) {
+      spdlog::warn("telemetry missed at {} steps: {}{}", missed_steps, fmt::join(missed_text, ", "),
+                   m.lockstep() ? " (lockstep: those steps are incomplete)" : " (real time: events, fused late or predicted)");
+      if (m.lockstep() && status == cli::kExitOk) status = cli::kExitIncomplete;
+    }
+    if (::close(airframe_fd) != 0) {  // (the record is written with pwrite(2): close is where a deferred error shows)
+      spdlog::error("cannot close {}: {}: the airframe record may be lost", airframe.string(), std::strerror(errno));
+      status = cli::kExitFailure;
+    }
     if ((status == cli::kExitOk || status == cli::kExitIncomplete) && step >= 0) fs::remove(airframe);  // mission complete: the next one starts fresh
     // Sample verdicts, per tracker: in the log and next to the recorder's outputs.
     std::ofstream f(fs::path(m.config.out_dir) / (self + "_samples.csv"));

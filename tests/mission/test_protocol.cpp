@@ -232,6 +232,7 @@ TEST_CASE("gate: waits for every tracker, loses the silent one, takes it back, f
   });
   REQUIRE(order == std::vector<UavId>{1, 2, 3});  // roster order, not arrival order
   REQUIRE(heard == std::vector<bool>{true, true, true});
+  REQUIRE(g.missed() == std::vector<bool>{false, false, false});
   // Step 1: tracker 3 is silent; after the wait it is lost, not waited for at step 2.
   g.begin_step(1, 10.0, false);
   g.offer(sample(1, 1, 2.0), 1, 2.0);
@@ -244,19 +245,31 @@ TEST_CASE("gate: waits for every tracker, loses the silent one, takes it back, f
   REQUIRE(ev[0].id == 3);
   heard = g.fuse([](const IncomingSample&) { return estimation::SampleVerdict::kFused; });
   REQUIRE(heard == std::vector<bool>{true, true, false});
+  REQUIRE(g.missed() == std::vector<bool>{false, false, true});  // its sample of step 1 never came
   REQUIRE(g.lost(3));
   g.begin_step(2, 20.0, false);
   g.offer(sample(1, 2, 4.0), 2, 4.0);
   g.offer(sample(2, 2, 4.0), 2, 4.0);
   REQUIRE(g.awaiting() == 0);  // a lost tracker is not awaited
   REQUIRE(g.ready(20.0));      // at once: 3 is lost
-  // It comes back (a late sample of step 1, then step 3's).
+  heard = g.fuse([](const IncomingSample&) { return estimation::SampleVerdict::kFused; });
+  REQUIRE(heard == std::vector<bool>{true, true, false});
+  REQUIRE(g.missed() == std::vector<bool>{false, false, true});  // not waited for, still missed
+  // It comes back with a sample of step 4 (one tick ahead); its step-3 sample never
+  // came, and the later one does not stand in for it.
   g.begin_step(3, 30.0, false);
-  g.offer(sample(3, 3, 6.0), 3, 6.0);
+  g.offer(sample(3, 4, 8.0), 3, 6.0);
   ev = g.take_events();
   REQUIRE(ev.size() == 1);
   REQUIRE(ev[0].kind == GateEvent::Kind::kBack);
   REQUIRE_FALSE(g.lost(3));
+  g.offer(sample(1, 3, 6.0), 3, 6.0);
+  g.offer(sample(2, 3, 6.0), 3, 6.0);
+  REQUIRE(g.ready(30.0));
+  heard = g.fuse([](const IncomingSample&) { return estimation::SampleVerdict::kFused; });
+  REQUIRE(heard == std::vector<bool>{true, true, false});
+  REQUIRE(g.missed() == std::vector<bool>{false, false, true});
+  REQUIRE(g.queued() == 1);  // step 4's, for step 4
 }
 
 TEST_CASE("gate: future steps and stamps are refused and never block later genuine samples", "[mission][gate]") {
@@ -301,9 +314,13 @@ TEST_CASE("gate: a relay that is behind does not wait, the radio hook decides wh
   TelemetryGate g(gs);
   g.begin_step(3, 0.0, true);
   REQUIRE(g.ready(0.0));  // behind: nobody waited for (both lost now)
+  g.fuse([](const IncomingSample&) { return estimation::SampleVerdict::kFused; });
+  REQUIRE(g.missed() == std::vector<bool>{true, true});  // and both samples of step 3 missed
   g.offer(sample(1, 10, 20.0), 10, 20.0);
   g.begin_step(10, 1.0, false);
   REQUIRE(g.ready(1.0));  // 1 heard, 2 not expected
+  g.fuse([](const IncomingSample&) { return estimation::SampleVerdict::kFused; });
+  REQUIRE(g.missed() == std::vector<bool>{false, false});  // not expected is not missed
   const auto ev = g.take_events();
   REQUIRE(std::count_if(ev.begin(), ev.end(), [](const GateEvent& e) { return e.kind == GateEvent::Kind::kBack; }) == 1);
 }
@@ -313,7 +330,7 @@ TEST_CASE("collector: every step once, in order, incomplete ones marked, a dead 
   cs.roster = {1, 2};
   cs.wait_s = 2.0;
   StepCollector c(cs);
-  const auto state = [](std::int64_t k, std::uint32_t n) { return RelayStateIn{"relay", k, {}, n}; };
+  const auto state = [](std::int64_t k, std::uint32_t n) { return RelayStateIn{"relay", k, {}, n, {}}; };
   const auto est = [](std::int64_t k, UavId id) { return EstimateIn{"relay", k, id, {}, true, 0.0}; };
   // Step 0 complete; data of step 1 arrives before step 0's (a burst after a stall).
   c.offer(state(1, 2));
@@ -404,6 +421,38 @@ TEST_CASE("collector: every step once, in order, incomplete ones marked, a dead 
   REQUIRE_FALSE(rest.back().complete());
 }
 
+TEST_CASE("collector: in lockstep a tracker's telemetry a relay missed makes the step incomplete naming both, in real time it does not",
+          "[mission][collector]") {
+  for (const bool lockstep : {true, false}) {
+    for (const std::vector<std::string>& relays : {std::vector<std::string>{"relay"}, std::vector<std::string>{"relay1", "relay2"}}) {
+      CollectorSettings cs;
+      cs.roster = {1, 2, 3};
+      cs.relays = relays;
+      cs.telemetry_must_arrive = lockstep;
+      StepCollector c(cs);
+      c.on_tick(0, 0.0);
+      for (UavId id : cs.roster) c.offer(TruthIn{id, 0, {}});
+      for (const auto& r : relays) {
+        // The last relay heard no sample of tracker 3 at step 0 (a deaf relay): it
+        // still publishes its three estimates (3 predicted), and says what it missed.
+        RelayStateIn st{r, 0, {}, 3, {}};
+        if (r == relays.back()) st.missed = {3};
+        c.offer(st);
+        for (UavId id : cs.roster) c.offer(EstimateIn{r, 0, id, {}, !(r == relays.back() && id == 3), 0.0});
+      }
+      const auto row = c.poll(0.0);  // everything is here: handed out at once, no wait
+      REQUIRE(row);
+      const std::string name = relays.size() == 1 ? "relay" : "relay2";
+      INFO("lockstep " << lockstep << ", " << relays.size() << " relays");
+      if (lockstep) {
+        REQUIRE(row->missing == std::vector<std::string>{name + "_telemetry3"});
+      } else {
+        REQUIRE(row->complete());
+      }
+    }
+  }
+}
+
 TEST_CASE("collector: counts what the next row still waits for", "[mission][collector]") {
   CollectorSettings cs;
   cs.roster = {1, 2};
@@ -414,7 +463,7 @@ TEST_CASE("collector: counts what the next row still waits for", "[mission][coll
   c.offer(EstimateIn{"relay", 0, 2, {}, true, 0.0});
   c.offer(TruthIn{1, 0, {}});
   REQUIRE(c.awaiting() == 3);
-  c.offer(RelayStateIn{"relay", 0, {}, 1});  // a state that counts 1 estimate: it is here
+  c.offer(RelayStateIn{"relay", 0, {}, 1, {}});  // a state that counts 1 estimate: it is here
   REQUIRE(c.awaiting() == 1);                // truth2
   c.offer(TruthIn{2, 1, {}});                // a later step's data does not count
   REQUIRE(c.awaiting() == 1);
@@ -548,6 +597,7 @@ TEST_CASE("gate with a radio: drops the undelivered, holds the delayed, fuses as
       std::vector<bool> want_heard(roster.size(), false);
       for (const auto& [i, step] : want) want_heard[i] = true;
       REQUIRE(heard == want_heard);
+      REQUIRE(g.missed() == std::vector<bool>(roster.size(), false));  // whatever was due came
       REQUIRE_FALSE(g.decide(k, decision[static_cast<std::size_t>(k)]));  // a repeat changes nothing
     }
     for (const auto& it : pool) {  // the rest arrives after the mission
@@ -576,6 +626,7 @@ TEST_CASE("gate with a radio: waits for the decision, loses a tracker whose due 
   REQUIRE(g.undelivered() == 1);
   REQUIRE(g.ready(0.0));            // nothing is due at step 0
   REQUIRE(g.fuse([](const IncomingSample&) { return estimation::SampleVerdict::kFused; }) == std::vector<bool>{false, false});
+  REQUIRE(g.missed() == std::vector<bool>{false, false});  // delayed and not delivered: neither is missed
   REQUIRE(g.queued() == 1);         // held
   // Step 1: both delivered at once; tracker 2's never comes: lost after the wait.
   g.begin_step(1, 10.0, false);
@@ -589,6 +640,7 @@ TEST_CASE("gate with a radio: waits for the decision, loses a tracker whose due 
   REQUIRE(ev[0].kind == GateEvent::Kind::kLostSilent);
   REQUIRE(ev[0].id == 2);
   REQUIRE(g.fuse([](const IncomingSample&) { return estimation::SampleVerdict::kFused; }) == std::vector<bool>{true, false});
+  REQUIRE(g.missed() == std::vector<bool>{false, true});  // delivered by the radio, never arrived
   // Step 2: the held sample of step 0 arrives and is heard; a sample the radio did not
   // deliver, arriving after its decision, is dropped at once.
   g.begin_step(2, 20.0, false);

@@ -1,6 +1,9 @@
 // Integration tests over loopback DDS: one process per UAV, a unique domain per
 // test, every process started here killed and reaped by pid when the test ends.
+#include <fcntl.h>
 #include <sched.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
 #include <catch2/catch.hpp>
 #include <cmath>
@@ -22,6 +25,7 @@
 #include "uavrelay_test_domains.hpp"
 #include "uavrelay/config/scenario_config.hpp"
 #include "uavrelay/mission/airframe.hpp"
+#include "uavrelay/mission/exit_status.hpp"
 #include "uavrelay/radio/radio.hpp"
 #include "uavrelay/security/identity.hpp"
 #include "uavrelay/sim/report.hpp"
@@ -612,20 +616,39 @@ TEST_CASE("a killed tracker is predicted, the mission goes on, and it rejoins wh
   REQUIRE(truth_back_at != std::string::npos);
   long truth_back = 0;
   REQUIRE(std::sscanf(recorder_log.c_str() + truth_back_at, "truth2 is back (step %ld", &truth_back) == 1);
+  // In lockstep a step whose telemetry the relay missed is incomplete too (the README's
+  // rule): relay_telemetry2 from the kill until the relay heard tracker 2 again.
   const auto header = rows_header(trace);
-  long marked = 0;
+  long marked = 0, telemetry_marked = 0;
   for (std::size_t k = 0; k < rows.size(); ++k) {
     const auto step = static_cast<long>(k);
     REQUIRE(std::stol(rows[k][0]) == step);
+    const std::string missing = rows[k][col(header, "missing")];
+    INFO("step " << step << ": missing " << missing);
     if (rows[k][col(header, "complete")] == "0") {
       ++marked;
-      REQUIRE_THAT(rows[k][col(header, "missing")], Contains("truth2"));
       REQUIRE(step >= dead_from - 2);  // (the recorder may be a step or two behind the kill)
-      REQUIRE(step < truth_back);      // marked until the recorder has tracker 2's truth again
+      REQUIRE((missing == "truth2" || missing == "relay_telemetry2" || missing == "relay_telemetry2;truth2"));
+      if (missing.find("truth2") == 0 || missing.find(";truth2") != std::string::npos) {
+        REQUIRE(step < truth_back);  // marked until the recorder has tracker 2's truth again
+      }
+      if (missing.find("relay_telemetry2") != std::string::npos) {
+        ++telemetry_marked;
+        REQUIRE(step <= back);  // (at its back step: lost, not waited for, its sample came after the fusion)
+        REQUIRE(rows[k][col(header, "tracker2_heard")] == "0");
+      }
     }
-    if (step > dead_from + 1 && step < back) REQUIRE(rows[k][col(header, "tracker2_heard")] == "0");
+    if (step > dead_from + 1 && step < back) {
+      REQUIRE(rows[k][col(header, "tracker2_heard")] == "0");
+      REQUIRE_THAT(missing, Contains("relay_telemetry2"));
+    }
   }
-  REQUIRE(marked > 0);
+  REQUIRE(telemetry_marked >= back - dead_from - 2);
+  REQUIRE(s.by_name["relay"]->wait(30) == 3);
+  const std::string relay_end = s.by_name["relay"]->log();
+  REQUIRE_THAT(relay_end, Contains("telemetry missed at"));
+  REQUIRE_THAT(relay_end, Contains("tracker 2 at "));
+  REQUIRE_THAT(relay_end, Contains("(lockstep: those steps are incomplete)"));
   REQUIRE(last[col(header, "tracker2_heard")] == "1");
   const auto summary = summary_of(dir / "out");
   REQUIRE(summary.status == sim::RunStatus::kIncomplete);
@@ -885,6 +908,32 @@ TEST_CASE("lockstep with the disk radio: the radio process drops and delays tele
   Process rt({bin("uavrelay-launch"), m, "--no-plots", "--time-scale", "10"}, (dir / "rt.log").string());
   REQUIRE(rt.wait(60) == 2);
   REQUIRE_THAT(rt.log(), Contains("network.radio.model: 'disk' decides delivery step by step"));
+}
+
+// The radio decides step k from the relay's state of step k - 1. A relay frozen before
+// the first tick never publishes one: the radio cannot decide, and that is an abort
+// (status 4, named), not an internal failure (1). Deterministic: the mission waits for
+// START (start: command) until the relay is frozen.
+TEST_CASE("lockstep radio: a radio that never hears a relay state aborts (status 4), naming the topic", "[services][radio]") {
+  const auto dir = fresh_dir("radio-no-relay");
+  const auto scenario = wandering_scenario(dir, 5, "  radio:\n    model: disk\n    link_loss: 0.05\n");
+  const auto m = (dir / "mission.yaml").string();
+  std::ofstream(m) << "mission:\n  scenario_file: " << scenario.string() << "\n  scenario: \"3\"\n  range_km: 5\n"
+                   << "  algorithm: regain\n  horizon: 2\n  seed: 1\n  steps: 100\n  domain_id: " << domain::radio_without_relay_state
+                   << "\n  lease_s: 1.0\n  start: command\n  out: " << (dir / "out").string() << "\n";
+  Swarm s{m, dir, {}, {}};
+  s.all_but_clock();
+  s.start("radio", {bin("uavrelay-radio"), "--config", m});
+  Process& clock = s.clock();
+  REQUIRE(eventually([&] { return clock.log().find("waiting for a START command") != std::string::npos; }, 60));
+  s.by_name["relay"]->signal(SIGSTOP);
+  REQUIRE(ctl(m, {"start"}, dir / "start.log") == 0);
+  const int radio_rc = s.by_name["radio"]->wait(120);
+  INFO(s.by_name["radio"]->log());
+  REQUIRE(radio_rc == 4);
+  REQUIRE_THAT(s.by_name["radio"]->log(), Contains("step 1: no relay state heard at all within 3 s (rt/relay/state): aborting"));
+  REQUIRE_THAT(s.by_name["radio"]->log(), Contains("aborted at step 1"));
+  s.by_name["relay"]->signal(SIGCONT);
 }
 
 TEST_CASE("real time records every step, also when a tracker is frozen and resumes", "[services][realtime]") {
@@ -1419,6 +1468,25 @@ TEST_CASE("fleet control by topic: every process's health, STOP ends the mission
   REQUIRE_THAT(s.by_name["recorder"]->log(), !Contains(": complete"));
 }
 
+TEST_CASE("launcher: a STOP keeps status 0 and the last line says where the mission stopped, never complete", "[services][fleet]") {
+  const auto dir = fresh_dir("launch-stop");
+  const std::string m = mission_yaml(dir, domain::launch_stop, 3000);  // lockstep, paced: 30 s if nobody stops it
+  Process launch({bin("uavrelay-launch"), m, "--no-plots", "--child-args", "clock=--max-steps-per-s 100"}, (dir / "launch.log").string());
+  const fs::path trace = dir / "out" / "traces" / "1_100_hybrid_F4.csv";
+  REQUIRE(eventually([&] { return count_lines(trace) > 20; }, 120));
+  REQUIRE(ctl(m, {"stop"}, dir / "stop.log") == 0);
+  REQUIRE(launch.wait(120) == 0);
+  const std::string log = launch.log();
+  INFO(log);
+  const auto summary = summary_of(dir / "out");
+  REQUIRE(summary.status == sim::RunStatus::kPartial);
+  REQUIRE(summary.totals.steps < 3000);
+  const std::string last_line = log.substr(log.rfind("mission status"));
+  REQUIRE(last_line == "mission status 0: stopped at step " + std::to_string(summary.totals.steps - 1) + " (partial) (" +
+                           std::to_string(summary.totals.steps) + " steps recorded, 0 incomplete)\n");
+  REQUIRE_THAT(log, !Contains("mission status 0: complete"));
+}
+
 TEST_CASE("fleet control by topic: ABORT stops every process at once with status 4", "[services][fleet]") {
   const auto dir = fresh_dir("fleet-abort");
   Swarm s{mission_yaml(dir, domain::fleet_abort, 3000), dir, {}, {}};
@@ -1552,33 +1620,38 @@ TEST_CASE("under a flood of 100 000 samples/s on a tracker's topic the relay pla
   const int rc = clock.wait(600);
   flood.stop();
   relay_rss.stop();
+  // The clock never went on without anyone, and the relay skipped no step.
+  REQUIRE(rc == 0);
+  const int relay_rc = s.by_name["relay"]->wait(30);
   const std::string log = s.by_name["relay"]->log();
   INFO(log);
   WARN("flood: " << flood.written() << " samples in " << flood.seconds() << " s ("
                  << static_cast<long>(static_cast<double>(flood.written()) / std::max(flood.seconds(), 1e-9))
                  << " per second; the machine sets what it can send)");
-  // The clock never went on without anyone, and the relay skipped no step.
-  REQUIRE(rc == 0);
-  REQUIRE(s.by_name["relay"]->wait(30) == 0);
-  REQUIRE_THAT(log, Contains("info: complete at step 199"));
-  // Every step is a row. A tracker whose genuine samples were crowded out of the
-  // keyless topic's history is an event (not heard), not an incomplete row; a row
-  // is marked only where the relay's output came too late for the recorder (the
-  // flood competes for the two cores), and then the recorder says so.
+  // Every step is a row. In lockstep a genuine sample crowded out of the keyless topic's
+  // history by the flood is a sample the in-process run fused: its step is incomplete
+  // (relay_telemetry2, the README's rule), exactly the steps tracker 2 was not heard; a
+  // row is also marked where the relay's output came too late for the recorder (the
+  // flood competes for the two cores). Relay and recorder say so with status 3.
   const int recorder_rc = s.by_name["recorder"]->wait(30);
   const auto rows = rows_of(trace);
   REQUIRE(rows.size() == 200);
   const auto header = rows_header(trace);
   long marked = 0, unheard = 0;
   for (const auto& r : rows) {
-    if (r[col(header, "tracker2_heard")] == "0") ++unheard;
+    const bool heard = r[col(header, "tracker2_heard")] == "1";
+    const std::string missing = r[col(header, "missing")];
+    INFO("step " << r[0] << ": heard " << heard << ", missing " << missing);
+    if (!heard) ++unheard;
+    REQUIRE((missing.find("relay_telemetry2") != std::string::npos) == !heard);
     if (r[col(header, "complete")] == "1") continue;
     ++marked;
-    REQUIRE_THAT(r[col(header, "missing")], Contains("relay_"));
+    REQUIRE_THAT(missing, Contains("relay_"));
   }
+  REQUIRE(relay_rc == (unheard > 0 ? 3 : 0));
+  REQUIRE_THAT(log, Contains(std::string(mission::describe_exit(relay_rc)) + " at step 199"));
   REQUIRE(recorder_rc == (marked > 0 ? 3 : 0));
-  if (marked > 0) WARN(marked << " rows waited too long for the relay's output under the flood (marked incomplete)");
-  if (unheard > 0) WARN("tracker 2 not heard at " << unheard << " steps (genuine samples crowded out by the flood)");
+  if (marked > 0) WARN(marked << " rows marked incomplete under the flood (" << unheard << " of them for tracker 2's crowded-out telemetry)");
   // Every flood sample the relay took was counted, and the log names sender and field.
   const std::string counts = slurp(dir / "out" / "relay_samples.csv");
   INFO(counts);
@@ -2206,6 +2279,40 @@ TEST_CASE("security: an expired or wrongly signed certificate is refused at star
   sec.certificate = (fleet / "tracker3" / "cert.pem").string();
   sec.private_key = (fleet / "tracker3" / "key.pem").string();
   REQUIRE_THROWS_WITH(transport::Participant({domain::secure_bad_certificate, "expired", qos_file(), "", {}, sec}), Contains("DDS Security refused"));
+}
+
+// Rows and summaries are written through DurableFile: a failed fsync is an error that
+// names the file, never a silent loss. A FIFO is a real file whose fsync fails
+// (EINVAL: a pipe cannot be made durable), so no fault injection is needed.
+TEST_CASE("durable files: a failed fsync names the file, at the periodic sync and at close", "[services][durable]") {
+  const auto dir = fresh_dir("durable");
+  const std::string fifo = (dir / "rows.fifo").string();
+  REQUIRE(::mkfifo(fifo.c_str(), 0600) == 0);
+  const int reader = ::open(fifo.c_str(), O_RDONLY | O_NONBLOCK);  // so the writer's open does not block
+  REQUIRE(reader >= 0);
+  {
+    services::DurableFile f(fifo, 2);
+    f.write_line("step,x");  // reaches the kernel; no sync yet
+    try {
+      f.write_line("0,1");  // the second line: the periodic fsync
+      FAIL("a failed fsync went unreported");
+    } catch (const std::runtime_error& e) {
+      REQUIRE_THAT(e.what(), Contains("cannot make " + fifo + " durable (fsync)"));
+    }
+  }
+  {
+    services::DurableFile f(fifo, 1000);
+    f.write_line("step,x");
+    REQUIRE_THROWS_WITH(f.close(), Contains("cannot make " + fifo + " durable (fsync)"));
+    f.close();  // closed once: a second close is a no-op
+  }
+  ::close(reader);
+  // A regular file: every line there, at close.
+  const std::string path = (dir / "rows.csv").string();
+  services::DurableFile ok(path, 2);
+  for (int i = 0; i < 5; ++i) ok.write_line(std::to_string(i));
+  ok.close();
+  REQUIRE(slurp(path) == "0\n1\n2\n3\n4\n");
 }
 
 TEST_CASE("a QoS profiles file Fast DDS cannot load is a configuration error (status 2), not a failure",

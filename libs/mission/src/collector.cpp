@@ -128,8 +128,11 @@ CollectedStep StepCollector::emit(bool expired) {
     const std::string& name = settings_.relays.size() == 1 ? std::string("relay") : settings_.relays[r];
     if (!p.relay[r]) {
       out.missing.push_back(name + "_state");
-    } else if (!estimates_complete(p.relay[r], p.estimates[r])) {
-      out.missing.push_back(name + "_estimates");
+      continue;
+    }
+    if (!estimates_complete(p.relay[r], p.estimates[r])) out.missing.push_back(name + "_estimates");
+    if (settings_.telemetry_must_arrive) {
+      for (UavId id : p.relay[r]->missed) out.missing.push_back(name + "_telemetry" + std::to_string(id));
     }
   }
   for (std::size_t i = 0; i < settings_.roster.size(); ++i) {

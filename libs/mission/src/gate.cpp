@@ -150,9 +150,16 @@ bool TelemetryGate::ready(double now_s) {
 std::vector<bool> TelemetryGate::fuse(
     const std::function<estimation::SampleVerdict(const IncomingSample&)>& fuse_one) {
   std::vector<bool> out;
+  missed_.clear();
   for (UavId id : settings_.roster) {  // roster order, as the in-process engine
     Tracker& t = trackers_.at(id);
     bool heard = false;
+    // Due now and not here: without a radio this step's own sample (exactly: a later
+    // step's sample does not stand in for it); with one, each delivered sample due now.
+    const bool here = settings_.radio ? missing(t) == 0 : std::any_of(t.queue.begin(), t.queue.end(), [&](const Queued& q) {
+      return q.in.step == step_;
+    });
+    missed_.push_back(expected(id) && !here);
     auto& q = t.queue;
     std::stable_sort(q.begin(), q.end(), [](const auto& a, const auto& b) { return a.in.step < b.in.step; });
     std::vector<Queued> later;

@@ -27,6 +27,10 @@ struct CollectorSettings {
   std::vector<UavId> roster;
   std::vector<std::string> relays{"relay"};
   double wait_s = 4.0;  ///< longest wait for one step's data
+  /// Lockstep: a tracker's telemetry a relay missed (RelayStateIn::missed) makes the
+  /// step incomplete ("relay_telemetry<id>", with several relays "relay<k>_telemetry<id>"):
+  /// the in-process run fused that sample. Real time: not (an event, the trace's heard).
+  bool telemetry_must_arrive = false;
 };
 
 struct RelayStateIn {
@@ -34,6 +38,7 @@ struct RelayStateIn {
   std::int64_t step = 0;
   mobility::RelayState state;
   std::uint32_t estimate_count = 0;  ///< how many estimates belong to this state
+  std::vector<UavId> missed;          ///< trackers whose telemetry due at this step the relay did not get in time
 };
 struct EstimateIn {
   std::string relay;
@@ -56,8 +61,9 @@ struct CollectedStep {
   std::vector<std::optional<RelayStateIn>> relay;
   std::vector<std::vector<std::optional<EstimateIn>>> estimates;  ///< [relay][tracker]
   std::vector<std::optional<TruthIn>> truth;
-  /// What is missing ("relay_state", "relay_estimates", "truth2"; with several relays
-  /// "relay2_state", "relay2_estimates"); empty = complete.
+  /// What is missing ("relay_state", "relay_estimates", "truth2", in lockstep
+  /// "relay_telemetry3"; with several relays "relay2_state", "relay2_estimates",
+  /// "relay2_telemetry3"); empty = complete.
   std::vector<std::string> missing;
   [[nodiscard]] bool complete() const { return missing.empty(); }
 };

@@ -103,6 +103,13 @@ class TelemetryGate {
   std::vector<bool> fuse(
       const std::function<estimation::SampleVerdict(const IncomingSample&)>& fuse_one);
 
+  /// In roster order, after fuse(): whether a sample due at this step did not arrive in
+  /// time to be fused at it (without a radio: the tracker's own sample of this step;
+  /// with one: a sample the radio delivered for this step). A tracker not expected at
+  /// this step, or whose sample the radio dropped, is not missed. Lockstep makes a miss
+  /// an incomplete step (the in-process run had that sample); in real time it is an
+  /// event (the sample may come later and is fused late).
+  [[nodiscard]] const std::vector<bool>& missed() const { return missed_; }
   [[nodiscard]] bool lost(UavId id) const;
   /// Samples the current step still waits for (one per tracker not lost, expected and
   /// not yet heard at this step): how many arrivals the relay may sleep through.
@@ -138,6 +145,7 @@ class TelemetryGate {
   std::int64_t step_ = -1;
   double deadline_s_ = 0.0;
   std::set<std::int64_t> decided_;  ///< radio: steps decided (pruned behind the current step)
+  std::vector<bool> missed_;        ///< of the last fuse(), roster order
   long undelivered_ = 0;
 };
 

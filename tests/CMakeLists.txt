@@ -71,13 +71,17 @@ uavrelay_test(autopilot SOURCES autopilot/test_px4.cpp autopilot/test_px4_msgs.c
 uavrelay_test(services SOURCES services/test_services.cpp
   DEPS uavrelay::config uavrelay::sim uavrelay::transport uavrelay::msgs uavrelay::service_common
   ENV "ASAN_OPTIONS=new_delete_type_mismatch=0")
-# The swarm-scale test (hidden from the discovered tests): 35 processes, so alone
+# The swarm-scale tests (hidden from the discovered tests): 35 and 67 processes, so alone
 # (RUN_SERIAL), and in the release pass only (under ASan 35 processes take ~20 GB).
 if(NOT UAVRELAY_SANITIZE)
   set(scale_test "swarm scale: 32 tracker processes in lockstep fly every step complete with nobody declared silent and the in-process trace")
   add_test(NAME "services: ${scale_test}" COMMAND test_services "${scale_test}" -w NoTests)
   # COST: first, before the heavy tests start (a RUN_SERIAL test waits for every running one).
   set_tests_properties("services: ${scale_test}" PROPERTIES LABELS "scale" RUN_SERIAL TRUE TIMEOUT 900 COST 10000
+    SKIP_REGULAR_EXPRESSION "${UAVRELAY_SKIP_REGEX}")
+  set(scale_64 "swarm scale: 64 tracker processes in lockstep through the launch's discovery server fly every step complete and the in-process trace")
+  add_test(NAME "services: ${scale_64}" COMMAND test_services "${scale_64}" -w NoTests)
+  set_tests_properties("services: ${scale_64}" PROPERTIES LABELS "scale" RUN_SERIAL TRUE TIMEOUT 900 COST 9999
     SKIP_REGULAR_EXPRESSION "${UAVRELAY_SKIP_REGEX}")
 endif()
 # The real-time link-cut test (hidden from the discovered tests, [.linkcut]) runs alone:

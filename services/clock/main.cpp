@@ -216,8 +216,8 @@ int main(int argc, char** argv) {
     if (!p->flush(std::chrono::milliseconds(2000))) spdlog::warn("not every reader acknowledged the last ticks");
     if (!barrier.ever_lost().empty()) {  // steps went out without them: not a complete run
       spdlog::warn("went on without {} at some steps: completed with incomplete steps", fmt::join(barrier.ever_lost(), ", "));
-      return cli::kExitIncomplete;
+      leave_by_lease(cli::kExitIncomplete);
     }
-    return cli::kExitOk;
+    leave_by_lease(cli::kExitOk);
   });
 }

@@ -267,6 +267,12 @@ void StartupMatches::poll() {
   gave_up_ = true;
 }
 
+void leave_by_lease(int status) {
+  spdlog::default_logger()->flush();
+  std::fflush(nullptr);
+  std::_Exit(status);  // no destructors, no atexit: the participant is never deleted, so never announced gone
+}
+
 StepReporter::StepReporter(transport::Participant& p, const Mission& m, std::string name)
     : writer_(p.writer<msg::StepDonePubSubType>(m.topics.step_done(), transport::kStepDoneQos, m.step_done_history())), name_(std::move(name)) {}
 

@@ -84,6 +84,18 @@ const std::atomic<bool>& stop_requested();
 int signal_exit();
 /// What stopped this process, for its last log line ("signal", "abort command").
 const char* stop_cause();
+/// A mission's normal end for this process (status 0 or 3, its last step done, every
+/// file closed, its writers flushed): ends the process now with `status`, without
+/// tearing down its DDS participant, so that it leaves the domain by lease (3 s) instead
+/// of announcing it. Why: when a whole swarm ends at once, every survivor receives a
+/// burst of participant removals (DATA(p[UD])), and Fast DDS 2.9.1 (Debian's build keeps
+/// assertions) races such a removal against the same peer's lease timer
+/// (PDP::remove_remote_participant clears the proxy that check_remote_participant_liveliness
+/// asserts on): a survivor aborted with SIGABRT in 1 of 16 runs at 32 trackers and 2 of 4
+/// at 64. A removal by lease runs in the lease timer's own thread and cannot race.
+/// Nothing of the caller's scope is destroyed: close files first. Signals (Ctrl-C) and
+/// failures keep the clean teardown (peers notice at once).
+[[noreturn]] void leave_by_lease(int status);
 /// Signal handlers; under uavrelay-launch also "stop when the launcher dies"
 /// (PR_SET_PDEATHSIG), so a killed launcher leaves no orphans.
 void install_signal_handlers();

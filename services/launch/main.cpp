@@ -4,7 +4,10 @@
 // with back-off while the mission flies on; the infrastructure (clock, recorder, the
 // simulated radio) dying aborts the mission (status 4). Its children stop when it
 // dies. At the end it prints the connectivity summary and the mission's exit status.
+#include <arpa/inet.h>
 #include <fcntl.h>
+#include <netinet/in.h>
+#include <sys/socket.h>
 #include <poll.h>
 #include <sched.h>
 #include <signal.h>
@@ -167,6 +170,35 @@ int exit_code(int status) {
 
 }  // namespace
 
+namespace {
+// Above this many trackers the launch discovers through a discovery server of its own.
+constexpr std::size_t kServerAboveTrackers = 32;
+
+bool on_path(const std::string& program) {
+  const char* path = std::getenv("PATH");
+  std::istringstream dirs(path != nullptr ? path : "");
+  for (std::string d; std::getline(dirs, d, ':');) {
+    if (!d.empty() && ::access((fs::path(d) / program).c_str(), X_OK) == 0) return true;
+  }
+  return false;
+}
+
+// A UDP port on 127.0.0.1 that nobody has bound now (the kernel's choice).
+int free_udp_port() {
+  const int fd = ::socket(AF_INET, SOCK_DGRAM | SOCK_CLOEXEC, 0);
+  if (fd < 0) throw std::runtime_error(std::string("socket: ") + std::strerror(errno));
+  sockaddr_in a{};
+  a.sin_family = AF_INET;
+  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  socklen_t len = sizeof a;
+  const bool ok = ::bind(fd, reinterpret_cast<sockaddr*>(&a), sizeof a) == 0 &&
+                  ::getsockname(fd, reinterpret_cast<sockaddr*>(&a), &len) == 0;
+  ::close(fd);
+  if (!ok) throw std::runtime_error(std::string("no free UDP port on 127.0.0.1: ") + std::strerror(errno));
+  return ntohs(a.sin_port);
+}
+}  // namespace
+
 int main(int argc, char** argv) {
   CLI::App app{"Launch a mission: recorder, relay, one tracker per UAV and the clock, as separate processes.",
                "uavrelay-launch"};
@@ -179,7 +211,7 @@ int main(int argc, char** argv) {
   bool restart_on = false, restart_off = false;
   std::vector<std::string> inject;
   std::vector<std::string> discovery_servers, peers;
-  bool start_server = false;
+  bool start_server = false, multicast_discovery = false;
   Scheduling scheduling = Scheduling::kAuto;
   app.add_option("mission", mission_file, "mission YAML")->capture_default_str()->check(CLI::ExistingFile);
   app.add_option("--out", out_dir, "output directory (default: the mission's out)");
@@ -195,6 +227,10 @@ int main(int argc, char** argv) {
       ->excludes(server_opt);
   app.add_flag("--start-discovery-server", start_server,
                "start fast-discovery-server (id 0) on the first discovery server's address and port, stop it at the end");
+  app.add_flag("--multicast-discovery", multicast_discovery,
+               fmt::format("keep the mission's multicast discovery above {} trackers (default there: a discovery server of "
+                           "the launch's own on 127.0.0.1, started and stopped with the mission)",
+                           kServerAboveTrackers));
   app.add_option("--scheduling", scheduling,
                  "auto (batch in lockstep, normal in real time), batch (SCHED_BATCH: fewer context switches) "
                  "or normal (the policy the launcher runs under)")
@@ -211,6 +247,26 @@ int main(int argc, char** argv) {
     if (auto why = config::override_discovery(discovery_servers, peers, m.discovery)) throw cli::UsageError(*why);
     if (start_server && m.discovery.mode != config::DiscoveryMode::kServer) {
       throw cli::UsageError("--start-discovery-server needs server discovery (mission.discovery: server or --discovery-server)");
+    }
+    // Tracker ids come from the scenario (build it once, here).
+    auto trajs = config::build_trajectories(m.scenario);
+    const auto traj = std::find_if(trajs.begin(), trajs.end(), [&](const auto& t) { return t.name == m.scenario_id; });
+    // A large fleet on one host: every participant discovering every other by multicast
+    // is quadratic and saturates two cores (at 64 trackers: ready after 38-60 s and
+    // 26 steps/s; with a server 5 s and 96; docs/performance.md, "Swarm scale").
+    if (!multicast_discovery && m.discovery.mode == config::DiscoveryMode::kMulticast && m.security_dir.empty() &&
+        traj->ids.size() > kServerAboveTrackers) {
+      if (on_path("fast-discovery-server")) {
+        discovery_servers = {fmt::format("127.0.0.1:{}", free_udp_port())};
+        if (auto why = config::override_discovery(discovery_servers, peers, m.discovery)) throw std::logic_error(*why);
+        start_server = true;
+        std::cout << fmt::format("launch: {} trackers: discovery through a server of this launch's own on {} "
+                                 "(--multicast-discovery keeps multicast)\n",
+                                 traj->ids.size(), discovery_servers.front());
+      } else {
+        std::cout << fmt::format("launch: {} trackers with multicast discovery: fast-discovery-server (fastdds-tools) is not "
+                                 "installed, so the start takes long (about a minute at 64)\n", traj->ids.size());
+      }
     }
     const std::string out = out_dir.empty() ? m.out_dir : out_dir;
     const int dom = domain >= 0 ? domain : m.domain_id;
@@ -247,9 +303,6 @@ int main(int argc, char** argv) {
     if (m.scenario.radio.kind != radio::RadioKind::kIdeal) {
       children.emplace_back("radio", common({(bin / "uavrelay-radio").string()}), false);
     }
-    // Tracker ids come from the scenario (build it once, here).
-    auto trajs = config::build_trajectories(m.scenario);
-    const auto traj = std::find_if(trajs.begin(), trajs.end(), [&](const auto& t) { return t.name == m.scenario_id; });
     for (auto id : traj->ids) {
       children.emplace_back("tracker" + std::to_string(id),
                             common({(bin / "uavrelay-tracker").string(), "--id", std::to_string(id)}), true);

@@ -127,6 +127,7 @@ int main(int argc, char** argv) {
                  delivered, delayed, undelivered,
                  stale_relay_steps > 0 ? fmt::format("; {} steps decided from an older relay state", stale_relay_steps) : "");
     if (!p->flush(std::chrono::milliseconds(2000))) spdlog::warn("not every reader acknowledged the last decisions");
+    if (status == cli::kExitOk || status == cli::kExitIncomplete) leave_by_lease(status);
     return status;
   });
 }

@@ -516,6 +516,11 @@ int main(int argc, char** argv) {
         if (c.count(verdict) > 0) f << id << "," << estimation::to_string(verdict) << "," << c.count(verdict) << "\n";
       }
     }
+    f.close();
+    if (!f) {
+      spdlog::error("cannot write {}", (fs::path(m.config.out_dir) / (self + "_samples.csv")).string());
+      status = cli::kExitFailure;
+    }
     if (deadline_steps > 0) spdlog::warn("{} steps flew the best plan found by the planning deadline ({:g} ms)", deadline_steps, budget_ms);
     if (autopilot) {
       if (own_state_missing > 0) spdlog::warn("{} steps planned without a fresh fix from the autopilot", own_state_missing);
@@ -528,6 +533,7 @@ int main(int argc, char** argv) {
                  radio_on ? fmt::format(", not delivered by the radio {}", gate.undelivered()) : "",
                  plans_refused > 0 ? fmt::format(", other relays' plans refused {}", plans_refused) : "");
     if (!p->flush(std::chrono::milliseconds(2000))) spdlog::warn("not every reader acknowledged the last samples");
+    if (status == cli::kExitOk || status == cli::kExitIncomplete) leave_by_lease(status);  // (files closed above)
     return status;
   });
 }

@@ -98,6 +98,7 @@ int main(int argc, char** argv) {
     const int status = ticks.end_status(true);
     if (status == cli::kExitOk || status == cli::kExitIncomplete) spdlog::info("done at step {}", step);
     if (!p->flush(std::chrono::milliseconds(2000))) spdlog::warn("not every reader acknowledged the last samples");
+    if (status == cli::kExitOk || status == cli::kExitIncomplete) leave_by_lease(status);
     return status;
   });
 }

@@ -2341,14 +2341,43 @@ TEST_CASE("swarm scale: 32 tracker processes in lockstep fly every step complete
                       << "  time: lockstep\n  domain_id: " << domain::scale_32_trackers << "\n  lease_s: 2.0\n"
                       << "  out: " << (dir / "out").string() << "\n";
   Process launch({bin("uavrelay-launch"), path, "--no-plots"}, (dir / "launch.log").string());
-  REQUIRE(launch.wait(600) == 0);
+  const int rc = launch.wait(600);
   const std::string log = launch.log();
   INFO(log.substr(log.size() > 6000 ? log.size() - 6000 : 0));
+  REQUIRE(rc == 0);
+  REQUIRE_THAT(log, !Contains("discovery through a server"));  // 32: multicast, as the mission says
   REQUIRE_THAT(log, !Contains("going on without it"));
   REQUIRE_THAT(log, !Contains("recorded incomplete"));
   REQUIRE_THAT(log, Contains("300 of 300 steps recorded (0 incomplete"));
   const fs::path trace = dir / "out" / "traces" / "1_100_single-hop_F1.csv";
   REQUIRE(fs::exists(trace));
+  REQUIRE(count_lines(trace) == 301);
+  REQUIRE(slurp(trace) == in_process_trace(path));
+}
+
+// 64 tracker processes (67 participants): above 32 trackers the launch discovers through
+// a discovery server of its own (multicast discovery is quadratic: at 64 it took 38-60 s
+// to start on two cores, sometimes past the clock's 60 s start-up limit). Hidden ([.]),
+// its own ctest entry, alone, release pass only. Lease 2 s (the mission file's).
+TEST_CASE("swarm scale: 64 tracker processes in lockstep through the launch's discovery server fly every step complete and the in-process trace",
+          "[.scale]") {
+  const auto dir = fresh_dir("scale-64");
+  const auto path = (dir / "mission.yaml").string();
+  std::ofstream(path) << "mission:\n  scenario_file: " << UAVRELAY_SOURCE_DIR << "/configs/scenarios/sixty-four-trackers.yaml\n"
+                      << "  scenario: \"1\"\n  range_km: 100\n  algorithm: single-hop\n  horizon: 1\n  seed: 1\n  steps: 300\n"
+                      << "  time: lockstep\n  domain_id: " << domain::scale_64_trackers << "\n  lease_s: 2.0\n"
+                      << "  out: " << (dir / "out").string() << "\n";
+  Process launch({bin("uavrelay-launch"), path, "--no-plots"}, (dir / "launch.log").string());
+  const int rc = launch.wait(600);
+  const std::string log = launch.log();
+  INFO(log.substr(log.size() > 6000 ? log.size() - 6000 : 0));
+  REQUIRE(rc == 0);
+  REQUIRE_THAT(log, Contains("launch: 64 trackers: discovery through a server of this launch's own on 127.0.0.1:"));
+  REQUIRE_THAT(log, Contains("66 participants ready"));
+  REQUIRE_THAT(log, !Contains("going on without it"));
+  REQUIRE_THAT(log, !Contains("recorded incomplete"));
+  REQUIRE_THAT(log, Contains("300 of 300 steps recorded (0 incomplete"));
+  const fs::path trace = dir / "out" / "traces" / "1_100_single-hop_F1.csv";
   REQUIRE(count_lines(trace) == 301);
   REQUIRE(slurp(trace) == in_process_trace(path));
 }

@@ -2325,61 +2325,54 @@ TEST_CASE("a QoS profiles file Fast DDS cannot load is a configuration error (st
   REQUIRE_THAT(tracker.log(), Contains("cannot load QoS profiles from " + (dir / "qos.xml").string()));
 }
 
-// The largest swarm the suite flies: 32 tracker processes, the relay, the recorder and
-// the clock (35 participants) in lockstep with the default window of 3. Before the
-// shared topics' histories followed the fleet (mission::shared_histories) this mission
-// stalled: 102 step reports and 96 estimates in flight overflowed histories of 64, the
-// clock declared trackers silent every few steps and rows were recorded incomplete.
-// Hidden from the discovered tests ([.]): its own ctest entry (tests/CMakeLists.txt)
-// runs it alone, in the release pass only. Lease 2 s (the mission file's).
-TEST_CASE("swarm scale: 32 tracker processes in lockstep fly every step complete with nobody declared silent and the in-process trace",
-          "[.scale]") {
-  const auto dir = fresh_dir("scale-32");
+namespace {
+// A lockstep mission of the random fleet in `scenario_file` (32 or 64 trackers), 300
+// steps, flown by uavrelay-launch: every step complete, nobody declared silent, the
+// in-process trace. Returns the launch's log for what differs between the sizes.
+std::string fly_swarm(const std::string& name, const std::string& scenario_file, int domain_id) {
+  const auto dir = fresh_dir(name);
   const auto path = (dir / "mission.yaml").string();
-  std::ofstream(path) << "mission:\n  scenario_file: " << UAVRELAY_SOURCE_DIR << "/configs/scenarios/thirty-two-trackers.yaml\n"
+  std::ofstream(path) << "mission:\n  scenario_file: " << UAVRELAY_SOURCE_DIR << "/configs/scenarios/" << scenario_file << "\n"
                       << "  scenario: \"1\"\n  range_km: 100\n  algorithm: single-hop\n  horizon: 1\n  seed: 1\n  steps: 300\n"
-                      << "  time: lockstep\n  domain_id: " << domain::scale_32_trackers << "\n  lease_s: 2.0\n"
+                      << "  time: lockstep\n  domain_id: " << domain_id << "\n  lease_s: 2.0\n"
                       << "  out: " << (dir / "out").string() << "\n";
   Process launch({bin("uavrelay-launch"), path, "--no-plots"}, (dir / "launch.log").string());
   const int rc = launch.wait(600);
   const std::string log = launch.log();
   INFO(log.substr(log.size() > 6000 ? log.size() - 6000 : 0));
   REQUIRE(rc == 0);
-  REQUIRE_THAT(log, !Contains("discovery through a server"));  // 32: multicast, as the mission says
   REQUIRE_THAT(log, !Contains("going on without it"));
   REQUIRE_THAT(log, !Contains("recorded incomplete"));
   REQUIRE_THAT(log, Contains("300 of 300 steps recorded (0 incomplete"));
   const fs::path trace = dir / "out" / "traces" / "1_100_single-hop_F1.csv";
-  REQUIRE(fs::exists(trace));
   REQUIRE(count_lines(trace) == 301);
   REQUIRE(slurp(trace) == in_process_trace(path));
+  return log;
+}
+}  // namespace
+
+// The largest swarm with multicast discovery: 32 tracker processes, the relay, the
+// recorder and the clock (35 participants) in lockstep with the default window of 3.
+// Before the shared topics' histories followed the fleet (mission::shared_histories)
+// this mission stalled: 102 step reports and 96 estimates in flight overflowed
+// histories of 64, the clock declared trackers silent every few steps and rows were
+// recorded incomplete. Hidden from the discovered tests ([.]): its own ctest entry
+// (tests/CMakeLists.txt) runs it alone, in the release pass only. Lease 2 s.
+TEST_CASE("swarm scale: 32 tracker processes in lockstep fly every step complete with nobody declared silent and the in-process trace",
+          "[.scale]") {
+  const std::string log = fly_swarm("scale-32", "thirty-two-trackers.yaml", domain::scale_32_trackers);
+  REQUIRE_THAT(log, !Contains("discovery through a server"));  // 32: multicast, as the mission says
 }
 
 // 64 tracker processes (67 participants): above 32 trackers the launch discovers through
 // a discovery server of its own (multicast discovery is quadratic: at 64 it took 38-60 s
 // to start on two cores, sometimes past the clock's 60 s start-up limit). Hidden ([.]),
-// its own ctest entry, alone, release pass only. Lease 2 s (the mission file's).
+// its own ctest entry, alone, release pass only.
 TEST_CASE("swarm scale: 64 tracker processes in lockstep through the launch's discovery server fly every step complete and the in-process trace",
           "[.scale]") {
-  const auto dir = fresh_dir("scale-64");
-  const auto path = (dir / "mission.yaml").string();
-  std::ofstream(path) << "mission:\n  scenario_file: " << UAVRELAY_SOURCE_DIR << "/configs/scenarios/sixty-four-trackers.yaml\n"
-                      << "  scenario: \"1\"\n  range_km: 100\n  algorithm: single-hop\n  horizon: 1\n  seed: 1\n  steps: 300\n"
-                      << "  time: lockstep\n  domain_id: " << domain::scale_64_trackers << "\n  lease_s: 2.0\n"
-                      << "  out: " << (dir / "out").string() << "\n";
-  Process launch({bin("uavrelay-launch"), path, "--no-plots"}, (dir / "launch.log").string());
-  const int rc = launch.wait(600);
-  const std::string log = launch.log();
-  INFO(log.substr(log.size() > 6000 ? log.size() - 6000 : 0));
-  REQUIRE(rc == 0);
+  const std::string log = fly_swarm("scale-64", "sixty-four-trackers.yaml", domain::scale_64_trackers);
   REQUIRE_THAT(log, Contains("launch: 64 trackers: discovery through a server of this launch's own on 127.0.0.1:"));
   REQUIRE_THAT(log, Contains("66 participants ready"));
-  REQUIRE_THAT(log, !Contains("going on without it"));
-  REQUIRE_THAT(log, !Contains("recorded incomplete"));
-  REQUIRE_THAT(log, Contains("300 of 300 steps recorded (0 incomplete"));
-  const fs::path trace = dir / "out" / "traces" / "1_100_single-hop_F1.csv";
-  REQUIRE(count_lines(trace) == 301);
-  REQUIRE(slurp(trace) == in_process_trace(path));
 }
 
 TEST_CASE("UDP receive buffers: a fleet's request above net.core.rmem_max is said, one within it is not",

@@ -72,9 +72,16 @@ int main(int argc, char** argv) {
         if (e.kind == mission::BarrierEvent::Kind::kBack) {
           spdlog::info("{} is back (step {})", e.name, e.step);
         } else {
-          spdlog::warn("{} silent for {:.1f} s at step {}: going on without it", e.name, bs.lost_after_s, e.step);
+          const bool infrastructure = bs.infrastructure.count(e.name) != 0;
+          spdlog::warn("{} silent for {:.1f} s at step {}: going on without it", e.name,
+                       infrastructure ? std::max(bs.lost_after_s, bs.infrastructure_lost_after_s) : bs.lost_after_s, e.step);
         }
       }
+    };
+    const auto lost_infrastructure = [&] {
+      std::string gone;
+      for (const auto& n : barrier.lost()) gone += bs.infrastructure.count(n) != 0 ? (gone.empty() ? "" : ", ") + n : "";
+      return gone;
     };
     // Where each step's time goes (mission::StepTiming): the reports' reception times,
     // stamped by the middleware on this host's system clock, against the tick's.
@@ -87,7 +94,7 @@ int main(int argc, char** argv) {
       std::vector<double> received_s;
       done.take(got, received_s);
       for (std::size_t i = 0; i < got.size(); ++i) {
-        barrier.on_done(got[i].participant(), got[i].step());
+        barrier.on_done(got[i].participant(), got[i].step(), wall_s());
         timing.reported(got[i].participant(), got[i].step(), received_s[i]);
       }
       log_events();
@@ -158,8 +165,7 @@ int main(int argc, char** argv) {
           const auto state = barrier.poll(wall_s());
           log_events();
           if (state == mission::BarrierState::kAbort) {
-            std::string gone;
-            for (const auto& n : barrier.lost()) gone += bs.infrastructure.count(n) != 0 ? (gone.empty() ? "" : ", ") + n : "";
+            const std::string gone = lost_infrastructure();
             spdlog::error("{} lost at step {}: {}; aborting", gone, k,
                           gone == "radio" ? "the relay cannot know what it hears" : "nothing would be recorded");
             return cli::kExitAborted;
@@ -175,9 +181,18 @@ int main(int argc, char** argv) {
           }
         }
       } else {
+        // Real time: the next tick goes out on the wall clock whatever the reports say;
+        // the barrier is polled for who went silent (going on without them, status 3 at
+        // the end) and for a lost recorder (abort, status 4).
         const double next = t_start + static_cast<double>(k + 1) * period_s;
         while (wall_s() < next && !stop_requested().load()) {
           drain();
+          if (barrier.poll(wall_s()) == mission::BarrierState::kAbort) {
+            log_events();
+            spdlog::error("{} lost at step {}: nothing would be recorded; aborting", lost_infrastructure(), k);
+            return cli::kExitAborted;
+          }
+          log_events();
           loop.wait(std::chrono::nanoseconds(static_cast<long long>(std::max(0.0, std::min(0.05, next - wall_s())) * 1e9)));
         }
       }

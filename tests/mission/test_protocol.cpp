@@ -142,6 +142,68 @@ TEST_CASE("barrier: lockstep waits for everyone live, loses the silent, aborts w
   REQUIRE(b.poll(46.5) == BarrierState::kAbort);
 }
 
+// Real time: the clock ticks every period whatever the reports say, and polls the
+// barrier only for the losses. A participant is lost once silent for lost_after_s since
+// the first tick it did not report, however many ticks went out since (before, the
+// newest ticks' times were the only ones kept, so nobody was ever lost in real time).
+TEST_CASE("barrier in real time: a silent tracker is lost after its wait, a silent recorder aborts, ticks going on",
+          "[mission][barrier]") {
+  StepBarrier b({{"relay", "recorder", "tracker1"}, {"recorder"}, 3.0, 6.0, 3});
+  for (const char* p : {"relay", "recorder", "tracker1"}) b.on_done(p, -1);
+  const auto run = [&](std::int64_t from, std::int64_t to, std::set<std::string> silent) {
+    std::vector<BarrierState> states;
+    for (std::int64_t k = from; k <= to; ++k) {  // a tick every 50 ms, reports within it
+      const double t = 0.05 * static_cast<double>(k);
+      b.ticked(k, t);
+      for (const char* p : {"relay", "recorder", "tracker1"}) {
+        if (silent.count(p) == 0) b.on_done(p, k, t + 0.01);
+      }
+      states.push_back(b.poll(t + 0.04));
+    }
+    return states;
+  };
+  run(0, 99, {});
+  REQUIRE(b.take_events().empty());
+  // tracker1 freezes after step 99: lost when 3 s have passed since tick 100 (t = 5 s),
+  // i.e. at the poll after tick 160 (t = 8.04), not before; ticks never waited.
+  run(100, 159, {"tracker1"});
+  REQUIRE(b.take_events().empty());
+  run(160, 160, {"tracker1"});
+  auto ev = b.take_events();
+  REQUIRE(ev.size() == 1);
+  REQUIRE(ev[0].kind == BarrierEvent::Kind::kLost);
+  REQUIRE(ev[0].name == "tracker1");
+  REQUIRE(ev[0].step == 100);  // the first step it did not report
+  // It thaws and reports the step it is at: back; the clock went on without it once.
+  b.on_done("tracker1", 161, 8.06);
+  ev = b.take_events();
+  REQUIRE(ev.size() == 1);
+  REQUIRE(ev[0].kind == BarrierEvent::Kind::kBack);
+  REQUIRE(b.ever_lost() == std::set<std::string>{"tracker1"});
+  // The recorder dies after step 200: the poll after 6 s of its silence aborts.
+  run(161, 200, {});
+  // (Its first unreported tick, 201, went out at 10.05 s: the poll after tick 320 is at
+  // 16.04 s, 5.99 s later; after tick 321, 6.04 s.)
+  const auto states = run(201, 330, {"recorder"});
+  const auto abort_at = std::find(states.begin(), states.end(), BarrierState::kAbort) - states.begin();
+  REQUIRE(abort_at == 321 - 201);
+
+  // A recorder at half the ticks' pace (25 s behind by the end) that reports a new step
+  // every other tick is slow, not gone: never lost, however far behind.
+  StepBarrier slow({{"relay", "recorder"}, {"recorder"}, 3.0, 6.0, 3});
+  slow.on_done("relay", -1, 0.0);
+  slow.on_done("recorder", -1, 0.0);
+  for (std::int64_t k = 0; k < 1000; ++k) {
+    const double t = 0.05 * static_cast<double>(k);
+    slow.ticked(k, t);
+    slow.on_done("relay", k, t + 0.01);
+    slow.on_done("recorder", k / 2, t + 0.01);
+    REQUIRE(slow.poll(t + 0.04) != BarrierState::kAbort);
+  }
+  REQUIRE(slow.take_events().empty());
+  REQUIRE(slow.ever_lost().empty());
+}
+
 TEST_CASE("barrier: the recorder is waited for longer than a UAV before the mission aborts", "[mission][barrier]") {
   BarrierSettings s{{"relay", "recorder", "tracker1"}, {"recorder"}, 3.0};
   s.infrastructure_lost_after_s = 6.0;

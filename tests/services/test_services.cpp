@@ -944,12 +944,21 @@ TEST_CASE("real time records every step, also when a tracker is frozen and resum
   Process& clock = s.clock();
   const fs::path trace = dir / "out" / "traces" / "1_100_hybrid_F4.csv";
   REQUIRE(eventually([&] { return count_lines(trace) > 60; }, 60));
+  // Frozen until the clock says it went on without it (3 leases of silence: the
+  // README's rule), whatever the machine's load, then thawed.
   s.by_name["tracker2"]->signal(SIGSTOP);
-  std::this_thread::sleep_for(std::chrono::seconds(3));
+  const bool declared = eventually([&] { return clock.log().find("tracker2 silent for 3.0 s") != std::string::npos; }, 60);
   s.by_name["tracker2"]->signal(SIGCONT);
-  REQUIRE(clock.wait(240) == 0);
+  REQUIRE(declared);
+  // The clock ticked on, and says at the end that it went on without tracker 2.
+  REQUIRE(clock.wait(240) == 3);
+  REQUIRE_THAT(clock.log(), Contains("going on without it"));
+  REQUIRE_THAT(clock.log(), Contains("went on without tracker2 at some steps"));
+  REQUIRE_THAT(clock.log(), Contains("tracker2 is back"));
+  // The recorder marked the rows without tracker 2's truth (its topic silent for more
+  // than the recorder's wait of one lease): incomplete, status 3.
   const int rc = s.by_name["recorder"]->wait(60);
-  REQUIRE((rc == 0 || rc == 3));
+  REQUIRE(rc == 3);
   INFO(s.by_name["tracker2"]->log());
   // It rejoined and flew to the end, and says that it skipped the steps it was frozen for.
   REQUIRE(s.by_name["tracker2"]->wait(60) == 3);
@@ -986,7 +995,23 @@ TEST_CASE("real time records every step, also when a tracker is frozen and resum
     fused_again = fused_again || age < 2.0 * static_cast<double>(static_cast<long>(k) - last_from + 1);
   }
   REQUIRE(fused_again);
-  REQUIRE(rc == (summary_of(dir / "out").totals.incomplete_steps > 0 ? 3 : 0));
+  REQUIRE(summary_of(dir / "out").totals.incomplete_steps > 0);
+}
+
+TEST_CASE("real time: the clock aborts (status 4) when the recorder dies, naming it", "[services][realtime]") {
+  const auto dir = fresh_dir("realtime-recorder");
+  Swarm s{mission_yaml(dir, domain::realtime_dead_recorder, 3000, "  time: realtime\n  time_scale: 40\n"), dir, {}, {}};
+  s.all_but_clock();
+  Process& clock = s.clock();
+  const fs::path trace = dir / "out" / "traces" / "1_100_hybrid_F4.csv";
+  REQUIRE(eventually([&] { return count_lines(trace) > 20; }, 60));
+  s.by_name["recorder"]->signal(SIGKILL);
+  REQUIRE(s.by_name["recorder"]->wait(10) == 128 + SIGKILL);
+  REQUIRE(clock.wait(120) == 4);  // 6 leases of its silence, long before the 75 s of the mission
+  INFO(clock.log());
+  REQUIRE_THAT(clock.log(), Contains("recorder silent for"));
+  REQUIRE_THAT(clock.log(), Contains("recorder lost at step"));
+  REQUIRE_THAT(clock.log(), Contains("nothing would be recorded; aborting"));
 }
 
 namespace {

@@ -8,11 +8,12 @@ StepBarrier::StepBarrier(BarrierSettings settings) : settings_(std::move(setting
   settings_.window = std::max(1, settings_.window);
 }
 
-void StepBarrier::on_done(const std::string& name, std::int64_t step) {
+void StepBarrier::on_done(const std::string& name, std::int64_t step, double now_s) {
   if (std::find(settings_.participants.begin(), settings_.participants.end(), name) == settings_.participants.end()) {
     return;  // not one of ours (a tool listening, another mission's name)
   }
   auto [it, fresh] = done_.emplace(name, step);
+  if (fresh || step > it->second) progressed_at_s_[name] = now_s;
   if (!fresh) it->second = std::max(it->second, step);
   if (lost_.erase(name) > 0) events_.push_back({BarrierEvent::Kind::kBack, name, step});
 }
@@ -28,7 +29,20 @@ std::vector<std::string> StepBarrier::not_ready() const {
 void StepBarrier::ticked(std::int64_t step, double now_s) {
   step_ = step;
   ticked_at_s_[step] = now_s;
-  while (ticked_at_s_.size() > static_cast<std::size_t>(settings_.window)) ticked_at_s_.erase(ticked_at_s_.begin());
+  // Kept: the ticks since the oldest one a live participant has not reported yet (when
+  // it fell behind, in real time many steps ago) and the window's.
+  std::int64_t keep_from = need();
+  for (const auto& p : settings_.participants) {
+    if (lost_.count(p) == 0) keep_from = std::min(keep_from, last_done(p) + 1);
+  }
+  ticked_at_s_.erase(ticked_at_s_.begin(), ticked_at_s_.lower_bound(keep_from));
+}
+
+double StepBarrier::behind_since_s(const std::string& name) const {
+  const auto it = ticked_at_s_.find(last_done(name) + 1);  // the first tick it did not report
+  const double tick_s = it != ticked_at_s_.end() ? it->second : (ticked_at_s_.empty() ? 0.0 : ticked_at_s_.begin()->second);
+  const auto p = progressed_at_s_.find(name);
+  return p == progressed_at_s_.end() ? tick_s : std::max(tick_s, p->second);
 }
 
 std::int64_t StepBarrier::last_done(const std::string& name) const {
@@ -50,24 +64,24 @@ bool StepBarrier::all_done(std::int64_t step) const {
 BarrierState StepBarrier::poll(double now_s) {
   const std::int64_t need = this->need();
   if (need < 0 || all_done(need)) return BarrierState::kAdvance;
-  const auto at = ticked_at_s_.find(need);
-  const double since_s = at == ticked_at_s_.end() ? 0.0 : at->second;
-  if (now_s - since_s < settings_.lost_after_s) return BarrierState::kWaiting;
   const double infrastructure_s = std::max(settings_.lost_after_s, settings_.infrastructure_lost_after_s);
-  bool abort = false, wait_for_infrastructure = false;
+  bool abort = false, waiting = false;
   for (const auto& p : settings_.participants) {
     if (lost_.count(p) || last_done(p) >= need) continue;
-    if (settings_.infrastructure.count(p) > 0 && now_s - since_s < infrastructure_s) {
-      wait_for_infrastructure = true;  // the rest may be lost by now; this one is waited for
+    // Silent since the first tick it did not report: in lockstep the tick it holds up;
+    // in real time, where ticks go on, maybe many ticks ago.
+    const bool infrastructure = settings_.infrastructure.count(p) > 0;
+    if (now_s - behind_since_s(p) < (infrastructure ? infrastructure_s : settings_.lost_after_s)) {
+      waiting = true;  // (infrastructure is waited for longer: the rest may be lost by now)
       continue;
     }
     lost_.insert(p);
     ever_lost_.insert(p);
-    events_.push_back({BarrierEvent::Kind::kLost, p, need});
-    abort = abort || settings_.infrastructure.count(p) > 0;
+    events_.push_back({BarrierEvent::Kind::kLost, p, last_done(p) + 1});
+    abort = abort || infrastructure;
   }
   if (abort) return BarrierState::kAbort;
-  return wait_for_infrastructure ? BarrierState::kWaiting : BarrierState::kAdvance;
+  return waiting ? BarrierState::kWaiting : BarrierState::kAdvance;
 }
 
 std::vector<BarrierEvent> StepBarrier::take_events() {

@@ -32,7 +32,7 @@ struct BarrierSettings {
 struct BarrierEvent {
   enum class Kind { kLost, kBack } kind;
   std::string name;
-  std::int64_t step;  ///< the step it was lost at / reported when it came back
+  std::int64_t step;  ///< the first step it did not report / the step it reported when it came back
 };
 
 enum class BarrierState {
@@ -44,14 +44,20 @@ enum class BarrierState {
 class StepBarrier {
  public:
   explicit StepBarrier(BarrierSettings settings);
-  /// A StepDone report (step -1: ready).
-  void on_done(const std::string& name, std::int64_t step);
+  /// A StepDone report (step -1: ready) at `now_s` (the poll() clock; omitted, only the
+  /// tick times say how long a participant has been silent).
+  void on_done(const std::string& name, std::int64_t step, double now_s = 0.0);
   /// Participants that never reported (not ready yet), sorted.
   [[nodiscard]] std::vector<std::string> not_ready() const;
   /// Tick `step` went out at `now_s`.
   void ticked(std::int64_t step, double now_s);
   /// Lockstep decision: may the tick after the last one go out? (It may once everyone
-  /// live reported the step `window - 1` before the last tick.)
+  /// live reported the step `window - 1` before the last tick.) Either mode: a
+  /// participant behind that has been silent for `lost_after_s` (since the first tick it
+  /// did not report, or its last report of a new step if later: one that lags but
+  /// progresses is slow, not gone) is lost from then on (an event at that step); kAbort
+  /// when it is infrastructure. In real time the clock ticks on whatever poll() says,
+  /// and polls for the losses.
   BarrierState poll(double now_s);
   /// True when everyone live reported at least `step` (the end of the mission).
   [[nodiscard]] bool all_done(std::int64_t step) const;
@@ -68,13 +74,16 @@ class StepBarrier {
  private:
   /// The step everyone live must have reported before the next tick.
   [[nodiscard]] std::int64_t need() const { return step_ - settings_.window + 1; }
+  /// When `name` fell behind: the time of the first tick it has not reported.
+  [[nodiscard]] double behind_since_s(const std::string& name) const;
   BarrierSettings settings_;
   std::map<std::string, std::int64_t> done_;
+  std::map<std::string, double> progressed_at_s_;  ///< when each one last reported a newer step
   std::set<std::string> lost_;
   std::set<std::string> ever_lost_;
   std::vector<BarrierEvent> events_;
   std::int64_t step_ = -1;
-  std::map<std::int64_t, double> ticked_at_s_;  ///< the last `window` ticks' times
+  std::map<std::int64_t, double> ticked_at_s_;  ///< tick times since the oldest a live participant has not reported
 };
 
 }  // namespace uavrelay::mission

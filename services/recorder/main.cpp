@@ -178,6 +178,19 @@ int main(int argc, char** argv) {
       r.estimate_m.assign(N, mobility::Vec2::Constant(std::numeric_limits<double>::quiet_NaN()));
       r.heard.assign(N, false);
       r.sample_age_s.assign(N, std::numeric_limits<double>::quiet_NaN());
+      if (K > 1) {  // what every relay heard (absent estimate: not heard, no age)
+        r.relay_heard.assign(relays.size(), std::vector<bool>(N, false));
+        r.relay_age_s.assign(relays.size(), std::vector<double>(N, std::numeric_limits<double>::quiet_NaN()));
+        for (std::size_t k = 0; k < relays.size(); ++k) {
+          if (!c.relay[k]) continue;
+          for (std::size_t i = 0; i < N; ++i) {
+            if (const auto& e = c.estimates[k][i]) {
+              r.relay_heard[k][i] = e->heard;
+              r.relay_age_s[k][i] = e->sample_age_s;
+            }
+          }
+        }
+      }
       for (std::size_t i = 0; i < N; ++i) {
         if (c.truth[i]) r.truth_m[i] = c.truth[i]->position_m;
         if (lead >= relays.size()) continue;
@@ -238,7 +251,8 @@ int main(int argc, char** argv) {
         for (const auto& x : st) {
           if (mcap) mcap->record<msg::RelayStatePubSubType>(m.topics.relay_state(name), x, x.t_s());
           collector.offer(mission::RelayStateIn{name, x.step(), {{x.position_m()[0], x.position_m()[1]}, x.heading_rad(), x.speed_mps()},
-                                                x.estimate_count(), {x.missed_uav_ids().begin(), x.missed_uav_ids().end()}});
+                                                x.estimate_count(), {x.missed_uav_ids().begin(), x.missed_uav_ids().end()},
+                                                {x.missed_plans().begin(), x.missed_plans().end()}});
         }
         std::vector<msg::TrackerEstimate> es;
         relay_in[k].estimates.take(es);

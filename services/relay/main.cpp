@@ -74,7 +74,9 @@ int main(int argc, char** argv) {
   double setpoint_hz = 10.0;
   double plan_budget_ms = -1.0;
   int relay_index = 1;
+  std::vector<std::uint32_t> deaf_to;
   add_mission_options(app, mission, argv[0]);
+  app.add_option("--deaf-to", deaf_to, "testing: drop this tracker's telemetry as it arrives (a relay that cannot hear it)")->group("");
   app.add_option("--relay-index", relay_index,
                  "which of the mission's relay.count relays this is (1..K): namespace relay<k> and priority k when K > 1")
       ->check(CLI::Range(1, 4))
@@ -256,6 +258,7 @@ int main(int argc, char** argv) {
       for (auto& [id, reader] : telemetry) {
         std::vector<msg::TrackerTelemetry> got;
         reader.take(got);
+        if (std::find(deaf_to.begin(), deaf_to.end(), id) != deaf_to.end()) continue;  // (--deaf-to: testing)
         for (const auto& g : got) early.push_back({id, g.step(), to_sample(g)});
       }
       if (f.newest_step() >= 0) {
@@ -318,8 +321,8 @@ int main(int argc, char** argv) {
     // Telemetry due at a step that had not arrived when the relay fused it, per tracker
     // (TelemetryGate::missed): in lockstep each makes its step incomplete (the recorder
     // marks the row, this relay exits 3); in real time an event.
-    std::map<std::uint32_t, long> missed_by_tracker;
-    long missed_steps = 0;
+    std::map<std::uint32_t, long> missed_by_tracker, plans_missed_by_relay;
+    long missed_steps = 0, plan_missed_steps = 0;
 
     std::int64_t step = -1;
     int resumed_logs = 0;
@@ -390,6 +393,7 @@ int main(int argc, char** argv) {
       // Several relays: the plans this step is planned on (sim::peers_for), waited for up
       // to one wait each (PlanExchange).
       std::vector<sim::PeerPlan> peers;
+      std::vector<std::uint32_t> missed_plans;  // relays (1..K) this step was planned without, alive
       if (relay_count > 1) {
         exchange.begin_step(step, wall_s());
         for (;;) {
@@ -405,6 +409,14 @@ int main(int argc, char** argv) {
         std::vector<sim::AnnouncedPlan> board;
         for (const auto& b : exchange.board()) board.push_back({b.alive, b.step, b.positions_m});
         peers = sim::peers_for(static_cast<std::size_t>(relay_index - 1), step, board);
+        for (const std::size_t j : exchange.missed()) {
+          missed_plans.push_back(static_cast<std::uint32_t>(j + 1));
+          ++plans_missed_by_relay[static_cast<std::uint32_t>(j + 1)];
+        }
+        if (!missed_plans.empty() && (++plan_missed_steps <= 10 || plan_missed_steps % 1000 == 0)) {
+          spdlog::warn("step {}: planned without the plan of relay {} (late or silent){} (#{})", step, fmt::join(missed_plans, ", "),
+                       m.lockstep() ? ": the step is incomplete" : "", plan_missed_steps);
+        }
       }
       const double t0 = wall_s();
       planning::StopRule stop;
@@ -453,6 +465,7 @@ int main(int argc, char** argv) {
       st.speed_mps(rstep.state.speed_mps);
       st.estimate_count(count);
       st.missed_uav_ids(missed_ids);
+      st.missed_plans(missed_plans);
       if (!state_writer.write(st)) spdlog::error("state write refused by the middleware (step {})", step);
       msg::RelayPlan plan;
       transport::to_stamp(tick.t_s, plan.stamp());
@@ -497,6 +510,13 @@ int main(int argc, char** argv) {
     if (!missed_text.empty()) {
       spdlog::warn("telemetry missed at {} steps: {}{}", missed_steps, fmt::join(missed_text, ", "),
                    m.lockstep() ? " (lockstep: those steps are incomplete)" : " (real time: events, fused late or predicted)");
+      if (m.lockstep() && status == cli::kExitOk) status = cli::kExitIncomplete;
+    }
+    std::vector<std::string> plans_text;
+    for (const auto& [k, n] : plans_missed_by_relay) plans_text.push_back(fmt::format("relay {} at {} steps", k, n));
+    if (!plans_text.empty()) {
+      spdlog::warn("planned without another relay's plan at {} steps: {}{}", plan_missed_steps, fmt::join(plans_text, ", "),
+                   m.lockstep() ? " (lockstep: those steps are incomplete)" : " (real time: events)");
       if (m.lockstep() && status == cli::kExitOk) status = cli::kExitIncomplete;
     }
     if (::close(airframe_fd) != 0) {  // (the record is written with pwrite(2): close is where a deferred error shows)

@@ -392,7 +392,7 @@ TEST_CASE("collector: every step once, in order, incomplete ones marked, a dead 
   cs.roster = {1, 2};
   cs.wait_s = 2.0;
   StepCollector c(cs);
-  const auto state = [](std::int64_t k, std::uint32_t n) { return RelayStateIn{"relay", k, {}, n, {}}; };
+  const auto state = [](std::int64_t k, std::uint32_t n) { return RelayStateIn{"relay", k, {}, n, {}, {}}; };
   const auto est = [](std::int64_t k, UavId id) { return EstimateIn{"relay", k, id, {}, true, 0.0}; };
   // Step 0 complete; data of step 1 arrives before step 0's (a burst after a stall).
   c.offer(state(1, 2));
@@ -497,8 +497,9 @@ TEST_CASE("collector: in lockstep a tracker's telemetry a relay missed makes the
       for (const auto& r : relays) {
         // The last relay heard no sample of tracker 3 at step 0 (a deaf relay): it
         // still publishes its three estimates (3 predicted), and says what it missed.
-        RelayStateIn st{r, 0, {}, 3, {}};
+        RelayStateIn st{r, 0, {}, 3, {}, {}};
         if (r == relays.back()) st.missed = {3};
+        if (relays.size() > 1) st.missed_plans = {r == "relay1" ? 2u : 1u};  // each planned without the other's plan
         c.offer(st);
         for (UavId id : cs.roster) c.offer(EstimateIn{r, 0, id, {}, !(r == relays.back() && id == 3), 0.0});
       }
@@ -506,8 +507,10 @@ TEST_CASE("collector: in lockstep a tracker's telemetry a relay missed makes the
       REQUIRE(row);
       const std::string name = relays.size() == 1 ? "relay" : "relay2";
       INFO("lockstep " << lockstep << ", " << relays.size() << " relays");
-      if (lockstep) {
-        REQUIRE(row->missing == std::vector<std::string>{name + "_telemetry3"});
+      if (lockstep && relays.size() == 1) {
+        REQUIRE(row->missing == std::vector<std::string>{"relay_telemetry3"});
+      } else if (lockstep) {
+        REQUIRE(row->missing == std::vector<std::string>{"relay2_telemetry3", "relay1_plan", "relay2_plan"});
       } else {
         REQUIRE(row->complete());
       }
@@ -525,7 +528,7 @@ TEST_CASE("collector: counts what the next row still waits for", "[mission][coll
   c.offer(EstimateIn{"relay", 0, 2, {}, true, 0.0});
   c.offer(TruthIn{1, 0, {}});
   REQUIRE(c.awaiting() == 3);
-  c.offer(RelayStateIn{"relay", 0, {}, 1, {}});  // a state that counts 1 estimate: it is here
+  c.offer(RelayStateIn{"relay", 0, {}, 1, {}, {}});  // a state that counts 1 estimate: it is here
   REQUIRE(c.awaiting() == 1);                // truth2
   c.offer(TruthIn{2, 1, {}});                // a later step's data does not count
   REQUIRE(c.awaiting() == 1);
@@ -761,9 +764,11 @@ TEST_CASE("plan exchange: a silent peer is lost after one wait, not waited for, 
   x.begin_step(0, 0.0);
   REQUIRE(x.offer(plan_of(0, 0, 1.0)));
   REQUIRE(x.ready(0.0));
+  REQUIRE(x.missed().empty());
   x.begin_step(1, 10.0);
   REQUIRE_FALSE(x.ready(11.9));
   REQUIRE(x.ready(12.0));  // the wait is over: relay 1 is lost
+  REQUIRE(x.missed() == std::vector<std::size_t>{0});  // alive, silent: planned without it
   auto ev = x.take_events();
   REQUIRE(ev.size() == 1);
   REQUIRE(ev[0].kind == PeerEvent::Kind::kLostSilent);
@@ -773,7 +778,9 @@ TEST_CASE("plan exchange: a silent peer is lost after one wait, not waited for, 
   x.begin_step(2, 20.0);
   REQUIRE(x.awaiting() == 0);  // lost: not waited for
   REQUIRE(x.ready(20.0));
+  REQUIRE(x.missed() == std::vector<std::size_t>{0});  // not waited for, still missed
   REQUIRE(x.offer(plan_of(0, 2, 3.0)));  // it plans again
+  REQUIRE(x.missed().empty());
   ev = x.take_events();
   REQUIRE(ev.size() == 1);
   REQUIRE(ev[0].kind == PeerEvent::Kind::kBack);
@@ -781,8 +788,10 @@ TEST_CASE("plan exchange: a silent peer is lost after one wait, not waited for, 
   REQUIRE(x.awaiting() == 1);  // waited for again
   REQUIRE(x.board()[0].alive);
   REQUIRE(x.board()[0].step == 2);  // its newest until step 3's comes
+  REQUIRE(x.missed() == std::vector<std::size_t>{0});
   x.set_alive(0, false);  // its writer left: lost at once, no wait
   REQUIRE(x.awaiting() == 0);
+  REQUIRE(x.missed().empty());  // dead, as the engine's dead relay: not a miss
   ev = x.take_events();
   REQUIRE(ev.size() == 1);
   REQUIRE(ev[0].kind == PeerEvent::Kind::kLostLiveliness);

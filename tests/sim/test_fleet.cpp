@@ -103,9 +103,19 @@ TEST_CASE("two relays: deterministic, every relay in the trace, never worse conn
   write_trace(ta, a, truth.trackers());
   write_trace(tb, b, truth.trackers());
   REQUIRE(ta.str() == tb.str());
-  REQUIRE(ta.str().substr(0, ta.str().find('\n')).find(",relay_alive,relay2_x_m,relay2_y_m,relay2_heading_rad,relay2_speed_mps,relay2_alive,") != std::string::npos);
+  const std::string header = ta.str().substr(0, ta.str().find('\n'));
+  REQUIRE(header.find(",relay_alive,relay2_x_m,relay2_y_m,relay2_heading_rad,relay2_speed_mps,relay2_alive,") != std::string::npos);
+  // (v3) What every relay heard, relay by relay, before complete and missing.
+  REQUIRE(header.find(",tracker8_age_s,relay1_tracker1_heard,relay1_tracker1_age_s,") != std::string::npos);
+  REQUIRE(header.find(",relay2_tracker8_heard,relay2_tracker8_age_s,complete,missing") != std::string::npos);
   for (const TraceRow& r : a.rows) {
     REQUIRE(r.relays.size() == 2);
+    // Both alive: each heard every tracker at every step (the ideal radio), and the
+    // trace's heard/age are relay 1's.
+    REQUIRE(r.relay_heard == std::vector<std::vector<bool>>(2, std::vector<bool>(8, true)));
+    REQUIRE(r.relay_heard[0] == r.heard);
+    REQUIRE(r.relay_age_s[0] == r.sample_age_s);
+    REQUIRE(r.relay_age_s[1] == r.sample_age_s);  // (both fused the same samples: ages equal)
     REQUIRE(r.relay.position_m == r.relays[0].position_m);
     std::vector<Vec2> all{r.relays[0].position_m, r.relays[1].position_m};
     all.insert(all.end(), r.truth_m.begin(), r.truth_m.end());

@@ -123,6 +123,7 @@ CollectedStep StepCollector::emit(bool expired) {
   ++next_;
   CollectedStep out;
   out.step = k;
+  std::set<std::uint32_t> plans_missed;  // (two relays may miss the same one: named once)
   for (std::size_t r = 0; r < settings_.relays.size(); ++r) {
     // "relay_state" with one relay, "relay2_state" with several.
     const std::string& name = settings_.relays.size() == 1 ? std::string("relay") : settings_.relays[r];
@@ -133,8 +134,10 @@ CollectedStep StepCollector::emit(bool expired) {
     if (!estimates_complete(p.relay[r], p.estimates[r])) out.missing.push_back(name + "_estimates");
     if (settings_.telemetry_must_arrive) {
       for (UavId id : p.relay[r]->missed) out.missing.push_back(name + "_telemetry" + std::to_string(id));
+      for (std::uint32_t j : p.relay[r]->missed_plans) plans_missed.insert(j);
     }
   }
+  for (std::uint32_t j : plans_missed) out.missing.push_back("relay" + std::to_string(j) + "_plan");
   for (std::size_t i = 0; i < settings_.roster.size(); ++i) {
     if (!p.truth[i]) out.missing.push_back(truth_source(settings_.roster[i]));
   }

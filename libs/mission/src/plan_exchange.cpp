@@ -56,6 +56,14 @@ bool PlanExchange::delivered(std::size_t j) const {
   return want < 0 || peers_[j].plans.count(want) != 0;
 }
 
+std::vector<std::size_t> PlanExchange::missed() const {
+  std::vector<std::size_t> out;
+  for (std::size_t j = 0; j < peers_.size(); ++j) {
+    if (j != settings_.self && peers_[j].alive && !delivered(j)) out.push_back(j);
+  }
+  return out;
+}
+
 void PlanExchange::begin_step(std::int64_t step, double now_s) {
   step_ = step;
   deadline_s_ = now_s + settings_.wait_s;

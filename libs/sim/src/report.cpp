@@ -98,6 +98,11 @@ std::string trace_header(std::size_t trackers, std::size_t relays) {
   }
   line += ",star_connected,graph_connected,star_feasible,graph_feasible";
   for (std::size_t i = 1; i <= trackers; ++i) line += fmt::format(",tracker{0}_heard,tracker{0}_age_s", i);
+  if (relays > 1) {  // (v3) what every relay heard
+    for (std::size_t k = 1; k <= relays; ++k) {
+      for (std::size_t i = 1; i <= trackers; ++i) line += fmt::format(",relay{0}_tracker{1}_heard,relay{0}_tracker{1}_age_s", k, i);
+    }
+  }
   line += ",complete,missing";
   return line;
 }
@@ -127,6 +132,16 @@ void write_trace_row(std::ostream& out, const TraceRow& r) {
     const bool heard = i < r.heard.size() && r.heard[i];
     const double age = i < r.sample_age_s.size() ? r.sample_age_s[i] : std::numeric_limits<double>::quiet_NaN();
     line += fmt::format(",{:d},{:g}", heard ? 1 : 0, age);  // nan: nothing fused yet
+  }
+  if (r.relays.size() > 1) {
+    for (std::size_t k = 0; k < r.relays.size(); ++k) {
+      for (std::size_t i = 0; i < r.truth_m.size(); ++i) {
+        const bool heard = k < r.relay_heard.size() && i < r.relay_heard[k].size() && r.relay_heard[k][i];
+        const double age = k < r.relay_age_s.size() && i < r.relay_age_s[k].size() ? r.relay_age_s[k][i]
+                                                                                   : std::numeric_limits<double>::quiet_NaN();
+        line += fmt::format(",{:d},{:g}", heard ? 1 : 0, age);
+      }
+    }
   }
   std::string missing;
   for (const auto& m : r.missing) missing += (missing.empty() ? "" : ";") + m;

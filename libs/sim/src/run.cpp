@@ -117,6 +117,14 @@ RunResult run_fleet(const mobility::Trajectory& truth, const RunSettings& settin
     }
     row.score = score_fleet(live, row.truth_m, rs.range_m);
     row.heard = lead < K ? heard[lead] : std::vector<bool>(truth.trackers(), false);
+    for (std::size_t r = 0; r < K; ++r) {
+      row.relay_heard.push_back(heard[r]);  // (false for a dead relay: it ingested nothing)
+      std::vector<double> ages;
+      for (mobility::UavId id : truth.ids) {
+        ages.push_back(board[r].alive ? sample_age_s(relays[r].bank(), id, t) : std::numeric_limits<double>::quiet_NaN());
+      }
+      row.relay_age_s.push_back(std::move(ages));
+    }
     out.rows.push_back(std::move(row));
   }
   return out;

@@ -30,6 +30,7 @@ struct CollectorSettings {
   /// Lockstep: a tracker's telemetry a relay missed (RelayStateIn::missed) makes the
   /// step incomplete ("relay_telemetry<id>", with several relays "relay<k>_telemetry<id>"):
   /// the in-process run fused that sample. Real time: not (an event, the trace's heard).
+  /// The same for another relay's plan a relay planned without ("relay<k>_plan").
   bool telemetry_must_arrive = false;
 };
 
@@ -39,6 +40,7 @@ struct RelayStateIn {
   mobility::RelayState state;
   std::uint32_t estimate_count = 0;  ///< how many estimates belong to this state
   std::vector<UavId> missed;          ///< trackers whose telemetry due at this step the relay did not get in time
+  std::vector<std::uint32_t> missed_plans;  ///< relays (1..K) whose plan this one planned the step without
 };
 struct EstimateIn {
   std::string relay;
@@ -63,7 +65,8 @@ struct CollectedStep {
   std::vector<std::optional<TruthIn>> truth;
   /// What is missing ("relay_state", "relay_estimates", "truth2", in lockstep
   /// "relay_telemetry3"; with several relays "relay2_state", "relay2_estimates",
-  /// "relay2_telemetry3"); empty = complete.
+  /// "relay2_telemetry3", "relay1_plan" (relay 1's plan, which another relay planned
+  /// without)); empty = complete.
   std::vector<std::string> missing;
   [[nodiscard]] bool complete() const { return missing.empty(); }
 };

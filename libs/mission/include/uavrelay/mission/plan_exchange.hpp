@@ -69,6 +69,11 @@ class PlanExchange {
   /// into the peers to plan with.
   [[nodiscard]] std::vector<BoardEntry> board() const;
   std::vector<PeerEvent> take_events();
+  /// Peers (0-based) whose plan this step needs had not arrived when it was planned
+  /// although their writer lives (silent or late, not dead): in lockstep the
+  /// in-process engine planned with it, so the step is incomplete. A peer whose writer
+  /// left is the engine's dead relay, not a miss.
+  [[nodiscard]] std::vector<std::size_t> missed() const;
 
  private:
   struct Peer {

@@ -31,7 +31,7 @@ struct SummaryRow {
 /// Formats, versioned together and documented in docs/formats.md. A change to a
 /// column is a deliberate, documented change of these numbers (and of the golden
 /// trace, tests/data/golden_trace.csv).
-inline constexpr int kTraceSchemaVersion = 2;
+inline constexpr int kTraceSchemaVersion = 3;
 inline constexpr const char* kSummaryHeader =
     "scenario,range_m,algorithm,horizon,steps,star_connected_steps,graph_connected_steps,"
     "star_feasible_steps,graph_feasible_steps,plan_ms_median,plan_ms_max,incomplete_steps,outages,regained_outages,"

@@ -31,6 +31,11 @@ struct TraceRow {
   /// relay 1 first (`relay` is relay 1's), and whether its software was alive.
   std::vector<mobility::RelayState> relays;
   std::vector<bool> relay_alive;
+  /// Several relays: what each one heard, [relay][tracker] (`heard` and `sample_age_s`
+  /// are the first live relay's): a relay that heard nobody shows here, not only in
+  /// its estimates. A dead relay: not heard, age NaN.
+  std::vector<std::vector<bool>> relay_heard;
+  std::vector<std::vector<double>> relay_age_s;
 };
 
 /// t_s minus the stamp of the newest sample `bank` fused for `id` (NaN: none yet).

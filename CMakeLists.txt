@@ -11,6 +11,9 @@ option(UAVRELAY_WERROR "Treat compiler warnings as errors" OFF)
 option(UAVRELAY_BUILD_TESTS "Build the test suite" ON)
 option(UAVRELAY_BUILD_BENCH "Build the Google Benchmark suite" ON)
 option(UAVRELAY_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
+# Only to show that the sanitizer pass would miss UB with recovery on: the canary
+# ("sanitizers: ...") then fails (docs/architecture.md, "The test run"). Never for CI.
+option(UAVRELAY_SANITIZE_RECOVER "With UAVRELAY_SANITIZE: let UBSan print and go on (the default of the compilers)" OFF)
 option(UAVRELAY_FUZZ "Build the libFuzzer targets, tests/fuzz (clang; scripts/fuzz)" OFF)
 if(UAVRELAY_FUZZ AND NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
   message(FATAL_ERROR "UAVRELAY_FUZZ needs clang (libFuzzer): use the fuzz preset or scripts/fuzz")

@@ -11,8 +11,12 @@ function(uavrelay_set_warnings target)
   if(UAVRELAY_SANITIZE)
     # -fno-sanitize-recover=all: a UBSan report aborts the process, so it fails its test
     # (by default UBSan prints and goes on; tests/sanitizer_canary.cpp proves it does not).
-    target_compile_options(${target} PRIVATE -fsanitize=address,undefined -fno-sanitize-recover=all
-      -fno-omit-frame-pointer)
+    if(UAVRELAY_SANITIZE_RECOVER)
+      set(_recover -fsanitize-recover=all)
+    else()
+      set(_recover -fno-sanitize-recover=all)
+    endif()
+    target_compile_options(${target} PRIVATE -fsanitize=address,undefined ${_recover} -fno-omit-frame-pointer)
     target_link_options(${target} PRIVATE -fsanitize=address,undefined)
   endif()
   if(UAVRELAY_FUZZ)

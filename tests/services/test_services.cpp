@@ -703,8 +703,10 @@ TEST_CASE("a killed tracker is predicted, the mission goes on, and it rejoins wh
         REQUIRE(step < truth_back);  // marked until the recorder has tracker 2's truth again
       }
       if (missing.find("relay_telemetry2") != std::string::npos) {
+        // (also at its back step, lost and not waited for, and when the restarted
+        // process was slower than the relay's wait at its first steps: the relay's
+        // count below says how many in all)
         ++telemetry_marked;
-        REQUIRE(step <= back);  // (at its back step: lost, not waited for, its sample came after the fusion)
         REQUIRE(rows[k][col(header, "tracker2_heard")] == "0");
       }
     }
@@ -715,9 +717,14 @@ TEST_CASE("a killed tracker is predicted, the mission goes on, and it rejoins wh
   }
   REQUIRE(telemetry_marked >= back - dead_from - 2);
   REQUIRE(s.by_name["relay"]->wait(30) == 3);
+  // The relay's own count of the steps it missed tracker 2's telemetry at is the trace's.
   const std::string relay_end = s.by_name["relay"]->log();
-  REQUIRE_THAT(relay_end, Contains("telemetry missed at"));
-  REQUIRE_THAT(relay_end, Contains("tracker 2 at "));
+  const auto missed_at = relay_end.find("telemetry missed at ");
+  REQUIRE(missed_at != std::string::npos);
+  long missed_steps = 0, missed_2 = 0;
+  REQUIRE(std::sscanf(relay_end.c_str() + missed_at, "telemetry missed at %ld steps: tracker 2 at %ld steps", &missed_steps, &missed_2) == 2);
+  REQUIRE(missed_2 == telemetry_marked);
+  REQUIRE(missed_steps == telemetry_marked);
   REQUIRE_THAT(relay_end, Contains("(lockstep: those steps are incomplete)"));
   REQUIRE(last[col(header, "tracker2_heard")] == "1");
   const auto summary = summary_of(dir / "out");

@@ -93,15 +93,16 @@ int main(int argc, char** argv) {
     c.reason(reason);
     auto writer = p->writer<msg::MissionCommandPubSubType>(m.topics.command(), transport::kCommandQos);
     const char* what = start->parsed() ? "START" : stop->parsed() ? "STOP" : "ABORT";
-    // Every process of the mission reads commands: wait for them to match, then send.
+    // Every process of the mission reads commands (the step reporters and the clock, from
+    // the mission file): wait until all of them matched, then send; past the timeout,
+    // send to those that did and say that the rest did not hear it (status 3). No
+    // "quiet for a while" guess: under load discovery can pause for longer than any.
+    const auto expected = static_cast<int>(mission::step_reporters(m.fleet) + 1);
     const double until = wall_s() + timeout_s;
-    int matched = 0;
-    for (double settle = 0.0; wall_s() < until && !stop_requested().load();) {
-      const int now = writer.matched();
-      if (now != matched) settle = wall_s() + 0.5;  // more may still come
-      matched = now;
-      if (matched > 0 && wall_s() >= settle) break;
+    int matched = writer.matched();
+    while (matched < expected && wall_s() < until && !stop_requested().load()) {
       std::this_thread::sleep_for(std::chrono::milliseconds(20));
+      matched = writer.matched();
     }
     if (matched == 0) {
       spdlog::error("no process of this mission listens on DDS domain {} ({}): {} not sent", m.config.domain_id,
@@ -114,6 +115,12 @@ int main(int argc, char** argv) {
     }
     const bool acked = writer.wait_acked(std::chrono::milliseconds(static_cast<long>(1000.0 * std::max(0.5, until - wall_s()))));
     spdlog::info("{} sent to {} process(es){}", what, matched, acked ? ", all acknowledged" : "; not all acknowledged in time");
-    return acked ? cli::kExitOk : cli::kExitFailure;
+    if (!acked) return cli::kExitFailure;
+    if (matched < expected) {
+      spdlog::warn("only {} of the mission's {} processes listened within {:g} s: the others did not hear the {}", matched,
+                   expected, timeout_s, what);
+      return cli::kExitIncomplete;
+    }
+    return cli::kExitOk;
   });
 }

@@ -1004,7 +1004,11 @@ TEST_CASE("lockstep radio: a radio that never hears a relay state aborts (status
   Process& clock = s.clock();
   REQUIRE(eventually([&] { return clock.log().find("waiting for a START command") != std::string::npos; }, 60));
   s.by_name["relay"]->signal(SIGSTOP);
-  REQUIRE(ctl(m, {"start"}, dir / "start.log") == 0);
+  // The frozen relay cannot hear the START (uavrelay-ctl, started after the freeze, never
+  // discovers it): the command goes to the other six and ctl says so, status 3.
+  REQUIRE(ctl(m, {"start"}, dir / "start.log") == 3);
+  REQUIRE_THAT(slurp(dir / "start.log"), Contains("START sent to 6 process(es), all acknowledged"));
+  REQUIRE_THAT(slurp(dir / "start.log"), Contains("only 6 of the mission's 7 processes listened within 5 s"));
   const int radio_rc = s.by_name["radio"]->wait(120);
   INFO(s.by_name["radio"]->log());
   REQUIRE(radio_rc == 4);

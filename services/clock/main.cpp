@@ -228,6 +228,7 @@ int main(int argc, char** argv) {
       }
     }
     control.set(H::FINISHED, stopped_by_command ? fmt::format("stopped by command after {} of {} steps", k, steps) : "");
+    control.close();  // commands still waiting said, the last health sample out (flushed below)
     if (!p->flush(std::chrono::milliseconds(2000))) spdlog::warn("not every reader acknowledged the last ticks");
     if (!barrier.ever_lost().empty()) {  // steps went out without them: not a complete run
       spdlog::warn("went on without {} at some steps: completed with incomplete steps", fmt::join(barrier.ever_lost(), ", "));

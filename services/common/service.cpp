@@ -309,7 +309,11 @@ ControlChannel::ControlChannel(transport::Participant& p, const Mission& m, std:
   thread_ = std::thread([this] { run(); });
 }
 
-ControlChannel::~ControlChannel() {
+ControlChannel::~ControlChannel() { close(); }
+
+void ControlChannel::close() {
+  if (closed_) return;
+  closed_ = true;
   bool finished = false;
   {
     const std::lock_guard<std::mutex> lock(mutex_);
@@ -318,7 +322,35 @@ ControlChannel::~ControlChannel() {
   if (!finished) set(msg::ProcessHealth_Constants::STOPPING, "exiting");
   loop_.stop();
   if (thread_.joinable()) thread_.join();
-  publish();  // the last word, before the participant goes
+  take_commands();  // one that came in the last moments is still said
+  publish();        // the last word, before the participant goes
+}
+
+void ControlChannel::take_commands() {
+  std::vector<msg::MissionCommand> got;
+  try {
+    commands_.take(got);
+  } catch (const transport::TransportError& e) {
+    spdlog::error("mission commands: {}", e.what());
+  }
+  for (const auto& c : got) {
+    namespace K = msg::MissionCommand_Constants;
+    const std::string from = fmt::format("from {}{}", c.issuer(), c.reason().empty() ? "" : ": " + c.reason());
+    if (c.command() == K::ABORT) {
+      spdlog::warn("ABORT command {}: stopping now", from);
+      g_aborted = true;
+      g_stop = true;
+      set(msg::ProcessHealth_Constants::STOPPING, "abort command " + from);
+    } else if (c.command() == K::STOP) {
+      spdlog::info("STOP command {}", from);
+      stop_ = true;
+    } else if (c.command() == K::START) {
+      spdlog::info("START command {}", from);
+      start_ = true;
+    } else {
+      spdlog::warn("unknown mission command {} {}: ignored", static_cast<int>(c.command()), from);
+    }
+  }
 }
 
 void ControlChannel::set(State state, std::string detail) {
@@ -346,30 +378,7 @@ void ControlChannel::publish() {
 void ControlChannel::run() {
   double next_s = 0.0;
   for (;;) {
-    std::vector<msg::MissionCommand> got;
-    try {
-      commands_.take(got);
-    } catch (const transport::TransportError& e) {
-      spdlog::error("mission commands: {}", e.what());
-    }
-    for (const auto& c : got) {
-      namespace K = msg::MissionCommand_Constants;
-      const std::string from = fmt::format("from {}{}", c.issuer(), c.reason().empty() ? "" : ": " + c.reason());
-      if (c.command() == K::ABORT) {
-        spdlog::warn("ABORT command {}: stopping now", from);
-        g_aborted = true;
-        g_stop = true;
-        set(msg::ProcessHealth_Constants::STOPPING, "abort command " + from);
-      } else if (c.command() == K::STOP) {
-        spdlog::info("STOP command {}", from);
-        stop_ = true;
-      } else if (c.command() == K::START) {
-        spdlog::info("START command {}", from);
-        start_ = true;
-      } else {
-        spdlog::warn("unknown mission command {} {}: ignored", static_cast<int>(c.command()), from);
-      }
-    }
+    take_commands();
     const double now = wall_s();
     if (changed_.exchange(false) || now >= next_s) {
       publish();

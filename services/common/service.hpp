@@ -128,6 +128,10 @@ class ControlChannel {
   ~ControlChannel();
   ControlChannel(const ControlChannel&) = delete;
   ControlChannel& operator=(const ControlChannel&) = delete;
+  /// Stops the channel's thread, says any command still waiting and publishes the last
+  /// health sample (also done by the destructor; call it before leave_by_lease, which
+  /// runs no destructor). Idempotent.
+  void close();
   void set(State state, std::string detail = "");
   void set_step(std::int64_t step) { step_.store(step, std::memory_order_relaxed); }
   void set_rejected(std::uint32_t n) { rejected_.store(n, std::memory_order_relaxed); }
@@ -137,6 +141,8 @@ class ControlChannel {
  private:
   void run();
   void publish();
+  void take_commands();  ///< logs and acts on every command waiting
+  bool closed_ = false;
   transport::Reader<msg::MissionCommandPubSubType> commands_;
   transport::Writer<msg::ProcessHealthPubSubType> health_;
   transport::WaitLoop loop_;

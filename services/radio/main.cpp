@@ -126,6 +126,7 @@ int main(int argc, char** argv) {
     spdlog::info("{} at step {}: {} samples delivered ({} delayed), {} not delivered{}", mission::describe_exit(status), step,
                  delivered, delayed, undelivered,
                  stale_relay_steps > 0 ? fmt::format("; {} steps decided from an older relay state", stale_relay_steps) : "");
+    control.close();  // commands still waiting said, the last health sample out (flushed below)
     if (!p->flush(std::chrono::milliseconds(2000))) spdlog::warn("not every reader acknowledged the last decisions");
     if (status == cli::kExitOk || status == cli::kExitIncomplete) leave_by_lease(status);
     return status;

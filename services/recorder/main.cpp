@@ -346,6 +346,7 @@ int main(int argc, char** argv) {
     } else {
       spdlog::info("status {}: {}", status, mission::describe_exit(status));
     }
+    control.close();  // commands still waiting said, the last health sample out (flushed below)
     if (!p->flush(std::chrono::milliseconds(2000))) spdlog::warn("not every reader acknowledged the last samples");
     if (status == cli::kExitOk || status == cli::kExitIncomplete) leave_by_lease(status);  // (trace, summary, MCAP closed above)
     return status;

@@ -552,6 +552,7 @@ int main(int argc, char** argv) {
                  node.bank().counters().accepted_count(), node.bank().counters().rejected(),
                  radio_on ? fmt::format(", not delivered by the radio {}", gate.undelivered()) : "",
                  plans_refused > 0 ? fmt::format(", other relays' plans refused {}", plans_refused) : "");
+    control.close();  // commands still waiting said, the last health sample out (flushed below)
     if (!p->flush(std::chrono::milliseconds(2000))) spdlog::warn("not every reader acknowledged the last samples");
     if (status == cli::kExitOk || status == cli::kExitIncomplete) leave_by_lease(status);  // (files closed above)
     return status;

@@ -97,6 +97,7 @@ int main(int argc, char** argv) {
     if (autopilot != nullptr) log_px4_summary(autopilot->input(), autopilot->stale_steps());
     const int status = ticks.end_status(true);
     if (status == cli::kExitOk || status == cli::kExitIncomplete) spdlog::info("done at step {}", step);
+    control.close();  // commands still waiting said, the last health sample out (flushed below)
     if (!p->flush(std::chrono::milliseconds(2000))) spdlog::warn("not every reader acknowledged the last samples");
     if (status == cli::kExitOk || status == cli::kExitIncomplete) leave_by_lease(status);
     return status;

@@ -1549,17 +1549,21 @@ TEST_CASE("fleet control by topic: every process's health, STOP ends the mission
   REQUIRE(ctl(s.mission, {"stop", "--reason", "test over"}, dir / "stop.log") == 0);
   REQUIRE_THAT(slurp(dir / "stop.log"), Contains("STOP sent to 6 process(es), all acknowledged"));
   REQUIRE(clock.wait(60) == 0);
-  for (const char* p : {"recorder", "relay", "tracker1", "tracker2", "tracker3"}) {
-    INFO(p << ": " << s.by_name[p]->log());
-    REQUIRE(s.by_name[p]->wait(60) == 0);
-    REQUIRE_THAT(s.by_name[p]->log(), Contains("STOP command from uavrelay-ctl@"));
-  }
-  // The clock's last step is the recording's: every row, the in-process trace's first rows.
+  // The clock acts on the STOP: its step is the last. The others end there normally;
+  // one may end before the command itself reaches it (the clock's last tick can come
+  // first), so what each must say is where it ended, not that it heard the STOP.
   long last = -1;
   const std::string clog = clock.log();
+  REQUIRE_THAT(clog, Contains("STOP command from uavrelay-ctl@"));
   const auto at = clog.find("STOP: step ");
   REQUIRE(at != std::string::npos);
   REQUIRE(std::sscanf(clog.c_str() + at, "STOP: step %ld is the last of 3000", &last) == 1);
+  for (const char* p : {"recorder", "relay", "tracker1", "tracker2", "tracker3"}) {
+    INFO(p << ": " << s.by_name[p]->log());
+    REQUIRE(s.by_name[p]->wait(60) == 0);
+  }
+  for (const char* p : {"tracker1", "tracker2", "tracker3"}) REQUIRE_THAT(s.by_name[p]->log(), Contains("done at step " + std::to_string(last)));
+  REQUIRE_THAT(s.by_name["relay"]->log(), Contains("complete at step " + std::to_string(last)));
   REQUIRE(last > 50);
   REQUIRE(last < 2999);
   const std::string got = slurp(trace);

@@ -512,7 +512,10 @@ int main(int argc, char** argv) {
                                  : std::string(mission::describe_exit(result));
     const std::string status_line =
         fmt::format("mission status {}: {}{}\n", result, what,
-                    row ? fmt::format(" ({} steps recorded, {} incomplete)", row->totals.steps, row->totals.incomplete_steps)
+                    row ? fmt::format(" ({} steps recorded, {} incomplete{})", row->totals.steps, row->totals.incomplete_steps,
+                                      m.scenario.relays > 1
+                                          ? fmt::format(", {} relay steps planned without a peer's plan", row->totals.plans_missed)
+                                          : std::string())
                         : std::string(" (no summary written)"));
     if (result == cli::kExitOk) {
       std::cout << status_line;

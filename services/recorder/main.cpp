@@ -201,6 +201,7 @@ int main(int argc, char** argv) {
         }
       }
       r.missing = c.missing;
+      for (const auto& st : c.relay) r.plans_missed += st && !st->missed_plans.empty() ? 1 : 0;  // (an event in real time)
       r.score = K > 1 ? sim::score_fleet(live, r.truth_m, m.config.range_m)
                       : sim::score_step(r.relay.position_m, r.truth_m, m.config.range_m);
       if (!c.complete() && (++incomplete_logged <= 5 || incomplete_logged % 100 == 0)) {
@@ -339,6 +340,10 @@ int main(int argc, char** argv) {
                  t.steps, steps, t.incomplete_steps, collector.late(), minutes(t.graph_connected_steps),
                  t.steps > 0 ? 100.0 * static_cast<double>(t.graph_connected_steps) / static_cast<double>(t.steps) : 0.0,
                  minutes(t.graph_feasible_steps), minutes(t.star_connected_steps));
+    if (K > 1 && t.plans_missed > 0) {
+      spdlog::warn("a relay planned without another relay's plan at {} (step, relay) pairs ({}; summary.csv plans_missed)", t.plans_missed,
+                   m.lockstep() ? "lockstep: those steps are incomplete" : "real time: events");
+    }
     if (status == cli::kExitOk && (t.incomplete_steps > 0 || mcap_incomplete)) status = cli::kExitIncomplete;
     if (partial && status == cli::kExitOk) {
       // Stopped early (a STOP command): nothing flown was lost, but the mission is not whole.

@@ -26,6 +26,7 @@
 #include "uavrelay/cli/cli.hpp"
 #include "uavrelay/mission/airframe.hpp"
 #include "uavrelay/mission/gate.hpp"
+#include "uavrelay/mission/miss_tally.hpp"
 #include "uavrelay/mission/plan_exchange.hpp"
 #include "uavrelay/sim/fleet.hpp"
 #include "uavrelay/sim/nodes.hpp"
@@ -74,9 +75,11 @@ int main(int argc, char** argv) {
   double setpoint_hz = 10.0;
   double plan_budget_ms = -1.0;
   int relay_index = 1;
-  std::vector<std::uint32_t> deaf_to;
+  std::vector<std::uint32_t> deaf_to, deaf_to_relay;
   add_mission_options(app, mission, argv[0]);
   app.add_option("--deaf-to", deaf_to, "testing: drop this tracker's telemetry as it arrives (a relay that cannot hear it)")->group("");
+  app.add_option("--deaf-to-relay", deaf_to_relay, "testing: drop this relay's plans as they arrive (a relay that cannot hear it)")
+      ->group("");
   app.add_option("--relay-index", relay_index,
                  "which of the mission's relay.count relays this is (1..K): namespace relay<k> and priority k when K > 1")
       ->check(CLI::Range(1, 4))
@@ -281,6 +284,7 @@ int main(int argc, char** argv) {
       for (auto& [j, reader] : peer_plans) {
         std::vector<msg::RelayPlan> got;
         reader.take(got);
+        if (std::find(deaf_to_relay.begin(), deaf_to_relay.end(), j + 1) != deaf_to_relay.end()) got.clear();  // (testing)
         for (const auto& g : got) {
           mission::PlanIn in{j, g.step(), {}};
           for (std::size_t w = 0; w < g.waypoints_x_m().size() && w < g.waypoints_y_m().size(); ++w) {
@@ -321,8 +325,8 @@ int main(int argc, char** argv) {
     // Telemetry due at a step that had not arrived when the relay fused it, per tracker
     // (TelemetryGate::missed): in lockstep each makes its step incomplete (the recorder
     // marks the row, this relay exits 3); in real time an event.
-    std::map<std::uint32_t, long> missed_by_tracker, plans_missed_by_relay;
-    long missed_steps = 0, plan_missed_steps = 0;
+    // The same for another relay's plan this one planned a step without.
+    mission::MissTally telemetry_missed, plans_missed;
 
     std::int64_t step = -1;
     int resumed_logs = 0;
@@ -375,12 +379,9 @@ int main(int argc, char** argv) {
       for (std::size_t i = 0; i < roster.size(); ++i) {
         if (gate.missed()[i]) missed_ids.push_back(roster[i]);
       }
-      if (!missed_ids.empty()) {
-        for (auto id : missed_ids) ++missed_by_tracker[id];
-        if (++missed_steps <= 10 || missed_steps % 1000 == 0) {
-          spdlog::warn("step {}: telemetry of tracker {} not here when the step was fused{} (#{})", step, fmt::join(missed_ids, ", "),
-                       m.lockstep() ? ": the step is incomplete" : "", missed_steps);
-        }
+      if (const long n = telemetry_missed.add(missed_ids); mission::log_nth(n)) {
+        spdlog::warn("step {}: telemetry of tracker {} not here when the step was fused{} (#{})", step, fmt::join(missed_ids, ", "),
+                     m.lockstep() ? ": the step is incomplete" : "", n);
       }
       if (autopilot) {  // where the airframe is, not where the plan said it would be
         if (const auto own = autopilot->state_at(tick_wall_s, m.config.time_scale)) {
@@ -409,13 +410,10 @@ int main(int argc, char** argv) {
         std::vector<sim::AnnouncedPlan> board;
         for (const auto& b : exchange.board()) board.push_back({b.alive, b.step, b.positions_m});
         peers = sim::peers_for(static_cast<std::size_t>(relay_index - 1), step, board);
-        for (const std::size_t j : exchange.missed()) {
-          missed_plans.push_back(static_cast<std::uint32_t>(j + 1));
-          ++plans_missed_by_relay[static_cast<std::uint32_t>(j + 1)];
-        }
-        if (!missed_plans.empty() && (++plan_missed_steps <= 10 || plan_missed_steps % 1000 == 0)) {
+        for (const std::size_t j : exchange.missed()) missed_plans.push_back(static_cast<std::uint32_t>(j + 1));
+        if (const long n = plans_missed.add(missed_plans); mission::log_nth(n)) {
           spdlog::warn("step {}: planned without the plan of relay {} (late or silent){} (#{})", step, fmt::join(missed_plans, ", "),
-                       m.lockstep() ? ": the step is incomplete" : "", plan_missed_steps);
+                       m.lockstep() ? ": the step is incomplete" : "", n);
         }
       }
       const double t0 = wall_s();
@@ -505,20 +503,15 @@ int main(int argc, char** argv) {
       reporter.done(step);
     }
     if (status == cli::kExitOk) status = ticks.end_status(true);
-    std::vector<std::string> missed_text;
-    for (const auto& [id, n] : missed_by_tracker) missed_text.push_back(fmt::format("tracker {} at {} steps", id, n));
-    if (!missed_text.empty()) {
-      spdlog::warn("telemetry missed at {} steps: {}{}", missed_steps, fmt::join(missed_text, ", "),
-                   m.lockstep() ? " (lockstep: those steps are incomplete)" : " (real time: events, fused late or predicted)");
+    // What the steps were made without (lockstep: incomplete steps, status 3; real time: events).
+    const auto report_misses = [&](const mission::MissTally& tally, const char* what, const char* noun, const char* real_time) {
+      if (tally.steps() == 0) return;
+      spdlog::warn("{} at {} steps: {}{}", what, tally.steps(), tally.describe(noun),
+                   m.lockstep() ? " (lockstep: those steps are incomplete)" : real_time);
       if (m.lockstep() && status == cli::kExitOk) status = cli::kExitIncomplete;
-    }
-    std::vector<std::string> plans_text;
-    for (const auto& [k, n] : plans_missed_by_relay) plans_text.push_back(fmt::format("relay {} at {} steps", k, n));
-    if (!plans_text.empty()) {
-      spdlog::warn("planned without another relay's plan at {} steps: {}{}", plan_missed_steps, fmt::join(plans_text, ", "),
-                   m.lockstep() ? " (lockstep: those steps are incomplete)" : " (real time: events)");
-      if (m.lockstep() && status == cli::kExitOk) status = cli::kExitIncomplete;
-    }
+    };
+    report_misses(telemetry_missed, "telemetry missed", "tracker", " (real time: events, fused late or predicted)");
+    report_misses(plans_missed, "planned without another relay's plan", "relay", " (real time: events)");
     if (::close(airframe_fd) != 0) {  // (the record is written with pwrite(2): close is where a deferred error shows)
       spdlog::error("cannot close {}: {}: the airframe record may be lost", airframe.string(), std::strerror(errno));
       status = cli::kExitFailure;

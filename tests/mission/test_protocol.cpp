@@ -13,6 +13,7 @@
 #include "uavrelay/mission/collector.hpp"
 #include "uavrelay/mission/exit_status.hpp"
 #include "uavrelay/mission/gate.hpp"
+#include "uavrelay/mission/miss_tally.hpp"
 #include "uavrelay/mission/plan_exchange.hpp"
 #include "uavrelay/mission/ticks.hpp"
 
@@ -796,4 +797,33 @@ TEST_CASE("plan exchange: a silent peer is lost after one wait, not waited for, 
   REQUIRE(ev.size() == 1);
   REQUIRE(ev[0].kind == PeerEvent::Kind::kLostLiveliness);
   REQUIRE_THROWS_AS(PlanExchange({2, 2, 1.0}), std::invalid_argument);
+}
+
+TEST_CASE("miss tally: steps with a miss and misses per source agree with a count by hand, and say so in words",
+          "[mission][misses]") {
+  MissTally t;
+  REQUIRE(t.describe("tracker").empty());
+  REQUIRE(t.add({}) == 0);
+  // 40 steps: tracker 3 missed at every third, tracker 1 at every fifth.
+  std::map<std::uint32_t, long> by_hand;
+  long steps_by_hand = 0;
+  for (int k = 0; k < 40; ++k) {
+    std::vector<std::uint32_t> ids;
+    if (k % 5 == 0) ids.push_back(1);
+    if (k % 3 == 0) ids.push_back(3);
+    for (auto id : ids) ++by_hand[id];
+    steps_by_hand += ids.empty() ? 0 : 1;
+    REQUIRE(t.add(ids) == (ids.empty() ? 0 : steps_by_hand));
+  }
+  REQUIRE(t.steps() == steps_by_hand);
+  REQUIRE(t.by_id() == by_hand);
+  REQUIRE(t.describe("tracker") == "tracker 1 at 8 steps, tracker 3 at 14 steps");
+  MissTally once;
+  once.add({2});
+  REQUIRE(once.describe("relay") == "relay 2 at 1 step");
+  // The logs thin out: the first ten, then every thousandth.
+  long logged = 0;
+  for (long n = 1; n <= 3000; ++n) logged += log_nth(n) ? 1 : 0;
+  REQUIRE(logged == 13);
+  REQUIRE_FALSE(log_nth(0));
 }

@@ -374,7 +374,8 @@ TEST_CASE("two relays in lockstep: a relay deaf to a tracker makes every step in
                                                      : "relay1   | info: completed with incomplete steps at step 99"));
   REQUIRE_THAT(log, Contains("relay2   | info: completed with incomplete steps at step 99"));
   REQUIRE_THAT(log, Contains("relay2   | warning: telemetry missed at 100 steps: tracker 3 at 100 steps (lockstep: those steps are incomplete)"));
-  REQUIRE_THAT(log, Contains("mission status 3: completed with incomplete steps (100 steps recorded, 100 incomplete)"));
+  REQUIRE_THAT(log, Contains("mission status 3: completed with incomplete steps (100 steps recorded, 100 incomplete, " +
+                             std::to_string(planned_without.size()) + " relay steps planned without a peer's plan)"));
   const fs::path trace = dir / "out" / "traces" / "5_100_bridge_F2_K2.csv";
   const auto rows = rows_of(trace);
   REQUIRE(rows.size() == 100);
@@ -414,6 +415,42 @@ TEST_CASE("two relays in lockstep: a peer's plan that comes too late makes the s
   const auto header = rows_header(trace);
   for (const auto& r : rows_of(trace)) marked += r[col(header, "missing")].find("relay2_plan") != std::string::npos ? 1 : 0;
   REQUIRE(marked > 0);
+}
+
+// Real time: a plan that does not arrive is an event (a field radio loses plans), never
+// an incomplete step: relay 1 cannot hear relay 2's plans (the test-only
+// --deaf-to-relay), so from step 1 on it plans every step without the plan of relay 2
+// (whose writer lives). The mission keeps status 0 and says how many (step, relay)
+// pairs were planned so, in summary.csv and the launcher's last line: relay 1's 99 and
+// whatever relay 2 missed of relay 1's on this machine, counted by each relay.
+TEST_CASE("two relays in real time: plans that do not arrive are events, counted in the summary and the last line, status 0",
+          "[services][realtime][fleet]") {
+  const auto dir = fresh_dir("relays-realtime-plans");
+  const std::string m = mission_yaml(dir, domain::two_relays_realtime_plans, 100, "  relays: 2\n  time: realtime\n  time_scale: 20\n",
+                                     "bridge", 2, 5);
+  Process launch({bin("uavrelay-launch"), m, "--no-plots", "--child-args", "relay1=--deaf-to-relay 2"}, (dir / "launch.log").string());
+  const int rc = launch.wait(240);
+  const std::string log = launch.log();
+  INFO(log);
+  // What each relay says it planned without, at its end (none: that relay missed nothing).
+  const auto missed_by = [&](const std::string& relay) -> long {
+    const std::string key = relay + " | warning: planned without another relay's plan at ";
+    const auto at = log.find(key);
+    return at == std::string::npos ? 0 : std::stol(log.substr(at + key.size()));
+  };
+  REQUIRE_THAT(log, Contains("relay1   | warning: planned without another relay's plan at 99 steps: relay 2 at 99 steps (real time: events)"));
+  const long total = missed_by("relay1  ") + missed_by("relay2  ");
+  REQUIRE(rc == 0);
+  const auto summary = summary_of(dir / "out");
+  REQUIRE(summary.status == sim::RunStatus::kComplete);
+  REQUIRE(summary.totals.incomplete_steps == 0);
+  REQUIRE(summary.totals.plans_missed == total);
+  REQUIRE_THAT(log, Contains("mission status 0: complete (100 steps recorded, 0 incomplete, " + std::to_string(total) +
+                             " relay steps planned without a peer's plan)"));
+  // The trace marks none of them: in real time a late plan is not lost data.
+  const fs::path trace = dir / "out" / "traces" / "5_100_bridge_F2_K2.csv";
+  const auto header = rows_header(trace);
+  for (const auto& r : rows_of(trace)) REQUIRE(r[col(header, "missing")] == "none");
 }
 
 TEST_CASE("two relays: when relay 1 dies relay 2 flies on without it as the engine does and the network reconnects, its airframe "

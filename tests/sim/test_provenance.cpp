@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "uavrelay/sim/provenance.hpp"
+#include "uavrelay/sim/report.hpp"
 
 using namespace uavrelay::sim;
 using Catch::Matchers::Contains;
@@ -159,4 +160,42 @@ TEST_CASE("provenance: several relays are written and compared, one relay leaves
   REQUIRE(uavrelay::sim::parse_provenance(in_two, why)->relays == "2 sequential");
   const auto diff = uavrelay::sim::provenance_differences(a, b);
   REQUIRE(diff == std::vector<std::string>{"relays: 1 vs 2 sequential"});
+}
+
+TEST_CASE("summary: a row is read back field by field, plans_missed too, and a row of another schema version is not one",
+          "[sim][summary]") {
+  SummaryRow r;
+  r.scenario = "4";
+  r.range_m = 20000.0;
+  r.algorithm = "bridge";
+  r.horizon = 2;
+  r.totals.steps = 1200;
+  r.totals.graph_connected_steps = 700;
+  r.totals.incomplete_steps = 3;
+  r.totals.plans_missed = 57;
+  r.totals.plan_ms_median = 1.25;
+  r.status = RunStatus::kIncomplete;
+  const std::string line = summary_line(r);
+  const auto back = parse_summary_line(line);
+  REQUIRE(back);
+  REQUIRE(back->totals.plans_missed == 57);
+  REQUIRE(back->totals.incomplete_steps == 3);
+  REQUIRE(back->totals.graph_connected_steps == 700);
+  REQUIRE(back->status == RunStatus::kIncomplete);
+  REQUIRE(summary_line(*back) == line);
+  // The version is the last field: v3's rows had no plans_missed, one field fewer.
+  const std::string v = std::to_string(kTraceSchemaVersion);
+  REQUIRE(line.substr(line.size() - v.size()) == v);
+  REQUIRE_FALSE(parse_summary_line(line.substr(0, line.size() - v.size()) + std::to_string(kTraceSchemaVersion - 1)));
+  const std::string without = line.substr(0, line.rfind(",57,")) + line.substr(line.rfind(",57,") + 3);
+  REQUIRE_FALSE(parse_summary_line(without));
+  // Summing: TraceRow::plans_missed over the rows.
+  RunResult run;
+  for (int k = 0; k < 4; ++k) {
+    TraceRow row;
+    row.step = k;
+    row.plans_missed = k % 2 == 0 ? 2 : 0;
+    run.rows.push_back(row);
+  }
+  REQUIRE(summarize(run).plans_missed == 4);
 }

@@ -70,7 +70,7 @@ TEST_CASE("experiment: summary, traces and table agree with a recomputation", "[
   REQUIRE(header ==
           "scenario,range_m,algorithm,horizon,steps,star_connected_steps,graph_connected_steps,star_feasible_steps,"
           "graph_feasible_steps,plan_ms_median,plan_ms_max,incomplete_steps,outages,regained_outages,reconnect_steps,"
-          "status,trace_schema");
+          "plans_missed,status,trace_schema");
   const auto rows = read_csv(dir / "summary.csv");
   REQUIRE(rows.size() == 2 * 1 * 4 * 2);
   const auto outage_rows = read_csv(dir / "outages.csv");

@@ -25,10 +25,10 @@ const char* to_string(RunStatus s) {
 
 std::string summary_line(const SummaryRow& r) {
   const auto& t = r.totals;
-  return fmt::format("{},{:.0f},{},{},{},{},{},{},{},{:.4f},{:.4f},{},{},{},{},{},{}", r.scenario, r.range_m,
+  return fmt::format("{},{:.0f},{},{},{},{},{},{},{},{:.4f},{:.4f},{},{},{},{},{},{},{}", r.scenario, r.range_m,
                      r.algorithm, r.horizon, t.steps, t.star_connected_steps, t.graph_connected_steps,
                      t.star_feasible_steps, t.graph_feasible_steps, t.plan_ms_median, t.plan_ms_max,
-                     t.incomplete_steps, t.outages, t.regained_outages, t.reconnect_steps, to_string(r.status),
+                     t.incomplete_steps, t.outages, t.regained_outages, t.reconnect_steps, t.plans_missed, to_string(r.status),
                      kTraceSchemaVersion);
 }
 
@@ -49,7 +49,7 @@ std::optional<SummaryRow> parse_summary_line(const std::string& line) {
   std::vector<std::string> v;
   std::stringstream ls(line);
   for (std::string x; std::getline(ls, x, ',');) v.push_back(x);
-  if (v.size() != 17) return std::nullopt;
+  if (v.size() != 18) return std::nullopt;
   try {
     SummaryRow r;
     r.scenario = v[0];
@@ -67,11 +67,12 @@ std::optional<SummaryRow> parse_summary_line(const std::string& line) {
     r.totals.outages = std::stol(v[12]);
     r.totals.regained_outages = std::stol(v[13]);
     r.totals.reconnect_steps = std::stol(v[14]);
-    if (v[15] == "complete") r.status = RunStatus::kComplete;
-    else if (v[15] == "incomplete") r.status = RunStatus::kIncomplete;
-    else if (v[15] == "partial") r.status = RunStatus::kPartial;
+    r.totals.plans_missed = std::stol(v[15]);
+    if (v[16] == "complete") r.status = RunStatus::kComplete;
+    else if (v[16] == "incomplete") r.status = RunStatus::kIncomplete;
+    else if (v[16] == "partial") r.status = RunStatus::kPartial;
     else return std::nullopt;
-    if (std::stoi(v[16]) != kTraceSchemaVersion) return std::nullopt;
+    if (std::stoi(v[17]) != kTraceSchemaVersion) return std::nullopt;
     return r;
   } catch (const std::exception&) {
     return std::nullopt;

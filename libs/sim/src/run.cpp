@@ -290,6 +290,7 @@ RunSummary summarize(const RunResult& run) {
     s.star_feasible_steps += r.score.star_feasible ? 1 : 0;
     s.graph_feasible_steps += r.score.graph_feasible ? 1 : 0;
     s.incomplete_steps += r.missing.empty() ? 0 : 1;
+    s.plans_missed += r.plans_missed;
   }
   for (const Outage& o : find_outages(run)) {
     ++s.outages;

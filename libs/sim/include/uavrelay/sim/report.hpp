@@ -31,11 +31,11 @@ struct SummaryRow {
 /// Formats, versioned together and documented in docs/formats.md. A change to a
 /// column is a deliberate, documented change of these numbers (and of the golden
 /// trace, tests/data/golden_trace.csv).
-inline constexpr int kTraceSchemaVersion = 3;
+inline constexpr int kTraceSchemaVersion = 4;
 inline constexpr const char* kSummaryHeader =
     "scenario,range_m,algorithm,horizon,steps,star_connected_steps,graph_connected_steps,"
     "star_feasible_steps,graph_feasible_steps,plan_ms_median,plan_ms_max,incomplete_steps,outages,regained_outages,"
-    "reconnect_steps,status,trace_schema";
+    "reconnect_steps,plans_missed,status,trace_schema";
 
 [[nodiscard]] std::string summary_line(const SummaryRow& r);
 

@@ -36,6 +36,10 @@ struct TraceRow {
   /// its estimates. A dead relay: not heard, age NaN.
   std::vector<std::vector<bool>> relay_heard;
   std::vector<std::vector<double>> relay_age_s;
+  /// Several relays: how many of them planned this step without a peer's plan they
+  /// needed (late or silent, its writer alive: PlanExchange::missed). In process
+  /// always 0; over DDS in real time an event, in lockstep also in `missing`.
+  int plans_missed = 0;
 };
 
 /// t_s minus the stamp of the newest sample `bank` fused for `id` (NaN: none yet).
@@ -115,6 +119,7 @@ struct RunSummary {
   long outages = 0;           ///< find_outages(run).size()
   long regained_outages = 0;  ///< of those, the ones the network recovered from
   long reconnect_steps = 0;   ///< their steps summed: mean time to reconnect = this / regained_outages
+  long plans_missed = 0;      ///< TraceRow::plans_missed summed: (step, relay) pairs planned without a peer's plan
 };
 [[nodiscard]] RunSummary summarize(const RunResult& run);
 

@@ -6,6 +6,7 @@
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
+#include <random>
 #include <thread>
 
 #include "../common/service.hpp"
@@ -139,6 +140,11 @@ int main(int argc, char** argv) {
     const double period_s = m.period_s();
     spdlog::info("{} participants ready; {} steps of {:g} s, {}", bs.participants.size(), steps, step_s,
                  lockstep ? "lockstep" : fmt::format("real time x{:g}", m.config.time_scale));
+    // The run's identity, carried in every tick: a relay's airframe record of another
+    // run (an earlier mission with the same out) is not resumed.
+    std::uint64_t run_id = 0;
+    for (std::random_device rd; run_id == 0;) run_id = (static_cast<std::uint64_t>(rd()) << 32) | rd();
+    spdlog::info("mission run {:016x}", run_id);
     const double t_start = wall_s();
     control.set(H::RUNNING);
     std::int64_t k = 0;
@@ -149,6 +155,7 @@ int main(int argc, char** argv) {
       transport::to_stamp(t, tick.stamp());
       tick.t_s(t);
       tick.step(k);
+      tick.run_id(run_id);
       // A STOP command makes this step the last: everyone finishes normally.
       stopped_by_command = control.stop_commanded() && k < steps - 1;
       tick.last(k == steps - 1 || stopped_by_command);

@@ -126,8 +126,11 @@ int main(int argc, char** argv) {
       text << in.rdbuf();
       record = mission::parse_airframe(text.str());
       // (empty: a relay that died before its first step; nothing to resume)
-      if (!record && !text.str().empty()) spdlog::warn("ignoring {}: not an airframe record", airframe.string());
+      if (!record && !text.str().empty()) {
+        spdlog::warn("ignoring {}: not an airframe record of this version (one that names its mission run)", airframe.string());
+      }
     }
+    mission::MissionRun run{0, m.config.scenario_id, m.config.seed};  // its id: the first tick's
     // Rewritten in place, one pwrite(2) of a fixed-size block per step: a kill cannot
     // leave half a record (the write is one system call), and no file is created or
     // freed per step (a rename per step freed an inode every step, which on a disk
@@ -175,7 +178,7 @@ int main(int argc, char** argv) {
     }
     StepReporter reporter(*p, m, self);
     auto fs_settings = follower_settings(m);
-    fs_settings.start_at_zero = !record.has_value();  // a restart starts at the newest tick
+    fs_settings.restarting_in_run = record ? record->run.id : 0;  // a restart (in its run) starts at the newest tick
     TickSource ticks(*p, m, reporter, loop, fs_settings);
     ControlChannel control(*p, m, self);
     ticks.report_to(control);
@@ -334,6 +337,14 @@ int main(int argc, char** argv) {
     while (const auto next_tick = ticks.next(drain_telemetry)) {
       const mission::Tick tick = *next_tick;
       const double tick_wall_s = wall_s();
+      if (step < 0) run.id = tick.run_id;
+      if (step < 0 && record) {
+        if (const std::string d = mission::run_differences(record->run, run); !d.empty()) {
+          spdlog::warn("{} holds the airframe record of another mission run (step {}; {}): flying this mission from its start",
+                       airframe.string(), record->step, d);
+          record.reset();
+        }
+      }
       if (step < 0 && record) {
         const auto at = mission::resume_from(*record, tick.step);
         node.resume(at.state);
@@ -495,7 +506,7 @@ int main(int argc, char** argv) {
         plan.waypoints_speed_mps().push_back(rstep.next.speed_mps);
       }
       if (!plan_writer.write(plan)) spdlog::error("plan write refused by the middleware (step {})", step);
-      save_airframe({step, rstep.state, rstep.next});
+      save_airframe({run, step, rstep.state, rstep.next});
       if (resumed_logs > 0) {  // after a restart, say where the first steps were flown from
         --resumed_logs;
         spdlog::info("step {}: at x {:.3f} m, y {:.3f} m", step, rstep.state.position_m.x(), rstep.state.position_m.y());

@@ -55,7 +55,7 @@ TEST_CASE("follower: a fresh start does every step from 0, in order, once", "[mi
   REQUIRE(f.poll(1.5, true).event == FollowerEvent::kFinished);
 }
 
-TEST_CASE("follower: a late joiner starts at the newest tick, a restarted relay never at 0", "[mission][ticks]") {
+TEST_CASE("follower: a late joiner starts at the newest tick, a restarted relay never at 0 in its own run, from 0 in another", "[mission][ticks]") {
   TickFollower f(fast(), 0.0);
   for (int k = 300; k <= 303; ++k) f.offer(tick(k), 0.5);
   REQUIRE(f.poll(0.55, true).event == FollowerEvent::kWait);  // still collecting the history
@@ -64,12 +64,24 @@ TEST_CASE("follower: a late joiner starts at the newest tick, a restarted relay 
   REQUIRE(n.tick.step == 303);
   REQUIRE(f.skipped_on_join() == 3);
 
+  // A relay restarting in run 7 (its airframe record's): never at 0 in run 7's ticks ...
   auto s = fast();
-  s.start_at_zero = false;
+  s.restarting_in_run = 7;
+  const auto of_run = [](Tick t, std::uint64_t run) {
+    t.run_id = run;
+    return t;
+  };
   TickFollower relay(s, 0.0);
-  for (int k = 0; k <= 3; ++k) relay.offer(tick(k), 0.5);
+  for (int k = 0; k <= 3; ++k) relay.offer(of_run(tick(k), 7), 0.5);
   REQUIRE(relay.poll(0.55, true).event == FollowerEvent::kWait);
   REQUIRE(relay.poll(0.61, true).tick.step == 3);
+  // ... but the ticks of another run are another mission: from its step 0.
+  TickFollower other(s, 0.0);
+  for (int k = 0; k <= 3; ++k) other.offer(of_run(tick(k), 8), 0.5);
+  const auto first = other.poll(0.5, true);
+  REQUIRE(first.event == FollowerEvent::kTick);
+  REQUIRE(first.tick.step == 0);
+  REQUIRE(other.skipped_on_join() == 0);
 }
 
 TEST_CASE("follower: a dead clock aborts, a paused process does not mistake its pause for one", "[mission][ticks]") {
@@ -540,15 +552,20 @@ TEST_CASE("collector: counts what the next row still waits for", "[mission][coll
 }
 
 TEST_CASE("airframe record: exact round trip, a restart flies every step exactly once", "[mission][airframe]") {
-  const AirframeRecord r{322, {mobility::Vec2(7264.862123456789, 1149.405), -0.2617993877991494, 40.0},
+  const MissionRun run{0x9e3779b97f4a7c15ULL, "5", 7};
+  const AirframeRecord r{run, 322, {mobility::Vec2(7264.862123456789, 1149.405), -0.2617993877991494, 40.0},
                          {mobility::Vec2(7342.136, 1128.699), -0.2617993877991494, 40.0}};
   const auto back = parse_airframe(format_airframe(r));
   REQUIRE(back);
   REQUIRE(back->step == 322);
   REQUIRE(back->at_step.position_m == r.at_step.position_m);
   REQUIRE(back->next.heading_rad == r.next.heading_rad);
-  REQUIRE_FALSE(parse_airframe("322 7264.8 1149.4 -0.26 40\n"));  // the old format: not trusted
-  REQUIRE_FALSE(parse_airframe("v2 322 1 2 3"));                  // torn
+  REQUIRE(back->run.id == run.id);
+  REQUIRE(run_differences(back->run, run).empty());
+  REQUIRE_FALSE(parse_airframe("322 7264.8 1149.4 -0.26 40\n"));  // the first format: not trusted
+  REQUIRE_FALSE(parse_airframe("v2 322 1 2 3 4 5 6 7 8"));        // v2 named no run: not resumed
+  REQUIRE_FALSE(parse_airframe("v3 9e3779b97f4a7c15 5 7 322 1 2 3"));  // torn
+  REQUIRE_FALSE(parse_airframe("v3 9e37 5 7 322 1 2 3 4 5 6 7 8"));    // not a run id
 
   // A relay flying straight east at 40 m/s, 2 s steps: state at step k is x = 80 k.
   const auto at = [](std::int64_t k) { return mobility::RelayState{mobility::Vec2(80.0 * static_cast<double>(k), 0.0), 0.0, 40.0}; };
@@ -565,7 +582,7 @@ TEST_CASE("airframe record: exact round trip, a restart flies every step exactly
                        Case{k, k + 1, ResumeKind::kNextStep}, Case{k, k + 30, ResumeKind::kHeld},
                        Case{k, k - 5, ResumeKind::kBefore}}) {
     INFO("record " << c.record_step << ", tick " << c.tick);
-    const AirframeRecord rec{c.record_step, at(c.record_step), at(c.record_step + 1)};
+    const AirframeRecord rec{run, c.record_step, at(c.record_step), at(c.record_step + 1)};
     const ResumePoint p = resume_from(rec, c.tick);
     REQUIRE(p.kind == c.kind);
     if (c.kind == ResumeKind::kNextStep || c.kind == ResumeKind::kRepeatStep) {
@@ -576,6 +593,20 @@ TEST_CASE("airframe record: exact round trip, a restart flies every step exactly
       REQUIRE(p.state.position_m == at(c.record_step).position_m);
     }
   }
+}
+
+TEST_CASE("airframe record: another mission run's record is told apart by run, scenario and seed, each named",
+          "[mission][airframe]") {
+  const MissionRun now{0x00000000000000a1ULL, "published 5", 1};
+  // Whitespace in a scenario name is written as '_': the record is one line of tokens.
+  AirframeRecord r{now, 10, {}, {}};
+  const auto back = parse_airframe(format_airframe(r));
+  REQUIRE(back);
+  REQUIRE(back->run.scenario == "published_5");
+  REQUIRE(run_differences(back->run, now).empty());
+  REQUIRE(run_differences({0xa2, "published 5", 1}, now) == "run 00000000000000a2 vs 00000000000000a1");
+  REQUIRE(run_differences({0xa1, "6", 1}, now) == "scenario 6 vs published_5");
+  REQUIRE(run_differences({0xa2, "6", 3}, now) == "run 00000000000000a2 vs 00000000000000a1, scenario 6 vs published_5, seed 3 vs 1");
 }
 
 TEST_CASE("exit statuses: one table, the worst part decides a mission's status", "[mission][exit]") {

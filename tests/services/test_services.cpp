@@ -1714,6 +1714,43 @@ TEST_CASE("a killed recorder loses no row it reported, at most the rows in fligh
   REQUIRE(expected.compare(0, written.size(), written) == 0);
 }
 
+// Issue 31: a mission launched again into the `out` of one interrupted mid-flight found
+// that mission's airframe record there and resumed it (status 3, a trace unlike the
+// in-process run's from the first row). The record names its run (the clock's run id,
+// scenario, seed): another run's is not resumed, and the relay says so.
+TEST_CASE("a relay never resumes another mission run's airframe record: launched again into an interrupted mission's out, "
+          "the mission is the in-process run",
+          "[services][lockstep][airframe]") {
+  const auto dir = fresh_dir("airframe-other-run");
+  const std::string m = mission_yaml(dir, domain::airframe_other_run, 600);
+  const fs::path trace = dir / "out" / "traces" / "1_100_hybrid_F4.csv";
+  const fs::path airframe = dir / "out" / "relay_airframe.state";
+  std::int64_t interrupted_at = -1;
+  {
+    Process launch({bin("uavrelay-launch"), m, "--no-plots", "--child-args", "clock=--max-steps-per-s 100"},
+                   (dir / "first.log").string());
+    REQUIRE(eventually([&] { return count_lines(trace) > 100; }, 90));
+    launch.signal(SIGINT);
+    REQUIRE(launch.wait(30) == 130);
+    std::stringstream text;
+    text << std::ifstream(airframe).rdbuf();
+    const auto record = mission::parse_airframe(text.str());
+    REQUIRE(record);
+    interrupted_at = record->step;
+    REQUIRE(interrupted_at > 90);
+    REQUIRE(interrupted_at < 599);
+  }
+  Process again({bin("uavrelay-launch"), m, "--no-plots"}, (dir / "again.log").string());
+  REQUIRE(again.wait(240) == 0);
+  const std::string log = again.log();
+  INFO(log);
+  REQUIRE_THAT(log, Contains("relay    | warning: " + airframe.string() + " holds the airframe record of another mission run (step " +
+                             std::to_string(interrupted_at) + "; run "));
+  REQUIRE(log.find("resuming at step") == std::string::npos);
+  REQUIRE(slurp(trace) == in_process_trace(m));
+  REQUIRE_FALSE(fs::exists(airframe));  // the mission completed: the next one starts fresh
+}
+
 TEST_CASE("waiting services do not spin, also while telemetry keeps arriving", "[services][faults]") {
   const auto dir = fresh_dir("no-spin");
   // A long lease: nobody gives up on the stopped clock during the measurement.

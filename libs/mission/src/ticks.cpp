@@ -36,7 +36,8 @@ FollowerNext TickFollower::poll(double now_s, bool clock_alive) {
     return out;
   }
   if (!started_ && !pending_.empty()) {
-    if (settings_.start_at_zero && pending_.front().step == 0) {
+    const bool restarting = settings_.restarting_in_run != 0 && pending_.front().run_id == settings_.restarting_in_run;
+    if (!restarting && pending_.front().step == 0) {
       started_ = true;  // the mission's start: every step from 0
     } else if (now_s - first_seen_s_ >= settings_.join_window_s) {
       skipped_ = pending_.back().step - pending_.front().step;

@@ -19,6 +19,7 @@ struct Tick {
   std::int64_t step = 0;
   double t_s = 0.0;   ///< mission time of the step (step * step_s)
   bool last = false;  ///< the mission's last step
+  std::uint64_t run_id = 0;  ///< the mission run (ClockTick.run_id; 0: not known)
 };
 
 struct FollowerSettings {
@@ -27,9 +28,11 @@ struct FollowerSettings {
   double join_window_s = 0.1;         ///< a late joiner collects the clock's history this long
   double ready_period_s = 0.05;       ///< announce readiness this often before the first tick
   double pause_gap_s = 1.0;           ///< polls further apart than this: we were paused
-  /// Tick 0 in the history starts at 0 (a fresh start). False for a participant that
-  /// knows it is restarting (a relay with an airframe record): always the newest tick.
-  bool start_at_zero = true;
+  /// Tick 0 in the history starts at 0 (a fresh start), unless this participant knows
+  /// it is restarting in the run the ticks are of (a relay with an airframe record of
+  /// run `restarting_in_run`, not 0): then always the newest tick. Ticks of another run
+  /// are another mission: a fresh start.
+  std::uint64_t restarting_in_run = 0;
 };
 
 enum class FollowerEvent {

@@ -14,7 +14,7 @@ uavrelay_executable(uavrelay-estimator SOURCES estimator/main.cpp
 
 find_package(OpenSSL 3 REQUIRED)
 uavrelay_executable(uavrelay-experiment SOURCES experiment/main.cpp
-  DEPS uavrelay::cli uavrelay::config uavrelay::sim uavrelay::viewing uavrelay::build_info fmt::fmt Threads::Threads
+  DEPS uavrelay::cli uavrelay::config uavrelay::sim uavrelay::viewing uavrelay::mcap uavrelay::build_info fmt::fmt Threads::Threads
 )
 uavrelay_executable(uavrelay-experiment-merge SOURCES experiment_merge/main.cpp
   DEPS uavrelay::cli uavrelay::sim fmt::fmt)

@@ -6,11 +6,13 @@
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
+#include <chrono>
 #include <random>
 #include <thread>
 
 #include "../common/service.hpp"
 #include "uavrelay/cli/cli.hpp"
+#include "uavrelay/mcap/writer.hpp"
 #include "uavrelay/mission/barrier.hpp"
 #include "uavrelay/mission/step_timing.hpp"
 #include "uavrelay/sim/fleet.hpp"
@@ -144,7 +146,9 @@ int main(int argc, char** argv) {
     // run (an earlier mission with the same out) is not resumed.
     std::uint64_t run_id = 0;
     for (std::random_device rd; run_id == 0;) run_id = (static_cast<std::uint64_t>(rd()) << 32) | rd();
-    spdlog::info("mission run {:016x}", run_id);
+    const std::int64_t start_utc_ns =
+        std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch()).count();
+    spdlog::info("mission run {:016x}, started {}", run_id, mcap::format_utc(static_cast<std::uint64_t>(start_utc_ns)));
     const double t_start = wall_s();
     control.set(H::RUNNING);
     std::int64_t k = 0;
@@ -156,6 +160,7 @@ int main(int argc, char** argv) {
       tick.t_s(t);
       tick.step(k);
       tick.run_id(run_id);
+      tick.start_utc_ns(start_utc_ns);
       // A STOP command makes this step the last: everyone finishes normally.
       stopped_by_command = control.stop_commanded() && k < steps - 1;
       tick.last(k == steps - 1 || stopped_by_command);

@@ -4,7 +4,8 @@
 // -> /tracker1/telemetry), message encoding cdr (the sample re-serialized by its Fast
 // DDS type: the same bytes ROS 2 puts on the wire, encapsulation header included),
 // schema encoding ros2idl generated from idl/ (uavrelay/msgs/ros2idl_schemas.hpp), log
-// and publish time = mission time (t_s) in nanoseconds. Chunks are closed every
+// and publish time = the mission's start (ClockTick.start_utc_ns, UTC) plus mission
+// time (t_s), in nanoseconds; the messages' own stamps stay mission time. Chunks are closed every
 // `flush_every_steps` steps, so a killed recorder loses at most those steps of the
 // recording (the trace CSV loses at most its last line).
 #include <cmath>
@@ -13,6 +14,7 @@
 #include <memory>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include <optional>
 
@@ -71,12 +73,33 @@ class McapRecording : public RecordingFile<mcap::Writer> {
 
   template <class PubSub>
   void record(const std::string& dds_topic, const typename PubSub::type& sample, double t_s) {
-    const std::string cdr = to_cdr<PubSub>(sample);
-    writer().write(channel(dds_topic, PubSub().getName()), mcap::timestamp_ns(t_s), mcap::timestamp_ns(t_s),
-                   {reinterpret_cast<const std::uint8_t*>(cdr.data()), cdr.size()});
+    const std::uint16_t ch = channel(dds_topic, PubSub().getName());
+    std::string cdr = to_cdr<PubSub>(sample);
+    if (start_ns_ == 0) {  // (a sample can overtake the first tick: kept until the start is known)
+      early_.push_back({ch, t_s, std::move(cdr)});
+      return;
+    }
+    put(ch, t_s, cdr);
   }
+  /// The mission's start (UTC nanoseconds, not 0): dates every message, those recorded
+  /// before it was known included.
+  void start_at(std::uint64_t start_utc_ns) {
+    start_ns_ = start_utc_ns;
+    for (const auto& e : early_) put(e.channel, e.t_s, e.cdr);
+    early_.clear();
+  }
+  [[nodiscard]] bool dated() const { return start_ns_ != 0; }
 
  private:
+  struct Early {
+    std::uint16_t channel;
+    double t_s;
+    std::string cdr;
+  };
+  void put(std::uint16_t ch, double t_s, const std::string& cdr) {
+    const std::uint64_t t = mcap::log_time_ns(start_ns_, t_s);
+    writer().write(ch, t, t, {reinterpret_cast<const std::uint8_t*>(cdr.data()), cdr.size()});
+  }
   std::uint16_t channel(const std::string& dds_topic, const std::string& dds_type) {
     if (const auto it = channels_.find(dds_topic); it != channels_.end()) return it->second;
     const std::string type = ros_type(dds_type);
@@ -93,6 +116,8 @@ class McapRecording : public RecordingFile<mcap::Writer> {
   }
 
   std::map<std::string, std::uint16_t> schemas_, channels_;
+  std::uint64_t start_ns_ = 0;
+  std::vector<Early> early_;
 };
 
 /// The viewer's MCAP file (libs/viewing/recording.hpp) beside the ROS 2 recording.
@@ -104,6 +129,7 @@ class ViewerRecording : public RecordingFile<viewing::ViewerWriter> {
           return std::make_unique<viewing::ViewerWriter>(out, std::move(globe), up_m, "uavrelay-recorder");
         }) {}
   void step(const viewing::StepView& v) { writer().step(v); }
+  void start_at(std::uint64_t start_utc_ns) { writer().start_at(start_utc_ns); }
 };
 
 }  // namespace uavrelay::services

@@ -408,7 +408,10 @@ void TickSource::watch(StartupMatches& startup) {
 void TickSource::drain() {
   std::vector<msg::ClockTick> got;
   reader_.take(got);
-  for (const auto& t : got) follower_.offer({t.step(), t.t_s(), t.last(), t.run_id()}, wall_s());
+  for (const auto& t : got) {
+    if (!first_) first_ = mission::Tick{t.step(), t.t_s(), t.last(), t.run_id(), t.start_utc_ns()};
+    follower_.offer({t.step(), t.t_s(), t.last(), t.run_id(), t.start_utc_ns()}, wall_s());
+  }
 }
 
 std::optional<mission::Tick> TickSource::next(const std::function<std::size_t()>& idle) {

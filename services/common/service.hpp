@@ -260,9 +260,12 @@ class TickSource {
   /// process's reports are among what it needs.
   void watch(StartupMatches& startup);
   [[nodiscard]] const mission::TickFollower& follower() const { return follower_; }
+  /// The first tick this process received (its run id and start time are the run's).
+  [[nodiscard]] const std::optional<mission::Tick>& first_tick() const { return first_; }
 
  private:
   transport::Reader<msg::ClockTickPubSubType> reader_;
+  std::optional<mission::Tick> first_;
   StepReporter& reporter_;
   transport::WaitLoop& loop_;
   mission::TickFollower follower_;

@@ -10,6 +10,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <chrono>
 #include <filesystem>
 #include <limits>
 #include <sstream>
@@ -145,7 +146,16 @@ int main(int argc, char** argv) {
     long incomplete_logged = 0;
     spdlog::info("domain {}, writing {}", m.config.domain_id, trace_path.string());
 
+    // The recordings are dated by the mission's start, which the clock's ticks carry.
+    const auto date_recordings = [&] {
+      if (!mcap || mcap->dated() || !ticks.first_tick()) return;
+      const auto start = static_cast<std::uint64_t>(std::max<std::int64_t>(ticks.first_tick()->start_utc_ns, 1));
+      mcap->start_at(start);
+      viewer->start_at(start);
+      spdlog::info("recordings dated from the mission's start, {}", mcap::format_utc(start));
+    };
     const auto write_step = [&](const mission::CollectedStep& c) {
+      date_recordings();
       sim::TraceRow r;
       r.step = static_cast<int>(c.step);
       r.t_s = static_cast<double>(c.step) * m.trajectory.step_s;
@@ -281,6 +291,7 @@ int main(int argc, char** argv) {
     const auto collect = [&]() -> std::size_t {
       drain();
       ticks.drain();
+      date_recordings();
       collector.on_tick(ticks.follower().newest_step(), wall_s());
       while (auto c = collector.poll(wall_s())) write_step(*c);
       return collector.awaiting();
@@ -320,6 +331,10 @@ int main(int argc, char** argv) {
     const std::int64_t steps = static_cast<std::int64_t>(m.trajectory.steps());
     trace.close();
     if (mcap) {
+      if (!mcap->dated()) {  // no tick ever came: whatever was recorded is dated now
+        mcap->start_at(static_cast<std::uint64_t>(
+            std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch()).count()));
+      }
       mcap->close();
       viewer->close();
       spdlog::info("{} messages recorded in {}, the viewer's in {}", mcap->messages(), mcap->path(), viewer->path());

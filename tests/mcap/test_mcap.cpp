@@ -295,3 +295,26 @@ TEST_CASE("an MCAP writer that dies leaves its schemas, channels and flushed chu
   REQUIRE_FALSE(p.has_summary);
   REQUIRE(p.channel_topics.at(0) == "/b");
 }
+
+TEST_CASE("UTC times: ISO 8601 parsed to the nanosecond against known epoch values, and invalid dates refused", "[mcap][time]") {
+  using uavrelay::mcap::format_utc;
+  using uavrelay::mcap::parse_utc_ns;
+  // Known values: `date -u -d 2026-12-22T10:30:00Z +%s` = 1797935400; 2000-03-01 (after a
+  // leap day of a century leap year) = 951868800; the epoch itself.
+  REQUIRE(parse_utc_ns("2026-12-22T10:30:00Z") == std::optional<std::uint64_t>(1797935400ULL * 1000000000ULL));
+  REQUIRE(parse_utc_ns("2000-03-01T00:00:00Z") == std::optional<std::uint64_t>(951868800ULL * 1000000000ULL));
+  REQUIRE(parse_utc_ns("1970-01-01T00:00:00Z") == std::optional<std::uint64_t>(0));
+  REQUIRE(parse_utc_ns("2026-12-22T10:30:00.25Z") == std::optional<std::uint64_t>(1797935400ULL * 1000000000ULL + 250000000ULL));
+  REQUIRE(parse_utc_ns("2026-12-22T10:30:00.000000001Z") == std::optional<std::uint64_t>(1797935400ULL * 1000000000ULL + 1));
+  for (const char* bad : {"2026-02-30T00:00:00Z", "2026-12-22T24:00:00Z", "2026-12-22T10:30:00", "2026-12-22T10:30:00+01:00",
+                          "2026-12-22 10:30:00Z", "1969-12-31T23:59:59Z", "2026-12-22T10:30:00.0000000001Z", "", "now"}) {
+    INFO(bad);
+    REQUIRE_FALSE(parse_utc_ns(bad));
+  }
+  // Round trip: format_utc is the inverse.
+  for (const std::uint64_t ns : {0ULL, 951868800ULL * 1000000000ULL + 7ULL, 1797935400ULL * 1000000000ULL + 250000000ULL}) {
+    REQUIRE(parse_utc_ns(format_utc(ns)) == std::optional<std::uint64_t>(ns));
+  }
+  REQUIRE(format_utc(1797935400ULL * 1000000000ULL) == "2026-12-22T10:30:00.000000000Z");
+  REQUIRE(uavrelay::mcap::log_time_ns(1000, 2.0) == 2000001000ULL);
+}

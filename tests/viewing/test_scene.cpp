@@ -139,6 +139,8 @@ TEST_CASE("viewer recording of a two-relay trace row: relay 2 drawn from its col
   std::ostringstream out;
   {
     viewing::ViewerWriter w(out, autopilot::LocalProjection({47.0, 8.0, 400.0}), 0.0, "test");
+    CHECK_THROWS_AS(w.step(v), std::logic_error);  // no start time: no message dated 1970
+    w.start_at(1766361600ULL * 1000000000ULL);
     w.step(v);
     w.close();
   }

@@ -7,6 +7,7 @@
 // (@foxglove/schemas, checked by ajv) and its positions against the trace.
 //   node verify-mcap.mjs MISSION.mcap TRACE.csv [MISSION.viewer.mcap]
 //   node verify-mcap.mjs --viewer-only RUN.viewer.mcap TRACE.csv   (uavrelay-experiment --mcap)
+//   [--start-ns N]: the log time of mission time 0 (the recordings' date) must be N
 // Exit 0 when every check holds; 1 with the first difference otherwise.
 import fs from "node:fs";
 import { McapIndexedReader, McapStreamReader } from "@mcap/core";
@@ -24,7 +25,15 @@ for (const event of ["uncaughtException", "unhandledRejection"]) {
   });
 }
 
-const args = process.argv.slice(2);
+let args = process.argv.slice(2);
+// --start-ns N: the recordings' date (log time of mission time 0) must be exactly N;
+// without it, one date for every message, between 2020 and now.
+let startNs = null;
+const at = args.indexOf("--start-ns");
+if (at >= 0) {
+  startNs = BigInt(args[at + 1]);
+  args = args.filter((_, i) => i !== at && i !== at + 1);
+}
 const viewerOnly = args[0] === "--viewer-only";
 const [mcapPath, tracePath, viewerPath] = viewerOnly ? [null, args[2], args[1]] : args;
 if ((!mcapPath && !viewerOnly) || !tracePath || (viewerOnly && !viewerPath)) {
@@ -34,6 +43,18 @@ if ((!mcapPath && !viewerOnly) || !tracePath || (viewerOnly && !viewerPath)) {
 const fail = (msg) => {
   console.error(`verify-mcap: ${msg}`);
   process.exit(1);
+};
+// Log time = the mission's start + mission time: one start for every message of both files.
+const earliest = BigInt(Date.UTC(2020, 0, 1)) * 1000000n;
+const latest = BigInt(Date.now() + 86400000) * 1000000n;
+const dated = (logTime, tS, what) => {
+  const start = logTime - BigInt(Math.round(tS * 1e9));
+  if (startNs === null) {
+    if (start < earliest || start > latest) fail(`${what}: dated ${start} ns, not between 2020 and now`);
+    startNs = start;
+  } else if (start !== startNs) {
+    fail(`${what}: log time ${logTime} is not the start ${startNs} + t_s ${tS}`);
+  }
 };
 // 1-3 for one file: stream, data CRC, indexed reader. Returns the indexed reader.
 async function openChecked(path) {
@@ -65,6 +86,8 @@ const readable = {
   read: async (offset, size) => bytes.subarray(Number(offset), Number(offset + size)),
 };
 const reader = await McapIndexedReader.Initialize({ readable });
+// Real dates: a strict reader flags log time 0 (1970); every message is dated.
+if (reader.statistics.messageStartTime === 0n) fail(`${path}: a message at log time 0 (1 January 1970)`);
 if (Number(reader.statistics.messageCount) !== streamed) fail(`${path}: statistics and the stream disagree on the message count`);
 if (reader.chunkIndexes.length !== reader.statistics.chunkCount) fail(`${path}: chunk indexes != statistics.chunkCount`);
 reader.streamed = streamed;
@@ -111,7 +134,8 @@ for await (const m of reader.readMessages({ validateCrcs: true })) {
   indexed++;
   const d = decoders.get(m.channelId);
   const msg = d.reader.readMessage(m.data);
-  if (BigInt(Math.round(msg.t_s * 1e9)) !== m.logTime) fail(`${d.topic}: log time ${m.logTime} is not t_s ${msg.t_s}`);
+  dated(m.logTime, msg.t_s, d.topic);
+  if (m.publishTime !== m.logTime) fail(`${d.topic}: publish time ${m.publishTime} != log time ${m.logTime}`);
   if (!byTopic.has(d.topic)) byTopic.set(d.topic, []);
   byTopic.get(d.topic).push(msg);
 }
@@ -167,7 +191,11 @@ if (viewerPath) {
     const ch = channels.get(m.channelId);
     const msg = JSON.parse(new TextDecoder().decode(m.data));
     if (!ch.validate(msg)) fail(`${ch.topic}: not a valid ${ch.validate.schema.title}: ${ajv.errorsText(ch.validate.errors)}`);
-    if (ch.topic === "/viewer/scene") scenes.push(msg);
+    if (ch.topic === "/viewer/scene") {
+      const row = rows[scenes.length];
+      if (row) dated(m.logTime, Number(row[col("t_s")]), `/viewer/scene ${scenes.length}`);
+      scenes.push(msg);
+    }
     else {
       if (!fixes.has(ch.topic)) fixes.set(ch.topic, []);
       fixes.get(ch.topic).push(msg);
@@ -223,3 +251,4 @@ console.log(viewerOnly ? `verify-mcap${viewerSummary}`.replace("; viewer:", ": v
   `verify-mcap: ${streamed} messages on ${channelCount} channels in ${chunkCount} chunks; ` +
     `CRCs (data, summary, chunks) valid; ${compared} values equal the trace's over ${rows.length} steps${viewerSummary}`,
 );
+console.log(`verify-mcap: every message dated from the mission's start, ${new Date(Number(startNs / 1000000n)).toISOString()}`);

@@ -25,6 +25,7 @@
 #include "uavrelay/cli/cli.hpp"
 #include "uavrelay/cli/paths.hpp"
 #include "uavrelay/cli/plot.hpp"
+#include "uavrelay/mcap/writer.hpp"
 #include "uavrelay/viewing/recording.hpp"
 #include "uavrelay/build_info/build_info.hpp"
 
@@ -194,6 +195,10 @@ int main(int argc, char** argv) {
   app.add_option("--mcap-origin", mcap_origin, "LAT,LON[,ALT]: place the viewer recording on the globe (Foxglove's Map panel)")
       ->expected(2, 3)
       ->delimiter(',');
+  std::string mcap_start;
+  app.add_option("--mcap-start-utc", mcap_start,
+                 "the date of the recordings' step 0, ISO 8601 UTC (2026-12-22T10:30:00Z): log times are it plus mission "
+                 "time; give it for byte-identical files (default: when this command started)");
 
   return cli::run_cli(app, argc, argv, [&] {
     // Lists are sets: an empty item ("1,,2") or a repeat is a usage error, not a rerun.
@@ -307,6 +312,15 @@ int main(int argc, char** argv) {
       fs::create_directories(out / "mcap");
       if (grid.size() > 20) std::cerr << fmt::format("note: --mcap writes {} viewer recordings (about 14 kB per step each)\n", grid.size());
     }
+    std::uint64_t mcap_start_ns = 0;
+    if (!mcap_start.empty()) {
+      const auto ns = mcap::parse_utc_ns(mcap_start);
+      if (!ns || *ns == 0) throw CLI::ValidationError("--mcap-start-utc", "an ISO 8601 UTC time after 1970, as 2026-12-22T10:30:00Z");
+      mcap_start_ns = *ns;
+    } else {
+      mcap_start_ns = static_cast<std::uint64_t>(
+          std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch()).count());
+    }
     if (!mcap_origin.empty() && (std::abs(mcap_origin[0]) > 90.0 || std::abs(mcap_origin[1]) > 180.0)) {
       throw CLI::ValidationError("--mcap-origin", "latitude within +-90, longitude within +-180 degrees");
     }
@@ -393,7 +407,7 @@ int main(int argc, char** argv) {
         cli::write_file_atomically(file, [&](std::ostream& f) {
           std::optional<autopilot::LocalProjection> globe;
           if (!mcap_origin.empty()) globe.emplace(autopilot::Geodetic{mcap_origin[0], mcap_origin[1], mcap_origin.size() > 2 ? mcap_origin[2] : 0.0});
-          viewing::ViewerWriter w(f, globe, x.scenario.sensors.altitude_m, "uavrelay-experiment");
+          viewing::ViewerWriter w(f, globe, x.scenario.sensors.altitude_m, "uavrelay-experiment", mcap_start_ns);
           for (const auto& r : run.rows) w.step(viewing::step_view(r, truth.ids, job.range_m));
           w.close();
         }, true);

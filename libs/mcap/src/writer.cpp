@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <array>
+#include <cstdio>
+#include <ctime>
 #include <limits>
 #include <stdexcept>
 
@@ -238,6 +240,46 @@ void Writer::close() {
   emit(std::string(kMagic.begin(), kMagic.end()), false);
   out_.flush();
   if (!out_) throw std::runtime_error("mcap: flush failed");
+}
+
+std::optional<std::uint64_t> parse_utc_ns(const std::string& iso) {
+  std::tm tm{};
+  int consumed = 0;
+  if (std::sscanf(iso.c_str(), "%4d-%2d-%2dT%2d:%2d:%2d%n", &tm.tm_year, &tm.tm_mon, &tm.tm_mday, &tm.tm_hour, &tm.tm_min, &tm.tm_sec,
+                  &consumed) != 6 || consumed != 19) {
+    return std::nullopt;
+  }
+  std::uint64_t frac_ns = 0;
+  std::size_t at = 19;
+  if (at < iso.size() && iso[at] == '.') {
+    std::uint64_t scale = 100000000;
+    for (++at; at < iso.size() && iso[at] >= '0' && iso[at] <= '9'; ++at) {
+      if (scale == 0) return std::nullopt;  // finer than a nanosecond
+      frac_ns += static_cast<std::uint64_t>(iso[at] - '0') * scale;
+      scale /= 10;
+    }
+  }
+  if (at + 1 != iso.size() || iso[at] != 'Z') return std::nullopt;
+  const std::tm given = tm;
+  tm.tm_year -= 1900;
+  tm.tm_mon -= 1;
+  const std::time_t t = timegm(&tm);
+  // timegm normalises out-of-range fields (Feb 30 -> Mar 2): such a date is not one.
+  if (t < 0 || tm.tm_year + 1900 != given.tm_year || tm.tm_mon + 1 != given.tm_mon || tm.tm_mday != given.tm_mday ||
+      tm.tm_hour != given.tm_hour || tm.tm_min != given.tm_min || tm.tm_sec != given.tm_sec) {
+    return std::nullopt;
+  }
+  return static_cast<std::uint64_t>(t) * 1000000000ULL + frac_ns;
+}
+
+std::string format_utc(std::uint64_t utc_ns) {
+  const auto t = static_cast<std::time_t>(utc_ns / 1000000000ULL);
+  std::tm tm{};
+  gmtime_r(&t, &tm);
+  char text[64];
+  std::snprintf(text, sizeof text, "%04d-%02d-%02dT%02d:%02d:%02d.%09lluZ", tm.tm_year + 1900, tm.tm_mon + 1, tm.tm_mday, tm.tm_hour,
+                tm.tm_min, tm.tm_sec, static_cast<unsigned long long>(utc_ns % 1000000000ULL));
+  return text;
 }
 
 }  // namespace uavrelay::mcap

@@ -1,8 +1,9 @@
 #include "uavrelay/viewing/recording.hpp"
 
-#include "uavrelay/sim/fleet.hpp"
-
 #include <cmath>
+#include <stdexcept>
+
+#include "uavrelay/sim/fleet.hpp"
 
 namespace uavrelay::viewing {
 
@@ -46,14 +47,16 @@ mcap::WriterOptions options(std::string library) {
 }
 }  // namespace
 
-ViewerWriter::ViewerWriter(std::ostream& out, std::optional<autopilot::LocalProjection> globe, double up_m, std::string library)
-    : writer_(out, options(std::move(library))), globe_(std::move(globe)), up_m_(up_m) {
+ViewerWriter::ViewerWriter(std::ostream& out, std::optional<autopilot::LocalProjection> globe, double up_m, std::string library,
+                           std::uint64_t start_utc_ns)
+    : writer_(out, options(std::move(library))), globe_(std::move(globe)), up_m_(up_m), start_ns_(start_utc_ns) {
   const auto scene = writer_.add_schema("foxglove.SceneUpdate", "jsonschema", scene_update_jsonschema());
   scene_ = writer_.add_channel(scene, "/viewer/scene", "json");
   if (globe_) fix_schema_ = writer_.add_schema("foxglove.LocationFix", "jsonschema", location_fix_jsonschema());
 }
 
 void ViewerWriter::step(const StepView& v) {
+  if (start_ns_ == 0) throw std::logic_error("ViewerWriter: the mission's start time is not set");
   put(scene_, v.t_s, scene_update_json(v));
   if (!globe_) return;
   put(fix_channel("relay"), v.t_s, location_fix_json(v.t_s, "relay", *globe_, v.relay_m, up_m_));
@@ -65,7 +68,7 @@ void ViewerWriter::step(const StepView& v) {
 }
 
 void ViewerWriter::put(std::uint16_t channel, double t_s, const std::string& json) {
-  const auto t_ns = mcap::timestamp_ns(t_s);
+  const auto t_ns = mcap::log_time_ns(start_ns_, t_s);
   writer_.write(channel, t_ns, t_ns, {reinterpret_cast<const std::uint8_t*>(json.data()), json.size()});
 }
 

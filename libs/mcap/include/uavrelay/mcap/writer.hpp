@@ -15,6 +15,7 @@
 #include <cstdint>
 #include <map>
 #include <memory>
+#include <optional>
 #include <ostream>
 #include <span>
 #include <string>
@@ -37,10 +38,21 @@ class Crc32 {
   struct Impl;  // Boost.CRC's crc_32_type, kept out of this header
   std::unique_ptr<Impl> impl_;
 };
-/// Seconds (mission time; negative clamps to 0) as an MCAP Timestamp, nanoseconds.
+/// Seconds (mission time; negative clamps to 0) as nanoseconds.
 [[nodiscard]] inline std::uint64_t timestamp_ns(double t_s) {
   return t_s > 0.0 ? static_cast<std::uint64_t>(std::llround(t_s * 1e9)) : 0;
 }
+/// An MCAP Timestamp (nanoseconds since the Unix epoch, UTC) of mission time `t_s`
+/// in a mission that started at `start_utc_ns`: recordings carry real dates, so
+/// those of different missions are told apart and ordered (message header stamps
+/// stay mission time).
+[[nodiscard]] inline std::uint64_t log_time_ns(std::uint64_t start_utc_ns, double t_s) { return start_utc_ns + timestamp_ns(t_s); }
+/// "2026-12-22T10:30:00Z" (or with fractional seconds, ".250Z") as nanoseconds since
+/// the Unix epoch; nullopt for anything else (a time zone other than Z, a date before
+/// 1970, a field out of range).
+[[nodiscard]] std::optional<std::uint64_t> parse_utc_ns(const std::string& iso8601);
+/// The inverse, to the nanosecond: "2026-12-22T10:30:00.000000000Z".
+[[nodiscard]] std::string format_utc(std::uint64_t utc_ns);
 
 /// The CRC-32 of `bytes` at once.
 [[nodiscard]] std::uint32_t crc32(std::span<const std::uint8_t> bytes);

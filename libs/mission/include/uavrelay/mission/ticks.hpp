@@ -20,6 +20,7 @@ struct Tick {
   double t_s = 0.0;   ///< mission time of the step (step * step_s)
   bool last = false;  ///< the mission's last step
   std::uint64_t run_id = 0;  ///< the mission run (ClockTick.run_id; 0: not known)
+  std::int64_t start_utc_ns = 0;  ///< the mission's start, ns since the Unix epoch (ClockTick.start_utc_ns)
 };
 
 struct FollowerSettings {

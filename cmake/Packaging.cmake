@@ -33,7 +33,7 @@ foreach(dir missions scenarios experiments flight-logs)
   endforeach()
 endforeach()
 # systemd units, the system user, the units' settings (a conffile: /etc is kept on upgrade).
-file(GLOB UAVRELAY_UNITS ${PROJECT_SOURCE_DIR}/configs/systemd/*.service)
+file(GLOB UAVRELAY_UNITS CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/configs/systemd/*.service)
 install(FILES ${UAVRELAY_UNITS} DESTINATION lib/systemd/system COMPONENT runtime)
 install(FILES ${PROJECT_SOURCE_DIR}/configs/systemd/uavrelay.sysusers DESTINATION lib/sysusers.d
         RENAME uavrelay.conf COMPONENT runtime)
@@ -54,8 +54,10 @@ set(CPACK_DEBIAN_PACKAGE_SECTION misc)
 set(CPACK_DEBIAN_RUNTIME_PACKAGE_NAME uavrelay)
 set(CPACK_DEBIAN_RUNTIME_PACKAGE_SHLIBDEPS ON)  # libfastrtps2.9, libyaml-cpp0.7, ... from the binaries
 # The plot scripts need matplotlib; without it the commands warn and skip the PNGs.
-set(CPACK_DEBIAN_RUNTIME_PACKAGE_RECOMMENDS "python3-matplotlib, fastdds-tools")
-set(CPACK_DEBIAN_RUNTIME_PACKAGE_DEPENDS "passwd")
+set(CPACK_DEBIAN_RUNTIME_PACKAGE_RECOMMENDS "python3-matplotlib")
+# passwd: the postinst's system user. fastdds-tools: fast-discovery-server, which the
+# discovery unit runs and uavrelay-launch starts for fleets above 32 trackers.
+set(CPACK_DEBIAN_RUNTIME_PACKAGE_DEPENDS "passwd, fastdds-tools")
 set(CPACK_DEBIAN_RUNTIME_PACKAGE_CONTROL_EXTRA
     ${PROJECT_SOURCE_DIR}/configs/debian/postinst ${PROJECT_SOURCE_DIR}/configs/debian/postrm
     ${PROJECT_SOURCE_DIR}/configs/debian/conffiles)

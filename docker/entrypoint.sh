@@ -1,8 +1,9 @@
 #!/bin/sh
 # Container entry point: runs the given command; with UAVRELAY_ROLE set it runs that
 # mission process configured from the environment (docker/compose.yaml):
-#   UAVRELAY_ROLE              tracker | relay | recorder | clock | discovery
+#   UAVRELAY_ROLE              tracker | relay | recorder | clock | radio | discovery
 #   UAVRELAY_TRACKER_ID        tracker id (role tracker)
+#   UAVRELAY_RELAY_INDEX       which of the mission's relays, 1..K (role relay; default 1)
 #   UAVRELAY_MISSION           mission file (default: the installed paper mission)
 #   UAVRELAY_DOMAIN            DDS domain id (default: the mission's)
 #   UAVRELAY_DISCOVERY_SERVER  ADDR:PORT: discovery through that server (no multicast)
@@ -19,8 +20,9 @@ case "$role" in
     listen="${UAVRELAY_DISCOVERY_LISTEN:-0.0.0.0:11811}"
     exec fast-discovery-server -i 0 -l "${listen%:*}" -p "${listen##*:}" ;;
   tracker) set -- uavrelay-tracker --id "${UAVRELAY_TRACKER_ID:?role tracker needs UAVRELAY_TRACKER_ID}" ;;
-  relay|recorder|clock) set -- "uavrelay-$role" ;;
-  *) echo "uavrelay-entrypoint: unknown UAVRELAY_ROLE '$role' (tracker, relay, recorder, clock, discovery)" >&2; exit 2 ;;
+  relay) set -- uavrelay-relay --relay-index "${UAVRELAY_RELAY_INDEX:-1}" ;;
+  recorder|clock|radio) set -- "uavrelay-$role" ;;
+  *) echo "uavrelay-entrypoint: unknown UAVRELAY_ROLE '$role' (tracker, relay, recorder, clock, radio, discovery)" >&2; exit 2 ;;
 esac
 set -- "$@" --config "$mission"
 [ -n "${UAVRELAY_DOMAIN:-}" ] && set -- "$@" --domain "$UAVRELAY_DOMAIN"

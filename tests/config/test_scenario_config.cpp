@@ -418,3 +418,33 @@ TEST_CASE("relay.count and relay.coordination: several relays, refused where the
   REQUIRE_THAT(where_mission_file("mission:\n  algorithm: bridge\nrelay:\n  count: 2\n  coordination: joint\n"),
                Contains("m.yaml:5:17: relay.coordination: joint is the centralised reference, in process only"));
 }
+
+TEST_CASE("a flight log faster than the relay's filter bank accepts is refused by default, and the key raises both limits",
+          "[config][errors]") {
+  // 200 m/s east, every 2 s: faster than the bank's 150 m/s plausibility limit.
+  const std::string log = uavrelay::test::temp_file("uavrelay-config-speed", "fast.csv",
+                                                    "t_s,id,x_m,y_m\n0,1,0,0\n2,1,400,0\n4,1,800,0\n0,2,0,0\n4,2,0,100\n");
+  const std::string dir = std::filesystem::path(log).parent_path().string();
+  const std::string scenario = "scenario:\n  source: flight_log\n  flight_log: " + log + "\n";
+  const ScenarioConfig plain = parse_scenario(scenario, dir + "/s.yaml");
+  const double bank_limit = uavrelay::estimation::FilterBankSettings{}.max_speed_mps;
+  REQUIRE(plain.flight_log_max_speed_mps == bank_limit);
+  REQUIRE_THROWS_WITH(build_trajectories(plain), Contains("fast.csv:3:3: id 1 moves at 200 m/s since line 2, more than 150 m/s "
+                                                          "(scenario.flight_log_max_speed_mps, default"));
+  REQUIRE(relay_settings(plain, uavrelay::sim::Algorithm::kBridge, 2, 1000.0, 2.0).filter.max_speed_mps == bank_limit);
+  // Raised to 250: the log flies, and the relay's bank accepts what it flies.
+  const ScenarioConfig fast = parse_scenario(scenario + "  flight_log_max_speed_mps: 250\n", dir + "/s.yaml");
+  REQUIRE(build_trajectories(fast).front().steps() == 3);
+  const auto settings = relay_settings(fast, uavrelay::sim::Algorithm::kBridge, 2, 1000.0, 2.0);
+  REQUIRE(settings.filter.max_speed_mps == 250.0);
+  REQUIRE(settings.filter.max_accel_mps2 == uavrelay::estimation::FilterBankSettings{}.max_accel_mps2);  // unchanged
+  uavrelay::estimation::TelemetrySample s;
+  s.id = 1;
+  s.velocity_mps = {200.0, 0.0, 0.0};
+  uavrelay::estimation::FilterBank strict{uavrelay::estimation::FilterBankSettings{}};
+  uavrelay::estimation::FilterBank raised{settings.filter};
+  REQUIRE(strict.ingest(s) == uavrelay::estimation::SampleVerdict::kRejectedImplausible);
+  REQUIRE(raised.ingest(s) == uavrelay::estimation::SampleVerdict::kInitialized);
+  // Beyond config::limits: refused at the key.
+  REQUIRE_THAT(where(scenario + "  flight_log_max_speed_mps: 1001\n"), Contains("s.yaml:4:29: scenario.flight_log_max_speed_mps: must be <= 1000 m/s"));
+}

@@ -170,6 +170,11 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(1, config::limits::kMaxHorizon));
   app.add_option("--trajectory", trajectory_file, "one recorded flight log CSV instead of the scenarios")
       ->check(CLI::ExistingFile);
+  double trajectory_max_speed_mps = 0.0;
+  app.add_option("--trajectory-max-speed-mps", trajectory_max_speed_mps,
+                 "the fastest a flight log may fly (default: the file's scenario.flight_log_max_speed_mps, else the relay's "
+                 "filter bank limit, 150 m/s); raises the bank's speed limit with it")
+      ->check(CLI::Range(1.0, config::limits::kMaxSpeedMps));
   app.add_option("--preset", preset, "information model: online (default) or paper")
       ->check(CLI::IsMember({"online", "paper"}));
   app.add_option("--radio", radio_model,
@@ -214,6 +219,7 @@ int main(int argc, char** argv) {
       x.scenario.source = config::TrajectorySource::kFlightLog;
       x.scenario.flight_log_path = trajectory_file;
     }
+    if (trajectory_max_speed_mps > 0.0) x.scenario.flight_log_max_speed_mps = trajectory_max_speed_mps;
     if (!ranges_km.empty()) {
       x.scenario.ranges_m.clear();
       for (double r : ranges_km) x.scenario.ranges_m.push_back(r * 1000.0);

@@ -1,5 +1,7 @@
 #include "uavrelay/config/scenario_config.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cctype>
 #include <cmath>
@@ -140,7 +142,11 @@ mobility::TrackerSpec read_tracker(const Node& n) {
 // The whole flight log of a config, within config::limits.
 mobility::Trajectory flight_log_trajectory(const ScenarioConfig& c) {
   mobility::FlightLogLimits lim;
-  lim.max_speed_mps = limits::kMaxSpeedMps;
+  lim.max_speed_mps = c.flight_log_max_speed_mps;
+  lim.max_speed_note = fmt::format(" (scenario.flight_log_max_speed_mps, {}: the relay's filter bank refuses faster telemetry;"
+                                   " raise it, up to {}, for faster aircraft)",
+                                   c.flight_log_max_speed_mps == estimation::FilterBankSettings{}.max_speed_mps ? "default" : "set",
+                                   limits::kMaxSpeedMps);
   lim.max_trackers = static_cast<std::size_t>(limits::kMaxTrackers);
   lim.max_steps = static_cast<std::size_t>(limits::kMaxSteps);
   lim.max_samples = static_cast<std::size_t>(limits::kMaxTrackerStates);
@@ -257,6 +263,7 @@ void read_scenario_section(MapReader& top, ScenarioConfig& c) {
     if (auto w = r.at("turn_set_deg"); w.defined()) c.random.turn_set_rad = angles_deg(w);
     r.done();
   }
+  if (auto v = s.at("flight_log_max_speed_mps"); v.defined()) c.flight_log_max_speed_mps = positive_at_most(v, limits::kMaxSpeedMps, "m/s");
   if (auto v = s.at("flight_log"); v.defined()) {
     std::filesystem::path p(v.as_string());
     if (p.is_relative() && !c.file.empty()) p = std::filesystem::path(c.file).parent_path() / p;
@@ -740,6 +747,9 @@ sim::RelaySettings relay_settings(const ScenarioConfig& c, sim::Algorithm algori
   rs.start_heading_rad = c.relay_start_heading_rad;
   rs.bridge_lookahead_s = c.bridge_lookahead_s;
   rs.filter.model = c.filter;
+  // A flight log allowed to fly faster than the bank's plausibility limit raises it
+  // (acceleration limits stay: finite differences of logged positions are noisy).
+  if (c.source == TrajectorySource::kFlightLog) rs.filter.max_speed_mps = std::max(rs.filter.max_speed_mps, c.flight_log_max_speed_mps);
   return rs;
 }
 

@@ -134,7 +134,8 @@ Trajectory read_log(const std::string& path, const MakeReader& make_reader, std:
       }
       if (have_velocity && std::hypot(vxv, vyv) > limits.max_speed_mps) {
         fail(path, line, column_number(header, "vx_mps"),
-             "|velocity| = " + num(std::hypot(vxv, vyv)) + " m/s is more than " + num(limits.max_speed_mps) + " m/s");
+             "|velocity| = " + num(std::hypot(vxv, vyv)) + " m/s is more than " + num(limits.max_speed_mps) + " m/s" +
+                 limits.max_speed_note);
       }
       auto& v = by_id[static_cast<UavId>(id)];
       if (!v.empty() && !(t > v.back().t_s)) {
@@ -147,7 +148,7 @@ Trajectory read_log(const std::string& path, const MakeReader& make_reader, std:
         if (speed > limits.max_speed_mps) {
           fail(path, line, column_number(header, "x_m"),
                "id " + std::to_string(id) + " moves at " + num(speed) + " m/s since line " +
-                   std::to_string(v.back().line) + ", more than " + num(limits.max_speed_mps) + " m/s");
+                   std::to_string(v.back().line) + ", more than " + num(limits.max_speed_mps) + " m/s" + limits.max_speed_note);
         }
       }
       if (++samples > limits.max_samples) {

@@ -29,6 +29,7 @@ class FlightLogError : public std::runtime_error {
 /// defaults accept anything.
 struct FlightLogLimits {
   double max_speed_mps = std::numeric_limits<double>::infinity();  ///< logged velocity, and distance / time between samples
+  std::string max_speed_note;  ///< appended to a speed refusal (where the limit comes from, how to raise it)
   std::size_t max_trackers = std::numeric_limits<std::size_t>::max();
   std::size_t max_steps = std::numeric_limits<std::size_t>::max();  ///< of the resampled grid
   std::size_t max_samples = std::numeric_limits<std::size_t>::max();  ///< rows of the log

@@ -1,0 +1,6 @@
+experiment:
+  horizons: [1]
+scenario:
+  source: flight_log
+  flight_log: log-200mps.csv
+  flight_log_max_speed_mps: 1e4

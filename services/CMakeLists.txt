@@ -7,7 +7,7 @@ foreach(f ${UAVRELAY_DDS_PROFILES})
 endforeach()
 
 uavrelay_library(service_common SOURCES common/service.cpp
-  PUBLIC_DEPS uavrelay::transport uavrelay::msgs uavrelay::config uavrelay::sim uavrelay::mission uavrelay::cli uavrelay::mcap uavrelay::viewing uavrelay::security
+  PUBLIC_DEPS uavrelay::transport uavrelay::msgs uavrelay::config uavrelay::sim uavrelay::mission uavrelay::cli uavrelay::mcap uavrelay::viewing uavrelay::security uavrelay::build_info
               spdlog::spdlog CLI11::CLI11
   INTERNAL)
 # Tests use the same message conversions: #include "common/service.hpp".

@@ -51,16 +51,11 @@ int main(int argc, char** argv) {
     namespace H = msg::ProcessHealth_Constants;
 
     mission::BarrierSettings bs;
-    bs.participants = sim::relay_names(m.run.fleet.relays);
-    bs.participants.push_back("recorder");
-    for (auto id : m.trajectory.ids) bs.participants.push_back(transport::tracker_namespace(id));
+    bs.participants = step_reporter_names(m);
     bs.infrastructure = {"recorder"};
     // A simulated radio (uavrelay-radio) is infrastructure too: without its decisions
     // the relay cannot know what it hears.
-    if (m.run.radio.kind != radio::RadioKind::kIdeal) {
-      bs.participants.push_back("radio");
-      bs.infrastructure.insert("radio");
-    }
+    if (m.run.radio.kind != radio::RadioKind::kIdeal) bs.infrastructure.insert("radio");
     // The relay waits up to one lease for a dead tracker, the recorder up to two for
     // the relay: give the chain three before declaring anyone lost.
     bs.lost_after_s = 3.0 * m.config.lease_s;
@@ -113,6 +108,7 @@ int main(int argc, char** argv) {
     for (;;) {
       drain();
       startup.poll();
+      check_protocol(*p, m, "clock");
       const auto missing = barrier.not_ready();
       if (missing.empty() && startup.settled()) break;
       if (stop_requested().load()) return signal_exit();

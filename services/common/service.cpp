@@ -23,6 +23,7 @@
 #include <stdexcept>
 #include <thread>
 
+#include "uavrelay/build_info/build_info.hpp"
 #include "uavrelay/cli/cli.hpp"
 #include "uavrelay/cli/paths.hpp"
 #include "uavrelay/security/identity.hpp"
@@ -76,6 +77,9 @@ void add_mission_options(CLI::App& app, MissionOptions& o, const std::string& ar
                                 "ADDR:PORT of a Fast DDS Discovery Server (repeat for ids 0, 1, ...; overrides the mission's discovery)");
   app.add_option("--peer", o.peers, "ADDR[:PORT] of an initial peer: unicast discovery, no multicast (repeat; overrides the mission's discovery)")
       ->excludes(server);
+  app.add_option("--announce-protocol", o.announce_protocol, "testing: announce this mission protocol version")
+      ->check(CLI::Range(1, 1000))
+      ->group("");
 }
 
 void apply_discovery_options(const MissionOptions& o, config::Discovery& d) {
@@ -103,6 +107,7 @@ Mission load_mission(const MissionOptions& o, const std::string& argv0) {
     config::check_radio_time(m.config);
   }
   apply_discovery_options(o, m.config.discovery);
+  if (o.announce_protocol > 0) m.protocol = o.announce_protocol;
   auto trajs = config::build_trajectories(m.config.scenario);
   const auto it = std::find_if(trajs.begin(), trajs.end(), [&](const auto& t) { return t.name == m.config.scenario_id; });
   if (it == trajs.end()) throw std::logic_error("mission scenario not built: " + m.config.scenario_id);  // checked by the loader
@@ -155,8 +160,8 @@ std::unique_ptr<transport::Participant> join_mission(const Mission& m, const std
   const std::string pname = m.topics.participant(name);
   char host[256] = {0};
   gethostname(host, sizeof host - 1);
-  const std::string me = fmt::format("run={};mission={};out={};host={};pid={}", m.run_id, m.config.file,
-                                     m.config.out_dir, host, getpid());
+  const std::string me = fmt::format("run={};protocol={};version={};mission={};out={};host={};pid={}", m.run_id, m.protocol,
+                                     build_info::version(), m.config.file, m.config.out_dir, host, getpid());
   const auto& d = m.config.discovery;
   if (d.mode != config::DiscoveryMode::kMulticast) {
     std::vector<std::string> where;
@@ -182,6 +187,7 @@ std::unique_ptr<transport::Participant> join_mission(const Mission& m, const std
   // for another mission's participant with our name (same namespace, another run).
   const double until = wall_s() + 0.5;
   while (wall_s() < until && !g_stop.load()) {
+    check_protocol(*p, m, name);
     for (const auto& peer : p->peers()) {
       if (peer.name != pname) continue;
       const auto run = peer.user_data.substr(0, peer.user_data.find(';'));
@@ -194,6 +200,26 @@ std::unique_ptr<transport::Participant> join_mission(const Mission& m, const std
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
   return p;
+}
+
+std::vector<std::string> step_reporter_names(const Mission& m) {
+  std::vector<std::string> names = sim::relay_names(m.run.fleet.relays);
+  names.emplace_back("recorder");
+  for (auto id : m.trajectory.ids) names.push_back(transport::tracker_namespace(id));
+  if (m.run.radio.kind != radio::RadioKind::kIdeal) names.emplace_back("radio");
+  return names;
+}
+
+void check_protocol(const transport::Participant& p, const Mission& m, const std::string& self) {
+  std::vector<mission::DiscoveredParticipant> seen;
+  for (const auto& peer : p.peers()) seen.push_back({peer.name, peer.user_data});
+  const auto bad = mission::find_protocol_mismatch(m.topics.participant(""), m.protocol, seen);
+  if (!bad) return;
+  throw cli::UsageError(fmt::format(
+      "{} speaks mission protocol {} (uavrelay {}), but {} on DDS domain {} speaks protocol {}{}: one mission's processes "
+      "must run one protocol version; update the older build",
+      m.topics.participant(self), m.protocol, build_info::version(), bad->peer, m.config.domain_id, bad->protocol,
+      bad->build.empty() ? "" : " (uavrelay " + bad->build + ")"));
 }
 
 mission::StartupWatchSettings startup_watch_settings(Role role) {
@@ -392,6 +418,8 @@ void ControlChannel::run() {
 TickSource::TickSource(transport::Participant& p, const Mission& m, StepReporter& reporter, transport::WaitLoop& loop,
                        mission::FollowerSettings settings)
     : reader_(p.reader<msg::ClockTickPubSubType>(m.topics.clock(), transport::kClockQos)),
+      participant_(p),
+      mission_(m),
       reporter_(reporter),
       loop_(loop),
       follower_(settings, wall_s()),
@@ -426,6 +454,7 @@ std::optional<mission::Tick> TickSource::next(const std::function<std::size_t()>
     const std::size_t awaited = idle ? idle() : 0;
     const std::int64_t before = follower_.current_step();
     if (startup_ != nullptr && before < 0) startup_->poll();
+    if (before < 0) check_protocol(participant_, mission_, reporter_.name());  // until the start: one protocol
     // Alive by its writer's liveliness, or still matched (a starved machine can let a
     // 2 s liveliness lease lapse; a dead clock is also unmatched after the 3 s
     // participant lease).

@@ -20,6 +20,7 @@
 #include "uavrelay/config/scenario_config.hpp"
 #include "uavrelay/estimation/filter_bank.hpp"
 #include "uavrelay/mission/startup_watch.hpp"
+#include "uavrelay/mission/protocol.hpp"
 #include "uavrelay/mission/ticks.hpp"
 #include "uavrelay/mobility/scenario.hpp"
 #include "uavrelay/mission/history.hpp"
@@ -52,6 +53,7 @@ struct Mission {
   mission::FleetShape fleet;  ///< trackers, relays, radio, lockstep window (load_mission)
   mission::SharedHistories histories;
   int udp_receive_buffer_bytes = 0;  ///< mission::udp_receive_buffer_bytes (0: the kernel's default)
+  int protocol = mission::kProtocolVersion;  ///< announced in discovery (--announce-protocol: tests only)
   [[nodiscard]] transport::History step_done_history() const { return {histories.step_done}; }
   [[nodiscard]] transport::History estimates_history() const { return {histories.relay_estimates}; }
   [[nodiscard]] transport::History health_history() const { return {histories.health}; }
@@ -67,6 +69,7 @@ struct MissionOptions {
   double time_scale = 0.0;  ///< > 0: real time at this speed-up (overrides the mission's time)
   std::vector<std::string> discovery_servers;  ///< ADDR:PORT each: server discovery (overrides the mission)
   std::vector<std::string> peers;              ///< ADDR[:PORT] each: unicast peers (overrides the mission)
+  int announce_protocol = 0;                   ///< testing: announce this protocol version instead of ours
 };
 /// The flags' discovery over the mission's (UsageError naming the flag when one is bad).
 void apply_discovery_options(const MissionOptions& options, config::Discovery& discovery);
@@ -76,6 +79,15 @@ void add_mission_options(CLI::App& app, MissionOptions& options, const std::stri
 
 /// Loads the mission file and applies the options. Throws config::ConfigError (exit 2).
 Mission load_mission(const MissionOptions& options, const std::string& argv0);
+
+/// The processes of a mission that report steps (trackers, relays, the recorder, the
+/// radio when simulated), by the names they report with; the clock is the rest.
+[[nodiscard]] std::vector<std::string> step_reporter_names(const Mission& m);
+
+/// Throws cli::UsageError (status 2) naming both versions when a participant of this
+/// mission's namespace speaks another mission protocol (mission/protocol.hpp). Every
+/// process calls it until its mission starts: at the join, and while it waits.
+void check_protocol(const transport::Participant& p, const Mission& m, const std::string& self);
 
 /// SIGINT / SIGTERM (or an ABORT command) set this flag; loops poll it.
 const std::atomic<bool>& stop_requested();
@@ -225,6 +237,7 @@ class StepReporter {
   void done(std::int64_t step);
   /// The clock must read these reports before the mission starts.
   void need_clock(StartupMatches& startup) { startup.need(writer_, 1); }
+  [[nodiscard]] const std::string& name() const { return name_; }
 
  private:
   transport::Writer<msg::StepDonePubSubType> writer_;
@@ -265,6 +278,8 @@ class TickSource {
 
  private:
   transport::Reader<msg::ClockTickPubSubType> reader_;
+  const transport::Participant& participant_;
+  const Mission& mission_;
   std::optional<mission::Tick> first_;
   StepReporter& reporter_;
   transport::WaitLoop& loop_;

@@ -10,6 +10,7 @@
 #include <thread>
 
 #include "../common/service.hpp"
+#include "uavrelay/mission/protocol.hpp"
 #include "uavrelay/cli/cli.hpp"
 
 using namespace uavrelay;
@@ -64,12 +65,23 @@ int main(int argc, char** argv) {
         for (auto& h : got) last[h.participant()] = h;
         std::this_thread::sleep_for(std::chrono::milliseconds(50));
       }
+      // Every process the mission file names, answered or not: for one that did not, why
+      // (mission::unmatched_cause, from what discovery shows).
+      std::vector<std::string> expected = step_reporter_names(m);
+      expected.emplace_back("clock");
+      std::vector<mission::DiscoveredParticipant> seen;
+      for (const auto& peer : p->peers()) seen.push_back({peer.name, peer.user_data});
+      std::vector<std::pair<std::string, std::string>> missing;  // name, likely cause
+      for (const auto& e : expected) {
+        if (last.count(e) == 0) missing.emplace_back(e, mission::unmatched_cause(e, m.topics.participant(""), m.protocol, seen));
+      }
       if (csv) {
         fmt::print("participant,host,pid,state,step,uptime_s,samples_rejected,detail\n");
         for (const auto& [name, h] : last) {
           fmt::print("{},{},{},{},{},{:.1f},{},\"{}\"\n", name, h.host(), h.pid(), state_name(h.state()), h.step(),
                      h.uptime_s(), h.samples_rejected(), h.detail());
         }
+        for (const auto& [name, why] : missing) fmt::print("{},,,missing,,,,\"{}\"\n", name, why);
       } else {
         fmt::print("{:<12} {:<16} {:>8} {:<9} {:>7} {:>9} {:>8}  {}\n", "participant", "host", "pid", "state", "step",
                    "uptime_s", "rejected", "detail");
@@ -77,10 +89,15 @@ int main(int argc, char** argv) {
           fmt::print("{:<12} {:<16} {:>8} {:<9} {:>7} {:>9.1f} {:>8}  {}\n", name, h.host(), h.pid(), state_name(h.state()),
                      h.step(), h.uptime_s(), h.samples_rejected(), h.detail());
         }
+        for (const auto& [name, why] : missing) fmt::print("{:<12} {:<16} {:>8} {:<9} {:>7} {:>9} {:>8}  {}\n", name, "", "", "missing", "", "", "", why);
       }
       if (last.empty()) {
         spdlog::error("no process of this mission answered on DDS domain {} within {:g} s", m.config.domain_id, wait_s);
         return cli::kExitFailure;
+      }
+      if (!missing.empty()) {
+        spdlog::warn("{} of the mission's {} processes did not answer within {:g} s", missing.size(), expected.size(), wait_s);
+        return cli::kExitIncomplete;
       }
       return cli::kExitOk;
     }

@@ -15,6 +15,7 @@
 #include "uavrelay/mission/gate.hpp"
 #include "uavrelay/mission/miss_tally.hpp"
 #include "uavrelay/mission/plan_exchange.hpp"
+#include "uavrelay/mission/protocol.hpp"
 #include "uavrelay/mission/ticks.hpp"
 
 using namespace uavrelay;
@@ -857,4 +858,59 @@ TEST_CASE("miss tally: steps with a miss and misses per source agree with a coun
   for (long n = 1; n <= 3000; ++n) logged += log_nth(n) ? 1 : 0;
   REQUIRE(logged == 13);
   REQUIRE_FALSE(log_nth(0));
+}
+
+TEST_CASE("protocol: the version announced in user data is read back, and a participant of this namespace speaking "
+          "another one is found, other namespaces ignored",
+          "[mission][protocol]") {
+  const std::string ours = "run=launch:1;" + protocol_announcement("0.1.0") + ";mission=m.yaml";
+  REQUIRE(announced_protocol(ours) == kProtocolVersion);
+  REQUIRE(announced_build(ours) == "0.1.0");
+  REQUIRE_FALSE(announced_protocol("run=launch:1;mission=m.yaml"));  // before version 2: nothing announced
+  REQUIRE_FALSE(announced_protocol("protocol=two"));
+  REQUIRE_FALSE(announced_protocol("protocol=0"));
+  REQUIRE_FALSE(announced_protocol("myprotocol=2"));  // a key is a whole key
+  REQUIRE(announced_protocol("protocol=7") == 7);
+  REQUIRE(announced_build("run=x") == "");
+
+  const std::vector<DiscoveredParticipant> same{{"uavrelay/tracker1", ours}, {"uavrelay/relay", ours}};
+  REQUIRE_FALSE(find_protocol_mismatch("uavrelay/", kProtocolVersion, same));
+  // Another namespace, or not a uavrelay participant: another mission, not compared.
+  auto others = same;
+  others.push_back({"uavrelay/alpha/tracker1", "protocol=1"});
+  others.push_back({"rosbag2", ""});
+  REQUIRE_FALSE(find_protocol_mismatch("uavrelay/", kProtocolVersion, others));
+  // An older build in this namespace (nothing announced), then a newer one.
+  auto old = others;
+  old.push_back({"uavrelay/tracker3", "run=launch:1;mission=m.yaml"});
+  const auto a = find_protocol_mismatch("uavrelay/", kProtocolVersion, old);
+  REQUIRE(a);
+  REQUIRE(a->peer == "uavrelay/tracker3");
+  REQUIRE(a->protocol == "1 (none announced)");
+  REQUIRE(a->build.empty());
+  const auto b = find_protocol_mismatch("uavrelay/alpha/", kProtocolVersion, {{"uavrelay/alpha/relay", "protocol=9;version=0.3.0"}});
+  REQUIRE(b);
+  REQUIRE(b->protocol == "9");
+  REQUIRE(b->build == "0.3.0");
+}
+
+TEST_CASE("protocol: the likely cause of a process not heard, from what discovery shows", "[mission][protocol]") {
+  const int v = kProtocolVersion;
+  const std::string ours = protocol_announcement("0.1.0");
+  // Nothing of uavrelay at all: the network or the domain.
+  REQUIRE_THAT(unmatched_cause("tracker2", "uavrelay/", v, {{"rosbag2", ""}}), Catch::Matchers::Contains("nothing of uavrelay discovered"));
+  // Others of the mission, not it.
+  REQUIRE(unmatched_cause("tracker2", "uavrelay/", v, {{"uavrelay/relay", ours}}) == "not discovered: not running, or on another DDS domain");
+  // Under another namespace, or with none while this mission has one.
+  REQUIRE(unmatched_cause("tracker2", "uavrelay/", v, {{"uavrelay/relay", ours}, {"uavrelay/bravo/tracker2", ours}}) ==
+          "not in this mission's namespace: a tracker2 runs with namespace 'bravo'");
+  REQUIRE(unmatched_cause("tracker2", "uavrelay/alpha/", v, {{"uavrelay/tracker2", ours}}) ==
+          "not in this mission's namespace: a tracker2 runs with no namespace");
+  // Discovered: another protocol, or its health did not come.
+  REQUIRE_THAT(unmatched_cause("tracker2", "uavrelay/", v, {{"uavrelay/tracker2", "run=x"}}),
+               Catch::Matchers::Contains("discovered, but it speaks protocol 1 (none announced)"));
+  REQUIRE_THAT(unmatched_cause("tracker2", "uavrelay/", v, {{"uavrelay/tracker2", ours}}),
+               Catch::Matchers::Contains("discovered, but its health samples did not arrive"));
+  // A longer name that ends alike is not it ("tracker12" is not "tracker2").
+  REQUIRE(unmatched_cause("tracker2", "uavrelay/", v, {{"uavrelay/tracker12", ours}}) == "not discovered: not running, or on another DDS domain");
 }

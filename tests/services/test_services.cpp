@@ -24,7 +24,9 @@
 #include "temp_file.hpp"
 #include "uavrelay_test_domains.hpp"
 #include "uavrelay/config/scenario_config.hpp"
+#include "uavrelay/build_info/build_info.hpp"
 #include "uavrelay/mission/airframe.hpp"
+#include "uavrelay/mission/protocol.hpp"
 #include "uavrelay/mission/exit_status.hpp"
 #include "uavrelay/radio/radio.hpp"
 #include "uavrelay/security/identity.hpp"
@@ -1656,6 +1658,38 @@ TEST_CASE("fleet control by topic: ABORT stops every process at once with status
   REQUIRE_THAT(slurp(dir / "abort2.log"), Contains("no process of this mission listens"));
 }
 
+// Issue 31: when a process does not match, nothing said why. uavrelay-ctl status lists
+// every process the mission file names; one not heard is "missing" with the likely
+// cause from discovery, and the status is 3.
+TEST_CASE("uavrelay-ctl status lists every process of the mission, and for one not heard the likely cause", "[services][fleet]") {
+  const auto dir = fresh_dir("ctl-causes");
+  const std::string m = mission_yaml(dir, domain::ctl_status_causes, 3000);
+  fs::create_directories(dir / "alpha");
+  const std::string alpha = mission_yaml(dir / "alpha", domain::ctl_status_causes, 3000, "  namespace: alpha\n");
+  Swarm s{m, dir, {}, {}};
+  s.start("recorder", {bin("uavrelay-recorder"), "--config", m});
+  s.relay();
+  s.tracker(1);
+  s.tracker(2);
+  // Tracker 3 joined another mission's namespace; no clock runs.
+  s.start("tracker3-alpha", {bin("uavrelay-tracker"), "--id", "3", "--config", alpha});
+  std::string status;
+  int rc = -1;
+  const bool heard = eventually([&] {
+    rc = ctl(m, {"status", "--csv"}, dir / "status.csv");
+    status = slurp(dir / "status.csv");
+    for (const char* p : {"\nrecorder,", "\nrelay,", "\ntracker1,", "\ntracker2,"}) {
+      if (status.find(p) == std::string::npos) return false;
+    }
+    return true;
+  }, 90);
+  INFO(status);
+  REQUIRE(heard);
+  REQUIRE(rc == 3);
+  REQUIRE_THAT(status, Contains("\ntracker3,,,missing,,,,\"not in this mission's namespace: a tracker3 runs with namespace 'alpha'\""));
+  REQUIRE_THAT(status, Contains("\nclock,,,missing,,,,\"not discovered: not running, or on another DDS domain\""));
+}
+
 TEST_CASE("fleet control by topic: a mission with start: command waits, ready, for START", "[services][fleet]") {
   const auto dir = fresh_dir("fleet-start");
   Swarm s{mission_yaml(dir, domain::fleet_start_command, 200, "  start: command\n"), dir, {}, {}};
@@ -1749,6 +1783,54 @@ TEST_CASE("a relay never resumes another mission run's airframe record: launched
   REQUIRE(log.find("resuming at step") == std::string::npos);
   REQUIRE(slurp(trace) == in_process_trace(m));
   REQUIRE_FALSE(fs::exists(airframe));  // the mission completed: the next one starts fresh
+}
+
+// Issue 31: processes of two builds with different messages waited for each other until
+// the start timed out ("participants never ready"). Every participant announces its
+// mission protocol version; a process that meets another version in its namespace
+// refuses to start, naming both (status 2). The other participants here are this
+// test's own, kept alive while the service starts, so the meeting is certain.
+TEST_CASE("a process that meets a participant of its mission speaking another protocol version refuses to start, naming both",
+          "[services][protocol]") {
+  const auto dir = fresh_dir("protocol");
+  const std::string m = mission_yaml(dir, domain::protocol_mismatch, 40);
+  const std::string qos = std::string(UAVRELAY_BINARY_DIR) + "/share/uavrelay/dds/uavrelay_qos.xml";
+  const std::string ours = "protocol " + std::to_string(mission::kProtocolVersion) + " (uavrelay " +
+                           std::string(uavrelay::build_info::version()) + ")";
+  {
+    // An older build (it announces no protocol) as tracker 7 of this mission's namespace.
+    transport::Participant old_build({domain::protocol_mismatch, "uavrelay/tracker7", qos, "run=manual:old;mission=m.yaml", {}, {}});
+    Process tracker({bin("uavrelay-tracker"), "--id", "1", "--config", m}, (dir / "tracker1.log").string());
+    REQUIRE(tracker.wait(60) == 2);
+    INFO(tracker.log());
+    REQUIRE_THAT(tracker.log(), Contains("uavrelay/tracker1 speaks mission " + ours + ", but uavrelay/tracker7 on DDS domain " +
+                                         std::to_string(domain::protocol_mismatch) + " speaks protocol 1 (none announced): "));
+  }
+  {
+    // A newer one, announcing protocol 3: the clock refuses too.
+    transport::Participant newer({domain::protocol_mismatch, "uavrelay/relay", qos, "run=manual:new;protocol=3;version=0.2.0", {}, {}});
+    Process clock({bin("uavrelay-clock"), "--config", m}, (dir / "clock.log").string());
+    REQUIRE(clock.wait(60) == 2);
+    INFO(clock.log());
+    REQUIRE_THAT(clock.log(), Contains("uavrelay/clock speaks mission " + ours + ", but uavrelay/relay on DDS domain " +
+                                       std::to_string(domain::protocol_mismatch) + " speaks protocol 3 (uavrelay 0.2.0): "));
+  }
+  // The same processes with one protocol: the mission flies (the refusals above were the versions').
+  Swarm s{m, dir / "flown", {}, {}};
+  fs::create_directories(s.dir);
+  s.all_but_clock();
+  REQUIRE(s.clock().wait(120) == 0);
+  // A process of this build announcing another version (the test-only flag) is refused
+  // by the ones it meets, whichever starts first.
+  Swarm t{m, dir / "mixed", {}, {}};
+  fs::create_directories(t.dir);
+  t.start("recorder", {bin("uavrelay-recorder"), "--config", m});
+  Process odd({bin("uavrelay-tracker"), "--id", "2", "--config", m, "--announce-protocol", "3"}, (dir / "odd.log").string());
+  REQUIRE(odd.wait(60) == 2);
+  INFO(odd.log());
+  REQUIRE_THAT(odd.log(), Contains("uavrelay/tracker2 speaks mission protocol 3 (uavrelay "));
+  REQUIRE_THAT(odd.log(), Contains(", but uavrelay/recorder on DDS domain " + std::to_string(domain::protocol_mismatch) +
+                                   " speaks protocol " + std::to_string(mission::kProtocolVersion) + " (uavrelay "));
 }
 
 TEST_CASE("waiting services do not spin, also while telemetry keeps arriving", "[services][faults]") {

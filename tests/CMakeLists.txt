@@ -65,6 +65,8 @@ add_test(NAME "domains: every DDS domain of the tests and benchmarks is used onc
   COMMAND ${PROJECT_SOURCE_DIR}/scripts/lib/domain --check)
 
 uavrelay_test(autopilot SOURCES autopilot/test_px4.cpp autopilot/test_px4_msgs.cpp DEPS uavrelay::autopilot uavrelay::core uavrelay::msgs)
+add_test(NAME "autopilot: idl/px4_msgs has upstream px4_msgs v1.15.4's fields, types, order and constants, and the check can fail"
+  COMMAND ${PROJECT_SOURCE_DIR}/tests/autopilot/test-px4-msgs ${PROJECT_SOURCE_DIR})
 
 # Fast DDS 2.9.1's RTPSReader destructor frees with a sized delete of the wrong size
 # (inside libfastrtps, not our code); ASan would abort every DDS process at exit.

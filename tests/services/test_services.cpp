@@ -1820,17 +1820,19 @@ TEST_CASE("a process that meets a participant of its mission speaking another pr
   fs::create_directories(s.dir);
   s.all_but_clock();
   REQUIRE(s.clock().wait(120) == 0);
-  // A process of this build announcing another version (the test-only flag) is refused
-  // by the ones it meets, whichever starts first.
-  Swarm t{m, dir / "mixed", {}, {}};
-  fs::create_directories(t.dir);
-  t.start("recorder", {bin("uavrelay-recorder"), "--config", m});
+  // A process of this build announcing another version (the test-only flag) meets one
+  // announcing this build's (this test's participant, which stays) and refuses.
+  transport::Participant current({domain::protocol_mismatch, "uavrelay/recorder", qos,
+                                  "run=manual:now;" + mission::protocol_announcement(uavrelay::build_info::version()), {}, {}});
   Process odd({bin("uavrelay-tracker"), "--id", "2", "--config", m, "--announce-protocol", "3"}, (dir / "odd.log").string());
   REQUIRE(odd.wait(60) == 2);
   INFO(odd.log());
   REQUIRE_THAT(odd.log(), Contains("uavrelay/tracker2 speaks mission protocol 3 (uavrelay "));
-  REQUIRE_THAT(odd.log(), Contains(", but uavrelay/recorder on DDS domain " + std::to_string(domain::protocol_mismatch) +
-                                   " speaks protocol " + std::to_string(mission::kProtocolVersion) + " (uavrelay "));
+  // (whom it names first: this test's participant, or one of the mission just flown whose
+  // departure discovery has not yet seen; each speaks this build's protocol)
+  REQUIRE_THAT(odd.log(), Contains(" on DDS domain " + std::to_string(domain::protocol_mismatch) + " speaks protocol " +
+                                   std::to_string(mission::kProtocolVersion) + " (uavrelay " +
+                                   std::string(uavrelay::build_info::version()) + "): "));
 }
 
 TEST_CASE("waiting services do not spin, also while telemetry keeps arriving", "[services][faults]") {
@@ -2353,9 +2355,161 @@ TEST_CASE("start probes: a matched reader that cannot acknowledge keeps the prob
   REQUIRE_THAT(reader.log(), Contains("probes dropped: 1, samples: 1, first step: 5"));
 }
 
+// Participants outside the mission (no identity): one with a reader on every topic of
+// the paper mission and, when `inject`, another with a writer on every topic a mission
+// process reads, writing what would end or derail the mission if it were delivered: a
+// last tick at step 3, an ABORT, the recorder's reports of far steps, telemetry, truth
+// and a relay state millions of metres away. The readers do not count the writers'
+// own samples (told apart by those values), and each injecting writer matches the
+// reader of its topic: matched() counts everything else.
+namespace um = uavrelay_msgs::msg;
+class Outsider {
+ public:
+  Outsider(int domain, bool inject)
+      : p_({domain, "outsider", qos_file(), "", {}, {}}),
+        w_({domain, "outsider-writer", qos_file(), "", {}, {}}),
+        clock_(p_.reader<um::ClockTickPubSubType>(t_.clock(), transport::kClockQos)),
+        done_(p_.reader<um::StepDonePubSubType>(t_.step_done(), transport::kStepDoneQos)),
+        command_(p_.reader<um::MissionCommandPubSubType>(t_.command(), transport::kCommandQos)),
+        health_(p_.reader<um::ProcessHealthPubSubType>(t_.health(), transport::kHealthQos)),
+        state_(p_.reader<um::RelayStatePubSubType>(t_.relay_state(), transport::kRelayStateQos)),
+        estimates_(p_.reader<um::TrackerEstimatePubSubType>(t_.relay_estimates(), transport::kRelayOutputQos)),
+        plan_(p_.reader<um::RelayPlanPubSubType>(t_.relay_plan(), transport::kRelayOutputQos)) {
+    for (std::uint32_t id = 1; id <= 3; ++id) {
+      telemetry_.push_back(p_.reader<TelemetryPubSub>(t_.telemetry(id), transport::kTelemetryQos));
+      truth_.push_back(p_.reader<um::SimTruthPubSubType>(t_.truth(id), transport::kTelemetryQos));
+    }
+    if (!inject) return;
+    w_clock_.emplace(w_.writer<um::ClockTickPubSubType>(t_.clock(), transport::kClockQos));
+    w_command_.emplace(w_.writer<um::MissionCommandPubSubType>(t_.command(), transport::kCommandQos));
+    w_done_.emplace(w_.writer<um::StepDonePubSubType>(t_.step_done(), transport::kStepDoneQos));
+    w_telemetry_.emplace(w_.writer<TelemetryPubSub>(t_.telemetry(2), transport::kTelemetryQos));
+    w_truth_.emplace(w_.writer<um::SimTruthPubSubType>(t_.truth(1), transport::kTelemetryQos));
+    w_state_.emplace(w_.writer<um::RelayStatePubSubType>(t_.relay_state(), transport::kRelayStateQos));
+    thread_ = std::thread([this] {
+      for (std::int64_t i = 0; !stop_; ++i) {
+        um::ClockTick tick;
+        tick.step(3);
+        tick.last(true);
+        (void)w_clock_->write(tick);
+        um::MissionCommand c;
+        c.command(um::MissionCommand_Constants::ABORT);
+        c.issuer("outsider");
+        (void)w_command_->write(c);
+        um::StepDone d;
+        d.participant("recorder");
+        d.step(kFar + i);
+        (void)w_done_->write(d);
+        um::TrackerTelemetry t;
+        t.uav_id(2);
+        t.step(i % 50);
+        t.position_m({5.0e6, 5.0e6, 0.0});
+        (void)w_telemetry_->write(t);
+        um::SimTruth truth;
+        truth.uav_id(1);
+        truth.step(i % 50);
+        truth.position_m({-5.0e6, 0.0, 0.0});
+        (void)w_truth_->write(truth);
+        um::RelayState st;
+        st.step(i % 50);
+        st.position_m({9.0e6, 9.0e6});
+        (void)w_state_->write(st);
+        std::this_thread::sleep_for(std::chrono::milliseconds(10));
+      }
+    });
+  }
+  ~Outsider() { stop(); }
+  void stop() {
+    stop_ = true;
+    if (thread_.joinable()) thread_.join();
+  }
+  /// Takes what arrived (call it while the mission runs: the readers keep a bounded history).
+  void poll() {
+    for (const auto& [topic, k] : take()) totals_[topic] += k;
+  }
+  /// Samples read per topic so far, not counting the injecting writer's.
+  std::map<std::string, std::size_t> read() {
+    poll();
+    return totals_;
+  }
+  /// Runs `launch` to its end, reading meanwhile; its status.
+  int fly(Process& launch) {
+    const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(240);  // as launch.wait(240)
+    while (launch.running() && std::chrono::steady_clock::now() < until) {
+      poll();
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+    return launch.wait(30);
+  }
+
+ private:
+  std::map<std::string, std::size_t> take() {
+    std::map<std::string, std::size_t> n;
+    n["clock"] = count(clock_, [](const um::ClockTick& t) { return t.step() == 3 && t.last(); });
+    n["step_done"] = count(done_, [](const um::StepDone& d) { return d.step() >= kFar; });
+    n["command"] = count(command_, [](const um::MissionCommand& c) { return c.issuer() == "outsider"; });
+    n["health"] = count(health_, [](const um::ProcessHealth&) { return false; });
+    n["relay/state"] = count(state_, [](const um::RelayState& x) { return x.position_m()[0] == 9.0e6; });
+    n["relay/estimates"] = count(estimates_, [](const um::TrackerEstimate&) { return false; });
+    n["relay/plan"] = count(plan_, [](const um::RelayPlan&) { return false; });
+    for (std::size_t i = 0; i < 3; ++i) {
+      n["tracker" + std::to_string(i + 1) + "/telemetry"] =
+          count(telemetry_[i], [](const um::TrackerTelemetry& x) { return x.position_m()[0] == 5.0e6; });
+      n["tracker" + std::to_string(i + 1) + "/truth"] = count(truth_[i], [](const um::SimTruth& x) { return x.position_m()[0] == -5.0e6; });
+    }
+    return n;
+  }
+
+ public:
+  /// Matches beyond the outsiders' own (each injecting writer with the reader of its topic).
+  [[nodiscard]] int matched() const {
+    int k = clock_.matched() + done_.matched() + command_.matched() + health_.matched() + state_.matched() +
+            estimates_.matched() + plan_.matched();
+    for (const auto& r : telemetry_) k += r.matched();
+    for (const auto& r : truth_) k += r.matched();
+    if (w_clock_) {
+      k += w_clock_->matched() + w_command_->matched() + w_done_->matched() + w_telemetry_->matched() + w_truth_->matched() +
+           w_state_->matched();
+      k -= 2 * kInjected;
+    }
+    return k;
+  }
+
+ private:
+  static constexpr std::int64_t kFar = 1000000;  ///< steps of the injected reports
+  static constexpr int kInjected = 6;            ///< topics written to
+  template <class R, class Ours>
+  static std::size_t count(R& r, Ours ours) {
+    std::vector<typename R::Data> got;
+    r.take(got);
+    return static_cast<std::size_t>(std::count_if(got.begin(), got.end(), [&](const auto& x) { return !ours(x); }));
+  }
+  std::map<std::string, std::size_t> totals_;
+  transport::Topics t_;
+  transport::Participant p_;
+  transport::Participant w_;
+  transport::Reader<um::ClockTickPubSubType> clock_;
+  transport::Reader<um::StepDonePubSubType> done_;
+  transport::Reader<um::MissionCommandPubSubType> command_;
+  transport::Reader<um::ProcessHealthPubSubType> health_;
+  transport::Reader<um::RelayStatePubSubType> state_;
+  transport::Reader<um::TrackerEstimatePubSubType> estimates_;
+  transport::Reader<um::RelayPlanPubSubType> plan_;
+  std::vector<transport::Reader<TelemetryPubSub>> telemetry_;
+  std::vector<transport::Reader<um::SimTruthPubSubType>> truth_;
+  std::optional<transport::Writer<um::ClockTickPubSubType>> w_clock_;
+  std::optional<transport::Writer<um::MissionCommandPubSubType>> w_command_;
+  std::optional<transport::Writer<um::StepDonePubSubType>> w_done_;
+  std::optional<transport::Writer<TelemetryPubSub>> w_telemetry_;
+  std::optional<transport::Writer<um::SimTruthPubSubType>> w_truth_;
+  std::optional<transport::Writer<um::RelayStatePubSubType>> w_state_;
+  std::atomic<bool> stop_{false};
+  std::thread thread_;
+};
+
 // Mission-level security tests. Until the start probes (docs/security.md, "Known
 // limits") Fast DDS 2.9.1 lost a stream in some secure starts and these were disabled.
-TEST_CASE("security: a secure mission flies the insecure trace, and a participant without an identity reads nothing and injects nothing",
+TEST_CASE("security: a secure mission flies the insecure trace, and a participant without an identity reads nothing and injects nothing on any topic",
           "[services][security][security-mission]") {
   const auto dir = fresh_dir("security");
   const auto fleet = make_fleet(dir);
@@ -2365,41 +2519,109 @@ TEST_CASE("security: a secure mission flies the insecure trace, and a participan
     const auto plain = dir / "plain";
     fs::create_directories(plain);
     const std::string m = mission_yaml(plain, domain::secure_plain_mission, 100);
-    transport::Participant outsider({domain::secure_plain_mission, "outsider", qos_file(), "", {}, {}});
-    auto reader = outsider.reader<TelemetryPubSub>(transport::Topics().telemetry(1), transport::kTelemetryQos);
+    Outsider reads(domain::secure_plain_mission, false);
+    transport::Participant outsider({domain::secure_plain_mission, "outsider-writer", qos_file(), "", {}, {}});
     auto writer = outsider.writer<TelemetryPubSub>(transport::Topics().telemetry(2), transport::kTelemetryQos);
     Injector inject(writer, 9);
     Process launch({bin("uavrelay-launch"), m, "--no-plots"}, (plain / "launch.log").string());
-    const int rc = launch.wait(240);
+    const int rc = reads.fly(launch);
     inject.stop();
-    std::vector<uavrelay_msgs::msg::TrackerTelemetry> got;
-    reader.take(got);
+    const auto got = reads.read();
     INFO(launch.log());
     REQUIRE(rc == 0);
-    REQUIRE(got.size() >= 16);  // at least the writer's TRANSIENT_LOCAL history
+    // Every topic the mission writes is readable without security (commands: none sent).
+    for (const auto& [topic, n] : got) {
+      INFO(topic);
+      if (topic != "command") REQUIRE(n > 0);
+    }
+    REQUIRE(got.at("tracker1/telemetry") >= 16);  // at least the writer's TRANSIENT_LOCAL history
     REQUIRE_THAT(slurp(plain / "out" / "relay_samples.csv"), Contains("0,rejected_unknown_id,"));
   }
+  // Secure: a reader on every topic, a writer on every topic a process reads (a last
+  // tick, ABORT, step reports, telemetry, truth, a relay state): nothing read, nothing
+  // delivered (the mission flies its trace with status 0), nothing matched.
   const std::string m = mission_yaml(dir, domain::secure_mission, 300, "  security: security\n");
-  transport::Participant outsider({domain::secure_mission, "outsider", qos_file(), "", {}, {}});
-  auto reader = outsider.reader<TelemetryPubSub>(transport::Topics().telemetry(1), transport::kTelemetryQos);
-  auto writer = outsider.writer<TelemetryPubSub>(transport::Topics().telemetry(2), transport::kTelemetryQos);
-  Injector inject(writer, 9);
+  Outsider outsider(domain::secure_mission, true);
   Process launch({bin("uavrelay-launch"), m, "--no-plots"}, (dir / "launch.log").string());
-  const int rc = launch.wait(240);
-  inject.stop();
-  std::vector<uavrelay_msgs::msg::TrackerTelemetry> got;
-  reader.take(got);
+  const int rc = outsider.fly(launch);
+  outsider.stop();
+  const auto got = outsider.read();
   const std::string log = launch.log();
   INFO(log);
   REQUIRE(rc == 0);
   for (const char* who : {"clock", "recorder", "relay", "tracker1", "tracker2", "tracker3"}) {
     REQUIRE_THAT(log, Contains(std::string("DDS Security on: identity ") + who + " (CN=" + who + ",O=uavrelay)"));
   }
-  CHECK(reader.matched() == 0);
-  CHECK(writer.matched() == 0);
-  REQUIRE(got.empty());
+  CHECK(outsider.matched() == 0);
+  for (const auto& [topic, n] : got) {
+    INFO(topic);
+    REQUIRE(n == 0);
+  }
   REQUIRE_THAT(log, Contains("telemetry samples rejected by the relay: 0"));
   REQUIRE(slurp(dir / "out" / "traces" / "1_100_hybrid_F4.csv") == in_process_trace(m));
+}
+
+// What an eavesdropper on the network sees (issue 31): tcpdump captures every UDP
+// datagram of the mission's DDS domain (its RTPS port range, RTPS spec 9.6.1.1: 7400 +
+// 250 d .. + 249) while the paper mission flies, without and with security. Known
+// plaintext: tracker 1's true x at step 40 as the 8 bytes of its double (SimTruth's
+// position_m[0]) and the topic names in discovery. Without security all are on the
+// wire; with it (data, metadata and discovery encrypted: configs/security/make-certs)
+// the position is not, nor is rt/relay/state, and rt/tracker1/telemetry appears only
+// inside <topic> elements: the signed, unencrypted permissions documents that DDS
+// Security's authentication handshake carries (docs/security.md, "On the wire").
+TEST_CASE("security: on the wire, a tracker's position and the topic names are plaintext without security, and with it the position is absent and topic names only in the signed permissions",
+          "[services][security][security-mission]") {
+  if (std::system("command -v tcpdump > /dev/null") != 0) UAVRELAY_SKIP("tcpdump is not installed (scripts/bootstrap installs it)");
+  if (::geteuid() != 0) UAVRELAY_SKIP("capturing packets needs root");
+  const auto dir = fresh_dir("security-wire");
+  (void)make_fleet(dir);
+  const int d = domain::security_wire;
+  const std::string ports = std::to_string(7400 + 250 * d) + "-" + std::to_string(7400 + 250 * d + 249);
+  const auto capture = [&](const std::string& name, const std::string& extra) {
+    const fs::path run = dir / name;
+    fs::create_directories(run);
+    const std::string mission = mission_yaml(run, d, 100, extra);
+    const fs::path pcap = run / "wire.pcap";
+    Process dump({"/usr/bin/tcpdump", "-i", "any", "-U", "-n", "-s", "0", "-w", pcap.string(), "udp", "portrange", ports},
+                 (run / "tcpdump.log").string());
+    REQUIRE(eventually([&] { return dump.log().find("listening on") != std::string::npos || !dump.running(); }, 30));
+    REQUIRE(dump.running());
+    Process launch({bin("uavrelay-launch"), mission, "--no-plots"}, (run / "launch.log").string());
+    const int rc = launch.wait(240);
+    INFO(launch.log());
+    REQUIRE(rc == 0);
+    dump.signal(SIGINT);
+    REQUIRE(dump.wait(30) == 0);
+    INFO(dump.log());
+    return std::make_pair(slurp(pcap), mission);
+  };
+  const auto [plain, plain_mission] = capture("plain", "");
+  const auto [secure, secure_mission] = capture("secure", "  security: " + (dir / "security").string() + "\n");
+  // Tracker 1's truth at step 40: the trajectory's, as the tracker publishes it.
+  const auto mc = config::load_mission(plain_mission);
+  const auto trajs = config::build_trajectories(mc.scenario);
+  const auto& traj = *std::find_if(trajs.begin(), trajs.end(), [&](const auto& t) { return t.name == mc.scenario_id; });
+  const double x = traj.positions_at(40).at(0).x();
+  std::string x_bytes(sizeof x, '\0');
+  std::memcpy(x_bytes.data(), &x, sizeof x);
+  const auto occurrences = [](const std::string& hay, const std::string& needle) {
+    long n = 0;
+    for (auto at = hay.find(needle); at != std::string::npos; at = hay.find(needle, at + 1)) ++n;
+    return n;
+  };
+  const std::string topic = "rt/tracker1/telemetry";
+  INFO("capture sizes: " << plain.size() << " B plain, " << secure.size() << " B secure");
+  REQUIRE(plain.size() > 100000);
+  REQUIRE(secure.size() > plain.size() / 2);  // the secure run was captured as fully
+  REQUIRE(occurrences(plain, x_bytes) > 0);
+  REQUIRE(occurrences(plain, topic) > 0);
+  REQUIRE(occurrences(plain, "rt/relay/state") > 0);
+  REQUIRE(occurrences(plain, "<topic>") == 0);  // no permissions without security
+  REQUIRE(occurrences(secure, x_bytes) == 0);
+  REQUIRE(occurrences(secure, "rt/relay/state") == 0);  // (the permissions grant it as rt/relay*/*)
+  REQUIRE(occurrences(secure, topic) > 0);
+  REQUIRE(occurrences(secure, topic) == occurrences(secure, "<topic>" + topic + "</topic>"));
 }
 
 TEST_CASE("security: two relays, each with its own identity, fly the insecure trace, and relay 2 cannot publish relay 1's plan",

@@ -107,6 +107,7 @@ Mission load_mission(const MissionOptions& o, const std::string& argv0) {
     config::check_radio_time(m.config);
   }
   apply_discovery_options(o, m.config.discovery);
+  if (const auto why = config::security_discovery_conflict(m.config)) throw cli::UsageError("--discovery-server: " + *why);
   if (o.announce_protocol > 0) m.protocol = o.announce_protocol;
   auto trajs = config::build_trajectories(m.config.scenario);
   const auto it = std::find_if(trajs.begin(), trajs.end(), [&](const auto& t) { return t.name == m.config.scenario_id; });

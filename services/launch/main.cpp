@@ -245,6 +245,7 @@ int main(int argc, char** argv) {
       config::check_radio_time(m);  // a simulated radio flies in lockstep only
     }
     if (auto why = config::override_discovery(discovery_servers, peers, m.discovery)) throw cli::UsageError(*why);
+    if (auto why = config::security_discovery_conflict(m)) throw cli::UsageError("--discovery-server: " + *why);
     if (start_server && m.discovery.mode != config::DiscoveryMode::kServer) {
       throw cli::UsageError("--start-discovery-server needs server discovery (mission.discovery: server or --discovery-server)");
     }

@@ -701,6 +701,9 @@ MissionConfig parse_mission(const std::string& yaml, const std::string& file) {
   }
   if (auto v = s.at("restart_limit"); v.defined()) m.restart_limit = int_at_least(v, 0);
   read_discovery(s, m.discovery);
+  if (const auto why = security_discovery_conflict(m)) {
+    (s.has("discovery") ? s.at("discovery") : s.has("discovery_servers") ? s.at("discovery_servers") : s.node()).fail(*why);
+  }
   if (auto v = s.at("origin"); v.defined()) {
     // The mission ENU frame's geodetic origin (autopilot adapters map each vehicle's
     // local NED frame through it; docs/deploy.md, "Autopilots").
@@ -727,6 +730,12 @@ MissionConfig parse_mission(const std::string& yaml, const std::string& file) {
   // Before any work: what the services cannot fly.
   if (m.scenario.joint_mission_error) throw *m.scenario.joint_mission_error;
   return m;
+}
+
+std::optional<std::string> security_discovery_conflict(const MissionConfig& m) {
+  if (m.security_dir.empty() || m.discovery.mode != DiscoveryMode::kServer) return std::nullopt;
+  return "server discovery cannot carry a secure mission (security: is set): Fast DDS 2.9's fast-discovery-server has no "
+         "identity, and secure participants refuse to exchange endpoints through it; use multicast or peers discovery";
 }
 
 void check_radio_time(const MissionConfig& m) {

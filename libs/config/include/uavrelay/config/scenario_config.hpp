@@ -204,6 +204,13 @@ struct MissionConfig {
 /// Throws the radio's ConfigError when a mission with a simulated radio (not ideal)
 /// is to run in real time (the services call it again after --time-scale/--realtime).
 void check_radio_time(const MissionConfig& m);
+/// What is wrong with a mission's security and discovery together, or nullopt: DDS
+/// Security through a Fast DDS Discovery Server does not work with Fast DDS 2.9's
+/// fast-discovery-server, which has no identity (secure participants refuse to
+/// exchange endpoints through it: "RTPS_EDP Error: Security manager returns an error";
+/// the mission never starts). The loader refuses it at the key, the services after
+/// --discovery-server.
+[[nodiscard]] std::optional<std::string> security_discovery_conflict(const MissionConfig& m);
 [[nodiscard]] MissionConfig parse_mission(const std::string& yaml, const std::string& file);
 
 /// The engine's settings for one online run (relay, sensors, noise seed): the one

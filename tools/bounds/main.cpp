@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "uavrelay/config/limits.hpp"
 #include "uavrelay/config/scenario_config.hpp"
 #include "uavrelay/network/bounds.hpp"
 #include "uavrelay/network/relay_bounds.hpp"
@@ -39,6 +40,11 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(1, 20));
   app.add_option("--step-s", step_s, "resampling step for --trajectory (default 2 s)")
       ->check(cli::kPositive);
+  double trajectory_max_speed_mps = 0.0;
+  app.add_option("--trajectory-max-speed-mps", trajectory_max_speed_mps,
+                 "the fastest a flight log may fly (default: the file's scenario.flight_log_max_speed_mps, else the relay's "
+                 "filter bank limit, 150 m/s)")
+      ->check(CLI::Range(1.0, config::limits::kMaxSpeedMps));
   app.add_option("--relays", relays,
                  "also the bound for K relays, comma-separated K >= 2 (K = 2 exact, K >= 3 an upper bound that ignores "
                  "relay-relay links; network/relay_bounds.hpp); slow beyond about 8 trackers")
@@ -55,6 +61,7 @@ int main(int argc, char** argv) {
       cfg.flight_log_path = trajectory_file;
     }
     if (step_s > 0.0) cfg.step_s = step_s;
+    if (trajectory_max_speed_mps > 0.0) cfg.flight_log_max_speed_mps = trajectory_max_speed_mps;
     if (!scenarios.empty()) {
       if (cfg.source != config::TrajectorySource::kPublished) {
         throw CLI::ValidationError("--scenarios", "applies to the published scenario set only");

@@ -44,10 +44,10 @@ int main(int argc, char** argv) {
   auto* status = app.add_subcommand("status", "every process's state, step and health");
   for (auto* c : {start, stop, abort}) {
     c->add_option("--reason", reason, "logged by every process that acts on it");
-    c->add_option("--timeout-s", timeout_s, "how long to wait for the mission's processes to hear it")
-        ->capture_default_str()->check(cli::kPositive);
+    c->add_option("--timeout-s", timeout_s, "how long to wait for the mission's processes to hear it (at most an hour)")
+        ->capture_default_str()->check(CLI::Range(0.001, 3600.0));
   }
-  status->add_option("--wait-s", wait_s, "how long to listen")->capture_default_str()->check(cli::kPositive);
+  status->add_option("--wait-s", wait_s, "how long to listen (at most an hour)")->capture_default_str()->check(CLI::Range(0.001, 3600.0));
   status->add_flag("--csv", csv, "CSV instead of a table");
   app.require_subcommand(1);
   return cli::run_cli(app, argc, argv, [&] {

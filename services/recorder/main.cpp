@@ -39,7 +39,7 @@ int main(int argc, char** argv) {
   std::string out_dir;
   std::string mcap_path;
   add_mission_options(app, mission, argv[0]);
-  app.add_option("--out", out_dir, "output directory (default: the mission's out)");
+  app.add_option("--out", out_dir, "output directory (default: the mission's out)")->check(cli::kNonEmpty);
   app.add_option("--mcap", mcap_path,
                  "also record the mission's topics (telemetry, truth, relay state, estimates, plans) into this MCAP "
                  "file (ROS 2 profile, CDR, ros2idl schemas; relative to the output directory)");

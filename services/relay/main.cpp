@@ -84,7 +84,8 @@ int main(int argc, char** argv) {
                  "which of the mission's relay.count relays this is (1..K): namespace relay<k> and priority k when K > 1")
       ->check(CLI::Range(1, 4))
       ->capture_default_str();
-  app.add_option("--out", out_dir, "where relay_samples.csv and the airframe record go (default: the mission's out)");
+  app.add_option("--out", out_dir, "where relay_samples.csv and the airframe record go (default: the mission's out)")
+      ->check(cli::kNonEmpty);
   add_px4_options(app, px4_options,
                   "where the relay's own state comes from: sim (it flies its plan exactly) or px4 (its autopilot's "
                   "vehicle_local_position, and the plan goes to the autopilot as setpoints; needs real time and mission.origin)");

@@ -41,6 +41,11 @@ inline const CLI::Validator kPositive(
     },
     "> 0");
 
+/// Validator for a path option that must name something: "" is not "the default".
+inline const CLI::Validator kNonEmpty(
+    [](std::string& value) -> std::string { return value.empty() ? "must name a directory or file, got ''" : std::string(); },
+    "PATH");
+
 /// A comma-separated option meant as a set: an empty item ("1,,2") or a repeated one
 /// is a usage error (CLI::ValidationError, exit 2) naming the option and the item.
 template <class T>

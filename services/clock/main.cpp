@@ -142,8 +142,7 @@ int main(int argc, char** argv) {
     // run (an earlier mission with the same out) is not resumed.
     std::uint64_t run_id = 0;
     for (std::random_device rd; run_id == 0;) run_id = (static_cast<std::uint64_t>(rd()) << 32) | rd();
-    const std::int64_t start_utc_ns =
-        std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch()).count();
+    const std::int64_t start_utc_ns = utc_now_ns();
     spdlog::info("mission run {:016x}, started {}", run_id, mcap::format_utc(static_cast<std::uint64_t>(start_utc_ns)));
     const double t_start = wall_s();
     control.set(H::RUNNING);

@@ -203,6 +203,10 @@ std::unique_ptr<transport::Participant> join_mission(const Mission& m, const std
   return p;
 }
 
+std::int64_t utc_now_ns() {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch()).count();
+}
+
 std::vector<std::string> step_reporter_names(const Mission& m) {
   std::vector<std::string> names = sim::relay_names(m.run.fleet.relays);
   names.emplace_back("recorder");
@@ -438,8 +442,9 @@ void TickSource::drain() {
   std::vector<msg::ClockTick> got;
   reader_.take(got);
   for (const auto& t : got) {
-    if (!first_) first_ = mission::Tick{t.step(), t.t_s(), t.last(), t.run_id(), t.start_utc_ns()};
-    follower_.offer({t.step(), t.t_s(), t.last(), t.run_id(), t.start_utc_ns()}, wall_s());
+    const mission::Tick tick{t.step(), t.t_s(), t.last(), t.run_id(), t.start_utc_ns()};
+    if (!first_) first_ = tick;
+    follower_.offer(tick, wall_s());
   }
 }
 

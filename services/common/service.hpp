@@ -80,6 +80,10 @@ void add_mission_options(CLI::App& app, MissionOptions& options, const std::stri
 /// Loads the mission file and applies the options. Throws config::ConfigError (exit 2).
 Mission load_mission(const MissionOptions& options, const std::string& argv0);
 
+/// This host's UTC time, nanoseconds since the Unix epoch (dates: the mission's start,
+/// recordings).
+[[nodiscard]] std::int64_t utc_now_ns();
+
 /// The processes of a mission that report steps (trackers, relays, the recorder, the
 /// radio when simulated), by the names they report with; the clock is the rest.
 [[nodiscard]] std::vector<std::string> step_reporter_names(const Mission& m);

@@ -55,6 +55,9 @@ int main(int argc, char** argv) {
     setup_logging("ctl");
     install_signal_handlers();
     auto p = join_mission(m, fmt::format("ctl-{}", getpid()));
+    // Every process of the mission, from the mission file: the step reporters and the clock.
+    std::vector<std::string> expected = step_reporter_names(m);
+    expected.emplace_back("clock");
     if (status->parsed()) {
       auto reader = p->reader<msg::ProcessHealthPubSubType>(m.topics.health(), transport::kHealthQos, m.health_history());
       std::map<std::string, msg::ProcessHealth> last;
@@ -67,8 +70,6 @@ int main(int argc, char** argv) {
       }
       // Every process the mission file names, answered or not: for one that did not, why
       // (mission::unmatched_cause, from what discovery shows).
-      std::vector<std::string> expected = step_reporter_names(m);
-      expected.emplace_back("clock");
       std::vector<mission::DiscoveredParticipant> seen;
       for (const auto& peer : p->peers()) seen.push_back({peer.name, peer.user_data});
       std::vector<std::pair<std::string, std::string>> missing;  // name, likely cause
@@ -110,14 +111,14 @@ int main(int argc, char** argv) {
     c.reason(reason);
     auto writer = p->writer<msg::MissionCommandPubSubType>(m.topics.command(), transport::kCommandQos);
     const char* what = start->parsed() ? "START" : stop->parsed() ? "STOP" : "ABORT";
-    // Every process of the mission reads commands (the step reporters and the clock, from
-    // the mission file): wait until all of them matched, then send; past the timeout,
-    // send to those that did and say that the rest did not hear it (status 3). No
-    // "quiet for a while" guess: under load discovery can pause for longer than any.
-    const auto expected = static_cast<int>(mission::step_reporters(m.fleet) + 1);
+    // Every process of the mission reads commands: wait until all of them matched, then
+    // send; past the timeout, send to those that did and say that the rest did not hear
+    // it (status 3). No "quiet for a while" guess: under load discovery can pause for
+    // longer than any.
+    const auto listeners = static_cast<int>(expected.size());
     const double until = wall_s() + timeout_s;
     int matched = writer.matched();
-    while (matched < expected && wall_s() < until && !stop_requested().load()) {
+    while (matched < listeners && wall_s() < until && !stop_requested().load()) {
       std::this_thread::sleep_for(std::chrono::milliseconds(20));
       matched = writer.matched();
     }
@@ -133,9 +134,9 @@ int main(int argc, char** argv) {
     const bool acked = writer.wait_acked(std::chrono::milliseconds(static_cast<long>(1000.0 * std::max(0.5, until - wall_s()))));
     spdlog::info("{} sent to {} process(es){}", what, matched, acked ? ", all acknowledged" : "; not all acknowledged in time");
     if (!acked) return cli::kExitFailure;
-    if (matched < expected) {
+    if (matched < listeners) {
       spdlog::warn("only {} of the mission's {} processes listened within {:g} s: the others did not hear the {}", matched,
-                   expected, timeout_s, what);
+                   listeners, timeout_s, what);
       return cli::kExitIncomplete;
     }
     return cli::kExitOk;

@@ -13,6 +13,7 @@
 #include <map>
 
 #include "../common/service.hpp"
+#include "uavrelay/mission/miss_tally.hpp"
 #include "uavrelay/cli/cli.hpp"
 #include "uavrelay/mission/exit_status.hpp"
 #include "uavrelay/radio/radio.hpp"
@@ -90,7 +91,7 @@ int main(int argc, char** argv) {
           relay_before = it->second;
         } else if (!relay_at.empty()) {
           relay_before = relay_at.rbegin()->second;
-          if (++stale_relay_steps <= 10 || stale_relay_steps % 1000 == 0) {
+          if (mission::log_nth(++stale_relay_steps)) {
             spdlog::warn("step {}: no relay state of step {} within {:g} s: deciding from its state of step {} (#{})", step,
                          step - 1, relay_wait_s, relay_at.rbegin()->first, stale_relay_steps);
           }

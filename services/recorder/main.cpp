@@ -332,8 +332,7 @@ int main(int argc, char** argv) {
     trace.close();
     if (mcap) {
       if (!mcap->dated()) {  // no tick ever came: whatever was recorded is dated now
-        mcap->start_at(static_cast<std::uint64_t>(
-            std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch()).count()));
+        mcap->start_at(static_cast<std::uint64_t>(utc_now_ns()));
       }
       mcap->close();
       viewer->close();

@@ -250,7 +250,7 @@ int main(int argc, char** argv) {
     std::map<std::uint32_t, long> rejections_logged;
     const auto log_rejection = [&](std::uint32_t topic_id, std::uint32_t uav_id, std::int64_t step, const std::string& why) {
       const long n = ++rejections_logged[topic_id];
-      if (n <= 10 || n % 1000 == 0) {
+      if (mission::log_nth(n)) {
         spdlog::warn("rejected sample #{} on {} (uav_id {}, step {}): {}", n, m.topics.telemetry(topic_id), uav_id, step, why);
       }
     };
@@ -294,7 +294,7 @@ int main(int argc, char** argv) {
           for (std::size_t w = 0; w < g.waypoints_x_m().size() && w < g.waypoints_y_m().size(); ++w) {
             in.positions_m.emplace_back(g.waypoints_x_m()[w], g.waypoints_y_m()[w]);
           }
-          if (!exchange.offer(in) && (++plans_refused <= 10 || plans_refused % 1000 == 0)) {
+          if (!exchange.offer(in) && mission::log_nth(++plans_refused)) {
             spdlog::warn("refused plan #{} on {} (step {}): a position not finite, no waypoints, or a step far ahead", plans_refused,
                          m.topics.relay_plan(sim::relay_namespace(static_cast<int>(j) + 1, relay_count)), g.step());
           }
@@ -398,7 +398,7 @@ int main(int argc, char** argv) {
       if (autopilot) {  // where the airframe is, not where the plan said it would be
         if (const auto own = autopilot->state_at(tick_wall_s, m.config.time_scale)) {
           node.resume(*own);
-        } else if (++own_state_missing <= 10 || own_state_missing % 1000 == 0) {
+        } else if (mission::log_nth(++own_state_missing)) {
           spdlog::warn("step {}: no fix from the autopilot for {:g} s: planning from the relay's own prediction (#{})", step,
                        px4_options.max_age_s, own_state_missing);
         }
@@ -435,7 +435,7 @@ int main(int argc, char** argv) {
       const double compute_ms = 1000.0 * (wall_s() - t0);
       if (autopilot) autopilot->fly_to(rstep.next);
       if (rstep.plan && rstep.plan->status == planning::PlanStatus::kStoppedBestSoFar &&
-          (++deadline_steps <= 10 || deadline_steps % 1000 == 0)) {
+          mission::log_nth(++deadline_steps)) {
         spdlog::warn("step {}: planning deadline ({:g} ms) reached after {} nodes: flying the best plan found so far (#{})", step,
                      budget_ms, rstep.plan->nodes_expanded, deadline_steps);
       }

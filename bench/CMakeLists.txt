@@ -3,5 +3,5 @@ uavrelay_executable(uavrelay-bench SOURCES bench_models.cpp bench_planning.cpp
        benchmark::benchmark)
 
 uavrelay_executable(uavrelay-dds-latency SOURCES dds_latency.cpp
-  DEPS uavrelay::transport uavrelay::msgs CLI11::CLI11)
+  DEPS uavrelay::transport uavrelay::msgs uavrelay::cli uavrelay::config CLI11::CLI11)
 target_compile_definitions(uavrelay-dds-latency PRIVATE UAVRELAY_BINARY_DIR="${PROJECT_BINARY_DIR}")

@@ -11,6 +11,7 @@
 #include <thread>
 
 #include "../common/service.hpp"
+#include "uavrelay/config/limits.hpp"
 #include "uavrelay/cli/cli.hpp"
 #include "uavrelay/mcap/writer.hpp"
 #include "uavrelay/mission/barrier.hpp"
@@ -30,9 +31,9 @@ int main(int argc, char** argv) {
   app.add_flag("--realtime", realtime, "tick on the wall clock instead of lockstep");
   app.add_option("--startup-timeout-s", startup_s, "how long to wait for every participant")
       ->capture_default_str()
-      ->check(cli::kPositive);
+      ->check(cli::in_range(0.001, config::limits::kMaxWaitS, "s"));
   app.add_option("--max-steps-per-s", max_rate, "lockstep: never faster than this (0: as fast as possible)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(cli::in_range(0.0, 1e6, "steps/s"));
   return cli::run_cli(app, argc, argv, [&] {
     Mission m = load_mission(mission, argv[0]);
     if (realtime) {
@@ -40,6 +41,9 @@ int main(int argc, char** argv) {
       config::check_radio_time(m.config);
     }
     const bool lockstep = m.lockstep();
+    if (!lockstep && max_rate > 0.0) {
+      throw cli::UsageError("--max-steps-per-s: means nothing in real time (the mission's time_scale paces the clock)");
+    }
     setup_logging("clock");
     install_signal_handlers();
     auto p = join_mission(m, "clock");

@@ -31,15 +31,24 @@ struct Px4Options {
   std::string source = "sim";  ///< sim | px4
   std::string px4_namespace;   ///< PX4's client namespace (px4_1); empty: rt/fmu/...
   double max_age_s = 0.5;      ///< wall seconds after which a fix is too old for a step
+  std::vector<const CLI::Option*> px4_only;  ///< options that mean something with --source px4 only
   [[nodiscard]] bool px4() const { return source == "px4"; }
 };
 /// --source (described by `source_help`), --px4-namespace, --px4-max-age.
 inline void add_px4_options(CLI::App& app, Px4Options& o, const std::string& source_help) {
   app.add_option("--source", o.source, source_help)->check(CLI::IsMember({"sim", "px4"}))->capture_default_str();
-  app.add_option("--px4-namespace", o.px4_namespace, "PX4's topic namespace: px4_1 uses rt/px4_1/fmu/...; empty (default) rt/fmu/...");
-  app.add_option("--px4-max-age", o.max_age_s, "wall seconds after which an autopilot fix is too old for a step")
-      ->check(CLI::PositiveNumber)
-      ->capture_default_str();
+  o.px4_only.push_back(
+      app.add_option("--px4-namespace", o.px4_namespace, "PX4's topic namespace: px4_1 uses rt/px4_1/fmu/...; empty (default) rt/fmu/..."));
+  o.px4_only.push_back(app.add_option("--px4-max-age", o.max_age_s, "wall seconds after which an autopilot fix is too old for a step")
+                           ->check(cli::in_range(0.001, 60.0, "s"))
+                           ->capture_default_str());
+}
+/// An option about PX4 given with --source sim is a usage error (it would be ignored).
+inline void require_px4_source_for_px4_options(const Px4Options& o) {
+  if (o.px4()) return;
+  for (const CLI::Option* opt : o.px4_only) {
+    if (opt->count() > 0) throw cli::UsageError(opt->get_name() + ": means nothing with --source sim (it is about reading PX4)");
+  }
 }
 /// An autopilot needs the mission on the globe and real time (cli::UsageError, exit 2).
 inline void require_px4_mission(const Mission& m) {

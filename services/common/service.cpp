@@ -1,5 +1,6 @@
 #include "service.hpp"
 
+#include "uavrelay/config/limits.hpp"
 #include "uavrelay/sim/fleet.hpp"
 
 #include <fcntl.h>
@@ -70,9 +71,9 @@ double wall_s() {
 void add_mission_options(CLI::App& app, MissionOptions& o, const std::string& argv0) {
   o.file = cli::default_data_file(o.file, argv0);
   app.add_option("--config", o.file, "mission YAML")->capture_default_str()->check(CLI::ExistingFile);
-  app.add_option("--domain", o.domain, "DDS domain id (overrides the mission)")->check(CLI::Range(0, 230));
+  app.add_option("--domain", o.domain, "DDS domain id (overrides the mission)")->check(CLI::Range(0, config::limits::kMaxDomainId));
   app.add_option("--time-scale", o.time_scale, "real time at this speed-up (overrides the mission's time)")
-      ->check(cli::kPositive);
+      ->check(cli::in_range(config::limits::kMinTimeScale, config::limits::kMaxTimeScale));
   auto* server = app.add_option("--discovery-server", o.discovery_servers,
                                 "ADDR:PORT of a Fast DDS Discovery Server (repeat for ids 0, 1, ...; overrides the mission's discovery)");
   app.add_option("--peer", o.peers, "ADDR[:PORT] of an initial peer: unicast discovery, no multicast (repeat; overrides the mission's discovery)")

@@ -10,6 +10,7 @@
 #include <thread>
 
 #include "../common/service.hpp"
+#include "uavrelay/config/limits.hpp"
 #include "uavrelay/mission/protocol.hpp"
 #include "uavrelay/cli/cli.hpp"
 
@@ -45,9 +46,9 @@ int main(int argc, char** argv) {
   for (auto* c : {start, stop, abort}) {
     c->add_option("--reason", reason, "logged by every process that acts on it");
     c->add_option("--timeout-s", timeout_s, "how long to wait for the mission's processes to hear it (at most an hour)")
-        ->capture_default_str()->check(CLI::Range(0.001, 3600.0));
+        ->capture_default_str()->check(cli::in_range(0.001, config::limits::kMaxWaitS, "s"));
   }
-  status->add_option("--wait-s", wait_s, "how long to listen (at most an hour)")->capture_default_str()->check(CLI::Range(0.001, 3600.0));
+  status->add_option("--wait-s", wait_s, "how long to listen (at most an hour)")->capture_default_str()->check(cli::in_range(0.001, config::limits::kMaxWaitS, "s"));
   status->add_flag("--csv", csv, "CSV instead of a table");
   app.require_subcommand(1);
   return cli::run_cli(app, argc, argv, [&] {

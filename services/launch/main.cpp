@@ -31,6 +31,7 @@
 #include <sstream>
 #include <thread>
 
+#include "uavrelay/config/limits.hpp"
 #include "uavrelay/config/scenario_config.hpp"
 #include "uavrelay/cli/cli.hpp"
 #include "uavrelay/cli/paths.hpp"
@@ -215,8 +216,9 @@ int main(int argc, char** argv) {
   Scheduling scheduling = Scheduling::kAuto;
   app.add_option("mission", mission_file, "mission YAML")->capture_default_str()->check(CLI::ExistingFile);
   app.add_option("--out", out_dir, "output directory (default: the mission's out)");
-  app.add_option("--domain", domain, "DDS domain id (overrides the mission)")->check(CLI::Range(0, 230));
-  app.add_option("--time-scale", time_scale, "run in real time at this speed-up instead of lockstep")->check(cli::kPositive);
+  app.add_option("--domain", domain, "DDS domain id (overrides the mission)")->check(CLI::Range(0, config::limits::kMaxDomainId));
+  app.add_option("--time-scale", time_scale, "run in real time at this speed-up instead of lockstep")
+      ->check(cli::in_range(config::limits::kMinTimeScale, config::limits::kMaxTimeScale));
   app.add_flag("--no-plots", no_plots, "skip the trajectory PNG");
   app.add_flag("--mcap", record_mcap, "also record the mission's topics into <out>/mission.mcap (Foxglove, rosbag2: docs/viewing.md)");
   auto* on = app.add_flag("--restart", restart_on, "restart a UAV process that dies (default: the mission's restart key, on-failure)");

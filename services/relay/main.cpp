@@ -23,6 +23,7 @@
 
 #include "../common/service.hpp"
 #include "px4_link.hpp"
+#include "uavrelay/config/limits.hpp"
 #include "uavrelay/cli/cli.hpp"
 #include "uavrelay/mission/airframe.hpp"
 #include "uavrelay/mission/gate.hpp"
@@ -82,16 +83,17 @@ int main(int argc, char** argv) {
       ->group("");
   app.add_option("--relay-index", relay_index,
                  "which of the mission's relay.count relays this is (1..K): namespace relay<k> and priority k when K > 1")
-      ->check(CLI::Range(1, 4))
+      ->check(CLI::Range(1, config::limits::kMaxRelays))
       ->capture_default_str();
   app.add_option("--out", out_dir, "where relay_samples.csv and the airframe record go (default: the mission's out)")
       ->check(cli::kNonEmpty);
   add_px4_options(app, px4_options,
                   "where the relay's own state comes from: sim (it flies its plan exactly) or px4 (its autopilot's "
                   "vehicle_local_position, and the plan goes to the autopilot as setpoints; needs real time and mission.origin)");
-  app.add_option("--setpoint-hz", setpoint_hz, "rate of the setpoint stream to PX4 (PX4 needs at least 2 Hz)")
-      ->check(CLI::Range(2.0, 1000.0))
-      ->capture_default_str();
+  px4_options.px4_only.push_back(
+      app.add_option("--setpoint-hz", setpoint_hz, "rate of the setpoint stream to PX4 (PX4 needs at least 2 Hz)")
+          ->check(cli::in_range(2.0, 1000.0, "Hz"))
+          ->capture_default_str());
   app.add_option("--plan-budget-ms", plan_budget_ms,
                  "planning deadline per step in wall milliseconds; past it the relay flies the best plan found so far "
                  "(default: half the step's wall period in real time, none in lockstep; 0: none)")
@@ -113,6 +115,7 @@ int main(int argc, char** argv) {
     const sim::RelaySettings& rs = m.run.relay;
     const auto& roster = m.trajectory.ids;
     sim::RelayNode node(rs, roster);
+    require_px4_source_for_px4_options(px4_options);
     if (px4_options.px4()) require_px4_mission(m);
     // Lockstep waits for every step, so no deadline (the trace stays exact); real time
     // gives the search half the step by default.

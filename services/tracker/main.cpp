@@ -35,6 +35,7 @@ int main(int argc, char** argv) {
     setup_logging(name);
     install_signal_handlers();
     const bool px4 = px4_options.px4();
+    require_px4_source_for_px4_options(px4_options);
     if (px4) require_px4_mission(m);
     auto p = join_mission(m, name);
     std::unique_ptr<SensorSource> sensors;

@@ -65,7 +65,7 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--port", port, "TCP port (0: any free one, printed)")->check(CLI::Range(0, 65535))->capture_default_str();
   app.add_option("--max-rate-hz", max_rate_hz, "messages per second per channel and client, at most (a slow client gets the newest)")
-      ->check(cli::kPositive)
+      ->check(cli::in_range(0.01, 1000.0, "Hz"))
       ->capture_default_str();
   app.add_option("--www", www, "directory of the browser page (default: the installed configs/viewer)");
   app.add_flag("--exit-after-mission", exit_after, "exit once the mission's last step is shown (default: serve until stopped)");

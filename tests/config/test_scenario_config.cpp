@@ -78,8 +78,8 @@ TEST_CASE("errors name file, line, column and key", "[config][errors]") {
   REQUIRE_THAT(where("network:\n  ranges_km: [50, -1]\n"), Contains("s.yaml:2:19: network.ranges_km[1]: must be > 0"));
   REQUIRE_THAT(where("relay:\n  speeds_mps: []\n"), Contains("s.yaml:2:15: relay.speeds_mps: must not be empty"));
   REQUIRE_THAT(where("relay:\n  turns_deg: []\n"), Contains("relay.turns_deg: must not be empty"));
-  REQUIRE_THAT(where("scenario:\n  step_s: 0\n"), Contains("s.yaml:2:11: scenario.step_s: must be > 0"));
-  REQUIRE_THAT(where("scenario:\n  step_s: -2\n"), Contains("scenario.step_s: must be > 0"));
+  REQUIRE_THAT(where("scenario:\n  step_s: 0\n"), Contains("s.yaml:2:11: scenario.step_s: must be within [0.01, 3600] s"));
+  REQUIRE_THAT(where("scenario:\n  step_s: -2\n"), Contains("scenario.step_s: must be within [0.01, 3600] s"));
   REQUIRE_THAT(where("scenario:\n  source: fleet\n"), Contains("s.yaml:2:3: scenario: source 'fleet' needs at least one tracker"));
   REQUIRE_THAT(where("scenario:\n  source: fleet\n  trackers: []\n"), Contains("scenario.trackers: source 'fleet' needs"));
   REQUIRE_THAT(where("scenario:\n  published: [0]\n"), Contains("s.yaml:2:15: scenario.published[0]: published scenario ids are 1..20"));
@@ -231,7 +231,7 @@ scenario:
   REQUIRE_THAT(where_mission("scenario:\n  source: published\n"),
                Contains("m.yaml:1:1: mission: required section is missing: this is not a mission file"));
   REQUIRE_THAT(where_mission("mission:\n  horizon: 9\n"), Contains("m.yaml:2:12: mission.horizon: must be within 1..8"));
-  REQUIRE_THAT(where_mission("mission:\n  domain_id: 231\n"), Contains("m.yaml:2:14: mission.domain_id: must be <= 230"));
+  REQUIRE_THAT(where_mission("mission:\n  domain_id: 231\n"), Contains("m.yaml:2:14: mission.domain_id: must be within 0..230"));
   REQUIRE_THAT(where_mission("mission:\n  time: fast\n"), Contains("mission.time: must be lockstep or realtime"));
   REQUIRE_THAT(where_mission("mission:\n  algorithm: warp\n"), Contains("mission.algorithm: unknown algorithm 'warp'"));
   REQUIRE_THAT(where_mission("mission:\n  colour: red\n"), Contains("m.yaml:2:3: mission.colour: unknown key"));
@@ -428,12 +428,12 @@ TEST_CASE("a flight log faster than the relay's filter bank accepts is refused b
   const std::string scenario = "scenario:\n  source: flight_log\n  flight_log: " + log + "\n";
   const ScenarioConfig plain = parse_scenario(scenario, dir + "/s.yaml");
   const double bank_limit = uavrelay::estimation::FilterBankSettings{}.max_speed_mps;
-  REQUIRE(plain.flight_log_max_speed_mps == bank_limit);
+  REQUIRE(plain.max_tracker_speed_mps == bank_limit);
   REQUIRE_THROWS_WITH(build_trajectories(plain), Contains("fast.csv:3:3: id 1 moves at 200 m/s since line 2, more than 150 m/s "
-                                                          "(scenario.flight_log_max_speed_mps, default"));
+                                                          "(scenario.max_tracker_speed_mps, default"));
   REQUIRE(relay_settings(plain, uavrelay::sim::Algorithm::kBridge, 2, 1000.0, 2.0).filter.max_speed_mps == bank_limit);
   // Raised to 250: the log flies, and the relay's bank accepts what it flies.
-  const ScenarioConfig fast = parse_scenario(scenario + "  flight_log_max_speed_mps: 250\n", dir + "/s.yaml");
+  const ScenarioConfig fast = parse_scenario(scenario + "  max_tracker_speed_mps: 250\n", dir + "/s.yaml");
   REQUIRE(build_trajectories(fast).front().steps() == 3);
   const auto settings = relay_settings(fast, uavrelay::sim::Algorithm::kBridge, 2, 1000.0, 2.0);
   REQUIRE(settings.filter.max_speed_mps == 250.0);
@@ -446,5 +446,29 @@ TEST_CASE("a flight log faster than the relay's filter bank accepts is refused b
   REQUIRE(strict.ingest(s) == uavrelay::estimation::SampleVerdict::kRejectedImplausible);
   REQUIRE(raised.ingest(s) == uavrelay::estimation::SampleVerdict::kInitialized);
   // Beyond config::limits: refused at the key.
-  REQUIRE_THAT(where(scenario + "  flight_log_max_speed_mps: 1001\n"), Contains("s.yaml:4:29: scenario.flight_log_max_speed_mps: must be <= 1000 m/s"));
+  REQUIRE_THAT(where(scenario + "  max_tracker_speed_mps: 1001\n"), Contains("s.yaml:4:26: scenario.max_tracker_speed_mps: must be <= 1000 m/s"));
+}
+
+TEST_CASE("generated trackers are held to the filter bank's speed limit too: refused above it, flown when the key raises it",
+          "[config][errors]") {
+  // A fleet tracker at 200 m/s: the bank (150 m/s) would refuse every sample it sends.
+  const std::string fleet = "scenario:\n  source: fleet\n  trackers:\n    - {id: 1, start_m: [0, 0], heading_deg: 0, speed_mps: 200}\n";
+  REQUIRE_THAT(where(fleet), Contains("s.yaml:4:59: scenario.trackers[0].speed_mps: 200 m/s (plus 5 sigma of velocity noise"));
+  // The margin is the sensor's velocity noise: 148 m/s with sigma 0.3 (5 sigma 1.5) passes
+  // 150, 149 does not; with sigma 0 both fly.
+  const std::string near = "scenario:\n  source: fleet\n  trackers:\n    - {id: 1, start_m: [0, 0], heading_deg: 0, speed_mps: ";
+  const std::string noise = "estimation:\n  sensor_noise: {position_sigma_m: 3, velocity_sigma_mps: 0.3, accel_sigma_mps2: 0.3}\n";
+  REQUIRE_NOTHROW(parse_scenario(near + "148}\n" + noise, "s.yaml"));
+  REQUIRE_THAT(where(near + "149}\n" + noise), Contains("scenario.trackers[0].speed_mps: 149 m/s (plus 5 sigma of velocity noise, 1.5 m/s)"));
+  REQUIRE_NOTHROW(parse_scenario(near + "149}\nestimation:\n  sensor_noise: {velocity_sigma_mps: 0}\n", "s.yaml"));
+  // Random trackers likewise, named at the speed that is too fast.
+  REQUIRE_THAT(where("scenario:\n  source: random\n  random:\n    speeds_mps: [20, 400]\n"),
+               Contains("s.yaml:4:22: scenario.random.speeds_mps[1]: 400 m/s"));
+  // Raised: the fleet flies and the relay's bank accepts what it flies.
+  const ScenarioConfig raised = parse_scenario(fleet + "  max_tracker_speed_mps: 250\n", "s.yaml");
+  REQUIRE(relay_settings(raised, uavrelay::sim::Algorithm::kBridge, 2, 1000.0, 2.0).filter.max_speed_mps == 250.0);
+  // The default keeps the bank's own limit (and every existing trace as it was).
+  const ScenarioConfig plain = parse_scenario("scenario:\n  source: random\n", "s.yaml");
+  REQUIRE(relay_settings(plain, uavrelay::sim::Algorithm::kBridge, 2, 1000.0, 2.0).filter.max_speed_mps ==
+          uavrelay::estimation::FilterBankSettings{}.max_speed_mps);
 }

@@ -34,15 +34,15 @@ int main(int argc, char** argv) {
       ->check(CLI::ExistingFile);
   app.add_option("--ranges-km", ranges_km, "communication ranges in km, comma-separated")
       ->delimiter(',')
-      ->check(cli::kPositive);
+      ->check(cli::kPositive & CLI::Range(0.0, config::limits::kMaxRangeKm));
   app.add_option("--scenarios", scenarios, "published scenario ids to use (comma-separated)")
       ->delimiter(',')
       ->check(CLI::Range(1, 20));
   app.add_option("--step-s", step_s, "resampling step for --trajectory (default 2 s)")
-      ->check(cli::kPositive);
+      ->check(cli::in_range(config::limits::kMinStepS, config::limits::kMaxStepS, "s"));
   double trajectory_max_speed_mps = 0.0;
   app.add_option("--trajectory-max-speed-mps", trajectory_max_speed_mps,
-                 "the fastest a flight log may fly (default: the file's scenario.flight_log_max_speed_mps, else the relay's "
+                 "the fastest a flight log may fly (default: the file's scenario.max_tracker_speed_mps, else the relay's "
                  "filter bank limit, 150 m/s)")
       ->check(CLI::Range(1.0, config::limits::kMaxSpeedMps));
   app.add_option("--relays", relays,
@@ -60,8 +60,12 @@ int main(int argc, char** argv) {
       cfg.source = config::TrajectorySource::kFlightLog;
       cfg.flight_log_path = trajectory_file;
     }
+    if (step_s > 0.0 && cfg.source != config::TrajectorySource::kFlightLog) {
+      throw CLI::ValidationError("--step-s", "resamples a flight log (--trajectory, or a scenario file's flight_log); "
+                                             "generated scenarios keep their own step_s");
+    }
     if (step_s > 0.0) cfg.step_s = step_s;
-    if (trajectory_max_speed_mps > 0.0) cfg.flight_log_max_speed_mps = trajectory_max_speed_mps;
+    if (trajectory_max_speed_mps > 0.0) cfg.max_tracker_speed_mps = trajectory_max_speed_mps;
     if (!scenarios.empty()) {
       if (cfg.source != config::TrajectorySource::kPublished) {
         throw CLI::ValidationError("--scenarios", "applies to the published scenario set only");

@@ -7,6 +7,7 @@
 #include <iostream>
 #include <numeric>
 
+#include "uavrelay/config/limits.hpp"
 #include "uavrelay/config/scenario_config.hpp"
 #include "uavrelay/sim/estimator_montecarlo.hpp"
 #include "uavrelay/cli/cli.hpp"
@@ -30,12 +31,12 @@ int main(int argc, char** argv) {
   app.add_option("scenario", scenario_file, "scenario YAML file (default: published set)")
       ->check(CLI::ExistingFile);
   app.add_option("--scenario-index", scenario, "which scenario of the file (1-based)")
-      ->check(cli::kPositive);
-  app.add_option("--runs", runs, "Monte Carlo runs M")->check(cli::kPositive);
+      ->check(CLI::Range(1, config::limits::kMaxRandomScenarios));
+  app.add_option("--runs", runs, "Monte Carlo runs M")->check(CLI::Range(1, config::limits::kMaxEstimateRuns));
   app.add_option("--steps", steps, "steps per run (default: the scenario's, 5120)")
-      ->check(cli::kPositive);
+      ->check(CLI::Range(1LL, config::limits::kMaxSteps));
   app.add_option("--seed", seed, "Monte Carlo seed");
-  app.add_option("--out", out_dir, "output directory");
+  app.add_option("--out", out_dir, "output directory")->capture_default_str()->check(cli::kNonEmpty);
   app.add_option("--preset", preset,
                  "noise: paper-text (true = assumed = 3 m, 0.3 m/s, 0.3 m/s^2), authors (the\n"
                  "authors' code: true 3 m, 0.015 m/s, 0.075 m/s^2; filter assumes 10x), config\n"
@@ -46,6 +47,7 @@ int main(int argc, char** argv) {
   return cli::run_cli(app, argc, argv, [&] {
     config::ScenarioConfig cfg =
         scenario_file.empty() ? config::ScenarioConfig{} : config::load_scenario(scenario_file);
+    cli::require_writable_dir("--out", out_dir);
     if (steps > 0) cfg.steps = steps;
     if (cfg.source == config::TrajectorySource::kPublished) {
       if (scenario > static_cast<int>(cfg.published.size())) {

@@ -172,7 +172,7 @@ int main(int argc, char** argv) {
       ->check(CLI::ExistingFile);
   double trajectory_max_speed_mps = 0.0;
   app.add_option("--trajectory-max-speed-mps", trajectory_max_speed_mps,
-                 "the fastest a flight log may fly (default: the file's scenario.flight_log_max_speed_mps, else the relay's "
+                 "the fastest a flight log may fly (default: the file's scenario.max_tracker_speed_mps, else the relay's "
                  "filter bank limit, 150 m/s); raises the bank's speed limit with it")
       ->check(CLI::Range(1.0, config::limits::kMaxSpeedMps));
   app.add_option("--preset", preset, "information model: online (default) or paper")
@@ -194,16 +194,18 @@ int main(int argc, char** argv) {
                  "I/N: run only every N-th run of the grid from run I (a cluster's array job; combine the N "
                  "outputs with uavrelay-experiment-merge)")
       ->capture_default_str();
-  app.add_flag("--mcap", viewer_mcap,
+  auto* mcap_flag = app.add_flag("--mcap", viewer_mcap,
                "also write each run's viewer recording, mcap/<run>.viewer.mcap (Foxglove's 3D panel; choose the run with "
                "--scenarios, --ranges-km, --algorithms, --horizons; docs/viewing.md)");
   app.add_option("--mcap-origin", mcap_origin, "LAT,LON[,ALT]: place the viewer recording on the globe (Foxglove's Map panel)")
       ->expected(2, 3)
-      ->delimiter(',');
+      ->delimiter(',')
+      ->needs(mcap_flag);
   std::string mcap_start;
   app.add_option("--mcap-start-utc", mcap_start,
                  "the date of the recordings' step 0, ISO 8601 UTC (2026-12-22T10:30:00Z): log times are it plus mission "
-                 "time; give it for byte-identical files (default: when this command started)");
+                 "time; give it for byte-identical files (default: when this command started)")
+      ->needs(mcap_flag);
 
   return cli::run_cli(app, argc, argv, [&] {
     // Lists are sets: an empty item ("1,,2") or a repeat is a usage error, not a rerun.
@@ -213,13 +215,28 @@ int main(int argc, char** argv) {
     cli::require_set("--horizons", horizons);
     cli::require_set("--ranges-km", ranges_km);
     const sim::ShardId shard = parse_shard(shard_text);
+    // The recordings' options, before anything is written.
+    std::uint64_t mcap_start_ns = 0;
+    if (!mcap_start.empty()) {
+      const auto ns = mcap::parse_utc_ns(mcap_start);
+      if (!ns || *ns == 0) throw CLI::ValidationError("--mcap-start-utc", "an ISO 8601 UTC time after 1970, as 2026-12-22T10:30:00Z");
+      mcap_start_ns = *ns;
+    } else {
+      mcap_start_ns = static_cast<std::uint64_t>(
+          std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch()).count());
+    }
+    if (!mcap_origin.empty() && (std::abs(mcap_origin[0]) > 85.0 || std::abs(mcap_origin[1]) > 180.0 ||
+                                 (mcap_origin.size() > 2 && std::abs(mcap_origin[2]) > config::limits::kMaxAltitudeM))) {
+      throw CLI::ValidationError("--mcap-origin", "latitude within +-85 (as mission.origin), longitude within +-180 degrees, "
+                                                  "altitude within +-100 km");
+    }
     config::ExperimentConfig x = config::load_experiment(config_file);
     cli::require_writable_dir("--out", out_dir);
     if (!trajectory_file.empty()) {
       x.scenario.source = config::TrajectorySource::kFlightLog;
       x.scenario.flight_log_path = trajectory_file;
     }
-    if (trajectory_max_speed_mps > 0.0) x.scenario.flight_log_max_speed_mps = trajectory_max_speed_mps;
+    if (trajectory_max_speed_mps > 0.0) x.scenario.max_tracker_speed_mps = trajectory_max_speed_mps;
     if (!ranges_km.empty()) {
       x.scenario.ranges_m.clear();
       for (double r : ranges_km) x.scenario.ranges_m.push_back(r * 1000.0);
@@ -244,6 +261,9 @@ int main(int argc, char** argv) {
     }
     if (x.scenario.coordination == sim::Coordination::kJoint && x.scenario.relays != 2) {
       throw cli::UsageError("--coordination joint plans exactly two relays (--relays 2)");
+    }
+    if (!coordination.empty() && x.scenario.relays < 2) {
+      throw CLI::ValidationError("--coordination", "means nothing with one relay (give --relays 2 or more, or relay.count)");
     }
     if (jobs > 0) x.jobs = jobs;
     if (steps > 0) x.scenario.steps = steps;
@@ -317,18 +337,6 @@ int main(int argc, char** argv) {
     if (viewer_mcap) {
       fs::create_directories(out / "mcap");
       if (grid.size() > 20) std::cerr << fmt::format("note: --mcap writes {} viewer recordings (about 14 kB per step each)\n", grid.size());
-    }
-    std::uint64_t mcap_start_ns = 0;
-    if (!mcap_start.empty()) {
-      const auto ns = mcap::parse_utc_ns(mcap_start);
-      if (!ns || *ns == 0) throw CLI::ValidationError("--mcap-start-utc", "an ISO 8601 UTC time after 1970, as 2026-12-22T10:30:00Z");
-      mcap_start_ns = *ns;
-    } else {
-      mcap_start_ns = static_cast<std::uint64_t>(
-          std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch()).count());
-    }
-    if (!mcap_origin.empty() && (std::abs(mcap_origin[0]) > 90.0 || std::abs(mcap_origin[1]) > 180.0)) {
-      throw CLI::ValidationError("--mcap-origin", "latitude within +-90, longitude within +-180 degrees");
     }
     std::signal(SIGINT, on_signal);
     std::signal(SIGTERM, on_signal);

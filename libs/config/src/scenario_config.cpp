@@ -61,6 +61,32 @@ double positive_at_most(const Node& n, double max, const std::string& unit) {
   return v;
 }
 
+// A finite number within [-max_abs, max_abs] (`unit` names it in the message).
+double within(const Node& n, double max_abs, const std::string& unit) {
+  const double v = finite(n);
+  if (std::abs(v) > max_abs) n.fail("must be within +-" + format_number(max_abs) + (unit.empty() ? "" : " " + unit));
+  return v;
+}
+
+// A number in [min, max] (`unit` names it in the message).
+double number_in(const Node& n, double min, double max, const std::string& unit) {
+  const double v = finite(n);
+  if (v < min || v > max) {
+    n.fail("must be within [" + format_number(min) + ", " + format_number(max) + "]" + (unit.empty() ? "" : " " + unit));
+  }
+  return v;
+}
+
+// A seed: any integer >= 0 that yaml-cpp reads as a 64-bit signed one.
+std::uint64_t seed_at(const Node& n) {
+  const long long v = n.as_int();
+  if (v < 0) n.fail("must be >= 0");
+  return static_cast<std::uint64_t>(v);
+}
+
+// A heading in degrees, |h| <= 360 (as radians).
+double heading_deg(const Node& n) { return within(n, limits::kMaxHeadingDeg, "deg") * kDeg; }
+
 // Set-like lists: the element repeating an earlier one is an error at its place.
 template <class T>
 void no_repeats(const Node& list, const std::vector<T>& values) {
@@ -71,11 +97,16 @@ void no_repeats(const Node& list, const std::vector<T>& values) {
   }
 }
 
-std::vector<double> angles_deg(const Node& n) {
+// A set of turns per step, each within (-180, 180) deg.
+std::vector<double> turns_deg(const Node& n) {
   std::vector<double> out;
   const auto items = n.elements();
   if (items.empty()) n.fail("must not be empty");
-  for (const Node& e : items) out.push_back(finite(e) * kDeg);
+  for (const Node& e : items) {
+    const double v = finite(e);
+    if (std::abs(v) >= 180.0) e.fail("a turn must be within (-180, 180) deg");
+    out.push_back(v * kDeg);
+  }
   return out;
 }
 
@@ -114,13 +145,20 @@ void read_radio(const Node& n, ScenarioConfig& c) {
 
 void read_noise(Node n, estimation::NoiseSettings& noise) {
   MapReader m(n);
-  if (auto v = m.at("position_sigma_m"); v.defined()) noise.position_sigma_m = positive(v, true);
-  if (auto v = m.at("velocity_sigma_mps"); v.defined()) noise.velocity_sigma_mps = positive(v, true);
-  if (auto v = m.at("accel_sigma_mps2"); v.defined()) noise.accel_sigma_mps2 = positive(v, true);
+  if (auto v = m.at("position_sigma_m"); v.defined()) noise.position_sigma_m = number_in(v, 0.0, limits::kMaxDistanceM, "m");
+  if (auto v = m.at("velocity_sigma_mps"); v.defined()) noise.velocity_sigma_mps = number_in(v, 0.0, limits::kMaxSpeedMps, "m/s");
+  if (auto v = m.at("accel_sigma_mps2"); v.defined()) noise.accel_sigma_mps2 = number_in(v, 0.0, limits::kMaxAccelMps2, "m/s^2");
   m.done();
 }
 
-mobility::TrackerSpec read_tracker(const Node& n) {
+// A generated tracker's speed, checked against scenario.max_tracker_speed_mps once
+// every section is read (the check needs the sensor noise too).
+struct SpeedAt {
+  Node at;
+  double speed_mps;
+};
+
+mobility::TrackerSpec read_tracker(const Node& n, std::vector<SpeedAt>& speeds) {
   MapReader m(n);
   mobility::TrackerSpec t;
   const Node id = m.required("id");
@@ -130,11 +168,16 @@ mobility::TrackerSpec read_tracker(const Node& n) {
   const Node start = m.required("start_m");
   const auto xy = start.as_doubles();
   if (xy.size() != 2 || !std::isfinite(xy[0]) || !std::isfinite(xy[1])) start.fail("expected [x_m, y_m]");
+  if (std::abs(xy[0]) > limits::kMaxDistanceM || std::abs(xy[1]) > limits::kMaxDistanceM) {
+    start.fail("must be within +-" + format_number(limits::kMaxDistanceM) + " m of the origin");
+  }
   t.start_m = mobility::Vec2(xy[0], xy[1]);
-  t.heading_rad = finite(m.required("heading_deg")) * kDeg;
-  t.speed_mps = positive(m.required("speed_mps"), true);
+  t.heading_rad = heading_deg(m.required("heading_deg"));
+  const Node speed = m.required("speed_mps");
+  t.speed_mps = number_in(speed, 0.0, limits::kMaxSpeedMps, "m/s");
+  speeds.push_back({speed, t.speed_mps});
   t.turn_set_rad = {-15.0 * kDeg, 0.0, 15.0 * kDeg};
-  if (auto v = m.at("turn_set_deg"); v.defined()) t.turn_set_rad = angles_deg(v);
+  if (auto v = m.at("turn_set_deg"); v.defined()) t.turn_set_rad = turns_deg(v);
   m.done();
   return t;
 }
@@ -142,10 +185,10 @@ mobility::TrackerSpec read_tracker(const Node& n) {
 // The whole flight log of a config, within config::limits.
 mobility::Trajectory flight_log_trajectory(const ScenarioConfig& c) {
   mobility::FlightLogLimits lim;
-  lim.max_speed_mps = c.flight_log_max_speed_mps;
-  lim.max_speed_note = fmt::format(" (scenario.flight_log_max_speed_mps, {}: the relay's filter bank refuses faster telemetry;"
+  lim.max_speed_mps = c.max_tracker_speed_mps;
+  lim.max_speed_note = fmt::format(" (scenario.max_tracker_speed_mps, {}: the relay's filter bank refuses faster telemetry;"
                                    " raise it, up to {}, for faster aircraft)",
-                                   c.flight_log_max_speed_mps == estimation::FilterBankSettings{}.max_speed_mps ? "default" : "set",
+                                   c.max_tracker_speed_mps == estimation::FilterBankSettings{}.max_speed_mps ? "default" : "set",
                                    limits::kMaxSpeedMps);
   lim.max_trackers = static_cast<std::size_t>(limits::kMaxTrackers);
   lim.max_steps = static_cast<std::size_t>(limits::kMaxSteps);
@@ -212,7 +255,7 @@ void check_algorithms_fit(ScenarioConfig& c, const std::vector<sim::Algorithm>& 
   }
 }
 
-void read_scenario_section(MapReader& top, ScenarioConfig& c) {
+void read_scenario_section(MapReader& top, ScenarioConfig& c, std::vector<SpeedAt>& speeds) {
   MapReader s(top.at("scenario"));
   if (auto v = s.at("source"); v.defined()) {
     const std::string src = v.as_string();
@@ -235,16 +278,12 @@ void read_scenario_section(MapReader& top, ScenarioConfig& c) {
       if (c.published.empty()) v.fail("must not be empty");
     }
   }
-  if (auto v = s.at("seed"); v.defined()) {
-    const long long seed = v.as_int();
-    if (seed < 0) v.fail("must be >= 0");
-    c.seed = static_cast<std::uint64_t>(seed);
-  }
-  if (auto v = s.at("step_s"); v.defined()) c.step_s = positive(v);
+  if (auto v = s.at("seed"); v.defined()) c.seed = seed_at(v);
+  if (auto v = s.at("step_s"); v.defined()) c.step_s = number_in(v, limits::kMinStepS, limits::kMaxStepS, "s");
   if (auto v = s.at("steps"); v.defined()) c.steps = int_in(v, 1, limits::kMaxSteps);
-  if (auto v = s.at("turn_interval_steps"); v.defined()) c.turn_interval_steps = int_at_least(v, 1);
+  if (auto v = s.at("turn_interval_steps"); v.defined()) c.turn_interval_steps = int_in(v, 1, limits::kMaxSteps);
   if (auto v = s.at("trackers"); v.defined()) {
-    for (const Node& e : v.elements()) c.trackers.push_back(read_tracker(e));
+    for (const Node& e : v.elements()) c.trackers.push_back(read_tracker(e, speeds));
     for (std::size_t i = 0; i < c.trackers.size(); ++i) {
       for (std::size_t j = 0; j < i; ++j) {
         if (c.trackers[i].id == c.trackers[j].id) v.elements()[i].fail("duplicate tracker id");
@@ -258,12 +297,15 @@ void read_scenario_section(MapReader& top, ScenarioConfig& c) {
     MapReader r(v);
     if (auto w = r.at("trackers"); w.defined()) c.random.trackers = int_in(w, 1, limits::kMaxTrackers);
     if (auto w = r.at("scenarios"); w.defined()) c.random_scenarios = int_in(w, 1, limits::kMaxRandomScenarios);
-    if (auto w = r.at("start_radius_m"); w.defined()) c.random.start_radius_m = positive(w, true);
-    if (auto w = r.at("speeds_mps"); w.defined()) c.random.speeds_mps = positives(w);
-    if (auto w = r.at("turn_set_deg"); w.defined()) c.random.turn_set_rad = angles_deg(w);
+    if (auto w = r.at("start_radius_m"); w.defined()) c.random.start_radius_m = number_in(w, 0.0, limits::kMaxDistanceM, "m");
+    if (auto w = r.at("speeds_mps"); w.defined()) {
+      c.random.speeds_mps = positives(w);
+      for (std::size_t i = 0; i < c.random.speeds_mps.size(); ++i) speeds.push_back({w.elements()[i], c.random.speeds_mps[i]});
+    }
+    if (auto w = r.at("turn_set_deg"); w.defined()) c.random.turn_set_rad = turns_deg(w);
     r.done();
   }
-  if (auto v = s.at("flight_log_max_speed_mps"); v.defined()) c.flight_log_max_speed_mps = positive_at_most(v, limits::kMaxSpeedMps, "m/s");
+  if (auto v = s.at("max_tracker_speed_mps"); v.defined()) c.max_tracker_speed_mps = positive_at_most(v, limits::kMaxSpeedMps, "m/s");
   if (auto v = s.at("flight_log"); v.defined()) {
     std::filesystem::path p(v.as_string());
     if (p.is_relative() && !c.file.empty()) p = std::filesystem::path(c.file).parent_path() / p;
@@ -296,8 +338,25 @@ void check_relays_fly(const Node& at, const ScenarioConfig& c) {
   }
 }
 
+// A generated tracker must not fly faster than the relay's filter bank believes: its
+// measured speed (true speed plus the sensor's velocity noise, 5 sigma) would be refused
+// as implausible. Checked after every section (the noise is under estimation).
+void check_generated_speeds(const std::vector<SpeedAt>& speeds, const ScenarioConfig& c) {
+  const double margin_mps = 5.0 * c.sensors.noise.velocity_sigma_mps;
+  for (const SpeedAt& s : speeds) {
+    if (s.speed_mps + margin_mps > c.max_tracker_speed_mps) {
+      s.at.fail(fmt::format("{} m/s (plus 5 sigma of velocity noise, {} m/s) is faster than scenario.max_tracker_speed_mps, "
+                            "{} m/s: the relay's filter bank would refuse this tracker's telemetry as implausible; raise "
+                            "max_tracker_speed_mps (up to {})",
+                            format_number(s.speed_mps), format_number(margin_mps), format_number(c.max_tracker_speed_mps),
+                            limits::kMaxSpeedMps));
+    }
+  }
+}
+
 void read_common_sections(MapReader& top, ScenarioConfig& c) {
-  read_scenario_section(top, c);
+  std::vector<SpeedAt> speeds;
+  read_scenario_section(top, c, speeds);
   {
     MapReader n(top.at("network"));
     if (auto v = n.at("ranges_km"); v.defined()) {
@@ -306,7 +365,7 @@ void read_common_sections(MapReader& top, ScenarioConfig& c) {
       if (c.ranges_m.empty()) v.fail("must not be empty");
       no_repeats(v, c.ranges_m);
     }
-    if (auto v = n.at("uncertainty_k_s"); v.defined()) c.uncertainty_k_s = positive(v, true);
+    if (auto v = n.at("uncertainty_k_s"); v.defined()) c.uncertainty_k_s = number_in(v, 0.0, limits::kMaxDurationS, "s");
     if (auto v = n.at("radio"); v.defined()) read_radio(v, c);
     n.done();
   }
@@ -324,22 +383,17 @@ void read_common_sections(MapReader& top, ScenarioConfig& c) {
         v.fail("must be discrete-white-acceleration or paper-eq6; got '" + q + "'");
       }
     }
-    if (auto v = e.at("altitude_m"); v.defined()) c.sensors.altitude_m = finite(v);
+    if (auto v = e.at("altitude_m"); v.defined()) c.sensors.altitude_m = within(v, limits::kMaxAltitudeM, "m");
     e.done();
   }
   {
     MapReader r(top.at("relay"));
     if (auto v = r.at("speeds_mps"); v.defined()) c.controls.speeds_mps = positives(v);
     if (auto v = r.at("turns_deg"); v.defined()) {
-      c.controls.turns_rad = angles_deg(v);
-      for (std::size_t i = 0; i < c.controls.turns_rad.size(); ++i) {
-        if (std::abs(c.controls.turns_rad[i]) >= std::numbers::pi) {
-          v.elements()[i].fail("a turn must be within (-180, 180) deg");
-        }
-      }
+      c.controls.turns_rad = turns_deg(v);
     }
-    if (auto v = r.at("start_heading_deg"); v.defined()) c.relay_start_heading_rad = finite(v) * kDeg;
-    if (auto v = r.at("bridge_lookahead_s"); v.defined()) c.bridge_lookahead_s = positive(v, true);
+    if (auto v = r.at("start_heading_deg"); v.defined()) c.relay_start_heading_rad = heading_deg(v);
+    if (auto v = r.at("bridge_lookahead_s"); v.defined()) c.bridge_lookahead_s = number_in(v, 0.0, limits::kMaxDurationS, "s");
     const Node count = r.at("count");
     if (count.defined()) {
       c.relays = int_in(count, 1, limits::kMaxRelays);
@@ -360,7 +414,7 @@ void read_common_sections(MapReader& top, ScenarioConfig& c) {
       }
     }
     r.done();
-  }
+  }  check_generated_speeds(speeds, c);
 }
 
 Node load_root(const std::string& yaml, const std::string& file) {
@@ -468,8 +522,8 @@ ExperimentConfig parse_experiment(const std::string& yaml, const std::string& fi
     if (x.preset == Preset::kPaper && x.scenario.relays > 1) v.fail("the paper preset flies one relay (relay.count: 1)");
   }
   if (auto v = e.at("jobs"); v.defined()) x.jobs = int_in(v, 1, limits::kMaxJobs);
-  if (auto v = e.at("paper_estimate_runs"); v.defined()) x.paper_estimate_runs = int_at_least(v, 1);
-  if (auto v = e.at("seed"); v.defined()) x.seed = static_cast<std::uint64_t>(int_at_least(v, 0));
+  if (auto v = e.at("paper_estimate_runs"); v.defined()) x.paper_estimate_runs = int_in(v, 1, limits::kMaxEstimateRuns);
+  if (auto v = e.at("seed"); v.defined()) x.seed = seed_at(v);
   e.done();
   top.done();
   return x;
@@ -634,7 +688,7 @@ MissionConfig parse_mission(const std::string& yaml, const std::string& file) {
   if (auto v = s.at("horizon"); v.defined()) {
     m.horizon = int_in(v, 1, limits::kMaxHorizon);
   }
-  if (auto v = s.at("seed"); v.defined()) m.seed = static_cast<std::uint64_t>(int_at_least(v, 0));
+  if (auto v = s.at("seed"); v.defined()) m.seed = seed_at(v);
   if (auto v = s.at("steps"); v.defined()) {
     m.scenario.steps = int_in(v, 1, limits::kMaxSteps);
     m.scenario.steps_set = true;
@@ -650,12 +704,13 @@ MissionConfig parse_mission(const std::string& yaml, const std::string& file) {
       v.fail("must be lockstep or realtime; got '" + t + "'");
     }
   }
-  if (auto v = s.at("time_scale"); v.defined()) m.time_scale = positive(v);
+  if (auto v = s.at("time_scale"); v.defined()) m.time_scale = number_in(v, limits::kMinTimeScale, limits::kMaxTimeScale, "");
   if (auto v = s.at("domain_id"); v.defined()) {
-    m.domain_id = int_at_least(v, 0);
-    if (m.domain_id > 230) v.fail("must be <= 230 (Fast DDS port mapping)");
+    const long long d = v.as_int();
+    if (d < 0 || d > limits::kMaxDomainId) v.fail("must be within 0.." + std::to_string(limits::kMaxDomainId) + " (Fast DDS port mapping)");
+    m.domain_id = static_cast<int>(d);
   }
-  if (auto v = s.at("lease_s"); v.defined()) m.lease_s = positive(v);
+  if (auto v = s.at("lease_s"); v.defined()) m.lease_s = number_in(v, limits::kMinLeaseS, limits::kMaxLeaseS, "s");
   if (auto v = s.at("lockstep_window"); v.defined()) {
     m.lockstep_window = int_at_least(v, 1);
     if (m.lockstep_window > 3) v.fail("must be <= 3 (the clock topic keeps 4 ticks)");
@@ -669,6 +724,7 @@ MissionConfig parse_mission(const std::string& yaml, const std::string& file) {
   }
   if (auto v = s.at("out"); v.defined()) {
     std::filesystem::path p(v.as_string());
+    if (p.empty()) v.fail("must name a directory, not be empty");
     m.out_dir = p.string();
   }
   if (auto v = s.at("security"); v.defined()) {
@@ -699,7 +755,7 @@ MissionConfig parse_mission(const std::string& yaml, const std::string& file) {
       v.fail("must be on-failure or no; got '" + r + "'");
     }
   }
-  if (auto v = s.at("restart_limit"); v.defined()) m.restart_limit = int_at_least(v, 0);
+  if (auto v = s.at("restart_limit"); v.defined()) m.restart_limit = int_in(v, 0, limits::kMaxRestarts);
   read_discovery(s, m.discovery);
   if (const auto why = security_discovery_conflict(m)) {
     (s.has("discovery") ? s.at("discovery") : s.has("discovery_servers") ? s.at("discovery_servers") : s.node()).fail(*why);
@@ -715,7 +771,7 @@ MissionConfig parse_mission(const std::string& yaml, const std::string& file) {
     const Node lon = o.required("lon_deg");
     g.lon_deg = finite(lon);
     if (std::abs(g.lon_deg) > 180.0) lon.fail("must be within [-180, 180] degrees");
-    g.alt_m = finite(o.required("alt_m"));
+    g.alt_m = within(o.required("alt_m"), limits::kMaxAltitudeM, "m");
     o.done();
     m.origin = g;
   }
@@ -756,9 +812,10 @@ sim::RelaySettings relay_settings(const ScenarioConfig& c, sim::Algorithm algori
   rs.start_heading_rad = c.relay_start_heading_rad;
   rs.bridge_lookahead_s = c.bridge_lookahead_s;
   rs.filter.model = c.filter;
-  // A flight log allowed to fly faster than the bank's plausibility limit raises it
-  // (acceleration limits stay: finite differences of logged positions are noisy).
-  if (c.source == TrajectorySource::kFlightLog) rs.filter.max_speed_mps = std::max(rs.filter.max_speed_mps, c.flight_log_max_speed_mps);
+  // Trackers allowed to fly faster than the bank's plausibility limit raise it
+  // (scenario.max_tracker_speed_mps; acceleration limits stay: finite differences of
+  // logged positions are noisy).
+  rs.filter.max_speed_mps = std::max(rs.filter.max_speed_mps, c.max_tracker_speed_mps);
   return rs;
 }
 

@@ -41,6 +41,25 @@ inline const CLI::Validator kPositive(
     },
     "> 0");
 
+/// Validator for a finite number within [lo, hi] (config::limits), with the unit in the
+/// message: "nan", "inf" and trailing text are refused too.
+inline CLI::Validator in_range(double lo, double hi, const std::string& unit = "") {
+  std::ostringstream range;
+  range << "[" << lo << ", " << hi << "]" << (unit.empty() ? "" : " " + unit);
+  const std::string text = range.str();
+  return CLI::Validator(
+      [lo, hi, text](std::string& value) -> std::string {
+        try {
+          std::size_t used = 0;
+          const double v = std::stod(value, &used);
+          if (used == value.size() && v >= lo && v <= hi) return {};
+        } catch (const std::exception&) {
+        }
+        return "must be a number within " + text + ", got '" + value + "'";
+      },
+      text);
+}
+
 /// Validator for a path option that must name something: "" is not "the default".
 inline const CLI::Validator kNonEmpty(
     [](std::string& value) -> std::string { return value.empty() ? "must name a directory or file, got ''" : std::string(); },

@@ -42,12 +42,14 @@ struct ScenarioConfig {
   int random_scenarios = 1;
   // source: flight_log (resolved relative to the file)
   std::string flight_log_path;
-  /// scenario.flight_log_max_speed_mps: a log faster than this (logged velocity, or
-  /// distance over time between samples) is refused. Default: the relay's filter bank's
-  /// plausibility limit (estimation::FilterBankSettings::max_speed_mps, 150 m/s), so a
-  /// log the relay would reject as implausible is refused before any run; a larger
-  /// value (up to limits::kMaxSpeedMps) raises the bank's speed limit with it.
-  double flight_log_max_speed_mps = estimation::FilterBankSettings{}.max_speed_mps;
+  /// scenario.max_tracker_speed_mps: the fastest a tracker flies. A flight log faster
+  /// than this (logged velocity, or distance over time between samples) is refused, and
+  /// so is a generated tracker (scenario.trackers[].speed_mps, random.speeds_mps) whose
+  /// speed plus 5 sigma of the sensor's velocity noise passes it. Default: the relay's
+  /// filter bank's plausibility limit (estimation::FilterBankSettings::max_speed_mps,
+  /// 150 m/s), so a tracker the relay would reject as implausible is refused before any
+  /// run; a larger value (up to limits::kMaxSpeedMps) raises the bank's speed limit with it.
+  double max_tracker_speed_mps = estimation::FilterBankSettings{}.max_speed_mps;
   /// The flight log as the loader read it, with the path and step it was read with, so
   /// that loading a config and building its trajectories parse the file once. Empty
   /// when it was not read or did not load; build_trajectories() then reads the file

@@ -3,4 +3,4 @@ experiment:
 scenario:
   source: flight_log
   flight_log: log-200mps.csv
-  flight_log_max_speed_mps: 1e4
+  max_tracker_speed_mps: 1e4

@@ -1,0 +1,4 @@
+experiment:
+  horizons: [1]
+estimation:
+  altitude_m: 1e300

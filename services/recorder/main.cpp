@@ -42,7 +42,8 @@ int main(int argc, char** argv) {
   app.add_option("--out", out_dir, "output directory (default: the mission's out)")->check(cli::kNonEmpty);
   app.add_option("--mcap", mcap_path,
                  "also record the mission's topics (telemetry, truth, relay state, estimates, plans) into this MCAP "
-                 "file (ROS 2 profile, CDR, ros2idl schemas; relative to the output directory)");
+                 "file (ROS 2 profile, CDR, ros2idl schemas; relative to the output directory)")
+      ->check(cli::kNonEmpty);
   return cli::run_cli(app, argc, argv, [&] {
     Mission m = load_mission(mission, argv[0]);
     if (!out_dir.empty()) m.config.out_dir = out_dir;

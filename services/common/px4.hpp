@@ -7,6 +7,7 @@
 // relay's own-state source read their autopilots through this. Samples the autopilot
 // marks invalid are counted by reason; the first of each reason is logged with the PX4
 // field. Not thread-safe: one thread drains and reads (the relay locks around it).
+#include <atomic>
 #include <chrono>
 #include <map>
 #include <optional>
@@ -56,23 +57,66 @@ inline void require_px4_mission(const Mission& m) {
   if (m.lockstep()) throw cli::UsageError("--source px4 flies in real time: set mission.time: realtime (or --time-scale)");
 }
 
+/// vehicle_local_position as this build's message set has it (autopilot::kPx4MessageSet),
+/// refusing a sample whose serialized length is another's: an autopilot of another PX4
+/// version, whose fields would be read at the wrong offsets. Fast DDS matches by topic
+/// and type name only, which every PX4 version shares. The refusals are counted here
+/// (one PX4 reader per process) for Px4Position to name.
+class CheckedLocalPositionType : public px4_msgs::msg::VehicleLocalPositionPubSubType {
+ public:
+  // Room for another version's longer sample in the reader's history (it preallocates
+  // the type's size and drops anything longer before deserialize() could name it).
+  CheckedLocalPositionType() { m_typeSize = 4 * expected_length(); }
+  bool deserialize(eprosima::fastrtps::rtps::SerializedPayload_t* payload, void* data) override {
+    if (!autopilot::same_cdr_length(payload->length, expected_length())) {
+      foreign_length().store(payload->length);
+      foreign_samples().fetch_add(1);
+      return false;
+    }
+    return VehicleLocalPositionPubSubType::deserialize(payload, data);
+  }
+  /// This message set's serialized length, encapsulation included (a fixed-size message).
+  static std::uint32_t expected_length() {
+    static const std::uint32_t n = [] {
+      px4_msgs::msg::VehicleLocalPosition m;
+      return VehicleLocalPositionPubSubType().getSerializedSizeProvider(&m)();
+    }();
+    return n;
+  }
+  static std::atomic<long>& foreign_samples() {
+    static std::atomic<long> n{0};
+    return n;
+  }
+  static std::atomic<std::uint32_t>& foreign_length() {
+    static std::atomic<std::uint32_t> n{0};
+    return n;
+  }
+};
+
 class Px4Position {
  public:
   Px4Position(transport::Participant& p, const std::string& px4_namespace, autopilot::Geodetic mission_origin,
               double fallback_up_m)
       : topic_(transport::px4_topic(px4_namespace, "out", "vehicle_local_position")),
-        reader_(p.reader<px4_msgs::msg::VehicleLocalPositionPubSubType>(topic_, transport::kPx4Qos)),
+        reader_(p.reader<CheckedLocalPositionType>(topic_, transport::kPx4Qos)),
         origin_(mission_origin),
         up_m_(fallback_up_m) {}
 
   [[nodiscard]] const std::string& topic() const { return topic_; }
-  [[nodiscard]] transport::Reader<px4_msgs::msg::VehicleLocalPositionPubSubType>& reader() { return reader_; }
+  [[nodiscard]] transport::Reader<CheckedLocalPositionType>& reader() { return reader_; }
 
   /// Takes every waiting sample; keeps the newest fix. Cheap: call on every wake-up.
   void drain() {
     samples_.clear();
     received_.clear();
     reader_.take(samples_, received_);
+    if (const long foreign = CheckedLocalPositionType::foreign_samples().load(); foreign > foreign_seen_) {
+      const std::string why = autopilot::foreign_message_set(topic_, CheckedLocalPositionType::foreign_length().load(),
+                                                              CheckedLocalPositionType::expected_length());
+      if (foreign_seen_ == 0) spdlog::error("{}", why);
+      rejected_["another PX4 message set"] += foreign - foreign_seen_;
+      foreign_seen_ = foreign;
+    }
     for (std::size_t i = 0; i < samples_.size(); ++i) {
       const auto r = autopilot::fix_from_local_position(to_local(samples_[i]), origin_, clock_, received_[i], up_m_);
       if (!r.fix) {
@@ -127,7 +171,8 @@ class Px4Position {
   }
 
   std::string topic_;
-  transport::Reader<px4_msgs::msg::VehicleLocalPositionPubSubType> reader_;
+  transport::Reader<CheckedLocalPositionType> reader_;
+  long foreign_seen_ = 0;
   autopilot::Geodetic origin_;
   double up_m_;
   autopilot::BootClock clock_;

@@ -1,5 +1,6 @@
 #include "service.hpp"
 
+#include "uavrelay/autopilot/px4.hpp"
 #include "uavrelay/config/limits.hpp"
 #include "uavrelay/sim/fleet.hpp"
 
@@ -162,8 +163,9 @@ std::unique_ptr<transport::Participant> join_mission(const Mission& m, const std
   const std::string pname = m.topics.participant(name);
   char host[256] = {0};
   gethostname(host, sizeof host - 1);
-  const std::string me = fmt::format("run={};protocol={};version={};mission={};out={};host={};pid={}", m.run_id, m.protocol,
-                                     build_info::version(), m.config.file, m.config.out_dir, host, getpid());
+  const std::string me = fmt::format("run={};protocol={};version={};messages={};mission={};out={};host={};pid={}", m.run_id,
+                                     m.protocol, build_info::version(), autopilot::kPx4MessageSet, m.config.file,
+                                     m.config.out_dir, host, getpid());
   const auto& d = m.config.discovery;
   if (d.mode != config::DiscoveryMode::kMulticast) {
     std::vector<std::string> where;

@@ -263,3 +263,15 @@ TEST_CASE("fix: carries the vehicle's own NED origin, so its setpoints go back i
   CHECK(sp.position[1] == Approx(1500.0).margin(1e-2));
   CHECK(sp.position[2] == Approx(-100.0).margin(1e-2));
 }
+
+TEST_CASE("another PX4 version's vehicle_local_position is told apart by its serialized length", "[autopilot]") {
+  using uavrelay::autopilot::same_cdr_length;
+  // 4-byte padding of the payload is allowed; a field more or less is not.
+  REQUIRE(same_cdr_length(124, 124));
+  REQUIRE(same_cdr_length(121, 124));
+  REQUIRE_FALSE(same_cdr_length(124, 125));
+  REQUIRE_FALSE(same_cdr_length(124, 132));  // a double more
+  REQUIRE_FALSE(same_cdr_length(124, 120));  // a float less
+  const std::string why = uavrelay::autopilot::foreign_message_set("rt/fmu/out/vehicle_local_position", 132, 124);
+  REQUIRE_THAT(why, Contains("PX4 sends rt/fmu/out/vehicle_local_position samples of 132 bytes where px4_msgs v1.15.4's are 124"));
+}

@@ -2258,6 +2258,78 @@ TEST_CASE("autopilot: a tracker fed by PX4's vehicle_local_position flies in the
 }
 
 namespace {
+// vehicle_local_position as a later PX4 release might send it: this message set's
+// fields and a double more at the end (same topic, same type name: Fast DDS matches it).
+class NewerLocalPositionType : public px4_msgs::msg::VehicleLocalPositionPubSubType {
+ public:
+  NewerLocalPositionType() { m_typeSize += 8; }
+  bool serialize(void* data, eprosima::fastrtps::rtps::SerializedPayload_t* payload) override {
+    if (!VehicleLocalPositionPubSubType::serialize(data, payload) || payload->length + 8 > payload->max_size) return false;
+    std::memset(payload->data + payload->length, 0, 8);
+    payload->length += 8;
+    return true;
+  }
+  std::function<uint32_t()> getSerializedSizeProvider(void* data) override {
+    auto base = VehicleLocalPositionPubSubType::getSerializedSizeProvider(data);
+    return [base] { return base() + 8; };
+  }
+};
+}  // namespace
+
+TEST_CASE("autopilot: a PX4 of another release is named, its samples refused, never read at the wrong offsets",
+          "[services][px4]") {
+  const auto dir = fresh_dir("px4other");
+  const std::string extra = "  time: realtime\n  time_scale: 10\n  origin: {lat_deg: 47.3977, lon_deg: 8.5456, alt_m: 488}\n";
+  Swarm s{mission_yaml(dir, domain::px4_other_version, 60, extra), dir, {}, {}};
+  // Tracker 1's autopilot sends a valid fix at 50 Hz (wall) in a later release's layout.
+  transport::Participant px4({domain::px4_other_version, "px4", std::string(UAVRELAY_BINARY_DIR) + "/share/uavrelay/dds/uavrelay_qos.xml", "", {}, {}});
+  auto writer = px4.writer<NewerLocalPositionType>(transport::px4_topic("px4_1", "out", "vehicle_local_position"), transport::kPx4Qos);
+  px4_msgs::msg::VehicleLocalPosition m;
+  m.xy_valid(true), m.z_valid(true), m.v_xy_valid(true), m.v_z_valid(true), m.xy_global(true), m.z_global(true);
+  m.ref_lat(47.3977), m.ref_lon(8.5456), m.ref_alt(488.0f);
+  std::atomic<bool> stop{false};
+  std::thread autopilot([&] {
+    for (std::uint64_t i = 0; !stop; ++i) {
+      m.timestamp((1000 + i) * 20000u);
+      m.timestamp_sample(m.timestamp());
+      (void)writer.write(m);
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+  });
+  s.start("recorder", {bin("uavrelay-recorder"), "--config", s.mission});
+  s.relay();
+  s.start("tracker1", {bin("uavrelay-tracker"), "--id", "1", "--config", s.mission, "--source", "px4", "--px4-namespace", "px4_1"});
+  s.tracker(2);
+  s.tracker(3);
+  Process& clock = s.clock();
+  const int clock_rc = clock.wait(240);
+  const int tracker_rc = s.by_name["tracker1"]->wait(60);
+  const int recorder_rc = s.by_name["recorder"]->wait(60);
+  stop = true;
+  autopilot.join();
+  const std::string log = s.by_name["tracker1"]->log();
+  INFO(log);
+  REQUIRE(clock_rc == 0);
+  REQUIRE(tracker_rc == 0);
+  // No step had tracker 1's autopilot: every row is marked, the recording incomplete.
+  REQUIRE(recorder_rc == 3);
+  const px4_msgs::msg::VehicleLocalPositionPubSubType ours;
+  const std::uint32_t our_bytes = const_cast<px4_msgs::msg::VehicleLocalPositionPubSubType&>(ours).getSerializedSizeProvider(&m)();
+  const std::string named = fmt::format("PX4 sends rt/px4_1/fmu/out/vehicle_local_position samples of {} bytes where px4_msgs "
+                                        "v1.15.4's are {}: the autopilot flies another PX4 version's messages",
+                                        our_bytes + 8, our_bytes);
+  // Named once, counted in the summary, never taken for a fix.
+  REQUIRE_THAT(log, Contains(named));
+  REQUIRE(log.find(named) == log.rfind(named));
+  REQUIRE_THAT(log, Contains(" x another PX4 message set"));
+  REQUIRE_THAT(log, Contains("60 steps without a fresh fix"));
+  const auto rows = rows_of(dir / "out" / "traces" / "1_100_hybrid_F4.csv");
+  const auto header = rows_header(dir / "out" / "traces" / "1_100_hybrid_F4.csv");
+  REQUIRE(rows.size() == 60);
+  for (const auto& r : rows) REQUIRE_THAT(r[col(header, "missing")], Contains("truth1"));
+}
+
+namespace {
 // A fleet's certificates, governance and permissions (configs/security/make-certs) in
 // dir/`name`; `args` go to the script.
 fs::path make_fleet(const fs::path& dir, const std::string& name = "security", const std::string& args = "") {

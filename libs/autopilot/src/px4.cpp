@@ -138,4 +138,11 @@ TrajectorySetpoint setpoint_to(const Eigen::Vector3d& target_enu_m, double headi
   return sp;
 }
 
+std::string foreign_message_set(const std::string& topic, std::uint32_t got_bytes, std::uint32_t expected_bytes) {
+  return fmt::format("PX4 sends {} samples of {} bytes where {}'s are {}: the autopilot flies another PX4 version's "
+                     "messages (its fields would be read at the wrong places), so they are refused; fly the PX4 release "
+                     "of docs/ros2.md, \"PX4's messages\", or rebuild uavrelay with that release's idl/px4_msgs",
+                     topic, got_bytes, kPx4MessageSet, expected_bytes);
+}
+
 }  // namespace uavrelay::autopilot

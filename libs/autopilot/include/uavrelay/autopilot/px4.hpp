@@ -141,4 +141,21 @@ struct TrajectorySetpoint {
 TrajectorySetpoint setpoint_to(const Eigen::Vector3d& target_enu_m, double heading_rad, double speed_mps,
                                const FrameMap& relay_frame, std::uint64_t stamp_us);
 
+/// The PX4 message set this build speaks (idl/px4_msgs; checked against upstream by
+/// scripts/check-px4-msgs): announced in every participant's user data.
+inline constexpr const char* kPx4MessageSet = "px4_msgs v1.15.4";
+
+/// True when two CDR payload lengths (bytes, with the 4-byte encapsulation header) can be
+/// the same fixed-size message: equal once padded to 4 bytes (RTPS allows a writer to pad
+/// the serialized payload to a multiple of 4). Another PX4 version's vehicle_local_position,
+/// with a field added or removed, differs (its fields would be read at wrong offsets).
+[[nodiscard]] constexpr bool same_cdr_length(std::uint32_t a_bytes, std::uint32_t b_bytes) {
+  return (a_bytes + 3u) / 4u == (b_bytes + 3u) / 4u;
+}
+
+/// What a service says of samples of another message set on `topic`: "PX4 sends <topic>
+/// samples of 212 bytes where px4_msgs v1.15.4's are 204: the autopilot flies another
+/// PX4 version's messages ...".
+[[nodiscard]] std::string foreign_message_set(const std::string& topic, std::uint32_t got_bytes, std::uint32_t expected_bytes);
+
 }  // namespace uavrelay::autopilot

@@ -25,7 +25,7 @@ target_compile_definitions(uavrelay-view PRIVATE UAVRELAY_SOURCE_DIR="${PROJECT_
 target_compile_options(uavrelay-view PRIVATE -Wno-null-dereference)
 
 uavrelay_executable(uavrelay-launch SOURCES launch/main.cpp
-  DEPS uavrelay::config uavrelay::cli uavrelay::sim fmt::fmt)
+  DEPS uavrelay::config uavrelay::cli uavrelay::sim uavrelay::mission fmt::fmt)
 # The launcher starts its siblings: build them with it.
 add_dependencies(uavrelay-launch uavrelay-tracker uavrelay-relay uavrelay-clock uavrelay-recorder uavrelay-radio)
 

@@ -56,17 +56,18 @@ int main(int argc, char** argv) {
 
     mission::BarrierSettings bs;
     bs.participants = step_reporter_names(m);
-    bs.infrastructure = {"recorder"};
-    // A simulated radio (uavrelay-radio) is infrastructure too: without its decisions
-    // the relay cannot know what it hears.
-    if (m.run.radio.kind != radio::RadioKind::kIdeal) bs.infrastructure.insert("radio");
-    // The relay waits up to one lease for a dead tracker, the recorder up to two for
-    // the relay: give the chain three before declaring anyone lost.
-    bs.lost_after_s = 3.0 * m.config.lease_s;
-    // The recorder is waited for twice as long: losing it aborts the mission, and while
-    // a killed relay restarts it waits up to two leases per step for it (under a
-    // sanitizer on a loaded machine three leases were seen to pass).
-    bs.infrastructure_lost_after_s = 6.0 * m.config.lease_s;
+    // Infrastructure (mission/roles.hpp): the recorder, and a simulated radio, without
+    // whose decisions the relay cannot know what it hears.
+    for (const auto& name : bs.participants) {
+      if (const auto role = mission::role_of(name); role && mission::role_spec(*role).infrastructure) bs.infrastructure.insert(name);
+    }
+    // The chain tracker -> relay -> recorder fits in the wait before anyone is lost;
+    // infrastructure (recorder, radio) is waited for twice as long: losing it aborts
+    // the mission, and while a killed relay restarts the recorder waits up to two
+    // leases per step for it (mission/timings.hpp).
+    const mission::ProtocolTimings timings = m.timings();
+    bs.lost_after_s = timings.clock_declares_lost_s;
+    bs.infrastructure_lost_after_s = timings.clock_declares_infrastructure_lost_s;
     bs.window = m.config.lockstep_window;
     mission::StepBarrier barrier(bs);
     const auto log_events = [&] {

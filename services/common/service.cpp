@@ -212,9 +212,9 @@ std::int64_t utc_now_ns() {
 
 std::vector<std::string> step_reporter_names(const Mission& m) {
   std::vector<std::string> names = sim::relay_names(m.run.fleet.relays);
-  names.emplace_back("recorder");
+  names.emplace_back(mission::role_spec(Role::kRecorder).name);
   for (auto id : m.trajectory.ids) names.push_back(transport::tracker_namespace(id));
-  if (m.run.radio.kind != radio::RadioKind::kIdeal) names.emplace_back("radio");
+  if (m.run.radio.kind != radio::RadioKind::kIdeal) names.emplace_back(mission::role_spec(Role::kRadio).name);
   return names;
 }
 
@@ -233,20 +233,7 @@ void check_protocol(const transport::Participant& p, const Mission& m, const std
 mission::StartupWatchSettings startup_watch_settings(Role role) {
   mission::StartupWatchSettings s;
   s.probe_acked_within_s = 10.0;
-  switch (role) {
-    case Role::kTracker:
-      s.rejoin_after_s = 10.0;
-      break;
-    case Role::kRelay:
-      s.rejoin_after_s = 14.0;
-      break;
-    case Role::kRecorder:
-      s.rejoin_after_s = 18.0;
-      break;
-    case Role::kClock:
-      s.rejoin_after_s = 24.0;
-      break;
-  }
+  s.rejoin_after_s = mission::role_spec(role).rejoin_after_s;
   return s;
 }
 
@@ -319,7 +306,7 @@ void StepReporter::done(std::int64_t step) {
 
 mission::FollowerSettings follower_settings(const Mission& m) {
   mission::FollowerSettings f;
-  f.clock_lost_after_s = 4.0 * m.config.lease_s + 5.0;
+  f.clock_lost_after_s = m.timings().follower_declares_clock_lost_s;
   // Readiness is announced by every participant until the first tick. Above 40
   // participants (more than 36 trackers) it slows down with the fleet, to about 40
   // announcements a second in all at the clock: at 64 trackers 20 a second each (1300 a

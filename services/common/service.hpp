@@ -24,6 +24,8 @@
 #include "uavrelay/mission/ticks.hpp"
 #include "uavrelay/mobility/scenario.hpp"
 #include "uavrelay/mission/history.hpp"
+#include "uavrelay/mission/roles.hpp"
+#include "uavrelay/mission/timings.hpp"
 #include "uavrelay/transport/participant.hpp"
 #include "uavrelay/transport/topics.hpp"
 #include "uavrelay_msgs/msg/ClockTickPubSubTypes.h"
@@ -60,6 +62,10 @@ struct Mission {
   [[nodiscard]] bool lockstep() const { return config.time == config::TimeMode::kLockstep; }
   /// Wall seconds per step.
   [[nodiscard]] double period_s() const { return trajectory.step_s / config.time_scale; }
+  /// Every wait of the protocol, from the lease (mission/timings.hpp: their order).
+  [[nodiscard]] mission::ProtocolTimings timings() const {
+    return mission::ProtocolTimings::from_lease(config.lease_s, lockstep(), period_s());
+  }
 };
 
 /// The command-line options every service shares.
@@ -177,7 +183,7 @@ class ControlChannel {
 /// leaves both sides short; the one that rejoins first usually fixes it for both, so
 /// the roles wait in turn: trackers 10 s, the relay 14, the recorder 18 (it reads
 /// from everyone), the clock 24 (a fresh participant takes a few seconds to match). Probes: 10 s for every role.
-enum class Role { kTracker, kRelay, kRecorder, kClock };
+using mission::Role;
 mission::StartupWatchSettings startup_watch_settings(Role role);
 
 /// Secure missions only: the endpoints a process needs matched before the mission

@@ -58,7 +58,7 @@ int main(int argc, char** argv) {
     auto p = join_mission(m, fmt::format("ctl-{}", getpid()));
     // Every process of the mission, from the mission file: the step reporters and the clock.
     std::vector<std::string> expected = step_reporter_names(m);
-    expected.emplace_back("clock");
+    expected.emplace_back(mission::role_spec(Role::kClock).name);
     if (status->parsed()) {
       auto reader = p->reader<msg::ProcessHealthPubSubType>(m.topics.health(), transport::kHealthQos, m.health_history());
       std::map<std::string, msg::ProcessHealth> last;

@@ -36,6 +36,7 @@
 #include "uavrelay/cli/cli.hpp"
 #include "uavrelay/cli/paths.hpp"
 #include "uavrelay/cli/plot.hpp"
+#include "uavrelay/mission/roles.hpp"
 #include "uavrelay/sim/fleet.hpp"
 #include "uavrelay/sim/report.hpp"
 
@@ -292,25 +293,31 @@ int main(int argc, char** argv) {
                                                      std::to_string(first.port)},
                             false, true);
     }
-    std::vector<std::string> recorder{(bin / "uavrelay-recorder").string(), "--out", out};
+    // Names, executables and kinds from the role table (mission/roles.hpp).
+    using mission::Role;
+    const auto binary = [&](Role r) { return (bin / std::string(mission::role_spec(r).binary)).string(); };
+    const auto add = [&](Role r, std::string name, const std::vector<std::string>& child_argv) {
+      children.emplace_back(std::move(name), common(child_argv), mission::role_spec(r).uav);
+    };
+    std::vector<std::string> recorder{binary(Role::kRecorder), "--out", out};
     if (record_mcap) recorder.insert(recorder.end(), {"--mcap", "mission.mcap"});
-    children.emplace_back("recorder", common(recorder), false);
+    add(Role::kRecorder, std::string(mission::role_spec(Role::kRecorder).name), recorder);
     // One process per relay (relay.count K): "relay", or relay1..relayK, each with its own
     // restart policy (a UAV process).
     for (int k = 1; k <= m.scenario.relays; ++k) {
-      std::vector<std::string> a{(bin / "uavrelay-relay").string(), "--out", out};
+      std::vector<std::string> a{binary(Role::kRelay), "--out", out};
       if (m.scenario.relays > 1) a.insert(a.end(), {"--relay-index", std::to_string(k)});
-      children.emplace_back(sim::relay_namespace(k, m.scenario.relays), common(a), true);
+      add(Role::kRelay, sim::relay_namespace(k, m.scenario.relays), a);
     }
     // The simulated radio (network.radio other than ideal): infrastructure, as the recorder.
     if (m.scenario.radio.kind != radio::RadioKind::kIdeal) {
-      children.emplace_back("radio", common({(bin / "uavrelay-radio").string()}), false);
+      add(Role::kRadio, std::string(mission::role_spec(Role::kRadio).name), {binary(Role::kRadio)});
     }
     for (auto id : traj->ids) {
-      children.emplace_back("tracker" + std::to_string(id),
-                            common({(bin / "uavrelay-tracker").string(), "--id", std::to_string(id)}), true);
+      add(Role::kTracker, std::string(mission::role_spec(Role::kTracker).name) + std::to_string(id),
+          {binary(Role::kTracker), "--id", std::to_string(id)});
     }
-    children.emplace_back("clock", common({(bin / "uavrelay-clock").string()}), false);
+    add(Role::kClock, std::string(mission::role_spec(Role::kClock).name), {binary(Role::kClock)});
     std::vector<std::vector<std::string>> restart_argv;  // without the test-only injected arguments
     for (const auto& c : children) restart_argv.push_back(c.argv);
     for (const auto& spec : inject) {
@@ -456,8 +463,12 @@ int main(int argc, char** argv) {
     for (const auto& c : children) {
       const int code = exit_code(c.status);
       if (code > cli::kExitAborted) continue;
-      if (c.name == "recorder" || c.name == "radio") result = mission::worst_exit(result, code);
-      if (c.name == "clock") result = mission::worst_exit(result, code == cli::kExitIncomplete ? code : (code == 0 ? 0 : cli::kExitAborted));
+      const auto role = mission::role_of(c.name);
+      if (role == mission::Role::kClock) {
+        result = mission::worst_exit(result, code == cli::kExitIncomplete ? code : (code == 0 ? 0 : cli::kExitAborted));
+      } else if (role && mission::role_spec(*role).infrastructure) {
+        result = mission::worst_exit(result, code);
+      }
       if (c.uav && code == cli::kExitIncomplete) result = mission::worst_exit(result, code);
     }
     // The connectivity summary, from the recorder's summary.csv.

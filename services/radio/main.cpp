@@ -47,7 +47,7 @@ int main(int argc, char** argv) {
     TickSource ticks(*p, m, reporter, loop, follower_settings(m));
     ControlChannel control(*p, m, "radio");
     ticks.report_to(control);
-    StartupMatches startup(m, Role::kRecorder);  // infrastructure, as the recorder
+    StartupMatches startup(m, Role::kRadio);
     startup.need(decisions, 1);
     startup.need(relay_state, 1);
     ticks.watch(startup);
@@ -68,7 +68,7 @@ int main(int argc, char** argv) {
                  m.run.radio.per_hop_delay_steps, roster.size());
     // A relay silent this long at one step is deciding from its newest known state (the
     // clock goes on without a lost relay; so does the radio, and says so).
-    const double relay_wait_s = 3.0 * m.config.lease_s;
+    const double relay_wait_s = m.timings().radio_waits_for_relay_s;
     long stale_relay_steps = 0, undelivered = 0, delivered = 0, delayed = 0;
     std::int64_t step = -1;
     int status = cli::kExitOk;

@@ -132,12 +132,13 @@ int main(int argc, char** argv) {
     ticks.watch(startup);
 
     // Lockstep: the relay may itself wait one lease for a dead tracker before it
-    // publishes, so the recorder waits two. Real time: one lease (nobody waits for
-    // the recorder there, so a late relay state costs only recording latency).
+    // publishes, so the recorder waits two. Real time: the relay's wait and a lease
+    // (nobody waits for the recorder there, so a late relay state costs only recording
+    // latency). mission/timings.hpp.
     mission::CollectorSettings cs;
     cs.roster = roster;
     cs.relays = relays;
-    cs.wait_s = m.lockstep() ? 2.0 * m.config.lease_s : m.config.lease_s;
+    cs.wait_s = m.timings().recorder_waits_for_relay_s;
     cs.telemetry_must_arrive = m.lockstep();  // the README's rule, by mode
     mission::StepCollector collector(cs);
     sim::RunResult run;  // rows kept for the summary
@@ -315,7 +316,7 @@ int main(int argc, char** argv) {
     if (status == cli::kExitOk && mcap && !run.rows.empty()) {
       const std::int64_t want = run.rows.back().step;
       const auto oldest = [&] { return *std::min_element(last_plan_step.begin(), last_plan_step.end()); };
-      for (const double until = wall_s() + m.config.lease_s; oldest() < want && wall_s() < until;) {
+      for (const double until = wall_s() + m.timings().recorder_waits_for_last_plan_s; oldest() < want && wall_s() < until;) {
         loop.wait(std::chrono::milliseconds(20), 1);
         drain();
       }

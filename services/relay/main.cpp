@@ -219,7 +219,8 @@ int main(int argc, char** argv) {
 
     mission::GateSettings gs;
     gs.roster = roster;
-    gs.wait_s = m.lockstep() ? m.config.lease_s : std::min(m.config.lease_s, 0.25 * m.period_s());
+    const mission::ProtocolTimings timings = m.timings();
+    gs.wait_s = timings.relay_waits_for_tracker_s;
     // Steps in flight: tick T goes out once everyone (the relay too) reported step
     // T - W, so a genuine sample is at most W steps ahead of the newest tick the relay
     // has seen, and W - 1 waiting ticks are normal (real time: 1).
@@ -361,9 +362,9 @@ int main(int argc, char** argv) {
       // Behind: more ticks wait than the window allows (the clock went on without this
       // relay, or real time outran it): catch up instead of waiting.
       gate.begin_step(step, wall_s(), ticks.follower().backlog() >= static_cast<std::size_t>(window));
-      // The radio's decision is waited for as long as the clock waits for the radio
-      // (infrastructure: six leases); past that the mission is over without it.
-      const double decision_deadline_s = wall_s() + 7.0 * m.config.lease_s;
+      // The radio's decision is waited for longer than the clock waits for the radio
+      // (mission/timings.hpp); past that the mission is over without it.
+      const double decision_deadline_s = wall_s() + timings.relay_waits_for_radio_s;
       bool radio_silent = false;
       for (;;) {  // gather this step's telemetry from every tracker not known lost
         drain_telemetry();
@@ -376,7 +377,7 @@ int main(int argc, char** argv) {
       }
       if (radio_silent) {
         spdlog::error("step {}: no decision from the simulated radio (uavrelay-radio, {}) within {:g} s: aborting", step,
-                      m.topics.radio(), 7.0 * m.config.lease_s);
+                      m.topics.radio(), timings.relay_waits_for_radio_s);
         status = cli::kExitAborted;
         break;
       }

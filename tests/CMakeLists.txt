@@ -36,7 +36,7 @@ uavrelay_test(network SOURCES network/test_connectivity.cpp network/test_disk_gr
   DEPS uavrelay::network)
 uavrelay_test(estimation SOURCES estimation/test_kalman.cpp estimation/test_filter_bank.cpp
   DEPS uavrelay::estimation)
-uavrelay_test(sim SOURCES sim/test_estimator_montecarlo.cpp sim/test_sensors.cpp sim/test_engine.cpp sim/test_fleet.cpp sim/test_golden.cpp sim/test_provenance.cpp
+uavrelay_test(sim SOURCES sim/test_trace_row.cpp sim/test_estimator_montecarlo.cpp sim/test_sensors.cpp sim/test_engine.cpp sim/test_fleet.cpp sim/test_golden.cpp sim/test_provenance.cpp
   DEPS uavrelay::sim uavrelay::config Boost::boost)
 uavrelay_test(mobility SOURCES mobility/test_relay.cpp mobility/test_scenario.cpp mobility/test_flight_log.cpp
   DEPS uavrelay::mobility)

@@ -28,6 +28,7 @@
 #include "uavrelay/sim/provenance.hpp"
 #include "uavrelay_msgs/msg/RadioDeliveryPubSubTypes.h"
 #include "uavrelay/sim/report.hpp"
+#include "uavrelay/sim/trace_row.hpp"
 
 using namespace uavrelay;
 using namespace uavrelay::services;
@@ -142,7 +143,7 @@ int main(int argc, char** argv) {
     cs.telemetry_must_arrive = m.lockstep();  // the README's rule, by mode
     mission::StepCollector collector(cs);
     sim::RunResult run;  // rows kept for the summary
-    std::vector<std::optional<mobility::RelayState>> last_state(relays.size());
+    sim::RowAssembler assembler(relays.size(), m.config.range_m, false);
     std::vector<std::int64_t> last_plan_step(relays.size(), -1);  // plans are not part of a row: the recording waits for the last ones
     bool mcap_incomplete = false;      // ... and a recording without it is not a clean finish
     long incomplete_logged = 0;
@@ -158,64 +159,27 @@ int main(int argc, char** argv) {
     };
     const auto write_step = [&](const mission::CollectedStep& c) {
       date_recordings();
-      sim::TraceRow r;
-      r.step = static_cast<int>(c.step);
-      r.t_s = static_cast<double>(c.step) * m.trajectory.step_s;
-      // Each relay's state, held while it did not step. With several relays one whose
-      // state did not come is not alive in the row (sim/fleet.hpp: its airframe loiters
-      // where it was, speed 0), and the first one alive gives the row its estimates.
-      std::size_t lead = relays.size();
-      std::vector<mobility::Vec2> live;
+      // The row from what each relay sent (sim/trace_row.hpp, as the in-process run), with
+      // the mission's truth where a tracker's truth topic was silent (marked missing).
+      std::vector<sim::RelayPart> parts(relays.size());
       for (std::size_t k = 0; k < relays.size(); ++k) {
-        if (c.relay[k]) last_state[k] = c.relay[k]->state;
-        mobility::RelayState held = last_state[k].value_or(mobility::RelayState{});
-        if (K > 1) {
-          if (c.relay[k]) {
-            live.push_back(held.position_m);
-            if (lead == relays.size()) lead = k;
-          } else {
-            held.speed_mps = 0.0;
-            if (last_state[k]) last_state[k]->speed_mps = 0.0;
-          }
-          r.relays.push_back(held);
-          r.relay_alive.push_back(c.relay[k].has_value());
-        } else if (last_state[k]) {
-          r.relay = held;
-        }
-      }
-      if (K == 1) lead = 0;
-      if (K > 1) r.relay = r.relays.front();
-      // The mission's truth where a tracker's truth topic was silent (marked missing).
-      r.truth_m = m.trajectory.positions_at(static_cast<std::size_t>(c.step));
-      r.estimate_m.assign(N, mobility::Vec2::Constant(std::numeric_limits<double>::quiet_NaN()));
-      r.heard.assign(N, false);
-      r.sample_age_s.assign(N, std::numeric_limits<double>::quiet_NaN());
-      if (K > 1) {  // what every relay heard (absent estimate: not heard, no age)
-        r.relay_heard.assign(relays.size(), std::vector<bool>(N, false));
-        r.relay_age_s.assign(relays.size(), std::vector<double>(N, std::numeric_limits<double>::quiet_NaN()));
-        for (std::size_t k = 0; k < relays.size(); ++k) {
-          if (!c.relay[k]) continue;
-          for (std::size_t i = 0; i < N; ++i) {
-            if (const auto& e = c.estimates[k][i]) {
-              r.relay_heard[k][i] = e->heard;
-              r.relay_age_s[k][i] = e->sample_age_s;
-            }
+        if (c.relay[k]) parts[k].state = c.relay[k]->state;
+        parts[k].estimates.resize(N);
+        for (std::size_t i = 0; i < N; ++i) {
+          if (const auto& e = c.estimates[k][i]) {
+            parts[k].estimates[i] = sim::EstimatePart{e->position_m, m.run.relay.uncertainty_k_s * e->velocity_mps.norm(),
+                                                      e->heard, e->sample_age_s};
           }
         }
       }
+      std::vector<mobility::Vec2> truth_m = m.trajectory.positions_at(static_cast<std::size_t>(c.step));
       for (std::size_t i = 0; i < N; ++i) {
-        if (c.truth[i]) r.truth_m[i] = c.truth[i]->position_m;
-        if (lead >= relays.size()) continue;
-        if (const auto& e = c.estimates[lead][i]) {
-          r.estimate_m[i] = e->position_m;
-          r.heard[i] = e->heard;
-          r.sample_age_s[i] = e->sample_age_s;
-        }
+        if (c.truth[i]) truth_m[i] = c.truth[i]->position_m;
       }
+      sim::TraceRow r = assembler.row(static_cast<int>(c.step), static_cast<double>(c.step) * m.trajectory.step_s,
+                                      std::move(truth_m), parts);
       r.missing = c.missing;
       for (const auto& st : c.relay) r.plans_missed += st && !st->missed_plans.empty() ? 1 : 0;  // (an event in real time)
-      r.score = K > 1 ? sim::score_fleet(live, r.truth_m, m.config.range_m)
-                      : sim::score_step(r.relay.position_m, r.truth_m, m.config.range_m);
       if (!c.complete() && (++incomplete_logged <= 5 || incomplete_logged % 100 == 0)) {
         spdlog::warn("step {}: recorded incomplete (missing {}; holding the last relay state, the mission's truth)", c.step,
                      fmt::join(c.missing, ", "));
@@ -223,14 +187,7 @@ int main(int argc, char** argv) {
       std::ostringstream line;
       sim::write_trace_row(line, r);
       trace.write_line(line.str());
-      if (viewer) {
-        r.estimate_radius_m.assign(N, std::numeric_limits<double>::quiet_NaN());
-        for (std::size_t i = 0; i < N; ++i) {
-          if (lead >= relays.size()) continue;
-          if (const auto& e = c.estimates[lead][i]) r.estimate_radius_m[i] = m.run.relay.uncertainty_k_s * e->velocity_mps.norm();
-        }
-        viewer->step(viewing::step_view(r, roster, m.config.range_m));
-      }
+      if (viewer) viewer->step(viewing::step_view(r, roster, m.config.range_m));
       run.rows.push_back(std::move(r));
       if (mcap) {
         mcap->step_done(c.step);

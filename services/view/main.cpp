@@ -23,7 +23,8 @@
 #include "uavrelay/cli/cli.hpp"
 #include "uavrelay/mcap/writer.hpp"
 #include "uavrelay/msgs/ros2idl_schemas.hpp"
-#include "uavrelay/sim/scoring.hpp"
+#include "uavrelay/sim/trace_row.hpp"
+#include "uavrelay/viewing/recording.hpp"
 #include "uavrelay/viewing/scene.hpp"
 #include "ws_server.hpp"
 
@@ -166,7 +167,8 @@ int main(int argc, char** argv) {
     const auto ns = mcap::timestamp_ns;
     std::map<std::int64_t, Partial> partial;
     const auto part_of = [&](std::int64_t k) -> Partial& { return partial.try_emplace(k, relays.size()).first->second; };
-    std::vector<std::optional<msg::RelayState>> last_state(relays.size());  // a relay without a state at a step: held
+    std::vector<std::optional<msg::RelayState>> last_state(relays.size());  // relay states seen (none yet: nothing to draw)
+    sim::RowAssembler assembler(relays.size(), m.config.range_m, false);
     std::int64_t shown = -1, last_step = -1;
     long scenes = 0;
     // Draws the steps in order: step k once every relay's state and the first one's
@@ -223,49 +225,44 @@ int main(int argc, char** argv) {
         for (std::size_t r = 0; r < relays.size(); ++r) {
           if (part.state[r]) last_state[r] = part.state[r];
         }
-        viewing::StepView v;
-        v.step = k;
-        v.t_s = static_cast<double>(k) * m.trajectory.step_s;
-        v.range_m = m.config.range_m;
-        std::vector<Eigen::Vector2d> live;
+        // The row as the recorder builds it (sim/trace_row.hpp): held and dead relays, the
+        // lead relay's estimates, fleet or single scoring. A tracker without truth at k is
+        // drawn at its estimate (a PX4 airframe's before its first fix), and the scene says so.
+        std::vector<sim::RelayPart> parts(relays.size());
         for (std::size_t r = 0; r < relays.size(); ++r) {
-          const auto& st = last_state[r];
-          const Eigen::Vector2d at = st ? Eigen::Vector2d(st->position_m()[0], st->position_m()[1]) : Eigen::Vector2d::Zero();
-          const double heading = st ? st->heading_rad() : 0.0;
-          const bool alive = part.state[r].has_value();
-          if (alive) live.push_back(at);
-          if (r == 0) {
-            v.relay_m = at;
-            v.relay_heading_rad = heading;
-            v.relay_alive = alive;
-          } else {
-            v.more_relays.push_back({relays[r], at, heading, alive});
+          if (const auto& st = part.state[r]) {
+            parts[r].state = mobility::RelayState{{st->position_m()[0], st->position_m()[1]}, st->heading_rad(), st->speed_mps()};
+          }
+          for (auto id : roster) {
+            const auto e = part.estimates[r].find(id);
+            if (e == part.estimates[r].end()) {
+              parts[r].estimates.emplace_back();
+              continue;
+            }
+            const auto& x = e->second;
+            parts[r].estimates.push_back(sim::EstimatePart{{x.position_m()[0], x.position_m()[1]},
+                                                           m.run.relay.uncertainty_k_s * std::hypot(x.velocity_mps()[0], x.velocity_mps()[1]),
+                                                           x.heard(), x.sample_age_s()});
           }
         }
-        std::vector<Eigen::Vector2d> truths;
-        for (auto id : roster) {
-          viewing::TrackerView t;
-          t.id = id;
-          if (lead >= relays.size()) {
-            // no relay state at this step: no estimates drawn
-          } else if (const auto e = part.estimates[lead].find(id); e != part.estimates[lead].end()) {
-            t.estimate_m = viewing::Vec2(e->second.position_m()[0], e->second.position_m()[1]);
-            t.radius_m = m.run.relay.uncertainty_k_s * std::hypot(e->second.velocity_mps()[0], e->second.velocity_mps()[1]);
-            t.heard = e->second.heard();
+        std::vector<mobility::Vec2> truths;
+        std::vector<bool> truth_known;
+        for (std::size_t i = 0; i < roster.size(); ++i) {
+          const auto tr = part.truth.find(roster[i]);
+          truth_known.push_back(tr != part.truth.end());
+          mobility::Vec2 at = mobility::Vec2::Zero();
+          if (tr != part.truth.end()) {
+            at = {tr->second.position_m()[0], tr->second.position_m()[1]};
+          } else if (lead < relays.size() && parts[lead].estimates[i]) {
+            at = parts[lead].estimates[i]->position_m;
           }
-          if (const auto tr = part.truth.find(id); tr != part.truth.end()) {
-            t.truth_m = {tr->second.position_m()[0], tr->second.position_m()[1]};
-          } else {  // drawn without its truth (late or absent): said in the scene
-            t.truth_known = false;
-            if (t.estimate_m) t.truth_m = *t.estimate_m;
-          }
-          truths.push_back(t.truth_m);
-          v.trackers.push_back(t);
+          truths.push_back(at);
         }
-        const auto score = K > 1 ? sim::score_fleet(live, truths, v.range_m) : sim::score_step(v.relay_m, truths, v.range_m);
-        v.graph_connected = score.graph_connected;
-        v.star_connected = score.star_connected;
-        v.graph_feasible = score.graph_feasible;
+        const sim::TraceRow row = assembler.row(static_cast<int>(k), static_cast<double>(k) * m.trajectory.step_s, truths, parts);
+        viewing::StepView v = viewing::step_view(row, roster, m.config.range_m);
+        v.step = k;
+        v.relay_alive = part.state[0].has_value();
+        for (std::size_t i = 0; i < v.trackers.size(); ++i) v.trackers[i].truth_known = truth_known[i];
         server.publish(channel_of.at("scene"), ns(v.t_s), viewing::scene_update_json(v));
         if (globe) {
           const double up = m.config.scenario.sensors.altitude_m;

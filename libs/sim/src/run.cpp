@@ -1,5 +1,7 @@
 #include "uavrelay/sim/run.hpp"
 
+#include "uavrelay/sim/trace_row.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <map>
@@ -17,22 +19,23 @@ bool stop_here(const std::atomic<bool>* stop, RunResult& out) {
   return out.interrupted;
 }
 
-// Relay estimates in roster order (trackers it does not know yet: NaN).
-std::vector<Vec2> in_roster_order(const mobility::Trajectory& truth, const RelayStep& s) {
-  std::vector<Vec2> out(truth.trackers(), Vec2::Constant(std::numeric_limits<double>::quiet_NaN()));
+// A relay's estimates in roster order, as the row takes them: position and radius k |v|
+// (trackers it does not know yet: NaN), whether it fused this step's sample, and the
+// age of the newest it fused.
+std::vector<std::optional<EstimatePart>> estimate_parts(const mobility::Trajectory& truth, const RelayStep& s,
+                                                        const estimation::FilterBank& bank, const std::vector<bool>& heard,
+                                                        double t_s, double k_s) {
+  std::vector<std::optional<EstimatePart>> out(truth.trackers(), EstimatePart{});
   for (std::size_t j = 0; j < s.ids.size(); ++j) {
     const auto it = std::find(truth.ids.begin(), truth.ids.end(), s.ids[j]);
-    if (it != truth.ids.end()) out[static_cast<std::size_t>(it - truth.ids.begin())] = s.estimates[j].position_m().head<2>();
+    if (it == truth.ids.end()) continue;
+    auto& e = *out[static_cast<std::size_t>(it - truth.ids.begin())];
+    e.position_m = s.estimates[j].position_m().head<2>();
+    e.radius_m = k_s * s.estimates[j].velocity_mps().head<2>().norm();
   }
-  return out;
-}
-
-// The uncertainty radius k |v| of each estimate, roster order (NaN: none).
-std::vector<double> radii_in_roster_order(const mobility::Trajectory& truth, const RelayStep& s, double k_s) {
-  std::vector<double> out(truth.trackers(), std::numeric_limits<double>::quiet_NaN());
-  for (std::size_t j = 0; j < s.ids.size(); ++j) {
-    const auto it = std::find(truth.ids.begin(), truth.ids.end(), s.ids[j]);
-    if (it != truth.ids.end()) out[static_cast<std::size_t>(it - truth.ids.begin())] = k_s * s.estimates[j].velocity_mps().head<2>().norm();
+  for (std::size_t i = 0; i < truth.trackers(); ++i) {
+    out[i]->heard = heard[i];
+    out[i]->sample_age_s = sample_age_s(bank, truth.ids[i], t_s);
   }
   return out;
 }
@@ -56,7 +59,7 @@ RunResult run_fleet(const mobility::Trajectory& truth, const RunSettings& settin
   std::vector<TrackerNode> trackers;
   for (mobility::UavId id : truth.ids) trackers.emplace_back(id, settings.sensors, settings.seed);
   std::vector<AnnouncedPlan> board(K);
-  std::vector<mobility::RelayState> last(K);  // a dead relay's airframe loiters here
+  RowAssembler rows(K, rs.range_m, true);  // (a dead relay's airframe loiters where it was)
   RunResult out;
   out.rows.reserve(truth.steps());
   for (std::size_t k = 0; k < truth.steps(); ++k) {
@@ -88,43 +91,13 @@ RunResult run_fleet(const mobility::Trajectory& truth, const RunSettings& settin
       }
     }
     if (clock) out.plan_ms.push_back(1000.0 * (clock() - t0));
-    TraceRow row;
-    row.step = static_cast<int>(k);
-    row.t_s = t;
-    std::vector<Vec2> live;
-    std::size_t lead = K;  // the first live relay: its estimates go into the row
+    std::vector<RelayPart> parts(K);
     for (std::size_t r = 0; r < K; ++r) {
-      if (board[r].alive) {
-        last[r] = steps[r].state;
-        live.push_back(last[r].position_m);
-        if (lead == K) lead = r;
-      } else {
-        last[r].speed_mps = 0.0;  // loitering where it was
-      }
-      row.relays.push_back(last[r]);
-      row.relay_alive.push_back(board[r].alive);
+      if (!board[r].alive) continue;  // (it ingested nothing: not heard, no age)
+      parts[r].state = steps[r].state;
+      parts[r].estimates = estimate_parts(truth, steps[r], relays[r].bank(), heard[r], t, rs.uncertainty_k_s);
     }
-    row.relay = row.relays.front();
-    row.truth_m = std::move(truth_k);
-    if (lead < K) {
-      row.estimate_m = in_roster_order(truth, steps[lead]);
-      row.estimate_radius_m = radii_in_roster_order(truth, steps[lead], rs.uncertainty_k_s);
-      for (mobility::UavId id : truth.ids) row.sample_age_s.push_back(sample_age_s(relays[lead].bank(), id, t));
-    } else {
-      row.estimate_m.assign(truth.trackers(), Vec2::Constant(std::numeric_limits<double>::quiet_NaN()));
-      row.estimate_radius_m.assign(truth.trackers(), std::numeric_limits<double>::quiet_NaN());
-      row.sample_age_s.assign(truth.trackers(), std::numeric_limits<double>::quiet_NaN());
-    }
-    row.score = score_fleet(live, row.truth_m, rs.range_m);
-    row.heard = lead < K ? heard[lead] : std::vector<bool>(truth.trackers(), false);
-    for (std::size_t r = 0; r < K; ++r) {
-      row.relay_heard.push_back(heard[r]);  // (false for a dead relay: it ingested nothing)
-      std::vector<double> ages;
-      for (mobility::UavId id : truth.ids) {
-        ages.push_back(board[r].alive ? sample_age_s(relays[r].bank(), id, t) : std::numeric_limits<double>::quiet_NaN());
-      }
-      row.relay_age_s.push_back(std::move(ages));
-    }
+    TraceRow row = rows.row(static_cast<int>(k), t, std::move(truth_k), parts);
     out.rows.push_back(std::move(row));
   }
   return out;
@@ -142,6 +115,7 @@ RunResult run_online(const mobility::Trajectory& truth, const RunSettings& setti
   std::vector<TrackerNode> trackers;
   for (mobility::UavId id : truth.ids) trackers.emplace_back(id, settings.sensors, settings.seed);
   const radio::Radio link(settings.radio);
+  RowAssembler rows(1, rs.range_m, false);
   // Samples in flight: arrival step -> (tracker index, sample), in the order sent.
   std::map<std::size_t, std::vector<std::pair<std::size_t, estimation::TelemetrySample>>> in_flight;
   RunResult out;
@@ -166,17 +140,10 @@ RunResult run_online(const mobility::Trajectory& truth, const RunSettings& setti
     const double t0 = clock ? clock() : 0.0;
     const RelayStep s = relay.step(t);
     if (clock) out.plan_ms.push_back(1000.0 * (clock() - t0));
-    TraceRow row;
-    row.step = static_cast<int>(k);
-    row.t_s = t;
-    row.relay = s.state;
-    row.truth_m = std::move(truth_k);
-    row.estimate_m = in_roster_order(truth, s);
-    row.estimate_radius_m = radii_in_roster_order(truth, s, rs.uncertainty_k_s);
-    row.score = score_step(row.relay.position_m, row.truth_m, rs.range_m);
-    row.heard = std::move(heard);
-    for (mobility::UavId id : truth.ids) row.sample_age_s.push_back(sample_age_s(relay.bank(), id, t));
-    out.rows.push_back(std::move(row));
+    std::vector<RelayPart> parts(1);
+    parts[0].state = s.state;
+    parts[0].estimates = estimate_parts(truth, s, relay.bank(), heard, t, rs.uncertainty_k_s);
+    out.rows.push_back(rows.row(static_cast<int>(k), t, std::move(truth_k), parts));
   }
   return out;
 }

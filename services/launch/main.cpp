@@ -37,6 +37,7 @@
 #include "uavrelay/cli/paths.hpp"
 #include "uavrelay/cli/plot.hpp"
 #include "uavrelay/mission/roles.hpp"
+#include "uavrelay/mission/supervisor.hpp"
 #include "uavrelay/sim/fleet.hpp"
 #include "uavrelay/sim/report.hpp"
 
@@ -58,7 +59,6 @@ struct Child {
   bool uav;             ///< a UAV process (restartable); otherwise infrastructure
   bool server;          ///< runs until stopped (the discovery server): stopped when the mission is over
   int restarts = 0;
-  double restart_at = -1.0;  ///< > 0: start again at this time
   pid_t pid = -1;
   int out_fd = -1;
   std::string buffer;  ///< partial line
@@ -352,21 +352,41 @@ int main(int argc, char** argv) {
                              batch ? "batch" : "normal", out);
     for (auto& c : children) spawn(c);
 
-    enum class Phase { kRunning, kFinishing, kStopping } phase = Phase::kRunning;
-    int result = cli::kExitOk;
-    double stop_deadline = 0.0;
-    const auto stop_all = [&](int sig, double grace_s) {
-      for (auto& c : children) {
-        c.restart_at = -1.0;
-        if (c.running) kill(c.pid, sig);
+    // The policy (restarts, back-off, stop and abort, the exit status) is
+    // mission::Supervisor's; this loop runs the processes and carries out its actions.
+    std::vector<mission::SupervisedChild> supervised;
+    for (const auto& c : children) supervised.push_back({c.name, c.uav, c.server});
+    mission::Supervisor supervisor(supervised, {restarts, m.restart_limit});
+    for (std::size_t ci = 0; ci < children.size(); ++ci) supervisor.started(ci);
+    const auto carry_out = [&](const std::vector<mission::SupervisorAction>& actions) {
+      using Kind = mission::SupervisorAction::Kind;
+      for (const auto& a : actions) {
+        Child& c = children[a.child];
+        switch (a.kind) {
+          case Kind::kSay: problem(a.text); break;
+          case Kind::kSpawn:
+            c.argv = restart_argv[a.child];
+            c.restarts = supervisor.restarts(a.child);
+            spawn(c);
+            supervisor.started(a.child);
+            break;
+          case Kind::kSignalAll:
+            for (auto& x : children) {
+              if (x.running) kill(x.pid, a.signal);
+            }
+            break;
+          case Kind::kStopServers:
+            for (auto& x : children) {
+              if (x.server && x.running) kill(x.pid, a.signal);
+            }
+            break;
+          case Kind::kKill:
+            if (c.running) kill(c.pid, a.signal);
+            break;
+        }
       }
-      phase = Phase::kStopping;
-      stop_deadline = now_s() + grace_s;
     };
-    bool killed_hard = false;
-    bool servers_stopped = false;
-    std::vector<std::string> died;  // UAV processes that died during the mission
-    for (;;) {
+    while (!supervisor.done()) {
       std::vector<pollfd> fds;
       for (auto& c : children)
         if (c.out_fd >= 0) fds.push_back({c.out_fd, POLLIN, 0});
@@ -375,102 +395,19 @@ int main(int argc, char** argv) {
       for (auto& c : children) pump(c, width, false);
       for (std::size_t ci = 0; ci < children.size(); ++ci) {
         Child& c = children[ci];
-        if (!c.running) {
-          if (c.restart_at > 0.0 && now_s() >= c.restart_at && phase == Phase::kRunning) {
-            c.restart_at = -1.0;
-            c.argv = restart_argv[ci];
-            problem(fmt::format("{}: restarting (restart {} of at most {})\n", c.name, c.restarts, m.restart_limit));
-            spawn(c);
-          }
-          continue;
-        }
         int status = 0;
-        if (waitpid(c.pid, &status, WNOHANG) != c.pid) continue;
+        if (!c.running || waitpid(c.pid, &status, WNOHANG) != c.pid) continue;
         c.running = false;
         c.status = status;
         pump(c, width, true);
-        const int code = exit_code(status);
-        if (phase != Phase::kRunning) continue;
-        if (c.server) {  // matched processes keep talking peer to peer; new ones cannot discover them
-          problem(fmt::format("{} died ({}): processes already matched fly on, a restarted one cannot rejoin\n",
-                                   c.name, describe_status(status)));
-          continue;
-        }
-        if (code == cli::kExitUsage) {  // services say 2 only before any work (a refusal)
-          problem(fmt::format("{} refused to start (exit 2, see its log above): stopping the mission\n", c.name));
-          result = cli::kExitUsage;
-          stop_all(SIGTERM, 5.0);
-        } else if (!c.uav && (code == cli::kExitOk || code == cli::kExitIncomplete)) {
-          phase = Phase::kFinishing;  // the mission is over: the others finish on the last tick
-          stop_deadline = now_s() + 30.0;
-        } else if (c.uav && (code == cli::kExitOk || code == cli::kExitIncomplete)) {
-          continue;  // flew its last step (3: having skipped some); the clock's exit follows
-        } else if (!c.uav) {
-          problem(fmt::format("{} died ({}): the mission cannot go on without it; aborting\n", c.name,
-                                   describe_status(status)));
-          result = cli::kExitAborted;
-          stop_all(SIGTERM, 5.0);
-        } else {
-          died.push_back(c.name);
-          if (restarts && c.restarts < m.restart_limit) {
-            const double backoff = std::min(8.0, 0.5 * std::pow(2.0, c.restarts));
-            ++c.restarts;
-            c.restart_at = now_s() + backoff;
-            problem(fmt::format("{} died ({}): the mission flies on; restarting it in {:.1f} s\n", c.name,
-                                     describe_status(status), backoff));
-          } else {
-            problem(fmt::format("{} died ({}): the mission flies on without it{}\n", c.name, describe_status(status),
-                                     restarts ? fmt::format(" (gave up after {} restarts)", c.restarts) : ""));
-          }
-        }
+        carry_out(supervisor.exited(ci, exit_code(status), describe_status(status), now_s()));
       }
-      if (g_interrupted && phase != Phase::kStopping) {
-        problem("interrupted: stopping every process\n");
-        result = 130;
-        stop_all(SIGINT, 5.0);
-      }
-      const bool any = std::any_of(children.begin(), children.end(), [](const Child& c) { return c.running && !c.server; });
-      if (!any && std::any_of(children.begin(), children.end(), [](const Child& c) { return c.running && c.server; })) {
-        // The mission's processes are done: stop the discovery server, then end.
-        if (!servers_stopped) {
-          for (auto& c : children)
-            if (c.server && c.running) kill(c.pid, SIGTERM);
-          servers_stopped = true;
-          if (phase == Phase::kRunning) phase = Phase::kFinishing;
-          stop_deadline = std::min(stop_deadline > 0.0 ? stop_deadline : now_s() + 5.0, now_s() + 5.0);
-        }
-        continue;
-      }
-      if (!any && (phase != Phase::kRunning ||
-                   std::none_of(children.begin(), children.end(), [](const Child& c) { return c.restart_at > 0.0; }))) {
-        break;
-      }
-      if (phase != Phase::kRunning && now_s() > stop_deadline && !killed_hard) {
-        for (auto& c : children) {
-          if (!c.running) continue;
-          problem(fmt::format("{} did not stop in time: killing it\n", c.name));
-          kill(c.pid, SIGKILL);
-        }
-        killed_hard = true;
-        if (result == cli::kExitOk) result = cli::kExitFailure;
-      }
+      if (g_interrupted) carry_out(supervisor.interrupted(now_s()));
+      carry_out(supervisor.tick(now_s()));
     }
     for (auto& c : children) pump(c, width, true);
-    // The mission's status: the worst of what happened here, the recorder's (0
-    // complete, 3 incomplete, 4 aborted), a clock that did not finish (4) and UAV
-    // processes that finished having skipped steps (3). A child's signal status is
-    // ours (Ctrl-C forwarded, a hard kill) or a death already judged above.
-    for (const auto& c : children) {
-      const int code = exit_code(c.status);
-      if (code > cli::kExitAborted) continue;
-      const auto role = mission::role_of(c.name);
-      if (role == mission::Role::kClock) {
-        result = mission::worst_exit(result, code == cli::kExitIncomplete ? code : (code == 0 ? 0 : cli::kExitAborted));
-      } else if (role && mission::role_spec(*role).infrastructure) {
-        result = mission::worst_exit(result, code);
-      }
-      if (c.uav && code == cli::kExitIncomplete) result = mission::worst_exit(result, code);
-    }
+    const int result = supervisor.result();
+    const std::vector<std::string>& died = supervisor.died();
     // The connectivity summary, from the recorder's summary.csv.
     std::ifstream f(fs::path(out) / "summary.csv");
     std::string header, line;

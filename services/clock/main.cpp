@@ -15,11 +15,96 @@
 #include "uavrelay/cli/cli.hpp"
 #include "uavrelay/mcap/writer.hpp"
 #include "uavrelay/mission/barrier.hpp"
+#include "uavrelay/mission/conductor.hpp"
 #include "uavrelay/mission/step_timing.hpp"
 #include "uavrelay/sim/fleet.hpp"
 
 using namespace uavrelay;
 using namespace uavrelay::services;
+
+namespace {
+
+// The clock's ports over Fast DDS (mission::ConductorPorts): ticks out, step reports in,
+// the control channel, the secure start's probes, the wall and system clocks, the run's
+// random identity.
+class ClockPorts final : public mission::ConductorPorts {
+ public:
+  ClockPorts(transport::Participant& p, const Mission& m, transport::Writer<msg::ClockTickPubSubType>& ticks,
+             transport::Reader<msg::StepDonePubSubType>& done, transport::WaitLoop& loop, ControlChannel& control,
+             StartupMatches& startup)
+      : p_(p), m_(m), ticks_(ticks), done_(done), loop_(loop), control_(control), startup_(startup) {}
+
+  bool write_tick(const mission::ConductorTick& t) override {
+    msg::ClockTick tick;
+    transport::to_stamp(t.t_s, tick.stamp());
+    tick.t_s(t.t_s);
+    tick.step(t.step);
+    tick.run_id(t.run_id);
+    tick.start_utc_ns(t.start_utc_ns);
+    tick.last(t.last);
+    return ticks_.write(tick);
+  }
+  void take_reports(std::vector<mission::ConductorReport>& out) override {
+    got_.clear();
+    received_s_.clear();
+    done_.take(got_, received_s_);
+    for (std::size_t i = 0; i < got_.size(); ++i) out.push_back({got_[i].participant(), got_[i].step(), received_s_[i]});
+  }
+  void wait(double max_s, std::size_t awaiting) override {
+    loop_.wait(std::chrono::nanoseconds(static_cast<long long>(std::max(0.0, max_s) * 1e9)), std::max<std::size_t>(1, awaiting));
+  }
+  double now_s() override { return wall_s(); }
+  double system_s() override {
+    return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
+  }
+  std::pair<std::uint64_t, std::int64_t> draw_run() override {
+    // The run's identity, carried in every tick: a relay's airframe record of another
+    // run (an earlier mission with the same out) is not resumed.
+    std::uint64_t run_id = 0;
+    for (std::random_device rd; run_id == 0;) run_id = (static_cast<std::uint64_t>(rd()) << 32) | rd();
+    const std::int64_t start_utc_ns = utc_now_ns();
+    spdlog::info("mission run {:016x}, started {}", run_id, mcap::format_utc(static_cast<std::uint64_t>(start_utc_ns)));
+    return {run_id, start_utc_ns};
+  }
+  bool stop_requested() override { return services::stop_requested().load(); }
+  bool startup_settled() override {
+    startup_.poll();
+    return startup_.settled();
+  }
+  void check_peers() override { check_protocol(p_, m_, "clock"); }
+  bool start_commanded() override { return control_.start_commanded(); }
+  bool stop_commanded() override { return control_.stop_commanded(); }
+  void health(mission::ConductorHealth state, const std::string& detail) override {
+    namespace H = msg::ProcessHealth_Constants;
+    switch (state) {
+      case mission::ConductorHealth::kStarting: control_.set(H::STARTING, detail); break;
+      case mission::ConductorHealth::kReady: control_.set(H::READY, detail); break;
+      case mission::ConductorHealth::kRunning: control_.set(H::RUNNING, detail); break;
+      case mission::ConductorHealth::kFinished: control_.set(H::FINISHED, detail); break;
+    }
+  }
+  void stepped(std::int64_t step) override { control_.set_step(step); }
+  void say(Level level, const std::string& line) override {
+    switch (level) {
+      case Level::kInfo: spdlog::info("{}", line); break;
+      case Level::kWarning: spdlog::warn("{}", line); break;
+      case Level::kError: spdlog::error("{}", line); break;
+    }
+  }
+
+ private:
+  transport::Participant& p_;
+  const Mission& m_;
+  transport::Writer<msg::ClockTickPubSubType>& ticks_;
+  transport::Reader<msg::StepDonePubSubType>& done_;
+  transport::WaitLoop& loop_;
+  ControlChannel& control_;
+  StartupMatches& startup_;
+  std::vector<msg::StepDone> got_;
+  std::vector<double> received_s_;
+};
+
+}  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"Lockstep / real-time clock of a simulated mission (rt/[<ns>/]sim/clock).", "uavrelay-clock"};
@@ -52,7 +137,6 @@ int main(int argc, char** argv) {
     transport::WaitLoop loop;
     loop.attach(done);
     ControlChannel control(*p, m, "clock");
-    namespace H = msg::ProcessHealth_Constants;
 
     mission::BarrierSettings bs;
     bs.participants = step_reporter_names(m);
@@ -69,181 +153,45 @@ int main(int argc, char** argv) {
     bs.lost_after_s = timings.clock_declares_lost_s;
     bs.infrastructure_lost_after_s = timings.clock_declares_infrastructure_lost_s;
     bs.window = m.config.lockstep_window;
-    mission::StepBarrier barrier(bs);
-    const auto log_events = [&] {
-      for (const auto& e : barrier.take_events()) {
-        if (e.kind == mission::BarrierEvent::Kind::kBack) {
-          spdlog::info("{} is back (step {})", e.name, e.step);
-        } else {
-          const bool infrastructure = bs.infrastructure.count(e.name) != 0;
-          spdlog::warn("{} silent for {:.1f} s at step {}: going on without it", e.name,
-                       infrastructure ? std::max(bs.lost_after_s, bs.infrastructure_lost_after_s) : bs.lost_after_s, e.step);
-        }
-      }
-    };
-    const auto lost_infrastructure = [&] {
-      std::string gone;
-      for (const auto& n : barrier.lost()) gone += bs.infrastructure.count(n) != 0 ? (gone.empty() ? "" : ", ") + n : "";
-      return gone;
-    };
-    // Where each step's time goes (mission::StepTiming): the reports' reception times,
-    // stamped by the middleware on this host's system clock, against the tick's.
-    mission::StepTiming timing(bs.window);
-    const auto system_s = [] {
-      return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
-    };
-    const auto drain = [&] {
-      std::vector<msg::StepDone> got;
-      std::vector<double> received_s;
-      done.take(got, received_s);
-      for (std::size_t i = 0; i < got.size(); ++i) {
-        barrier.on_done(got[i].participant(), got[i].step(), wall_s());
-        timing.reported(got[i].participant(), got[i].step(), received_s[i]);
-      }
-      log_events();
-    };
     // Secure missions: the ticks must reach every participant (a start probe each one
     // acknowledged), their reports this reader. A participant pair that matches nothing
-    // is the other side's to fix first: the clock waits longest (startup_watch_settings).
+    // is the other side's to fix first: the clock waits longest (mission/roles.hpp).
     StartupMatches startup(m, Role::kClock);
     startup.need(ticks, static_cast<int>(bs.participants.size()));
     startup.need(done, static_cast<int>(bs.participants.size()));
-    // Start when everyone is ready (each announces step -1 until the first tick).
-    const double start_deadline = wall_s() + startup_s;
-    for (;;) {
-      drain();
-      startup.poll();
-      check_protocol(*p, m, "clock");
-      const auto missing = barrier.not_ready();
-      if (missing.empty() && startup.settled()) break;
-      if (stop_requested().load()) return signal_exit();
-      const std::string waiting = missing.empty() ? std::string("the clock's start probes (secure start)")
-                                                  : fmt::format("{}", fmt::join(missing, ", "));
-      control.set(H::STARTING, "waiting for " + waiting);
-      if (wall_s() > start_deadline) {
-        spdlog::error("participants not ready after {:.0f} s: {}; aborting", startup_s, waiting);
-        return cli::kExitAborted;
-      }
-      loop.wait(std::chrono::milliseconds(20));
-    }
-    if (m.config.start_on_command) {  // mission.start: command (a ground station says when)
-      spdlog::info("everyone is ready: waiting for a START command on {} (uavrelay-ctl start)", m.topics.command());
-      control.set(H::READY, "waiting for a START command");
-      while (!control.start_commanded()) {
-        drain();
-        if (stop_requested().load()) return signal_exit();
-        loop.wait(std::chrono::milliseconds(50));
-      }
-    }
-    // No settling time: every topic a late match could lose data on is TRANSIENT_LOCAL
-    // (ticks, telemetry, truth, relay state), and the relay reports ready only once its
-    // VOLATILE writers (estimates, plan) matched the recorder.
-    const auto steps = static_cast<std::int64_t>(m.trajectory.steps());
-    const double step_s = m.trajectory.step_s;
-    const double period_s = m.period_s();
-    spdlog::info("{} participants ready; {} steps of {:g} s, {}", bs.participants.size(), steps, step_s,
-                 lockstep ? "lockstep" : fmt::format("real time x{:g}", m.config.time_scale));
-    // The run's identity, carried in every tick: a relay's airframe record of another
-    // run (an earlier mission with the same out) is not resumed.
-    std::uint64_t run_id = 0;
-    for (std::random_device rd; run_id == 0;) run_id = (static_cast<std::uint64_t>(rd()) << 32) | rd();
-    const std::int64_t start_utc_ns = utc_now_ns();
-    spdlog::info("mission run {:016x}, started {}", run_id, mcap::format_utc(static_cast<std::uint64_t>(start_utc_ns)));
-    const double t_start = wall_s();
-    control.set(H::RUNNING);
-    std::int64_t k = 0;
-    bool stopped_by_command = false;
-    for (; k < steps && !stop_requested().load(); ++k) {
-      msg::ClockTick tick;
-      const double t = static_cast<double>(k) * step_s;
-      transport::to_stamp(t, tick.stamp());
-      tick.t_s(t);
-      tick.step(k);
-      tick.run_id(run_id);
-      tick.start_utc_ns(start_utc_ns);
-      // A STOP command makes this step the last: everyone finishes normally.
-      stopped_by_command = control.stop_commanded() && k < steps - 1;
-      tick.last(k == steps - 1 || stopped_by_command);
-      if (stopped_by_command) spdlog::info("STOP: step {} is the last of {}", k, steps);
-      if (!ticks.write(tick)) {
-        spdlog::error("tick {} refused by the middleware: aborting", k);
-        return cli::kExitFailure;
-      }
-      barrier.ticked(k, wall_s());
-      timing.ticked(k, system_s());
-      if (lockstep) {
-        for (;;) {
-          drain();
-          const auto state = barrier.poll(wall_s());
-          log_events();
-          if (state == mission::BarrierState::kAbort) {
-            const std::string gone = lost_infrastructure();
-            spdlog::error("{} lost at step {}: {}; aborting", gone, k,
-                          gone == "radio" ? "the relay cannot know what it hears" : "nothing would be recorded");
-            return cli::kExitAborted;
-          }
-          if (state == mission::BarrierState::kAdvance || stop_requested().load()) break;
-          loop.wait(std::chrono::milliseconds(20), barrier.awaiting());  // sleep until the last awaited report
-        }
-        if (max_rate > 0.0) {  // paced lockstep (demos, tests that act mid-run)
-          const double next = t_start + static_cast<double>(k + 1) / max_rate;
-          while (wall_s() < next && !stop_requested().load()) {
-            drain();
-            loop.wait(std::chrono::nanoseconds(static_cast<long long>(std::max(0.0, std::min(0.02, next - wall_s())) * 1e9)));
-          }
-        }
-      } else {
-        // Real time: the next tick goes out on the wall clock whatever the reports say;
-        // the barrier is polled for who went silent (going on without them, status 3 at
-        // the end) and for a lost recorder (abort, status 4).
-        const double next = t_start + static_cast<double>(k + 1) * period_s;
-        while (wall_s() < next && !stop_requested().load()) {
-          drain();
-          if (barrier.poll(wall_s()) == mission::BarrierState::kAbort) {
-            log_events();
-            spdlog::error("{} lost at step {}: nothing would be recorded; aborting", lost_infrastructure(), k);
-            return cli::kExitAborted;
-          }
-          log_events();
-          loop.wait(std::chrono::nanoseconds(static_cast<long long>(std::max(0.0, std::min(0.05, next - wall_s())) * 1e9)));
-        }
-      }
-      control.set_step(k);
-      if (stopped_by_command) {
-        ++k;
-        break;
-      }
-      if ((k + 1) % std::max<std::int64_t>(1, steps / 10) == 0) {
-        const double el = wall_s() - t_start;
-        spdlog::info("step {}/{} ({:.0f} steps/s)", k + 1, steps, static_cast<double>(k + 1) / std::max(el, 1e-9));
-      }
-    }
-    if (stop_requested().load()) {
-      spdlog::info("stopped by {} after {} steps", stop_cause(), k);
+    mission::ConductorSettings cs;
+    cs.barrier = bs;
+    cs.steps = static_cast<std::int64_t>(m.trajectory.steps());
+    cs.step_s = m.trajectory.step_s;
+    cs.lockstep = lockstep;
+    cs.period_s = m.period_s();
+    cs.max_steps_per_s = max_rate;
+    cs.startup_timeout_s = startup_s;
+    cs.start_on_command = m.config.start_on_command;
+    cs.time_scale = m.config.time_scale;
+    cs.command_topic = m.topics.command();
+    ClockPorts ports(*p, m, ticks, done, loop, control, startup);
+    mission::ClockConductor conductor(ports, cs);
+    const mission::ConductorResult r = conductor.run();
+    using End = mission::ConductorResult::End;
+    if (r.end == End::kSignalled) {
+      if (r.run_id != 0) spdlog::info("stopped by {} after {} steps", stop_cause(), r.steps_ticked);
       return signal_exit();
     }
-    // Wait (bounded) for the last step's reports so nobody is cut off.
-    const double until = wall_s() + bs.lost_after_s;
-    while (wall_s() < until && !barrier.all_done(k - 1)) {
-      drain();
-      loop.wait(std::chrono::milliseconds(20));
+    if (r.end == End::kAborted) return cli::kExitAborted;
+    if (r.end == End::kTickRefused) return cli::kExitFailure;
+    spdlog::info("finished {} steps in {:.2f} s wall ({:.0f} steps/s)", r.steps_ticked, r.elapsed_s,
+                 static_cast<double>(r.steps_ticked) / std::max(r.elapsed_s, 1e-9));
+    for (const auto& st : r.timing) {
+      spdlog::info("step timing: {} {} ms median, {} p90, {} p99, {} mean over {} steps{}", st.kind,
+                   fmt::format("{:.3f}", st.median_ms), fmt::format("{:.3f}", st.p90_ms), fmt::format("{:.3f}", st.p99_ms),
+                   fmt::format("{:.3f}", st.mean_ms), st.steps,
+                   st.kind == "tick interval" ? "" : " (from the tick to the last report of that kind)");
     }
-    const double el = wall_s() - t_start;
-    spdlog::info("finished {} steps in {:.2f} s wall ({:.0f} steps/s)", k, el, static_cast<double>(k) / std::max(el, 1e-9));
-    if (lockstep) {
-      timing.finish();
-      for (const auto& st : timing.summary()) {
-        spdlog::info("step timing: {} {} ms median, {} p90, {} p99, {} mean over {} steps{}", st.kind,
-                     fmt::format("{:.3f}", st.median_ms), fmt::format("{:.3f}", st.p90_ms), fmt::format("{:.3f}", st.p99_ms),
-                     fmt::format("{:.3f}", st.mean_ms), st.steps,
-                     st.kind == "tick interval" ? "" : " (from the tick to the last report of that kind)");
-      }
-    }
-    control.set(H::FINISHED, stopped_by_command ? fmt::format("stopped by command after {} of {} steps", k, steps) : "");
     control.close();  // commands still waiting said, the last health sample out (flushed below)
     if (!p->flush(std::chrono::milliseconds(2000))) spdlog::warn("not every reader acknowledged the last ticks");
-    if (!barrier.ever_lost().empty()) {  // steps went out without them: not a complete run
-      spdlog::warn("went on without {} at some steps: completed with incomplete steps", fmt::join(barrier.ever_lost(), ", "));
+    if (!r.ever_lost.empty()) {  // steps went out without them: not a complete run
+      spdlog::warn("went on without {} at some steps: completed with incomplete steps", fmt::join(r.ever_lost, ", "));
       leave_by_lease(cli::kExitIncomplete);
     }
     leave_by_lease(cli::kExitOk);

@@ -13,6 +13,7 @@
 #include <map>
 
 #include "../common/service.hpp"
+#include "uavrelay/mission/radio_node.hpp"
 #include "uavrelay/mission/miss_tally.hpp"
 #include "uavrelay/cli/cli.hpp"
 #include "uavrelay/mission/exit_status.hpp"
@@ -54,13 +55,12 @@ int main(int argc, char** argv) {
     // The relay must read the decisions from step 0 on.
     ticks.ready_when([&] { return decisions.matched() > 0; });
 
-    std::map<std::int64_t, radio::Vec2> relay_at;  // step -> the relay's position (the last few)
+    mission::RadioRelayTrack track;  // the relay's positions by step, and what each step is decided from
     const auto drain = [&]() -> std::size_t {
       ticks.drain();
       std::vector<msg::RelayState> got;
       relay_state.take(got);
-      for (const auto& s : got) relay_at[s.step()] = radio::Vec2(s.position_m()[0], s.position_m()[1]);
-      while (relay_at.size() > 64) relay_at.erase(relay_at.begin());
+      for (const auto& s : got) track.on_relay_state(s.step(), radio::Vec2(s.position_m()[0], s.position_m()[1]));
       return 0;
     };
     spdlog::info("domain {}, radio {} (R {:g} km, link loss {:g}, {} step(s) per hop), {} trackers; waiting for the clock",
@@ -69,39 +69,33 @@ int main(int argc, char** argv) {
     // A relay silent this long at one step is deciding from its newest known state (the
     // clock goes on without a lost relay; so does the radio, and says so).
     const double relay_wait_s = m.timings().radio_waits_for_relay_s;
-    long stale_relay_steps = 0, undelivered = 0, delivered = 0, delayed = 0;
+    long undelivered = 0, delivered = 0, delayed = 0;
     std::int64_t step = -1;
     int status = cli::kExitOk;
     while (const auto tick = ticks.next(drain)) {
       step = tick->step;
-      // The relay's position of step k - 1: published before it reported k - 1 done, so
-      // in lockstep it is here or on its way.
-      radio::Vec2 relay_before = radio::Vec2::Zero();
-      if (step > 0) {
-        const double deadline = wall_s() + relay_wait_s;
-        while (relay_at.count(step - 1) == 0 && wall_s() < deadline && !stop_requested().load()) {
-          loop.wait(std::chrono::milliseconds(20), 1);
-          drain();
-        }
-        if (stop_requested().load()) {
-          status = signal_exit();
-          break;
-        }
-        if (const auto it = relay_at.find(step - 1); it != relay_at.end()) {
-          relay_before = it->second;
-        } else if (!relay_at.empty()) {
-          relay_before = relay_at.rbegin()->second;
-          if (mission::log_nth(++stale_relay_steps)) {
-            spdlog::warn("step {}: no relay state of step {} within {:g} s: deciding from its state of step {} (#{})", step,
-                         step - 1, relay_wait_s, relay_at.rbegin()->first, stale_relay_steps);
-          }
-        } else {  // nothing to decide from: the mission cannot go on with this radio (aborted, not an internal error)
-          spdlog::error("step {}: no relay state heard at all within {:g} s ({}): aborting", step, relay_wait_s,
-                        m.topics.relay_state(sim::relay_namespace(1, m.run.fleet.relays)));
-          status = cli::kExitAborted;
-          break;
-        }
+      // The relay's position of step k - 1 (mission::RadioRelayTrack), waited for.
+      const double deadline = wall_s() + relay_wait_s;
+      while (!track.ready(step) && wall_s() < deadline && !stop_requested().load()) {
+        loop.wait(std::chrono::milliseconds(20), 1);
+        drain();
       }
+      if (stop_requested().load()) {
+        status = signal_exit();
+        break;
+      }
+      const auto basis = track.basis(step);
+      if (!basis) {  // nothing to decide from: the mission cannot go on with this radio (aborted, not an internal error)
+        spdlog::error("step {}: no relay state heard at all within {:g} s ({}): aborting", step, relay_wait_s,
+                      m.topics.relay_state(sim::relay_namespace(1, m.run.fleet.relays)));
+        status = cli::kExitAborted;
+        break;
+      }
+      if (basis->stale && mission::log_nth(track.stale_steps())) {
+        spdlog::warn("step {}: no relay state of step {} within {:g} s: deciding from its state of step {} (#{})", step,
+                     step - 1, relay_wait_s, basis->from_step, track.stale_steps());
+      }
+      const radio::Vec2 relay_before = basis->relay_m;
       const auto d = radio::step_deliveries(model, step, relay_before, m.trajectory.positions_at(static_cast<std::size_t>(step)));
       msg::RadioDelivery out;
       transport::to_stamp(tick->t_s, out.stamp());
@@ -123,10 +117,10 @@ int main(int argc, char** argv) {
     if (status == cli::kExitOk) status = ticks.end_status(true);
     // Decisions from an older relay state are not the run's radio: the mission is complete
     // only if none was (status 3 says how many, as the relay's own incomplete steps do).
-    if (status == cli::kExitOk && stale_relay_steps > 0) status = cli::kExitIncomplete;
+    if (status == cli::kExitOk && track.stale_steps() > 0) status = cli::kExitIncomplete;
     spdlog::info("{} at step {}: {} samples delivered ({} delayed), {} not delivered{}", mission::describe_exit(status), step,
                  delivered, delayed, undelivered,
-                 stale_relay_steps > 0 ? fmt::format("; {} steps decided from an older relay state", stale_relay_steps) : "");
+                 track.stale_steps() > 0 ? fmt::format("; {} steps decided from an older relay state", track.stale_steps()) : "");
     control.close();  // commands still waiting said, the last health sample out (flushed below)
     if (!p->flush(std::chrono::milliseconds(2000))) spdlog::warn("not every reader acknowledged the last decisions");
     if (status == cli::kExitOk || status == cli::kExitIncomplete) leave_by_lease(status);

@@ -26,6 +26,7 @@
 #include "uavrelay/config/limits.hpp"
 #include "uavrelay/cli/cli.hpp"
 #include "uavrelay/mission/airframe.hpp"
+#include "uavrelay/mission/airframe_file.hpp"
 #include "uavrelay/mission/gate.hpp"
 #include "uavrelay/mission/miss_tally.hpp"
 #include "uavrelay/mission/plan_exchange.hpp"
@@ -124,34 +125,12 @@ int main(int argc, char** argv) {
     // The simulated airframe's record (libs/mission/airframe.hpp).
     const fs::path airframe = fs::path(m.config.out_dir) / (self + "_airframe.state");
     fs::create_directories(m.config.out_dir);
-    std::optional<mission::AirframeRecord> record;
-    if (std::ifstream in(airframe); in) {
-      std::stringstream text;
-      text << in.rdbuf();
-      record = mission::parse_airframe(text.str());
-      // (empty: a relay that died before its first step; nothing to resume)
-      if (!record && !text.str().empty()) {
-        spdlog::warn("ignoring {}: not an airframe record of this version (one that names its mission run)", airframe.string());
-      }
+    mission::AirframeFile airframe_file(airframe.string());
+    std::optional<mission::AirframeRecord> record = airframe_file.record();
+    if (airframe_file.unreadable()) {  // (empty: a relay that died before its first step; nothing to resume)
+      spdlog::warn("ignoring {}: not an airframe record of this version (one that names its mission run)", airframe.string());
     }
     mission::MissionRun run{0, m.config.scenario_id, m.config.seed};  // its id: the first tick's
-    // Rewritten in place, one pwrite(2) of a fixed-size block per step: a kill cannot
-    // leave half a record (the write is one system call), and no file is created or
-    // freed per step (a rename per step freed an inode every step, which on a disk
-    // mounted with online discard waited for the device each time).
-    const int airframe_fd = ::open(airframe.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
-    if (airframe_fd < 0) throw std::runtime_error("cannot open " + airframe.string() + ": " + std::strerror(errno));
-    const auto save_airframe = [&](const mission::AirframeRecord& r) {
-      constexpr std::size_t kBlock = 512;  // longer than any record (two states at 17 digits)
-      std::string block = mission::format_airframe(r);
-      if (block.size() >= kBlock) throw std::logic_error("airframe record longer than its block");
-      block.back() = ' ';
-      block.resize(kBlock - 1, ' ');
-      block.push_back('\n');
-      if (::pwrite(airframe_fd, block.data(), block.size(), 0) != static_cast<ssize_t>(block.size())) {
-        throw std::runtime_error("cannot write " + airframe.string() + ": " + std::strerror(errno));
-      }
-    };
 
     auto p = join_mission(m, self);
     std::unique_ptr<Px4RelayLink> autopilot;
@@ -511,7 +490,7 @@ int main(int argc, char** argv) {
         plan.waypoints_speed_mps().push_back(rstep.next.speed_mps);
       }
       if (!plan_writer.write(plan)) spdlog::error("plan write refused by the middleware (step {})", step);
-      save_airframe({run, step, rstep.state, rstep.next});
+      airframe_file.save({run, step, rstep.state, rstep.next});
       if (resumed_logs > 0) {  // after a restart, say where the first steps were flown from
         --resumed_logs;
         spdlog::info("step {}: at x {:.3f} m, y {:.3f} m", step, rstep.state.position_m.x(), rstep.state.position_m.y());
@@ -528,8 +507,8 @@ int main(int argc, char** argv) {
     };
     report_misses(telemetry_missed, "telemetry missed", "tracker", " (real time: events, fused late or predicted)");
     report_misses(plans_missed, "planned without another relay's plan", "relay", " (real time: events)");
-    if (::close(airframe_fd) != 0) {  // (the record is written with pwrite(2): close is where a deferred error shows)
-      spdlog::error("cannot close {}: {}: the airframe record may be lost", airframe.string(), std::strerror(errno));
+    if (const auto why = airframe_file.close()) {  // (written with pwrite(2): close is where a deferred error shows)
+      spdlog::error("cannot close {}: {}: the airframe record may be lost", airframe.string(), *why);
       status = cli::kExitFailure;
     }
     if ((status == cli::kExitOk || status == cli::kExitIncomplete) && step >= 0) fs::remove(airframe);  // mission complete: the next one starts fresh

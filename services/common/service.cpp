@@ -32,6 +32,8 @@
 #include "uavrelay/sim/run.hpp"
 
 namespace uavrelay::services {
+
+static_assert(config::limits::kMaxDomainId == transport::kMaxDomainId, "one domain-id range for the loader and the transport");
 namespace {
 std::atomic<bool> g_stop{false};
 std::atomic<bool> g_aborted{false};  ///< by an ABORT command

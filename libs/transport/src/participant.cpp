@@ -168,7 +168,9 @@ Participant::Participant(const ParticipantSettings& s) {
   if (const char* level = std::getenv("UAVRELAY_DDS_LOG"); level != nullptr && std::string(level) == "warning") {
     eprosima::fastdds::dds::Log::SetVerbosity(eprosima::fastdds::dds::Log::Kind::Warning);
   }
-  if (s.domain_id < 0 || s.domain_id > 230) throw TransportError("domain id must be in 0..230");
+  if (s.domain_id < 0 || s.domain_id > kMaxDomainId) {
+    throw TransportError("domain id must be in 0.." + std::to_string(kMaxDomainId));
+  }
   if (!s.profiles_file.empty() && factory->load_XML_profiles_file(s.profiles_file) != ReturnCode_t::RETCODE_OK) {
     throw ProfilesError("cannot load QoS profiles from " + s.profiles_file +
                         " (not a readable Fast DDS XML profiles file: Fast DDS's XMLPARSER lines say where)");

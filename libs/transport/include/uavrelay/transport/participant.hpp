@@ -72,6 +72,12 @@ struct SecuritySettings {
   [[nodiscard]] bool enabled() const { return !certificate.empty(); }
 };
 
+/// The largest DDS domain id a participant joins: Fast DDS's port mapping (7400 + 250 d
+/// + ...) stays below 65536 up to 232, and 230 keeps every participant's user-unicast
+/// ports in range (config::limits::kMaxDomainId is the same value, checked where both
+/// are seen: services/common/service.cpp).
+inline constexpr int kMaxDomainId = 230;
+
 struct ParticipantSettings {
   int domain_id = 0;           ///< 0..230
   std::string name;            ///< participant name (shows in discovery tools)

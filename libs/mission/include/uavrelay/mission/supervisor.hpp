@@ -20,7 +20,7 @@ struct SupervisedChild {
 
 struct SupervisorSettings {
   bool restart = true;          ///< restart a UAV process that dies (mission.restart)
-  int restart_limit = 3;        ///< restarts per process (mission.restart_limit)
+  int restart_limit = 5;        ///< restarts per process (mission.restart_limit)
   double finish_grace_s = 30.0; ///< after infrastructure finished: the others finish on the last tick
   double stop_grace_s = 5.0;    ///< after a stop signal: then SIGKILL
   double max_backoff_s = 8.0;   ///< restart back-off 0.5 s x 2^n, at most this

@@ -62,7 +62,9 @@ if(UAVRELAY_FUZZ)
   add_subdirectory(tests/fuzz)
 endif()
 
-if(UAVRELAY_BUILD_BENCH)
-  find_package(benchmark REQUIRED)
+# bench/: the Google Benchmark suite (UAVRELAY_BUILD_BENCH) and uavrelay-dds-latency, a
+# command people run (scripts/bench-dds) whose options the bad-input corpus checks: built
+# with the benchmarks or the tests (the sanitizer pass builds no benchmarks).
+if(UAVRELAY_BUILD_BENCH OR UAVRELAY_BUILD_TESTS)
   add_subdirectory(bench)
 endif()

@@ -47,6 +47,10 @@ std::string ClockConductor::lost_infrastructure() const {
 
 ConductorResult ClockConductor::run() {
   ConductorResult out;
+  const auto ended = [&out](ConductorResult::End end) {
+    out.end = end;
+    return out;
+  };
   const auto& s = settings_;
   // Start when everyone is ready (each announces step -1 until the first tick).
   const double start_deadline = ports_.now_s() + s.startup_timeout_s;
@@ -56,13 +60,13 @@ ConductorResult ClockConductor::run() {
     ports_.check_peers();
     const auto missing = barrier_.not_ready();
     if (missing.empty() && settled) break;
-    if (ports_.stop_requested()) return out.end = ConductorResult::End::kSignalled, out;
+    if (ports_.stop_requested()) return ended(ConductorResult::End::kSignalled);
     const std::string waiting = missing.empty() ? std::string("the clock's start probes (secure start)")
                                                 : fmt::format("{}", fmt::join(missing, ", "));
     ports_.health(ConductorHealth::kStarting, "waiting for " + waiting);
     if (ports_.now_s() > start_deadline) {
       ports_.say(Level::kError, fmt::format("participants not ready after {:.0f} s: {}; aborting", s.startup_timeout_s, waiting));
-      return out.end = ConductorResult::End::kAborted, out;
+      return ended(ConductorResult::End::kAborted);
     }
     ports_.wait(0.02, 0);
   }
@@ -71,7 +75,7 @@ ConductorResult ClockConductor::run() {
     ports_.health(ConductorHealth::kReady, "waiting for a START command");
     while (!ports_.start_commanded()) {
       drain();
-      if (ports_.stop_requested()) return out.end = ConductorResult::End::kSignalled, out;
+      if (ports_.stop_requested()) return ended(ConductorResult::End::kSignalled);
       ports_.wait(0.05, 0);
     }
   }
@@ -97,7 +101,7 @@ ConductorResult ClockConductor::run() {
     if (!ports_.write_tick(tick)) {
       ports_.say(Level::kError, fmt::format("tick {} refused by the middleware: aborting", k));
       out.steps_ticked = k;
-      return out.end = ConductorResult::End::kTickRefused, out;
+      return ended(ConductorResult::End::kTickRefused);
     }
     barrier_.ticked(k, ports_.now_s());
     timing_.ticked(k, ports_.system_s());
@@ -111,7 +115,7 @@ ConductorResult ClockConductor::run() {
           ports_.say(Level::kError, fmt::format("{} lost at step {}: {}; aborting", gone, k,
                                        gone == "radio" ? "the relay cannot know what it hears" : "nothing would be recorded"));
           out.steps_ticked = k + 1;
-          return out.end = ConductorResult::End::kAborted, out;
+          return ended(ConductorResult::End::kAborted);
         }
         if (state == BarrierState::kAdvance || ports_.stop_requested()) break;
         ports_.wait(0.02, barrier_.awaiting());  // sleep until the last awaited report
@@ -134,7 +138,7 @@ ConductorResult ClockConductor::run() {
           log_events();
           ports_.say(Level::kError, fmt::format("{} lost at step {}: nothing would be recorded; aborting", lost_infrastructure(), k));
           out.steps_ticked = k + 1;
-          return out.end = ConductorResult::End::kAborted, out;
+          return ended(ConductorResult::End::kAborted);
         }
         log_events();
         ports_.wait(std::max(0.0, std::min(0.05, next - ports_.now_s())), 0);
@@ -151,7 +155,7 @@ ConductorResult ClockConductor::run() {
     }
   }
   out.steps_ticked = k;
-  if (ports_.stop_requested()) return out.end = ConductorResult::End::kSignalled, out;
+  if (ports_.stop_requested()) return ended(ConductorResult::End::kSignalled);
   // Wait (bounded) for the last step's reports so nobody is cut off.
   const double until = ports_.now_s() + s.barrier.lost_after_s;
   while (ports_.now_s() < until && !barrier_.all_done(k - 1)) {

@@ -4,6 +4,7 @@
 // samples it collected). "The trace equals the in-process run" rests on this one
 // function: the lead relay, a dead relay's airframe held at speed 0, and fleet or
 // single scoring are decided here only (sim/fleet.hpp for the rules).
+#include <limits>
 #include <optional>
 #include <vector>
 

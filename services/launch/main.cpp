@@ -58,7 +58,6 @@ struct Child {
   std::vector<std::string> argv;
   bool uav;             ///< a UAV process (restartable); otherwise infrastructure
   bool server;          ///< runs until stopped (the discovery server): stopped when the mission is over
-  int restarts = 0;
   pid_t pid = -1;
   int out_fd = -1;
   std::string buffer;  ///< partial line
@@ -366,7 +365,6 @@ int main(int argc, char** argv) {
           case Kind::kSay: problem(a.text); break;
           case Kind::kSpawn:
             c.argv = restart_argv[a.child];
-            c.restarts = supervisor.restarts(a.child);
             spawn(c);
             supervisor.started(a.child);
             break;

@@ -167,7 +167,7 @@ int main(int argc, char** argv) {
     const auto ns = mcap::timestamp_ns;
     std::map<std::int64_t, Partial> partial;
     const auto part_of = [&](std::int64_t k) -> Partial& { return partial.try_emplace(k, relays.size()).first->second; };
-    std::vector<std::optional<msg::RelayState>> last_state(relays.size());  // relay states seen (none yet: nothing to draw)
+    bool relay_state_seen = false;  // none yet: nowhere to draw the relays
     sim::RowAssembler assembler(relays.size(), m.config.range_m, false);
     std::int64_t shown = -1, last_step = -1;
     long scenes = 0;
@@ -217,14 +217,11 @@ int main(int argc, char** argv) {
         };
         const bool passed = newest_state - k >= 3 || nothing_more();
         if (!complete && !passed) break;  // in order: a later step waits for this one
-        const bool seen_relay = std::any_of(last_state.begin(), last_state.end(), [](const auto& x) { return x.has_value(); });
-        if (lead >= relays.size() && !seen_relay) {  // (a view that joined late: older truth than any relay state)
+        if (lead >= relays.size() && !relay_state_seen) {  // (a view that joined late: older truth than any relay state)
           it = partial.erase(it);
           continue;
         }
-        for (std::size_t r = 0; r < relays.size(); ++r) {
-          if (part.state[r]) last_state[r] = part.state[r];
-        }
+        relay_state_seen = relay_state_seen || lead < relays.size();
         // The row as the recorder builds it (sim/trace_row.hpp): held and dead relays, the
         // lead relay's estimates, fleet or single scoring. A tracker without truth at k is
         // drawn at its estimate (a PX4 airframe's before its first fix), and the scene says so.

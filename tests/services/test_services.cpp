@@ -284,6 +284,15 @@ struct Swarm {
     start("clock", a);
     return *by_name["clock"];
   }
+  /// Everyone, tracker 1 fed by the PX4 of namespace px4_1 (--source px4): returns the clock.
+  Process& with_px4_tracker1() {
+    start("recorder", {bin("uavrelay-recorder"), "--config", mission});
+    relay();
+    start("tracker1", {bin("uavrelay-tracker"), "--id", "1", "--config", mission, "--source", "px4", "--px4-namespace", "px4_1"});
+    tracker(2);
+    tracker(3);
+    return clock();
+  }
   /// Everyone, the clock paced at 100 steps/s: time to act mid-run whatever the machine.
   Process& paced() {
     all_but_clock();
@@ -2209,12 +2218,7 @@ TEST_CASE("autopilot: a tracker fed by PX4's vehicle_local_position flies in the
   }
   s.mission = mission_yaml(dir, domain::px4_tracker, 60, extra);
   FakePx4 px4(domain::px4_tracker, "px4_1", origin, {47.4077, 8.5356, 500.0}, 10.0);
-  s.start("recorder", {bin("uavrelay-recorder"), "--config", s.mission});
-  s.relay();
-  s.start("tracker1", {bin("uavrelay-tracker"), "--id", "1", "--config", s.mission, "--source", "px4", "--px4-namespace", "px4_1"});
-  s.tracker(2);
-  s.tracker(3);
-  Process& clock = s.clock();
+  Process& clock = s.with_px4_tracker1();
   REQUIRE(clock.wait(240) == 0);
   const int rc = s.by_name["recorder"]->wait(60);
   INFO(s.by_name["tracker1"]->log());
@@ -2296,12 +2300,7 @@ TEST_CASE("autopilot: a PX4 of another release is named, its samples refused, ne
       std::this_thread::sleep_for(std::chrono::milliseconds(20));
     }
   });
-  s.start("recorder", {bin("uavrelay-recorder"), "--config", s.mission});
-  s.relay();
-  s.start("tracker1", {bin("uavrelay-tracker"), "--id", "1", "--config", s.mission, "--source", "px4", "--px4-namespace", "px4_1"});
-  s.tracker(2);
-  s.tracker(3);
-  Process& clock = s.clock();
+  Process& clock = s.with_px4_tracker1();
   const int clock_rc = clock.wait(240);
   const int tracker_rc = s.by_name["tracker1"]->wait(60);
   const int recorder_rc = s.by_name["recorder"]->wait(60);

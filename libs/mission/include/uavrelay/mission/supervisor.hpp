@@ -63,7 +63,6 @@ class Supervisor {
   [[nodiscard]] int result() const;
   /// UAV processes that died during the mission, in order.
   [[nodiscard]] const std::vector<std::string>& died() const { return died_; }
-  [[nodiscard]] int restarts(std::size_t i) const { return state_[i].restarts; }
 
  private:
   enum class Phase { kRunning, kFinishing, kStopping };

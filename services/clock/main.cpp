@@ -173,13 +173,12 @@ int main(int argc, char** argv) {
     ClockPorts ports(*p, m, ticks, done, loop, control, startup);
     mission::ClockConductor conductor(ports, cs);
     const mission::ConductorResult r = conductor.run();
-    using End = mission::ConductorResult::End;
-    if (r.end == End::kSignalled) {
+    const int status = mission::exit_status(r, r.end == mission::ConductorResult::End::kSignalled ? signal_exit() : 0);
+    if (r.end == mission::ConductorResult::End::kSignalled) {
       if (r.run_id != 0) spdlog::info("stopped by {} after {} steps", stop_cause(), r.steps_ticked);
-      return signal_exit();
+      return status;
     }
-    if (r.end == End::kAborted) return cli::kExitAborted;
-    if (r.end == End::kTickRefused) return cli::kExitFailure;
+    if (r.end != mission::ConductorResult::End::kFinished) return status;
     spdlog::info("finished {} steps in {:.2f} s wall ({:.0f} steps/s)", r.steps_ticked, r.elapsed_s,
                  static_cast<double>(r.steps_ticked) / std::max(r.elapsed_s, 1e-9));
     for (const auto& st : r.timing) {
@@ -192,8 +191,7 @@ int main(int argc, char** argv) {
     if (!p->flush(std::chrono::milliseconds(2000))) spdlog::warn("not every reader acknowledged the last ticks");
     if (!r.ever_lost.empty()) {  // steps went out without them: not a complete run
       spdlog::warn("went on without {} at some steps: completed with incomplete steps", fmt::join(r.ever_lost, ", "));
-      leave_by_lease(cli::kExitIncomplete);
     }
-    leave_by_lease(cli::kExitOk);
+    leave_by_lease(status);
   });
 }

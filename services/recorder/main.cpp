@@ -22,6 +22,7 @@
 #include "uavrelay/cli/digest.hpp"
 #include "uavrelay/cli/paths.hpp"
 #include "uavrelay/core/format.hpp"
+#include "uavrelay/mission/collected_row.hpp"
 #include "uavrelay/mission/collector.hpp"
 #include "uavrelay/sim/algorithm.hpp"
 #include "uavrelay/sim/fleet.hpp"
@@ -161,25 +162,7 @@ int main(int argc, char** argv) {
       date_recordings();
       // The row from what each relay sent (sim/trace_row.hpp, as the in-process run), with
       // the mission's truth where a tracker's truth topic was silent (marked missing).
-      std::vector<sim::RelayPart> parts(relays.size());
-      for (std::size_t k = 0; k < relays.size(); ++k) {
-        if (c.relay[k]) parts[k].state = c.relay[k]->state;
-        parts[k].estimates.resize(N);
-        for (std::size_t i = 0; i < N; ++i) {
-          if (const auto& e = c.estimates[k][i]) {
-            parts[k].estimates[i] = sim::EstimatePart{e->position_m, m.run.relay.uncertainty_k_s * e->velocity_mps.norm(),
-                                                      e->heard, e->sample_age_s};
-          }
-        }
-      }
-      std::vector<mobility::Vec2> truth_m = m.trajectory.positions_at(static_cast<std::size_t>(c.step));
-      for (std::size_t i = 0; i < N; ++i) {
-        if (c.truth[i]) truth_m[i] = c.truth[i]->position_m;
-      }
-      sim::TraceRow r = assembler.row(static_cast<int>(c.step), static_cast<double>(c.step) * m.trajectory.step_s,
-                                      std::move(truth_m), parts);
-      r.missing = c.missing;
-      for (const auto& st : c.relay) r.plans_missed += st && !st->missed_plans.empty() ? 1 : 0;  // (an event in real time)
+      sim::TraceRow r = mission::collected_row(c, assembler, m.trajectory, m.run.relay.uncertainty_k_s);
       if (!c.complete() && (++incomplete_logged <= 5 || incomplete_logged % 100 == 0)) {
         spdlog::warn("step {}: recorded incomplete (missing {}; holding the last relay state, the mission's truth)", c.step,
                      fmt::join(c.missing, ", "));
@@ -317,7 +300,7 @@ int main(int argc, char** argv) {
       spdlog::warn("a relay planned without another relay's plan at {} (step, relay) pairs ({}; summary.csv plans_missed)", t.plans_missed,
                    m.lockstep() ? "lockstep: those steps are incomplete" : "real time: events");
     }
-    if (status == cli::kExitOk && (t.incomplete_steps > 0 || mcap_incomplete)) status = cli::kExitIncomplete;
+    status = mission::recording_status(status, t.incomplete_steps, mcap_incomplete);
     if (partial && status == cli::kExitOk) {
       // Stopped early (a STOP command): nothing flown was lost, but the mission is not whole.
       spdlog::warn("status 0: stopped early, {} of {} steps recorded (summary status partial)", t.steps, steps);

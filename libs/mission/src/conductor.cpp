@@ -1,4 +1,5 @@
 #include "uavrelay/mission/conductor.hpp"
+#include "uavrelay/mission/exit_status.hpp"
 
 #include <algorithm>
 #include <tuple>
@@ -171,6 +172,17 @@ ConductorResult ClockConductor::run() {
   ports_.health(ConductorHealth::kFinished,
                 out.stopped_by_command ? fmt::format("stopped by command after {} of {} steps", k, s.steps) : "");
   return out;
+}
+
+int exit_status(const ConductorResult& r, int signal_status) {
+  using End = ConductorResult::End;
+  switch (r.end) {
+    case End::kSignalled: return signal_status;
+    case End::kAborted: return code(ExitStatus::kAborted);
+    case End::kTickRefused: return code(ExitStatus::kInternalFailure);
+    case End::kFinished: break;
+  }
+  return r.ever_lost.empty() ? code(ExitStatus::kComplete) : code(ExitStatus::kIncomplete);  // (steps went on without them)
 }
 
 }  // namespace uavrelay::mission

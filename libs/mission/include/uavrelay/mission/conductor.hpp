@@ -92,6 +92,11 @@ struct ConductorResult {
   std::vector<StepTiming::Stage> timing;   ///< lockstep: where each step's time went
 };
 
+/// The clock's exit status for `r` (README, "Exit status"): `signal_status` after a
+/// signal (128 + n; 4 after an ABORT command), 4 aborted, 1 a refused tick, 3 when some
+/// steps went on without a participant, else 0.
+[[nodiscard]] int exit_status(const ConductorResult& r, int signal_status);
+
 class ClockConductor {
  public:
   ClockConductor(ConductorPorts& ports, ConductorSettings settings);

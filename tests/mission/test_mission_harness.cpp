@@ -1,0 +1,349 @@
+// A whole lockstep mission in one process, without DDS: the clock's ClockConductor,
+// the trackers' sensors (sim::TrackerNode), the relay's RelayStepper and the recorder's
+// StepCollector + collected_row, wired through in-memory ports on one simulated clock,
+// with scripted faults. Each scenario asserts the exact trace rows, what they lack, and
+// each role's exit status from the functions the services map their ends with.
+#include <catch2/catch.hpp>
+#include <fmt/format.h>
+
+#include <map>
+#include <memory>
+#include <optional>
+#include <set>
+#include <sstream>
+
+#include "uavrelay/mission/collected_row.hpp"
+#include "uavrelay/mission/conductor.hpp"
+#include "uavrelay/mission/relay_stepper.hpp"
+#include "uavrelay/mission/roles.hpp"
+#include "uavrelay/sim/report.hpp"
+#include "uavrelay/sim/run.hpp"
+#include "mission_fixture.hpp"
+
+using namespace uavrelay;
+using namespace uavrelay::mission;
+
+namespace {
+
+/// The faults of one mission.
+struct Script {
+  std::map<std::uint32_t, std::set<std::int64_t>> telemetry_lost;  ///< tracker -> steps whose telemetry never reaches the relay
+  std::optional<std::int64_t> relay_killed_at;  ///< the relay process dies as this step's tick arrives
+  double relay_restarts_after_s = 1.0;          ///< ... and its successor (the launcher's restart) starts this much later
+  std::optional<std::int64_t> stop_at;          ///< a STOP command makes this step the last
+  std::set<std::uint32_t> never_start;          ///< trackers whose process never starts
+};
+
+struct Outcome {
+  std::vector<sim::TraceRow> rows;
+  std::vector<std::string> trace;  ///< the rows as the trace CSV writes them
+  int clock = -1, relay = -1, recorder = -1;
+  std::vector<int> relay_processes;  ///< each relay process's status, in start order (137: killed)
+  ConductorResult conducted;
+  std::vector<std::string> lines;  ///< "[clock] ...", "[relay] ..."
+  [[nodiscard]] bool said(const std::string& part) const {
+    return std::any_of(lines.begin(), lines.end(), [&](const auto& l) { return l.find(part) != std::string::npos; });
+  }
+};
+
+std::string line_of(const sim::TraceRow& r) {
+  std::ostringstream s;
+  sim::write_trace_row(s, r);
+  return s.str();
+}
+
+class Harness final : public ConductorPorts {
+ public:
+  Harness(const mobility::Trajectory& truth, sim::RunSettings rs, Script script)
+      : truth_(truth), rs_(std::move(rs)), script_(std::move(script)),
+        timings_(ProtocolTimings::from_lease(2.0, true, truth.step_s)), collector_(collector_settings()),
+        assembler_(1, rs_.relay.range_m, false) {
+    for (auto id : truth_.ids) sensors_.emplace_back(id, rs_.sensors, rs_.seed);
+    start_relay(std::nullopt);
+  }
+
+  Outcome run() {
+    ConductorSettings cs;
+    for (auto id : truth_.ids) cs.barrier.participants.push_back(fmt::format("tracker{}", id));
+    cs.barrier.participants.insert(cs.barrier.participants.end(), {"relay", "recorder"});
+    for (const auto& name : cs.barrier.participants) {  // as uavrelay-clock: infrastructure from the role table
+      if (const auto role = role_of(name); role && role_spec(*role).infrastructure) cs.barrier.infrastructure.insert(name);
+    }
+    cs.barrier.lost_after_s = timings_.clock_declares_lost_s;
+    cs.barrier.infrastructure_lost_after_s = timings_.clock_declares_infrastructure_lost_s;
+    cs.steps = static_cast<std::int64_t>(truth_.steps());
+    cs.step_s = truth_.step_s;
+    cs.startup_timeout_s = 30.0;
+    for (const auto& name : cs.barrier.participants) {
+      if (name.rfind("tracker", 0) != 0 || script_.never_start.count(static_cast<std::uint32_t>(std::stoul(name.substr(7)))) == 0) {
+        reports_.push_back({name, -1, t_s_});  // ready
+      }
+    }
+    ClockConductor conductor(*this, cs);
+    out_.conducted = conductor.run();
+    out_.clock = exit_status(out_.conducted, 130);
+    // The recorder collects every step up to the last tick (each waits at most its wait).
+    while (last_tick_ && collector_.next_step() <= *last_tick_) advance(0.02);
+    if (relay_) out_.relay_processes.push_back(relay_->stepper.fold_misses(0));
+    out_.relay = out_.relay_processes.back();
+    const long incomplete = std::count_if(out_.rows.begin(), out_.rows.end(), [](const auto& r) { return !r.missing.empty(); });
+    out_.recorder = recording_status(0, incomplete, false);
+    return std::move(out_);
+  }
+
+  // The clock's ports.
+  bool write_tick(const ConductorTick& tick) override {
+    tick_ = tick;
+    if (tick.last) last_tick_ = tick.step;
+    const auto k = static_cast<std::size_t>(tick.step);
+    for (std::size_t i = 0; i < truth_.ids.size(); ++i) {  // every tracker senses every step (its noise stream)
+      const auto id = truth_.ids[i];
+      if (script_.never_start.count(id)) continue;
+      const auto s = sensors_[i].sense(truth_.states[k][i], tick.t_s);
+      latest_[id] = {id, tick.step, s};  // the telemetry writer's history (TRANSIENT_LOCAL, depth 1 here)
+      if (!script_.telemetry_lost[id].count(tick.step) && relay_) relay_->ports.inbox.push_back(latest_[id]);
+      collector_.offer(TruthIn{id, tick.step, truth_.states[k][i].position_m});
+      reports_.push_back({fmt::format("tracker{}", id), tick.step, t_s_});
+    }
+    if (relay_ && script_.relay_killed_at == tick.step) {  // SIGKILL: no report, no last words
+      relay_.reset();
+      out_.relay_processes.push_back(137);
+      restart_at_s_ = t_s_ + script_.relay_restarts_after_s;
+    }
+    if (relay_) fly_relay();
+    collector_.on_tick(tick.step, t_s_);
+    poll_recorder();
+    return true;
+  }
+  void take_reports(std::vector<ConductorReport>& out) override {
+    out.insert(out.end(), reports_.begin(), reports_.end());
+    reports_.clear();
+  }
+  void wait(double max_s, std::size_t) override {
+    advance(max_s);
+    if (!relay_ && restart_at_s_ && t_s_ >= *restart_at_s_) {  // the launcher's restart: the airframe's record, the telemetry history
+      restart_at_s_.reset();
+      start_relay(record_);
+      for (const auto& [id, s] : latest_) relay_->ports.inbox.push_back(s);
+      fly_relay();
+      poll_recorder();
+    }
+  }
+  double now_s() override { return t_s_; }
+  double system_s() override { return t_s_; }
+  std::pair<std::uint64_t, std::int64_t> draw_run() override { return {7, 0}; }
+  bool stop_requested() override { return false; }
+  bool startup_settled() override { return true; }
+  void check_peers() override {}
+  bool start_commanded() override { return false; }
+  bool stop_commanded() override { return script_.stop_at && tick_ && tick_->step + 1 >= *script_.stop_at; }
+  void health(ConductorHealth, const std::string&) override {}
+  void stepped(std::int64_t) override {}
+  void say(ConductorPorts::Level, const std::string& line) override { out_.lines.push_back("[clock] " + line); }
+
+ private:
+  // The relay's ports: the same simulated clock; its samples as the harness delivers them.
+  struct RelayIo final : RelayPorts {
+    explicit RelayIo(Harness& harness) : h(harness) {}
+    Harness& h;
+    std::vector<IncomingSample> inbox;
+    double now_s() override { return h.t_s_; }
+    bool stop_requested() override { return false; }
+    TickView ticks() override {
+      if (!h.tick_) return {};
+      return {h.tick_->step, h.tick_->step, h.tick_->t_s, 0};
+    }
+    void take_telemetry(std::vector<IncomingSample>& out) override {
+      out.insert(out.end(), inbox.begin(), inbox.end());
+      inbox.clear();
+    }
+    void take_decisions(std::vector<RadioDecisionIn>&) override {}
+    void take_peer_plans(std::vector<PlanIn>&) override {}
+    bool tracker_alive(std::uint32_t id) override { return h.script_.never_start.count(id) == 0; }
+    bool peer_alive(std::size_t) override { return false; }
+    void wait(double max_s, std::size_t) override { h.advance(max_s); }
+    std::optional<mobility::RelayState> own_state(double) override { return std::nullopt; }
+    void fly_to(const mobility::RelayState&) override {}
+    void publish(const RelayStepOut& o) override {  // to the recorder
+      h.collector_.offer(RelayStateIn{"relay", o.step, o.relay.state, static_cast<std::uint32_t>(o.estimates.size()), o.missed_uav_ids,
+                                      o.missed_plans});
+      for (const auto& e : o.estimates) {
+        h.collector_.offer(EstimateIn{"relay", o.step, e.uav_id, e.estimate.position_m().head<2>(), e.heard, e.sample_age_s,
+                                      e.estimate.velocity_mps().head<2>()});
+      }
+    }
+    void save_airframe(const AirframeRecord& r) override { h.record_ = r; }
+    void say(Level, const std::string& line) override { h.out_.lines.push_back("[relay] " + line); }
+  };
+  struct RelayProcess {
+    RelayIo ports;
+    RelayStepper stepper;
+    RelayProcess(Harness& h, const RelayStepperSettings& s, std::optional<AirframeRecord> record, const MissionRun& run)
+        : ports(h), stepper(ports, s, std::move(record), run) {}
+  };
+
+  CollectorSettings collector_settings() const {
+    CollectorSettings c;
+    c.roster = truth_.ids;
+    c.wait_s = timings_.recorder_waits_for_relay_s;
+    c.telemetry_must_arrive = true;  // lockstep
+    return c;
+  }
+  void start_relay(std::optional<AirframeRecord> record) {
+    RelayStepperSettings s;
+    s.relay = rs_.relay;
+    s.relay.step_s = truth_.step_s;
+    s.roster = truth_.ids;
+    s.timings = timings_;
+    s.step_s = truth_.step_s;
+    relay_ = std::make_unique<RelayProcess>(*this, s, std::move(record), MissionRun{0, "1", rs_.seed});
+  }
+  void fly_relay() {
+    const ConductorTick& t = *tick_;
+    if (relay_->stepper.step({t.step, t.t_s, t.last, t.run_id, t.start_utc_ns}) == RelayStepper::StepEnd::kDone) {
+      reports_.push_back({"relay", t.step, t_s_});
+    }
+  }
+  void advance(double dt) {
+    t_s_ += dt;
+    poll_recorder();
+  }
+  void poll_recorder() {
+    while (auto c = collector_.poll(t_s_)) {
+      auto r = collected_row(*c, assembler_, truth_, rs_.relay.uncertainty_k_s);
+      out_.trace.push_back(line_of(r));
+      out_.rows.push_back(std::move(r));
+      reports_.push_back({"recorder", c->step, t_s_});
+    }
+  }
+
+  const mobility::Trajectory& truth_;
+  sim::RunSettings rs_;
+  Script script_;
+  ProtocolTimings timings_;
+  std::vector<sim::TrackerNode> sensors_;
+  std::map<std::uint32_t, IncomingSample> latest_;
+  StepCollector collector_;
+  sim::RowAssembler assembler_;
+  std::unique_ptr<RelayProcess> relay_;
+  std::optional<AirframeRecord> record_;
+  std::optional<double> restart_at_s_;
+  std::optional<ConductorTick> tick_;
+  std::optional<std::int64_t> last_tick_;
+  std::vector<ConductorReport> reports_;
+  double t_s_ = 1000.0;
+  Outcome out_;
+};
+
+// The mission of `steps` steps flown with `script`, and what the in-process engine records for it.
+struct Flown {
+  mobility::Trajectory truth;
+  sim::RunSettings rs = test::hybrid_settings();
+  Outcome out;
+  std::vector<sim::TraceRow> in_process;
+  std::vector<std::string> expected;  ///< in_process as trace lines
+  Flown(int steps, const Script& script) : truth(test::short_scenario(steps)) {
+    out = Harness(truth, rs, script).run();
+    in_process = sim::run_online(truth, rs).rows;
+    for (const auto& r : in_process) expected.push_back(line_of(r));
+  }
+};
+
+}  // namespace
+
+TEST_CASE("mission harness: a complete lockstep mission records the in-process trace byte for byte, every role 0", "[mission][harness]") {
+  const Flown f(30, {});
+  CHECK(f.out.trace == f.expected);
+  CHECK(f.out.conducted.steps_ticked == 30);
+  CHECK(f.out.conducted.ever_lost.empty());
+  CHECK(f.out.clock == 0);
+  CHECK(f.out.relay == 0);
+  CHECK(f.out.recorder == 0);
+  CHECK(f.out.relay_processes == std::vector<int>{0});
+}
+
+TEST_CASE("mission harness: telemetry lost on the way marks exactly its step, relay and recorder 3, clock 0", "[mission][harness]") {
+  const std::uint32_t id = test::short_scenario(1).ids[1];
+  Script script;
+  script.telemetry_lost[id] = {5};
+  const Flown f(12, script);
+  const auto& out = f.out;
+  REQUIRE(out.rows.size() == 12);
+  for (std::size_t k = 0; k < 12; ++k) {
+    INFO("step " << k);
+    CHECK(out.rows[k].missing == (k == 5 ? std::vector<std::string>{fmt::format("relay_telemetry{}", id)} : std::vector<std::string>{}));
+    if (k < 5) CHECK(out.trace[k] == f.expected[k]);  // before the loss: the in-process run's rows
+  }
+  CHECK(out.trace[5] != f.expected[5]);
+  CHECK_FALSE(out.rows[5].heard[1]);
+  CHECK(out.rows[6].heard[1]);  // heard again from the next step
+  CHECK(out.said(fmt::format("[relay] tracker {} silent for 2.000 s at step 5", id)));
+  CHECK(out.said(fmt::format("[relay] tracker {} is back (step 6)", id)));
+  CHECK(out.clock == 0);  // everyone reported every step
+  CHECK(out.relay == 3);
+  CHECK(out.recorder == 3);
+}
+
+TEST_CASE("mission harness: a relay killed at step 8 and restarted resumes where its airframe is, every row complete", "[mission][harness]") {
+  Script script;
+  script.relay_killed_at = 8;
+  script.relay_restarts_after_s = 1.0;  // within the recorder's wait and the clock's
+  const Flown f(16, script);
+  const auto& out = f.out;
+  REQUIRE(out.rows.size() == 16);
+  for (std::size_t k = 0; k < 8; ++k) CHECK(out.trace[k] == f.expected[k]);
+  for (const auto& r : out.rows) CHECK(r.missing.empty());
+  // The successor flies step 8 from the record of step 7's command: where the engine's relay is.
+  CHECK(out.rows[8].relay.position_m == f.in_process[8].relay.position_m);
+  CHECK(out.rows[8].relay.heading_rad == f.in_process[8].relay.heading_rad);
+  CHECK(out.said("[relay] resuming at step 8 from the airframe's record of step 7 (the step after the record)"));
+  CHECK(out.relay_processes == std::vector<int>{137, 0});
+  CHECK(out.clock == 0);
+  CHECK(out.recorder == 0);
+}
+
+TEST_CASE("mission harness: a relay that stays dead past the clock's wait: the clock goes on without it, rows marked, 3", "[mission][harness]") {
+  Script script;
+  script.relay_killed_at = 4;
+  script.relay_restarts_after_s = 1e9;  // never
+  const Flown f(10, script);
+  const auto& out = f.out;
+  REQUIRE(out.rows.size() == 10);
+  for (std::size_t k = 0; k < 10; ++k) {
+    INFO("step " << k);
+    CHECK(out.rows[k].missing == (k < 4 ? std::vector<std::string>{} : std::vector<std::string>{"relay_state"}));  // (its estimates are counted by the state)
+  }
+  CHECK(out.rows[9].relay.position_m == out.rows[3].relay.position_m);  // one relay: its last state held
+  CHECK(out.conducted.ever_lost == std::vector<std::string>{"relay"});
+  CHECK(out.said("[clock] relay silent for 6.0 s at step 4: going on without it"));
+  CHECK(out.clock == 3);
+  CHECK(out.recorder == 3);
+  CHECK(out.relay_processes == std::vector<int>{137});
+}
+
+TEST_CASE("mission harness: STOP at step 6 ends every role normally with the in-process rows up to it", "[mission][harness]") {
+  Script script;
+  script.stop_at = 6;
+  const Flown f(20, script);
+  const auto& out = f.out;
+  auto expected = f.expected;
+  expected.resize(7);
+  CHECK(out.trace == expected);
+  CHECK(out.conducted.stopped_by_command);
+  CHECK(out.conducted.steps_ticked == 7);
+  CHECK(out.said("[clock] STOP: step 6 is the last of 20"));
+  CHECK(out.clock == 0);
+  CHECK(out.relay == 0);
+  CHECK(out.recorder == 0);
+}
+
+TEST_CASE("mission harness: a tracker that never starts: the clock aborts at its start-up timeout, nothing recorded", "[mission][harness]") {
+  const std::uint32_t id = test::short_scenario(1).ids[2];
+  Script script;
+  script.never_start = {id};
+  const Flown f(10, script);
+  CHECK(f.out.conducted.end == ConductorResult::End::kAborted);
+  CHECK(f.out.said(fmt::format("[clock] participants not ready after 30 s: tracker{}; aborting", id)));
+  CHECK(f.out.rows.empty());
+  CHECK(f.out.clock == 4);
+}

@@ -167,6 +167,30 @@ std::size_t col(const std::vector<std::string>& header, const std::string& name)
   return static_cast<std::size_t>(it - header.begin());
 }
 
+// The exit statuses the README's table gives for what a run recorded: tests whose
+// faults land at a moment DDS decides (a kill between two writes, a restart racing a
+// wait) check each process against these, exactly, from independent evidence (the
+// trace's marks, the reasons a process logs), never "0 or 3". The one-process mission
+// harness (tests/mission/test_mission_harness.cpp) pins each fault's exact outcome.
+/// The recorder's: 3 when a row of `trace` is marked incomplete, else 0.
+int recorder_status_for(const fs::path& trace) {
+  const auto header = rows_header(trace);
+  const auto missing = col(header, "missing");
+  for (const auto& r : rows_of(trace)) {
+    if (r[missing] != "none") return 3;
+  }
+  return 0;
+}
+/// A tracker's or relay's: 3 when its log gives a reason (steps skipped by it, or in
+/// lockstep steps flown without telemetry or a peer's plan), else 0.
+int follower_status_for(const std::string& log) {
+  const bool reason = log.find("steps were skipped by this process") != std::string::npos ||
+                      log.find("(lockstep: those steps are incomplete)") != std::string::npos;
+  return reason ? 3 : 0;
+}
+/// The clock's: 3 when it went on without a participant at some step, else 0.
+int clock_status_for(const std::string& log) { return log.find(": going on without it") != std::string::npos ? 3 : 0; }
+
 // CPU time (user + system) a process used so far, in seconds, from /proc/<pid>/stat.
 double cpu_seconds(pid_t pid) {
   const std::string text = slurp("/proc/" + std::to_string(pid) + "/stat");
@@ -487,9 +511,9 @@ TEST_CASE("two relays: when relay 1 dies relay 2 flies on without it as the engi
   REQUIRE_THAT(clock.log(), Contains("went on without relay1"));
   REQUIRE(s.by_name["recorder"]->wait(60) == 3);
   const int relay2_rc = s.by_name["relay2"]->wait(60);
-  REQUIRE((relay2_rc == 0 || relay2_rc == 3));  // 3 if the clock went on without it too
   const std::string log2 = s.by_name["relay2"]->log();
   INFO(log2);
+  REQUIRE(relay2_rc == follower_status_for(log2));  // 3 when it planned a step without relay 1's plan
   REQUIRE_THAT(log2, Contains("relay1 silent for") || Contains("relay1 left"));
   REQUIRE_THAT(log2, Contains("planning without it, its airframe loiters"));
   REQUIRE_THAT(s.by_name["recorder"]->log(), Contains("relay1 silent for"));
@@ -574,12 +598,17 @@ TEST_CASE("two relays under the launcher: a killed relay is restarted, resumes w
   const int rc = launch.wait(240);
   const std::string log = launch.log(), err = slurp(dir / "launch.stderr");
   INFO(log << "\nstderr:\n" << err);
-  REQUIRE((rc == 0 || rc == 3));  // 3: the clock went on without relay 1 for some steps (marked)
+  std::string line_of_log;
+  REQUIRE(rc == recorder_status_for(trace));  // lockstep: any process's 3 is a marked row
   REQUIRE_THAT(err, Contains("relay1 died (killed by signal 9): the mission flies on; restarting it in 0.5 s"));
   REQUIRE_THAT(err, Contains("relay1: restarting"));
   REQUIRE_THAT(log, Contains("resuming at step"));  // from relay1_airframe.state
-  REQUIRE_THAT(log, Contains("relay1   | info: complete at step 1499") ||
-                        Contains("relay1   | info: completed with incomplete steps at step 1499"));
+  // Its last line names its status, 3 only for a reason it logged (steps skipped, or planned without relay 2's plan).
+  std::string relay1_lines;
+  for (std::istringstream in(log); std::getline(in, line_of_log);) {
+    if (line_of_log.rfind("relay1   |", 0) == 0) relay1_lines += line_of_log + "\n";
+  }
+  REQUIRE_THAT(log, Contains(fmt::format("relay1   | info: {} at step 1499", mission::describe_exit(follower_status_for(relay1_lines)))));
   const auto rows = rows_of(trace);
   REQUIRE(rows.size() == 1500);
   const auto header = rows_header(trace);
@@ -792,19 +821,14 @@ TEST_CASE("a restarted relay resumes from where its airframe is", "[services][fa
   s.by_name["relay"]->signal(SIGKILL);
   REQUIRE(s.by_name["relay"]->wait(5) == 128 + SIGKILL);
   s.relay();
-  const int clock_rc = clock.wait(240);  // 3 if the new relay took longer than 3 leases to join
-  REQUIRE((clock_rc == 0 || clock_rc == 3));
-  if (clock_rc == 3) REQUIRE_THAT(clock.log(), Contains("went on without relay at some steps"));
-  const int recorded = s.by_name["recorder"]->wait(60);
-  REQUIRE((recorded == 0 || recorded == 3));  // 3: steps without a relay state, marked
-  // 3: the clock went on without the new relay before it joined (a loaded machine),
-  // so it skipped steps, and says so.
+  // 3 when the new relay took longer than the clock's wait to join: said, and the rows marked.
+  REQUIRE(clock.wait(240) == clock_status_for(clock.log()));
+  REQUIRE(s.by_name["recorder"]->wait(60) == recorder_status_for(trace));
   const int relay_rc = s.by_name["relay"]->wait(60);
-  REQUIRE((relay_rc == 0 || relay_rc == 3));
   const std::string log = s.by_name["relay"]->log();
   INFO(log);
+  REQUIRE(relay_rc == follower_status_for(log));  // 3: the clock went on before it joined, so it skipped steps
   REQUIRE_THAT(log, Contains("resuming at step"));
-  if (relay_rc == 3) REQUIRE_THAT(log, Contains("steps were skipped by this process"));
   const auto rows = rows_of(trace);
   REQUIRE(rows.size() == 1200);
   // No jump back to the centroid, no step flown twice. A row without the relay's
@@ -845,9 +869,12 @@ TEST_CASE("a restarted relay resumes from where its airframe is", "[services][fa
     REQUIRE(std::abs(pos(k).first - x) < 0.002);  // row k holds the new relay's first state
     REQUIRE(std::abs(pos(k).second - y) < 0.002);
   } else {
-    // The recorder wrote row k (marked) before the new relay's state arrived; the
-    // one-step-flight checks above still hold for it.
-    WARN("row " << k << " was recorded without the resumed relay's state: exact resume position not compared");
+    // The recorder wrote row k (marked) before the new relay's state arrived: the next
+    // row with a state is within one step's flight per step of where it resumed.
+    std::size_t j = k + 1;
+    while (j < rows.size() && !fresh(j)) ++j;
+    REQUIRE(j < rows.size());
+    REQUIRE(std::hypot(pos(j).first - x, pos(j).second - y) <= 80.0 * static_cast<double>(j - k) + 0.01);
   }
   // The relay planned again after the restart: it moved in the last 100 steps.
   REQUIRE(rows.back()[2] != rows[rows.size() - 100][2]);
@@ -1461,7 +1488,7 @@ TEST_CASE("real time, links cut by nft between namespaces as the true positions 
   REQUIRE(s.recorder->wait(60) == 0);  // its host heard everyone: complete
   for (auto& p : s.procs) {
     const int rc = p->wait(60);
-    REQUIRE((rc == 0 || rc == 3));  // a tracker may skip a step on a loaded machine (3); lost is not a failure
+    REQUIRE(rc == follower_status_for(p->log()));  // a tracker may skip a step on a loaded machine (3, said); lost is not a failure
   }
   std::ostringstream said;
   for (const auto& c : cuts) said << "tracker " << c.tracker << ": steps " << c.from_step << " .. " << c.to_step << "\n";
@@ -1542,12 +1569,10 @@ TEST_CASE("real time across hosts: wall clocks an hour apart change nothing (mis
   s.tracker(3);
   Process& clock = s.clock();
   REQUIRE(clock.wait(240) == 0);
-  const int rc = s.by_name["recorder"]->wait(60);
-  REQUIRE((rc == 0 || rc == 3));
+  REQUIRE(s.by_name["recorder"]->wait(60) == recorder_status_for(dir / "out" / "traces" / "1_100_hybrid_F4.csv"));
   for (const char* p : {"relay", "tracker1", "tracker2", "tracker3"}) {
     INFO(p << ": " << s.by_name[p]->log());
-    const int prc = s.by_name[p]->wait(60);
-    REQUIRE((prc == 0 || prc == 3));
+    REQUIRE(s.by_name[p]->wait(60) == follower_status_for(s.by_name[p]->log()));
   }
   const auto rows = rows_of(dir / "out" / "traces" / "1_100_hybrid_F4.csv");
   REQUIRE(rows.size() == 200);
@@ -2130,7 +2155,7 @@ TEST_CASE("autopilot: the relay flies from its PX4's position, streams its plan 
   const std::string rlog = s.by_name["relay"]->log();
   INFO(rlog);
   REQUIRE(relay_rc == 0);
-  REQUIRE((rc == 0 || rc == 3));
+  REQUIRE(rc == recorder_status_for(dir / "out" / "traces" / "1_100_hybrid_F6.csv"));  // real time on a loaded machine: a late row is marked
   REQUIRE_THAT(rlog, Contains("own state from PX4: rt/px4_9/fmu/out/vehicle_local_position"));
   REQUIRE_THAT(rlog, Contains("planning deadline (1e-06 ms) reached after"));
   REQUIRE_THAT(rlog, Contains("steps flew the best plan found by the planning deadline"));
@@ -2223,7 +2248,7 @@ TEST_CASE("autopilot: a tracker fed by PX4's vehicle_local_position flies in the
   const int rc = s.by_name["recorder"]->wait(60);
   INFO(s.by_name["tracker1"]->log());
   REQUIRE(s.by_name["tracker1"]->wait(60) == 0);
-  REQUIRE((rc == 0 || rc == 3));
+  REQUIRE(rc == recorder_status_for(dir / "out" / "traces" / "1_100_hybrid_F4.csv"));  // real time on a loaded machine: a late row is marked
   const std::string tlog = s.by_name["tracker1"]->log();
   REQUIRE_THAT(tlog, Contains("telemetry from PX4: rt/px4_1/fmu/out/vehicle_local_position"));
   // The invalid samples are counted and named by their PX4 field.

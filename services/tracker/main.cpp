@@ -9,11 +9,12 @@
 
 #include "../common/service.hpp"
 #include "px4_source.hpp"
-#include "sensor_source.hpp"
+#include "tracker_ports.hpp"
 #include "uavrelay/cli/cli.hpp"
 
 using namespace uavrelay;
 using namespace uavrelay::services;
+
 
 int main(int argc, char** argv) {
   CLI::App app{"One tracker UAV of a mission: telemetry on rt/[<ns>/]tracker<id>/telemetry each step.", "uavrelay-tracker"};
@@ -38,7 +39,7 @@ int main(int argc, char** argv) {
     require_px4_source_for_px4_options(px4_options);
     if (px4) require_px4_mission(m);
     auto p = join_mission(m, name);
-    std::unique_ptr<SensorSource> sensors;
+    std::unique_ptr<mission::SensorSource> sensors;
     Px4Sensors* autopilot = nullptr;
     if (px4) {
       auto a = std::make_unique<Px4Sensors>(*p, id, px4_options.px4_namespace, *m.config.origin,
@@ -48,11 +49,11 @@ int main(int argc, char** argv) {
       autopilot = a.get();
       sensors = std::move(a);
     } else {
-      sensors = std::make_unique<SimulatedSensors>(m.trajectory, static_cast<std::size_t>(it - m.trajectory.ids.begin()),
-                                                   m.run.sensors, m.run.seed);
+      sensors = std::make_unique<mission::SimulatedSensors>(m.trajectory, static_cast<std::size_t>(it - m.trajectory.ids.begin()),
+                                                            m.run.sensors, m.run.seed);
     }
-    auto telemetry = p->writer<msg::TrackerTelemetryPubSubType>(m.topics.telemetry(id), transport::kTelemetryQos);
-    auto truth = p->writer<msg::SimTruthPubSubType>(m.topics.truth(id), transport::kTelemetryQos);
+    DdsTrackerPorts ports(*p, m, id);
+    mission::TrackerLoop tracker(*sensors, ports);
     StepReporter reporter(*p, m, name);
     transport::WaitLoop loop;
     TickSource ticks(*p, m, reporter, loop, follower_settings(m));
@@ -62,8 +63,8 @@ int main(int argc, char** argv) {
     // (besides the ticks and reports) before the start, or this process rejoins (one
     // relay matched is not enough: the other would never hear this tracker).
     StartupMatches startup(m, Role::kTracker);
-    startup.need(telemetry, std::max(1, m.run.fleet.relays));
-    startup.need(truth, 1);
+    startup.need(ports.telemetry, std::max(1, m.run.fleet.relays));
+    startup.need(ports.truth, 1);
     ticks.watch(startup);
     spdlog::info("domain {}, scenario {}, waiting for the clock", m.config.domain_id, m.config.scenario_id);
     std::int64_t step = -1;
@@ -74,21 +75,7 @@ int main(int argc, char** argv) {
     while (const auto tick = ticks.next(idle)) {
       step = tick->step;
       if (autopilot != nullptr) autopilot->on_tick(tick->t_s);
-      if (auto s = sensors->sample(step, tick->t_s)) {
-        auto out = to_message(*s, step);
-        if (!telemetry.write(out)) spdlog::error("telemetry write refused by the middleware (step {})", step);
-      }
-      if (auto t = sensors->truth(step)) {
-        msg::SimTruth st;
-        transport::to_stamp(tick->t_s, st.stamp());
-        st.t_s(tick->t_s);
-        st.step(step);
-        st.uav_id(id);
-        st.position_m({t->position_m.x(), t->position_m.y(), m.config.scenario.sensors.altitude_m});
-        st.velocity_mps({t->velocity_mps.x(), t->velocity_mps.y(), 0.0});
-        st.accel_mps2({t->accel_mps2.x(), t->accel_mps2.y(), 0.0});
-        if (!truth.write(st)) spdlog::error("truth write refused by the middleware (step {})", step);
-      }
+      tracker.step(step, tick->t_s);
       reporter.done(step);
       if (step == die_at) {
         spdlog::warn("crashing after step {} (--crash-after-step)", step);

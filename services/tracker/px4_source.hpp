@@ -14,11 +14,11 @@
 #include <string>
 
 #include "../common/px4.hpp"
-#include "sensor_source.hpp"
+#include "uavrelay/mission/tracker_loop.hpp"
 
 namespace uavrelay::services {
 
-class Px4Sensors final : public SensorSource {
+class Px4Sensors final : public mission::SensorSource {
  public:
   Px4Sensors(transport::Participant& p, std::uint32_t id, const std::string& px4_namespace,
              autopilot::Geodetic mission_origin, double fallback_up_m, double time_scale, double max_age_wall_s)

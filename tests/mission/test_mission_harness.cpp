@@ -16,6 +16,7 @@
 #include "uavrelay/mission/conductor.hpp"
 #include "uavrelay/mission/relay_stepper.hpp"
 #include "uavrelay/mission/roles.hpp"
+#include "uavrelay/mission/tracker_loop.hpp"
 #include "uavrelay/sim/report.hpp"
 #include "uavrelay/sim/run.hpp"
 #include "mission_fixture.hpp"
@@ -32,12 +33,20 @@ struct Script {
   double relay_restarts_after_s = 1.0;          ///< ... and its successor (the launcher's restart) starts this much later
   std::optional<std::int64_t> stop_at;          ///< a STOP command makes this step the last
   std::set<std::uint32_t> never_start;          ///< trackers whose process never starts
+  struct Kill {
+    std::int64_t at_step;  ///< the process dies as this step's tick arrives
+    double restart_after_s;
+  };
+  std::map<std::uint32_t, Kill> tracker_killed;
+  double step_wall_s = 0.0;  ///< wall time each step takes once its tick went out (0: none)
 };
 
 struct Outcome {
   std::vector<sim::TraceRow> rows;
   std::vector<std::string> trace;  ///< the rows as the trace CSV writes them
   int clock = -1, relay = -1, recorder = -1;
+  /// {clock, relay, recorder}: the statuses of the processes left at the end.
+  [[nodiscard]] std::vector<int> statuses() const { return {clock, relay, recorder}; }
   std::vector<int> relay_processes;  ///< each relay process's status, in start order (137: killed)
   ConductorResult conducted;
   std::vector<std::string> lines;  ///< "[clock] ...", "[relay] ..."
@@ -58,7 +67,10 @@ class Harness final : public ConductorPorts {
       : truth_(truth), rs_(std::move(rs)), script_(std::move(script)),
         timings_(ProtocolTimings::from_lease(2.0, true, truth.step_s)), collector_(collector_settings()),
         assembler_(1, rs_.relay.range_m, false) {
-    for (auto id : truth_.ids) sensors_.emplace_back(id, rs_.sensors, rs_.seed);
+    for (std::size_t i = 0; i < truth_.ids.size(); ++i) {
+      trackers_.emplace_back(std::make_unique<TrackerIo>(*this, truth_.ids[i]));
+      if (script_.never_start.count(truth_.ids[i]) == 0) start_tracker(i);
+    }
     start_relay(std::nullopt);
   }
 
@@ -95,15 +107,13 @@ class Harness final : public ConductorPorts {
   bool write_tick(const ConductorTick& tick) override {
     tick_ = tick;
     if (tick.last) last_tick_ = tick.step;
-    const auto k = static_cast<std::size_t>(tick.step);
-    for (std::size_t i = 0; i < truth_.ids.size(); ++i) {  // every tracker senses every step (its noise stream)
-      const auto id = truth_.ids[i];
-      if (script_.never_start.count(id)) continue;
-      const auto s = sensors_[i].sense(truth_.states[k][i], tick.t_s);
-      latest_[id] = {id, tick.step, s};  // the telemetry writer's history (TRANSIENT_LOCAL, depth 1 here)
-      if (!script_.telemetry_lost[id].count(tick.step) && relay_) relay_->ports.inbox.push_back(latest_[id]);
-      collector_.offer(TruthIn{id, tick.step, truth_.states[k][i].position_m});
-      reports_.push_back({fmt::format("tracker{}", id), tick.step, t_s_});
+    for (std::size_t i = 0; i < trackers_.size(); ++i) {
+      auto& t = *trackers_[i];
+      if (const auto kill = script_.tracker_killed.find(t.id); kill != script_.tracker_killed.end() && kill->second.at_step == tick.step) {
+        t.process.reset();  // SIGKILL
+        t.restart_at_s = t_s_ + kill->second.restart_after_s;
+      }
+      if (t.process) fly_tracker(i);
     }
     if (relay_ && script_.relay_killed_at == tick.step) {  // SIGKILL: no report, no last words
       relay_.reset();
@@ -113,22 +123,14 @@ class Harness final : public ConductorPorts {
     if (relay_) fly_relay();
     collector_.on_tick(tick.step, t_s_);
     poll_recorder();
+    advance(script_.step_wall_s);
     return true;
   }
   void take_reports(std::vector<ConductorReport>& out) override {
     out.insert(out.end(), reports_.begin(), reports_.end());
     reports_.clear();
   }
-  void wait(double max_s, std::size_t) override {
-    advance(max_s);
-    if (!relay_ && restart_at_s_ && t_s_ >= *restart_at_s_) {  // the launcher's restart: the airframe's record, the telemetry history
-      restart_at_s_.reset();
-      start_relay(record_);
-      for (const auto& [id, s] : latest_) relay_->ports.inbox.push_back(s);
-      fly_relay();
-      poll_recorder();
-    }
-  }
+  void wait(double max_s, std::size_t) override { advance(max_s); }
   double now_s() override { return t_s_; }
   double system_s() override { return t_s_; }
   std::pair<std::uint64_t, std::int64_t> draw_run() override { return {7, 0}; }
@@ -142,6 +144,35 @@ class Harness final : public ConductorPorts {
   void say(ConductorPorts::Level, const std::string& line) override { out_.lines.push_back("[clock] " + line); }
 
  private:
+  // A tracker's ports: its telemetry to the relay (unless the script loses it on the
+  // way), its truth to the recorder; the writer's history (TRANSIENT_LOCAL, depth 1 here)
+  // for a relay that joins later.
+  struct TrackerIo final : TrackerPorts {
+    TrackerIo(Harness& harness, std::uint32_t uav) : h(harness), id(uav) {}
+    Harness& h;
+    std::uint32_t id;
+    struct Process {
+      SimulatedSensors sensors;
+      TrackerLoop loop;
+      Process(const mobility::Trajectory& truth, std::size_t index, const sim::RunSettings& rs, TrackerPorts& ports)
+          : sensors(truth, index, rs.sensors, rs.seed), loop(sensors, ports) {}
+    };
+    std::unique_ptr<Process> process;
+    std::optional<double> restart_at_s;
+    void publish_telemetry(const estimation::TelemetrySample& sample, std::int64_t step) override {
+      h.latest_[id] = {id, step, sample};
+      if (!h.script_.telemetry_lost[id].count(step) && h.relay_) h.relay_->ports.inbox.push_back(h.latest_[id]);
+    }
+    void publish_truth(const TruthOut& t) override { h.collector_.offer(TruthIn{id, t.step, t.state.position_m}); }
+  };
+  void start_tracker(std::size_t i) {
+    trackers_[i]->process = std::make_unique<TrackerIo::Process>(truth_, i, rs_, *trackers_[i]);
+  }
+  void fly_tracker(std::size_t i) {
+    trackers_[i]->process->loop.step(tick_->step, tick_->t_s);
+    reports_.push_back({fmt::format("tracker{}", trackers_[i]->id), tick_->step, t_s_});
+  }
+
   // The relay's ports: the same simulated clock; its samples as the harness delivers them.
   struct RelayIo final : RelayPorts {
     explicit RelayIo(Harness& harness) : h(harness) {}
@@ -159,7 +190,10 @@ class Harness final : public ConductorPorts {
     }
     void take_decisions(std::vector<RadioDecisionIn>&) override {}
     void take_peer_plans(std::vector<PlanIn>&) override {}
-    bool tracker_alive(std::uint32_t id) override { return h.script_.never_start.count(id) == 0; }
+    bool tracker_alive(std::uint32_t id) override {  // (its writer: gone while the process is dead)
+      const auto& t = h.trackers_;
+      return std::any_of(t.begin(), t.end(), [id](const auto& x) { return x->id == id && x->process; });
+    }
     bool peer_alive(std::size_t) override { return false; }
     void wait(double max_s, std::size_t) override { h.advance(max_s); }
     std::optional<mobility::RelayState> own_state(double) override { return std::nullopt; }
@@ -204,8 +238,23 @@ class Harness final : public ConductorPorts {
       reports_.push_back({"relay", t.step, t_s_});
     }
   }
+  // Time passes (in someone's wait, or a step's work): restarts come due, the recorder polls.
   void advance(double dt) {
     t_s_ += dt;
+    for (std::size_t i = 0; i < trackers_.size(); ++i) {  // a restarted tracker joins at the newest tick
+      auto& t = *trackers_[i];
+      if (!t.process && t.restart_at_s && t_s_ >= *t.restart_at_s) {
+        t.restart_at_s.reset();
+        start_tracker(i);
+        fly_tracker(i);
+      }
+    }
+    if (!relay_ && restart_at_s_ && t_s_ >= *restart_at_s_) {  // the launcher's restart: the airframe's record, the telemetry history
+      restart_at_s_.reset();
+      start_relay(record_);
+      for (const auto& [id, s] : latest_) relay_->ports.inbox.push_back(s);
+      fly_relay();
+    }
     poll_recorder();
   }
   void poll_recorder() {
@@ -221,7 +270,7 @@ class Harness final : public ConductorPorts {
   sim::RunSettings rs_;
   Script script_;
   ProtocolTimings timings_;
-  std::vector<sim::TrackerNode> sensors_;
+  std::vector<std::unique_ptr<TrackerIo>> trackers_;
   std::map<std::uint32_t, IncomingSample> latest_;
   StepCollector collector_;
   sim::RowAssembler assembler_;
@@ -249,6 +298,17 @@ struct Flown {
   }
 };
 
+// Every row complete but row `marked`, which lacks tracker `id`'s telemetry (the relay
+// fused that step without it); the rows before it are the in-process run's.
+void check_only_telemetry_marked(const Flown& f, std::size_t steps, std::size_t marked, std::uint32_t id) {
+  REQUIRE(f.out.rows.size() == steps);
+  for (std::size_t k = 0; k < steps; ++k) {
+    INFO("step " << k);
+    CHECK(f.out.rows[k].missing == (k == marked ? std::vector<std::string>{fmt::format("relay_telemetry{}", id)} : std::vector<std::string>{}));
+    if (k < marked) CHECK(f.out.trace[k] == f.expected[k]);
+  }
+}
+
 }  // namespace
 
 TEST_CASE("mission harness: a complete lockstep mission records the in-process trace byte for byte, every role 0", "[mission][harness]") {
@@ -256,9 +316,7 @@ TEST_CASE("mission harness: a complete lockstep mission records the in-process t
   CHECK(f.out.trace == f.expected);
   CHECK(f.out.conducted.steps_ticked == 30);
   CHECK(f.out.conducted.ever_lost.empty());
-  CHECK(f.out.clock == 0);
-  CHECK(f.out.relay == 0);
-  CHECK(f.out.recorder == 0);
+  CHECK(f.out.statuses() == std::vector<int>{0, 0, 0});  // clock, relay, recorder
   CHECK(f.out.relay_processes == std::vector<int>{0});
 }
 
@@ -268,20 +326,13 @@ TEST_CASE("mission harness: telemetry lost on the way marks exactly its step, re
   script.telemetry_lost[id] = {5};
   const Flown f(12, script);
   const auto& out = f.out;
-  REQUIRE(out.rows.size() == 12);
-  for (std::size_t k = 0; k < 12; ++k) {
-    INFO("step " << k);
-    CHECK(out.rows[k].missing == (k == 5 ? std::vector<std::string>{fmt::format("relay_telemetry{}", id)} : std::vector<std::string>{}));
-    if (k < 5) CHECK(out.trace[k] == f.expected[k]);  // before the loss: the in-process run's rows
-  }
+  check_only_telemetry_marked(f, 12, 5, id);
   CHECK(out.trace[5] != f.expected[5]);
   CHECK_FALSE(out.rows[5].heard[1]);
   CHECK(out.rows[6].heard[1]);  // heard again from the next step
   CHECK(out.said(fmt::format("[relay] tracker {} silent for 2.000 s at step 5", id)));
   CHECK(out.said(fmt::format("[relay] tracker {} is back (step 6)", id)));
-  CHECK(out.clock == 0);  // everyone reported every step
-  CHECK(out.relay == 3);
-  CHECK(out.recorder == 3);
+  CHECK(out.statuses() == std::vector<int>{0, 3, 3});  // clock, relay, recorder; everyone reported every step
 }
 
 TEST_CASE("mission harness: a relay killed at step 8 and restarted resumes where its airframe is, every row complete", "[mission][harness]") {
@@ -332,9 +383,7 @@ TEST_CASE("mission harness: STOP at step 6 ends every role normally with the in-
   CHECK(out.conducted.stopped_by_command);
   CHECK(out.conducted.steps_ticked == 7);
   CHECK(out.said("[clock] STOP: step 6 is the last of 20"));
-  CHECK(out.clock == 0);
-  CHECK(out.relay == 0);
-  CHECK(out.recorder == 0);
+  CHECK(out.statuses() == std::vector<int>{0, 0, 0});  // clock, relay, recorder
 }
 
 TEST_CASE("mission harness: a tracker that never starts: the clock aborts at its start-up timeout, nothing recorded", "[mission][harness]") {
@@ -346,4 +395,45 @@ TEST_CASE("mission harness: a tracker that never starts: the clock aborts at its
   CHECK(f.out.said(fmt::format("[clock] participants not ready after 30 s: tracker{}; aborting", id)));
   CHECK(f.out.rows.empty());
   CHECK(f.out.clock == 4);
+}
+
+TEST_CASE("mission harness: a tracker killed at step 4 and restarted at once: one step lacks its telemetry, the clock never lost it", "[mission][harness]") {
+  const std::uint32_t id = test::short_scenario(1).ids[1];
+  Script script;
+  script.tracker_killed[id] = {4, 1.0};  // back within the recorder's wait and the clock's
+  const Flown f(12, script);
+  const auto& out = f.out;
+  // Its truth of step 4 came (late, from the new process); its telemetry was not there when the relay fused step 4.
+  check_only_telemetry_marked(f, 12, 4, id);
+  CHECK(out.said(fmt::format("[relay] tracker {} left (liveliness lost) at step 4", id)));  // its writer went with it: not waited for
+  CHECK(out.said(fmt::format("[relay] tracker {} is back (step 4)", id)));
+  CHECK(out.statuses() == std::vector<int>{0, 3, 3});  // clock, relay, recorder
+}
+
+TEST_CASE("mission harness: a tracker dead longer than the clock's wait: marked until it is back, every role says so", "[mission][harness]") {
+  const std::uint32_t id = test::short_scenario(1).ids[1];
+  Script script;
+  script.tracker_killed[id] = {4, 9.0};
+  script.step_wall_s = 0.1;  // the mission goes on at 10 steps/s without it
+  const Flown f(60, script);
+  const auto& out = f.out;
+  REQUIRE(out.rows.size() == 60);
+  // The step it is back at, as the clock says it.
+  const std::string back = fmt::format("[clock] tracker{} is back (step ", id);
+  const auto line = std::find_if(out.lines.begin(), out.lines.end(), [&](const auto& l) { return l.rfind(back, 0) == 0; });
+  REQUIRE(line != out.lines.end());
+  const auto b = static_cast<std::size_t>(std::stol(line->substr(back.size())));
+  // Killed at wall +0 of step 4, lost at +6 s, then 10 steps a second: back 3 s later, about step 34.
+  CHECK(b > 30);
+  CHECK(b < 40);
+  for (std::size_t k = 0; k < 60; ++k) {
+    INFO("step " << k);
+    const std::vector<std::string> both{fmt::format("relay_telemetry{}", id), fmt::format("truth{}", id)};
+    // (the step it rejoins at, b, it flies after the relay fused it and the recorder wrote it: marked too)
+    CHECK(out.rows[k].missing == (k >= 4 && k <= b ? both : std::vector<std::string>{}));
+  }
+  CHECK(out.said(fmt::format("[clock] tracker{} silent for 6.0 s at step 4: going on without it", id)));
+  CHECK(out.said(fmt::format("[relay] tracker {} is back (step {})", id, b)));
+  CHECK(out.conducted.ever_lost == std::vector<std::string>{fmt::format("tracker{}", id)});
+  CHECK(out.statuses() == std::vector<int>{3, 3, 3});  // clock, relay, recorder
 }

@@ -1,5 +1,7 @@
 #pragma once
-// Where a tracker's telemetry comes from. In simulation: its trajectory and the
+// A tracker's loop as a class over typed ports (uavrelay-tracker is its Fast DDS
+// wiring; the mission harness drives it in memory): on each tick it senses and hands
+// its telemetry and its truth to the ports. Where the telemetry comes from: In simulation: its trajectory and the
 // simulated sensors (sim::TrackerNode). On a companion computer an autopilot adapter
 // implements the same interface (px4_source.hpp); it must provide, per call:
 //   - the measurement time on the mission clock (seconds; the clock's t_s),
@@ -15,7 +17,7 @@
 #include "uavrelay/mobility/scenario.hpp"
 #include "uavrelay/sim/nodes.hpp"
 
-namespace uavrelay::services {
+namespace uavrelay::mission {
 
 class SensorSource {
  public:
@@ -49,4 +51,33 @@ class SimulatedSensors final : public SensorSource {
   sim::TrackerNode node_;
 };
 
-}  // namespace uavrelay::services
+/// The truth a tracker publishes (SimTruth): horizontal state, at the mission's altitude.
+struct TruthOut {
+  std::int64_t step = 0;
+  double t_s = 0.0;
+  mobility::TrackerState state;
+};
+
+class TrackerPorts {
+ public:
+  virtual ~TrackerPorts() = default;
+  virtual void publish_telemetry(const estimation::TelemetrySample& sample, std::int64_t step) = 0;
+  virtual void publish_truth(const TruthOut& truth) = 0;
+};
+
+class TrackerLoop {
+ public:
+  TrackerLoop(SensorSource& sensors, TrackerPorts& ports) : sensors_(sensors), ports_(ports) {}
+  /// Step `step` at mission time `t_s`: its telemetry (nothing without a fix), then its
+  /// truth (nothing beyond the scenario or from an autopilot without one).
+  void step(std::int64_t step, double t_s) {
+    if (auto s = sensors_.sample(step, t_s)) ports_.publish_telemetry(*s, step);
+    if (auto t = sensors_.truth(step)) ports_.publish_truth({step, t_s, *t});
+  }
+
+ private:
+  SensorSource& sensors_;
+  TrackerPorts& ports_;
+};
+
+}  // namespace uavrelay::mission

@@ -36,9 +36,7 @@ class ClockPorts final : public mission::ConductorPorts {
 
   bool write_tick(const mission::ConductorTick& t) override {
     msg::ClockTick tick;
-    transport::to_stamp(t.t_s, tick.stamp());
-    tick.t_s(t.t_s);
-    tick.step(t.step);
+    stamp_step(tick, t.t_s, t.step);
     tick.run_id(t.run_id);
     tick.start_utc_ns(t.start_utc_ns);
     tick.last(t.last);
@@ -84,13 +82,7 @@ class ClockPorts final : public mission::ConductorPorts {
     }
   }
   void stepped(std::int64_t step) override { control_.set_step(step); }
-  void say(Level level, const std::string& line) override {
-    switch (level) {
-      case Level::kInfo: spdlog::info("{}", line); break;
-      case Level::kWarning: spdlog::warn("{}", line); break;
-      case Level::kError: spdlog::error("{}", line); break;
-    }
-  }
+  void say(Level level, const std::string& line) override { log_at(level, line); }
 
  private:
   transport::Participant& p_;

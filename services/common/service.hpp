@@ -301,6 +301,26 @@ class TickSource {
   int end_ = 0;
 };
 
+/// A step's message: its header stamp and mission time `t_s`, and its step.
+template <class Message>
+void stamp_step(Message& m, double t_s, std::int64_t step) {
+  transport::to_stamp(t_s, m.stamp());
+  m.t_s(t_s);
+  m.step(step);
+}
+
+/// A line a library class said through its ports, at its level (kInfo, kWarning, kError).
+template <class Level>
+void log_at(Level level, const std::string& line) {
+  if (level == Level::kInfo) {
+    spdlog::info("{}", line);
+  } else if (level == Level::kWarning) {
+    spdlog::warn("{}", line);
+  } else {
+    spdlog::error("{}", line);
+  }
+}
+
 /// Follower settings of a mission: the clock is lost after 4 leases + 5 s unseen.
 mission::FollowerSettings follower_settings(const Mission& m);
 

@@ -16,7 +16,7 @@
 #include <sstream>
 
 #include "../common/mcap_recording.hpp"
-#include "../common/service.hpp"
+#include "../common/follower.hpp"
 #include "uavrelay/build_info/build_info.hpp"
 #include "uavrelay/cli/cli.hpp"
 #include "uavrelay/cli/digest.hpp"
@@ -99,7 +99,11 @@ int main(int argc, char** argv) {
     }
 
     auto p = join_mission(m, "recorder");
-    transport::WaitLoop loop;
+    Follower follower(*p, m, "recorder", Role::kRecorder);
+    auto& loop = follower.loop;
+    auto& reporter = follower.reporter;
+    auto& ticks = follower.ticks;
+    auto& startup = follower.startup;
     std::vector<transport::Reader<msg::SimTruthPubSubType>> truth;
     for (auto id : roster) {
       truth.push_back(p->reader<msg::SimTruthPubSubType>(m.topics.truth(id), transport::kTelemetryQos));
@@ -118,20 +122,15 @@ int main(int argc, char** argv) {
         loop.attach(*radio_decisions);
       }
     }
-    StepReporter reporter(*p, m, "recorder");
-    TickSource ticks(*p, m, reporter, loop, follower_settings(m));
-    ControlChannel control(*p, m, "recorder");
-    ticks.report_to(control);
     // Secure missions: every tracker's truth and the relay's outputs (besides the ticks
     // and reports) must match before the start, or this process rejoins.
-    StartupMatches startup(m, Role::kRecorder);
     for (auto& t : truth) startup.need(t, 1);
     for (auto& r : relay_in) {
       startup.need(r.state, 1);
       startup.need(r.estimates, 1);
       startup.need(r.plans, 1);
     }
-    ticks.watch(startup);
+    follower.watch_start();
 
     // Lockstep: the relay may itself wait one lease for a dead tracker before it
     // publishes, so the recorder waits two. Real time: the relay's wait and a lease
@@ -307,9 +306,6 @@ int main(int argc, char** argv) {
     } else {
       spdlog::info("status {}: {}", status, mission::describe_exit(status));
     }
-    control.close();  // commands still waiting said, the last health sample out (flushed below)
-    if (!p->flush(std::chrono::milliseconds(2000))) spdlog::warn("not every reader acknowledged the last samples");
-    if (status == cli::kExitOk || status == cli::kExitIncomplete) leave_by_lease(status);  // (trace, summary, MCAP closed above)
-    return status;
+    return follower.finish(status, "samples");  // (trace, summary, MCAP closed above)
   });
 }

@@ -65,14 +65,14 @@ int fly(Mission& m, const RelayOptions& o, double plan_budget_ms) {
                m.config.horizon, m.config.range_m / 1000.0, s.roster.size());
   if (s.plan_budget_ms > 0.0) spdlog::info("planning deadline {:g} ms per step", s.plan_budget_ms);
   int status = cli::kExitOk;
-  while (const auto tick = ports.tick_source().next([&] { return stepper.idle(); })) {
+  while (const auto tick = ports.follower().ticks.next([&] { return stepper.idle(); })) {
     const auto end = stepper.step(*tick);
     if (end == mission::RelayStepper::StepEnd::kRadioSilent) status = cli::kExitAborted;
     if (end == mission::RelayStepper::StepEnd::kSignalled) status = signal_exit();
     if (end != mission::RelayStepper::StepEnd::kDone) break;
-    ports.reporter().done(tick->step);
+    ports.follower().reporter.done(tick->step);
   }
-  if (status == cli::kExitOk) status = ports.tick_source().end_status(true);
+  if (status == cli::kExitOk) status = ports.follower().ticks.end_status(true);
   status = stepper.fold_misses(status);
   if (const auto why = airframe_file.close()) {  // (written with pwrite(2): close is where a deferred error shows)
     spdlog::error("cannot close {}: {}: the airframe record may be lost", airframe.string(), *why);
@@ -90,10 +90,7 @@ int fly(Mission& m, const RelayOptions& o, double plan_budget_ms) {
   stepper.say_totals();
   if (auto* autopilot = ports.autopilot()) autopilot->log_summary();
   spdlog::info("{}", stepper.summary(status));
-  ports.control().close();  // commands still waiting said, the last health sample out (flushed below)
-  if (!p->flush(std::chrono::milliseconds(2000))) spdlog::warn("not every reader acknowledged the last samples");
-  if (status == cli::kExitOk || status == cli::kExitIncomplete) leave_by_lease(status);  // (files closed above)
-  return status;
+  return ports.follower().finish(status);  // (files closed above)
 }
 
 }  // namespace

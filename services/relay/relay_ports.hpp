@@ -11,7 +11,7 @@
 #include <optional>
 #include <vector>
 
-#include "../common/service.hpp"
+#include "../common/follower.hpp"
 #include "px4_link.hpp"
 #include "uavrelay/mission/airframe_file.hpp"
 #include "uavrelay/mission/relay_stepper.hpp"
@@ -36,7 +36,7 @@ class DdsRelayPorts final : public mission::RelayPorts {
         plan_(p.writer<msg::RelayPlanPubSubType>(m.topics.relay_plan(self), transport::kRelayOutputQos)),
         est_(p.writer<msg::TrackerEstimatePubSubType>(m.topics.relay_estimates(self), transport::kRelayOutputQos,
                                                       m.estimates_history())),
-        reporter_(p, m, self) {
+        follower_(p, m, self, Role::kRelay, restart_settings(m, airframe)) {
     if (o.px4.px4()) {
       autopilot_ = std::make_unique<Px4RelayLink>(p, o.px4.px4_namespace, *m.config.origin, m.config.scenario.sensors.altitude_m,
                                                   o.setpoint_hz, o.px4.max_age_s);
@@ -45,7 +45,7 @@ class DdsRelayPorts final : public mission::RelayPorts {
     }
     for (auto id : m.trajectory.ids) {
       auto [it, ok] = telemetry_.emplace(id, p.reader<msg::TrackerTelemetryPubSubType>(m.topics.telemetry(id), transport::kTelemetryQos));
-      loop_.attach(it->second);
+      follower_.loop.attach(it->second);
     }
     // Several relays: the others' plans (rt/relay<j>/plan), index j - 1 for relay j.
     for (int j = 1; j <= relay_count_ && relay_count_ > 1; ++j) {
@@ -53,29 +53,22 @@ class DdsRelayPorts final : public mission::RelayPorts {
       auto [it, ok] = peer_plans_.emplace(static_cast<std::size_t>(j - 1),
                                           p.reader<msg::RelayPlanPubSubType>(m.topics.relay_plan(sim::relay_namespace(j, relay_count_)),
                                                                              transport::kRelayOutputQos));
-      loop_.attach(it->second);
+      follower_.loop.attach(it->second);
     }
     if (m.run.radio.kind != radio::RadioKind::kIdeal) {  // a simulated radio decides which telemetry arrives, and when
       decisions_.emplace(p.reader<msg::RadioDeliveryPubSubType>(m.topics.radio(), transport::kRadioQos));
-      loop_.attach(*decisions_);
+      follower_.loop.attach(*decisions_);
     }
-    auto fs_settings = follower_settings(m);
-    const auto& record = airframe.record();
-    fs_settings.restarting_in_run = record ? record->run.id : 0;  // a restart (in its run) starts at the newest tick
-    ticks_.emplace(p, m, reporter_, loop_, fs_settings);
-    control_.emplace(p, m, self);
-    ticks_->report_to(*control_);
     // Secure missions: the recorder must read these before the start, and the plan the
     // other relays too (recorder + K - 1).
-    startup_.emplace(m, Role::kRelay);
-    startup_->need(state_, 1);
-    startup_->need(plan_, relay_count_);
-    startup_->need(est_, 1);
-    for (auto& entry : telemetry_) startup_->need(entry.second, 1);
-    for (auto& entry : peer_plans_) startup_->need(entry.second, 1);
-    if (decisions_) startup_->need(*decisions_, 1);
-    ticks_->watch(*startup_);
-    ticks_->ready_when([this] {
+    follower_.startup.need(state_, 1);
+    follower_.startup.need(plan_, relay_count_);
+    follower_.startup.need(est_, 1);
+    for (auto& entry : telemetry_) follower_.startup.need(entry.second, 1);
+    for (auto& entry : peer_plans_) follower_.startup.need(entry.second, 1);
+    if (decisions_) follower_.startup.need(*decisions_, 1);
+    follower_.watch_start();
+    follower_.ticks.ready_when([this] {
       // The plans are VOLATILE: a relay that starts before its peers' plan writers matched
       // would miss their first plans.
       const bool peers_matched = std::all_of(peer_plans_.begin(), peer_plans_.end(), [](auto& e) { return e.second.matched() > 0; });
@@ -89,17 +82,14 @@ class DdsRelayPorts final : public mission::RelayPorts {
     });
   }
 
-  TickSource& tick_source() { return *ticks_; }
-  StepReporter& reporter() { return reporter_; }
-  ControlChannel& control() { return *control_; }
+  Follower& follower() { return follower_; }
   Px4RelayLink* autopilot() { return autopilot_.get(); }
-  transport::WaitLoop& loop() { return loop_; }
 
   double now_s() override { return wall_s(); }
   bool stop_requested() override { return services::stop_requested().load(); }
   mission::TickView ticks() override {
-    ticks_->drain();
-    const auto& f = ticks_->follower();
+    follower_.ticks.drain();
+    const auto& f = follower_.ticks.follower();
     return {f.newest_step(), f.current_step(), f.newest_t_s(), f.backlog()};
   }
   void take_telemetry(std::vector<mission::IncomingSample>& out) override {
@@ -139,7 +129,7 @@ class DdsRelayPorts final : public mission::RelayPorts {
     return r.alive_writers() > 0 || r.matched() > 0;
   }
   void wait(double max_s, std::size_t awaiting) override {
-    loop_.wait(std::chrono::microseconds(static_cast<long>(max_s * 1e6)), awaiting);
+    follower_.loop.wait(std::chrono::microseconds(static_cast<long>(max_s * 1e6)), awaiting);
   }
   std::optional<mobility::RelayState> own_state(double step_began_s) override {
     return autopilot_->state_at(step_began_s, m_.config.time_scale);
@@ -147,13 +137,16 @@ class DdsRelayPorts final : public mission::RelayPorts {
   void fly_to(const mobility::RelayState& next) override { autopilot_->fly_to(next); }
   void publish(const mission::RelayStepOut& out) override;
   void save_airframe(const mission::AirframeRecord& record) override { airframe_.save(record); }
-  void say(Level level, const std::string& line) override {
-    if (level == Level::kInfo) spdlog::info("{}", line);
-    else if (level == Level::kWarning) spdlog::warn("{}", line);
-    else spdlog::error("{}", line);
-  }
+  void say(Level level, const std::string& line) override { log_at(level, line); }
 
  private:
+  // The tick source of a restart (in its run): it starts at the newest tick.
+  static mission::FollowerSettings restart_settings(const Mission& m, const mission::AirframeFile& airframe) {
+    auto fs = follower_settings(m);
+    fs.restarting_in_run = airframe.record() ? airframe.record()->run.id : 0;
+    return fs;
+  }
+
   const Mission& m_;
   const RelayOptions& o_;
   std::string self_;
@@ -165,11 +158,7 @@ class DdsRelayPorts final : public mission::RelayPorts {
   std::map<std::uint32_t, transport::Reader<msg::TrackerTelemetryPubSubType>> telemetry_;
   std::map<std::size_t, transport::Reader<msg::RelayPlanPubSubType>> peer_plans_;
   std::optional<transport::Reader<msg::RadioDeliveryPubSubType>> decisions_;
-  transport::WaitLoop loop_;
-  StepReporter reporter_;
-  std::optional<TickSource> ticks_;
-  std::optional<ControlChannel> control_;
-  std::optional<StartupMatches> startup_;
+  Follower follower_;
   std::unique_ptr<Px4RelayLink> autopilot_;
 };
 
@@ -179,9 +168,7 @@ inline void DdsRelayPorts::publish(const mission::RelayStepOut& out) {
   const double t_s = out.t_s;
   for (const auto& e : out.estimates) {
     msg::TrackerEstimate est;
-    transport::to_stamp(t_s, est.stamp());
-    est.t_s(t_s);
-    est.step(step);
+    stamp_step(est, t_s, step);
     est.uav_id(e.uav_id);
     const auto& x = e.estimate;
     est.position_m({x.position_m().x(), x.position_m().y(), x.position_m().z()});
@@ -197,12 +184,10 @@ inline void DdsRelayPorts::publish(const mission::RelayStepOut& out) {
     est.sample_age_s(e.sample_age_s);
     if (!est_.write(est)) spdlog::error("estimate write refused by the middleware (step {})", step);
   }
-  control_->set_rejected(out.rejected_total);
+  follower_.control.set_rejected(out.rejected_total);
   const sim::RelayStep& rstep = out.relay;
   msg::RelayState st;
-  transport::to_stamp(t_s, st.stamp());
-  st.t_s(t_s);
-  st.step(step);
+  stamp_step(st, t_s, step);
   st.position_m({rstep.state.position_m.x(), rstep.state.position_m.y(), m_.config.scenario.sensors.altitude_m});
   st.heading_rad(rstep.state.heading_rad);
   st.speed_mps(rstep.state.speed_mps);
@@ -211,9 +196,7 @@ inline void DdsRelayPorts::publish(const mission::RelayStepOut& out) {
   st.missed_plans(out.missed_plans);
   if (!state_.write(st)) spdlog::error("state write refused by the middleware (step {})", step);
   msg::RelayPlan plan;
-  transport::to_stamp(t_s, plan.stamp());
-  plan.t_s(t_s);
-  plan.step(step);
+  stamp_step(plan, t_s, step);
   plan.algorithm(std::string(sim::to_string(m_.config.algorithm)));
   plan.compute_ms(out.compute_ms);
   const auto waypoint = [&plan](const mobility::RelayState& w) {

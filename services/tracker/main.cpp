@@ -7,7 +7,7 @@
 #include <signal.h>
 #include <unistd.h>
 
-#include "../common/service.hpp"
+#include "../common/follower.hpp"
 #include "px4_source.hpp"
 #include "tracker_ports.hpp"
 #include "uavrelay/cli/cli.hpp"
@@ -54,40 +54,32 @@ int main(int argc, char** argv) {
     }
     DdsTrackerPorts ports(*p, m, id);
     mission::TrackerLoop tracker(*sensors, ports);
-    StepReporter reporter(*p, m, name);
-    transport::WaitLoop loop;
-    TickSource ticks(*p, m, reporter, loop, follower_settings(m));
-    ControlChannel control(*p, m, name);
-    ticks.report_to(control);
+    Follower follower(*p, m, name, Role::kTracker);
     // Secure missions: every relay must read the telemetry, the recorder the truth
     // (besides the ticks and reports) before the start, or this process rejoins (one
     // relay matched is not enough: the other would never hear this tracker).
-    StartupMatches startup(m, Role::kTracker);
-    startup.need(ports.telemetry, std::max(1, m.run.fleet.relays));
-    startup.need(ports.truth, 1);
-    ticks.watch(startup);
+    follower.startup.need(ports.telemetry, std::max(1, m.run.fleet.relays));
+    follower.startup.need(ports.truth, 1);
+    follower.watch_start();
     spdlog::info("domain {}, scenario {}, waiting for the clock", m.config.domain_id, m.config.scenario_id);
     std::int64_t step = -1;
     const auto idle = [&]() -> std::size_t {
       if (autopilot != nullptr) autopilot->drain();
       return 0;
     };
-    while (const auto tick = ticks.next(idle)) {
+    while (const auto tick = follower.ticks.next(idle)) {
       step = tick->step;
       if (autopilot != nullptr) autopilot->on_tick(tick->t_s);
       tracker.step(step, tick->t_s);
-      reporter.done(step);
+      follower.reporter.done(step);
       if (step == die_at) {
         spdlog::warn("crashing after step {} (--crash-after-step)", step);
         kill(getpid(), SIGKILL);
       }
     }
     if (autopilot != nullptr) log_px4_summary(autopilot->input(), autopilot->stale_steps());
-    const int status = ticks.end_status(true);
+    const int status = follower.ticks.end_status(true);
     if (status == cli::kExitOk || status == cli::kExitIncomplete) spdlog::info("done at step {}", step);
-    control.close();  // commands still waiting said, the last health sample out (flushed below)
-    if (!p->flush(std::chrono::milliseconds(2000))) spdlog::warn("not every reader acknowledged the last samples");
-    if (status == cli::kExitOk || status == cli::kExitIncomplete) leave_by_lease(status);
-    return status;
+    return follower.finish(status);
   });
 }

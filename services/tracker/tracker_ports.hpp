@@ -19,9 +19,7 @@ class DdsTrackerPorts final : public mission::TrackerPorts {
   }
   void publish_truth(const mission::TruthOut& t) override {
     msg::SimTruth st;
-    transport::to_stamp(t.t_s, st.stamp());
-    st.t_s(t.t_s);
-    st.step(t.step);
+    stamp_step(st, t.t_s, t.step);
     st.uav_id(id_);
     st.position_m({t.state.position_m.x(), t.state.position_m.y(), altitude_m_});
     st.velocity_mps({t.state.velocity_mps.x(), t.state.velocity_mps.y(), 0.0});

@@ -14,6 +14,7 @@
 
 #include "uavrelay/mission/collected_row.hpp"
 #include "uavrelay/mission/conductor.hpp"
+#include "uavrelay/mission/radio_node.hpp"
 #include "uavrelay/mission/relay_stepper.hpp"
 #include "uavrelay/mission/roles.hpp"
 #include "uavrelay/mission/tracker_loop.hpp"
@@ -32,6 +33,8 @@ struct Script {
   std::optional<std::int64_t> relay_killed_at;  ///< the relay process dies as this step's tick arrives
   double relay_restarts_after_s = 1.0;          ///< ... and its successor (the launcher's restart) starts this much later
   std::optional<std::int64_t> stop_at;          ///< a STOP command makes this step the last
+  std::optional<radio::RadioSettings> radio;    ///< a simulated radio (uavrelay-radio) decides what the relay hears
+  std::optional<std::int64_t> radio_killed_at;  ///< the radio process dies as this step's tick arrives (not restarted)
   std::set<std::uint32_t> never_start;          ///< trackers whose process never starts
   struct Kill {
     std::int64_t at_step;  ///< the process dies as this step's tick arrives
@@ -48,6 +51,7 @@ struct Outcome {
   /// {clock, relay, recorder}: the statuses of the processes left at the end.
   [[nodiscard]] std::vector<int> statuses() const { return {clock, relay, recorder}; }
   std::vector<int> relay_processes;  ///< each relay process's status, in start order (137: killed)
+  int radio = -1;                    ///< the radio's status (a mission with a radio; 137: killed)
   ConductorResult conducted;
   std::vector<std::string> lines;  ///< "[clock] ...", "[relay] ..."
   [[nodiscard]] bool said(const std::string& part) const {
@@ -72,12 +76,17 @@ class Harness final : public ConductorPorts {
       if (script_.never_start.count(truth_.ids[i]) == 0) start_tracker(i);
     }
     start_relay(std::nullopt);
+    if (script_.radio) {
+      radio_model_.emplace(rs_.radio);
+      radio_ = std::make_unique<RadioNode>(radio_io_, *radio_model_, truth_, timings_.radio_waits_for_relay_s, "relay/state");
+    }
   }
 
   Outcome run() {
     ConductorSettings cs;
     for (auto id : truth_.ids) cs.barrier.participants.push_back(fmt::format("tracker{}", id));
     cs.barrier.participants.insert(cs.barrier.participants.end(), {"relay", "recorder"});
+    if (script_.radio) cs.barrier.participants.emplace_back("radio");
     for (const auto& name : cs.barrier.participants) {  // as uavrelay-clock: infrastructure from the role table
       if (const auto role = role_of(name); role && role_spec(*role).infrastructure) cs.barrier.infrastructure.insert(name);
     }
@@ -97,7 +106,9 @@ class Harness final : public ConductorPorts {
     // The recorder collects every step up to the last tick (each waits at most its wait).
     while (last_tick_ && collector_.next_step() <= *last_tick_) advance(0.02);
     if (relay_) out_.relay_processes.push_back(relay_->stepper.fold_misses(0));
+    if (out_.relay_processes.empty()) out_.relay_processes.push_back(-1);
     out_.relay = out_.relay_processes.back();
+    if (radio_) out_.radio = radio_->fold(0);
     const long incomplete = std::count_if(out_.rows.begin(), out_.rows.end(), [](const auto& r) { return !r.missing.empty(); });
     out_.recorder = recording_status(0, incomplete, false);
     return std::move(out_);
@@ -120,6 +131,11 @@ class Harness final : public ConductorPorts {
       out_.relay_processes.push_back(137);
       restart_at_s_ = t_s_ + script_.relay_restarts_after_s;
     }
+    if (radio_ && script_.radio_killed_at == tick.step) {
+      radio_.reset();
+      out_.radio = 137;
+    }
+    if (radio_ && radio_->step(tick_of(tick)) == RadioNode::StepEnd::kDone) reports_.push_back({"radio", tick.step, t_s_});
     if (relay_) fly_relay();
     collector_.on_tick(tick.step, t_s_);
     poll_recorder();
@@ -173,6 +189,32 @@ class Harness final : public ConductorPorts {
     reports_.push_back({fmt::format("tracker{}", trackers_[i]->id), tick_->step, t_s_});
   }
 
+  // The radio's ports: the relay's states in, its decisions out to the relay.
+  struct RadioIo final : RadioPorts {
+    explicit RadioIo(Harness& harness) : h(harness) {}
+    Harness& h;
+    std::vector<std::pair<std::int64_t, RadioRelayTrack::Vec2>> states;
+    double now_s() override { return h.t_s_; }
+    bool stop_requested() override { return false; }
+    void take_relay_states(std::vector<std::pair<std::int64_t, RadioRelayTrack::Vec2>>& out) override {
+      out.insert(out.end(), states.begin(), states.end());
+      states.clear();
+    }
+    void wait(double max_s) override { h.advance(max_s); }
+    bool publish(const RadioDecisionOut& d) override {
+      RadioDecisionIn in{d.step, d.uav_ids, {}, {}, {}};
+      for (const auto& x : d.deliveries) {
+        in.delivered.push_back(x.delivered);
+        in.hops.push_back(x.hops);
+        in.delay_steps.push_back(x.delay_steps);
+      }
+      h.decisions_.push_back(std::move(in));
+      return true;
+    }
+    void say(Level, const std::string& line) override { h.out_.lines.push_back("[radio] " + line); }
+  };
+  static Tick tick_of(const ConductorTick& t) { return {t.step, t.t_s, t.last, t.run_id, t.start_utc_ns}; }
+
   // The relay's ports: the same simulated clock; its samples as the harness delivers them.
   struct RelayIo final : RelayPorts {
     explicit RelayIo(Harness& harness) : h(harness) {}
@@ -188,7 +230,10 @@ class Harness final : public ConductorPorts {
       out.insert(out.end(), inbox.begin(), inbox.end());
       inbox.clear();
     }
-    void take_decisions(std::vector<RadioDecisionIn>&) override {}
+    void take_decisions(std::vector<RadioDecisionIn>& out) override {  // (the radio's topic keeps its history: a restarted relay gets it all)
+      for (; decisions_taken < h.decisions_.size(); ++decisions_taken) out.push_back(h.decisions_[decisions_taken]);
+    }
+    std::size_t decisions_taken = 0;
     void take_peer_plans(std::vector<PlanIn>&) override {}
     bool tracker_alive(std::uint32_t id) override {  // (its writer: gone while the process is dead)
       const auto& t = h.trackers_;
@@ -198,7 +243,8 @@ class Harness final : public ConductorPorts {
     void wait(double max_s, std::size_t) override { h.advance(max_s); }
     std::optional<mobility::RelayState> own_state(double) override { return std::nullopt; }
     void fly_to(const mobility::RelayState&) override {}
-    void publish(const RelayStepOut& o) override {  // to the recorder
+    void publish(const RelayStepOut& o) override {  // to the recorder, and the radio
+      h.radio_io_.states.emplace_back(o.step, o.relay.state.position_m);
       h.collector_.offer(RelayStateIn{"relay", o.step, o.relay.state, static_cast<std::uint32_t>(o.estimates.size()), o.missed_uav_ids,
                                       o.missed_plans});
       for (const auto& e : o.estimates) {
@@ -229,13 +275,17 @@ class Harness final : public ConductorPorts {
     s.relay.step_s = truth_.step_s;
     s.roster = truth_.ids;
     s.timings = timings_;
+    s.radio = script_.radio.has_value();
     s.step_s = truth_.step_s;
     relay_ = std::make_unique<RelayProcess>(*this, s, std::move(record), MissionRun{0, "1", rs_.seed});
   }
   void fly_relay() {
     const ConductorTick& t = *tick_;
-    if (relay_->stepper.step({t.step, t.t_s, t.last, t.run_id, t.start_utc_ns}) == RelayStepper::StepEnd::kDone) {
-      reports_.push_back({"relay", t.step, t_s_});
+    const auto end = relay_->stepper.step(tick_of(t));
+    if (end == RelayStepper::StepEnd::kDone) reports_.push_back({"relay", t.step, t_s_});
+    if (end == RelayStepper::StepEnd::kRadioSilent) {  // the relay's process ends (status 4)
+      relay_.reset();
+      out_.relay_processes.push_back(4);
     }
   }
   // Time passes (in someone's wait, or a step's work): restarts come due, the recorder polls.
@@ -275,6 +325,10 @@ class Harness final : public ConductorPorts {
   StepCollector collector_;
   sim::RowAssembler assembler_;
   std::unique_ptr<RelayProcess> relay_;
+  std::vector<RadioDecisionIn> decisions_;
+  RadioIo radio_io_{*this};
+  std::optional<radio::Radio> radio_model_;
+  std::unique_ptr<RadioNode> radio_;
   std::optional<AirframeRecord> record_;
   std::optional<double> restart_at_s_;
   std::optional<ConductorTick> tick_;
@@ -292,6 +346,10 @@ struct Flown {
   std::vector<sim::TraceRow> in_process;
   std::vector<std::string> expected;  ///< in_process as trace lines
   Flown(int steps, const Script& script) : truth(test::short_scenario(steps)) {
+    if (script.radio) {  // as config::run_settings: the run's range, a stream of its own
+      rs.radio = *script.radio;
+      rs.radio.range_m = rs.relay.range_m;
+    }
     out = Harness(truth, rs, script).run();
     in_process = sim::run_online(truth, rs).rows;
     for (const auto& r : in_process) expected.push_back(line_of(r));
@@ -436,4 +494,41 @@ TEST_CASE("mission harness: a tracker dead longer than the clock's wait: marked 
   CHECK(out.said(fmt::format("[relay] tracker {} is back (step {})", id, b)));
   CHECK(out.conducted.ever_lost == std::vector<std::string>{fmt::format("tracker{}", id)});
   CHECK(out.statuses() == std::vector<int>{3, 3, 3});  // clock, relay, recorder
+}
+
+TEST_CASE("mission harness: with the disk radio (loss, two steps per hop) the mission records the in-process trace byte for byte", "[mission][harness]") {
+  Script script;
+  radio::RadioSettings disk;
+  disk.kind = radio::RadioKind::kDisk;
+  disk.link_loss = 0.2;
+  disk.per_hop_delay_steps = 2;
+  disk.seed = 11;
+  script.radio = disk;
+  const Flown f(40, script);
+  CHECK(f.out.trace == f.expected);
+  // The radio decided something: some sample was lost, some delayed (the trace's heard).
+  long unheard = 0;
+  for (const auto& r : f.in_process) unheard += std::count(r.heard.begin(), r.heard.end(), false);
+  CHECK(unheard > 0);
+  CHECK(f.out.statuses() == std::vector<int>{0, 0, 0});  // clock, relay, recorder
+  CHECK(f.out.radio == 0);
+}
+
+TEST_CASE("mission harness: the radio killed at step 6: the relay waits its radio wait and ends, the clock aborts without it", "[mission][harness]") {
+  Script script;
+  radio::RadioSettings disk;
+  disk.kind = radio::RadioKind::kDisk;
+  script.radio = disk;
+  script.radio_killed_at = 6;
+  const Flown f(20, script);
+  const auto& out = f.out;
+  for (const auto& l : out.lines) UNSCOPED_INFO(l);
+  REQUIRE(out.rows.size() >= 6);
+  for (std::size_t k = 0; k < 6; ++k) CHECK(out.trace[k] == f.expected[k]);
+  CHECK(out.said("[relay] step 6: no decision from the simulated radio"));
+  CHECK(out.said("[clock] radio lost at step 6: the relay cannot know what it hears; aborting"));
+  CHECK(out.conducted.end == ConductorResult::End::kAborted);
+  CHECK(out.clock == 4);
+  CHECK(out.relay_processes == std::vector<int>{4});
+  CHECK(out.radio == 137);
 }

@@ -1,5 +1,10 @@
 #include "uavrelay/mission/radio_node.hpp"
 
+#include <fmt/format.h>
+
+#include "uavrelay/mission/exit_status.hpp"
+#include "uavrelay/mission/miss_tally.hpp"
+
 namespace uavrelay::mission {
 
 void RadioRelayTrack::on_relay_state(std::int64_t step, const Vec2& position_m) {
@@ -15,6 +20,64 @@ std::optional<RadioRelayTrack::Basis> RadioRelayTrack::basis(std::int64_t step) 
   if (relay_at_.empty()) return std::nullopt;
   ++stale_steps_;
   return Basis{relay_at_.rbegin()->second, true, relay_at_.rbegin()->first};
+}
+
+RadioNode::RadioNode(RadioPorts& ports, const radio::Radio& model, const mobility::Trajectory& truth, double relay_wait_s,
+                     std::string relay_topic)
+    : ports_(ports), model_(model), truth_(truth), relay_wait_s_(relay_wait_s), relay_topic_(std::move(relay_topic)) {}
+
+std::size_t RadioNode::idle() {
+  std::vector<std::pair<std::int64_t, RadioRelayTrack::Vec2>> got;
+  ports_.take_relay_states(got);
+  for (const auto& [step, position_m] : got) track_.on_relay_state(step, position_m);
+  return 0;
+}
+
+RadioNode::StepEnd RadioNode::step(const Tick& tick) {
+  step_ = tick.step;
+  // The relay's position of step k - 1 (RadioRelayTrack), waited for.
+  const double deadline = ports_.now_s() + relay_wait_s_;
+  idle();
+  while (!track_.ready(step_) && ports_.now_s() < deadline && !ports_.stop_requested()) {
+    ports_.wait(0.02);
+    idle();
+  }
+  if (ports_.stop_requested()) return StepEnd::kSignalled;
+  const auto basis = track_.basis(step_);
+  if (!basis) {
+    ports_.say(RadioPorts::Level::kError,
+               fmt::format("step {}: no relay state heard at all within {:g} s ({}): aborting", step_, relay_wait_s_, relay_topic_));
+    return StepEnd::kNoRelayState;
+  }
+  if (basis->stale && log_nth(track_.stale_steps())) {
+    ports_.say(RadioPorts::Level::kWarning, fmt::format("step {}: no relay state of step {} within {:g} s: deciding from its state of step {} (#{})",
+                                                        step_, step_ - 1, relay_wait_s_, basis->from_step, track_.stale_steps()));
+  }
+  RadioDecisionOut out{step_, tick.t_s, truth_.ids,
+                       radio::step_deliveries(model_, step_, basis->relay_m, truth_.positions_at(static_cast<std::size_t>(step_)))};
+  for (const auto& d : out.deliveries) {
+    undelivered_ += d.delivered ? 0 : 1;
+    delivered_ += d.delivered ? 1 : 0;
+    delayed_ += d.delivered && d.delay_steps > 0 ? 1 : 0;
+  }
+  if (!ports_.publish(out)) {
+    ports_.say(RadioPorts::Level::kError, fmt::format("step {}: decision write refused by the middleware", step_));
+    return StepEnd::kRefused;
+  }
+  return StepEnd::kDone;
+}
+
+int RadioNode::fold(int status) const {
+  // Decisions from an older relay state are not the run's radio: the mission is complete
+  // only if none was (status 3 says how many, as the relay's own incomplete steps do).
+  if (status == code(ExitStatus::kComplete) && track_.stale_steps() > 0) return code(ExitStatus::kIncomplete);
+  return status;
+}
+
+std::string RadioNode::summary(int status) const {
+  return fmt::format("{} at step {}: {} samples delivered ({} delayed), {} not delivered{}", describe_exit(status), step_, delivered_,
+                     delayed_, undelivered_,
+                     track_.stale_steps() > 0 ? fmt::format("; {} steps decided from an older relay state", track_.stale_steps()) : "");
 }
 
 }  // namespace uavrelay::mission

@@ -8,8 +8,14 @@
 #include <cstdint>
 #include <map>
 #include <optional>
+#include <string>
+#include <vector>
 
 #include <Eigen/Core>
+
+#include "uavrelay/mission/ticks.hpp"
+#include "uavrelay/mobility/scenario.hpp"
+#include "uavrelay/radio/radio.hpp"
 
 namespace uavrelay::mission {
 
@@ -33,6 +39,64 @@ class RadioRelayTrack {
  private:
   std::map<std::int64_t, Vec2> relay_at_;  // the last 64 states by step
   long stale_steps_ = 0;
+};
+
+/// One step's decision as the radio publishes it (RadioDelivery).
+struct RadioDecisionOut {
+  std::int64_t step = 0;
+  double t_s = 0.0;
+  std::vector<std::uint32_t> uav_ids;       ///< roster order
+  std::vector<radio::Delivery> deliveries;  ///< one per tracker
+};
+
+/// What the radio reads and writes, and its time.
+class RadioPorts {
+ public:
+  virtual ~RadioPorts() = default;
+  [[nodiscard]] virtual double now_s() = 0;  ///< monotonic wall seconds
+  [[nodiscard]] virtual bool stop_requested() = 0;
+  /// Takes waiting ticks and relay states (step, horizontal position) without blocking.
+  virtual void take_relay_states(std::vector<std::pair<std::int64_t, RadioRelayTrack::Vec2>>& out) = 0;
+  /// Sleeps until a relay state may have arrived, at most `max_s`.
+  virtual void wait(double max_s) = 0;
+  /// false: the middleware refused it.
+  [[nodiscard]] virtual bool publish(const RadioDecisionOut& decision) = 0;
+  enum class Level { kInfo, kWarning, kError };
+  virtual void say(Level level, const std::string& line) = 0;
+};
+
+/// The radio's loop (uavrelay-radio): per tick k, the relay's state of step k - 1
+/// waited for (up to `relay_wait_s`), then the deliveries of step k decided from the
+/// mission's truth as the in-process run decides them (radio::step_deliveries).
+class RadioNode {
+ public:
+  /// `relay_topic`: where the relay's state comes from (for the log).
+  RadioNode(RadioPorts& ports, const radio::Radio& model, const mobility::Trajectory& truth, double relay_wait_s, std::string relay_topic);
+  /// Between steps: takes the relay states that came. Returns 0 (nothing else awaited).
+  std::size_t idle();
+  enum class StepEnd {
+    kDone,            ///< decided and published
+    kSignalled,       ///< stop_requested()
+    kNoRelayState,    ///< no relay state heard at all: the mission cannot go on with this radio (status 4)
+    kRefused,         ///< the middleware refused the decision (status 1)
+  };
+  StepEnd step(const Tick& tick);
+  /// The status after the last step: `status` made 3 when a step was decided from an
+  /// older relay state (not the run's radio).
+  [[nodiscard]] int fold(int status) const;
+  /// The closing line ("complete at step …: n samples delivered …").
+  [[nodiscard]] std::string summary(int status) const;
+  [[nodiscard]] const RadioRelayTrack& track() const { return track_; }
+
+ private:
+  RadioPorts& ports_;
+  const radio::Radio& model_;
+  const mobility::Trajectory& truth_;
+  double relay_wait_s_;
+  std::string relay_topic_;
+  RadioRelayTrack track_;
+  long undelivered_ = 0, delivered_ = 0, delayed_ = 0;
+  std::int64_t step_ = -1;
 };
 
 }  // namespace uavrelay::mission

@@ -1,0 +1,50 @@
+#pragma once
+// What every service that follows the clock (tracker, relay, recorder, radio) holds
+// besides its own readers and writers, and its one way out: the step reports, the
+// tick source with its wait loop, the control channel (health, commands) and the
+// secure start's matches, wired as the mission protocol needs them.
+#include <string>
+
+#include "service.hpp"
+#include "uavrelay/cli/cli.hpp"
+
+namespace uavrelay::services {
+
+class Follower {
+ public:
+  /// `settings`: the tick source's (follower_settings(m) unless the service restarts
+  /// into a run, as a relay does).
+  Follower(transport::Participant& p, const Mission& m, const std::string& name, Role role, mission::FollowerSettings settings)
+      : participant_(p), reporter(p, m, name), ticks(p, m, reporter, loop, settings), control(p, m, name), startup(m, role) {
+    ticks.report_to(control);
+  }
+  Follower(transport::Participant& p, const Mission& m, const std::string& name, Role role)
+      : Follower(p, m, name, role, follower_settings(m)) {}
+
+  /// Call once the service named what its own endpoints need matched (`startup.need`):
+  /// the tick source's needs (ticks, step reports) come after them, so a secure start that
+  /// stays short names the service's own endpoint first.
+  void watch_start() { ticks.watch(startup); }
+
+  /// The way out: commands still waiting said and the last health sample out, the
+  /// writers flushed. A mission's normal end (0 or 3) leaves the domain by lease and does
+  /// not return (leave_by_lease: close files first); any other status is returned.
+  int finish(int status, const char* what = "samples") {
+    control.close();
+    if (!participant_.flush(std::chrono::milliseconds(2000))) spdlog::warn("not every reader acknowledged the last {}", what);
+    if (status == cli::kExitOk || status == cli::kExitIncomplete) leave_by_lease(status);
+    return status;
+  }
+
+ private:
+  transport::Participant& participant_;
+
+ public:
+  transport::WaitLoop loop;
+  StepReporter reporter;
+  TickSource ticks;
+  ControlChannel control;
+  StartupMatches startup;
+};
+
+}  // namespace uavrelay::services

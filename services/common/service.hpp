@@ -101,6 +101,8 @@ void check_protocol(const transport::Participant& p, const Mission& m, const std
 
 /// SIGINT / SIGTERM (or an ABORT command) set this flag; loops poll it.
 const std::atomic<bool>& stop_requested();
+/// An ABORT command: stop as on a signal, with status 4 (signal_exit()).
+void request_abort();
 /// The exit status for such a stop: 128 + the signal (130 for Ctrl-C), or 4 (aborted)
 /// after an ABORT command.
 int signal_exit();

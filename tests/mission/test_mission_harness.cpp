@@ -15,6 +15,7 @@
 #include "uavrelay/mission/collected_row.hpp"
 #include "uavrelay/mission/conductor.hpp"
 #include "uavrelay/mission/radio_node.hpp"
+#include "uavrelay/mission/recorder_node.hpp"
 #include "uavrelay/mission/relay_stepper.hpp"
 #include "uavrelay/mission/roles.hpp"
 #include "uavrelay/mission/tracker_loop.hpp"
@@ -69,8 +70,7 @@ class Harness final : public ConductorPorts {
  public:
   Harness(const mobility::Trajectory& truth, sim::RunSettings rs, Script script)
       : truth_(truth), rs_(std::move(rs)), script_(std::move(script)),
-        timings_(ProtocolTimings::from_lease(2.0, true, truth.step_s)), collector_(collector_settings()),
-        assembler_(1, rs_.relay.range_m, false) {
+        timings_(ProtocolTimings::from_lease(2.0, true, truth.step_s)), recorder_io_(*this), recorder_(recorder_io_, recorder_settings()) {
     for (std::size_t i = 0; i < truth_.ids.size(); ++i) {
       trackers_.emplace_back(std::make_unique<TrackerIo>(*this, truth_.ids[i]));
       if (script_.never_start.count(truth_.ids[i]) == 0) start_tracker(i);
@@ -103,14 +103,14 @@ class Harness final : public ConductorPorts {
     ClockConductor conductor(*this, cs);
     out_.conducted = conductor.run();
     out_.clock = exit_status(out_.conducted, 130);
-    // The recorder collects every step up to the last tick (each waits at most its wait).
-    while (last_tick_ && collector_.next_step() <= *last_tick_) advance(0.02);
+    // The recorder's end: every step up to the last tick, or (the clock gone: its tick
+    // source ends with 4) the steps announced, marked.
+    const int recorder_end = recorder_.finish(out_.conducted.end == ConductorResult::End::kFinished ? 0 : 4);
     if (relay_) out_.relay_processes.push_back(relay_->stepper.fold_misses(0));
     if (out_.relay_processes.empty()) out_.relay_processes.push_back(-1);
     out_.relay = out_.relay_processes.back();
     if (radio_) out_.radio = radio_->fold(0);
-    const long incomplete = std::count_if(out_.rows.begin(), out_.rows.end(), [](const auto& r) { return !r.missing.empty(); });
-    out_.recorder = recording_status(0, incomplete, false);
+    out_.recorder = recorder_.status(recorder_end);
     return std::move(out_);
   }
 
@@ -137,7 +137,7 @@ class Harness final : public ConductorPorts {
     }
     if (radio_ && radio_->step(tick_of(tick)) == RadioNode::StepEnd::kDone) reports_.push_back({"radio", tick.step, t_s_});
     if (relay_) fly_relay();
-    collector_.on_tick(tick.step, t_s_);
+    recorder_.on_tick(tick_of(tick));
     poll_recorder();
     advance(script_.step_wall_s);
     return true;
@@ -179,7 +179,7 @@ class Harness final : public ConductorPorts {
       h.latest_[id] = {id, step, sample};
       if (!h.script_.telemetry_lost[id].count(step) && h.relay_) h.relay_->ports.inbox.push_back(h.latest_[id]);
     }
-    void publish_truth(const TruthOut& t) override { h.collector_.offer(TruthIn{id, t.step, t.state.position_m}); }
+    void publish_truth(const TruthOut& t) override { h.recorder_io_.in.truth.push_back(TruthIn{id, t.step, t.state.position_m}); }
   };
   void start_tracker(std::size_t i) {
     trackers_[i]->process = std::make_unique<TrackerIo::Process>(truth_, i, rs_, *trackers_[i]);
@@ -245,10 +245,10 @@ class Harness final : public ConductorPorts {
     void fly_to(const mobility::RelayState&) override {}
     void publish(const RelayStepOut& o) override {  // to the recorder, and the radio
       h.radio_io_.states.emplace_back(o.step, o.relay.state.position_m);
-      h.collector_.offer(RelayStateIn{"relay", o.step, o.relay.state, static_cast<std::uint32_t>(o.estimates.size()), o.missed_uav_ids,
+      h.recorder_io_.in.states.push_back(RelayStateIn{"relay", o.step, o.relay.state, static_cast<std::uint32_t>(o.estimates.size()), o.missed_uav_ids,
                                       o.missed_plans});
       for (const auto& e : o.estimates) {
-        h.collector_.offer(EstimateIn{"relay", o.step, e.uav_id, e.estimate.position_m().head<2>(), e.heard, e.sample_age_s,
+        h.recorder_io_.in.estimates.push_back(EstimateIn{"relay", o.step, e.uav_id, e.estimate.position_m().head<2>(), e.heard, e.sample_age_s,
                                       e.estimate.velocity_mps().head<2>()});
       }
     }
@@ -262,12 +262,33 @@ class Harness final : public ConductorPorts {
         : ports(h), stepper(ports, s, std::move(record), run) {}
   };
 
-  CollectorSettings collector_settings() const {
-    CollectorSettings c;
-    c.roster = truth_.ids;
-    c.wait_s = timings_.recorder_waits_for_relay_s;
-    c.telemetry_must_arrive = true;  // lockstep
-    return c;
+  // The recorder's ports: what the trackers and the relay published, its rows out.
+  struct RecorderIo final : RecorderPorts {
+    explicit RecorderIo(Harness& harness) : h(harness) {}
+    Harness& h;
+    RecorderInput in;
+    double now_s() override { return h.t_s_; }
+    bool stop_requested() override { return false; }
+    int stop_status() override { return 130; }
+    void take(RecorderInput& out) override { std::swap(out, in); }
+    std::int64_t newest_tick() override { return h.tick_ ? h.tick_->step : -1; }
+    void wait(double max_s, std::size_t) override { h.advance(max_s); }
+    void write_row(const sim::TraceRow& r) override {
+      h.out_.trace.push_back(line_of(r));
+      h.out_.rows.push_back(r);
+      h.reports_.push_back({"recorder", r.step, h.t_s_});
+    }
+    void say(Level, const std::string& line) override { h.out_.lines.push_back("[recorder] " + line); }
+  };
+  RecorderSettings recorder_settings() const {
+    RecorderSettings r;
+    r.collector.roster = truth_.ids;
+    r.collector.wait_s = timings_.recorder_waits_for_relay_s;
+    r.collector.telemetry_must_arrive = true;  // lockstep
+    r.truth = &truth_;
+    r.uncertainty_k_s = rs_.relay.uncertainty_k_s;
+    r.range_m = rs_.relay.range_m;
+    return r;
   }
   void start_relay(std::optional<AirframeRecord> record) {
     RelayStepperSettings s;
@@ -308,11 +329,10 @@ class Harness final : public ConductorPorts {
     poll_recorder();
   }
   void poll_recorder() {
-    while (auto c = collector_.poll(t_s_)) {
-      auto r = collected_row(*c, assembler_, truth_, rs_.relay.uncertainty_k_s);
-      out_.trace.push_back(line_of(r));
-      out_.rows.push_back(std::move(r));
-      reports_.push_back({"recorder", c->step, t_s_});
+    if (!in_recorder_) {  // (the recorder's own waits pass time too)
+      in_recorder_ = true;
+      (void)recorder_.collect();
+      in_recorder_ = false;
     }
   }
 
@@ -322,8 +342,9 @@ class Harness final : public ConductorPorts {
   ProtocolTimings timings_;
   std::vector<std::unique_ptr<TrackerIo>> trackers_;
   std::map<std::uint32_t, IncomingSample> latest_;
-  StepCollector collector_;
-  sim::RowAssembler assembler_;
+  RecorderIo recorder_io_;
+  RecorderNode recorder_;
+  bool in_recorder_ = false;
   std::unique_ptr<RelayProcess> relay_;
   std::vector<RadioDecisionIn> decisions_;
   RadioIo radio_io_{*this};
@@ -522,9 +543,12 @@ TEST_CASE("mission harness: the radio killed at step 6: the relay waits its radi
   script.radio_killed_at = 6;
   const Flown f(20, script);
   const auto& out = f.out;
-  for (const auto& l : out.lines) UNSCOPED_INFO(l);
-  REQUIRE(out.rows.size() >= 6);
+  // The recorder ends with the clock (its tick source: the clock lost, 4) and still writes
+  // the step announced last, marked.
+  REQUIRE(out.rows.size() == 7);
   for (std::size_t k = 0; k < 6; ++k) CHECK(out.trace[k] == f.expected[k]);
+  CHECK(out.rows[6].missing == std::vector<std::string>{"relay_state"});
+  CHECK(out.recorder == 4);
   CHECK(out.said("[relay] step 6: no decision from the simulated radio"));
   CHECK(out.said("[clock] radio lost at step 6: the relay cannot know what it hears; aborting"));
   CHECK(out.conducted.end == ConductorResult::End::kAborted);

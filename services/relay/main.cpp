@@ -102,7 +102,6 @@ int main(int argc, char** argv) {
   std::string out_dir;
   double plan_budget_ms = -1.0;
   add_mission_options(app, mission, argv[0]);
-  app.add_option("--deaf-to", o.deaf_to, "testing: drop this tracker's telemetry as it arrives (a relay that cannot hear it)")->group("");
   app.add_option("--deaf-to-relay", o.deaf_to_relay, "testing: drop this relay's plans as they arrive (a relay that cannot hear it)")
       ->group("");
   app.add_option("--relay-index", o.relay_index,

@@ -24,7 +24,7 @@ struct RelayOptions {
   int relay_index = 1;
   Px4Options px4;
   double setpoint_hz = 10.0;
-  std::vector<std::uint32_t> deaf_to, deaf_to_relay;  ///< testing: samples dropped as they arrive
+  std::vector<std::uint32_t> deaf_to_relay;  ///< testing: plans of these relays dropped as they arrive
 };
 
 class DdsRelayPorts final : public mission::RelayPorts {
@@ -96,7 +96,6 @@ class DdsRelayPorts final : public mission::RelayPorts {
     for (auto& [id, reader] : telemetry_) {
       std::vector<msg::TrackerTelemetry> got;
       reader.take(got);
-      if (std::find(o_.deaf_to.begin(), o_.deaf_to.end(), id) != o_.deaf_to.end()) continue;  // (--deaf-to: testing)
       for (const auto& g : got) out.push_back({id, g.step(), to_sample(g)});
     }
   }

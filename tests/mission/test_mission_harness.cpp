@@ -19,6 +19,7 @@
 #include "uavrelay/mission/relay_stepper.hpp"
 #include "uavrelay/mission/roles.hpp"
 #include "uavrelay/mission/tracker_loop.hpp"
+#include "uavrelay/sim/fleet.hpp"
 #include "uavrelay/sim/report.hpp"
 #include "uavrelay/sim/run.hpp"
 #include "mission_fixture.hpp"
@@ -36,6 +37,9 @@ struct Script {
   std::optional<std::int64_t> stop_at;          ///< a STOP command makes this step the last
   std::optional<radio::RadioSettings> radio;    ///< a simulated radio (uavrelay-radio) decides what the relay hears
   std::optional<std::int64_t> radio_killed_at;  ///< the radio process dies as this step's tick arrives (not restarted)
+  int relays = 1;                                ///< K (several relays fly the ideal radio)
+  std::map<std::size_t, std::set<std::uint32_t>> relay_deaf_to;  ///< relay k (0-based) never hears these trackers
+  std::map<std::size_t, std::set<std::size_t>> plans_lost;       ///< relay k (0-based) never hears these relays' plans
   std::set<std::uint32_t> never_start;          ///< trackers whose process never starts
   struct Kill {
     std::int64_t at_step;  ///< the process dies as this step's tick arrives
@@ -53,6 +57,7 @@ struct Outcome {
   [[nodiscard]] std::vector<int> statuses() const { return {clock, relay, recorder}; }
   std::vector<int> relay_processes;  ///< each relay process's status, in start order (137: killed)
   int radio = -1;                    ///< the radio's status (a mission with a radio; 137: killed)
+  std::vector<int> peers;            ///< several relays: relay 2..K's statuses
   ConductorResult conducted;
   std::vector<std::string> lines;  ///< "[clock] ...", "[relay] ..."
   [[nodiscard]] bool said(const std::string& part) const {
@@ -75,7 +80,8 @@ class Harness final : public ConductorPorts {
       trackers_.emplace_back(std::make_unique<TrackerIo>(*this, truth_.ids[i]));
       if (script_.never_start.count(truth_.ids[i]) == 0) start_tracker(i);
     }
-    start_relay(std::nullopt);
+    relays_.resize(static_cast<std::size_t>(script_.relays));
+    for (std::size_t k = 0; k < relays_.size(); ++k) start_relay(k, std::nullopt);
     if (script_.radio) {
       radio_model_.emplace(rs_.radio);
       radio_ = std::make_unique<RadioNode>(radio_io_, *radio_model_, truth_, timings_.radio_waits_for_relay_s, "relay/state");
@@ -85,7 +91,8 @@ class Harness final : public ConductorPorts {
   Outcome run() {
     ConductorSettings cs;
     for (auto id : truth_.ids) cs.barrier.participants.push_back(fmt::format("tracker{}", id));
-    cs.barrier.participants.insert(cs.barrier.participants.end(), {"relay", "recorder"});
+    for (const auto& name : sim::relay_names(script_.relays)) cs.barrier.participants.push_back(name);
+    cs.barrier.participants.emplace_back("recorder");
     if (script_.radio) cs.barrier.participants.emplace_back("radio");
     for (const auto& name : cs.barrier.participants) {  // as uavrelay-clock: infrastructure from the role table
       if (const auto role = role_of(name); role && role_spec(*role).infrastructure) cs.barrier.infrastructure.insert(name);
@@ -106,7 +113,8 @@ class Harness final : public ConductorPorts {
     // The recorder's end: every step up to the last tick, or (the clock gone: its tick
     // source ends with 4) the steps announced, marked.
     const int recorder_end = recorder_.finish(out_.conducted.end == ConductorResult::End::kFinished ? 0 : 4);
-    if (relay_) out_.relay_processes.push_back(relay_->stepper.fold_misses(0));
+    if (relays_[0]) out_.relay_processes.push_back(relays_[0]->stepper.fold_misses(0));
+    for (std::size_t k = 1; k < relays_.size(); ++k) out_.peers.push_back(relays_[k] ? relays_[k]->stepper.fold_misses(0) : -1);
     if (out_.relay_processes.empty()) out_.relay_processes.push_back(-1);
     out_.relay = out_.relay_processes.back();
     if (radio_) out_.radio = radio_->fold(0);
@@ -126,8 +134,8 @@ class Harness final : public ConductorPorts {
       }
       if (t.process) fly_tracker(i);
     }
-    if (relay_ && script_.relay_killed_at == tick.step) {  // SIGKILL: no report, no last words
-      relay_.reset();
+    if (relays_[0] && script_.relay_killed_at == tick.step) {  // SIGKILL: no report, no last words
+      relays_[0].reset();
       out_.relay_processes.push_back(137);
       restart_at_s_ = t_s_ + script_.relay_restarts_after_s;
     }
@@ -136,7 +144,9 @@ class Harness final : public ConductorPorts {
       out_.radio = 137;
     }
     if (radio_ && radio_->step(tick_of(tick)) == RadioNode::StepEnd::kDone) reports_.push_back({"radio", tick.step, t_s_});
-    if (relay_) fly_relay();
+    for (std::size_t k = 0; k < relays_.size(); ++k) {
+      if (relays_[k]) fly_relay(k);
+    }
     recorder_.on_tick(tick_of(tick));
     poll_recorder();
     advance(script_.step_wall_s);
@@ -177,7 +187,10 @@ class Harness final : public ConductorPorts {
     std::optional<double> restart_at_s;
     void publish_telemetry(const estimation::TelemetrySample& sample, std::int64_t step) override {
       h.latest_[id] = {id, step, sample};
-      if (!h.script_.telemetry_lost[id].count(step) && h.relay_) h.relay_->ports.inbox.push_back(h.latest_[id]);
+      if (h.script_.telemetry_lost[id].count(step)) return;
+      for (std::size_t k = 0; k < h.relays_.size(); ++k) {
+        if (h.relays_[k] && !h.script_.relay_deaf_to[k].count(id)) h.relays_[k]->ports.inbox.push_back(h.latest_[id]);
+      }
     }
     void publish_truth(const TruthOut& t) override { h.recorder_io_.in.truth.push_back(TruthIn{id, t.step, t.state.position_m}); }
   };
@@ -217,9 +230,12 @@ class Harness final : public ConductorPorts {
 
   // The relay's ports: the same simulated clock; its samples as the harness delivers them.
   struct RelayIo final : RelayPorts {
-    explicit RelayIo(Harness& harness) : h(harness) {}
+    RelayIo(Harness& harness, std::size_t k) : h(harness), index(k), name(sim::relay_namespace(static_cast<int>(k) + 1, harness.script_.relays)) {}
     Harness& h;
+    std::size_t index;
+    std::string name;
     std::vector<IncomingSample> inbox;
+    std::vector<PlanIn> plans;
     double now_s() override { return h.t_s_; }
     bool stop_requested() override { return false; }
     TickView ticks() override {
@@ -234,32 +250,44 @@ class Harness final : public ConductorPorts {
       for (; decisions_taken < h.decisions_.size(); ++decisions_taken) out.push_back(h.decisions_[decisions_taken]);
     }
     std::size_t decisions_taken = 0;
-    void take_peer_plans(std::vector<PlanIn>&) override {}
+    void take_peer_plans(std::vector<PlanIn>& out) override {
+      out.insert(out.end(), plans.begin(), plans.end());
+      plans.clear();
+    }
     bool tracker_alive(std::uint32_t id) override {  // (its writer: gone while the process is dead)
       const auto& t = h.trackers_;
       return std::any_of(t.begin(), t.end(), [id](const auto& x) { return x->id == id && x->process; });
     }
-    bool peer_alive(std::size_t) override { return false; }
+    bool peer_alive(std::size_t j) override { return h.relays_.at(j) != nullptr; }
     void wait(double max_s, std::size_t) override { h.advance(max_s); }
     std::optional<mobility::RelayState> own_state(double) override { return std::nullopt; }
     void fly_to(const mobility::RelayState&) override {}
-    void publish(const RelayStepOut& o) override {  // to the recorder, and the radio
-      h.radio_io_.states.emplace_back(o.step, o.relay.state.position_m);
-      h.recorder_io_.in.states.push_back(RelayStateIn{"relay", o.step, o.relay.state, static_cast<std::uint32_t>(o.estimates.size()), o.missed_uav_ids,
+    void publish(const RelayStepOut& o) override {  // to the recorder, the radio and the other relays
+      if (index == 0) h.radio_io_.states.emplace_back(o.step, o.relay.state.position_m);
+      PlanIn plan{index, o.step, {}};  // its waypoints (none planned: where it will be next), as uavrelay-relay announces them
+      if (o.relay.plan) {
+        for (const auto& w : o.relay.plan->waypoints) plan.positions_m.push_back(w.position_m);
+      } else {
+        plan.positions_m.push_back(o.relay.next.position_m);
+      }
+      for (std::size_t j = 0; j < h.relays_.size(); ++j) {
+        if (j != index && h.relays_[j] && !h.script_.plans_lost[j].count(index)) h.relays_[j]->ports.plans.push_back(plan);
+      }
+      h.recorder_io_.in.states.push_back(RelayStateIn{name, o.step, o.relay.state, static_cast<std::uint32_t>(o.estimates.size()), o.missed_uav_ids,
                                       o.missed_plans});
       for (const auto& e : o.estimates) {
-        h.recorder_io_.in.estimates.push_back(EstimateIn{"relay", o.step, e.uav_id, e.estimate.position_m().head<2>(), e.heard, e.sample_age_s,
+        h.recorder_io_.in.estimates.push_back(EstimateIn{name, o.step, e.uav_id, e.estimate.position_m().head<2>(), e.heard, e.sample_age_s,
                                       e.estimate.velocity_mps().head<2>()});
       }
     }
     void save_airframe(const AirframeRecord& r) override { h.record_ = r; }
-    void say(Level, const std::string& line) override { h.out_.lines.push_back("[relay] " + line); }
+    void say(Level, const std::string& line) override { h.out_.lines.push_back("[" + name + "] " + line); }
   };
   struct RelayProcess {
     RelayIo ports;
     RelayStepper stepper;
-    RelayProcess(Harness& h, const RelayStepperSettings& s, std::optional<AirframeRecord> record, const MissionRun& run)
-        : ports(h), stepper(ports, s, std::move(record), run) {}
+    RelayProcess(Harness& h, std::size_t k, const RelayStepperSettings& s, std::optional<AirframeRecord> record, const MissionRun& run)
+        : ports(h, k), stepper(ports, s, std::move(record), run) {}
   };
 
   // The recorder's ports: what the trackers and the relay published, its rows out.
@@ -283,6 +311,7 @@ class Harness final : public ConductorPorts {
   RecorderSettings recorder_settings() const {
     RecorderSettings r;
     r.collector.roster = truth_.ids;
+    r.collector.relays = sim::relay_names(script_.relays);
     r.collector.wait_s = timings_.recorder_waits_for_relay_s;
     r.collector.telemetry_must_arrive = true;  // lockstep
     r.truth = &truth_;
@@ -290,7 +319,7 @@ class Harness final : public ConductorPorts {
     r.range_m = rs_.relay.range_m;
     return r;
   }
-  void start_relay(std::optional<AirframeRecord> record) {
+  void start_relay(std::size_t k, std::optional<AirframeRecord> record) {
     RelayStepperSettings s;
     s.relay = rs_.relay;
     s.relay.step_s = truth_.step_s;
@@ -298,14 +327,16 @@ class Harness final : public ConductorPorts {
     s.timings = timings_;
     s.radio = script_.radio.has_value();
     s.step_s = truth_.step_s;
-    relay_ = std::make_unique<RelayProcess>(*this, s, std::move(record), MissionRun{0, "1", rs_.seed});
+    s.relays = static_cast<std::size_t>(script_.relays);
+    s.self = k;
+    relays_[k] = std::make_unique<RelayProcess>(*this, k, s, std::move(record), MissionRun{0, "1", rs_.seed});
   }
-  void fly_relay() {
+  void fly_relay(std::size_t k) {
     const ConductorTick& t = *tick_;
-    const auto end = relay_->stepper.step(tick_of(t));
-    if (end == RelayStepper::StepEnd::kDone) reports_.push_back({"relay", t.step, t_s_});
+    const auto end = relays_[k]->stepper.step(tick_of(t));
+    if (end == RelayStepper::StepEnd::kDone) reports_.push_back({relays_[k]->ports.name, t.step, t_s_});
     if (end == RelayStepper::StepEnd::kRadioSilent) {  // the relay's process ends (status 4)
-      relay_.reset();
+      relays_[k].reset();
       out_.relay_processes.push_back(4);
     }
   }
@@ -320,11 +351,11 @@ class Harness final : public ConductorPorts {
         fly_tracker(i);
       }
     }
-    if (!relay_ && restart_at_s_ && t_s_ >= *restart_at_s_) {  // the launcher's restart: the airframe's record, the telemetry history
+    if (!relays_[0] && restart_at_s_ && t_s_ >= *restart_at_s_) {  // the launcher's restart: the airframe's record, the telemetry history
       restart_at_s_.reset();
-      start_relay(record_);
-      for (const auto& [id, s] : latest_) relay_->ports.inbox.push_back(s);
-      fly_relay();
+      start_relay(0, record_);
+      for (const auto& [id, s] : latest_) relays_[0]->ports.inbox.push_back(s);
+      fly_relay(0);
     }
     poll_recorder();
   }
@@ -345,7 +376,7 @@ class Harness final : public ConductorPorts {
   RecorderIo recorder_io_;
   RecorderNode recorder_;
   bool in_recorder_ = false;
-  std::unique_ptr<RelayProcess> relay_;
+  std::vector<std::unique_ptr<RelayProcess>> relays_;  ///< [k]: relay k + 1 (nullptr: its process is dead)
   std::vector<RadioDecisionIn> decisions_;
   RadioIo radio_io_{*this};
   std::optional<radio::Radio> radio_model_;
@@ -367,6 +398,7 @@ struct Flown {
   std::vector<sim::TraceRow> in_process;
   std::vector<std::string> expected;  ///< in_process as trace lines
   Flown(int steps, const Script& script) : truth(test::short_scenario(steps)) {
+    rs.fleet.relays = script.relays;
     if (script.radio) {  // as config::run_settings: the run's range, a stream of its own
       rs.radio = *script.radio;
       rs.radio.range_m = rs.relay.range_m;
@@ -555,4 +587,49 @@ TEST_CASE("mission harness: the radio killed at step 6: the relay waits its radi
   CHECK(out.clock == 4);
   CHECK(out.relay_processes == std::vector<int>{4});
   CHECK(out.radio == 137);
+}
+
+TEST_CASE("mission harness: two relays exchanging plans record the in-process fleet trace byte for byte", "[mission][harness][fleet]") {
+  Script script;
+  script.relays = 2;
+  const Flown f(30, script);
+  CHECK(f.out.trace == f.expected);
+  CHECK(f.out.statuses() == std::vector<int>{0, 0, 0});  // clock, relay 1, recorder
+  CHECK(f.out.peers == std::vector<int>{0});
+}
+
+TEST_CASE("mission harness: two relays, relay 2 deaf to a tracker: every step incomplete naming both, relay 2 exits 3", "[mission][harness][fleet]") {
+  const std::uint32_t id = test::short_scenario(1).ids[2];
+  Script script;
+  script.relays = 2;
+  script.relay_deaf_to[1] = {id};
+  const Flown f(12, script);
+  const auto& out = f.out;
+  REQUIRE(out.rows.size() == 12);
+  for (std::size_t k = 0; k < 12; ++k) {
+    INFO("step " << k);
+    CHECK(out.rows[k].missing == std::vector<std::string>{fmt::format("relay2_telemetry{}", id)});
+  }
+  CHECK(out.said(fmt::format("[relay2] tracker {} silent for 2.000 s at step 0", id)));
+  CHECK(out.said(fmt::format("[relay2] telemetry missed at 12 steps: tracker {} at 12 steps (lockstep: those steps are incomplete)", id)));
+  CHECK(out.statuses() == std::vector<int>{0, 0, 3});  // clock, relay 1, recorder
+  CHECK(out.peers == std::vector<int>{3});
+}
+
+TEST_CASE("mission harness: two relays, relay 1 never hears relay 2's plans: every step after the first marked, relay 1 exits 3", "[mission][harness][fleet]") {
+  Script script;
+  script.relays = 2;
+  script.plans_lost[0] = {1};
+  const Flown f(10, script);
+  const auto& out = f.out;
+  REQUIRE(out.rows.size() == 10);
+  for (std::size_t k = 0; k < 10; ++k) {
+    INFO("step " << k);
+    // (step 0 plans with no peer's plan: there is none yet)
+    CHECK(out.rows[k].missing == (k == 0 ? std::vector<std::string>{} : std::vector<std::string>{"relay2_plan"}));
+    CHECK(out.rows[k].plans_missed == (k == 0 ? 0 : 1));
+  }
+  CHECK(out.said("[relay1] relay2 silent for 2.000 s at step 1: planning without it, its airframe loiters"));
+  CHECK(out.statuses() == std::vector<int>{0, 3, 3});  // clock, relay 1, recorder
+  CHECK(out.peers == std::vector<int>{0});
 }

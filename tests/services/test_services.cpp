@@ -379,77 +379,8 @@ TEST_CASE("two relays in lockstep: two processes exchanging plans write the in-p
   REQUIRE_THAT(slurp(dir / "out" / "provenance.csv"), Contains("relays,2 sequential"));
 }
 
-// A relay that cannot hear one tracker (the test-only --deaf-to) still publishes its
-// estimates (that tracker's never heard), so counting them against its state passes;
-// in lockstep the telemetry it missed makes every step incomplete, named for that
-// relay and tracker, and the trace says what each relay heard (schema v3).
-TEST_CASE("two relays in lockstep: a relay deaf to a tracker makes every step incomplete, naming both, and exits 3",
-          "[services][lockstep][fleet]") {
-  const auto dir = fresh_dir("relays-deaf");
-  const std::string m = relays_mission(dir, domain::two_relays_deaf, 100, 2);
-  Process launch({bin("uavrelay-launch"), m, "--no-plots", "--child-args", "relay2=--deaf-to 3"}, (dir / "launch.log").string());
-  const int rc = launch.wait(240);
-  const std::string log = launch.log();
-  INFO(log);
-  REQUIRE(rc == 3);
-  // While relay 2 waits its one lease for tracker 3 at step 0, relay 1 may run out of
-  // its own wait for relay 2's plan of step 0 (needed at step 1): then it plans a step
-  // or two without it and says which. Those steps name relay 2's plan too, exactly those.
-  std::set<long> planned_without;
-  for (auto at = log.find("relay1   | warning: step "); at != std::string::npos; at = log.find("relay1   | warning: step ", at + 1)) {
-    long k = 0;
-    char rest[64] = {0};
-    if (std::sscanf(log.c_str() + at, "relay1   | warning: step %ld: planned without the plan of relay %63s", &k, rest) == 2) {
-      planned_without.insert(k);
-    }
-  }
-  REQUIRE_THAT(log, Contains(planned_without.empty() ? "relay1   | info: complete at step 99"
-                                                     : "relay1   | info: completed with incomplete steps at step 99"));
-  REQUIRE_THAT(log, Contains("relay2   | info: completed with incomplete steps at step 99"));
-  REQUIRE_THAT(log, Contains("relay2   | warning: telemetry missed at 100 steps: tracker 3 at 100 steps (lockstep: those steps are incomplete)"));
-  REQUIRE_THAT(log, Contains("mission status 3: completed with incomplete steps (100 steps recorded, 100 incomplete, " +
-                             std::to_string(planned_without.size()) + " relay steps planned without a peer's plan)"));
-  const fs::path trace = dir / "out" / "traces" / "5_100_bridge_F2_K2.csv";
-  const auto rows = rows_of(trace);
-  REQUIRE(rows.size() == 100);
-  const auto header = rows_header(trace);
-  for (const auto& r : rows) {
-    INFO("step " << r[0]);
-    REQUIRE(r[col(header, "missing")] == (planned_without.count(std::stol(r[0])) ? "relay2_telemetry3;relay2_plan" : "relay2_telemetry3"));
-    REQUIRE(r[col(header, "relay2_tracker3_heard")] == "0");
-    REQUIRE(r[col(header, "relay1_tracker3_heard")] == "1");
-    REQUIRE(r[col(header, "relay2_tracker1_heard")] == "1");
-  }
-}
-
-// The other way a plan goes missing: relay 2 alive but frozen (SIGSTOP) until relay 1
-// says it planned without it, then thawed. Relay 1's steps planned without relay 2's
-// plan are not the in-process engine's: incomplete, relay1 exits 3 and says how many.
-TEST_CASE("two relays in lockstep: a peer's plan that comes too late makes the steps planned without it incomplete",
-          "[services][lockstep][fleet]") {
-  const auto dir = fresh_dir("relays-late-plan");
-  const std::string m = relays_mission(dir, domain::two_relays_late_plan, 1500, 2);
-  Process launch({bin("uavrelay-launch"), m, "--no-plots", "--child-args", "clock=--max-steps-per-s 100"}, (dir / "launch.log").string());
-  const fs::path trace = dir / "out" / "traces" / "5_100_bridge_F2_K2.csv";
-  REQUIRE(eventually([&] { return count_lines(trace) > 50; }, 60));
-  const std::string pid = uavrelay::test::run_shell("pgrep -f -- 'uavrelay-relay --out " + (dir / "out").string() + " --relay-index 2'").out;
-  REQUIRE(std::atoi(pid.c_str()) > 0);
-  ::kill(std::atoi(pid.c_str()), SIGSTOP);
-  const bool declared = eventually([&] { return launch.log().find("relay1   | warning: relay2 silent for") != std::string::npos; }, 60);
-  ::kill(std::atoi(pid.c_str()), SIGCONT);
-  REQUIRE(declared);
-  const int rc = launch.wait(240);
-  const std::string log = launch.log();
-  INFO(log);
-  REQUIRE(rc == 3);
-  REQUIRE_THAT(log, Contains("relay1   | warning: planned without another relay's plan at "));
-  REQUIRE_THAT(log, Contains("relay1   | info: completed with incomplete steps at step 1499"));
-  long marked = 0;
-  const auto header = rows_header(trace);
-  for (const auto& r : rows_of(trace)) marked += r[col(header, "missing")].find("relay2_plan") != std::string::npos ? 1 : 0;
-  REQUIRE(marked > 0);
-}
-
+// (A relay deaf to a tracker, and a relay that never hears the other's plans, in
+// lockstep: the mission harness's exact scenarios, tests/mission/test_mission_harness.cpp.)
 // Real time: a plan that does not arrive is an event (a field radio loses plans), never
 // an incomplete step: relay 1 cannot hear relay 2's plans (the test-only
 // --deaf-to-relay), so from step 1 on it plans every step without the plan of relay 2

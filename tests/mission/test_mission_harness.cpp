@@ -35,6 +35,7 @@ struct Script {
   std::optional<std::int64_t> relay_killed_at;  ///< the relay process dies as this step's tick arrives
   double relay_restarts_after_s = 1.0;          ///< ... and its successor (the launcher's restart) starts this much later
   std::optional<std::int64_t> stop_at;          ///< a STOP command makes this step the last
+  std::optional<std::int64_t> abort_at;         ///< an ABORT command comes once everyone flew this step
   std::optional<radio::RadioSettings> radio;    ///< a simulated radio (uavrelay-radio) decides what the relay hears
   std::optional<std::int64_t> radio_killed_at;  ///< the radio process dies as this step's tick arrives (not restarted)
   int relays = 1;                                ///< K (several relays fly the ideal radio)
@@ -109,10 +110,10 @@ class Harness final : public ConductorPorts {
     }
     ClockConductor conductor(*this, cs);
     out_.conducted = conductor.run();
-    out_.clock = exit_status(out_.conducted, 130);
+    out_.clock = exit_status(out_.conducted, 4);  // (the harness's only stop is ABORT's)
     // The recorder's end: every step up to the last tick, or (the clock gone: its tick
     // source ends with 4) the steps announced, marked.
-    const int recorder_end = recorder_.finish(out_.conducted.end == ConductorResult::End::kFinished ? 0 : 4);
+    const int recorder_end = recorder_.finish(out_.conducted.end == ConductorResult::End::kFinished && !aborted_ ? 0 : 4);
     if (relays_[0]) out_.relay_processes.push_back(relays_[0]->stepper.fold_misses(0));
     for (std::size_t k = 1; k < relays_.size(); ++k) out_.peers.push_back(relays_[k] ? relays_[k]->stepper.fold_misses(0) : -1);
     if (out_.relay_processes.empty()) out_.relay_processes.push_back(-1);
@@ -150,6 +151,7 @@ class Harness final : public ConductorPorts {
     recorder_.on_tick(tick_of(tick));
     poll_recorder();
     advance(script_.step_wall_s);
+    if (script_.abort_at == tick.step) aborted_ = true;  // every process stops as on a signal, status 4
     return true;
   }
   void take_reports(std::vector<ConductorReport>& out) override {
@@ -160,7 +162,7 @@ class Harness final : public ConductorPorts {
   double now_s() override { return t_s_; }
   double system_s() override { return t_s_; }
   std::pair<std::uint64_t, std::int64_t> draw_run() override { return {7, 0}; }
-  bool stop_requested() override { return false; }
+  bool stop_requested() override { return aborted_; }
   bool startup_settled() override { return true; }
   void check_peers() override {}
   bool start_commanded() override { return false; }
@@ -296,8 +298,8 @@ class Harness final : public ConductorPorts {
     Harness& h;
     RecorderInput in;
     double now_s() override { return h.t_s_; }
-    bool stop_requested() override { return false; }
-    int stop_status() override { return 130; }
+    bool stop_requested() override { return h.aborted_; }
+    int stop_status() override { return 4; }
     void take(RecorderInput& out) override { std::swap(out, in); }
     std::int64_t newest_tick() override { return h.tick_ ? h.tick_->step : -1; }
     void wait(double max_s, std::size_t) override { h.advance(max_s); }
@@ -376,6 +378,7 @@ class Harness final : public ConductorPorts {
   RecorderIo recorder_io_;
   RecorderNode recorder_;
   bool in_recorder_ = false;
+  bool aborted_ = false;
   std::vector<std::unique_ptr<RelayProcess>> relays_;  ///< [k]: relay k + 1 (nullptr: its process is dead)
   std::vector<RadioDecisionIn> decisions_;
   RadioIo radio_io_{*this};
@@ -632,4 +635,17 @@ TEST_CASE("mission harness: two relays, relay 1 never hears relay 2's plans: eve
   CHECK(out.said("[relay1] relay2 silent for 2.000 s at step 1: planning without it, its airframe loiters"));
   CHECK(out.statuses() == std::vector<int>{0, 3, 3});  // clock, relay 1, recorder
   CHECK(out.peers == std::vector<int>{0});
+}
+
+TEST_CASE("mission harness: ABORT after step 5: the clock stops ticking, clock and recorder end with 4, the rows flown are kept", "[mission][harness]") {
+  Script script;
+  script.abort_at = 5;
+  const Flown f(20, script);
+  const auto& out = f.out;
+  CHECK(out.conducted.end == ConductorResult::End::kSignalled);
+  CHECK(out.conducted.steps_ticked == 6);
+  REQUIRE(out.rows.size() == 6);  // every step the clock announced: all flown, complete
+  for (std::size_t k = 0; k < 6; ++k) CHECK(out.trace[k] == f.expected[k]);
+  CHECK(out.clock == 4);
+  CHECK(out.recorder == 4);
 }

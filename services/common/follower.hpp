@@ -26,6 +26,12 @@ class Follower {
   /// stays short names the service's own endpoint first.
   void watch_start() { ticks.watch(startup); }
 
+  /// Sleeps on the wait loop until a sample may have arrived, at most `max_s`; `awaiting`
+  /// samples are awaited (the ports' wait of the mission classes).
+  void wait(double max_s, std::size_t awaiting) {
+    loop.wait(std::chrono::microseconds(static_cast<long>(max_s * 1e6)), awaiting);
+  }
+
   /// The way out: commands still waiting said and the last health sample out, the
   /// writers flushed. A mission's normal end (0 or 3) leaves the domain by lease and does
   /// not return (leave_by_lease: close files first); any other status is returned.

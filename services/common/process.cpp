@@ -69,4 +69,12 @@ void leave_by_lease(int status) {
   std::_Exit(status);  // no destructors, no atexit: the participant is never deleted, so never announced gone
 }
 
+void log_at(mission::LogLevel level, const std::string& line) {
+  switch (level) {
+    case mission::LogLevel::kInfo: spdlog::info("{}", line); break;
+    case mission::LogLevel::kWarning: spdlog::warn("{}", line); break;
+    case mission::LogLevel::kError: spdlog::error("{}", line); break;
+  }
+}
+
 }  // namespace uavrelay::services

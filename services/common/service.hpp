@@ -25,6 +25,7 @@
 #include "uavrelay/mobility/scenario.hpp"
 #include "uavrelay/mission/history.hpp"
 #include "uavrelay/mission/roles.hpp"
+#include "uavrelay/mission/log_level.hpp"
 #include "uavrelay/mission/timings.hpp"
 #include "uavrelay/transport/participant.hpp"
 #include "uavrelay/transport/topics.hpp"
@@ -311,17 +312,8 @@ void stamp_step(Message& m, double t_s, std::int64_t step) {
   m.step(step);
 }
 
-/// A line a library class said through its ports, at its level (kInfo, kWarning, kError).
-template <class Level>
-void log_at(Level level, const std::string& line) {
-  if (level == Level::kInfo) {
-    spdlog::info("{}", line);
-  } else if (level == Level::kWarning) {
-    spdlog::warn("{}", line);
-  } else {
-    spdlog::error("{}", line);
-  }
-}
+/// A line a library class said through its ports, logged at its level.
+void log_at(mission::LogLevel level, const std::string& line);
 
 /// Follower settings of a mission: the clock is lost after 4 leases + 5 s unseen.
 mission::FollowerSettings follower_settings(const Mission& m);

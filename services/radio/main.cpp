@@ -10,15 +10,12 @@
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
-#include <map>
 
 #include "radio_ports.hpp"
 #include "uavrelay/mission/radio_node.hpp"
-#include "uavrelay/mission/miss_tally.hpp"
 #include "uavrelay/cli/cli.hpp"
 #include "uavrelay/mission/exit_status.hpp"
 #include "uavrelay/radio/radio.hpp"
-#include "uavrelay_msgs/msg/RadioDeliveryPubSubTypes.h"
 
 using namespace uavrelay;
 using namespace uavrelay::services;

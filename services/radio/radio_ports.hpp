@@ -27,7 +27,7 @@ class DdsRadioPorts final : public mission::RadioPorts {
     relay_state.take(got);
     for (const auto& s : got) out.emplace_back(s.step(), radio::Vec2(s.position_m()[0], s.position_m()[1]));
   }
-  void wait(double max_s) override { follower.loop.wait(std::chrono::microseconds(static_cast<long>(max_s * 1e6)), 1); }
+  void wait(double max_s) override { follower.wait(max_s, 1); }
   bool publish(const mission::RadioDecisionOut& d) override {
     msg::RadioDelivery out;
     stamp_step(out, d.t_s, d.step);

@@ -12,8 +12,6 @@
 #include <algorithm>
 #include <chrono>
 #include <filesystem>
-#include <limits>
-#include <sstream>
 
 #include "recorder_ports.hpp"
 #include "uavrelay/build_info/build_info.hpp"
@@ -21,14 +19,10 @@
 #include "uavrelay/cli/digest.hpp"
 #include "uavrelay/cli/paths.hpp"
 #include "uavrelay/core/format.hpp"
-#include "uavrelay/mission/collected_row.hpp"
-#include "uavrelay/mission/collector.hpp"
 #include "uavrelay/sim/algorithm.hpp"
 #include "uavrelay/sim/fleet.hpp"
 #include "uavrelay/sim/provenance.hpp"
-#include "uavrelay_msgs/msg/RadioDeliveryPubSubTypes.h"
 #include "uavrelay/sim/report.hpp"
-#include "uavrelay/sim/trace_row.hpp"
 
 using namespace uavrelay;
 using namespace uavrelay::services;

@@ -51,8 +51,6 @@ class DdsRecorderPorts final : public mission::RecorderPorts {
     follower.watch_start();
   }
 
-  [[nodiscard]] const std::vector<std::string>& relays() const { return relays_; }
-
   double now_s() override { return wall_s(); }
   bool stop_requested() override { return services::stop_requested().load(); }
   int stop_status() override { return signal_exit(); }
@@ -62,7 +60,7 @@ class DdsRecorderPorts final : public mission::RecorderPorts {
     return follower_.ticks.follower().newest_step();
   }
   void wait(double max_s, std::size_t awaiting) override {
-    follower_.loop.wait(std::chrono::microseconds(static_cast<long>(max_s * 1e6)), awaiting);
+    follower_.wait(max_s, awaiting);
   }
   void say(Level level, const std::string& line) override { log_at(level, line); }
   void take(mission::RecorderInput& in) override;

@@ -128,7 +128,7 @@ class DdsRelayPorts final : public mission::RelayPorts {
     return r.alive_writers() > 0 || r.matched() > 0;
   }
   void wait(double max_s, std::size_t awaiting) override {
-    follower_.loop.wait(std::chrono::microseconds(static_cast<long>(max_s * 1e6)), awaiting);
+    follower_.wait(max_s, awaiting);
   }
   std::optional<mobility::RelayState> own_state(double step_began_s) override {
     return autopilot_->state_at(step_began_s, m_.config.time_scale);

@@ -412,6 +412,15 @@ struct Flown {
   }
 };
 
+// The first `n` rows are the in-process run's, byte for byte.
+void check_in_process_prefix(const Flown& f, std::size_t n) {
+  REQUIRE(f.out.trace.size() >= n);
+  for (std::size_t k = 0; k < n; ++k) {
+    INFO("step " << k);
+    CHECK(f.out.trace[k] == f.expected[k]);
+  }
+}
+
 // Every row complete but row `marked`, which lacks tracker `id`'s telemetry (the relay
 // fused that step without it); the rows before it are the in-process run's.
 void check_only_telemetry_marked(const Flown& f, std::size_t steps, std::size_t marked, std::uint32_t id) {
@@ -419,8 +428,8 @@ void check_only_telemetry_marked(const Flown& f, std::size_t steps, std::size_t 
   for (std::size_t k = 0; k < steps; ++k) {
     INFO("step " << k);
     CHECK(f.out.rows[k].missing == (k == marked ? std::vector<std::string>{fmt::format("relay_telemetry{}", id)} : std::vector<std::string>{}));
-    if (k < marked) CHECK(f.out.trace[k] == f.expected[k]);
   }
+  check_in_process_prefix(f, marked);
 }
 
 }  // namespace
@@ -456,7 +465,7 @@ TEST_CASE("mission harness: a relay killed at step 8 and restarted resumes where
   const Flown f(16, script);
   const auto& out = f.out;
   REQUIRE(out.rows.size() == 16);
-  for (std::size_t k = 0; k < 8; ++k) CHECK(out.trace[k] == f.expected[k]);
+  check_in_process_prefix(f, 8);
   for (const auto& r : out.rows) CHECK(r.missing.empty());
   // The successor flies step 8 from the record of step 7's command: where the engine's relay is.
   CHECK(out.rows[8].relay.position_m == f.in_process[8].relay.position_m);
@@ -491,9 +500,8 @@ TEST_CASE("mission harness: STOP at step 6 ends every role normally with the in-
   script.stop_at = 6;
   const Flown f(20, script);
   const auto& out = f.out;
-  auto expected = f.expected;
-  expected.resize(7);
-  CHECK(out.trace == expected);
+  REQUIRE(out.rows.size() == 7);
+  check_in_process_prefix(f, 7);
   CHECK(out.conducted.stopped_by_command);
   CHECK(out.conducted.steps_ticked == 7);
   CHECK(out.said("[clock] STOP: step 6 is the last of 20"));
@@ -581,7 +589,7 @@ TEST_CASE("mission harness: the radio killed at step 6: the relay waits its radi
   // The recorder ends with the clock (its tick source: the clock lost, 4) and still writes
   // the step announced last, marked.
   REQUIRE(out.rows.size() == 7);
-  for (std::size_t k = 0; k < 6; ++k) CHECK(out.trace[k] == f.expected[k]);
+  check_in_process_prefix(f, 6);
   CHECK(out.rows[6].missing == std::vector<std::string>{"relay_state"});
   CHECK(out.recorder == 4);
   CHECK(out.said("[relay] step 6: no decision from the simulated radio"));
@@ -645,7 +653,7 @@ TEST_CASE("mission harness: ABORT after step 5: the clock stops ticking, clock a
   CHECK(out.conducted.end == ConductorResult::End::kSignalled);
   CHECK(out.conducted.steps_ticked == 6);
   REQUIRE(out.rows.size() == 6);  // every step the clock announced: all flown, complete
-  for (std::size_t k = 0; k < 6; ++k) CHECK(out.trace[k] == f.expected[k]);
+  check_in_process_prefix(f, 6);
   CHECK(out.clock == 4);
   CHECK(out.recorder == 4);
 }

@@ -172,8 +172,11 @@ std::size_t col(const std::vector<std::string>& header, const std::string& name)
 // wait) check each process against these, exactly, from independent evidence (the
 // trace's marks, the reasons a process logs), never "0 or 3". The one-process mission
 // harness (tests/mission/test_mission_harness.cpp) pins each fault's exact outcome.
-/// The recorder's: 3 when a row of `trace` is marked incomplete, else 0.
-int recorder_status_for(const fs::path& trace) {
+/// The recorder's (mission::recording_status): 3 when a row of `trace` is marked
+/// incomplete or its log (or the launcher's) says the recording lacks a relay's last
+/// plan, else 0.
+int recorder_status_for(const fs::path& trace, const std::string& recorder_log) {
+  if (recorder_log.find("did not arrive: the recording ends at step") != std::string::npos) return 3;
   const auto header = rows_header(trace);
   const auto missing = col(header, "missing");
   for (const auto& r : rows_of(trace)) {
@@ -528,7 +531,7 @@ TEST_CASE("two relays under the launcher: a killed relay is restarted, resumes w
   const std::string log = launch.log(), err = slurp(dir / "launch.stderr");
   INFO(log << "\nstderr:\n" << err);
   std::string line_of_log;
-  REQUIRE(rc == recorder_status_for(trace));  // lockstep: any process's 3 is a marked row
+  REQUIRE(rc == recorder_status_for(trace, log));  // lockstep: any process's 3 is a marked row
   REQUIRE_THAT(err, Contains("relay1 died (killed by signal 9): the mission flies on; restarting it in 0.5 s"));
   REQUIRE_THAT(err, Contains("relay1: restarting"));
   REQUIRE_THAT(log, Contains("resuming at step"));  // from relay1_airframe.state
@@ -1330,7 +1333,7 @@ TEST_CASE("real time across hosts: wall clocks an hour apart change nothing (mis
   s.tracker(3);
   Process& clock = s.clock();
   REQUIRE(clock.wait(240) == 0);
-  REQUIRE(s.by_name["recorder"]->wait(60) == recorder_status_for(dir / "out" / "traces" / "1_100_hybrid_F4.csv"));
+  REQUIRE(s.by_name["recorder"]->wait(60) == recorder_status_for(dir / "out" / "traces" / "1_100_hybrid_F4.csv", s.by_name["recorder"]->log()));
   for (const char* p : {"relay", "tracker1", "tracker2", "tracker3"}) {
     INFO(p << ": " << s.by_name[p]->log());
     REQUIRE(s.by_name[p]->wait(60) == follower_status_for(s.by_name[p]->log()));
@@ -1916,7 +1919,7 @@ TEST_CASE("autopilot: the relay flies from its PX4's position, streams its plan 
   const std::string rlog = s.by_name["relay"]->log();
   INFO(rlog);
   REQUIRE(relay_rc == 0);
-  REQUIRE(rc == recorder_status_for(dir / "out" / "traces" / "1_100_hybrid_F6.csv"));  // real time on a loaded machine: a late row is marked
+  REQUIRE(rc == recorder_status_for(dir / "out" / "traces" / "1_100_hybrid_F6.csv", s.by_name["recorder"]->log()));  // real time on a loaded machine: a late row is marked
   REQUIRE_THAT(rlog, Contains("own state from PX4: rt/px4_9/fmu/out/vehicle_local_position"));
   REQUIRE_THAT(rlog, Contains("planning deadline (1e-06 ms) reached after"));
   REQUIRE_THAT(rlog, Contains("steps flew the best plan found by the planning deadline"));
@@ -2009,7 +2012,7 @@ TEST_CASE("autopilot: a tracker fed by PX4's vehicle_local_position flies in the
   const int rc = s.by_name["recorder"]->wait(60);
   INFO(s.by_name["tracker1"]->log());
   REQUIRE(s.by_name["tracker1"]->wait(60) == 0);
-  REQUIRE(rc == recorder_status_for(dir / "out" / "traces" / "1_100_hybrid_F4.csv"));  // real time on a loaded machine: a late row is marked
+  REQUIRE(rc == recorder_status_for(dir / "out" / "traces" / "1_100_hybrid_F4.csv", s.by_name["recorder"]->log()));  // real time on a loaded machine: a late row is marked
   const std::string tlog = s.by_name["tracker1"]->log();
   REQUIRE_THAT(tlog, Contains("telemetry from PX4: rt/px4_1/fmu/out/vehicle_local_position"));
   // The invalid samples are counted and named by their PX4 field.

@@ -114,7 +114,7 @@ std::size_t RelayStepper::idle() {
       log_rejection(in.topic_id, in.sample.id, in.step,
                     v == GateVerdict::kFutureStamp
                         ? fmt::format("t_s = {} later than the mission time {} + {} s", in.sample.stamp_s, view_.newest_t_s,
-                                      static_cast<double>(settings_.window) * settings_.step_s)
+                                      gate_.settings().future_stamp_tolerance_s)
                         : to_string(v));
     }
     early_.clear();

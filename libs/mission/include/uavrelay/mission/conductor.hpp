@@ -11,6 +11,7 @@
 #include <utility>
 #include <vector>
 
+#include "uavrelay/mission/log_level.hpp"
 #include "uavrelay/mission/barrier.hpp"
 #include "uavrelay/mission/step_timing.hpp"
 
@@ -58,7 +59,7 @@ class ConductorPorts {
   [[nodiscard]] virtual bool stop_commanded() = 0;
   virtual void health(ConductorHealth state, const std::string& detail) = 0;
   virtual void stepped(std::int64_t step) = 0;  ///< the step's tick went and its wait is over
-  enum class Level { kInfo, kWarning, kError };
+  using Level = LogLevel;
   virtual void say(Level level, const std::string& line) = 0;
 };
 

@@ -117,6 +117,7 @@ class TelemetryGate {
   std::vector<GateEvent> take_events();
   [[nodiscard]] std::int64_t step() const { return step_; }
   [[nodiscard]] std::size_t queued() const;
+  [[nodiscard]] const GateSettings& settings() const { return settings_; }
 
  private:
   struct Queued {

@@ -13,6 +13,7 @@
 
 #include <Eigen/Core>
 
+#include "uavrelay/mission/log_level.hpp"
 #include "uavrelay/mission/ticks.hpp"
 #include "uavrelay/mobility/scenario.hpp"
 #include "uavrelay/radio/radio.hpp"
@@ -61,7 +62,7 @@ class RadioPorts {
   virtual void wait(double max_s) = 0;
   /// false: the middleware refused it.
   [[nodiscard]] virtual bool publish(const RadioDecisionOut& decision) = 0;
-  enum class Level { kInfo, kWarning, kError };
+  using Level = LogLevel;
   virtual void say(Level level, const std::string& line) = 0;
 };
 

@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "uavrelay/mission/log_level.hpp"
 #include "uavrelay/mission/collected_row.hpp"
 #include "uavrelay/mission/collector.hpp"
 #include "uavrelay/mission/ticks.hpp"
@@ -49,7 +50,7 @@ class RecorderPorts {
   virtual void wait(double max_s, std::size_t awaiting) = 0;
   /// One row, in step order (the trace line, the viewer's step, the step report).
   virtual void write_row(const sim::TraceRow& row) = 0;
-  enum class Level { kInfo, kWarning, kError };
+  using Level = LogLevel;
   virtual void say(Level level, const std::string& line) = 0;
 };
 

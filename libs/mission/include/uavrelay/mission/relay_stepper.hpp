@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "uavrelay/mission/log_level.hpp"
 #include "uavrelay/mission/airframe.hpp"
 #include "uavrelay/mission/gate.hpp"
 #include "uavrelay/mission/miss_tally.hpp"
@@ -91,7 +92,7 @@ class RelayPorts {
   /// are the port's to log.
   virtual void publish(const RelayStepOut& out) = 0;
   virtual void save_airframe(const AirframeRecord& record) = 0;
-  enum class Level { kInfo, kWarning, kError };
+  using Level = LogLevel;
   virtual void say(Level level, const std::string& line) = 0;
 };
 
@@ -146,10 +147,7 @@ class RelayStepper {
   void say_totals();
 
   [[nodiscard]] std::int64_t last_step() const { return step_; }
-  [[nodiscard]] const sim::RelayNode& node() const { return node_; }
   [[nodiscard]] const MissTally& telemetry_missed() const { return telemetry_missed_; }
-  [[nodiscard]] const MissTally& plans_missed() const { return plans_missed_; }
-  [[nodiscard]] long deadline_steps() const { return deadline_steps_; }
   [[nodiscard]] long plans_refused() const { return plans_refused_; }
 
  private:

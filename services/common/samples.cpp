@@ -37,6 +37,18 @@ msg::TrackerTelemetry to_message(const estimation::TelemetrySample& s, std::int6
   return m;
 }
 
+mission::TruthIn to_truth_in(const msg::SimTruth& m) { return {m.uav_id(), m.step(), {m.position_m()[0], m.position_m()[1]}}; }
+
+mission::RelayStateIn to_state_in(const std::string& relay, const msg::RelayState& m) {
+  return {relay, m.step(), {{m.position_m()[0], m.position_m()[1]}, m.heading_rad(), m.speed_mps()}, m.estimate_count(),
+          {m.missed_uav_ids().begin(), m.missed_uav_ids().end()}, {m.missed_plans().begin(), m.missed_plans().end()}};
+}
+
+mission::EstimateIn to_estimate_in(const std::string& relay, const msg::TrackerEstimate& m) {
+  return {relay, m.step(), m.uav_id(), {m.position_m()[0], m.position_m()[1]}, m.heard(), m.sample_age_s(),
+          {m.velocity_mps()[0], m.velocity_mps()[1]}};
+}
+
 DurableFile::DurableFile(const std::string& path, int sync_every) : sync_every_(sync_every), path_(path) {
   fd_ = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
   if (fd_ < 0) throw std::runtime_error("cannot write " + path + ": " + std::strerror(errno));

@@ -20,6 +20,7 @@
 #include "uavrelay/config/scenario_config.hpp"
 #include "uavrelay/estimation/filter_bank.hpp"
 #include "uavrelay/mission/startup_watch.hpp"
+#include "uavrelay/mission/collector.hpp"
 #include "uavrelay/mission/protocol.hpp"
 #include "uavrelay/mission/ticks.hpp"
 #include "uavrelay/mobility/scenario.hpp"
@@ -321,6 +322,10 @@ mission::FollowerSettings follower_settings(const Mission& m);
 // Conversions (exact: doubles are carried unchanged).
 estimation::TelemetrySample to_sample(const msg::TrackerTelemetry& m);
 msg::TrackerTelemetry to_message(const estimation::TelemetrySample& s, std::int64_t step);
+/// What the recorder and the view read, as the mission classes take it (`relay`: its name).
+mission::TruthIn to_truth_in(const msg::SimTruth& m);
+mission::RelayStateIn to_state_in(const std::string& relay, const msg::RelayState& m);
+mission::EstimateIn to_estimate_in(const std::string& relay, const msg::TrackerEstimate& m);
 
 /// A text file whose every line reaches the kernel as it is written (a crash of the
 /// writer loses at most the line in flight) and is fsync'ed every `sync_every` lines

@@ -106,7 +106,7 @@ inline void DdsRecorderPorts::take(mission::RecorderInput& in) {
     std::vector<msg::SimTruth> got;
     truth_[i].take(got);
     for (const auto& g : got) {
-      in.truth.push_back(mission::TruthIn{g.uav_id(), g.step(), {g.position_m()[0], g.position_m()[1]}});
+      in.truth.push_back(to_truth_in(g));
       if (mcap_) mcap_->record<msg::SimTruthPubSubType>(m_.topics.truth(roster[i]), g, g.t_s());
     }
   }
@@ -126,16 +126,13 @@ inline void DdsRecorderPorts::take(mission::RecorderInput& in) {
     relay_in_[k].state.take(st);
     for (const auto& x : st) {
       if (mcap_) mcap_->record<msg::RelayStatePubSubType>(m_.topics.relay_state(name), x, x.t_s());
-      in.states.push_back(mission::RelayStateIn{name, x.step(), {{x.position_m()[0], x.position_m()[1]}, x.heading_rad(), x.speed_mps()},
-                                                x.estimate_count(), {x.missed_uav_ids().begin(), x.missed_uav_ids().end()},
-                                                {x.missed_plans().begin(), x.missed_plans().end()}});
+      in.states.push_back(to_state_in(name, x));
     }
     std::vector<msg::TrackerEstimate> es;
     relay_in_[k].estimates.take(es);
     for (const auto& e : es) {
       if (mcap_) mcap_->record<msg::TrackerEstimatePubSubType>(m_.topics.relay_estimates(name), e, e.t_s());
-      in.estimates.push_back(mission::EstimateIn{name, e.step(), e.uav_id(), {e.position_m()[0], e.position_m()[1]}, e.heard(),
-                                                 e.sample_age_s(), {e.velocity_mps()[0], e.velocity_mps()[1]}});
+      in.estimates.push_back(to_estimate_in(name, e));
     }
     std::vector<msg::RelayPlan> pl;
     relay_in_[k].plans.take(pl);

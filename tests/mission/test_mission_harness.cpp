@@ -19,6 +19,7 @@
 #include "uavrelay/mission/relay_stepper.hpp"
 #include "uavrelay/mission/roles.hpp"
 #include "uavrelay/mission/tracker_loop.hpp"
+#include "uavrelay/mission/viewer_node.hpp"
 #include "uavrelay/sim/fleet.hpp"
 #include "uavrelay/sim/report.hpp"
 #include "uavrelay/sim/run.hpp"
@@ -53,6 +54,7 @@ struct Script {
 struct Outcome {
   std::vector<sim::TraceRow> rows;
   std::vector<std::string> trace;  ///< the rows as the trace CSV writes them
+  std::vector<std::string> view;   ///< the live view's steps (ViewAssembler, fed what the recorder read) as trace lines
   int clock = -1, relay = -1, recorder = -1;
   /// {clock, relay, recorder}: the statuses of the processes left at the end.
   [[nodiscard]] std::vector<int> statuses() const { return {clock, relay, recorder}; }
@@ -120,6 +122,7 @@ class Harness final : public ConductorPorts {
     out_.relay = out_.relay_processes.back();
     if (radio_) out_.radio = radio_->fold(0);
     out_.recorder = recorder_.status(recorder_end);
+    for (const auto& v : view_.ready()) out_.view.push_back(line_of(v.row));
     return std::move(out_);
   }
 
@@ -300,7 +303,10 @@ class Harness final : public ConductorPorts {
     double now_s() override { return h.t_s_; }
     bool stop_requested() override { return h.aborted_; }
     int stop_status() override { return 4; }
-    void take(RecorderInput& out) override { std::swap(out, in); }
+    void take(RecorderInput& out) override {
+      h.show(in);
+      std::swap(out, in);
+    }
     std::int64_t newest_tick() override { return h.tick_ ? h.tick_->step : -1; }
     void wait(double max_s, std::size_t) override { h.advance(max_s); }
     void write_row(const sim::TraceRow& r) override {
@@ -361,6 +367,26 @@ class Harness final : public ConductorPorts {
     }
     poll_recorder();
   }
+  // The live view reads what the recorder reads (every writer alive: whole steps only).
+  ViewerSettings viewer_settings() const {
+    ViewerSettings v;
+    v.roster = truth_.ids;
+    v.relays = static_cast<std::size_t>(script_.relays);
+    v.range_m = rs_.relay.range_m;
+    v.step_s = truth_.step_s;
+    v.uncertainty_k_s = rs_.relay.uncertainty_k_s;
+    return v;
+  }
+  void show(const RecorderInput& in) {
+    const auto relays = sim::relay_names(script_.relays);
+    const auto index = [&](const std::string& name) {
+      return static_cast<std::size_t>(std::find(relays.begin(), relays.end(), name) - relays.begin());
+    };
+    for (const auto& t : in.truth) view_.offer(t);
+    for (const auto& s : in.states) view_.offer(index(s.relay), s);
+    for (const auto& e : in.estimates) view_.offer(index(e.relay), e);
+    for (const auto& v : view_.ready()) out_.view.push_back(line_of(v.row));
+  }
   void poll_recorder() {
     if (!in_recorder_) {  // (the recorder's own waits pass time too)
       in_recorder_ = true;
@@ -377,6 +403,7 @@ class Harness final : public ConductorPorts {
   std::map<std::uint32_t, IncomingSample> latest_;
   RecorderIo recorder_io_;
   RecorderNode recorder_;
+  ViewAssembler view_{viewer_settings()};
   bool in_recorder_ = false;
   bool aborted_ = false;
   std::vector<std::unique_ptr<RelayProcess>> relays_;  ///< [k]: relay k + 1 (nullptr: its process is dead)
@@ -434,9 +461,10 @@ void check_only_telemetry_marked(const Flown& f, std::size_t steps, std::size_t 
 
 }  // namespace
 
-TEST_CASE("mission harness: a complete lockstep mission records the in-process trace byte for byte, every role 0", "[mission][harness]") {
+TEST_CASE("mission harness: a complete lockstep mission records the in-process trace byte for byte, every role 0, and the live view draws the same rows", "[mission][harness]") {
   const Flown f(30, {});
   CHECK(f.out.trace == f.expected);
+  CHECK(f.out.view == f.expected);
   CHECK(f.out.conducted.steps_ticked == 30);
   CHECK(f.out.conducted.ever_lost.empty());
   CHECK(f.out.statuses() == std::vector<int>{0, 0, 0});  // clock, relay, recorder
@@ -570,6 +598,7 @@ TEST_CASE("mission harness: with the disk radio (loss, two steps per hop) the mi
   script.radio = disk;
   const Flown f(40, script);
   CHECK(f.out.trace == f.expected);
+  CHECK(f.out.view == f.expected);
   // The radio decided something: some sample was lost, some delayed (the trace's heard).
   long unheard = 0;
   for (const auto& r : f.in_process) unheard += std::count(r.heard.begin(), r.heard.end(), false);
@@ -605,6 +634,7 @@ TEST_CASE("mission harness: two relays exchanging plans record the in-process fl
   script.relays = 2;
   const Flown f(30, script);
   CHECK(f.out.trace == f.expected);
+  CHECK(f.out.view == f.expected);  // the live view's rows: the same function
   CHECK(f.out.statuses() == std::vector<int>{0, 0, 0});  // clock, relay 1, recorder
   CHECK(f.out.peers == std::vector<int>{0});
 }

@@ -2,188 +2,32 @@
 // libs/mission). Lockstep (default): tick k goes out when every live participant
 // reported step k - 1 done, so the mission runs as fast as the slowest participant
 // and deterministically. Real time: ticks follow the wall clock scaled by
-// --time-scale and nobody is waited for.
-#include <CLI/CLI.hpp>
-#include <fmt/format.h>
-
-#include <chrono>
-#include <random>
-#include <thread>
-
-#include "../common/service.hpp"
-#include "uavrelay/config/limits.hpp"
-#include "uavrelay/cli/cli.hpp"
-#include "uavrelay/mcap/writer.hpp"
-#include "uavrelay/mission/barrier.hpp"
-#include "uavrelay/mission/conductor.hpp"
-#include "uavrelay/mission/step_timing.hpp"
-#include "uavrelay/sim/fleet.hpp"
+// --time-scale and nobody is waited for. The conductor is mission::ClockConductor;
+// clock_ports.hpp is its Fast DDS side.
+#include "clock_ports.hpp"
 
 using namespace uavrelay;
 using namespace uavrelay::services;
 
-namespace {
-
-// The clock's ports over Fast DDS (mission::ConductorPorts): ticks out, step reports in,
-// the control channel, the secure start's probes, the wall and system clocks, the run's
-// random identity.
-class ClockPorts final : public mission::ConductorPorts {
- public:
-  ClockPorts(transport::Participant& p, const Mission& m, transport::Writer<msg::ClockTickPubSubType>& ticks,
-             transport::Reader<msg::StepDonePubSubType>& done, transport::WaitLoop& loop, ControlChannel& control,
-             StartupMatches& startup)
-      : p_(p), m_(m), ticks_(ticks), done_(done), loop_(loop), control_(control), startup_(startup) {}
-
-  bool write_tick(const mission::ConductorTick& t) override {
-    msg::ClockTick tick;
-    stamp_step(tick, t.t_s, t.step);
-    tick.run_id(t.run_id);
-    tick.start_utc_ns(t.start_utc_ns);
-    tick.last(t.last);
-    return ticks_.write(tick);
-  }
-  void take_reports(std::vector<mission::ConductorReport>& out) override {
-    got_.clear();
-    received_s_.clear();
-    done_.take(got_, received_s_);
-    for (std::size_t i = 0; i < got_.size(); ++i) out.push_back({got_[i].participant(), got_[i].step(), received_s_[i]});
-  }
-  void wait(double max_s, std::size_t awaiting) override {
-    loop_.wait(std::chrono::nanoseconds(static_cast<long long>(std::max(0.0, max_s) * 1e9)), std::max<std::size_t>(1, awaiting));
-  }
-  double now_s() override { return wall_s(); }
-  double system_s() override {
-    return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
-  }
-  std::pair<std::uint64_t, std::int64_t> draw_run() override {
-    // The run's identity, carried in every tick: a relay's airframe record of another
-    // run (an earlier mission with the same out) is not resumed.
-    std::uint64_t run_id = 0;
-    for (std::random_device rd; run_id == 0;) run_id = (static_cast<std::uint64_t>(rd()) << 32) | rd();
-    const std::int64_t start_utc_ns = utc_now_ns();
-    spdlog::info("mission run {:016x}, started {}", run_id, mcap::format_utc(static_cast<std::uint64_t>(start_utc_ns)));
-    return {run_id, start_utc_ns};
-  }
-  bool stop_requested() override { return services::stop_requested().load(); }
-  bool startup_settled() override {
-    startup_.poll();
-    return startup_.settled();
-  }
-  void check_peers() override { check_protocol(p_, m_, "clock"); }
-  bool start_commanded() override { return control_.start_commanded(); }
-  bool stop_commanded() override { return control_.stop_commanded(); }
-  void health(mission::ConductorHealth state, const std::string& detail) override {
-    namespace H = msg::ProcessHealth_Constants;
-    switch (state) {
-      case mission::ConductorHealth::kStarting: control_.set(H::STARTING, detail); break;
-      case mission::ConductorHealth::kReady: control_.set(H::READY, detail); break;
-      case mission::ConductorHealth::kRunning: control_.set(H::RUNNING, detail); break;
-      case mission::ConductorHealth::kFinished: control_.set(H::FINISHED, detail); break;
-    }
-  }
-  void stepped(std::int64_t step) override { control_.set_step(step); }
-  void say(Level level, const std::string& line) override { log_at(level, line); }
-
- private:
-  transport::Participant& p_;
-  const Mission& m_;
-  transport::Writer<msg::ClockTickPubSubType>& ticks_;
-  transport::Reader<msg::StepDonePubSubType>& done_;
-  transport::WaitLoop& loop_;
-  ControlChannel& control_;
-  StartupMatches& startup_;
-  std::vector<msg::StepDone> got_;
-  std::vector<double> received_s_;
-};
-
-}  // namespace
-
 int main(int argc, char** argv) {
   CLI::App app{"Lockstep / real-time clock of a simulated mission (rt/[<ns>/]sim/clock).", "uavrelay-clock"};
   MissionOptions mission;
-  bool realtime = false;
-  double startup_s = 60.0;
-  double max_rate = 0.0;
+  ClockOptions o;
   add_mission_options(app, mission, argv[0]);
-  app.add_flag("--realtime", realtime, "tick on the wall clock instead of lockstep");
-  app.add_option("--startup-timeout-s", startup_s, "how long to wait for every participant")
-      ->capture_default_str()
-      ->check(cli::in_range(0.001, config::limits::kMaxWaitS, "s"));
-  app.add_option("--max-steps-per-s", max_rate, "lockstep: never faster than this (0: as fast as possible)")
-      ->check(cli::in_range(0.0, 1e6, "steps/s"));
+  add_clock_options(app, o);
   return cli::run_cli(app, argc, argv, [&] {
     Mission m = load_mission(mission, argv[0]);
-    if (realtime) {
-      m.config.time = config::TimeMode::kRealTime;
-      config::check_radio_time(m.config);
-    }
-    const bool lockstep = m.lockstep();
-    if (!lockstep && max_rate > 0.0) {
-      throw cli::UsageError("--max-steps-per-s: means nothing in real time (the mission's time_scale paces the clock)");
-    }
+    apply_clock_options(m, o);
     setup_logging("clock");
     install_signal_handlers();
-    auto p = join_mission(m, "clock");
-    auto ticks = p->writer<msg::ClockTickPubSubType>(m.topics.clock(), transport::kClockQos);
-    auto done = p->reader<msg::StepDonePubSubType>(m.topics.step_done(), transport::kStepDoneQos, m.step_done_history());
-    transport::WaitLoop loop;
-    loop.attach(done);
-    ControlChannel control(*p, m, "clock");
-
-    mission::BarrierSettings bs;
-    bs.participants = step_reporter_names(m);
-    // Infrastructure (mission/roles.hpp): the recorder, and a simulated radio, without
-    // whose decisions the relay cannot know what it hears.
-    for (const auto& name : bs.participants) {
-      if (const auto role = mission::role_of(name); role && mission::role_spec(*role).infrastructure) bs.infrastructure.insert(name);
-    }
-    // The chain tracker -> relay -> recorder fits in the wait before anyone is lost;
-    // infrastructure (recorder, radio) is waited for twice as long: losing it aborts
-    // the mission, and while a killed relay restarts the recorder waits up to two
-    // leases per step for it (mission/timings.hpp).
-    const mission::ProtocolTimings timings = m.timings();
-    bs.lost_after_s = timings.clock_declares_lost_s;
-    bs.infrastructure_lost_after_s = timings.clock_declares_infrastructure_lost_s;
-    bs.window = m.config.lockstep_window;
-    // Secure missions: the ticks must reach every participant (a start probe each one
-    // acknowledged), their reports this reader. A participant pair that matches nothing
-    // is the other side's to fix first: the clock waits longest (mission/roles.hpp).
-    StartupMatches startup(m, Role::kClock);
-    startup.need(ticks, static_cast<int>(bs.participants.size()));
-    startup.need(done, static_cast<int>(bs.participants.size()));
-    mission::ConductorSettings cs;
-    cs.barrier = bs;
-    cs.steps = static_cast<std::int64_t>(m.trajectory.steps());
-    cs.step_s = m.trajectory.step_s;
-    cs.lockstep = lockstep;
-    cs.period_s = m.period_s();
-    cs.max_steps_per_s = max_rate;
-    cs.startup_timeout_s = startup_s;
-    cs.start_on_command = m.config.start_on_command;
-    cs.time_scale = m.config.time_scale;
-    cs.command_topic = m.topics.command();
-    ClockPorts ports(*p, m, ticks, done, loop, control, startup);
-    mission::ClockConductor conductor(ports, cs);
+    DdsClockPorts ports(m);
+    mission::ClockConductor conductor(ports, clock_settings(m, o));
     const mission::ConductorResult r = conductor.run();
-    const int status = mission::exit_status(r, r.end == mission::ConductorResult::End::kSignalled ? signal_exit() : 0);
-    if (r.end == mission::ConductorResult::End::kSignalled) {
-      if (r.run_id != 0) spdlog::info("stopped by {} after {} steps", stop_cause(), r.steps_ticked);
-      return status;
-    }
+    const bool signalled = r.end == mission::ConductorResult::End::kSignalled;
+    const int status = mission::exit_status(r, signalled ? signal_exit() : 0);
+    if (signalled && r.run_id != 0) spdlog::info("stopped by {} after {} steps", stop_cause(), r.steps_ticked);
     if (r.end != mission::ConductorResult::End::kFinished) return status;
-    spdlog::info("finished {} steps in {:.2f} s wall ({:.0f} steps/s)", r.steps_ticked, r.elapsed_s,
-                 static_cast<double>(r.steps_ticked) / std::max(r.elapsed_s, 1e-9));
-    for (const auto& st : r.timing) {
-      spdlog::info("step timing: {} {} ms median, {} p90, {} p99, {} mean over {} steps{}", st.kind,
-                   fmt::format("{:.3f}", st.median_ms), fmt::format("{:.3f}", st.p90_ms), fmt::format("{:.3f}", st.p99_ms),
-                   fmt::format("{:.3f}", st.mean_ms), st.steps,
-                   st.kind == "tick interval" ? "" : " (from the tick to the last report of that kind)");
-    }
-    control.close();  // commands still waiting said, the last health sample out (flushed below)
-    if (!p->flush(std::chrono::milliseconds(2000))) spdlog::warn("not every reader acknowledged the last ticks");
-    if (!r.ever_lost.empty()) {  // steps went out without them: not a complete run
-      spdlog::warn("went on without {} at some steps: completed with incomplete steps", fmt::join(r.ever_lost, ", "));
-    }
-    leave_by_lease(status);
+    for (const auto& [level, line] : mission::finish_lines(r)) log_at(level, line);
+    return ports.finish(status);  // (0 or 3: leaves by lease)
   });
 }

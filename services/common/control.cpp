@@ -104,4 +104,11 @@ void ControlChannel::run() {
   }
 }
 
+int finish(transport::Participant& p, ControlChannel& control, int status, const char* what) {
+  control.close();
+  if (!p.flush(std::chrono::milliseconds(2000))) spdlog::warn("not every reader acknowledged the last {}", what);
+  if (status == cli::kExitOk || status == cli::kExitIncomplete) leave_by_lease(status);
+  return status;
+}
+
 }  // namespace uavrelay::services

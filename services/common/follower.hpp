@@ -32,15 +32,24 @@ class Follower {
     loop.wait(std::chrono::microseconds(static_cast<long>(max_s * 1e6)), awaiting);
   }
 
+  /// The service's loop: `step(tick)` on every tick, `idle()` on every other wake-up (it
+  /// drains the service's readers and returns how many samples it still awaits).
+  /// `step` returns nothing to go on (the step is reported done when `report_steps`; the
+  /// recorder reports rows instead), or the status to end with. Returns that status, or
+  /// the tick source's end (end_status(count_gaps)) once the ticks ended.
+  template <class Idle, class Step>
+  int follow(bool report_steps, bool count_gaps, Idle&& idle, Step&& step) {
+    while (const auto tick = ticks.next(idle)) {
+      if (const std::optional<int> end = step(*tick)) return *end;
+      if (report_steps) reporter.done(tick->step);
+    }
+    return ticks.end_status(count_gaps);
+  }
+
   /// The way out: commands still waiting said and the last health sample out, the
   /// writers flushed. A mission's normal end (0 or 3) leaves the domain by lease and does
   /// not return (leave_by_lease: close files first); any other status is returned.
-  int finish(int status, const char* what = "samples") {
-    control.close();
-    if (!participant_.flush(std::chrono::milliseconds(2000))) spdlog::warn("not every reader acknowledged the last {}", what);
-    if (status == cli::kExitOk || status == cli::kExitIncomplete) leave_by_lease(status);
-    return status;
-  }
+  int finish(int status, const char* what = "samples") { return services::finish(participant_, control, status, what); }
 
  private:
   transport::Participant& participant_;

@@ -316,6 +316,12 @@ void stamp_step(Message& m, double t_s, std::int64_t step) {
 /// A line a library class said through its ports, logged at its level.
 void log_at(mission::LogLevel level, const std::string& line);
 
+/// A service's way out: commands still waiting said and the last health sample out, the
+/// writers flushed (a warning names `what` a reader did not acknowledge). A mission's
+/// normal end (0 or 3) leaves the domain by lease and does not return (leave_by_lease:
+/// close files first); any other status is returned.
+int finish(transport::Participant& p, ControlChannel& control, int status, const char* what);
+
 /// Follower settings of a mission: the clock is lost after 4 leases + 5 s unseen.
 mission::FollowerSettings follower_settings(const Mission& m);
 

@@ -41,13 +41,15 @@ class Px4RelayLink {
         period_(1.0 / setpoint_hz),
         max_age_wall_s_(max_age_wall_s),
         thread_([this] { run(); }) {}
-  ~Px4RelayLink() {
+  ~Px4RelayLink() { stop(); }
+  /// Ends the setpoint stream (the mission is over for this relay). Idempotent.
+  void stop() {
     {
       std::lock_guard lock(mutex_);
       stop_ = true;
     }
     wake_.notify_all();
-    thread_.join();
+    if (thread_.joinable()) thread_.join();
   }
   Px4RelayLink(const Px4RelayLink&) = delete;
   Px4RelayLink& operator=(const Px4RelayLink&) = delete;

@@ -25,6 +25,8 @@ struct RelayOptions {
   Px4Options px4;
   double setpoint_hz = 10.0;
   std::vector<std::uint32_t> deaf_to_relay;  ///< testing: plans of these relays dropped as they arrive
+  std::string out_dir;          ///< overrides the mission's out
+  double plan_budget_ms = -1.0;  ///< < 0: the default (mode's)
 };
 
 class DdsRelayPorts final : public mission::RelayPorts {

@@ -162,3 +162,21 @@ TEST_CASE("clock conductor: start-up waits for everyone (and START when asked), 
     REQUIRE_THAT(ports.log, Contains("real time x1"));
   }
 }
+
+TEST_CASE("conductor: a finished mission's last lines give the rate, each stage's timing and, warned, whom it went on without", "[mission][conductor]") {
+  ConductorResult r;
+  r.steps_ticked = 100;
+  r.elapsed_s = 4.0;
+  r.timing = {{"trackers", 100, 1.25, 2.5, 3.0, 1.5}, {"tick interval", 99, 40.0, 41.0, 42.5, 40.25}};
+  r.ever_lost = {"tracker3", "radio"};
+  const auto lines = finish_lines(r);
+  REQUIRE(lines.size() == 4);
+  CHECK(lines[0] == std::pair{LogLevel::kInfo, std::string("finished 100 steps in 4.00 s wall (25 steps/s)")});
+  CHECK(lines[1].second == "step timing: trackers 1.250 ms median, 2.500 p90, 3.000 p99, 1.500 mean over 100 steps (from the tick to the last report of that kind)");
+  CHECK(lines[2].second == "step timing: tick interval 40.000 ms median, 41.000 p90, 42.500 p99, 40.250 mean over 99 steps");
+  CHECK(lines[3] == std::pair{LogLevel::kWarning, std::string("went on without tracker3, radio at some steps: completed with incomplete steps")});
+  r.ever_lost.clear();
+  r.timing.clear();
+  CHECK(finish_lines(r).size() == 1);
+  CHECK(exit_status(r, 130) == 0);
+}

@@ -185,4 +185,20 @@ int exit_status(const ConductorResult& r, int signal_status) {
   return r.ever_lost.empty() ? code(ExitStatus::kComplete) : code(ExitStatus::kIncomplete);  // (steps went on without them)
 }
 
+std::vector<std::pair<LogLevel, std::string>> finish_lines(const ConductorResult& r) {
+  std::vector<std::pair<LogLevel, std::string>> out;
+  out.emplace_back(LogLevel::kInfo, fmt::format("finished {} steps in {:.2f} s wall ({:.0f} steps/s)", r.steps_ticked, r.elapsed_s,
+                                                static_cast<double>(r.steps_ticked) / std::max(r.elapsed_s, 1e-9)));
+  for (const auto& st : r.timing) {
+    out.emplace_back(LogLevel::kInfo, fmt::format("step timing: {} {:.3f} ms median, {:.3f} p90, {:.3f} p99, {:.3f} mean over {} steps{}",
+                                                  st.kind, st.median_ms, st.p90_ms, st.p99_ms, st.mean_ms, st.steps,
+                                                  st.kind == "tick interval" ? "" : " (from the tick to the last report of that kind)"));
+  }
+  if (!r.ever_lost.empty()) {  // steps went out without them: not a complete run
+    out.emplace_back(LogLevel::kWarning,
+                     fmt::format("went on without {} at some steps: completed with incomplete steps", fmt::join(r.ever_lost, ", ")));
+  }
+  return out;
+}
+
 }  // namespace uavrelay::mission

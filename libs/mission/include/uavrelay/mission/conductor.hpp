@@ -98,6 +98,10 @@ struct ConductorResult {
 /// steps went on without a participant, else 0.
 [[nodiscard]] int exit_status(const ConductorResult& r, int signal_status);
 
+/// What the clock says at the end of a mission it finished (End::kFinished): the steps
+/// and the rate, where the lockstep steps' time went, and whom it went on without.
+[[nodiscard]] std::vector<std::pair<LogLevel, std::string>> finish_lines(const ConductorResult& r);
+
 class ClockConductor {
  public:
   ClockConductor(ConductorPorts& ports, ConductorSettings settings);

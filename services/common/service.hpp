@@ -302,7 +302,8 @@ class TickSource {
   ControlChannel* control_ = nullptr;
   StartupMatches* startup_ = nullptr;
   double settings_lost_s_;
-  int end_ = 0;
+  mission::FollowEnd end_ = mission::FollowEnd::kFinished;
+  int signal_status_ = 0;
 };
 
 /// A step's message: its header stamp and mission time `t_s`, and its step.

@@ -66,7 +66,8 @@ std::optional<mission::Tick> TickSource::next(const std::function<std::size_t()>
   for (;;) {
     if (stop_requested().load()) {
       spdlog::info("stopped by {} after step {}", stop_cause(), follower_.current_step());
-      end_ = signal_exit();
+      end_ = mission::FollowEnd::kSignalled;
+      signal_status_ = signal_exit();
       if (control_ != nullptr) control_->set(msg::ProcessHealth_Constants::STOPPING, stop_cause());
       return std::nullopt;
     }
@@ -97,12 +98,12 @@ std::optional<mission::Tick> TickSource::next(const std::function<std::size_t()>
         }
         return n.tick;
       case mission::FollowerEvent::kFinished:
-        end_ = cli::kExitOk;
+        end_ = mission::FollowEnd::kFinished;
         if (control_ != nullptr) control_->set(msg::ProcessHealth_Constants::FINISHED);
         return std::nullopt;
       case mission::FollowerEvent::kClockLost:
         spdlog::error("the clock is gone (not alive for {:.0f} s) after step {}: aborting", settings_lost_s_, before);
-        end_ = cli::kExitAborted;
+        end_ = mission::FollowEnd::kClockLost;
         if (control_ != nullptr) control_->set(msg::ProcessHealth_Constants::STOPPING, "the clock is gone");
         return std::nullopt;
       case mission::FollowerEvent::kWait: break;
@@ -114,11 +115,11 @@ std::optional<mission::Tick> TickSource::next(const std::function<std::size_t()>
 }
 
 int TickSource::end_status(bool count_gaps) const {
-  if (end_ == cli::kExitOk && count_gaps && follower_.gaps() > 0) {
+  const int status = mission::follow_status(end_, follower_.gaps(), count_gaps, signal_status_);
+  if (end_ == mission::FollowEnd::kFinished && status == cli::kExitIncomplete) {
     spdlog::warn("{} steps were skipped by this process: completed with incomplete steps", follower_.gaps());
-    return cli::kExitIncomplete;
   }
-  return end_;
+  return status;
 }
 
 }  // namespace uavrelay::services

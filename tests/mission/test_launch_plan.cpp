@@ -47,7 +47,7 @@ TEST_CASE("launch plan: recorder, every relay, the radio, the trackers and the c
   CHECK(std::none_of(plan.begin(), plan.end(), [](const auto& c) { return c.server; }));
 }
 
-TEST_CASE("launch plan: one relay keeps the name relay; a radio, real time, discovery, MCAP and an own discovery server", "[mission][launch]") {
+TEST_CASE("launch plan: one relay keeps the name relay, and a radio, real time, discovery, MCAP and an own discovery server", "[mission][launch]") {
   LaunchSettings s = fleet();
   s.relays = 1;
   s.radio = true;
@@ -72,7 +72,7 @@ TEST_CASE("launch plan: one relay keeps the name relay; a radio, real time, disc
                                                   "--domain", "42", "--time-scale", "2.5", "--peer", "10.0.0.2", "--peer", "10.0.0.3:7412"});
 }
 
-TEST_CASE("launch plan: --child-args appends words to the named child only; a malformed spec or an unknown name is refused", "[mission][launch]") {
+TEST_CASE("launch plan: --child-args appends words to the named child only, and a malformed spec or an unknown name is refused", "[mission][launch]") {
   auto plan = launch_plan(fleet());
   const auto before = plan;
   CHECK_FALSE(inject_args(plan, {"clock=--max-steps-per-s 100", "tracker5=--crash-after-step 7"}));

@@ -48,7 +48,12 @@ struct Script {
     double restart_after_s;
   };
   std::map<std::uint32_t, Kill> tracker_killed;
+  std::map<std::uint32_t, Kill> tracker_paused;  ///< SIGSTOP as this step's tick arrives, SIGCONT `restart_after_s` later
+  std::optional<std::int64_t> radio_refuses_at;  ///< the middleware refuses the radio's decision of this step
   double step_wall_s = 0.0;  ///< wall time each step takes once its tick went out (0: none)
+  std::optional<std::int64_t> clock_killed_at;  ///< the clock process dies (SIGKILL) instead of ticking this step
+  std::optional<std::int64_t> tick_refused_at;  ///< the middleware refuses this step's tick (the clock ends with 1)
+  std::optional<std::int64_t> signal_at;        ///< SIGTERM to every process once everyone flew this step (Ctrl-C to the launcher)
 };
 
 struct Outcome {
@@ -56,6 +61,7 @@ struct Outcome {
   std::vector<std::string> trace;  ///< the rows as the trace CSV writes them
   std::vector<std::string> view;   ///< the live view's steps (ViewAssembler, fed what the recorder read) as trace lines
   int clock = -1, relay = -1, recorder = -1;
+  std::vector<int> trackers;  ///< each tracker's last process's status, roster order (137: killed; -1: never started)
   /// {clock, relay, recorder}: the statuses of the processes left at the end.
   [[nodiscard]] std::vector<int> statuses() const { return {clock, relay, recorder}; }
   std::vector<int> relay_processes;  ///< each relay process's status, in start order (137: killed)
@@ -111,16 +117,28 @@ class Harness final : public ConductorPorts {
       }
     }
     ClockConductor conductor(*this, cs);
-    out_.conducted = conductor.run();
-    out_.clock = exit_status(out_.conducted, 4);  // (the harness's only stop is ABORT's)
-    // The recorder's end: every step up to the last tick, or (the clock gone: its tick
-    // source ends with 4) the steps announced, marked.
-    const int recorder_end = recorder_.finish(out_.conducted.end == ConductorResult::End::kFinished && !aborted_ ? 0 : 4);
-    if (relays_[0]) out_.relay_processes.push_back(relays_[0]->stepper.fold_misses(0));
-    for (std::size_t k = 1; k < relays_.size(); ++k) out_.peers.push_back(relays_[k] ? relays_[k]->stepper.fold_misses(0) : -1);
+    try {
+      out_.conducted = conductor.run();
+      out_.clock = exit_status(out_.conducted, signal_status_);
+    } catch (const ClockKilled&) {
+      out_.clock = 137;
+    }
+    // Every other process ends as its tick source says (mission::follow_status): the last
+    // tick came, the clock is gone, or a signal. The recorder's end: every step up to the
+    // last tick, or the steps announced, marked.
+    const int recorder_end = recorder_.finish(follow_status(end_of(recorder_ticks_), 0, false, signal_status_));
+    const auto follower_status = [&](TickFollower& f) { return follow_status(end_of(f), f.gaps(), true, signal_status_); };
+    for (auto& t : trackers_) {
+      if (t->process) t->status = follower_status(t->process->ticks);
+      out_.trackers.push_back(t->status);
+    }
+    if (relays_[0]) out_.relay_processes.push_back(relays_[0]->stepper.fold_misses(follower_status(relays_[0]->ticks)));
+    for (std::size_t k = 1; k < relays_.size(); ++k) {
+      out_.peers.push_back(relays_[k] ? relays_[k]->stepper.fold_misses(follower_status(relays_[k]->ticks)) : -1);
+    }
     if (out_.relay_processes.empty()) out_.relay_processes.push_back(-1);
     out_.relay = out_.relay_processes.back();
-    if (radio_) out_.radio = radio_->fold(0);
+    if (radio_) out_.radio = radio_->fold(follower_status(radio_ticks_));
     out_.recorder = recorder_.status(recorder_end);
     for (const auto& v : view_.ready()) out_.view.push_back(line_of(v.row));
     return std::move(out_);
@@ -128,15 +146,32 @@ class Harness final : public ConductorPorts {
 
   // The clock's ports.
   bool write_tick(const ConductorTick& tick) override {
+    if (script_.clock_killed_at == tick.step) throw ClockKilled{};
+    if (script_.tick_refused_at == tick.step) return false;
     tick_ = tick;
+    history_.push_back(tick_of(tick));  // the clock's writer keeps the last four (KEEP_LAST 4)
+    if (history_.size() > 4) history_.erase(history_.begin());
+    for (auto& t : trackers_) {
+      if (const auto pause = script_.tracker_paused.find(t->id); pause != script_.tracker_paused.end() && pause->second.at_step == tick.step) {
+        t->resume_at_s = t_s_ + pause->second.restart_after_s;
+      }
+      if (t->process && !t->resume_at_s) t->process->ticks.offer(tick_of(tick), t_s_);
+    }
+    for (auto& r : relays_) {
+      if (r) r->ticks.offer(tick_of(tick), t_s_);
+    }
+    recorder_ticks_.offer(tick_of(tick), t_s_);
+    if (radio_) radio_ticks_.offer(tick_of(tick), t_s_);
+    follow_ticks();
     if (tick.last) last_tick_ = tick.step;
     for (std::size_t i = 0; i < trackers_.size(); ++i) {
       auto& t = *trackers_[i];
       if (const auto kill = script_.tracker_killed.find(t.id); kill != script_.tracker_killed.end() && kill->second.at_step == tick.step) {
         t.process.reset();  // SIGKILL
+        t.status = 137;
         t.restart_at_s = t_s_ + kill->second.restart_after_s;
       }
-      if (t.process) fly_tracker(i);
+      if (t.process && !t.resume_at_s) fly_tracker(i, tick_of(tick));
     }
     if (relays_[0] && script_.relay_killed_at == tick.step) {  // SIGKILL: no report, no last words
       relays_[0].reset();
@@ -147,14 +182,22 @@ class Harness final : public ConductorPorts {
       radio_.reset();
       out_.radio = 137;
     }
-    if (radio_ && radio_->step(tick_of(tick)) == RadioNode::StepEnd::kDone) reports_.push_back({"radio", tick.step, t_s_});
+    if (radio_) {
+      switch (radio_->step(tick_of(tick))) {
+        case RadioNode::StepEnd::kDone: reports_.push_back({"radio", tick.step, t_s_}); break;
+        case RadioNode::StepEnd::kRefused: out_.radio = 1; radio_.reset(); break;  // its process ends (uavrelay-radio's mapping)
+        case RadioNode::StepEnd::kNoRelayState: out_.radio = 4; radio_.reset(); break;
+        case RadioNode::StepEnd::kSignalled: break;
+      }
+    }
     for (std::size_t k = 0; k < relays_.size(); ++k) {
       if (relays_[k]) fly_relay(k);
     }
     recorder_.on_tick(tick_of(tick));
     poll_recorder();
     advance(script_.step_wall_s);
-    if (script_.abort_at == tick.step) aborted_ = true;  // every process stops as on a signal, status 4
+    if (script_.abort_at == tick.step) signal_status_ = 4;  // every process stops as on a signal, status 4
+    if (script_.signal_at == tick.step) signal_status_ = 128 + 15;  // SIGTERM
     return true;
   }
   void take_reports(std::vector<ConductorReport>& out) override {
@@ -165,7 +208,7 @@ class Harness final : public ConductorPorts {
   double now_s() override { return t_s_; }
   double system_s() override { return t_s_; }
   std::pair<std::uint64_t, std::int64_t> draw_run() override { return {7, 0}; }
-  bool stop_requested() override { return aborted_; }
+  bool stop_requested() override { return signal_status_ != 0; }
   bool startup_settled() override { return true; }
   void check_peers() override {}
   bool start_commanded() override { return false; }
@@ -185,11 +228,14 @@ class Harness final : public ConductorPorts {
     struct Process {
       SimulatedSensors sensors;
       TrackerLoop loop;
-      Process(const mobility::Trajectory& truth, std::size_t index, const sim::RunSettings& rs, TrackerPorts& ports)
-          : sensors(truth, index, rs.sensors, rs.seed), loop(sensors, ports) {}
+      TickFollower ticks;  ///< its tick source's view of the clock (its exit status)
+      Process(const mobility::Trajectory& truth, std::size_t index, const sim::RunSettings& rs, TrackerPorts& ports, TickFollower f)
+          : sensors(truth, index, rs.sensors, rs.seed), loop(sensors, ports), ticks(std::move(f)) {}
     };
     std::unique_ptr<Process> process;
     std::optional<double> restart_at_s;
+    std::optional<double> resume_at_s;  ///< paused (SIGSTOP) until then
+    int status = -1;  ///< its last process's exit status (137: killed; -1: none ended yet)
     void publish_telemetry(const estimation::TelemetrySample& sample, std::int64_t step) override {
       h.latest_[id] = {id, step, sample};
       if (h.script_.telemetry_lost[id].count(step)) return;
@@ -200,11 +246,12 @@ class Harness final : public ConductorPorts {
     void publish_truth(const TruthOut& t) override { h.recorder_io_.in.truth.push_back(TruthIn{id, t.step, t.state.position_m}); }
   };
   void start_tracker(std::size_t i) {
-    trackers_[i]->process = std::make_unique<TrackerIo::Process>(truth_, i, rs_, *trackers_[i]);
+    trackers_[i]->process = std::make_unique<TrackerIo::Process>(truth_, i, rs_, *trackers_[i], follower());
+    if (tick_) trackers_[i]->process->ticks.offer(tick_of(*tick_), t_s_);  // the clock's history: its newest tick
   }
-  void fly_tracker(std::size_t i) {
-    trackers_[i]->process->loop.step(tick_->step, tick_->t_s);
-    reports_.push_back({fmt::format("tracker{}", trackers_[i]->id), tick_->step, t_s_});
+  void fly_tracker(std::size_t i, const Tick& tick) {
+    trackers_[i]->process->loop.step(tick.step, tick.t_s);
+    reports_.push_back({fmt::format("tracker{}", trackers_[i]->id), tick.step, t_s_});
   }
 
   // The radio's ports: the relay's states in, its decisions out to the relay.
@@ -220,6 +267,7 @@ class Harness final : public ConductorPorts {
     }
     void wait(double max_s) override { h.advance(max_s); }
     bool publish(const RadioDecisionOut& d) override {
+      if (h.script_.radio_refuses_at == d.step) return false;
       RadioDecisionIn in{d.step, d.uav_ids, {}, {}, {}};
       for (const auto& x : d.deliveries) {
         in.delivered.push_back(x.delivered);
@@ -232,6 +280,29 @@ class Harness final : public ConductorPorts {
     void say(Level, const std::string& line) override { h.out_.lines.push_back("[radio] " + line); }
   };
   static Tick tick_of(const ConductorTick& t) { return {t.step, t.t_s, t.last, t.run_id, t.start_utc_ns}; }
+  struct ClockKilled {};
+  // A process's tick source (as services::TickSource: the clock lost after the
+  // follower's wait), created now.
+  TickFollower follower() const {
+    FollowerSettings f;
+    f.clock_lost_after_s = timings_.follower_declares_clock_lost_s;
+    return TickFollower(f, t_s_);
+  }
+  // How a process's tick source ends after the clock's end: every tick it was given
+  // handed out, then the last tick's end, or (the clock's process gone) the clock lost
+  // once not alive for the follower's wait, polled as the wait loop polls.
+  FollowEnd end_of(TickFollower& f) const {
+    if (signal_status_ != 0) return FollowEnd::kSignalled;
+    for (double t = t_s_; t < t_s_ + 1000.0; t += 0.25) {
+      for (;;) {
+        const FollowerNext n = f.poll(t, false);
+        if (n.event == FollowerEvent::kFinished) return FollowEnd::kFinished;
+        if (n.event == FollowerEvent::kClockLost) return FollowEnd::kClockLost;
+        if (n.event != FollowerEvent::kTick) break;
+      }
+    }
+    throw std::logic_error("a tick source that never ends");
+  }
 
   // The relay's ports: the same simulated clock; its samples as the harness delivers them.
   struct RelayIo final : RelayPorts {
@@ -259,9 +330,9 @@ class Harness final : public ConductorPorts {
       out.insert(out.end(), plans.begin(), plans.end());
       plans.clear();
     }
-    bool tracker_alive(std::uint32_t id) override {  // (its writer: gone while the process is dead)
+    bool tracker_alive(std::uint32_t id) override {  // (its writer: gone while the process is dead or stopped)
       const auto& t = h.trackers_;
-      return std::any_of(t.begin(), t.end(), [id](const auto& x) { return x->id == id && x->process; });
+      return std::any_of(t.begin(), t.end(), [id](const auto& x) { return x->id == id && x->process && !x->resume_at_s; });
     }
     bool peer_alive(std::size_t j) override { return h.relays_.at(j) != nullptr; }
     void wait(double max_s, std::size_t) override { h.advance(max_s); }
@@ -285,14 +356,17 @@ class Harness final : public ConductorPorts {
                                       e.estimate.velocity_mps().head<2>()});
       }
     }
-    void save_airframe(const AirframeRecord& r) override { h.record_ = r; }
+    void save_airframe(const AirframeRecord& r) override { h.records_[index] = r; }  // (each relay its own file)
     void say(Level, const std::string& line) override { h.out_.lines.push_back("[" + name + "] " + line); }
   };
   struct RelayProcess {
     RelayIo ports;
     RelayStepper stepper;
+    TickFollower ticks;
     RelayProcess(Harness& h, std::size_t k, const RelayStepperSettings& s, std::optional<AirframeRecord> record, const MissionRun& run)
-        : ports(h, k), stepper(ports, s, std::move(record), run) {}
+        : ports(h, k), stepper(ports, s, std::move(record), run), ticks(h.follower()) {
+      if (h.tick_) ticks.offer(tick_of(*h.tick_), h.t_s_);
+    }
   };
 
   // The recorder's ports: what the trackers and the relay published, its rows out.
@@ -301,8 +375,8 @@ class Harness final : public ConductorPorts {
     Harness& h;
     RecorderInput in;
     double now_s() override { return h.t_s_; }
-    bool stop_requested() override { return h.aborted_; }
-    int stop_status() override { return 4; }
+    bool stop_requested() override { return h.signal_status_ != 0; }
+    int stop_status() override { return h.signal_status_; }
     void take(RecorderInput& out) override {
       h.show(in);
       std::swap(out, in);
@@ -356,15 +430,21 @@ class Harness final : public ConductorPorts {
       if (!t.process && t.restart_at_s && t_s_ >= *t.restart_at_s) {
         t.restart_at_s.reset();
         start_tracker(i);
-        fly_tracker(i);
+        fly_tracker(i, tick_of(*tick_));
+      }
+      if (t.process && t.resume_at_s && t_s_ >= *t.resume_at_s) {  // SIGCONT: the ticks its reader holds, each flown in turn
+        t.resume_at_s.reset();
+        for (const auto& h : history_) t.process->ticks.offer(h, t_s_);
+        for (FollowerNext n; (n = t.process->ticks.poll(t_s_, true)).event == FollowerEvent::kTick;) fly_tracker(i, n.tick);
       }
     }
     if (!relays_[0] && restart_at_s_ && t_s_ >= *restart_at_s_) {  // the launcher's restart: the airframe's record, the telemetry history
       restart_at_s_.reset();
-      start_relay(0, record_);
+      start_relay(0, records_.count(0) ? std::optional<AirframeRecord>(records_.at(0)) : std::nullopt);
       for (const auto& [id, s] : latest_) relays_[0]->ports.inbox.push_back(s);
       fly_relay(0);
     }
+    if (tick_) follow_ticks();
     poll_recorder();
   }
   // The live view reads what the recorder reads (every writer alive: whole steps only).
@@ -387,6 +467,21 @@ class Harness final : public ConductorPorts {
     for (const auto& e : in.estimates) view_.offer(index(e.relay), e);
     for (const auto& v : view_.ready()) out_.view.push_back(line_of(v.row));
   }
+  // Every live process's tick source takes the ticks due (the clock alive).
+  void follow_ticks() {
+    const auto take = [this](TickFollower& f) {
+      while (f.poll(t_s_, true).event == FollowerEvent::kTick) {
+      }
+    };
+    for (auto& t : trackers_) {
+      if (t->process && !t->resume_at_s) take(t->process->ticks);
+    }
+    for (auto& r : relays_) {
+      if (r) take(r->ticks);
+    }
+    take(recorder_ticks_);
+    if (radio_) take(radio_ticks_);
+  }
   void poll_recorder() {
     if (!in_recorder_) {  // (the recorder's own waits pass time too)
       in_recorder_ = true;
@@ -399,24 +494,27 @@ class Harness final : public ConductorPorts {
   sim::RunSettings rs_;
   Script script_;
   ProtocolTimings timings_;
+  double t_s_ = 1000.0;  ///< the simulated wall clock
   std::vector<std::unique_ptr<TrackerIo>> trackers_;
   std::map<std::uint32_t, IncomingSample> latest_;
   RecorderIo recorder_io_;
   RecorderNode recorder_;
   ViewAssembler view_{viewer_settings()};
   bool in_recorder_ = false;
-  bool aborted_ = false;
+  int signal_status_ = 0;  ///< a signal (or ABORT: 4) stopped every process with this status
+  TickFollower recorder_ticks_{follower()};
+  TickFollower radio_ticks_{follower()};
   std::vector<std::unique_ptr<RelayProcess>> relays_;  ///< [k]: relay k + 1 (nullptr: its process is dead)
   std::vector<RadioDecisionIn> decisions_;
   RadioIo radio_io_{*this};
   std::optional<radio::Radio> radio_model_;
   std::unique_ptr<RadioNode> radio_;
-  std::optional<AirframeRecord> record_;
+  std::map<std::size_t, AirframeRecord> records_;  ///< each relay's airframe record
   std::optional<double> restart_at_s_;
   std::optional<ConductorTick> tick_;
+  std::vector<Tick> history_;  ///< the clock's last ticks
   std::optional<std::int64_t> last_tick_;
   std::vector<ConductorReport> reports_;
-  double t_s_ = 1000.0;
   Outcome out_;
 };
 
@@ -448,6 +546,17 @@ void check_in_process_prefix(const Flown& f, std::size_t n) {
   }
 }
 
+// A mission that ended early: its `n` rows (every step the clock announced, flown by
+// everyone: complete) are the in-process run's, and the relay, the recorder and every
+// tracker ended with `status`.
+void check_rows_kept_and_ended(const Flown& f, std::size_t n, int status) {
+  REQUIRE(f.out.rows.size() == n);
+  check_in_process_prefix(f, n);
+  CHECK(f.out.relay == status);
+  CHECK(f.out.recorder == status);
+  CHECK(f.out.trackers == std::vector<int>(f.truth.ids.size(), status));
+}
+
 // Every row complete but row `marked`, which lacks tracker `id`'s telemetry (the relay
 // fused that step without it); the rows before it are the in-process run's.
 void check_only_telemetry_marked(const Flown& f, std::size_t steps, std::size_t marked, std::uint32_t id) {
@@ -469,6 +578,7 @@ TEST_CASE("mission harness: a complete lockstep mission records the in-process t
   CHECK(f.out.conducted.ever_lost.empty());
   CHECK(f.out.statuses() == std::vector<int>{0, 0, 0});  // clock, relay, recorder
   CHECK(f.out.relay_processes == std::vector<int>{0});
+  CHECK(f.out.trackers == std::vector<int>(f.truth.ids.size(), 0));
 }
 
 TEST_CASE("mission harness: telemetry lost on the way marks exactly its step, relay and recorder 3, clock 0", "[mission][harness]") {
@@ -545,6 +655,12 @@ TEST_CASE("mission harness: a tracker that never starts: the clock aborts at its
   CHECK(f.out.said(fmt::format("[clock] participants not ready after 30 s: tracker{}; aborting", id)));
   CHECK(f.out.rows.empty());
   CHECK(f.out.clock == 4);
+  // Everyone else waited for a first tick that never came: their start-up timeout, 4.
+  std::vector<int> trackers(f.truth.ids.size(), 4);
+  trackers[2] = -1;  // (never ran)
+  CHECK(f.out.trackers == trackers);
+  CHECK(f.out.relay == 4);
+  CHECK(f.out.recorder == 4);
 }
 
 TEST_CASE("mission harness: a tracker killed at step 4 and restarted at once: one step lacks its telemetry, the clock never lost it", "[mission][harness]") {
@@ -558,6 +674,7 @@ TEST_CASE("mission harness: a tracker killed at step 4 and restarted at once: on
   CHECK(out.said(fmt::format("[relay] tracker {} left (liveliness lost) at step 4", id)));  // its writer went with it: not waited for
   CHECK(out.said(fmt::format("[relay] tracker {} is back (step 4)", id)));
   CHECK(out.statuses() == std::vector<int>{0, 3, 3});  // clock, relay, recorder
+  CHECK(out.trackers == std::vector<int>(f.truth.ids.size(), 0));  // its successor joined at the newest tick: nothing skipped after its start
 }
 
 TEST_CASE("mission harness: a tracker dead longer than the clock's wait: marked until it is back, every role says so", "[mission][harness]") {
@@ -627,6 +744,7 @@ TEST_CASE("mission harness: the radio killed at step 6: the relay waits its radi
   CHECK(out.clock == 4);
   CHECK(out.relay_processes == std::vector<int>{4});
   CHECK(out.radio == 137);
+  CHECK(out.trackers == std::vector<int>(f.truth.ids.size(), 4));  // the clock gone: their tick sources abort
 }
 
 TEST_CASE("mission harness: two relays exchanging plans record the in-process fleet trace byte for byte", "[mission][harness][fleet]") {
@@ -682,8 +800,146 @@ TEST_CASE("mission harness: ABORT after step 5: the clock stops ticking, clock a
   const auto& out = f.out;
   CHECK(out.conducted.end == ConductorResult::End::kSignalled);
   CHECK(out.conducted.steps_ticked == 6);
-  REQUIRE(out.rows.size() == 6);  // every step the clock announced: all flown, complete
-  check_in_process_prefix(f, 6);
   CHECK(out.clock == 4);
+  check_rows_kept_and_ended(f, 6, 4);
+}
+
+TEST_CASE("mission harness: the clock killed at step 7: every other process aborts (4) once it is gone for the follower's wait, the rows flown kept", "[mission][harness]") {
+  Script script;
+  script.clock_killed_at = 7;
+  const Flown f(20, script);
+  const auto& out = f.out;
+  CHECK(out.clock == 137);
+  check_rows_kept_and_ended(f, 7, 4);
+}
+
+TEST_CASE("mission harness: a tick the middleware refuses at step 5: the clock ends with 1, the others abort without it", "[mission][harness]") {
+  Script script;
+  script.tick_refused_at = 5;
+  const Flown f(20, script);
+  const auto& out = f.out;
+  CHECK(out.conducted.end == ConductorResult::End::kTickRefused);
+  CHECK(out.clock == 1);
+  check_rows_kept_and_ended(f, 5, 4);
+}
+
+TEST_CASE("mission harness: SIGTERM to every process after step 6: each ends with 143, the rows flown kept", "[mission][harness]") {
+  Script script;
+  script.signal_at = 6;
+  radio::RadioSettings disk;
+  disk.kind = radio::RadioKind::kDisk;
+  script.radio = disk;
+  const Flown f(20, script);
+  const auto& out = f.out;
+  CHECK(out.conducted.end == ConductorResult::End::kSignalled);
+  CHECK(out.clock == 143);
+  CHECK(out.radio == 143);
+  check_rows_kept_and_ended(f, 7, 143);
+}
+
+TEST_CASE("mission harness: two relays, relay 1 killed at step 6 for good: relay 2 flies on as the engine's does when relay 1 dies there", "[mission][harness][fleet]") {
+  Script script;
+  script.relays = 2;
+  script.relay_killed_at = 6;
+  script.relay_restarts_after_s = 1e9;  // never
+  const Flown f(24, script);
+  const auto& out = f.out;
+  REQUIRE(out.rows.size() == 24);
+  // The engine's run in which relay 1 dies at step 6: every column but the marks (the
+  // engine knows the dead relay; the recorder misses its state).
+  sim::RunSettings dies = f.rs;
+  dies.fleet.dies_at_step = {{1, 6}};
+  const auto engine = sim::run_online(f.truth, dies).rows;
+  for (std::size_t k = 0; k < 24; ++k) {
+    INFO("step " << k);
+    sim::TraceRow got = out.rows[k];
+    CHECK(got.missing == (k < 6 ? std::vector<std::string>{} : std::vector<std::string>{"relay1_state"}));
+    got.missing.clear();
+    CHECK(line_of(got) == line_of(engine[k]));
+    CHECK(got.relay_alive == std::vector<bool>{k < 6, true});
+  }
+  CHECK(out.rows[23].relays[0].position_m == out.rows[6].relays[0].position_m);  // its airframe loiters where it was
+  CHECK(out.rows[23].relays[0].speed_mps == 0.0);
+  CHECK(out.said("[relay2] relay1 left (its plan writer is gone) at step 5: planning without it, its airframe loiters"));
+  CHECK(out.said("[clock] relay1 silent for 6.0 s at step 6: going on without it"));
+  CHECK(out.relay_processes == std::vector<int>{137});
+  CHECK(out.peers == std::vector<int>{0});  // relay 1's writer gone: not a plan it missed
+  CHECK(out.clock == 3);
+  CHECK(out.recorder == 3);
+}
+
+TEST_CASE("mission harness: two relays, relay 1 killed at step 8 and restarted: it resumes from its airframe, the two plans of relay 2 it could not hear marked, then plans with it again", "[mission][harness][fleet]") {
+  Script script;
+  script.relays = 2;
+  script.relay_killed_at = 8;
+  script.relay_restarts_after_s = 1.0;
+  const Flown f(20, script);
+  const auto& out = f.out;
+  REQUIRE(out.rows.size() == 20);
+  check_in_process_prefix(f, 8);
+  // Plans are VOLATILE: relay 2's plans of steps 7 and 8 went out before the successor
+  // joined, so it plans steps 8 and 9 without them (marked); from step 10 with them.
+  for (std::size_t k = 0; k < 20; ++k) {
+    INFO("step " << k);
+    CHECK(out.rows[k].missing == (k == 8 || k == 9 ? std::vector<std::string>{"relay2_plan"} : std::vector<std::string>{}));
+  }
+  CHECK(out.rows[8].relays[0].position_m == f.in_process[8].relays[0].position_m);  // resumed where the airframe is
+  CHECK(out.rows[19].relay_alive == std::vector<bool>{true, true});
+  CHECK(out.said("[relay1] resuming at step 8 from the airframe's record of step 7 (the step after the record)"));
+  CHECK(out.said("[relay2] relay1 is back (its plan of step 8): planning with it again"));
+  CHECK(out.said("[relay1] relay2 is back (its plan of step 9): planning with it again"));
+  CHECK(out.relay_processes == std::vector<int>{137, 3});  // the successor planned two steps without relay 2's plan
+  CHECK(out.peers == std::vector<int>{0});
+  CHECK(out.statuses() == std::vector<int>{0, 3, 3});  // clock, relay 1's successor, recorder
+}
+
+TEST_CASE("mission harness: a tracker paused (SIGSTOP) past the clock's wait resumes, flies the ticks its reader kept, and exits 3 for the steps it skipped", "[mission][harness]") {
+  const std::uint32_t id = test::short_scenario(1).ids[0];
+  Script script;
+  script.tracker_paused[id] = {4, 9.0};
+  script.step_wall_s = 0.1;
+  const Flown f(60, script);
+  const auto& out = f.out;
+  REQUIRE(out.rows.size() == 60);
+  CHECK(out.rows[4].missing == std::vector<std::string>{fmt::format("relay_telemetry{}", id), fmt::format("truth{}", id)});
+  CHECK(out.rows[59].missing.empty());  // flying again
+  CHECK(out.conducted.ever_lost == std::vector<std::string>{fmt::format("tracker{}", id)});
+  std::vector<int> trackers(f.truth.ids.size(), 0);
+  trackers[0] = 3;  // it skipped the steps flown while it was stopped (README: a tracker that skipped steps)
+  CHECK(out.trackers == trackers);
+  CHECK(out.statuses() == std::vector<int>{3, 3, 3});  // clock, relay, recorder
+}
+
+TEST_CASE("mission harness: the radio's decision refused by the middleware at step 3: the radio ends with 1, the clock aborts without it", "[mission][harness]") {
+  Script script;
+  radio::RadioSettings disk;
+  disk.kind = radio::RadioKind::kDisk;
+  script.radio = disk;
+  script.radio_refuses_at = 3;
+  const Flown f(20, script);
+  const auto& out = f.out;
+  CHECK(out.radio == 1);
+  CHECK(out.said("[clock] radio lost at step 3: the relay cannot know what it hears; aborting"));
+  CHECK(out.clock == 4);
+  CHECK(out.relay_processes == std::vector<int>{4});  // no decision for step 3: its radio wait, then it ends
   CHECK(out.recorder == 4);
+  check_in_process_prefix(f, 3);
+}
+
+TEST_CASE("mission harness: with the radio, a relay that stays dead: the radio decides from its last state and says so (3), as do the clock and recorder", "[mission][harness]") {
+  Script script;
+  radio::RadioSettings disk;
+  disk.kind = radio::RadioKind::kDisk;
+  script.radio = disk;
+  script.relay_killed_at = 5;
+  script.relay_restarts_after_s = 1e9;
+  const Flown f(12, script);
+  const auto& out = f.out;
+  REQUIRE(out.rows.size() == 12);
+  check_in_process_prefix(f, 5);
+  CHECK(out.radio == 3);
+  CHECK(out.relay_processes == std::vector<int>{137});
+  CHECK(out.clock == 3);
+  CHECK(out.recorder == 3);
+  CHECK(out.trackers == std::vector<int>(f.truth.ids.size(), 0));
 }

@@ -914,3 +914,13 @@ TEST_CASE("protocol: the likely cause of a process not heard, from what discover
   // A longer name that ends alike is not it ("tracker12" is not "tracker2").
   REQUIRE(unmatched_cause("tracker2", "uavrelay/", v, {{"uavrelay/tracker12", ours}}) == "not discovered: not running, or on another DDS domain");
 }
+
+TEST_CASE("follower status: 0 finished, 3 finished with skipped steps where they count, 4 the clock lost, the signal's status", "[mission][ticks]") {
+  CHECK(follow_status(FollowEnd::kFinished, 0, true, 0) == 0);
+  CHECK(follow_status(FollowEnd::kFinished, 2, true, 0) == 3);
+  CHECK(follow_status(FollowEnd::kFinished, 2, false, 0) == 0);  // the recorder counts rows, not steps
+  CHECK(follow_status(FollowEnd::kClockLost, 0, true, 0) == 4);
+  CHECK(follow_status(FollowEnd::kClockLost, 5, true, 0) == 4);
+  CHECK(follow_status(FollowEnd::kSignalled, 0, true, 130) == 130);
+  CHECK(follow_status(FollowEnd::kSignalled, 3, true, 4) == 4);  // ABORT
+}

@@ -112,14 +112,12 @@ using uavrelay::test::slurp;
 using uavrelay::test::split_csv;
 
 // The in-process engine's trace for the same mission: what the services must reproduce.
-// `dies_at_step`: relay k's software dies at that step (several relays, sim/fleet.hpp).
-std::string in_process_trace(const std::string& mission_file, const std::map<int, int>& dies_at_step = {}) {
+std::string in_process_trace(const std::string& mission_file) {
   const auto m = config::load_mission(mission_file);
   auto trajs = config::build_trajectories(m.scenario);
   std::size_t ordinal = 0;
   while (trajs[ordinal].name != m.scenario_id) ++ordinal;
-  auto settings = config::run_settings(m, trajs[ordinal].step_s, ordinal);
-  settings.fleet.dies_at_step = dies_at_step;
+  const auto settings = config::run_settings(m, trajs[ordinal].step_s, ordinal);
   const auto run = sim::run_online(trajs[ordinal], settings);
   std::ostringstream out;
   sim::write_trace(out, run, trajs[ordinal].trackers());
@@ -420,140 +418,6 @@ TEST_CASE("two relays in real time: plans that do not arrive are events, counted
   for (const auto& r : rows_of(trace)) REQUIRE(r[col(header, "missing")] == "none");
 }
 
-TEST_CASE("two relays: when relay 1 dies relay 2 flies on without it as the engine does and the network reconnects, its airframe "
-          "loiters in the trace, the logs say so",
-          "[services][faults][fleet]") {
-  const auto dir = fresh_dir("relays-handover");
-  // Published scenario 4 at R = 20 km: around step 300 the two relays keep the network
-  // connected and it breaks when relay 1 dies (at any step of 280..360, in process); the
-  // survivor reconnects it within about 15..115 steps.
-  const std::string m = relays_mission(dir, domain::two_relays_relay_dies, 1200, 2, 4, 20);
-  Swarm s{m, dir, {}, {}};
-  s.start("recorder", {bin("uavrelay-recorder"), "--config", m});
-  s.start("relay1", {bin("uavrelay-relay"), "--config", m, "--relay-index", "1"});
-  s.start("relay2", {bin("uavrelay-relay"), "--config", m, "--relay-index", "2"});
-  for (int i = 1; i <= 3; ++i) s.tracker(i);
-  Process& clock = s.clock({"--max-steps-per-s", "100"});
-  const fs::path trace = dir / "out" / "traces" / "4_20_bridge_F2_K2.csv";
-  REQUIRE(eventually([&] { return count_lines(trace) > 290; }, 60));
-  s.by_name["relay1"]->signal(SIGKILL);  // not restarted: no launcher here
-  REQUIRE(s.by_name["relay1"]->wait(5) == 128 + SIGKILL);
-  // The clock went on without relay 1: completed with incomplete steps.
-  REQUIRE(clock.wait(240) == 3);
-  REQUIRE_THAT(clock.log(), Contains("went on without relay1"));
-  REQUIRE(s.by_name["recorder"]->wait(60) == 3);
-  const int relay2_rc = s.by_name["relay2"]->wait(60);
-  const std::string log2 = s.by_name["relay2"]->log();
-  INFO(log2);
-  REQUIRE(relay2_rc == follower_status_for(log2));  // 3 when it planned a step without relay 1's plan
-  REQUIRE_THAT(log2, Contains("relay1 silent for") || Contains("relay1 left"));
-  REQUIRE_THAT(log2, Contains("planning without it, its airframe loiters"));
-  REQUIRE_THAT(s.by_name["recorder"]->log(), Contains("relay1 silent for"));
-  const auto rows = rows_of(trace);
-  REQUIRE(rows.size() == 1200);  // every step is a row
-  const auto header = rows_header(trace);
-  const auto c1 = col(header, "relay_alive"), c2 = col(header, "relay2_alive"), x1 = col(header, "relay_x_m"),
-             y1 = col(header, "relay_y_m"), v1 = col(header, "relay_speed_mps"), x2 = col(header, "relay2_x_m");
-  // Relay 1 alive, then dead to the end (marked: its state is missing), loitering where it
-  // was, speed 0; relay 2 alive at the end and still flying.
-  std::size_t died = rows.size();
-  for (std::size_t k = 0; k < rows.size(); ++k) {
-    if (rows[k][c1] == "0") {
-      died = k;
-      break;
-    }
-  }
-  REQUIRE(died >= 290);
-  REQUIRE(died < rows.size() - 100);
-  for (std::size_t k = died; k < rows.size(); ++k) {
-    INFO("step " << k);
-    REQUIRE(rows[k][c1] == "0");
-    REQUIRE(rows[k][x1] == rows[died][x1]);
-    REQUIRE(rows[k][y1] == rows[died][y1]);
-    REQUIRE(rows[k][v1] == "0");
-    REQUIRE_THAT(rows[k][col(header, "missing")], Contains("relay1_state"));
-  }
-  REQUIRE(rows.back()[c2] == "1");
-  REQUIRE(rows.back()[x2] != rows[rows.size() - 50][x2]);
-  REQUIRE(summary_of(dir / "out").totals.incomplete_steps >= static_cast<long>(rows.size() - died));
-  // Connectivity: it held with both relays up to the death, broke with it, and relay 2
-  // alone connected the network again.
-  const auto connected = col(header, "graph_connected");
-  REQUIRE(rows[died - 1][connected] == "1");
-  REQUIRE(rows[died][connected] == "0");
-  std::size_t back = died;
-  while (back < rows.size() && rows[back][connected] == "0") ++back;
-  INFO("disconnected from step " << died << " to " << back);
-  REQUIRE(back < died + 200);
-  // The handover is the engine's: relay 2 planned without relay 1 from the step it found
-  // it silent, and the trace is the in-process run where relay 1 dies at that step, every
-  // column but the marks (the engine knows the dead relay; the recorder misses its state).
-  long silent_at = -1;
-  for (const char* what : {"relay1 silent for", "relay1 left"}) {
-    if (const auto at = log2.find(what); at != std::string::npos) {
-      const auto step_at = log2.find("at step ", at);
-      REQUIRE(step_at != std::string::npos);
-      silent_at = std::stol(log2.substr(step_at + 8));
-    }
-  }
-  REQUIRE(silent_at > 0);
-  std::istringstream engine(in_process_trace(m, {{1, static_cast<int>(silent_at)}}));
-  std::string line;
-  std::getline(engine, line);  // header
-  REQUIRE(split_csv(line) == header);
-  // Relay 1 killed between publishing a step's state and its plan (a few microseconds of
-  // each step) would make the recorder see it alive one step longer than relay 2 did.
-  const auto silent_step = static_cast<std::size_t>(silent_at);
-  const std::size_t same = died == silent_step ? rows.size() : std::min(died, silent_step);
-  if (died != silent_step) {
-    WARN("the recorder saw relay 1 die at step " << died << ", relay 2 at " << silent_at << ": compared up to the first");
-  }
-  for (std::size_t k = 0; k < rows.size() && k < same && std::getline(engine, line); ++k) {
-    INFO("step " << k);
-    auto want = split_csv(line);
-    auto got = rows[k];
-    want.resize(want.size() - 2);  // complete, missing
-    got.resize(got.size() - 2);
-    REQUIRE(got == want);
-  }
-}
-
-TEST_CASE("two relays under the launcher: a killed relay is restarted, resumes where its airframe is and plans with the other again",
-          "[services][faults][fleet][launch]") {
-  const auto dir = fresh_dir("relays-restart");
-  const std::string m = relays_mission(dir, domain::two_relays_launcher, 1500, 2);
-  Process launch({bin("uavrelay-launch"), m, "--no-plots", "--child-args", "clock=--max-steps-per-s 100"},
-                 (dir / "launch.log").string(), (dir / "launch.stderr").string());
-  const fs::path trace = dir / "out" / "traces" / "5_100_bridge_F2_K2.csv";
-  REQUIRE(eventually([&] { return count_lines(trace) > 300; }, 60));
-  REQUIRE(std::system(("pkill -KILL -f -- 'uavrelay-relay.*[-]-relay-index 1 .*[-]-domain " + std::to_string(domain::two_relays_launcher) + "'").c_str()) == 0);
-  const int rc = launch.wait(240);
-  const std::string log = launch.log(), err = slurp(dir / "launch.stderr");
-  INFO(log << "\nstderr:\n" << err);
-  std::string line_of_log;
-  REQUIRE(rc == recorder_status_for(trace, log));  // lockstep: any process's 3 is a marked row
-  REQUIRE_THAT(err, Contains("relay1 died (killed by signal 9): the mission flies on; restarting it in 0.5 s"));
-  REQUIRE_THAT(err, Contains("relay1: restarting"));
-  REQUIRE_THAT(log, Contains("resuming at step"));  // from relay1_airframe.state
-  // Its last line names its status, 3 only for a reason it logged (steps skipped, or planned without relay 2's plan).
-  std::string relay1_lines;
-  for (std::istringstream in(log); std::getline(in, line_of_log);) {
-    if (line_of_log.rfind("relay1   |", 0) == 0) relay1_lines += line_of_log + "\n";
-  }
-  REQUIRE_THAT(log, Contains(fmt::format("relay1   | info: {} at step 1499", mission::describe_exit(follower_status_for(relay1_lines)))));
-  const auto rows = rows_of(trace);
-  REQUIRE(rows.size() == 1500);
-  const auto header = rows_header(trace);
-  // Both alive at the end, relay 1 flying again (it planned after the restart).
-  REQUIRE(rows.back()[col(header, "relay_alive")] == "1");
-  REQUIRE(rows.back()[col(header, "relay2_alive")] == "1");
-  REQUIRE(rows.back()[col(header, "relay_x_m")] != rows[rows.size() - 100][col(header, "relay_x_m")]);
-  // Relay 2 planned with relay 1 again: either it never gave relay 1 up (the restart
-  // was quicker than its wait) or it logged relay 1 back.
-  const bool gave_up = log.find("relay2   | warning: relay1 silent") != std::string::npos;
-  if (gave_up) REQUIRE_THAT(log, Contains("relay2   | info: relay1 is back"));
-}
-
 TEST_CASE("two relays: the live view serves both relays' topics and draws every step", "[services][fleet][viewing]") {
   const auto dir = fresh_dir("relays-view");
   const std::string m = relays_mission(dir, domain::two_relays_view, 200, 2);
@@ -724,26 +588,6 @@ TEST_CASE("the launcher flies on when a UAV dies and restarts it, aborts without
     INFO(domain);
     REQUIRE(eventually([&] { return std::system(cmd.c_str()) != 0; }, 20));
   }
-}
-
-TEST_CASE("hand-started services abort (status 4) when the clock dies", "[services][faults]") {
-  const auto dir = fresh_dir("clock-dies");
-  Swarm s{mission_yaml(dir, domain::clock_dies, 3000), dir, {}, {}};
-  Process& clock = s.paced();
-  const fs::path trace = dir / "out" / "traces" / "1_100_hybrid_F4.csv";
-  REQUIRE(eventually([&] { return count_lines(trace) > 20; }, 60));
-  clock.signal(SIGKILL);
-  for (const char* name : {"recorder", "relay", "tracker1", "tracker2", "tracker3"}) {
-    INFO(name << ": " << s.by_name[name]->log());
-    REQUIRE(s.by_name[name]->wait(60) == 4);
-    REQUIRE_THAT(s.by_name[name]->log(), Contains("the clock is gone"));
-  }
-  // Every step the clock announced is a row, in order; the summary says partial.
-  const auto summary = summary_of(dir / "out");
-  REQUIRE(summary.status == sim::RunStatus::kPartial);
-  const auto rows = rows_of(trace);
-  REQUIRE(static_cast<long>(rows.size()) == summary.totals.steps);
-  for (std::size_t k = 0; k < rows.size(); ++k) REQUIRE(std::stol(rows[k][0]) == static_cast<long>(k));
 }
 
 TEST_CASE("missions on one domain: a second one with the same namespace is refused, namespaces fly side by side",
@@ -1415,25 +1259,6 @@ TEST_CASE("fleet control by topic: every process's health, STOP ends the mission
   REQUIRE_THAT(s.by_name["recorder"]->log(), !Contains(": complete"));
 }
 
-TEST_CASE("launcher: a STOP keeps status 0 and the last line says where the mission stopped, never complete", "[services][fleet]") {
-  const auto dir = fresh_dir("launch-stop");
-  const std::string m = mission_yaml(dir, domain::launch_stop, 3000);  // lockstep, paced: 30 s if nobody stops it
-  Process launch({bin("uavrelay-launch"), m, "--no-plots", "--child-args", "clock=--max-steps-per-s 100"}, (dir / "launch.log").string());
-  const fs::path trace = dir / "out" / "traces" / "1_100_hybrid_F4.csv";
-  REQUIRE(eventually([&] { return count_lines(trace) > 20; }, 120));
-  REQUIRE(ctl(m, {"stop"}, dir / "stop.log") == 0);
-  REQUIRE(launch.wait(120) == 0);
-  const std::string log = launch.log();
-  INFO(log);
-  const auto summary = summary_of(dir / "out");
-  REQUIRE(summary.status == sim::RunStatus::kPartial);
-  REQUIRE(summary.totals.steps < 3000);
-  const std::string last_line = log.substr(log.rfind("mission status"));
-  REQUIRE(last_line == "mission status 0: stopped at step " + std::to_string(summary.totals.steps - 1) + " (partial) (" +
-                           std::to_string(summary.totals.steps) + " steps recorded, 0 incomplete)\n");
-  REQUIRE_THAT(log, !Contains("mission status 0: complete"));
-}
-
 TEST_CASE("fleet control by topic: ABORT stops every process at once with status 4", "[services][fleet]") {
   const auto dir = fresh_dir("fleet-abort");
   Swarm s{mission_yaml(dir, domain::fleet_abort, 3000), dir, {}, {}};
@@ -1550,44 +1375,6 @@ TEST_CASE("a killed recorder loses no row it reported, at most the rows in fligh
 // that mission's airframe record there and resumed it (status 3, a trace unlike the
 // in-process run's from the first row). The record names its run (the clock's run id,
 // scenario, seed): another run's is not resumed, and the relay says so.
-TEST_CASE("a relay never resumes another mission run's airframe record: launched again into an interrupted mission's out, "
-          "the mission is the in-process run",
-          "[services][lockstep][airframe]") {
-  const auto dir = fresh_dir("airframe-other-run");
-  const std::string m = mission_yaml(dir, domain::airframe_other_run, 600);
-  const fs::path trace = dir / "out" / "traces" / "1_100_hybrid_F4.csv";
-  const fs::path airframe = dir / "out" / "relay_airframe.state";
-  std::int64_t interrupted_at = -1;
-  {
-    Process launch({bin("uavrelay-launch"), m, "--no-plots", "--child-args", "clock=--max-steps-per-s 100"},
-                   (dir / "first.log").string());
-    REQUIRE(eventually([&] { return count_lines(trace) > 100; }, 90));
-    launch.signal(SIGINT);
-    REQUIRE(launch.wait(30) == 130);
-    std::stringstream text;
-    text << std::ifstream(airframe).rdbuf();
-    const auto record = mission::parse_airframe(text.str());
-    REQUIRE(record);
-    interrupted_at = record->step;
-    REQUIRE(interrupted_at > 90);
-    REQUIRE(interrupted_at < 599);
-  }
-  Process again({bin("uavrelay-launch"), m, "--no-plots"}, (dir / "again.log").string());
-  REQUIRE(again.wait(240) == 0);
-  const std::string log = again.log();
-  INFO(log);
-  REQUIRE_THAT(log, Contains("relay    | warning: " + airframe.string() + " holds the airframe record of another mission run (step " +
-                             std::to_string(interrupted_at) + "; run "));
-  REQUIRE(log.find("resuming at step") == std::string::npos);
-  REQUIRE(slurp(trace) == in_process_trace(m));
-  REQUIRE_FALSE(fs::exists(airframe));  // the mission completed: the next one starts fresh
-}
-
-// Issue 31: processes of two builds with different messages waited for each other until
-// the start timed out ("participants never ready"). Every participant announces its
-// mission protocol version; a process that meets another version in its namespace
-// refuses to start, naming both (status 2). The other participants here are this
-// test's own, kept alive while the service starts, so the meeting is certain.
 TEST_CASE("a process that meets a participant of its mission speaking another protocol version refuses to start, naming both",
           "[services][protocol]") {
   const auto dir = fresh_dir("protocol");

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 
+#include "uavrelay/mission/exit_status.hpp"
+
 namespace uavrelay::mission {
 
 TickFollower::TickFollower(FollowerSettings settings, double now_s)
@@ -69,6 +71,15 @@ FollowerNext TickFollower::poll(double now_s, bool clock_alive) {
     out.event = FollowerEvent::kClockLost;
   }
   return out;
+}
+
+int follow_status(FollowEnd end, std::int64_t gaps, bool count_gaps, int signal_status) {
+  switch (end) {
+    case FollowEnd::kSignalled: return signal_status;
+    case FollowEnd::kClockLost: return code(ExitStatus::kAborted);
+    case FollowEnd::kFinished: break;
+  }
+  return count_gaps && gaps > 0 ? code(ExitStatus::kIncomplete) : code(ExitStatus::kComplete);
 }
 
 }  // namespace uavrelay::mission

@@ -49,6 +49,18 @@ struct FollowerNext {
   bool announce_ready = false;  ///< publish "ready" (step -1) now
 };
 
+/// How following the clock ended for a process.
+enum class FollowEnd {
+  kFinished,   ///< the last tick was handed out
+  kClockLost,  ///< the clock died or never came
+  kSignalled,  ///< a signal or an ABORT command stopped the process
+};
+
+/// A follower's exit status (README, "Exit status"): 0 finished, 3 finished having
+/// skipped `gaps` > 0 steps (when `count_gaps`: the recorder counts rows instead), 4 the
+/// clock lost, `signal_status` (128 + n, or 4 after ABORT) when signalled.
+[[nodiscard]] int follow_status(FollowEnd end, std::int64_t gaps, bool count_gaps, int signal_status);
+
 class TickFollower {
  public:
   explicit TickFollower(FollowerSettings settings, double now_s);

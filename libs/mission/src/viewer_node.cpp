@@ -82,7 +82,8 @@ std::vector<ViewStep> ViewAssembler::ready() {
   std::vector<ViewStep> out;
   const auto& roster = settings_.roster;
   for (auto it = partial_.begin(); it != partial_.end();) {
-    const auto& [k, part] = *it;
+    const std::int64_t k = it->first;
+    const Partial& part = it->second;  // (not a structured binding: clang 14 cannot capture one)
     const auto lead_it = std::find_if(part.state.begin(), part.state.end(), [](const auto& x) { return x.has_value(); });
     const auto lead = static_cast<std::size_t>(lead_it - part.state.begin());  // relays: none
     const bool lead_estimates = lead < settings_.relays && part.estimates[lead].size() >= part.state[lead]->estimate_count;

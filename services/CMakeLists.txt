@@ -6,7 +6,7 @@ foreach(f ${UAVRELAY_DDS_PROFILES})
   configure_file(${f} ${CMAKE_BINARY_DIR}/share/uavrelay/dds/${n} COPYONLY)
 endforeach()
 
-uavrelay_library(service_common SOURCES common/process.cpp common/join.cpp common/startup.cpp common/ticks.cpp common/control.cpp common/samples.cpp
+uavrelay_library(service_common SOURCES common/process.cpp common/join.cpp common/startup.cpp common/ticks.cpp common/control.cpp common/samples.cpp common/observers.cpp
   PUBLIC_DEPS uavrelay::transport uavrelay::msgs uavrelay::config uavrelay::sim uavrelay::mission uavrelay::cli uavrelay::mcap uavrelay::viewing uavrelay::security uavrelay::build_info
               spdlog::spdlog CLI11::CLI11
   INTERNAL)

@@ -6,6 +6,7 @@
 #include <chrono>
 #include <random>
 
+#include "../common/observers.hpp"
 #include "../common/service.hpp"
 #include "uavrelay/cli/cli.hpp"
 #include "uavrelay/config/limits.hpp"
@@ -79,8 +80,9 @@ class DdsClockPorts final : public mission::ConductorPorts {
       : owned_(join_mission(m, "clock")), p_(*owned_), m_(m),
         ticks_(p_.writer<msg::ClockTickPubSubType>(m.topics.clock(), transport::kClockQos)),
         done_(p_.reader<msg::StepDonePubSubType>(m.topics.step_done(), transport::kStepDoneQos, m.step_done_history())),
-        control_(p_, m, "clock"), startup_(m, mission::Role::kClock) {
+        control_(p_, m, "clock"), startup_(m, mission::Role::kClock), observers_(p_, m) {
     loop_.attach(done_);
+    observers_.watch(ticks_);
     // Secure missions: the ticks must reach every participant (a start probe each one
     // acknowledged), their reports this reader. A participant pair that matches nothing
     // is the other side's to fix first: the clock waits longest (mission/roles.hpp).
@@ -89,7 +91,10 @@ class DdsClockPorts final : public mission::ConductorPorts {
     startup_.need(done_, peers);
   }
   /// The way out of a finished mission (services::finish).
-  int finish(int status) { return services::finish(p_, control_, status, "ticks"); }
+  int finish(int status) {
+    observers_.say_undeclared();
+    return services::finish(p_, control_, status, "ticks");
+  }
 
   bool write_tick(const mission::ConductorTick& t) override {
     msg::ClockTick tick;
@@ -97,7 +102,10 @@ class DdsClockPorts final : public mission::ConductorPorts {
     tick.run_id(t.run_id);
     tick.start_utc_ns(t.start_utc_ns);
     tick.last(t.last);
-    return ticks_.write(tick);
+    // Declared observers: each tick acknowledged by every reader before the barrier goes on.
+    if (!ticks_.write(tick)) return false;
+    observers_.wait_acked(t.step);  // (false: stopped, which the conductor sees next)
+    return true;
   }
   void take_reports(std::vector<mission::ConductorReport>& out) override {
     got_.clear();
@@ -124,7 +132,7 @@ class DdsClockPorts final : public mission::ConductorPorts {
   bool stop_requested() override { return services::stop_requested().load(); }
   bool startup_settled() override {
     startup_.poll();
-    return startup_.settled();
+    return startup_.settled() && observers_.present();
   }
   void check_peers() override { check_protocol(p_, m_, "clock"); }
   bool start_commanded() override { return control_.start_commanded(); }
@@ -150,6 +158,7 @@ class DdsClockPorts final : public mission::ConductorPorts {
   transport::WaitLoop loop_;
   ControlChannel control_;
   StartupMatches startup_;
+  Observers observers_;
   std::vector<msg::StepDone> got_;
   std::vector<double> received_s_;
 };

@@ -5,6 +5,7 @@
 // secure start's matches, wired as the mission protocol needs them.
 #include <string>
 
+#include "observers.hpp"
 #include "service.hpp"
 #include "uavrelay/cli/cli.hpp"
 
@@ -15,8 +16,10 @@ class Follower {
   /// `settings`: the tick source's (follower_settings(m) unless the service restarts
   /// into a run, as a relay does).
   Follower(transport::Participant& p, const Mission& m, const std::string& name, Role role, mission::FollowerSettings settings)
-      : participant_(p), reporter(p, m, name), ticks(p, m, reporter, loop, settings), control(p, m, name), startup(m, role) {
+      : participant_(p), reporter(p, m, name), ticks(p, m, reporter, loop, settings), control(p, m, name), startup(m, role),
+        observers(p, m) {
     ticks.report_to(control);
+    ticks.observe(observers);
   }
   Follower(transport::Participant& p, const Mission& m, const std::string& name, Role role)
       : Follower(p, m, name, role, follower_settings(m)) {}
@@ -41,7 +44,10 @@ class Follower {
   int follow(bool report_steps, bool count_gaps, Idle&& idle, Step&& step) {
     while (const auto tick = ticks.next(idle)) {
       if (const std::optional<int> end = step(*tick)) return *end;
-      if (report_steps) reporter.done(tick->step);
+      if (report_steps) {
+        if (!observers.wait_acked(tick->step)) return signal_exit();  // (declared observers: each step acknowledged first)
+        reporter.done(tick->step);
+      }
     }
     return ticks.end_status(count_gaps);
   }
@@ -49,7 +55,10 @@ class Follower {
   /// The way out: commands still waiting said and the last health sample out, the
   /// writers flushed. A mission's normal end (0 or 3) leaves the domain by lease and does
   /// not return (leave_by_lease: close files first); any other status is returned.
-  int finish(int status, const char* what = "samples") { return services::finish(participant_, control, status, what); }
+  int finish(int status, const char* what = "samples") {
+    observers.say_undeclared();
+    return services::finish(participant_, control, status, what);
+  }
 
  private:
   transport::Participant& participant_;
@@ -60,6 +69,7 @@ class Follower {
   TickSource ticks;
   ControlChannel control;
   StartupMatches startup;
+  Observers observers;  ///< declared readers outside the mission: the service watches its data writers
 };
 
 }  // namespace uavrelay::services

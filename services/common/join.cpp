@@ -32,6 +32,9 @@ void add_mission_options(CLI::App& app, MissionOptions& o, const std::string& ar
                                 "ADDR:PORT of a Fast DDS Discovery Server (repeat for ids 0, 1, ...; overrides the mission's discovery)");
   app.add_option("--peer", o.peers, "ADDR[:PORT] of an initial peer: unicast discovery, no multicast (repeat; overrides the mission's discovery)")
       ->excludes(server);
+  app.add_option("--observers", o.observers,
+                 "readers outside the mission that must receive every sample (lockstep waits for them; overrides mission.observers)")
+      ->check(CLI::Range(0, config::limits::kMaxObservers));
   app.add_option("--announce-protocol", o.announce_protocol, "testing: announce this mission protocol version")
       ->check(CLI::Range(1, 1000))
       ->group("");
@@ -64,6 +67,7 @@ Mission load_mission(const MissionOptions& o, const std::string& argv0) {
   apply_discovery_options(o, m.config.discovery);
   if (const auto why = config::security_discovery_conflict(m.config)) throw cli::UsageError("--discovery-server: " + *why);
   if (o.announce_protocol > 0) m.protocol = o.announce_protocol;
+  if (o.observers >= 0) m.config.observers = o.observers;
   auto trajs = config::build_trajectories(m.config.scenario);
   const auto it = std::find_if(trajs.begin(), trajs.end(), [&](const auto& t) { return t.name == m.config.scenario_id; });
   if (it == trajs.end()) throw std::logic_error("mission scenario not built: " + m.config.scenario_id);  // checked by the loader

@@ -78,6 +78,7 @@ struct MissionOptions {
   std::vector<std::string> discovery_servers;  ///< ADDR:PORT each: server discovery (overrides the mission)
   std::vector<std::string> peers;              ///< ADDR[:PORT] each: unicast peers (overrides the mission)
   int announce_protocol = 0;                   ///< testing: announce this protocol version instead of ours
+  int observers = -1;                          ///< >= 0 overrides mission.observers
 };
 /// The flags' discovery over the mission's (UsageError naming the flag when one is bad).
 void apply_discovery_options(const MissionOptions& options, config::Discovery& discovery);
@@ -261,6 +262,8 @@ class StepReporter {
 /// Follows the clock (mission::TickFollower over the clock topic). `idle` runs on
 /// every wake-up: the caller drains its other readers there, so no condition stays
 /// triggered and nothing busy-waits.
+class Observers;
+
 class TickSource {
  public:
   TickSource(transport::Participant& p, const Mission& m, StepReporter& reporter, transport::WaitLoop& loop,
@@ -286,6 +289,8 @@ class TickSource {
   /// Polls `startup` on every wake-up until the first tick; the ticks and this
   /// process's reports are among what it needs.
   void watch(StartupMatches& startup);
+  /// Announce readiness only once the declared observers are there (observers.hpp).
+  void observe(Observers& observers) { observers_ = &observers; }
   [[nodiscard]] const mission::TickFollower& follower() const { return follower_; }
   /// The first tick this process received (its run id and start time are the run's).
   [[nodiscard]] const std::optional<mission::Tick>& first_tick() const { return first_; }
@@ -301,6 +306,7 @@ class TickSource {
   std::function<bool()> ready_;
   ControlChannel* control_ = nullptr;
   StartupMatches* startup_ = nullptr;
+  Observers* observers_ = nullptr;
   double settings_lost_s_;
   mission::FollowEnd end_ = mission::FollowEnd::kFinished;
   int signal_status_ = 0;

@@ -1,6 +1,8 @@
 // Following the clock: the step reports and the tick source over the library's TickFollower.
 #include "service.hpp"
 
+#include "observers.hpp"
+
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -80,7 +82,8 @@ std::optional<mission::Tick> TickSource::next(const std::function<std::size_t()>
     // 2 s liveliness lease lapse; a dead clock is also unmatched after the 3 s
     // participant lease).
     const auto n = follower_.poll(wall_s(), reader_.alive_writers() > 0 || reader_.matched() > 0);
-    if (n.announce_ready && (!ready_ || ready_()) && (startup_ == nullptr || startup_->settled())) {
+    if (n.announce_ready && (!ready_ || ready_()) && (startup_ == nullptr || startup_->settled()) &&
+        (observers_ == nullptr || observers_->present())) {
       reporter_.done(-1);
       if (control_ != nullptr) control_->set(msg::ProcessHealth_Constants::READY);
     }

@@ -28,6 +28,7 @@ struct LaunchOptions {
   std::string out_dir;
   int domain = -1;
   double time_scale = 0.0;
+  int observers = -1;
   bool no_plots = false;
   bool record_mcap = false;
   bool restart_on = false, restart_off = false;
@@ -45,6 +46,10 @@ inline void add_launch_options(CLI::App& app, LaunchOptions& o, const char* argv
   app.add_option("--time-scale", o.time_scale, "run in real time at this speed-up instead of lockstep")
       ->check(cli::in_range(config::limits::kMinTimeScale, config::limits::kMaxTimeScale));
   app.add_flag("--no-plots", o.no_plots, "skip the trajectory PNG");
+  app.add_option("--observers", o.observers,
+                 "readers outside the mission (rosbag2, uavrelay-view) that must receive every sample: lockstep waits for "
+                 "them (overrides mission.observers; docs/ros2.md)")
+      ->check(CLI::Range(0, config::limits::kMaxObservers));
   app.add_flag("--mcap", o.record_mcap, "also record the mission's topics into <out>/mission.mcap (Foxglove, rosbag2: docs/viewing.md)");
   auto* on = app.add_flag("--restart", o.restart_on, "restart a UAV process that dies (default: the mission's restart key, on-failure)");
   app.add_flag("--no-restart", o.restart_off, "never restart a UAV process")->excludes(on);
@@ -116,6 +121,7 @@ inline Launch prepare(LaunchOptions o, const char* argv0) {
   s.out_dir = o.out_dir.empty() ? m.out_dir : o.out_dir;
   s.domain = o.domain >= 0 ? o.domain : m.domain_id;
   s.time_scale = o.time_scale;
+  s.observers = o.observers;
   s.discovery_servers = o.discovery_servers;
   s.peers = o.peers;
   if (o.start_server) s.own_discovery_server = std::pair{m.discovery.servers.front().address, m.discovery.servers.front().port};

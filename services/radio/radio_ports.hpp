@@ -72,6 +72,7 @@ class DdsRadio {
     follower_.startup.need(decisions_, 1);
     follower_.startup.need(relay_state_, 1);
     follower_.watch_start();
+    follower_.observers.watch(decisions_);
     // The relay must read the decisions from step 0 on.
     follower_.ticks.ready_when([this] { return decisions_.matched() > 0; });
   }

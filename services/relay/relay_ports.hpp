@@ -70,6 +70,9 @@ class DdsRelayPorts final : public mission::RelayPorts {
     for (auto& entry : peer_plans_) follower_.startup.need(entry.second, 1);
     if (decisions_) follower_.startup.need(*decisions_, 1);
     follower_.watch_start();
+    follower_.observers.watch(state_);
+    follower_.observers.watch(est_);
+    follower_.observers.watch(plan_);
     follower_.ticks.ready_when([this] {
       // The plans are VOLATILE: a relay that starts before its peers' plan writers matched
       // would miss their first plans.

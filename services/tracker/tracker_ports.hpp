@@ -82,6 +82,8 @@ class DdsTracker {
     follower.startup.need(ports_.telemetry, std::max(1, m.run.fleet.relays));
     follower.startup.need(ports_.truth, 1);
     follower.watch_start();
+    follower.observers.watch(ports_.telemetry);
+    follower.observers.watch(ports_.truth);
   }
   /// Between ticks: the autopilot's samples taken.
   std::size_t idle() {
@@ -92,6 +94,7 @@ class DdsTracker {
   void step(const mission::Tick& tick) {
     if (autopilot_ != nullptr) autopilot_->on_tick(tick.t_s);
     loop_.step(tick.step, tick.t_s);
+    if (!follower.observers.wait_acked(tick.step)) return;  // (stopped: the tick source says so next)
     follower.reporter.done(tick.step);
     if (tick.step == o_.die_at) {
       spdlog::warn("crashing after step {} (--crash-after-step)", tick.step);

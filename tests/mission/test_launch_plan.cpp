@@ -47,11 +47,12 @@ TEST_CASE("launch plan: recorder, every relay, the radio, the trackers and the c
   CHECK(std::none_of(plan.begin(), plan.end(), [](const auto& c) { return c.server; }));
 }
 
-TEST_CASE("launch plan: one relay keeps the name relay, and a radio, real time, discovery, MCAP and an own discovery server", "[mission][launch]") {
+TEST_CASE("launch plan: one relay keeps the name relay, and a radio, real time, observers, discovery, MCAP and an own discovery server", "[mission][launch]") {
   LaunchSettings s = fleet();
   s.relays = 1;
   s.radio = true;
   s.time_scale = 2.5;
+  s.observers = 1;
   s.discovery_servers = {"127.0.0.1:11811"};
   s.own_discovery_server = std::pair{std::string("127.0.0.1"), 11811};
   s.record_mcap = true;
@@ -60,16 +61,16 @@ TEST_CASE("launch plan: one relay keeps the name relay, and a radio, real time, 
   CHECK(plan[0].argv == std::vector<std::string>{"fast-discovery-server", "-i", "0", "-l", "127.0.0.1", "-p", "11811"});
   CHECK(plan[0].server);
   CHECK(plan[1].argv == std::vector<std::string>{"/opt/bin/uavrelay-recorder", "--out", "out", "--mcap", "mission.mcap", "--config", "m.yaml",
-                                                 "--domain", "42", "--time-scale", "2.5", "--discovery-server", "127.0.0.1:11811"});
+                                                 "--domain", "42", "--time-scale", "2.5", "--observers", "1", "--discovery-server", "127.0.0.1:11811"});
   CHECK(plan[2].argv == std::vector<std::string>{"/opt/bin/uavrelay-relay", "--out", "out", "--config", "m.yaml", "--domain", "42",
-                                                 "--time-scale", "2.5", "--discovery-server", "127.0.0.1:11811"});
+                                                 "--time-scale", "2.5", "--observers", "1", "--discovery-server", "127.0.0.1:11811"});
   CHECK_FALSE(plan[3].uav);  // the radio is infrastructure
   s.discovery_servers.clear();
   s.own_discovery_server.reset();
   s.peers = {"10.0.0.2", "10.0.0.3:7412"};
   const auto peers = launch_plan(s);
   CHECK(peers[0].argv == std::vector<std::string>{"/opt/bin/uavrelay-recorder", "--out", "out", "--mcap", "mission.mcap", "--config", "m.yaml",
-                                                  "--domain", "42", "--time-scale", "2.5", "--peer", "10.0.0.2", "--peer", "10.0.0.3:7412"});
+                                                  "--domain", "42", "--time-scale", "2.5", "--observers", "1", "--peer", "10.0.0.2", "--peer", "10.0.0.3:7412"});
 }
 
 TEST_CASE("launch plan: --child-args appends words to the named child only, and a malformed spec or an unknown name is refused", "[mission][launch]") {

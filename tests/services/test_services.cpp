@@ -39,6 +39,11 @@
 #include "px4_msgs/msg/VehicleLocalPositionPubSubTypes.h"
 #include "uavrelay/autopilot/px4.hpp"
 #include "uavrelay_msgs/msg/TrackerTelemetryPubSubTypes.h"
+#include "uavrelay_msgs/msg/ClockTickPubSubTypes.h"
+#include "uavrelay_msgs/msg/RelayPlanPubSubTypes.h"
+#include "uavrelay_msgs/msg/RelayStatePubSubTypes.h"
+#include "uavrelay_msgs/msg/SimTruthPubSubTypes.h"
+#include "uavrelay_msgs/msg/TrackerEstimatePubSubTypes.h"
 
 // LeakSanitizer: Fast DDS 2.9.1 leaks the identity handle (and its OpenSSL objects) of
 // a participant that its own access control refuses (PKIDH::get_identity_handle, in
@@ -2527,4 +2532,123 @@ TEST_CASE("UDP receive buffers: a fleet's request above net.core.rmem_max is sai
   // A fleet of 16 trackers asks for nothing; 64 for 32 KiB per participant.
   CHECK(mission::udp_receive_buffer_bytes({16, 1, false, 3}) == 0);
   CHECK(mission::udp_receive_buffer_bytes({64, 1, false, 3}) == 67 * 32 * 1024);
+}
+
+// A reader outside the mission, in a process of its own (as rosbag2 records a mission):
+// every data topic of a three-tracker mission, reliable, with readers deep enough to hold
+// the whole mission, so that what it misses is what never reached it. The test stops and
+// continues it (SIGSTOP, SIGCONT) so that it falls behind the lockstep mission. It counts
+// the distinct (topic, step, tracker) samples it got and prints them once the last tick
+// came and nothing more arrives.
+TEST_CASE("observer reader (started by the observer tests)", "[.observer-reader]") {
+  namespace um = uavrelay_msgs::msg;
+  const char* domain = std::getenv("UAVRELAY_OBSERVER_DOMAIN");
+  REQUIRE(domain != nullptr);
+  transport::Participant p({std::atoi(domain), "rosbag2-like-observer", qos_file(), "", {}, {}});
+  const transport::Topics t;
+  const transport::History deep{5000};
+  transport::WaitLoop loop;
+  auto clock = p.reader<um::ClockTickPubSubType>(t.clock(), transport::kClockQos, deep);
+  auto state = p.reader<um::RelayStatePubSubType>(t.relay_state(), transport::kRelayStateQos, deep);
+  auto estimates = p.reader<um::TrackerEstimatePubSubType>(t.relay_estimates(), transport::kRelayOutputQos, deep);
+  auto plan = p.reader<um::RelayPlanPubSubType>(t.relay_plan(), transport::kRelayOutputQos, deep);
+  std::vector<transport::Reader<TelemetryPubSub>> telemetry;
+  std::vector<transport::Reader<um::SimTruthPubSubType>> truth;
+  for (std::uint32_t id = 1; id <= 3; ++id) {
+    telemetry.push_back(p.reader<TelemetryPubSub>(t.telemetry(id), transport::kTelemetryQos, deep));
+    truth.push_back(p.reader<um::SimTruthPubSubType>(t.truth(id), transport::kTelemetryQos, deep));
+  }
+  loop.attach(clock);
+  std::map<std::string, std::set<std::pair<std::int64_t, std::uint32_t>>> got;
+  const auto keep = [&](auto& reader, const std::string& topic, auto id_of) {
+    std::vector<typename std::remove_reference_t<decltype(reader)>::Data> xs;
+    reader.take(xs);
+    for (const auto& x : xs) got[topic].insert({x.step(), id_of(x)});
+    return xs.size();
+  };
+  bool last = false;
+  auto quiet_since = std::chrono::steady_clock::now();
+  std::cout << "observer ready" << std::endl;
+  while (!last || std::chrono::steady_clock::now() - quiet_since < std::chrono::seconds(2)) {
+    loop.wait(std::chrono::milliseconds(50));
+    std::size_t n = 0;
+    std::vector<um::ClockTick> ticks;
+    clock.take(ticks);
+    for (const auto& x : ticks) {
+      got["clock"].insert({x.step(), 0});
+      last = last || x.last();
+    }
+    n += ticks.size();
+    n += keep(state, "relay/state", [](const auto&) { return 0u; });
+    n += keep(estimates, "relay/estimates", [](const auto& x) { return x.uav_id(); });
+    n += keep(plan, "relay/plan", [](const auto&) { return 0u; });
+    for (std::size_t i = 0; i < 3; ++i) {
+      n += keep(telemetry[i], "telemetry", [](const auto& x) { return x.uav_id(); });
+      n += keep(truth[i], "truth", [](const auto& x) { return x.uav_id(); });
+    }
+    if (n > 0) quiet_since = std::chrono::steady_clock::now();
+  }
+  for (const auto& [topic, samples] : got) std::cout << "got " << topic << " " << samples.size() << std::endl;
+}
+
+namespace {
+
+// A lockstep mission of `steps` steps with `observers` declared, flown while the observer
+// reader above is stopped for 250 ms of every 400: returns the observer's log, after
+// checking that every process of the mission ended with 0.
+std::string fly_with_observer(const std::string& name, int domain_id, int steps, int observers) {
+  const auto dir = fresh_dir(name);
+  const std::string m = mission_yaml(dir, domain_id, steps, fmt::format("  observers: {}\n", observers));
+  ::setenv("UAVRELAY_OBSERVER_DOMAIN", std::to_string(domain_id).c_str(), 1);
+  Process observer({fs::read_symlink("/proc/self/exe").string(), "[.observer-reader]"}, (dir / "observer.log").string());
+  ::unsetenv("UAVRELAY_OBSERVER_DOMAIN");
+  REQUIRE(eventually([&] { return observer.log().find("observer ready") != std::string::npos || !observer.running(); }, 60));
+  Swarm s{m, dir, {}, {}};
+  s.all_but_clock();
+  Process& clock = s.clock();
+  std::atomic<bool> flying{true};
+  std::thread slow([&] {  // a reader that falls behind: stopped for 250 ms of every 400
+    while (flying) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(150));
+      observer.signal(SIGSTOP);
+      std::this_thread::sleep_for(std::chrono::milliseconds(250));
+      observer.signal(SIGCONT);
+    }
+  });
+  const int clock_rc = clock.wait(240);
+  flying = false;
+  slow.join();
+  observer.signal(SIGCONT);
+  INFO("clock: " << clock.log());
+  REQUIRE(clock_rc == 0);
+  for (const char* p : {"recorder", "relay", "tracker1", "tracker2", "tracker3"}) {
+    INFO(p << ": " << s.by_name[p]->log());
+    REQUIRE(s.by_name[p]->wait(60) == 0);
+  }
+  REQUIRE(observer.wait(60) == 0);
+  return observer.log() + "\n" + s.by_name["relay"]->log() + s.by_name["tracker1"]->log();
+}
+
+}  // namespace
+
+TEST_CASE("observers: a declared reliable observer that keeps falling behind a lockstep mission receives every sample of every data topic",
+          "[services][observers]") {
+  const std::string log = fly_with_observer("observers-declared", domain::observers_declared, 300, 1);
+  INFO(log);
+  REQUIRE_THAT(log, Contains("got clock 300\n"));
+  REQUIRE_THAT(log, Contains("got relay/state 300\n"));
+  REQUIRE_THAT(log, Contains("got relay/plan 300\n"));
+  REQUIRE_THAT(log, Contains("got relay/estimates 900\n"));
+  REQUIRE_THAT(log, Contains("got telemetry 900\n"));
+  REQUIRE_THAT(log, Contains("got truth 900\n"));
+  REQUIRE_THAT(log, !Contains("not declared"));
+}
+
+TEST_CASE("observers: an undeclared one is not waited for, and every process whose topics it read says so, naming it",
+          "[services][observers]") {
+  const std::string log = fly_with_observer("observers-undeclared", domain::observers_undeclared, 300, 0);
+  INFO(log);
+  for (const std::string topic : {"rt/relay/state", "rt/relay/estimates", "rt/relay/plan", "rt/tracker1/telemetry", "rt/tracker1/truth"}) {
+    REQUIRE_THAT(log, Contains(topic + " was read by rosbag2-like-observer outside the mission, not declared (mission.observers: 0)"));
+  }
 }

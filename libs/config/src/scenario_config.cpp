@@ -756,6 +756,7 @@ MissionConfig parse_mission(const std::string& yaml, const std::string& file) {
     }
   }
   if (auto v = s.at("restart_limit"); v.defined()) m.restart_limit = int_in(v, 0, limits::kMaxRestarts);
+  if (auto v = s.at("observers"); v.defined()) m.observers = int_in(v, 0, limits::kMaxObservers);
   read_discovery(s, m.discovery);
   if (const auto why = security_discovery_conflict(m)) {
     (s.has("discovery") ? s.at("discovery") : s.has("discovery_servers") ? s.at("discovery_servers") : s.node()).fail(*why);

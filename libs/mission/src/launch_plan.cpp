@@ -15,6 +15,7 @@ std::vector<LaunchChild> launch_plan(const LaunchSettings& s) {
   const auto common = [&](std::vector<std::string> a) {
     a.insert(a.end(), {"--config", s.mission_file, "--domain", std::to_string(s.domain)});
     if (s.time_scale > 0.0) a.insert(a.end(), {"--time-scale", fmt::format("{}", s.time_scale)});
+    if (s.observers >= 0) a.insert(a.end(), {"--observers", std::to_string(s.observers)});
     for (const auto& e : s.discovery_servers) a.insert(a.end(), {"--discovery-server", e});
     for (const auto& e : s.peers) a.insert(a.end(), {"--peer", e});
     return a;

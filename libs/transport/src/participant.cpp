@@ -4,6 +4,7 @@
 #include <fastdds/dds/domain/DomainParticipantListener.hpp>
 #include <fastdds/dds/log/Log.hpp>
 #include <fastdds/rtps/attributes/ServerAttributes.h>
+#include <fastdds/rtps/builtin/data/ReaderProxyData.h>
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 #include <fastrtps/utils/IPLocator.h>
 
@@ -140,15 +141,38 @@ class Participant::Discovery : public dds::DomainParticipantListener {
  public:
   void on_participant_discovery(dds::DomainParticipant*, eprosima::fastrtps::rtps::ParticipantDiscoveryInfo&& info) override {
     using Status = eprosima::fastrtps::rtps::ParticipantDiscoveryInfo;
-    std::ostringstream guid;
-    guid << info.info.m_guid;
+    std::ostringstream prefix;
+    prefix << info.info.m_guid.guidPrefix;
     const std::lock_guard<std::mutex> lock(mutex_);
     if (info.status == Status::DISCOVERED_PARTICIPANT || info.status == Status::CHANGED_QOS_PARTICIPANT) {
       const auto& ud = info.info.m_userData.data_vec();
-      peers_[guid.str()] = Peer{info.info.m_participantName.to_string(), std::string(ud.begin(), ud.end())};
+      peers_[prefix.str()] = Peer{info.info.m_participantName.to_string(), std::string(ud.begin(), ud.end())};
     } else {
-      peers_.erase(guid.str());
+      peers_.erase(prefix.str());
     }
+  }
+  void on_subscriber_discovery(dds::DomainParticipant*, eprosima::fastrtps::rtps::ReaderDiscoveryInfo&& info) override {
+    using Status = eprosima::fastrtps::rtps::ReaderDiscoveryInfo;
+    std::ostringstream guid, prefix;
+    guid << info.info.guid();
+    prefix << info.info.guid().guidPrefix;
+    const std::lock_guard<std::mutex> lock(mutex_);
+    if (info.status == Status::REMOVED_READER) {
+      readers_.erase(guid.str());
+      return;
+    }
+    readers_[guid.str()] = {info.info.topicName().to_string(), prefix.str(),
+                            info.info.m_qos.m_reliability.kind == eprosima::fastdds::dds::RELIABLE_RELIABILITY_QOS};
+  }
+  std::vector<RemoteReader> readers_of(const std::string& topic) const {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    std::vector<RemoteReader> out;
+    for (const auto& [g, r] : readers_) {
+      if (r.topic != topic || r.participant == own_) continue;  // (this participant's own readers)
+      const auto p = peers_.find(r.participant);
+      out.push_back({p != peers_.end() ? p->second.name : std::string(), r.reliable});
+    }
+    return out;
   }
   std::vector<Peer> peers() const {
     const std::lock_guard<std::mutex> lock(mutex_);
@@ -157,9 +181,21 @@ class Participant::Discovery : public dds::DomainParticipantListener {
     return out;
   }
 
+  void own(const std::string& prefix) {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    own_ = prefix;
+  }
+
  private:
+  struct Reader {
+    std::string topic;
+    std::string participant;  ///< its participant's GUID prefix
+    bool reliable = false;
+  };
   mutable std::mutex mutex_;
-  std::map<std::string, Peer> peers_;
+  std::string own_;                        ///< this participant's GUID prefix
+  std::map<std::string, Peer> peers_;      ///< by GUID prefix
+  std::map<std::string, Reader> readers_;  ///< remote readers, by GUID
 };
 
 Participant::Participant(const ParticipantSettings& s) {
@@ -194,6 +230,9 @@ Participant::Participant(const ParticipantSettings& s) {
                                                  "Fast DDS's SECURITY log lines above say which)"
                                                : ""));
   }
+  std::ostringstream own;
+  own << participant_->guid().guidPrefix;
+  discovery_->own(own.str());
   publisher_ = participant_->create_publisher(dds::PUBLISHER_QOS_DEFAULT);
   subscriber_ = participant_->create_subscriber(dds::SUBSCRIBER_QOS_DEFAULT);
   if (publisher_ == nullptr || subscriber_ == nullptr) throw TransportError("cannot create publisher/subscriber");
@@ -208,6 +247,7 @@ Participant::~Participant() {
 }
 
 std::vector<Peer> Participant::peers() const { return discovery_->peers(); }
+std::vector<RemoteReader> Participant::readers_of(const std::string& topic) const { return discovery_->readers_of(topic); }
 
 bool Participant::flush(std::chrono::milliseconds timeout) {
   std::vector<dds::DataWriter*> writers;

@@ -48,6 +48,8 @@ inline constexpr double kMinLeaseS = 0.1;
 inline constexpr double kMaxLeaseS = 600.0;
 /// mission.restart_limit: restarts per process in one mission.
 inline constexpr int kMaxRestarts = 1000;
+/// mission.observers: declared readers outside the mission.
+inline constexpr int kMaxObservers = 16;
 /// Any distance in the ENU frame (a start position, a start radius, a position noise):
 /// the largest range, 10 000 km.
 inline constexpr double kMaxDistanceM = kMaxRangeKm * 1000.0;

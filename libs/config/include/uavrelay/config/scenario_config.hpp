@@ -192,6 +192,12 @@ struct MissionConfig {
   /// The launcher restarts a UAV process (tracker, relay) that died, with back-off.
   bool restart = true;
   int restart_limit = 5;             ///< restarts per process before the launcher gives up on it
+  /// mission.observers: readers outside the mission (rosbag2, a ROS 2 tool, uavrelay-view)
+  /// that must receive every sample of the mission's data topics. Lockstep: the processes
+  /// start only once that many reliable readers of each of their topics are discovered,
+  /// and report a step done only once every matched reader acknowledged its samples
+  /// (docs/ros2.md, "Recording a lockstep mission"). 0: nobody is waited for.
+  int observers = 0;
   Discovery discovery;               ///< mission.discovery, .discovery_servers, .peers
   /// mission.start: auto (when everyone is ready) or command (a START on rt/mission/command).
   bool start_on_command = false;

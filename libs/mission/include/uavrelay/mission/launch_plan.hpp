@@ -19,6 +19,7 @@ struct LaunchSettings {
   std::string out_dir;
   int domain = 0;
   double time_scale = 0.0;   ///< > 0: every child runs in real time at this speed-up
+  int observers = -1;        ///< >= 0: every child's --observers (overrides mission.observers)
   std::vector<std::string> discovery_servers;  ///< ADDR:PORT each, passed to every child
   std::vector<std::string> peers;              ///< ADDR[:PORT] each, passed to every child
   /// Start fast-discovery-server (id 0) on this address and port first.

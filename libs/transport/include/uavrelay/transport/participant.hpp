@@ -97,6 +97,12 @@ struct Peer {
   std::string user_data;
 };
 
+/// A reader of another participant seen in discovery.
+struct RemoteReader {
+  std::string participant;  ///< its participant's name (empty: that participant not seen yet)
+  bool reliable = false;
+};
+
 /// The step of a start probe: a sample a writer of a secure mission writes once its
 /// readers matched, only to see it acknowledged (Fast DDS 2.9.1 can match a reader that
 /// never gets the writer's keys: docs/security.md, mission::StartupWatch). No protocol
@@ -243,6 +249,9 @@ class Participant {
   bool flush(std::chrono::milliseconds timeout);
   /// Participants discovered so far (alive ones), from discovery.
   [[nodiscard]] std::vector<Peer> peers() const;
+  /// The other participants' readers of `topic` seen in discovery (the topic's full
+  /// name, "rt/tracker1/telemetry").
+  [[nodiscard]] std::vector<RemoteReader> readers_of(const std::string& topic) const;
   /// What the host refused at creation (a receive buffer above net.core.rmem_max), one
   /// sentence each, for the service to log.
   [[nodiscard]] const std::vector<std::string>& warnings() const { return warnings_; }

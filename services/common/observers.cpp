@@ -1,0 +1,73 @@
+// Declared observers: who they are (discovery), their presence at the start and their
+// acknowledgements at each step (observers.hpp).
+#include "observers.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+
+namespace uavrelay::services {
+
+Observers::Observers(const transport::Participant& p, const Mission& m)
+    : p_(p), declared_(m.config.observers), wanted_(m.lockstep() ? m.config.observers : 0), lease_s_(m.config.lease_s) {
+  for (const auto& name : step_reporter_names(m)) mission_.insert(m.topics.participant(name));
+  mission_.insert(m.topics.participant(std::string(mission::role_spec(Role::kClock).name)));
+  if (m.config.observers > 0 && !m.lockstep()) {
+    spdlog::warn("mission.observers: {} declared, but a real-time mission waits for nobody (the wall clock paces it)", m.config.observers);
+  }
+}
+
+std::vector<std::string> Observers::outside(const std::string& topic) const {
+  std::vector<std::string> out;
+  for (const auto& r : p_.readers_of(topic)) {
+    if (r.reliable && !r.participant.empty() && mission_.count(r.participant) == 0) out.push_back(r.participant);
+  }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+bool Observers::present() {
+  if (!on()) return true;
+  for (const auto& topic : topics_) {
+    const auto readers = outside(topic);
+    if (static_cast<int>(readers.size()) >= wanted_) continue;
+    if (said_short_ != topic) {
+      said_short_ = topic;
+      spdlog::info("waiting for {} observer{} of {} (mission.observers; {} there now{}{})", wanted_, wanted_ == 1 ? "" : "s", topic,
+                   readers.size(), readers.empty() ? "" : ": ", fmt::join(readers, ", "));
+    }
+    return false;
+  }
+  return true;
+}
+
+bool Observers::wait_acked(std::int64_t step) {
+  if (!on()) return true;
+  const auto slice = std::chrono::milliseconds(100);
+  double waited_s = 0.0;
+  for (std::size_t i = 0; i < acked_.size(); ++i) {
+    while (!acked_[i](slice)) {
+      if (stop_requested().load()) return false;
+      waited_s += 0.1;
+      if (waited_s >= lease_s_ && waited_s - 0.1 < lease_s_) {
+        spdlog::warn("step {}: a reader of {} has not acknowledged it for {:g} s (an observer behind: the mission waits for it)", step,
+                     topics_[i], lease_s_);
+      }
+    }
+  }
+  return true;
+}
+
+void Observers::say_undeclared() const {
+  if (declared_ > 0) return;
+  for (const auto& topic : topics_) {
+    const auto readers = outside(topic);
+    if (readers.empty()) continue;
+    spdlog::warn("{} was read by {} outside the mission, not declared (mission.observers: 0): a reliable reader that fell more "
+                 "than the writer's history behind lost samples, and Fast DDS 2.9 does not count them; declare observers to have "
+                 "the mission wait for them",
+                 topic, fmt::join(readers, ", "));
+  }
+}
+
+}  // namespace uavrelay::services

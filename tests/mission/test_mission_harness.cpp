@@ -50,6 +50,17 @@ struct Script {
   std::map<std::uint32_t, Kill> tracker_killed;
   std::map<std::uint32_t, Kill> tracker_paused;  ///< SIGSTOP as this step's tick arrives, SIGCONT `restart_after_s` later
   std::optional<std::int64_t> radio_refuses_at;  ///< the middleware refuses the radio's decision of this step
+  struct Pause {
+    std::int64_t before_step;  ///< the clock process is stopped (SIGSTOP) before it ticks this step
+    double for_s;              ///< ... and continued (SIGCONT) this much later
+  };
+  std::optional<Pause> clock_paused;
+  struct LatePlan {
+    std::size_t from;  ///< relay (0-based) whose plan of `step` reaches the others `delay_s` late
+    std::int64_t step;
+    double delay_s;
+  };
+  std::optional<LatePlan> plan_late;
   double step_wall_s = 0.0;  ///< wall time each step takes once its tick went out (0: none)
   std::optional<std::int64_t> clock_killed_at;  ///< the clock process dies (SIGKILL) instead of ticking this step
   std::optional<std::int64_t> tick_refused_at;  ///< the middleware refuses this step's tick (the clock ends with 1)
@@ -148,6 +159,11 @@ class Harness final : public ConductorPorts {
   bool write_tick(const ConductorTick& tick) override {
     if (script_.clock_killed_at == tick.step) throw ClockKilled{};
     if (script_.tick_refused_at == tick.step) return false;
+    if (script_.clock_paused && script_.clock_paused->before_step == tick.step) {  // stopped: its liveliness lapses, no tick
+      clock_alive_ = false;
+      for (double w = 0.0; w < script_.clock_paused->for_s; w += 0.25) advance(0.25);
+      clock_alive_ = true;
+    }
     tick_ = tick;
     history_.push_back(tick_of(tick));  // the clock's writer keeps the last four (KEEP_LAST 4)
     if (history_.size() > 4) history_.erase(history_.begin());
@@ -346,8 +362,14 @@ class Harness final : public ConductorPorts {
       } else {
         plan.positions_m.push_back(o.relay.next.position_m);
       }
+      const auto& late = h.script_.plan_late;
       for (std::size_t j = 0; j < h.relays_.size(); ++j) {
-        if (j != index && h.relays_[j] && !h.script_.plans_lost[j].count(index)) h.relays_[j]->ports.plans.push_back(plan);
+        if (j == index || !h.relays_[j] || h.script_.plans_lost[j].count(index)) continue;
+        if (late && late->from == index && late->step == o.step) {
+          h.late_plans_.push_back({h.t_s_ + late->delay_s, j, plan});
+        } else {
+          h.relays_[j]->ports.plans.push_back(plan);
+        }
       }
       h.recorder_io_.in.states.push_back(RelayStateIn{name, o.step, o.relay.state, static_cast<std::uint32_t>(o.estimates.size()), o.missed_uav_ids,
                                       o.missed_plans});
@@ -444,6 +466,14 @@ class Harness final : public ConductorPorts {
       for (const auto& [id, s] : latest_) relays_[0]->ports.inbox.push_back(s);
       fly_relay(0);
     }
+    for (auto it = late_plans_.begin(); it != late_plans_.end();) {  // a late plan arrives
+      if (t_s_ < it->due_s) {
+        ++it;
+        continue;
+      }
+      if (relays_[it->to]) relays_[it->to]->ports.plans.push_back(it->plan);
+      it = late_plans_.erase(it);
+    }
     if (tick_) follow_ticks();
     poll_recorder();
   }
@@ -470,7 +500,7 @@ class Harness final : public ConductorPorts {
   // Every live process's tick source takes the ticks due (the clock alive).
   void follow_ticks() {
     const auto take = [this](TickFollower& f) {
-      while (f.poll(t_s_, true).event == FollowerEvent::kTick) {
+      while (f.poll(t_s_, clock_alive_).event == FollowerEvent::kTick) {
       }
     };
     for (auto& t : trackers_) {
@@ -513,6 +543,13 @@ class Harness final : public ConductorPorts {
   std::optional<double> restart_at_s_;
   std::optional<ConductorTick> tick_;
   std::vector<Tick> history_;  ///< the clock's last ticks
+  bool clock_alive_ = true;     ///< false while the clock process is stopped
+  struct DelayedPlan {
+    double due_s;
+    std::size_t to;
+    PlanIn plan;
+  };
+  std::vector<DelayedPlan> late_plans_;
   std::optional<std::int64_t> last_tick_;
   std::vector<ConductorReport> reports_;
   Outcome out_;
@@ -942,4 +979,40 @@ TEST_CASE("mission harness: with the radio, a relay that stays dead: the radio d
   CHECK(out.clock == 3);
   CHECK(out.recorder == 3);
   CHECK(out.trackers == std::vector<int>(f.truth.ids.size(), 0));
+}
+
+TEST_CASE("mission harness: the clock paused (SIGSTOP) for 5 s, within the followers' wait: everyone waits, the in-process trace byte for byte, every role 0", "[mission][harness]") {
+  Script script;
+  script.clock_paused = Script::Pause{10, 5.0};
+  const Flown f(20, script);
+  CHECK(f.out.trace == f.expected);
+  CHECK(f.out.statuses() == std::vector<int>{0, 0, 0});  // clock, relay, recorder
+  CHECK(f.out.trackers == std::vector<int>(f.truth.ids.size(), 0));
+}
+
+TEST_CASE("mission harness: two relays, relay 2's plan of step 5 one second late (within the wait): nothing changes, the in-process trace", "[mission][harness][fleet]") {
+  Script script;
+  script.relays = 2;
+  script.plan_late = Script::LatePlan{1, 5, 1.0};
+  const Flown f(12, script);
+  CHECK(f.out.trace == f.expected);
+  CHECK(f.out.statuses() == std::vector<int>{0, 0, 0});
+  CHECK(f.out.peers == std::vector<int>{0});
+}
+
+TEST_CASE("mission harness: two relays, relay 2's plan of step 5 three seconds late (past the wait): relay 1 plans step 6 without it, that row marked, relay 1 and the recorder 3", "[mission][harness][fleet]") {
+  Script script;
+  script.relays = 2;
+  script.plan_late = Script::LatePlan{1, 5, 3.0};
+  const Flown f(12, script);
+  const auto& out = f.out;
+  REQUIRE(out.rows.size() == 12);
+  check_in_process_prefix(f, 6);
+  for (std::size_t k = 0; k < 12; ++k) {
+    INFO("step " << k);
+    CHECK(out.rows[k].missing == (k == 6 ? std::vector<std::string>{"relay2_plan"} : std::vector<std::string>{}));
+  }
+  CHECK(out.said("[relay1] step 6: planned without the plan of relay 2 (late or silent)"));
+  CHECK(out.statuses() == std::vector<int>{0, 3, 3});  // clock, relay 1, recorder
+  CHECK(out.peers == std::vector<int>{0});
 }

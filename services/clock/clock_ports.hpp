@@ -83,6 +83,7 @@ class DdsClockPorts final : public mission::ConductorPorts {
         control_(p_, m, "clock"), startup_(m, mission::Role::kClock), observers_(p_, m) {
     loop_.attach(done_);
     observers_.watch(ticks_);
+    observers_.watch(control_.health_writer());
     // Secure missions: the ticks must reach every participant (a start probe each one
     // acknowledged), their reports this reader. A participant pair that matches nothing
     // is the other side's to fix first: the clock waits longest (mission/roles.hpp).

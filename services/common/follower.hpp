@@ -20,6 +20,8 @@ class Follower {
         observers(p, m) {
     ticks.report_to(control);
     ticks.observe(observers);
+    observers.watch(reporter.writer());
+    observers.watch(control.health_writer());
   }
   Follower(transport::Participant& p, const Mission& m, const std::string& name, Role role)
       : Follower(p, m, name, role, follower_settings(m)) {}

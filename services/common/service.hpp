@@ -163,6 +163,8 @@ class ControlChannel {
   void set_step(std::int64_t step) { step_.store(step, std::memory_order_relaxed); }
   void set_rejected(std::uint32_t n) { rejected_.store(n, std::memory_order_relaxed); }
   [[nodiscard]] bool stop_commanded() const { return stop_.load(); }
+  /// The health writer (declared observers read health too; written by the channel's thread).
+  [[nodiscard]] transport::Writer<msg::ProcessHealthPubSubType>& health_writer() { return health_; }
   [[nodiscard]] bool start_commanded() const { return start_.load(); }
 
  private:
@@ -252,6 +254,8 @@ class StepReporter {
   void done(std::int64_t step);
   /// The clock must read these reports before the mission starts.
   void need_clock(StartupMatches& startup) { startup.need(writer_, 1); }
+  /// The reports' writer (declared observers read the step reports too).
+  [[nodiscard]] transport::Writer<msg::StepDonePubSubType>& writer() { return writer_; }
   [[nodiscard]] const std::string& name() const { return name_; }
 
  private:

@@ -74,6 +74,7 @@ class DdsRecorderPorts final : public mission::RecorderPorts {
       mcap_->step_done(r.step);
       viewer_->step_done(r.step);
     }
+    (void)follower_.observers.wait_acked(r.step);  // declared observers: the last report acknowledged (stopped: the loop ends next)
     follower_.reporter.done(r.step);
   }
 

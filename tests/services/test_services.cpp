@@ -2558,6 +2558,8 @@ TEST_CASE("observer reader (started by the observer tests)", "[.observer-reader]
     telemetry.push_back(p.reader<TelemetryPubSub>(t.telemetry(id), transport::kTelemetryQos, deep));
     truth.push_back(p.reader<um::SimTruthPubSubType>(t.truth(id), transport::kTelemetryQos, deep));
   }
+  auto done = p.reader<um::StepDonePubSubType>(t.step_done(), transport::kStepDoneQos, deep);
+  auto health = p.reader<um::ProcessHealthPubSubType>(t.health(), transport::kHealthQos, deep);
   loop.attach(clock);
   std::map<std::string, std::set<std::pair<std::int64_t, std::uint32_t>>> got;
   const auto keep = [&](auto& reader, const std::string& topic, auto id_of) {
@@ -2582,6 +2584,16 @@ TEST_CASE("observer reader (started by the observer tests)", "[.observer-reader]
     n += keep(state, "relay/state", [](const auto&) { return 0u; });
     n += keep(estimates, "relay/estimates", [](const auto& x) { return x.uav_id(); });
     n += keep(plan, "relay/plan", [](const auto&) { return 0u; });
+    // Step reports by who and which step: the five step reporters, steps 0..299 (and -1: ready).
+    std::vector<um::StepDone> reports;
+    done.take(reports);
+    for (const auto& x : reports) {
+      if (x.step() >= 0) got["step_done"].insert({x.step(), static_cast<std::uint32_t>(std::hash<std::string>{}(x.participant()))});
+    }
+    n += reports.size();
+    std::vector<um::ProcessHealth> hs;
+    health.take(hs);  // (periodic: read, not counted)
+    n += hs.size();
     for (std::size_t i = 0; i < 3; ++i) {
       n += keep(telemetry[i], "telemetry", [](const auto& x) { return x.uav_id(); });
       n += keep(truth[i], "truth", [](const auto& x) { return x.uav_id(); });
@@ -2641,6 +2653,7 @@ TEST_CASE("observers: a declared reliable observer that keeps falling behind a l
   REQUIRE_THAT(log, Contains("got relay/estimates 900\n"));
   REQUIRE_THAT(log, Contains("got telemetry 900\n"));
   REQUIRE_THAT(log, Contains("got truth 900\n"));
+  REQUIRE_THAT(log, Contains("got step_done 1500\n"));  // the recorder, the relay and three trackers, 300 steps each
   REQUIRE_THAT(log, !Contains("not declared"));
 }
 
@@ -2648,7 +2661,8 @@ TEST_CASE("observers: an undeclared one is not waited for, and every process who
           "[services][observers]") {
   const std::string log = fly_with_observer("observers-undeclared", domain::observers_undeclared, 300, 0);
   INFO(log);
-  for (const std::string topic : {"rt/relay/state", "rt/relay/estimates", "rt/relay/plan", "rt/tracker1/telemetry", "rt/tracker1/truth"}) {
+  for (const std::string topic : {"rt/relay/state", "rt/relay/estimates", "rt/relay/plan", "rt/tracker1/telemetry", "rt/tracker1/truth",
+                                  "rt/sim/step_done", "rt/mission/health"}) {
     REQUIRE_THAT(log, Contains(topic + " was read by rosbag2-like-observer outside the mission, not declared (mission.observers: 0)"));
   }
 }

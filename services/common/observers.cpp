@@ -5,6 +5,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <map>
 
 namespace uavrelay::services {
 
@@ -60,13 +61,15 @@ bool Observers::wait_acked(std::int64_t step) {
 
 void Observers::say_undeclared() const {
   if (declared_ > 0) return;
+  std::map<std::string, std::vector<std::string>> topics_of;  // reader's participant -> the topics it read
   for (const auto& topic : topics_) {
-    const auto readers = outside(topic);
-    if (readers.empty()) continue;
-    spdlog::warn("{} was read by {} outside the mission, not declared (mission.observers: 0): a reliable reader that fell more "
-                 "than the writer's history behind lost samples, and Fast DDS 2.9 does not count them; declare observers to have "
-                 "the mission wait for them",
-                 topic, fmt::join(readers, ", "));
+    for (const auto& reader : outside(topic)) topics_of[reader].push_back(topic);
+  }
+  for (auto& [reader, topics] : topics_of) {
+    std::sort(topics.begin(), topics.end());
+    spdlog::warn("{} read {} outside the mission, not declared (mission.observers: 0): a reliable reader more than a writer's "
+                 "history behind loses samples, which Fast DDS 2.9 does not count; declare it to have the mission wait for it",
+                 reader, fmt::join(topics, ", "));
   }
 }
 

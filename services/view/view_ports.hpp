@@ -28,6 +28,7 @@ struct ViewOptions {
   int port = 8765;
   double max_rate_hz = 30.0;
   std::filesystem::path www;  ///< holds index.html (empty: default_www)
+  std::size_t trail_steps = 0;  ///< trails of the last this many steps (0: the whole mission)
 };
 
 inline void add_view_options(CLI::App& app, ViewOptions& o, mission::ViewerSettings& s) {
@@ -38,6 +39,9 @@ inline void add_view_options(CLI::App& app, ViewOptions& o, mission::ViewerSetti
       ->check(cli::in_range(0.01, 1000.0, "Hz"))
       ->capture_default_str();
   app.add_option("--www", o.www, "directory of the browser page (default: the installed configs/viewer)");
+  app.add_option("--trail-steps", o.trail_steps, "trails of the last this many steps (0: the whole mission)")
+      ->check(CLI::Range(0, 10000000))
+      ->capture_default_str();
   app.add_flag("--exit-after-mission", s.exit_after_mission, "exit once the mission's last step is shown (default: serve until stopped)");
 }
 
@@ -54,7 +58,8 @@ inline std::filesystem::path default_www(const char* argv0) {
 class DdsViewerPorts final : public mission::ViewerPorts {
  public:
   /// Listens (a usage error, status 2, when it cannot), then joins the mission.
-  DdsViewerPorts(const Mission& m, const ViewOptions& o) : m_(m), relays_(sim::relay_names(m.run.fleet.relays)) {
+  DdsViewerPorts(const Mission& m, const ViewOptions& o)
+      : m_(m), relays_(sim::relay_names(m.run.fleet.relays)), trails_(o.trail_steps), timeline_(m.trajectory.steps()) {
     boost::system::error_code ec;
     const auto ip = asio::ip::make_address(o.address, ec);
     if (ec) throw CLI::ValidationError("--address", o.address + " is not an IP address");
@@ -85,6 +90,11 @@ class DdsViewerPorts final : public mission::ViewerPorts {
     relay_in_ = relay_readers(*p_, m, loop_);
     clock_.emplace(p_->reader<msg::ClockTickPubSubType>(m.topics.clock(), transport::kClockQos));
     loop_.attach(*clock_);
+    // The step reports and health too (read, not shown): the view reads every topic the
+    // mission's processes write, so it can be a declared observer (mission.observers) and
+    // then draws every step with all its samples (docs/ros2.md).
+    done_.emplace(p_->reader<msg::StepDonePubSubType>(m.topics.step_done(), transport::kStepDoneQos, m.step_done_history()));
+    health_.emplace(p_->reader<msg::ProcessHealthPubSubType>(m.topics.health(), transport::kHealthQos, m.health_history()));
   }
   ~DdsViewerPorts() override = default;
   DdsViewerPorts(const DdsViewerPorts&) = delete;
@@ -116,8 +126,18 @@ class DdsViewerPorts final : public mission::ViewerPorts {
                                          [&](const msg::RelayState& x) { in.states.emplace_back(r, to_state_in(relay, x)); });
       forward<msg::TrackerEstimatePubSubType>(relay_in_[r].estimates, m_.topics.relay_estimates(relay),
                                               [&](const msg::TrackerEstimate& x) { in.estimates.emplace_back(r, to_estimate_in(relay, x)); });
-      forward<msg::RelayPlanPubSubType>(relay_in_[r].plans, m_.topics.relay_plan(relay), [](const auto&) {});
+      forward<msg::RelayPlanPubSubType>(relay_in_[r].plans, m_.topics.relay_plan(relay), [&](const msg::RelayPlan& x) {
+        mission::PlanView p{x.step(), {}};
+        for (std::size_t i = 0; i < x.waypoints_x_m().size() && i < x.waypoints_y_m().size(); ++i) {
+          p.waypoints_m.emplace_back(x.waypoints_x_m()[i], x.waypoints_y_m()[i]);
+        }
+        in.plans.emplace_back(r, std::move(p));
+      });
     }
+    std::vector<msg::StepDone> reports;
+    done_->take(reports);
+    std::vector<msg::ProcessHealth> health;
+    health_->take(health);
     std::vector<msg::ClockTick> ticks;
     clock_->take(ticks);
     for (const auto& t : ticks) {
@@ -131,7 +151,19 @@ class DdsViewerPorts final : public mission::ViewerPorts {
     v.step = s.step;
     v.relay_alive = s.relay_alive;
     for (std::size_t i = 0; i < v.trackers.size(); ++i) v.trackers[i].truth_known = s.truth_known[i];
+    trails_.add(v);
+    timeline_.add(v);
+    for (std::size_t r = 0; r < s.plans.size(); ++r) {  // each relay's plan from where it is
+      if (!s.plans[r] || s.plans[r]->waypoints_m.empty()) continue;
+      if (r == 0 ? !v.relay_alive : !v.more_relays[r - 1].alive) continue;  // (a dead relay flies no plan)
+      const viewing::Vec2 from = r == 0 ? v.relay_m : v.more_relays[r - 1].position_m;
+      viewing::Trail plan{relays_[r], {from}, true};
+      for (const auto& w : s.plans[r]->waypoints_m) plan.points_m.push_back(w);
+      v.plans.push_back(std::move(plan));
+    }
     server_->publish(channel_of_.at("scene"), ns(v.t_s), viewing::scene_update_json(v));
+    // The whole timeline each step: a page that joins late gets it at once (the newest message).
+    server_->publish(channel_of_.at("timeline"), ns(v.t_s), timeline_.json());
     if (!globe_) return;
     const double up = m_.config.scenario.sensors.altitude_m;
     server_->publish(channel_of_.at("fix:" + relays_[0]), ns(v.t_s), viewing::location_fix_json(v.t_s, relays_[0], *globe_, v.relay_m, up));
@@ -167,6 +199,7 @@ class DdsViewerPorts final : public mission::ViewerPorts {
       add_cdr(m_.topics.relay_plan(relay), msg::RelayPlanPubSubType().getName());
     }
     add("scene", "/viewer/scene", "json", "foxglove.SceneUpdate", viewing::scene_update_jsonschema(), "jsonschema");
+    add("timeline", "/viewer/timeline", "json", "uavrelay.Timeline", viewing::timeline_jsonschema(), "jsonschema");
     if (!m_.config.origin) return;
     globe_.emplace(*m_.config.origin);
     for (const auto& relay : relays_) {
@@ -193,6 +226,8 @@ class DdsViewerPorts final : public mission::ViewerPorts {
   std::vector<fws::Channel> channels_;
   std::map<std::string, std::uint32_t> channel_of_;  ///< DDS topic or viewer key -> channel id
   std::optional<autopilot::LocalProjection> globe_;
+  viewing::TrailKeeper trails_;
+  viewing::Timeline timeline_;
   asio::io_context io_;
   std::unique_ptr<WsServer> server_;
   // Stops and joins the server's thread on every way out, a throw in the constructor
@@ -211,6 +246,8 @@ class DdsViewerPorts final : public mission::ViewerPorts {
   std::vector<transport::Reader<msg::SimTruthPubSubType>> truth_;
   std::vector<RelayReaders> relay_in_;
   std::optional<transport::Reader<msg::ClockTickPubSubType>> clock_;
+  std::optional<transport::Reader<msg::StepDonePubSubType>> done_;
+  std::optional<transport::Reader<msg::ProcessHealthPubSubType>> health_;
 };
 
 }  // namespace uavrelay::services

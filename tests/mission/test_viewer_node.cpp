@@ -204,3 +204,27 @@ TEST_CASE("viewer node: the clock gone and nothing left to draw ends a view that
   CHECK(node.shown() == 0);
   CHECK(ports.next == 2);
 }
+
+TEST_CASE("view: each step carries each relay's newest plan made at that step or before, and never waits for one", "[mission][viewer]") {
+  ViewAssembler a(two_trackers());
+  a.presence(everyone());
+  offer_whole(a, 0);
+  const auto first = a.ready();
+  REQUIRE(first.size() == 1);  // drawn whole without any plan
+  REQUIRE(first[0].plans.size() == 1);
+  CHECK_FALSE(first[0].plans[0].has_value());
+  a.offer(0, PlanView{1, {{10.0, 0.0}, {20.0, 0.0}}});
+  a.offer(0, PlanView{3, {{30.0, 0.0}}});  // a plan newer than the step drawn next is not its
+  offer_whole(a, 1);
+  offer_whole(a, 2);
+  const auto next = a.ready();
+  REQUIRE(next.size() == 2);
+  REQUIRE(next[0].plans[0].has_value());
+  CHECK(next[0].plans[0]->step == 1);
+  CHECK(next[0].plans[0]->waypoints_m.size() == 2);
+  CHECK(next[1].plans[0]->step == 1);  // step 2: still the plan of step 1
+  offer_whole(a, 3);
+  const auto third = a.ready();
+  REQUIRE(third.size() == 1);
+  CHECK(third[0].plans[0]->step == 3);
+}

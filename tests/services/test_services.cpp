@@ -2661,8 +2661,9 @@ TEST_CASE("observers: an undeclared one is not waited for, and every process who
           "[services][observers]") {
   const std::string log = fly_with_observer("observers-undeclared", domain::observers_undeclared, 300, 0);
   INFO(log);
-  for (const std::string topic : {"rt/relay/state", "rt/relay/estimates", "rt/relay/plan", "rt/tracker1/telemetry", "rt/tracker1/truth",
-                                  "rt/sim/step_done", "rt/mission/health"}) {
-    REQUIRE_THAT(log, Contains(topic + " was read by rosbag2-like-observer outside the mission, not declared (mission.observers: 0)"));
-  }
+  // One line per process and undeclared reader, naming every topic of the process it read.
+  REQUIRE_THAT(log, Contains("rosbag2-like-observer read rt/mission/health, rt/relay/estimates, rt/relay/plan, rt/relay/state, "
+                             "rt/sim/step_done outside the mission, not declared (mission.observers: 0)"));
+  REQUIRE_THAT(log, Contains("rosbag2-like-observer read rt/mission/health, rt/sim/step_done, rt/tracker1/telemetry, "
+                             "rt/tracker1/truth outside the mission, not declared (mission.observers: 0)"));
 }

@@ -166,3 +166,85 @@ TEST_CASE("viewer schemas are JSON with Foxglove's type names", "[viewing]") {
   const json f = json::parse(viewing::location_fix_jsonschema());
   CHECK(f["title"] == "foxglove.LocationFix");
 }
+
+TEST_CASE("viewer trails: every UAV's path in order, the last N steps, thinned past the cap, drawn as one LINE_STRIP each", "[viewing]") {
+  viewing::TrailKeeper keep;
+  viewing::StepView v = three();
+  for (int k = 0; k < 5; ++k) {
+    v.relay_m = {100.0 * k, 0.0};
+    keep.add(v);
+  }
+  REQUIRE(v.trails.size() == 4);  // relay, trackers 1, 2, 3
+  CHECK(v.trails[0].id == "relay");
+  CHECK(v.trails[0].relay);
+  CHECK(v.trails[3].id == "tracker3");
+  CHECK_FALSE(v.trails[3].relay);
+  REQUIRE(v.trails[0].points_m.size() == 5);
+  for (int k = 0; k < 5; ++k) CHECK(v.trails[0].points_m[static_cast<std::size_t>(k)].x() == 100.0 * k);
+  const json scene = json::parse(viewing::scene_update_json(v));
+  const auto trails = std::find_if(scene["entities"].begin(), scene["entities"].end(), [](const json& e) { return e["id"] == "trails"; });
+  REQUIRE(trails != scene["entities"].end());
+  REQUIRE((*trails)["lines"].size() == 4);
+  CHECK((*trails)["lines"][0]["type"] == 0);  // LINE_STRIP
+  CHECK((*trails)["lines"][0]["points"].size() == 5);
+  CHECK((*trails)["lines"][0]["points"][4]["x"] == 400.0);
+  CHECK((*trails)["metadata"][3]["value"] == "tracker3");
+
+  viewing::TrailKeeper last3(3);
+  viewing::StepView w = three();
+  for (int k = 0; k < 5; ++k) {
+    w.relay_m = {static_cast<double>(k), 0.0};
+    last3.add(w);
+  }
+  REQUIRE(w.trails[0].points_m.size() == 3);
+  CHECK(w.trails[0].points_m.front().x() == 2.0);
+
+  viewing::TrailKeeper capped(0, 8);
+  viewing::StepView c = three();
+  for (int k = 0; k < 9; ++k) {
+    c.relay_m = {static_cast<double>(k), 0.0};
+    capped.add(c);
+  }
+  // 9 points past a cap of 8: the older half (0..3) thinned to 0, 2; the newest kept whole.
+  std::vector<double> xs;
+  for (const auto& p : c.trails[0].points_m) xs.push_back(p.x());
+  CHECK(xs == std::vector<double>{0, 2, 4, 5, 6, 7, 8});
+  // The recorder's scenes carry no trails (its StepView has none): no trails entity.
+  const json plain = json::parse(viewing::scene_update_json(three()));
+  CHECK(std::none_of(plain["entities"].begin(), plain["entities"].end(), [](const json& e) { return e["id"] == "trails"; }));
+}
+
+TEST_CASE("viewer timeline: one character per step from step 0, whatever was drawn before the page joined", "[viewing]") {
+  viewing::Timeline t(6);
+  CHECK(json::parse(t.json()) == json{{"steps", 6}, {"codes", "......"}});
+  viewing::StepView v = three();
+  v.step = 0;
+  v.graph_connected = true;
+  t.add(v);
+  v.step = 2;
+  v.graph_connected = false;
+  v.graph_feasible = true;
+  t.add(v);
+  v.step = 3;
+  v.graph_feasible = false;
+  t.add(v);
+  CHECK(t.codes() == "2.10..");
+  v.step = 7;  // past the announced steps: the timeline grows
+  t.add(v);
+  CHECK(json::parse(t.json()) == json{{"steps", 8}, {"codes", "2.10...0"}});
+  CHECK(json::parse(viewing::timeline_jsonschema())["title"] == "uavrelay.Timeline");
+}
+
+TEST_CASE("viewer plan: each relay's path over its horizon as a LINE_STRIP from the relay, a sphere per waypoint", "[viewing]") {
+  viewing::StepView v = three();
+  v.plans = {{"relay", {{0.0, 0.0}, {100.0, 0.0}, {200.0, 50.0}}, true}};
+  const json scene = json::parse(viewing::scene_update_json(v));
+  const auto plan = std::find_if(scene["entities"].begin(), scene["entities"].end(), [](const json& e) { return e["id"] == "plan"; });
+  REQUIRE(plan != scene["entities"].end());
+  REQUIRE((*plan)["lines"].size() == 1);
+  CHECK((*plan)["lines"][0]["type"] == 0);
+  CHECK((*plan)["lines"][0]["points"].size() == 3);
+  CHECK((*plan)["spheres"].size() == 2);  // the waypoints, not the relay's own position
+  CHECK((*plan)["spheres"][1]["pose"]["position"]["y"] == 50.0);
+  CHECK((*plan)["metadata"][0]["value"] == "relay");
+}

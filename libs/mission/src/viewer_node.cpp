@@ -9,7 +9,7 @@ namespace uavrelay::mission {
 
 ViewAssembler::ViewAssembler(const ViewerSettings& settings)
     : settings_(settings), truth_writer_(settings.roster.size()), state_writer_(settings.relays), estimate_writer_(settings.relays),
-      rows_(settings.relays, settings.range_m, false) {}
+      rows_(settings.relays, settings.range_m, false), plans_(settings.relays) {}
 
 void ViewAssembler::presence(const ViewPresence& p) {
   for (std::size_t i = 0; i < truth_writer_.size() && i < p.truth.size(); ++i) truth_writer_[i].update(p.truth[i]);
@@ -41,6 +41,10 @@ void ViewAssembler::offer(std::size_t relay, const RelayStateIn& s) {
 
 void ViewAssembler::offer(std::size_t relay, const EstimateIn& e) {
   if (relay < settings_.relays && e.step > shown_) part_of(e.step).estimates[relay][e.id] = e;
+}
+
+void ViewAssembler::offer(std::size_t relay, const PlanView& p) {
+  if (relay < settings_.relays) plans_[relay][p.step] = p;
 }
 
 ViewStep ViewAssembler::draw(std::int64_t step, const Partial& part, std::size_t lead) {
@@ -75,6 +79,16 @@ ViewStep ViewAssembler::draw(std::int64_t step, const Partial& part, std::size_t
   }
   v.row = rows_.row(static_cast<int>(step), static_cast<double>(step) * settings_.step_s, truths, parts);
   v.relay_alive = part.state[0].has_value();
+  for (auto& by_step : plans_) {  // the newest plan made at `step` or before; older ones dropped
+    auto it = by_step.upper_bound(step);
+    if (it == by_step.begin()) {
+      v.plans.emplace_back();
+      continue;
+    }
+    --it;
+    v.plans.emplace_back(it->second);
+    by_step.erase(by_step.begin(), it);
+  }
   return v;
 }
 
@@ -128,6 +142,7 @@ bool ViewerNode::run() {
     for (const auto& t : in.truth) assembler_.offer(t);
     for (const auto& [r, s] : in.states) assembler_.offer(r, s);
     for (const auto& [r, e] : in.estimates) assembler_.offer(r, e);
+    for (const auto& [r, p] : in.plans) assembler_.offer(r, p);
     if (in.last_step) last_step_ = *in.last_step;
     for (const auto& v : assembler_.ready()) {
       ports_.show(v);

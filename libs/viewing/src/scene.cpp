@@ -52,7 +52,7 @@ json line(int type, std::vector<Vec2> points, double thickness_px, const Rgba& c
   return {{"type", type},           {"pose", pose(0.0, 0.0)}, {"thickness", thickness_px}, {"scale_invariant", true},
           {"points", pts},          {"color", color(col)},    {"colors", cols},            {"indices", json::array()}};
 }
-constexpr int kLineLoop = 1, kLineList = 2;
+constexpr int kLineStrip = 0, kLineLoop = 1, kLineList = 2;
 std::vector<Vec2> circle(const Vec2& c, double r, int n = 48) {
   std::vector<Vec2> p;
   for (int i = 0; i < n; ++i) {
@@ -161,7 +161,64 @@ std::string scene_update_json(const StepView& v) {
   }
   link_entity["lines"].push_back(line(kLineList, pts, 3.0, {1, 1, 1, 1}, cols));
   entities.push_back(link_entity);
+  // Trails (the live view): one LINE_STRIP per UAV, its id in the metadata in order.
+  if (!v.trails.empty()) {
+    json trails = entity("trails", v.t_s);
+    for (const auto& t : v.trails) {
+      trails["lines"].push_back(line(kLineStrip, t.points_m, 2.0, t.relay ? Rgba{0.95, 0.55, 0.1, 0.8} : Rgba{0.2, 0.5, 1.0, 0.8}));
+      trails["metadata"].push_back({{"key", "trail" + std::to_string(trails["lines"].size() - 1)}, {"value", t.id}});
+    }
+    entities.push_back(trails);
+  }
+  // Plans (the live view): each relay's path over its horizon, a sphere per waypoint.
+  if (!v.plans.empty()) {
+    json plan = entity("plan", v.t_s);
+    for (const auto& p : v.plans) {
+      plan["lines"].push_back(line(kLineStrip, p.points_m, 1.5, {1.0, 0.85, 0.6, 0.9}));
+      plan["metadata"].push_back({{"key", "plan" + std::to_string(plan["lines"].size() - 1)}, {"value", p.id}});
+      for (std::size_t i = 1; i < p.points_m.size(); ++i) plan["spheres"].push_back(sphere(p.points_m[i], size_m / 2, {1.0, 0.85, 0.6, 0.9}));
+    }
+    entities.push_back(plan);
+  }
   return json{{"deletions", json::array()}, {"entities", entities}}.dump();
+}
+
+void TrailKeeper::push(const std::string& id, bool relay, const Vec2& at) {
+  auto it = std::find_if(trails_.begin(), trails_.end(), [&](const Trail& t) { return t.id == id; });
+  if (it == trails_.end()) it = trails_.insert(trails_.end(), Trail{id, {}, relay});
+  auto& p = it->points_m;
+  p.push_back(at);
+  if (last_ > 0 && p.size() > last_) p.erase(p.begin(), p.end() - static_cast<std::ptrdiff_t>(last_));
+  if (p.size() > max_) {  // thin the older half: every other point
+    std::vector<Vec2> thinned;
+    const std::size_t half = p.size() / 2;
+    for (std::size_t i = 0; i < half; i += 2) thinned.push_back(p[i]);
+    thinned.insert(thinned.end(), p.begin() + static_cast<std::ptrdiff_t>(half), p.end());
+    p = std::move(thinned);
+  }
+}
+
+void TrailKeeper::add(StepView& v) {
+  push("relay", true, v.relay_m);
+  for (const auto& r : v.more_relays) push(r.name, true, r.position_m);
+  for (const auto& t : v.trackers) push("tracker" + std::to_string(t.id), false, t.truth_m);
+  v.trails = trails_;
+}
+
+void Timeline::add(const StepView& v) {
+  if (v.step < 0) return;
+  const auto k = static_cast<std::size_t>(v.step);
+  if (k >= codes_.size()) codes_.resize(k + 1, '.');
+  codes_[k] = v.graph_connected ? '2' : v.graph_feasible ? '1' : '0';
+}
+
+std::string Timeline::json() const { return nlohmann::json{{"steps", codes_.size()}, {"codes", codes_}}.dump(); }
+
+const std::string& timeline_jsonschema() {
+  static const std::string s =
+      R"({"title":"uavrelay.Timeline","type":"object","properties":{"steps":{"type":"integer","minimum":0},)"
+      R"("codes":{"type":"string","description":"one character per step from 0: 2 connected, 1 feasible, 0 infeasible, . not drawn"}}})";
+  return s;
 }
 
 std::string location_fix_json(double t_s, const std::string& frame_id, const autopilot::LocalProjection& origin,

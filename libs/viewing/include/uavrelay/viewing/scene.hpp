@@ -43,6 +43,13 @@ struct RelayView {
   bool alive = true;
 };
 
+/// A UAV's path so far (the live view's; trail entity "trails", one LINE_STRIP each).
+struct Trail {
+  std::string id;              ///< "relay", "relay2", "tracker3"
+  std::vector<Vec2> points_m;  ///< oldest first
+  bool relay = false;          ///< drawn in the relays' orange, else the trackers' blue
+};
+
 struct StepView {
   std::int64_t step = 0;
   double t_s = 0.0;
@@ -54,7 +61,43 @@ struct StepView {
   std::vector<TrackerView> trackers;
   bool graph_connected = false, star_connected = false;  ///< the step's score (true positions)
   bool graph_feasible = false;  ///< some relay position would connect the graph
+  std::vector<Trail> trails;    ///< the live view's (TrailKeeper); empty: no trail entity
+  /// The live view's: each relay's plan, from its position through its waypoints over
+  /// the horizon (entity "plan"); empty: none.
+  std::vector<Trail> plans;
 };
+
+/// The paths of every UAV over the steps drawn, for the live view: every step's
+/// position, the whole mission or the last `last_steps` (0: all); past `max_points` per
+/// UAV, every other point of the older half is dropped, so a long mission's trails stay
+/// a bounded size (a scene goes to every client up to 30 times a second).
+class TrailKeeper {
+ public:
+  explicit TrailKeeper(std::size_t last_steps = 0, std::size_t max_points = 2000) : last_(last_steps), max_(max_points) {}
+  /// Adds `v`'s positions and sets `v.trails` to the paths so far.
+  void add(StepView& v);
+
+ private:
+  void push(const std::string& id, bool relay, const Vec2& at);
+  std::size_t last_, max_;
+  std::vector<Trail> trails_;
+};
+
+/// The mission's per-step summary for the live view's timeline: one character per step
+/// from step 0 ('2' connected, '1' not connected but feasible, '0' infeasible, '.' not
+/// drawn), sent whole so that a page that joins late shows the mission from its start.
+class Timeline {
+ public:
+  explicit Timeline(std::size_t steps) : codes_(steps, '.') {}
+  void add(const StepView& v);
+  /// {"steps": N, "codes": "..."} (a JSON object; /viewer/timeline).
+  [[nodiscard]] std::string json() const;
+  [[nodiscard]] const std::string& codes() const { return codes_; }
+
+ private:
+  std::string codes_;
+};
+[[nodiscard]] const std::string& timeline_jsonschema();
 
 /// The links drawn: relay-tracker i (`a` = 0 is the relay, trackers from 1 in order),
 /// tracker-tracker, each with its model probability on the estimates (truth where there

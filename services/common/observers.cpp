@@ -21,7 +21,11 @@ Observers::Observers(const transport::Participant& p, const Mission& m)
 std::vector<std::string> Observers::outside(const std::string& topic) const {
   std::vector<std::string> out;
   for (const auto& r : p_.readers_of(topic)) {
-    if (r.reliable && !r.participant.empty() && mission_.count(r.participant) == 0) out.push_back(r.participant);
+    if (!r.reliable || r.participant.empty() || mission_.count(r.participant) > 0) continue;
+    // uavrelay-ctl (ctl-<pid>) reads health for a status: a ground station's glance, not an observer.
+    const auto slash = r.participant.rfind('/');
+    if (r.participant.compare(slash == std::string::npos ? 0 : slash + 1, 4, "ctl-") == 0) continue;
+    out.push_back(r.participant);
   }
   std::sort(out.begin(), out.end());
   return out;

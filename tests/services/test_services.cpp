@@ -434,8 +434,9 @@ TEST_CASE("two relays: the live view serves both relays' topics and draws every 
   INFO(view.log());
   // Each step drawn once its two relay states and relay 1's estimates were in.
   REQUIRE_THAT(view.log(), Contains("stopping: 200 scenes shown, the last step 199"));
-  // Both relays' state, estimates and plan topics are served: 3 trackers x 2 + 2 relays x 3 + the scene.
-  REQUIRE_THAT(view.log(), Contains("13 channels"));
+  // Both relays' state, estimates and plan topics are served: 3 trackers x 2 + 2 relays x 3 + the scene
+  // and the timeline.
+  REQUIRE_THAT(view.log(), Contains("14 channels"));
 }
 
 TEST_CASE("malformed telemetry is rejected, counted and never fused", "[services][faults]") {

@@ -2236,7 +2236,12 @@ TEST_CASE("security: on the wire, a tracker's position and the topic names are p
     fs::create_directories(run);
     const std::string mission = mission_yaml(run, d, 100, extra);
     const fs::path pcap = run / "wire.pcap";
-    Process dump({"/usr/bin/tcpdump", "-i", "any", "-U", "-n", "-s", "0", "-w", pcap.string(), "udp", "portrange", ports},
+    // Packets *to* the domain's ports (every RTPS locator of domain d is in its range).
+    // Not "portrange" alone: that also matches packets of other tests' domains whose
+    // ephemeral *source* port falls in this range (domain 167's is 49150-49399, inside
+    // Linux's ephemeral ports), which twice put another mission's plaintext truth in the
+    // secure capture and once permissions XML in the plain one.
+    Process dump({"/usr/bin/tcpdump", "-i", "any", "-U", "-n", "-s", "0", "-w", pcap.string(), "udp", "dst", "portrange", ports},
                  (run / "tcpdump.log").string());
     REQUIRE(eventually([&] { return dump.log().find("listening on") != std::string::npos || !dump.running(); }, 30));
     REQUIRE(dump.running());

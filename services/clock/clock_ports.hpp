@@ -92,10 +92,7 @@ class DdsClockPorts final : public mission::ConductorPorts {
     startup_.need(done_, peers);
   }
   /// The way out of a finished mission (services::finish).
-  int finish(int status) {
-    observers_.say_undeclared();
-    return services::finish(p_, control_, status, "ticks");
-  }
+  int finish(int status) { return services::finish(p_, control_, observers_, status, "ticks"); }
 
   bool write_tick(const mission::ConductorTick& t) override {
     msg::ClockTick tick;

@@ -1,6 +1,8 @@
 // The control channel: commands in, health out, on a thread of its own.
 #include "service.hpp"
 
+#include "observers.hpp"
+
 #include <unistd.h>
 
 #include <fmt/format.h>
@@ -104,7 +106,8 @@ void ControlChannel::run() {
   }
 }
 
-int finish(transport::Participant& p, ControlChannel& control, int status, const char* what) {
+int finish(transport::Participant& p, ControlChannel& control, const Observers& observers, int status, const char* what) {
+  observers.say_undeclared();
   control.close();
   if (!p.flush(std::chrono::milliseconds(2000))) spdlog::warn("not every reader acknowledged the last {}", what);
   if (status == cli::kExitOk || status == cli::kExitIncomplete) leave_by_lease(status);

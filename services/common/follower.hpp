@@ -57,10 +57,7 @@ class Follower {
   /// The way out: commands still waiting said and the last health sample out, the
   /// writers flushed. A mission's normal end (0 or 3) leaves the domain by lease and does
   /// not return (leave_by_lease: close files first); any other status is returned.
-  int finish(int status, const char* what = "samples") {
-    observers.say_undeclared();
-    return services::finish(participant_, control, status, what);
-  }
+  int finish(int status, const char* what = "samples") { return services::finish(participant_, control, observers, status, what); }
 
  private:
   transport::Participant& participant_;

@@ -331,7 +331,8 @@ void log_at(mission::LogLevel level, const std::string& line);
 /// writers flushed (a warning names `what` a reader did not acknowledge). A mission's
 /// normal end (0 or 3) leaves the domain by lease and does not return (leave_by_lease:
 /// close files first); any other status is returned.
-int finish(transport::Participant& p, ControlChannel& control, int status, const char* what);
+/// `observers`: its declared observers' bookkeeping; undeclared ones are said first.
+int finish(transport::Participant& p, ControlChannel& control, const Observers& observers, int status, const char* what);
 
 /// Follower settings of a mission: the clock is lost after 4 leases + 5 s unseen.
 mission::FollowerSettings follower_settings(const Mission& m);

@@ -127,11 +127,11 @@ class DdsViewerPorts final : public mission::ViewerPorts {
       forward<msg::TrackerEstimatePubSubType>(relay_in_[r].estimates, m_.topics.relay_estimates(relay),
                                               [&](const msg::TrackerEstimate& x) { in.estimates.emplace_back(r, to_estimate_in(relay, x)); });
       forward<msg::RelayPlanPubSubType>(relay_in_[r].plans, m_.topics.relay_plan(relay), [&](const msg::RelayPlan& x) {
-        mission::PlanView p{x.step(), {}};
+        mission::PlanIn p{r, x.step(), {}};
         for (std::size_t i = 0; i < x.waypoints_x_m().size() && i < x.waypoints_y_m().size(); ++i) {
-          p.waypoints_m.emplace_back(x.waypoints_x_m()[i], x.waypoints_y_m()[i]);
+          p.positions_m.emplace_back(x.waypoints_x_m()[i], x.waypoints_y_m()[i]);
         }
-        in.plans.emplace_back(r, std::move(p));
+        in.plans.push_back(std::move(p));
       });
     }
     std::vector<msg::StepDone> reports;
@@ -154,11 +154,11 @@ class DdsViewerPorts final : public mission::ViewerPorts {
     trails_.add(v);
     timeline_.add(v);
     for (std::size_t r = 0; r < s.plans.size(); ++r) {  // each relay's plan from where it is
-      if (!s.plans[r] || s.plans[r]->waypoints_m.empty()) continue;
+      if (!s.plans[r] || s.plans[r]->positions_m.empty()) continue;
       if (r == 0 ? !v.relay_alive : !v.more_relays[r - 1].alive) continue;  // (a dead relay flies no plan)
       const viewing::Vec2 from = r == 0 ? v.relay_m : v.more_relays[r - 1].position_m;
       viewing::Trail plan{relays_[r], {from}, true};
-      for (const auto& w : s.plans[r]->waypoints_m) plan.points_m.push_back(w);
+      for (const auto& w : s.plans[r]->positions_m) plan.points_m.push_back(w);
       v.plans.push_back(std::move(plan));
     }
     server_->publish(channel_of_.at("scene"), ns(v.t_s), viewing::scene_update_json(v));

@@ -181,7 +181,7 @@ TEST_CASE("viewer node: --exit-after-mission ends once the last tick's step is s
   CHECK(ports.lines == std::vector<std::string>{"step 0 shown (1 scenes, 3 clients so far)", "step 1 shown (2 scenes, 3 clients so far)", "step 3 shown (4 scenes, 3 clients so far)"});
 }
 
-TEST_CASE("viewer node: without --exit-after-mission it serves on after the last step until stopped, and says it was stopped", "[mission][viewer]") {
+TEST_CASE("viewer node: without --exit-after-mission it serves on after the last step until stopped, and returns a stop", "[mission][viewer]") {
   ScriptedPorts ports;
   ports.batches.emplace_back(everyone(), whole(0));
   ports.batches[0].second.last_step = 0;
@@ -213,15 +213,15 @@ TEST_CASE("view: each step carries each relay's newest plan made at that step or
   REQUIRE(first.size() == 1);  // drawn whole without any plan
   REQUIRE(first[0].plans.size() == 1);
   CHECK_FALSE(first[0].plans[0].has_value());
-  a.offer(0, PlanView{1, {{10.0, 0.0}, {20.0, 0.0}}});
-  a.offer(0, PlanView{3, {{30.0, 0.0}}});  // a plan newer than the step drawn next is not its
+  a.offer(PlanIn{0, 1, {{10.0, 0.0}, {20.0, 0.0}}});
+  a.offer(PlanIn{0, 3, {{30.0, 0.0}}});  // a plan newer than the step drawn next is not its
   offer_whole(a, 1);
   offer_whole(a, 2);
   const auto next = a.ready();
   REQUIRE(next.size() == 2);
   REQUIRE(next[0].plans[0].has_value());
   CHECK(next[0].plans[0]->step == 1);
-  CHECK(next[0].plans[0]->waypoints_m.size() == 2);
+  CHECK(next[0].plans[0]->positions_m.size() == 2);
   CHECK(next[1].plans[0]->step == 1);  // step 2: still the plan of step 1
   offer_whole(a, 3);
   const auto third = a.ready();

@@ -43,8 +43,8 @@ void ViewAssembler::offer(std::size_t relay, const EstimateIn& e) {
   if (relay < settings_.relays && e.step > shown_) part_of(e.step).estimates[relay][e.id] = e;
 }
 
-void ViewAssembler::offer(std::size_t relay, const PlanView& p) {
-  if (relay < settings_.relays) plans_[relay][p.step] = p;
+void ViewAssembler::offer(const PlanIn& p) {
+  if (p.relay < settings_.relays) plans_[p.relay][p.step] = p;
 }
 
 ViewStep ViewAssembler::draw(std::int64_t step, const Partial& part, std::size_t lead) {
@@ -142,7 +142,7 @@ bool ViewerNode::run() {
     for (const auto& t : in.truth) assembler_.offer(t);
     for (const auto& [r, s] : in.states) assembler_.offer(r, s);
     for (const auto& [r, e] : in.estimates) assembler_.offer(r, e);
-    for (const auto& [r, p] : in.plans) assembler_.offer(r, p);
+    for (const auto& p : in.plans) assembler_.offer(p);
     if (in.last_step) last_step_ = *in.last_step;
     for (const auto& v : assembler_.ready()) {
       ports_.show(v);

@@ -23,6 +23,7 @@
 
 #include "uavrelay/mission/collector.hpp"
 #include "uavrelay/mission/log_level.hpp"
+#include "uavrelay/mission/plan_exchange.hpp"
 #include "uavrelay/sim/trace_row.hpp"
 
 namespace uavrelay::mission {
@@ -36,15 +37,9 @@ struct ViewPresence {
   int clock = 0;
 };
 
-/// A relay's plan as the view draws it: its waypoints over the horizon (p_1..p_F, ENU).
-struct PlanView {
-  std::int64_t step = 0;  ///< the step it was planned at
-  std::vector<mobility::Vec2> waypoints_m;
-};
-
 /// What arrived since the last take (relays by 0-based index; `relay` names unused).
 struct ViewerInput {
-  std::vector<std::pair<std::size_t, PlanView>> plans;
+  std::vector<PlanIn> plans;  ///< the relays' plans (their waypoints p_1..p_F, ENU)
   std::vector<TruthIn> truth;
   std::vector<std::pair<std::size_t, RelayStateIn>> states;
   std::vector<std::pair<std::size_t, EstimateIn>> estimates;
@@ -59,7 +54,7 @@ struct ViewStep {
   bool relay_alive = true;        ///< relay 1's state came for this step
   /// Per relay, its newest plan made at this step or before (none: no plan yet). Plans
   /// are not part of a step's completeness: a step never waits for one.
-  std::vector<std::optional<PlanView>> plans;
+  std::vector<std::optional<PlanIn>> plans;
 };
 
 struct ViewerSettings {
@@ -82,7 +77,7 @@ class ViewAssembler {
   void offer(const TruthIn& t);
   void offer(std::size_t relay, const RelayStateIn& s);
   void offer(std::size_t relay, const EstimateIn& e);
-  void offer(std::size_t relay, const PlanView& p);
+  void offer(const PlanIn& p);
   /// Every step that can be drawn now, in order.
   std::vector<ViewStep> ready();
 
@@ -113,7 +108,7 @@ class ViewAssembler {
   std::vector<Presence> truth_writer_, state_writer_, estimate_writer_;
   Presence clock_;
   sim::RowAssembler rows_;
-  std::vector<std::map<std::int64_t, PlanView>> plans_;  ///< per relay, by the step planned at
+  std::vector<std::map<std::int64_t, PlanIn>> plans_;  ///< per relay, by the step planned at
   bool relay_state_seen_ = false;  ///< none yet: nowhere to draw the relays
   std::int64_t shown_ = -1;
   std::int64_t newest_state_ = -1;

@@ -46,7 +46,7 @@ add_dependencies(test_tools uavrelay-bounds uavrelay-estimator uavrelay-experime
 uavrelay_test(planning SOURCES planning/test_planner.cpp planning/test_algorithms.cpp planning/test_joint.cpp DEPS uavrelay::planning)
 uavrelay_test(mission SOURCES mission/test_relay_stepper.cpp mission/test_mission_harness.cpp mission/test_viewer_node.cpp mission/test_launch_plan.cpp mission/test_timings.cpp mission/test_roles.cpp mission/test_supervisor.cpp mission/test_conductor.cpp mission/test_radio_node.cpp mission/test_airframe_file.cpp mission/test_protocol.cpp mission/test_startup_watch.cpp mission/test_history.cpp mission/test_step_timing.cpp DEPS uavrelay::mission uavrelay::config fmt::fmt)
 uavrelay_test(mcap SOURCES mcap/test_mcap.cpp DEPS uavrelay::mcap uavrelay::core)
-uavrelay_test(viewing SOURCES viewing/test_scene.cpp viewing/test_foxglove_ws.cpp DEPS uavrelay::viewing nlohmann_json::nlohmann_json)
+uavrelay_test(viewing SOURCES viewing/test_scene.cpp viewing/test_foxglove_ws.cpp viewing/test_replay.cpp DEPS uavrelay::viewing nlohmann_json::nlohmann_json)
 uavrelay_test(radio SOURCES radio/test_radio.cpp DEPS uavrelay::radio uavrelay::network)
 uavrelay_test(security SOURCES security/test_identity.cpp DEPS uavrelay::security)
 # The sanitizer pass's canary: a program with a signed overflow must be stopped by

@@ -3,6 +3,8 @@
 // tools, rosbag2 and Foxglove decode. Serialized again by the sample's Fast DDS type.
 #include <fastdds/rtps/common/SerializedPayload.h>
 
+#include <algorithm>
+#include <cstdint>
 #include <stdexcept>
 #include <string>
 
@@ -15,6 +17,18 @@ std::string to_cdr(const typename PubSub::type& sample) {
   eprosima::fastrtps::rtps::SerializedPayload_t payload(type.getSerializedSizeProvider(data)());
   if (!type.serialize(data, &payload)) throw std::runtime_error(std::string("CDR serialization failed for ") + type.getName());
   return {reinterpret_cast<const char*>(payload.data), payload.length};
+}
+
+/// The inverse: a sample from its CDR bytes (a recording's), or std::runtime_error.
+template <class PubSub>
+typename PubSub::type from_cdr(const std::string& bytes) {
+  PubSub type;
+  eprosima::fastrtps::rtps::SerializedPayload_t payload(static_cast<std::uint32_t>(bytes.size()));
+  std::copy(bytes.begin(), bytes.end(), reinterpret_cast<char*>(payload.data));
+  payload.length = static_cast<std::uint32_t>(bytes.size());
+  typename PubSub::type out;
+  if (!type.deserialize(&payload, &out)) throw std::runtime_error(std::string("CDR deserialization failed for ") + type.getName());
+  return out;
 }
 
 /// uavrelay_msgs::msg::dds_::RelayState_ -> uavrelay_msgs/msg/RelayState.

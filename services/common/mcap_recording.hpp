@@ -19,11 +19,37 @@
 #include <optional>
 
 #include "cdr.hpp"
+#include "service.hpp"
+#include "uavrelay/sim/algorithm.hpp"
 #include "uavrelay/mcap/writer.hpp"
 #include "uavrelay/msgs/ros2idl_schemas.hpp"
 #include "uavrelay/viewing/recording.hpp"
 
 namespace uavrelay::services {
+
+/// A recording's size on disk and its chunks' before compression.
+struct RecordingBytes {
+  std::string path;
+  double bytes = 0, uncompressed_chunk_bytes = 0;
+};
+
+/// What the replay needs to know of the mission (both recordings carry it).
+inline viewing::MissionInfo mission_info(const Mission& m) {
+  viewing::MissionInfo i;
+  i.roster = m.trajectory.ids;
+  i.relays = static_cast<std::size_t>(m.run.fleet.relays);
+  i.range_m = m.config.range_m;
+  i.step_s = m.trajectory.step_s;
+  i.steps = static_cast<std::int64_t>(m.trajectory.steps());
+  i.uncertainty_k_s = m.run.relay.uncertainty_k_s;
+  i.mission_namespace = m.topics.mission_namespace();
+  i.scenario = m.config.scenario_id;
+  i.algorithm = std::string(sim::to_string(m.config.algorithm));
+  i.horizon = m.config.horizon;
+  i.origin = m.config.origin;
+  i.up_m = m.config.scenario.sensors.altitude_m;
+  return i;
+}
 
 /// A recording file: its stream and its writer W (mcap::Writer, viewing::ViewerWriter,
 /// made by `make` on the stream), a chunk closed every `flush_every_steps` steps, close()
@@ -50,11 +76,17 @@ class RecordingFile {
     file_.close();
   }
   [[nodiscard]] std::uint64_t messages() const { return writer_->message_count(); }
+  [[nodiscard]] RecordingBytes sizes() const {
+    const mcap::Writer& w = raw(*writer_);
+    return {path_, static_cast<double>(w.bytes_written()), static_cast<double>(w.uncompressed_chunk_bytes())};
+  }
 
  protected:
   W& writer() { return *writer_; }
 
  private:
+  static const mcap::Writer& raw(const mcap::Writer& w) { return w; }
+  static const mcap::Writer& raw(const viewing::ViewerWriter& w) { return w.mcap(); }
   std::string path_;
   std::ofstream file_;
   long flush_every_;
@@ -64,11 +96,14 @@ class RecordingFile {
 
 class McapRecording : public RecordingFile<mcap::Writer> {
  public:
-  explicit McapRecording(const std::string& path, long flush_every_steps = 10)
-      : RecordingFile(path, flush_every_steps, [](std::ostream& out) {
+  McapRecording(const std::string& path, mcap::Compression compression, const viewing::MissionInfo& info, long flush_every_steps = 10)
+      : RecordingFile(path, flush_every_steps, [&](std::ostream& out) {
           mcap::WriterOptions o;
           o.library = "uavrelay-recorder";  // profile ros2
-          return std::make_unique<mcap::Writer>(out, o);
+          o.compression = compression;
+          auto w = std::make_unique<mcap::Writer>(out, o);
+          w->add_metadata(viewing::kMissionMetadata, viewing::to_metadata(info));
+          return w;
         }) {}
 
   template <class PubSub>
@@ -123,10 +158,10 @@ class McapRecording : public RecordingFile<mcap::Writer> {
 /// The viewer's MCAP file (libs/viewing/recording.hpp) beside the ROS 2 recording.
 class ViewerRecording : public RecordingFile<viewing::ViewerWriter> {
  public:
-  ViewerRecording(const std::string& path, std::optional<autopilot::LocalProjection> globe, double up_m,
-                  long flush_every_steps = 10)
+  ViewerRecording(const std::string& path, std::optional<autopilot::LocalProjection> globe, double up_m, mcap::Compression compression,
+                  const viewing::MissionInfo& info, long flush_every_steps = 10)
       : RecordingFile(path, flush_every_steps, [&](std::ostream& out) {
-          return std::make_unique<viewing::ViewerWriter>(out, std::move(globe), up_m, "uavrelay-recorder");
+          return std::make_unique<viewing::ViewerWriter>(out, std::move(globe), up_m, "uavrelay-recorder", 0, compression, info);
         }) {}
   void step(const viewing::StepView& v) { writer().step(v); }
   void start_at(std::uint64_t start_utc_ns) { writer().start_at(start_utc_ns); }

@@ -31,6 +31,7 @@ struct LaunchOptions {
   int observers = -1;
   bool no_plots = false;
   bool record_mcap = false;
+  std::string mcap_compression = "zstd";
   bool restart_on = false, restart_off = false;
   std::vector<std::string> inject;
   std::vector<std::string> discovery_servers, peers;
@@ -50,7 +51,11 @@ inline void add_launch_options(CLI::App& app, LaunchOptions& o, const char* argv
                  "readers outside the mission (rosbag2, uavrelay-view) that must receive every sample: lockstep waits for "
                  "them (overrides mission.observers; docs/ros2.md)")
       ->check(CLI::Range(0, config::limits::kMaxObservers));
-  app.add_flag("--mcap", o.record_mcap, "also record the mission's topics into <out>/mission.mcap (Foxglove, rosbag2: docs/viewing.md)");
+  auto* mcap_flag = app.add_flag("--mcap", o.record_mcap, "also record the mission's topics into <out>/mission.mcap (Foxglove, rosbag2: docs/viewing.md)");
+  app.add_option("--mcap-compression", o.mcap_compression, "the recordings' chunk compression")
+      ->check(CLI::IsMember({"none", "zstd", "lz4"}))
+      ->capture_default_str()
+      ->needs(mcap_flag);
   auto* on = app.add_flag("--restart", o.restart_on, "restart a UAV process that dies (default: the mission's restart key, on-failure)");
   app.add_flag("--no-restart", o.restart_off, "never restart a UAV process")->excludes(on);
   auto* server_opt = app.add_option("--discovery-server", o.discovery_servers,
@@ -126,6 +131,7 @@ inline Launch prepare(LaunchOptions o, const char* argv0) {
   s.peers = o.peers;
   if (o.start_server) s.own_discovery_server = std::pair{m.discovery.servers.front().address, m.discovery.servers.front().port};
   s.record_mcap = o.record_mcap;
+  s.mcap_compression = o.mcap_compression;
   s.relays = m.scenario.relays;
   s.radio = m.scenario.radio.kind != radio::RadioKind::kIdeal;
   s.tracker_ids = traj->ids;

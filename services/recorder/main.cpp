@@ -24,7 +24,7 @@ int main(int argc, char** argv) {
     if (!o.out_dir.empty()) m.config.out_dir = o.out_dir;
     setup_logging("recorder");
     install_signal_handlers();
-    RecordingFiles files(m, o.mcap_path);
+    RecordingFiles files(m, o.mcap_path, *mcap::parse_compression(o.mcap_compression));
     auto p = join_mission(m, "recorder");
     Follower follower(*p, m, "recorder", Role::kRecorder);
     DdsRecorderPorts ports(*p, m, follower, files.trace, files.mcap(), files.viewer());

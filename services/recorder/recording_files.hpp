@@ -27,6 +27,7 @@ namespace uavrelay::services {
 struct RecorderOptions {
   std::string out_dir;    ///< overrides the mission's out
   std::string mcap_path;  ///< empty: no MCAP recording
+  std::string mcap_compression = "zstd";
 };
 
 inline void add_recorder_options(CLI::App& app, RecorderOptions& o) {
@@ -35,6 +36,10 @@ inline void add_recorder_options(CLI::App& app, RecorderOptions& o) {
                  "also record the mission's topics (telemetry, truth, relay state, estimates, plans) into this MCAP "
                  "file (ROS 2 profile, CDR, ros2idl schemas; relative to the output directory)")
       ->check(cli::kNonEmpty);
+  app.add_option("--mcap-compression", o.mcap_compression,
+                 "chunk compression of both recordings (zstd and lz4 are what Foxglove and rosbag2 read; none: plain chunks)")
+      ->check(CLI::IsMember({"none", "zstd", "lz4"}))
+      ->capture_default_str();
 }
 
 /// The collector's waits: lockstep, the relay may itself wait one lease for a dead
@@ -58,21 +63,23 @@ inline mission::RecorderSettings recorder_settings(const Mission& m, bool plans_
 class RecordingFiles {
  public:
   /// Every file opened before any DDS: an unwritable out is found first.
-  RecordingFiles(const Mission& m, const std::string& mcap_path)
+  RecordingFiles(const Mission& m, const std::string& mcap_path, mcap::Compression compression = mcap::Compression::kZstd)
       : m_(m),
         row_{m.config.scenario_id, m.config.range_m, std::string(sim::to_string(m.config.algorithm)), m.config.horizon, {}, {}},
-        trace_path_(trace_path(m, row_)), trace((std::filesystem::create_directories(trace_path_.parent_path()), trace_path_.string())) {
+        trace_path_(trace_path(m, row_)), trace((std::filesystem::create_directories(trace_path_.parent_path()), trace_path_.string())),
+        compression_(compression) {
     write_provenance();
     trace.write_line(sim::trace_header(m.trajectory.ids.size(), static_cast<std::size_t>(m.run.fleet.relays)));
     if (mcap_path.empty()) return;
     std::filesystem::path mp(mcap_path);
     if (mp.is_relative()) mp = std::filesystem::path(m.config.out_dir) / mp;
-    mcap_ = std::make_unique<McapRecording>(mp.string());
+    const viewing::MissionInfo info = mission_info(m);
+    mcap_ = std::make_unique<McapRecording>(mp.string(), compression, info);
     std::filesystem::path vp = mp;
     vp.replace_extension(".viewer.mcap");
     std::optional<autopilot::LocalProjection> globe;
     if (m.config.origin) globe.emplace(*m.config.origin);
-    viewer_ = std::make_unique<ViewerRecording>(vp.string(), globe, m.config.scenario.sensors.altitude_m);
+    viewer_ = std::make_unique<ViewerRecording>(vp.string(), globe, m.config.scenario.sensors.altitude_m, compression, info);
     if (!globe) spdlog::info("no mission.origin: the viewer recording has no location fixes (Map panel)");
   }
   [[nodiscard]] const std::filesystem::path& path() const { return trace_path_; }
@@ -89,6 +96,10 @@ class RecordingFiles {
       mcap_->close();
       viewer_->close();
       spdlog::info("{} messages recorded in {}, the viewer's in {}", mcap_->messages(), mcap_->path(), viewer_->path());
+      for (const RecordingBytes& f : {mcap_->sizes(), viewer_->sizes()}) {
+        spdlog::info("{}: {:.1f} kB, chunks {} ({:.1f} kB before compression)", f.path, f.bytes / 1e3, compression_name(compression_),
+                     f.uncompressed_chunk_bytes / 1e3);
+      }
     }
     const std::int64_t steps = static_cast<std::int64_t>(m_.trajectory.steps());
     row_.totals = sim::summarize(node.run());
@@ -162,6 +173,7 @@ class RecordingFiles {
  private:
   std::unique_ptr<McapRecording> mcap_;
   std::unique_ptr<ViewerRecording> viewer_;
+  mcap::Compression compression_;
 };
 
 }  // namespace uavrelay::services

@@ -10,6 +10,8 @@
 // reaches the port sees the whole mission). It keeps serving the last messages after the
 // mission ends, until stopped (Ctrl-C), or exits with --exit-after-mission. The step
 // assembly is mission::ViewerNode's; view_ports.hpp is its DDS and WebSocket side.
+// With --replay FILE it serves a recording instead, as if live (replay.hpp).
+#include "replay.hpp"
 #include "view_ports.hpp"
 
 using namespace uavrelay;
@@ -21,14 +23,17 @@ int main(int argc, char** argv) {
   MissionOptions mission;
   ViewOptions o;
   mission::ViewerSettings s;
+  ReplayOptions replay;
   add_mission_options(app, mission, argv[0]);
   add_view_options(app, o, s);
+  add_replay_options(app, replay);
   return cli::run_cli(app, argc, argv, [&] {
-    const Mission m = load_mission(mission, argv[0]);
     setup_logging("view");
     install_signal_handlers();
     if (o.www.empty()) o.www = default_www(argv[0]);
     if (!fs::exists(o.www / "index.html")) throw cli::UsageError("no index.html in " + o.www.string() + " (--www)");
+    if (!replay.file.empty()) return run_replay(replay, o, s.exit_after_mission);
+    const Mission m = load_mission(mission, argv[0]);
     s.roster = m.trajectory.ids;
     s.relays = static_cast<std::size_t>(m.run.fleet.relays);  // each drawn; the estimates are the first live relay's
     s.range_m = m.config.range_m;

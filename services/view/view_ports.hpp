@@ -19,6 +19,7 @@
 #include "uavrelay/sim/fleet.hpp"
 #include "uavrelay/viewing/recording.hpp"
 #include "uavrelay/viewing/scene.hpp"
+#include "step_drawing.hpp"
 #include "ws_server.hpp"
 
 namespace uavrelay::services {
@@ -147,32 +148,15 @@ class DdsViewerPorts final : public mission::ViewerPorts {
 
   void show(const mission::ViewStep& s) override {
     const auto ns = mcap::timestamp_ns;
-    viewing::StepView v = viewing::step_view(s.row, m_.trajectory.ids, m_.config.range_m);
-    v.step = s.step;
-    v.relay_alive = s.relay_alive;
-    for (std::size_t i = 0; i < v.trackers.size(); ++i) v.trackers[i].truth_known = s.truth_known[i];
+    viewing::StepView v = draw_step(s, m_.trajectory.ids, m_.config.range_m, relays_);
     trails_.add(v);
     timeline_.add(v);
-    for (std::size_t r = 0; r < s.plans.size(); ++r) {  // each relay's plan from where it is
-      if (!s.plans[r] || s.plans[r]->positions_m.empty()) continue;
-      if (r == 0 ? !v.relay_alive : !v.more_relays[r - 1].alive) continue;  // (a dead relay flies no plan)
-      const viewing::Vec2 from = r == 0 ? v.relay_m : v.more_relays[r - 1].position_m;
-      viewing::Trail plan{relays_[r], {from}, true};
-      for (const auto& w : s.plans[r]->positions_m) plan.points_m.push_back(w);
-      v.plans.push_back(std::move(plan));
-    }
     server_->publish(channel_of_.at("scene"), ns(v.t_s), viewing::scene_update_json(v));
     // The whole timeline each step: a page that joins late gets it at once (the newest message).
     server_->publish(channel_of_.at("timeline"), ns(v.t_s), timeline_.json());
     if (!globe_) return;
-    const double up = m_.config.scenario.sensors.altitude_m;
-    server_->publish(channel_of_.at("fix:" + relays_[0]), ns(v.t_s), viewing::location_fix_json(v.t_s, relays_[0], *globe_, v.relay_m, up));
-    for (const auto& r : v.more_relays) {
-      server_->publish(channel_of_.at("fix:" + r.name), ns(v.t_s), viewing::location_fix_json(v.t_s, r.name, *globe_, r.position_m, up));
-    }
-    for (const auto& t : v.trackers) {
-      const std::string n = "tracker" + std::to_string(t.id);
-      server_->publish(channel_of_.at("fix:" + n), ns(v.t_s), viewing::location_fix_json(v.t_s, n, *globe_, t.truth_m, up));
+    for (auto& [key, fix] : fixes(v, relays_[0], *globe_, m_.config.scenario.sensors.altitude_m)) {
+      server_->publish(channel_of_.at(key), ns(v.t_s), std::move(fix));
     }
   }
 

@@ -4,6 +4,10 @@
 // becomes a Foxglove session (libs/viewing/foxglove_ws.hpp): serverInfo and advertise
 // on connection, subscribe / unsubscribe, binary Message Data through a per-client
 // Outbox (newest message per channel while the link is busy, at most max_rate_hz).
+// With `client_topics`, clients may publish (capability clientPublish): they advertise
+// a JSON channel on one of those topics and send on it; `on_publish` gets each message
+// (on the io thread) and returns an error for the client, or nothing. publish_time()
+// sends Time messages (capability time).
 // The newest message of every channel is kept: a client that subscribes gets it at
 // once, also after the mission has ended. publish() may be called from any thread; all
 // socket work runs on the io_context's thread.
@@ -18,6 +22,8 @@
 #include <deque>
 #include <filesystem>
 #include <fstream>
+#include <functional>
+#include <optional>
 #include <map>
 #include <memory>
 #include <regex>
@@ -45,6 +51,10 @@ class WsServer {
     std::map<std::string, std::string> metadata;
     std::filesystem::path www;  ///< the page's files
     double max_rate_hz = 30.0;  ///< per channel and client
+    std::vector<std::string> capabilities;  ///< serverInfo's ("clientPublish", "time")
+    std::set<std::string> client_topics;    ///< topics clients may publish on (JSON)
+    /// A client's message on one of them: an error text for the client, or empty.
+    std::function<std::string(const std::string& topic, const std::string& payload)> on_publish;
   };
 
   WsServer(asio::io_context& io, const tcp::endpoint& at, Settings settings, std::vector<fws::Channel> channels)
@@ -64,6 +74,15 @@ class WsServer {
         } else {
           it = sessions_.erase(it);
         }
+      }
+    });
+  }
+  /// A Time message (the replay's current time) to every client (any thread).
+  void publish_time(std::uint64_t t_ns) {
+    asio::post(io_, [this, t_ns] {
+      latest_time_ = t_ns;
+      for (const auto& w : sessions_) {
+        if (auto s = w.lock()) s->time(t_ns);
       }
     });
   }
@@ -90,20 +109,30 @@ class WsServer {
       outbox_.offer(channel, t_ns, payload);
       pump();
     }
+    void time(std::uint64_t t_ns) {
+      time_ = t_ns;
+      pump();
+    }
 
    private:
     void on_open() {
       ++server_.clients_;
       server_.sessions_.push_back(weak_from_this());
-      text_.push_back(fws::server_info_json(server_.settings_.name, server_.settings_.session_id, server_.settings_.metadata));
+      text_.push_back(fws::server_info_json(server_.settings_.name, server_.settings_.session_id, server_.settings_.metadata,
+                                            server_.settings_.capabilities));
       text_.push_back(fws::advertise_json(server_.channels_));
+      time_ = server_.latest_time_;
       read();
       pump();
     }
     void read() {
       ws_.async_read(in_, [self = shared_from_this()](beast::error_code ec, std::size_t) {
         if (ec) return;  // closed; the session ends with its last handler
-        if (self->ws_.got_text()) self->on_text(beast::buffers_to_string(self->in_.data()));
+        if (self->ws_.got_text()) {
+          self->on_text(beast::buffers_to_string(self->in_.data()));
+        } else {
+          self->on_binary(beast::buffers_to_string(self->in_.data()));
+        }
         self->in_.consume(self->in_.size());
         self->read();
       });
@@ -126,6 +155,16 @@ class WsServer {
         }
       } else if (const auto* u = std::get_if<fws::Unsubscribe>(&op)) {
         for (auto id : u->subscription_ids) outbox_.unsubscribe(id);
+      } else if (const auto* a = std::get_if<fws::ClientAdvertise>(&op)) {
+        for (const auto& c : a->channels) {
+          if (server_.settings_.client_topics.count(c.topic) == 0 || c.encoding != "json") {
+            text_.push_back(fws::status_json(2, "clients may publish only JSON on " + topics_text()));
+            continue;
+          }
+          client_channels_[c.id] = c.topic;
+        }
+      } else if (const auto* ua = std::get_if<fws::ClientUnadvertise>(&op)) {
+        for (auto id : ua->channel_ids) client_channels_.erase(id);
       } else if (const auto* x = std::get_if<fws::Unsupported>(&op)) {
         text_.push_back(fws::status_json(1, "not supported here: " + x->op));
       } else {
@@ -133,13 +172,39 @@ class WsServer {
       }
       pump();
     }
-    // One write at a time: text first (protocol messages), then the outbox's frames.
+    void on_binary(const std::string& frame) {
+      std::string why;
+      const auto m = fws::parse_client_binary(frame, why);
+      if (!m) {
+        text_.push_back(fws::status_json(2, why));
+      } else if (const auto it = client_channels_.find(m->channel_id); it == client_channels_.end()) {
+        text_.push_back(fws::status_json(2, "no client channel " + std::to_string(m->channel_id) + " advertised"));
+      } else if (server_.settings_.on_publish) {
+        if (auto err = server_.settings_.on_publish(it->second, m->payload); !err.empty()) text_.push_back(fws::status_json(2, err));
+      }
+      pump();
+    }
+    [[nodiscard]] std::string topics_text() const {
+      std::string t;
+      for (const auto& x : server_.settings_.client_topics) {
+        if (!t.empty()) t += ", ";
+        t += x;
+      }
+      return t.empty() ? "no topic (this server takes no client messages)" : t;
+    }
+    // One write at a time: text first (protocol messages), the time, then the outbox's frames.
     void pump() {
       if (writing_ || !open()) return;
       if (!text_.empty()) {
         out_ = std::move(text_.front());
         text_.pop_front();
         write(true);
+        return;
+      }
+      if (time_) {
+        out_ = fws::time_message(*time_);
+        time_.reset();
+        write(false);
         return;
       }
       const double now = std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
@@ -174,6 +239,8 @@ class WsServer {
     fws::Outbox outbox_;
     beast::flat_buffer in_;
     std::deque<std::string> text_;
+    std::optional<std::uint64_t> time_;                    ///< a Time message to send
+    std::map<std::uint32_t, std::string> client_channels_;  ///< the client's channels: id -> topic
     std::string out_;
     bool writing_ = false, timer_armed_ = false;
   };
@@ -250,6 +317,7 @@ class WsServer {
   Settings settings_;
   std::vector<fws::Channel> channels_;
   std::map<std::uint32_t, std::pair<std::uint64_t, std::string>> latest_;  ///< io thread only
+  std::optional<std::uint64_t> latest_time_;                               ///< io thread only
   std::vector<std::weak_ptr<WsSession>> sessions_;                         ///< io thread only
   std::atomic<long> clients_{0};
 };

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "uavrelay/core/rng.hpp"
+#include "uavrelay/mcap/reader.hpp"
 #include "uavrelay/mcap/writer.hpp"
 
 using namespace uavrelay;
@@ -80,6 +81,8 @@ struct Parsed {
   std::vector<Msg> messages;  ///< in file order
   std::map<std::uint16_t, std::string> channel_topics;
   std::uint32_t chunks = 0;
+  std::map<std::string, std::uint32_t> compressions;  ///< chunks by compression field
+  std::uint32_t metadata = 0;                         ///< Metadata records in the data section
   bool has_summary = false;
   std::uint64_t stat_messages = 0;
 };
@@ -115,8 +118,11 @@ Parsed parse(const std::string& s, bool closed) {
       In c{r.content, 0};
       const std::uint64_t start = c.le(8), end = c.le(8), size = c.le(8);
       const auto crc = static_cast<std::uint32_t>(c.le(4));
-      REQUIRE(c.str().empty());  // no compression
-      const std::string records = c.bytes(c.le(8));
+      const std::string compression = c.str();
+      ++out.compressions[compression];
+      const std::string stored = c.bytes(c.le(8));
+      const std::string records = mcap::decompress(compression, stored, size);
+      if (compression.empty()) REQUIRE(stored == records);
       REQUIRE(records.size() == size);
       REQUIRE(crc == crc_of(records, 0, records.size()));
       std::size_t q = 0;
@@ -157,6 +163,8 @@ Parsed parse(const std::string& s, bool closed) {
       }
       at = mi;
       continue;
+    } else if (r.op == 0x0C) {
+      ++out.metadata;
     } else {
       REQUIRE((r.op == 0x03 || r.op == 0x07));
     }
@@ -185,7 +193,7 @@ Parsed parse(const std::string& s, bool closed) {
     q = so.end();
   }
   std::size_t q = summary_start;
-  std::uint32_t chunk_indexes = 0;
+  std::uint32_t chunk_indexes = 0, metadata_indexes = 0;
   while (q < summary_offset_start) {
     const Rec r = read_record(s, q);
     REQUIRE(groups.count(r.op) == 1);
@@ -208,15 +216,28 @@ Parsed parse(const std::string& s, bool closed) {
         REQUIRE(index_at.at(off) == channel);
       }
     }
+    if (r.op == 0x0D) {  // Metadata Index: offset and length of a Metadata record
+      In c{r.content, 0};
+      const std::uint64_t offset = c.le(8), record_length = c.le(8);
+      const Rec m = read_record(s, offset);
+      REQUIRE(m.op == 0x0C);
+      REQUIRE(m.end() - offset == record_length);
+      In mc{m.content, 0};
+      REQUIRE(mc.str() == c.str());  // the index names its record
+      ++metadata_indexes;
+    }
     if (r.op == 0x0B) {
       In c{r.content, 0};
       out.stat_messages = c.le(8);
-      c.le(2), c.le(4), c.le(4), c.le(4);
+      c.le(2), c.le(4);
+      REQUIRE(c.le(4) == 0);  // attachments
+      REQUIRE(c.le(4) == out.metadata);
       REQUIRE(c.le(4) == out.chunks);
     }
     q = r.end();
   }
   REQUIRE(chunk_indexes == out.chunks);
+  REQUIRE(metadata_indexes == out.metadata);
   out.has_summary = true;
   return out;
 }
@@ -233,14 +254,18 @@ TEST_CASE("crc32 is zlib's: the check value, at once and in pieces", "[mcap]") {
   REQUIRE(pieces.value() == 0xCBF43926u);
 }
 
-TEST_CASE("an MCAP file: chunked, indexed, summarized, every CRC and offset as the spec says", "[mcap]") {
+TEST_CASE("an MCAP file: chunked, indexed, summarized, every CRC and offset as the spec says, and read back whole", "[mcap]") {
+  const auto compression = GENERATE(mcap::Compression::kNone, mcap::Compression::kZstd, mcap::Compression::kLz4);
+  CAPTURE(mcap::compression_name(compression));
   Rng rng(4);
   std::ostringstream file;
   std::vector<Msg> written;
   {
     mcap::WriterOptions o;
     o.chunk_size = 700;  // many chunks
+    o.compression = compression;
     mcap::Writer w(file, o);
+    w.add_metadata("uavrelay.mission", {{"range_m", "100000"}, {"roster", "1,2,3"}});
     const auto s1 = w.add_schema("uavrelay_msgs/msg/RelayState", "ros2idl", "module x { };");
     const auto s2 = w.add_schema("foxglove.LocationFix", "jsonschema", "{}");
     std::vector<std::uint16_t> ch{w.add_channel(s1, "/relay/state", "cdr", {{"offered_qos_profiles", ""}}),
@@ -262,9 +287,27 @@ TEST_CASE("an MCAP file: chunked, indexed, summarized, every CRC and offset as t
   const Parsed p = parse(file.str(), true);
   REQUIRE(p.messages == written);  // every message, bytes, times and sequence numbers
   REQUIRE(p.chunks > 5);
+  REQUIRE(p.compressions == std::map<std::string, std::uint32_t>{{mcap::compression_field(compression), p.chunks}});
+  REQUIRE(p.metadata == 1);
   REQUIRE(p.stat_messages == 200);
   REQUIRE(p.channel_topics.at(0) == "/relay/state");
   REQUIRE(p.channel_topics.at(2) == "/fix");
+  // The library's reader gives the same messages, the metadata, and says it is whole.
+  std::istringstream in(file.str());
+  const mcap::Recording r = mcap::read(in, "test.mcap");
+  REQUIRE(r.complete);
+  REQUIRE(r.read_to == file.str().size());
+  REQUIRE(r.profile == "ros2");
+  REQUIRE(r.messages.size() == written.size());
+  for (std::size_t i = 0; i < written.size(); ++i) {
+    const auto& m = r.messages[i];
+    REQUIRE(Msg{m.channel, m.sequence, m.log_time_ns, m.publish_time_ns, m.data} == written[i]);
+  }
+  REQUIRE(r.channel("/tracker1/truth")->id == 1);
+  REQUIRE(r.channel("/nothing") == nullptr);
+  REQUIRE(r.schemas.at(2).name == "foxglove.LocationFix");
+  REQUIRE(r.metadata.at("uavrelay.mission").at("roster") == "1,2,3");
+  REQUIRE(r.chunks.at(mcap::compression_name(compression)) == p.chunks);
   // A changed byte anywhere in a chunk breaks its CRC (the parser would REQUIRE-fail):
   // check the checksum itself moves.
   std::string bad = file.str();
@@ -294,6 +337,76 @@ TEST_CASE("an MCAP writer that dies leaves its schemas, channels and flushed chu
   REQUIRE(p.chunks == 1);
   REQUIRE_FALSE(p.has_summary);
   REQUIRE(p.channel_topics.at(0) == "/b");
+  // The reader reads it too, says it is incomplete, and where its whole records end;
+  // cut inside the chunk, it keeps what came before the chunk.
+  std::istringstream in(file.str());
+  const mcap::Recording r = mcap::read(in, "dead.mcap");
+  REQUIRE_FALSE(r.complete);
+  REQUIRE(r.messages.size() == 2);
+  REQUIRE(r.read_to == file.str().size());
+  // The file ends with the chunk's one Message Index (9 + 2 + 4 + 2 x 16 bytes): 5 bytes
+  // more cut the chunk's end off.
+  const std::size_t inside_chunk = file.str().size() - 47 - 5;
+  std::istringstream cut(file.str().substr(0, inside_chunk));
+  const mcap::Recording rc = mcap::read(cut, "cut.mcap");
+  REQUIRE_FALSE(rc.complete);
+  REQUIRE(rc.messages.empty());
+  REQUIRE(rc.channels.at(0).topic == "/b");
+  REQUIRE(rc.read_to < inside_chunk);
+}
+
+TEST_CASE("MCAP chunk compression: zstd and lz4 frames that round-trip, shrink a recording's bytes, and are refused when damaged", "[mcap]") {
+  Rng rng(9);
+  std::string text;  // like a scene: repetitive JSON
+  for (int i = 0; i < 300; ++i) text += "{\"pose\":{\"position\":{\"x\":" + std::to_string(rng.uniform(0, 100000)) + ",\"y\":0}}},";
+  for (auto c : {mcap::Compression::kZstd, mcap::Compression::kLz4}) {
+    CAPTURE(mcap::compression_name(c));
+    const std::string z = mcap::compress(c, text);
+    // Each is its format's frame: zstd's magic 0xFD2FB528, LZ4's 0x184D2204 (little-endian).
+    const std::string magic = c == mcap::Compression::kZstd ? std::string("\x28\xB5\x2F\xFD", 4) : std::string("\x04\x22\x4D\x18", 4);
+    REQUIRE(z.substr(0, 4) == magic);
+    REQUIRE(z.size() < text.size() / 2);
+    REQUIRE(mcap::decompress(mcap::compression_field(c), z, text.size()) == text);
+    REQUIRE_THROWS_AS(mcap::decompress(mcap::compression_field(c), z, text.size() + 1), std::runtime_error);
+    REQUIRE_THROWS_AS(mcap::decompress(mcap::compression_field(c), z.substr(0, z.size() / 2), text.size()), std::runtime_error);
+  }
+  REQUIRE_THROWS_WITH(mcap::decompress("bz2", "x", 1), Catch::Contains("bz2"));
+  REQUIRE(mcap::parse_compression("zstd") == mcap::Compression::kZstd);
+  REQUIRE(mcap::parse_compression("lz4") == mcap::Compression::kLz4);
+  REQUIRE(mcap::parse_compression("none") == mcap::Compression::kNone);
+  REQUIRE_FALSE(mcap::parse_compression("gzip"));
+}
+
+TEST_CASE("the MCAP reader refuses a file whose bytes contradict themselves, saying where", "[mcap]") {
+  std::ostringstream file;
+  {
+    mcap::WriterOptions o;
+    o.compression = mcap::Compression::kZstd;
+    mcap::Writer w(file, o);
+    const auto c = w.add_channel(w.add_schema("a/msg/B", "ros2idl", "x"), "/b", "cdr");
+    const std::string d(200, 'q');
+    for (int i = 0; i < 20; ++i) w.write(c, static_cast<std::uint64_t>(i), 0, {reinterpret_cast<const std::uint8_t*>(d.data()), d.size()});
+    w.close();
+  }
+  const std::string good = file.str();
+  const auto read = [](const std::string& bytes) {
+    std::istringstream in(bytes);
+    return mcap::read(in, "x.mcap");
+  };
+  REQUIRE(read(good).messages.size() == 20);
+  REQUIRE_THROWS_WITH(read("not an mcap file"), Catch::Contains("not an MCAP file"));
+  // A flipped bit in the compressed chunk: zstd or the chunk's CRC refuses it.
+  const std::size_t chunk = good.find('\x06', 8 + 9);  // the first chunk's opcode, after the header
+  REQUIRE(chunk != std::string::npos);
+  std::string bad = good;
+  bad[chunk + 80] = static_cast<char>(bad[chunk + 80] ^ 0x10);
+  REQUIRE_THROWS_WITH(read(bad), Catch::Contains("the chunk at byte"));
+  // A changed byte outside the chunks (the schema's text): Data End's CRC refuses it.
+  std::string bad_schema = good;
+  const std::size_t x = good.find("ros2idl") + 11;  // the schema's data "x"
+  REQUIRE(bad_schema[x] == 'x');
+  bad_schema[x] = 'y';
+  REQUIRE_THROWS_WITH(read(bad_schema), Catch::Contains("Data End's CRC"));
 }
 
 TEST_CASE("UTC times: ISO 8601 parsed to the nanosecond against known epoch values, and invalid dates refused", "[mcap][time]") {

@@ -56,11 +56,12 @@ TEST_CASE("launch plan: one relay keeps the name relay, and a radio, real time, 
   s.discovery_servers = {"127.0.0.1:11811"};
   s.own_discovery_server = std::pair{std::string("127.0.0.1"), 11811};
   s.record_mcap = true;
+  s.mcap_compression = "lz4";
   const auto plan = launch_plan(s);
   CHECK(names(plan) == std::vector<std::string>{"discovery", "recorder", "relay", "radio", "tracker3", "tracker5", "clock"});
   CHECK(plan[0].argv == std::vector<std::string>{"fast-discovery-server", "-i", "0", "-l", "127.0.0.1", "-p", "11811"});
   CHECK(plan[0].server);
-  CHECK(plan[1].argv == std::vector<std::string>{"/opt/bin/uavrelay-recorder", "--out", "out", "--mcap", "mission.mcap", "--config", "m.yaml",
+  CHECK(plan[1].argv == std::vector<std::string>{"/opt/bin/uavrelay-recorder", "--out", "out", "--mcap", "mission.mcap", "--mcap-compression", "lz4", "--config", "m.yaml",
                                                  "--domain", "42", "--time-scale", "2.5", "--observers", "1", "--discovery-server", "127.0.0.1:11811"});
   CHECK(plan[2].argv == std::vector<std::string>{"/opt/bin/uavrelay-relay", "--out", "out", "--config", "m.yaml", "--domain", "42",
                                                  "--time-scale", "2.5", "--observers", "1", "--discovery-server", "127.0.0.1:11811"});
@@ -69,7 +70,7 @@ TEST_CASE("launch plan: one relay keeps the name relay, and a radio, real time, 
   s.own_discovery_server.reset();
   s.peers = {"10.0.0.2", "10.0.0.3:7412"};
   const auto peers = launch_plan(s);
-  CHECK(peers[0].argv == std::vector<std::string>{"/opt/bin/uavrelay-recorder", "--out", "out", "--mcap", "mission.mcap", "--config", "m.yaml",
+  CHECK(peers[0].argv == std::vector<std::string>{"/opt/bin/uavrelay-recorder", "--out", "out", "--mcap", "mission.mcap", "--mcap-compression", "lz4", "--config", "m.yaml",
                                                   "--domain", "42", "--time-scale", "2.5", "--observers", "1", "--peer", "10.0.0.2", "--peer", "10.0.0.3:7412"});
 }
 

@@ -4,13 +4,17 @@
 // @mcap/core does not check), @foxglove/ros2idl-parser and
 // @foxglove/rosmsg2-serialization (the ros2idl schemas and every CDR message); with a
 // viewer recording, every JSON message against Foxglove's own JSON Schemas
-// (@foxglove/schemas, checked by ajv) and its positions against the trace.
+// (@foxglove/schemas, checked by ajv) and its positions against the trace. Compressed
+// chunks are opened with Foxglove's own WebAssembly zstd and lz4 (what its app uses).
 //   node verify-mcap.mjs MISSION.mcap TRACE.csv [MISSION.viewer.mcap]
 //   node verify-mcap.mjs --viewer-only RUN.viewer.mcap TRACE.csv   (uavrelay-experiment --mcap)
 //   [--start-ns N]: the log time of mission time 0 (the recordings' date) must be N
+//   [--compression none|zstd|lz4]: every chunk must be compressed so (default zstd)
 // Exit 0 when every check holds; 1 with the first difference otherwise.
 import fs from "node:fs";
 import { McapIndexedReader, McapStreamReader } from "@mcap/core";
+import zstd from "@foxglove/wasm-zstd";
+import lz4 from "@foxglove/wasm-lz4";
 import { crc32 } from "@foxglove/crc";
 import { parseRos2idl } from "@foxglove/ros2idl-parser";
 import { MessageReader } from "@foxglove/rosmsg2-serialization";
@@ -34,6 +38,18 @@ if (at >= 0) {
   startNs = BigInt(args[at + 1]);
   args = args.filter((_, i) => i !== at && i !== at + 1);
 }
+let compression = "zstd";
+const ci = args.indexOf("--compression");
+if (ci >= 0) {
+  compression = args[ci + 1];
+  args = args.filter((_, i) => i !== ci && i !== ci + 1);
+}
+await zstd.isLoaded;
+await lz4.isLoaded;
+const decompressHandlers = {
+  zstd: (buffer, size) => zstd.decompress(buffer, Number(size)),
+  lz4: (buffer, size) => lz4(buffer, Number(size)),
+};
 const viewerOnly = args[0] === "--viewer-only";
 const [mcapPath, tracePath, viewerPath] = viewerOnly ? [null, args[2], args[1]] : args;
 if ((!mcapPath && !viewerOnly) || !tracePath || (viewerOnly && !viewerPath)) {
@@ -61,13 +77,18 @@ async function openChecked(path) {
 const bytes = new Uint8Array(fs.readFileSync(path));
 
 // 1. The whole file, record by record, as a streaming reader sees it (chunk CRCs on).
-const stream = new McapStreamReader({ validateCrcs: true });
+const stream = new McapStreamReader({ validateCrcs: true, decompressHandlers });
 stream.append(bytes);
 let streamed = 0;
 let dataEnd;
 let footer;
+let metadata = 0;
 for (let r; (r = stream.nextRecord()); ) {
   if (r.type === "Message") streamed++;
+  if (r.type === "Metadata") {
+    metadata++;
+    if (r.name !== "uavrelay.mission" || !/^\d+(,\d+)*$/.test(r.metadata.get("roster") ?? "")) fail(`${path}: metadata ${r.name} without the mission's roster`);
+  }
   if (r.type === "DataEnd") dataEnd = r;
   if (r.type === "Footer") footer = r;
 }
@@ -85,7 +106,12 @@ const readable = {
   size: async () => BigInt(bytes.length),
   read: async (offset, size) => bytes.subarray(Number(offset), Number(offset + size)),
 };
-const reader = await McapIndexedReader.Initialize({ readable });
+if (metadata !== 1) fail(`${path}: ${metadata} uavrelay.mission metadata records, not 1`);
+const reader = await McapIndexedReader.Initialize({ readable, decompressHandlers });
+const want = compression === "none" ? "" : compression;
+for (const c of reader.chunkIndexes) {
+  if (c.compression !== want) fail(`${path}: a chunk compressed "${c.compression}", not "${want}"`);
+}
 // Real dates: a strict reader flags log time 0 (1970); every message is dated.
 if (reader.statistics.messageStartTime === 0n) fail(`${path}: a message at log time 0 (1 January 1970)`);
 if (Number(reader.statistics.messageCount) !== streamed) fail(`${path}: statistics and the stream disagree on the message count`);
@@ -248,7 +274,7 @@ if (viewerPath) {
   }
 }
 console.log(viewerOnly ? `verify-mcap${viewerSummary}`.replace("; viewer:", ": viewer:") :
-  `verify-mcap: ${streamed} messages on ${channelCount} channels in ${chunkCount} chunks; ` +
+  `verify-mcap: ${streamed} messages on ${channelCount} channels in ${chunkCount} chunks (${compression}); metadata uavrelay.mission; ` +
     `CRCs (data, summary, chunks) valid; ${compared} values equal the trace's over ${rows.length} steps${viewerSummary}`,
 );
 console.log(`verify-mcap: every message dated from the mission's start, ${new Date(Number(startNs / 1000000n)).toISOString()}`);

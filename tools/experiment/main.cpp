@@ -201,6 +201,11 @@ int main(int argc, char** argv) {
       ->expected(2, 3)
       ->delimiter(',')
       ->needs(mcap_flag);
+  std::string mcap_compression = "zstd";
+  app.add_option("--mcap-compression", mcap_compression, "the viewer recordings' chunk compression (docs/viewing.md)")
+      ->check(CLI::IsMember({"none", "zstd", "lz4"}))
+      ->capture_default_str()
+      ->needs(mcap_flag);
   std::string mcap_start;
   app.add_option("--mcap-start-utc", mcap_start,
                  "the date of the recordings' step 0, ISO 8601 UTC (2026-12-22T10:30:00Z): log times are it plus mission "
@@ -421,7 +426,20 @@ int main(int argc, char** argv) {
         cli::write_file_atomically(file, [&](std::ostream& f) {
           std::optional<autopilot::LocalProjection> globe;
           if (!mcap_origin.empty()) globe.emplace(autopilot::Geodetic{mcap_origin[0], mcap_origin[1], mcap_origin.size() > 2 ? mcap_origin[2] : 0.0});
-          viewing::ViewerWriter w(f, globe, x.scenario.sensors.altitude_m, "uavrelay-experiment", mcap_start_ns);
+          viewing::MissionInfo info;
+          info.roster = truth.ids;
+          info.relays = static_cast<std::size_t>(x.scenario.relays);
+          info.range_m = job.range_m;
+          info.step_s = truth.step_s;
+          info.steps = static_cast<std::int64_t>(run.rows.size());
+          info.uncertainty_k_s = rs.uncertainty_k_s;
+          info.scenario = truth.name;
+          info.algorithm = std::string(sim::to_string(job.algorithm));
+          info.horizon = job.horizon;
+          if (globe) info.origin = globe->reference();
+          info.up_m = x.scenario.sensors.altitude_m;
+          viewing::ViewerWriter w(f, globe, x.scenario.sensors.altitude_m, "uavrelay-experiment", mcap_start_ns,
+                                  *mcap::parse_compression(mcap_compression), info);
           for (const auto& r : run.rows) w.step(viewing::step_view(r, truth.ids, job.range_m));
           w.close();
         }, true);

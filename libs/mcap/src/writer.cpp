@@ -104,6 +104,19 @@ std::uint16_t Writer::add_schema(const std::string& name, const std::string& enc
   return id;
 }
 
+void Writer::add_metadata(const std::string& name, const std::map<std::string, std::string>& metadata) {
+  require_open();
+  Bytes map;
+  for (const auto& [k, v] : metadata) map.str(k).str(v);
+  Bytes b;
+  b.str(name).str(map.s);
+  const std::string r = record(Opcode::kMetadata, b.s);
+  Bytes index;
+  index.u64(position_).u64(r.size()).str(name);
+  metadata_index_records_.push_back(record(Opcode::kMetadataIndex, index.s));
+  emit(r, true);
+}
+
 std::uint16_t Writer::add_channel(std::uint16_t schema_id, const std::string& topic, const std::string& message_encoding,
                                   const std::map<std::string, std::string>& metadata) {
   require_open();
@@ -150,9 +163,13 @@ void Writer::flush_chunk() {
   ci.end_time = chunk_end_;
   ci.offset = position_;
   ci.size = chunk_.size();
-  Bytes c;
-  c.u64(chunk_start_).u64(chunk_end_).u64(chunk_.size()).u32(crc32(span_of(chunk_))).str("");  // no compression
-  c.u64(chunk_.size()).raw(chunk_);  // records: uint64 length-prefixed bytes
+  const std::string packed = options_.compression == Compression::kNone ? std::string() : compress(options_.compression, chunk_, options_.zstd_level);
+  const std::string& stored = options_.compression == Compression::kNone ? chunk_ : packed;
+  ci.compressed_size = stored.size();
+  uncompressed_bytes_ += chunk_.size();
+  Bytes c;  // the CRC is of the uncompressed records
+  c.u64(chunk_start_).u64(chunk_end_).u64(chunk_.size()).u32(crc32(span_of(chunk_))).str(compression_field(options_.compression));
+  c.u64(stored.size()).raw(stored);  // records: uint64 length-prefixed bytes
   const std::string chunk_record = record(Opcode::kChunk, c.s);
   ci.length = chunk_record.size();
   emit(chunk_record, true);
@@ -204,11 +221,12 @@ void Writer::close() {
     Bytes offsets;
     for (const auto& [channel, off] : ci.message_index_offsets) offsets.u16(channel).u64(off);
     Bytes b;
-    b.u64(ci.start_time).u64(ci.end_time).u64(ci.offset).u64(ci.length).str(offsets.s).u64(ci.message_index_length).str("");
-    b.u64(ci.size).u64(ci.size);  // compressed = uncompressed size: no compression
+    b.u64(ci.start_time).u64(ci.end_time).u64(ci.offset).u64(ci.length).str(offsets.s).u64(ci.message_index_length);
+    b.str(compression_field(options_.compression)).u64(ci.compressed_size).u64(ci.size);
     chunk_index_records.push_back(record(Opcode::kChunkIndex, b.s));
   }
   group(Opcode::kChunkIndex, chunk_index_records);
+  group(Opcode::kMetadataIndex, metadata_index_records_);
   Bytes counts;
   for (const auto& [channel, n] : channel_counts_) counts.u16(channel).u64(n);
   Bytes st;
@@ -216,7 +234,7 @@ void Writer::close() {
       .u16(static_cast<std::uint16_t>(schema_records_.size()))
       .u32(static_cast<std::uint32_t>(channel_records_.size()))
       .u32(0)  // attachments
-      .u32(0)  // metadata
+      .u32(static_cast<std::uint32_t>(metadata_index_records_.size()))
       .u32(static_cast<std::uint32_t>(chunk_indexes_.size()))
       .u64(start_time_)
       .u64(end_time_)

@@ -34,7 +34,7 @@ std::vector<LaunchChild> launch_plan(const LaunchSettings& s) {
   };
   const auto name_of = [](Role r) { return std::string(role_spec(r).name); };
   std::vector<std::string> recorder{binary(Role::kRecorder), "--out", s.out_dir};
-  if (s.record_mcap) recorder.insert(recorder.end(), {"--mcap", "mission.mcap"});
+  if (s.record_mcap) recorder.insert(recorder.end(), {"--mcap", "mission.mcap", "--mcap-compression", s.mcap_compression});
   add(Role::kRecorder, name_of(Role::kRecorder), recorder);
   // One process per relay, each with its own restart policy (a UAV process).
   for (int k = 1; k <= s.relays; ++k) {

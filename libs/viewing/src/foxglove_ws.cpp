@@ -1,5 +1,7 @@
 #include "uavrelay/viewing/foxglove_ws.hpp"
 
+#include <algorithm>
+
 #include <nlohmann/json.hpp>
 
 namespace uavrelay::viewing::ws {
@@ -7,13 +9,14 @@ namespace uavrelay::viewing::ws {
 using nlohmann::json;
 
 std::string server_info_json(const std::string& name, const std::string& session_id,
-                             const std::map<std::string, std::string>& metadata) {
+                             const std::map<std::string, std::string>& metadata, const std::vector<std::string>& capabilities) {
   json m = json::object();
   for (const auto& [k, v] : metadata) m[k] = v;
+  const bool publish = std::find(capabilities.begin(), capabilities.end(), "clientPublish") != capabilities.end();
   return json{{"op", "serverInfo"},
               {"name", name},
-              {"capabilities", json::array()},
-              {"supportedEncodings", json::array()},
+              {"capabilities", capabilities},
+              {"supportedEncodings", publish ? json::array({"json"}) : json::array()},
               {"metadata", m},
               {"sessionId", session_id}}
       .dump();
@@ -46,6 +49,27 @@ std::string message_data(std::uint32_t subscription_id, std::uint64_t timestamp_
   return f;
 }
 
+std::string time_message(std::uint64_t timestamp_ns) {
+  std::string f(1, '\x02');
+  for (int i = 0; i < 8; ++i) f.push_back(static_cast<char>((timestamp_ns >> (8 * i)) & 0xFF));
+  return f;
+}
+
+std::optional<ClientMessage> parse_client_binary(const std::string& frame, std::string& why) {
+  if (frame.empty() || frame[0] != '\x01') {
+    why = "a binary message that is not Client Message Data (opcode 1)";
+    return std::nullopt;
+  }
+  if (frame.size() < 5) {
+    why = "Client Message Data shorter than its channel id";
+    return std::nullopt;
+  }
+  ClientMessage m;
+  for (int i = 0; i < 4; ++i) m.channel_id |= static_cast<std::uint32_t>(static_cast<std::uint8_t>(frame[1 + static_cast<std::size_t>(i)])) << (8 * i);
+  m.payload = frame.substr(5);
+  return m;
+}
+
 ClientOp parse_client_message(const std::string& text) {
   const json j = json::parse(text, nullptr, false);
   if (j.is_discarded() || !j.is_object()) return Malformed{"not a JSON object"};
@@ -73,6 +97,30 @@ ClientOp parse_client_message(const std::string& text) {
       const auto sid = id(e);
       if (!sid) return Malformed{"subscriptionIds must be uint32"};
       u.subscription_ids.push_back(*sid);
+    }
+    return u;
+  }
+  if (op == "advertise") {
+    if (!j.contains("channels") || !j["channels"].is_array()) return Malformed{"advertise without a channels array"};
+    ClientAdvertise a;
+    for (const auto& e : j["channels"]) {
+      if (!e.is_object() || !e.contains("id") || !e.contains("topic") || !e.contains("encoding") || !e["topic"].is_string() ||
+          !e["encoding"].is_string()) {
+        return Malformed{"a client channel needs id, topic and encoding"};
+      }
+      const auto cid = id(e["id"]);
+      if (!cid) return Malformed{"a client channel id must be uint32"};
+      a.channels.push_back({*cid, e["topic"], e["encoding"], e.contains("schemaName") && e["schemaName"].is_string() ? e["schemaName"].get<std::string>() : ""});
+    }
+    return a;
+  }
+  if (op == "unadvertise") {
+    if (!j.contains("channelIds") || !j["channelIds"].is_array()) return Malformed{"unadvertise without channelIds"};
+    ClientUnadvertise u;
+    for (const auto& e : j["channelIds"]) {
+      const auto cid = id(e);
+      if (!cid) return Malformed{"channelIds must be uint32"};
+      u.channel_ids.push_back(*cid);
     }
     return u;
   }

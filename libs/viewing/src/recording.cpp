@@ -1,6 +1,9 @@
 #include "uavrelay/viewing/recording.hpp"
 
+#include <fmt/format.h>
+
 #include <cmath>
+#include <cstdio>
 #include <stdexcept>
 
 #include "uavrelay/sim/fleet.hpp"
@@ -39,17 +42,93 @@ StepView step_view(const sim::TraceRow& row, const std::vector<std::uint32_t>& i
 }
 
 namespace {
-mcap::WriterOptions options(std::string library) {
+mcap::WriterOptions options(std::string library, mcap::Compression compression) {
   mcap::WriterOptions o;
   o.profile = "";
   o.library = std::move(library);
+  o.compression = compression;
   return o;
+}
+std::string number(double x) { return fmt::format("{:.17g}", x); }
+double parse_number(const std::map<std::string, std::string>& m, const std::string& key) {
+  const auto it = m.find(key);
+  if (it == m.end()) throw std::invalid_argument("no " + key);
+  try {
+    std::size_t used = 0;
+    const double x = std::stod(it->second, &used);
+    if (used == it->second.size() && std::isfinite(x)) return x;
+  } catch (const std::exception&) {
+  }
+  throw std::invalid_argument(key + " is not a number: \"" + it->second + "\"");
+}
+std::string text_of(const std::map<std::string, std::string>& m, const std::string& key) {
+  const auto it = m.find(key);
+  return it == m.end() ? std::string() : it->second;
 }
 }  // namespace
 
+std::map<std::string, std::string> to_metadata(const MissionInfo& info) {
+  std::string roster;
+  for (auto id : info.roster) {
+    if (!roster.empty()) roster += ',';
+    roster += std::to_string(id);
+  }
+  std::map<std::string, std::string> m{{"roster", roster},
+                                       {"relays", std::to_string(info.relays)},
+                                       {"range_m", number(info.range_m)},
+                                       {"step_s", number(info.step_s)},
+                                       {"steps", std::to_string(info.steps)},
+                                       {"uncertainty_k_s", number(info.uncertainty_k_s)},
+                                       {"namespace", info.mission_namespace},
+                                       {"scenario", info.scenario},
+                                       {"algorithm", info.algorithm},
+                                       {"horizon", std::to_string(info.horizon)},
+                                       {"up_m", number(info.up_m)},
+                                       {"origin", ""}};
+  if (info.origin) m["origin"] = number(info.origin->lat_deg) + "," + number(info.origin->lon_deg) + "," + number(info.origin->alt_m);
+  return m;
+}
+
+MissionInfo mission_info(const std::map<std::string, std::string>& m) {
+  MissionInfo info;
+  const std::string roster = text_of(m, "roster");
+  if (roster.empty()) throw std::invalid_argument("no roster");
+  for (std::size_t at = 0; at <= roster.size();) {
+    const std::size_t comma = std::min(roster.find(',', at), roster.size());
+    const std::string id = roster.substr(at, comma - at);
+    if (id.empty() || id.find_first_not_of("0123456789") != std::string::npos || id.size() > 9) {
+      throw std::invalid_argument("roster is not a list of tracker ids: \"" + roster + "\"");
+    }
+    info.roster.push_back(static_cast<std::uint32_t>(std::stoul(id)));
+    at = comma + 1;
+  }
+  const double relays = parse_number(m, "relays"), steps = parse_number(m, "steps"), horizon = parse_number(m, "horizon");
+  if (relays < 1 || relays > 64 || relays != std::floor(relays)) throw std::invalid_argument("relays is not a count of relays");
+  if (steps < 0 || steps != std::floor(steps)) throw std::invalid_argument("steps is not a count of steps");
+  info.relays = static_cast<std::size_t>(relays);
+  info.steps = static_cast<std::int64_t>(steps);
+  info.horizon = static_cast<int>(horizon);
+  info.range_m = parse_number(m, "range_m");
+  info.step_s = parse_number(m, "step_s");
+  if (info.range_m <= 0 || info.step_s <= 0) throw std::invalid_argument("range_m and step_s must be positive");
+  info.uncertainty_k_s = parse_number(m, "uncertainty_k_s");
+  info.up_m = parse_number(m, "up_m");
+  info.mission_namespace = text_of(m, "namespace");
+  info.scenario = text_of(m, "scenario");
+  info.algorithm = text_of(m, "algorithm");
+  if (const std::string o = text_of(m, "origin"); !o.empty()) {
+    double lat = 0, lon = 0, alt = 0;
+    char extra = 0;
+    if (std::sscanf(o.c_str(), "%lf,%lf,%lf%c", &lat, &lon, &alt, &extra) != 3) throw std::invalid_argument("origin is not LAT,LON,ALT: \"" + o + "\"");
+    info.origin = autopilot::Geodetic{lat, lon, alt};
+  }
+  return info;
+}
+
 ViewerWriter::ViewerWriter(std::ostream& out, std::optional<autopilot::LocalProjection> globe, double up_m, std::string library,
-                           std::uint64_t start_utc_ns)
-    : writer_(out, options(std::move(library))), globe_(std::move(globe)), up_m_(up_m), start_ns_(start_utc_ns) {
+                           std::uint64_t start_utc_ns, mcap::Compression compression, const std::optional<MissionInfo>& info)
+    : writer_(out, options(std::move(library), compression)), globe_(std::move(globe)), up_m_(up_m), start_ns_(start_utc_ns) {
+  if (info) writer_.add_metadata(kMissionMetadata, to_metadata(*info));
   const auto scene = writer_.add_schema("foxglove.SceneUpdate", "jsonschema", scene_update_jsonschema());
   scene_ = writer_.add_channel(scene, "/viewer/scene", "json");
   if (globe_) fix_schema_ = writer_.add_schema("foxglove.LocationFix", "jsonschema", location_fix_jsonschema());

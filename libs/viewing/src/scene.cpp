@@ -53,6 +53,15 @@ json line(int type, std::vector<Vec2> points, double thickness_px, const Rgba& c
           {"points", pts},          {"color", color(col)},    {"colors", cols},            {"indices", json::array()}};
 }
 constexpr int kLineStrip = 0, kLineLoop = 1, kLineList = 2;
+// Trails (the live view, a replay): one LINE_STRIP per UAV, its id in the metadata in order.
+json trails_entity(double t_s, const std::vector<Trail>& trails) {
+  json e = entity("trails", t_s);
+  for (const auto& t : trails) {
+    e["lines"].push_back(line(kLineStrip, t.points_m, 2.0, t.relay ? Rgba{0.95, 0.55, 0.1, 0.8} : Rgba{0.2, 0.5, 1.0, 0.8}));
+    e["metadata"].push_back({{"key", "trail" + std::to_string(e["lines"].size() - 1)}, {"value", t.id}});
+  }
+  return e;
+}
 std::vector<Vec2> circle(const Vec2& c, double r, int n = 48) {
   std::vector<Vec2> p;
   for (int i = 0; i < n; ++i) {
@@ -161,15 +170,7 @@ std::string scene_update_json(const StepView& v) {
   }
   link_entity["lines"].push_back(line(kLineList, pts, 3.0, {1, 1, 1, 1}, cols));
   entities.push_back(link_entity);
-  // Trails (the live view): one LINE_STRIP per UAV, its id in the metadata in order.
-  if (!v.trails.empty()) {
-    json trails = entity("trails", v.t_s);
-    for (const auto& t : v.trails) {
-      trails["lines"].push_back(line(kLineStrip, t.points_m, 2.0, t.relay ? Rgba{0.95, 0.55, 0.1, 0.8} : Rgba{0.2, 0.5, 1.0, 0.8}));
-      trails["metadata"].push_back({{"key", "trail" + std::to_string(trails["lines"].size() - 1)}, {"value", t.id}});
-    }
-    entities.push_back(trails);
-  }
+  if (!v.trails.empty()) entities.push_back(trails_entity(v.t_s, v.trails));
   // Plans (the live view): each relay's path over its horizon, a sphere per waypoint.
   if (!v.plans.empty()) {
     json plan = entity("plan", v.t_s);
@@ -198,11 +199,77 @@ void TrailKeeper::push(const std::string& id, bool relay, const Vec2& at) {
   }
 }
 
-void TrailKeeper::add(StepView& v) {
+void TrailKeeper::pass(const StepView& v) {
   push("relay", true, v.relay_m);
   for (const auto& r : v.more_relays) push(r.name, true, r.position_m);
   for (const auto& t : v.trackers) push("tracker" + std::to_string(t.id), false, t.truth_m);
+}
+
+void TrailKeeper::add(StepView& v) {
+  pass(v);
   v.trails = trails_;
+}
+
+std::string with_trails(const std::string& scene_json, const StepView& v) {
+  json scene = json::parse(scene_json);
+  auto& entities = scene.at("entities");
+  for (auto it = entities.begin(); it != entities.end();) it = it->value("id", "") == "trails" ? entities.erase(it) : it + 1;
+  if (!v.trails.empty()) entities.push_back(trails_entity(v.t_s, v.trails));
+  return scene.dump();
+}
+
+std::optional<StepView> scene_positions(const std::string& scene_json, std::string& why) {
+  const json scene = json::parse(scene_json, nullptr, false);
+  if (scene.is_discarded() || !scene.contains("entities") || !scene["entities"].is_array()) {
+    why = "not a SceneUpdate (no entities)";
+    return std::nullopt;
+  }
+  const auto position = [](const json& shape) { return Vec2(shape["pose"]["position"]["x"].get<double>(), shape["pose"]["position"]["y"].get<double>()); };
+  const auto meta = [](const json& e, const std::string& key) -> std::optional<std::string> {
+    for (const auto& kv : e.value("metadata", json::array())) {
+      if (kv.value("key", "") == key) return kv.value("value", "");
+    }
+    return std::nullopt;
+  };
+  StepView v;
+  bool relay = false;
+  try {
+    for (const auto& e : scene["entities"]) {
+      const std::string id = e.value("id", "");
+      if (id == "relay" && !e["cubes"].empty()) {
+        relay = true;
+        v.relay_m = position(e["cubes"][0]);
+        const auto step = meta(e, "step");
+        if (!step) {
+          why = "the relay entity has no step";
+          return std::nullopt;
+        }
+        v.step = std::stoll(*step);
+        v.graph_connected = meta(e, "graph_connected") == "true";
+        v.star_connected = meta(e, "star_connected") == "true";
+        v.graph_feasible = meta(e, "graph_feasible") == "true";
+        v.relay_alive = meta(e, "alive") != "false";
+        v.t_s = e["timestamp"]["sec"].get<double>() + e["timestamp"]["nsec"].get<double>() * 1e-9;
+      } else if (id.rfind("relay", 0) == 0 && !e["cubes"].empty()) {
+        v.more_relays.push_back({id, position(e["cubes"][0]), 0.0, meta(e, "alive") != "false"});
+      } else if (id.rfind("tracker", 0) == 0 && !e["spheres"].empty()) {
+        TrackerView t;
+        t.id = static_cast<std::uint32_t>(std::stoul(id.substr(7)));
+        t.truth_m = position(e["spheres"][0]);
+        t.heard = meta(e, "heard") == "true";
+        t.truth_known = meta(e, "truth") != "missing";
+        v.trackers.push_back(t);
+      }
+    }
+  } catch (const std::exception& e) {  // a field of another type, a bad number
+    why = std::string("a malformed entity: ") + e.what();
+    return std::nullopt;
+  }
+  if (!relay) {
+    why = "no relay entity";
+    return std::nullopt;
+  }
+  return v;
 }
 
 void Timeline::add(const StepView& v) {

@@ -1,12 +1,14 @@
 #pragma once
 // An MCAP writer (https://mcap.dev/spec, major version 0): the container of Foxglove
-// and of rosbag2 since ROS 2 Iron. Chunked and indexed: messages go into uncompressed
-// chunks (each with its CRC32 and, after it, one Message Index record per channel);
-// close() writes Data End (with the data section's CRC32), the summary (schemas,
-// channels, chunk indexes, statistics, each group once), the summary offsets and the
-// footer (with the summary's CRC32). Schema and Channel records go into the data
-// section as they are added, so a file whose writer died keeps them and every chunk
-// written so far; only the open chunk and the summary are lost (readers that stream
+// and of rosbag2 since ROS 2 Iron. Chunked and indexed: messages go into chunks,
+// uncompressed or compressed with zstd or lz4 (the two compressions the spec names and
+// Foxglove and rosbag2 read), each with the CRC32 of its uncompressed records and,
+// after it, one Message Index record per channel; close() writes Data End (with the
+// data section's CRC32), the summary (schemas, channels, chunk indexes, metadata
+// indexes, statistics, each group once), the summary offsets and the footer (with the
+// summary's CRC32). Schema, Channel and Metadata records go into the data section as
+// they are added, so a file whose writer died keeps them and every chunk written so
+// far; only the open chunk and the summary are lost (reader.hpp, readers that stream
 // the data section, or `mcap recover`, still read it).
 //
 // Pure: it writes bytes to a std::ostream (flushed after each chunk) and knows nothing
@@ -20,6 +22,8 @@
 #include <span>
 #include <string>
 #include <vector>
+
+#include "uavrelay/mcap/compression.hpp"
 
 namespace uavrelay::mcap {
 
@@ -67,6 +71,8 @@ enum class Opcode : std::uint8_t {
   kMessageIndex = 0x07,
   kChunkIndex = 0x08,
   kStatistics = 0x0B,
+  kMetadata = 0x0C,
+  kMetadataIndex = 0x0D,
   kSummaryOffset = 0x0E,
   kDataEnd = 0x0F,
 };
@@ -75,6 +81,8 @@ struct WriterOptions {
   std::string profile = "ros2";      ///< the Header's profile ("ros2": CDR messages, ROS 2 type names)
   std::string library = "uavrelay";  ///< the Header's library
   std::size_t chunk_size = 256 * 1024;  ///< a chunk is closed once its records reach this many bytes
+  Compression compression = Compression::kNone;  ///< of every chunk (the services default to zstd)
+  int zstd_level = 3;                            ///< zstd's own default
 };
 
 class Writer {
@@ -92,6 +100,9 @@ class Writer {
   /// A Channel record (ids from 0) on `topic` with `message_encoding` ("cdr", "json").
   std::uint16_t add_channel(std::uint16_t schema_id, const std::string& topic, const std::string& message_encoding,
                             const std::map<std::string, std::string>& metadata = {});
+  /// A Metadata record (a named map of strings), e.g. what a reader needs to know of the
+  /// mission that was recorded. Written at once, outside the chunks.
+  void add_metadata(const std::string& name, const std::map<std::string, std::string>& metadata);
   /// One Message record on `channel`; its sequence number counts that channel's messages.
   void write(std::uint16_t channel, std::uint64_t log_time_ns, std::uint64_t publish_time_ns,
              std::span<const std::uint8_t> data);
@@ -103,12 +114,15 @@ class Writer {
 
   [[nodiscard]] std::uint64_t message_count() const { return message_count_; }
   [[nodiscard]] std::uint32_t chunk_count() const { return static_cast<std::uint32_t>(chunk_indexes_.size()); }
+  /// Bytes written so far, and the chunks' records before compression.
+  [[nodiscard]] std::uint64_t bytes_written() const { return position_; }
+  [[nodiscard]] std::uint64_t uncompressed_chunk_bytes() const { return uncompressed_bytes_; }
 
  private:
   struct ChunkIndex {
     std::uint64_t start_time = 0, end_time = 0, offset = 0, length = 0;
     std::map<std::uint16_t, std::uint64_t> message_index_offsets;
-    std::uint64_t message_index_length = 0, size = 0;
+    std::uint64_t message_index_length = 0, size = 0, compressed_size = 0;
   };
   void emit(const std::string& bytes, bool data_section);
   void require_open() const;
@@ -124,6 +138,8 @@ class Writer {
   std::uint64_t chunk_start_ = 0, chunk_end_ = 0;
   std::map<std::uint16_t, std::vector<std::pair<std::uint64_t, std::uint64_t>>> chunk_index_;  ///< channel -> (log time, offset)
   std::vector<ChunkIndex> chunk_indexes_;
+  std::vector<std::string> metadata_index_records_;  ///< for the summary
+  std::uint64_t uncompressed_bytes_ = 0;
   std::uint64_t message_count_ = 0, start_time_ = 0, end_time_ = 0;
   bool closed_ = false;
 };

@@ -25,6 +25,7 @@ struct LaunchSettings {
   /// Start fast-discovery-server (id 0) on this address and port first.
   std::optional<std::pair<std::string, int>> own_discovery_server;
   bool record_mcap = false;  ///< the recorder also writes <out>/mission.mcap
+  std::string mcap_compression = "zstd";  ///< its chunks' (none, zstd, lz4)
   int relays = 1;            ///< relay.count K: "relay", or relay1..relayK
   bool radio = false;        ///< a simulated radio (network.radio other than ideal)
   std::vector<std::uint32_t> tracker_ids;

@@ -24,13 +24,19 @@ struct Channel {
   std::string schema_encoding;  ///< "ros2idl", "jsonschema"
 };
 
+/// `capabilities`: e.g. "clientPublish" (clients may advertise channels and send on
+/// them; supportedEncodings then "json") and "time" (the server sends Time messages).
 [[nodiscard]] std::string server_info_json(const std::string& name, const std::string& session_id,
-                                           const std::map<std::string, std::string>& metadata = {});
+                                           const std::map<std::string, std::string>& metadata = {},
+                                           const std::vector<std::string>& capabilities = {});
 [[nodiscard]] std::string advertise_json(const std::vector<Channel>& channels);
 /// level: 0 info, 1 warning, 2 error.
 [[nodiscard]] std::string status_json(int level, const std::string& message);
 /// Message Data: opcode 0x01, subscription id (uint32 LE), timestamp (uint64 LE, ns), payload.
 [[nodiscard]] std::string message_data(std::uint32_t subscription_id, std::uint64_t timestamp_ns, const std::string& payload);
+
+/// Time: opcode 0x02, timestamp (uint64 LE, ns): the server's current time (capability "time").
+[[nodiscard]] std::string time_message(std::uint64_t timestamp_ns);
 
 struct Subscribe {
   std::vector<std::pair<std::uint32_t, std::uint32_t>> subscriptions;  ///< (subscription id, channel id)
@@ -38,15 +44,34 @@ struct Subscribe {
 struct Unsubscribe {
   std::vector<std::uint32_t> subscription_ids;
 };
+/// A client's channel (capability clientPublish): it will send messages with this id.
+struct ClientChannel {
+  std::uint32_t id = 0;
+  std::string topic, encoding, schema_name;
+};
+struct ClientAdvertise {
+  std::vector<ClientChannel> channels;
+};
+struct ClientUnadvertise {
+  std::vector<std::uint32_t> channel_ids;
+};
 struct Unsupported {
   std::string op;  ///< an op this server does not implement (it says so with a status)
 };
 struct Malformed {
   std::string why;
 };
-using ClientOp = std::variant<Subscribe, Unsubscribe, Unsupported, Malformed>;
+using ClientOp = std::variant<Subscribe, Unsubscribe, ClientAdvertise, ClientUnadvertise, Unsupported, Malformed>;
 /// A client's text message.
 [[nodiscard]] ClientOp parse_client_message(const std::string& text);
+
+/// A client's binary Message Data: opcode 0x01, its channel id (uint32 LE), payload.
+struct ClientMessage {
+  std::uint32_t channel_id = 0;
+  std::string payload;
+};
+/// nullopt (and `why`) for another opcode or a frame shorter than its header.
+[[nodiscard]] std::optional<ClientMessage> parse_client_binary(const std::string& frame, std::string& why);
 
 /// What one client is sent: per subscription at most `max_rate_hz` messages per second
 /// and, while its link is busy, only the newest message of each channel waits (older

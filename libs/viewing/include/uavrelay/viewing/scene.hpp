@@ -76,6 +76,9 @@ class TrailKeeper {
   explicit TrailKeeper(std::size_t last_steps = 0, std::size_t max_points = 2000) : last_(last_steps), max_(max_points) {}
   /// Adds `v`'s positions and sets `v.trails` to the paths so far.
   void add(StepView& v);
+  /// Adds `v`'s positions only (a replay passing over steps it does not draw).
+  void pass(const StepView& v);
+  [[nodiscard]] const std::vector<Trail>& trails() const { return trails_; }
 
  private:
   void push(const std::string& id, bool relay, const Vec2& at);
@@ -112,6 +115,15 @@ struct Link {
 
 /// foxglove.SceneUpdate of one step (entities replace those of the previous step by id).
 [[nodiscard]] std::string scene_update_json(const StepView& v);
+/// A scene as recorded (scene_update_json's) with `v.trails` as its trail entity (one
+/// there before is replaced): a replay draws trails into a viewer recording's scenes.
+[[nodiscard]] std::string with_trails(const std::string& scene_json, const StepView& v);
+/// What a recorded scene says of its step: the step, its time, the score, every UAV's
+/// position (relays from their cubes, trackers from their first sphere, the truth),
+/// heard and alive marks; nullopt (and `why`) for a scene not written by
+/// scene_update_json. Estimates and radii are left out (a replay draws the scene as
+/// recorded; this is for its trails and timeline).
+[[nodiscard]] std::optional<StepView> scene_positions(const std::string& scene_json, std::string& why);
 /// foxglove.LocationFix of a UAV at `enu_m` (up: metres above the origin's altitude).
 [[nodiscard]] std::string location_fix_json(double t_s, const std::string& frame_id, const autopilot::LocalProjection& origin,
                                             const Vec2& enu_m, double up_m);

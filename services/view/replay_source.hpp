@@ -153,6 +153,7 @@ inline void load_mission(ReplaySource& s, const mcap::Recording& r) {
   assembler.presence(present);
   std::optional<std::uint64_t> start_ns;  // the recording's date: log time - t_s of a state
   std::vector<mission::ViewStep> steps;
+  std::int64_t newest_state = -1;
   const auto take = [&] {
     for (auto& v : assembler.ready()) steps.push_back(std::move(v));
   };
@@ -168,6 +169,7 @@ inline void load_mission(ReplaySource& s, const mcap::Recording& r) {
       case What::kState: {
         const auto x = decode<msg::RelayStatePubSubType>(m, topic, s.file);
         if (!start_ns) start_ns = m.log_time_ns - mcap::timestamp_ns(x.t_s());
+        newest_state = std::max<std::int64_t>(newest_state, x.step());
         assembler.offer(k, to_state_in(s.relays[k], x));
         break;
       }
@@ -192,6 +194,11 @@ inline void load_mission(ReplaySource& s, const mcap::Recording& r) {
   present.clock = 0;
   assembler.presence(present);
   take();
+  // A file cut short may hold samples of steps after the last relay state it kept: those
+  // steps were not over when the writer died, so they are not drawn (the relay dead).
+  if (!r.complete) {
+    while (!steps.empty() && steps.back().step > newest_state) steps.pop_back();
+  }
   if (steps.empty()) throw mcap::ReadError(s.file + ": no step to replay (no relay state in it)");
   s.timeline = viewing::Timeline(static_cast<std::size_t>(std::max<std::int64_t>(info.steps, steps.back().step + 1)));
   for (const auto& st : steps) {

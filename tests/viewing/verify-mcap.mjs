@@ -20,6 +20,7 @@ import { parseRos2idl } from "@foxglove/ros2idl-parser";
 import { MessageReader } from "@foxglove/rosmsg2-serialization";
 import * as foxglove from "@foxglove/schemas/jsonschema.js";
 import Ajv from "ajv";
+import { readTrace } from "./trace.mjs";
 
 // A reader that throws (a bad CRC, a malformed record) is a failed check, said in one line.
 for (const event of ["uncaughtException", "unhandledRejection"]) {
@@ -120,14 +121,7 @@ reader.streamed = streamed;
 return reader;
 }
 // 5. The same values as the trace (printed to 1 mm there).
-const lines = fs.readFileSync(tracePath, "utf8").trim().split("\n");
-const header = lines[0].split(",");
-const col = (name) => {
-  const i = header.indexOf(name);
-  if (i < 0) fail(`no column ${name} in the trace`);
-  return i;
-};
-const rows = lines.slice(1).map((l) => l.split(","));
+const { header, rows, col } = readTrace(tracePath, fail);
 const near = (a, b, what) => {
   if (!(Math.abs(a - Number(b)) <= 0.0005 + 1e-9)) fail(`${what}: MCAP ${a}, trace ${b}`);
 };

@@ -64,7 +64,7 @@ set(CPACK_DEBIAN_RUNTIME_PACKAGE_CONTROL_EXTRA
 set(CPACK_DEBIAN_RUNTIME_PACKAGE_CONTROL_STRICT_PERMISSION ON)
 set(CPACK_DEBIAN_DEVELOPMENT_PACKAGE_NAME uavrelay-dev)
 set(CPACK_DEBIAN_DEVELOPMENT_PACKAGE_DEPENDS
-    "libfastrtps-dev (>= 2.9), libeigen3-dev (>= 3.4), libboost-dev, libyaml-cpp-dev, libcli11-dev, libfmt-dev, cmake (>= 3.25)")
+    "libfastrtps-dev (>= 2.9), libeigen3-dev (>= 3.4), libboost-dev, libyaml-cpp-dev, libcli11-dev, libfmt-dev, libzstd-dev, liblz4-dev, cmake (>= 3.25)")
 set(CPACK_COMPONENT_RUNTIME_DESCRIPTION
     "Relay-assisted UAV swarm networking over DDS: tracker, relay, recorder and clock services, launcher, experiment tools")
 set(CPACK_COMPONENT_DEVELOPMENT_DESCRIPTION

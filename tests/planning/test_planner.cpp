@@ -473,3 +473,70 @@ TEST_CASE("a stop rule ends the greedy search after whole sequences, and hybrid'
   REQUIRE(hy.status == PlanStatus::kStoppedBestSoFar);
   REQUIRE(hy.controls.size() == 3);
 }
+
+// The authors' code (their costFunction3_0 / 3_5, the `paper` preset's greedy search):
+// the multi-hop distance term at every horizon step, with that step's S1 and S2.
+TEST_CASE("multi-hop every-step terms: each step's distance term with that step's S1, as the authors' cost functions", "[planning][paper]") {
+  HorizonPrediction p;
+  // Step 1: tracker 3 is alone (nearest-neighbour distances 900, 900, 1100); step 2:
+  // tracker 1 is (tracker 1 moved away to the west).
+  p.centers_m = {{Vec2(0, 0), Vec2(900, 0), Vec2(2000, 0)}, {Vec2(-3000, 0), Vec2(900, 0), Vec2(2000, 0)}};
+  p.radii_m = {{50, 50, 50}, {50, 50, 50}};
+  const Vec2 q(1000, 400);
+  const double eps = 1e-12;
+  const auto d = [&](const Vec2& c) { return (q - c).norm(); };
+  MultiHopObjective near(MultiHopTerminal::kNearestPoint, eps, true), mid(MultiHopTerminal::kMidpoint, eps, true);
+  MultiHopObjective text(MultiHopTerminal::kNearestPoint, eps, false);
+  for (auto* o : {&near, &mid, &text}) o->prepare(p, 1000.0);
+  REQUIRE(near.s1(1) == 2);
+  REQUIRE(near.s1(2) == 0);
+  // Nearest point: -eps max(d_S1, d of the S2 tracker nearest the relay), per step.
+  CHECK(near.greedy_step_term(1, 2, q) == Approx(-eps * std::max(d(Vec2(2000, 0)), std::min(d(Vec2(0, 0)), d(Vec2(900, 0))))));
+  CHECK(near.greedy_step_term(2, 2, q) == Approx(-eps * std::max(d(Vec2(-3000, 0)), std::min(d(Vec2(900, 0)), d(Vec2(2000, 0))))));
+  // Midpoint: -eps max(d_S1, d of S2's centroid), per step.
+  CHECK(mid.greedy_step_term(1, 2, q) == Approx(-eps * std::max(d(Vec2(2000, 0)), d(Vec2(450, 0)))));
+  CHECK(mid.greedy_step_term(2, 2, q) == Approx(-eps * std::max(d(Vec2(-3000, 0)), d(Vec2(1450, 0)))));
+  // The last step's is the text's Mayer term; without the flag only the last step has one.
+  CHECK(near.greedy_step_term(2, 2, q) == near.terminal(q));
+  CHECK(text.greedy_step_term(1, 2, q) == 0.0);
+  CHECK(text.greedy_step_term(2, 2, q) == text.terminal(q));
+}
+
+TEST_CASE("the authors' hybrid values each candidate by single-hop unless that is negative, then by midpoint", "[planning][paper]") {
+  HorizonPrediction p;
+  p.centers_m = {{Vec2(0, 0), Vec2(800, 0), Vec2(1600, 0)}};  // tracker links certain: 800 + 2 x 100 <= R
+  p.radii_m = {{100, 100, 100}};
+  const double R = 1000.0, eps = 1e-12;
+  StepwiseHybridObjective h(eps);
+  h.prepare(p, R);
+  SingleHopObjective single(eps, SingleHopAggregation::kMin);
+  single.prepare(p, R);
+  MultiHopObjective mid(MultiHopTerminal::kMidpoint, eps, true);
+  mid.prepare(p, R);
+  // At (850, 0) every tracker is within R - r (850, 50, 750 m): single-hop's value, min rho = 1, is used.
+  const Vec2 star(850, 0);
+  REQUIRE(single.stage(1, star) == 1.0);
+  REQUIRE(h.single_hop_at(1, star));
+  CHECK(h.stage(1, star) == 1.0);
+  CHECK(h.greedy_step_term(1, 1, star) == single.terminal(star));
+  // At (-500, 0) tracker 3 is 2100 m away (rho 0): single-hop's value is negative, so
+  // the candidate is valued by midpoint (tracker 1 linked, 2 through 1, 3 through 2: the
+  // graph is connected with probability 1).
+  const Vec2 west(-500, 0);
+  REQUIRE(single.stage(1, west) == 0.0);
+  REQUIRE_FALSE(h.single_hop_at(1, west));
+  CHECK(h.stage(1, west) == mid.stage(1, west));
+  CHECK(mid.stage(1, west) == Approx(1.0));
+  CHECK(h.greedy_step_term(1, 1, west) == mid.greedy_step_term(1, 1, west));
+  // The greedy search with it (the paper preset's hybrid) reports which rule its first step used.
+  PlannerSettings s;
+  s.range_m = R;
+  s.method = SearchMethod::kGreedySpeed;
+  s.single_hop_aggregation = SingleHopAggregation::kMin;
+  mobility::RelayState start;
+  start.position_m = Vec2(850, 0);
+  const PlanResult r = plan_hybrid(start, p, s);
+  REQUIRE(r.status == PlanStatus::kGreedySpeedHeuristic);
+  CHECK(r.single_hop == h.single_hop_at(1, r.waypoints.front().position_m));
+  CHECK(r.objective_value == plan_greedy_speed(start, h, p, s).objective_value);
+}

@@ -377,7 +377,7 @@ TEST_CASE("experiment: every figure is drawn, from the disk radio's trace names 
 // The authors' own scenario 15 trajectory (tests/data/authors-scenario15.csv, from
 // their MATLAB code; ../shared/reference) and what their code computes on it at
 // R = 100 km (docs/results.md, "The `paper` preset against the authors' code").
-TEST_CASE("experiment: the paper preset on the authors' scenario 15 gives their connected steps",
+TEST_CASE("experiment: the paper preset on the authors' scenario 15: every planner within 1.5 % of their connected steps, hybrid at F = 4 within 2 %",
           "[tools][experiment][paper-reference]") {
   const auto dir = out_dir("authors15");
   const Run r = run(config() + " --trajectory " + std::string(UAVRELAY_SOURCE_DIR) +
@@ -392,9 +392,9 @@ TEST_CASE("experiment: the paper preset on the authors' scenario 15 gives their 
     double authors;
     double within;  ///< relative
   };
-  // Matched within 0.2 % (F = 1) and 1.5 % (F = 4, the issue's bar). Nearest point and
-  // hybrid at F = 4 are not matched (+3.4 %, -2.8 %): docs/results.md says what was
-  // tried; they are checked only to stay where the docs say they are.
+  // Within 0.2 % (F = 1) and 1.5 % (F = 4, the issue's bar), but hybrid at F = 4: -1.6 %
+  // after reading their code (the switch per candidate), not yet within 1.5 %
+  // (docs/results.md says what was tried).
   const Want want[] = {
       {"center-of-mass", 1, "graph_connected_steps", 1527, 0.0},
       {"single-hop", 1, "star_connected_steps", 1909, 0.002},
@@ -403,8 +403,8 @@ TEST_CASE("experiment: the paper preset on the authors' scenario 15 gives their 
       {"hybrid", 1, "graph_connected_steps", 2032, 0.002},
       {"single-hop", 4, "star_connected_steps", 1904, 0.015},
       {"midpoint", 4, "graph_connected_steps", 2046, 0.015},
-      {"nearest-point", 4, "graph_connected_steps", 2047, 0.04},
-      {"hybrid", 4, "graph_connected_steps", 1957, 0.03},
+      {"nearest-point", 4, "graph_connected_steps", 2047, 0.015},
+      {"hybrid", 4, "graph_connected_steps", 1957, 0.02},
   };
   const auto rows = read_csv(dir / "summary.csv");
   for (const Want& w : want) {

@@ -123,9 +123,11 @@ double SingleHopObjective::terminal_bound(const Vec2& relay, double reach_m) con
   return -eps_ * worst;
 }
 
-double SingleHopObjective::terminal(const Vec2& relay) const {
+double SingleHopObjective::terminal(const Vec2& relay) const { return distance_term(pred_->centers_m.size() - 1, relay); }
+
+double SingleHopObjective::distance_term(std::size_t t, const Vec2& relay) const {
   double worst = 0.0;  // eq. 24
-  for (const Vec2& c : pred_->centers_m.back()) worst = std::max(worst, (relay - c).norm());
+  for (const Vec2& c : pred_->centers_m[t]) worst = std::max(worst, (relay - c).norm());
   return -eps_ * worst;
 }
 
@@ -170,13 +172,16 @@ void MultiHopObjective::prepare(const HorizonPrediction& prediction, double rang
     binary_links_[t] = binary ? 1 : 0;
   }
   scratch_ = tracker_links_.front();
-  const auto& last = prediction.centers_m.back();
-  s1_ = furthest_tracker(last);
-  s2_mean_ = Vec2::Zero();
-  for (std::size_t i = 0; i < n; ++i) {
-    if (i != s1_) s2_mean_ += last[i];
+  s1_.assign(prediction.centers_m.size(), 0);
+  s2_mean_.assign(prediction.centers_m.size(), Vec2::Zero());
+  for (std::size_t t = 0; t < prediction.centers_m.size(); ++t) {
+    const auto& at = prediction.centers_m[t];
+    s1_[t] = furthest_tracker(at);
+    for (std::size_t i = 0; i < n; ++i) {
+      if (i != s1_[t]) s2_mean_[t] += at[i];
+    }
+    s2_mean_[t] = n > 1 ? Vec2(s2_mean_[t] / static_cast<double>(n - 1)) : at[s1_[t]];
   }
-  s2_mean_ = n > 1 ? Vec2(s2_mean_ / static_cast<double>(n - 1)) : last[s1_];
 }
 
 double MultiHopObjective::stage(int tau, const Vec2& relay) const {
@@ -224,28 +229,32 @@ double MultiHopObjective::stage(int tau, const Vec2& relay) const {
   return network::connectivity_probability(m);
 }
 
-double MultiHopObjective::terminal(const Vec2& relay) const {
-  const auto& last = pred_->centers_m.back();
-  const double dk = (relay - last[s1_]).norm();
+double MultiHopObjective::terminal(const Vec2& relay) const { return distance_term(pred_->centers_m.size() - 1, relay); }
+
+double MultiHopObjective::distance_term(std::size_t t, const Vec2& relay) const {
+  const auto& at = pred_->centers_m[t];
+  const std::size_t s1 = s1_[t];
+  const double dk = (relay - at[s1]).norm();
   if (kind_ == MultiHopTerminal::kMidpoint) {
-    return -eps_ * std::max(dk, (relay - s2_mean_).norm());  // eq. 33
+    return -eps_ * std::max(dk, (relay - s2_mean_[t]).norm());  // eq. 33
   }
-  double dl = last.size() > 1 ? std::numeric_limits<double>::infinity() : dk;  // eq. 29
-  for (std::size_t i = 0; i < last.size(); ++i) {
-    if (i != s1_) dl = std::min(dl, (relay - last[i]).norm());
+  double dl = at.size() > 1 ? std::numeric_limits<double>::infinity() : dk;  // eq. 29
+  for (std::size_t i = 0; i < at.size(); ++i) {
+    if (i != s1) dl = std::min(dl, (relay - at[i]).norm());
   }
   return -eps_ * std::max(dk, dl);
 }
 
 double MultiHopObjective::terminal_bound(const Vec2& relay, double reach_m) const {
   const auto& last = pred_->centers_m.back();
-  const double dk = lower_distance(relay, last[s1_], reach_m);
+  const std::size_t s1 = s1_.back();
+  const double dk = lower_distance(relay, last[s1], reach_m);
   if (kind_ == MultiHopTerminal::kMidpoint) {
-    return -eps_ * std::max(dk, lower_distance(relay, s2_mean_, reach_m));
+    return -eps_ * std::max(dk, lower_distance(relay, s2_mean_.back(), reach_m));
   }
   double dl = last.size() > 1 ? std::numeric_limits<double>::infinity() : dk;
   for (std::size_t i = 0; i < last.size(); ++i) {
-    if (i != s1_) dl = std::min(dl, lower_distance(relay, last[i], reach_m));
+    if (i != s1) dl = std::min(dl, lower_distance(relay, last[i], reach_m));
   }
   return -eps_ * std::max(dk, dl);
 }

@@ -201,6 +201,12 @@ PlanResult plan_greedy_speed(const mobility::RelayState& start, Objective& objec
 
 PlanResult plan_hybrid(const mobility::RelayState& start, const HorizonPrediction& prediction,
                        const PlannerSettings& settings) {
+  if (settings.method == SearchMethod::kGreedySpeed) {  // the authors' code: the switch per candidate
+    StepwiseHybridObjective hybrid;
+    PlanResult r = plan_greedy_speed(start, hybrid, prediction, settings);
+    r.single_hop = !r.waypoints.empty() && hybrid.single_hop_at(1, r.waypoints.front().position_m);
+    return r;
+  }
   SingleHopObjective single(kDefaultEpsilonPerM, settings.single_hop_aggregation);
   PlanResult r = plan(start, single, prediction, settings);
   double sum = 0.0;  // summed product of rho_i along the single-hop optimum

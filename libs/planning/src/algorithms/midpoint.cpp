@@ -11,8 +11,9 @@ UAVRELAY_ALGORITHM(midpoint) {
   e.info.order = 30;
   e.info.paper = true;
   e.info.multi_hop = true;
-  e.make = [](const PlannerSettings&) {
-    return std::make_unique<ObjectivePlanner>(std::make_unique<MultiHopObjective>(MultiHopTerminal::kMidpoint));
+  e.make = [](const PlannerSettings& s) {  // the authors' greedy search: their distance term at every step
+    return std::make_unique<ObjectivePlanner>(
+        std::make_unique<MultiHopObjective>(MultiHopTerminal::kMidpoint, kDefaultEpsilonPerM, s.method == SearchMethod::kGreedySpeed));
   };
   return e;
 }

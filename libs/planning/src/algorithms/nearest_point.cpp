@@ -11,8 +11,9 @@ UAVRELAY_ALGORITHM(nearest_point) {
   e.info.order = 20;
   e.info.paper = true;
   e.info.multi_hop = true;
-  e.make = [](const PlannerSettings&) {
-    return std::make_unique<ObjectivePlanner>(std::make_unique<MultiHopObjective>(MultiHopTerminal::kNearestPoint));
+  e.make = [](const PlannerSettings& s) {  // the authors' greedy search: their distance term at every step
+    return std::make_unique<ObjectivePlanner>(
+        std::make_unique<MultiHopObjective>(MultiHopTerminal::kNearestPoint, kDefaultEpsilonPerM, s.method == SearchMethod::kGreedySpeed));
   };
   return e;
 }

@@ -97,10 +97,13 @@ class SingleHopObjective final : public Objective {
   double terminal(const Vec2& relay_m) const override;
   double terminal_bound(const Vec2& relay_m, double reach_m) const override;
   /// The authors' single-hop (kMin) adds its distance term at every step of the greedy
-  /// search, not only at the last (docs/results.md, "The `paper` preset against the authors' code").
+  /// search, not only at the last, to that step's predicted positions (their
+  /// costFunction2; docs/results.md, "The `paper` preset against the authors' code").
   double greedy_step_term(int tau, int horizon, const Vec2& relay_m) const override {
     return aggregation_ == SingleHopAggregation::kMin ? terminal(relay_m) : Objective::greedy_step_term(tau, horizon, relay_m);
   }
+  /// -eps max_i d_i to the predicted positions of step index t (0-based).
+  [[nodiscard]] double distance_term(std::size_t t, const Vec2& relay_m) const;
 
  private:
   double eps_;
@@ -122,10 +125,14 @@ inline constexpr int kExactSuperNodes = 14;
 /// is connected (exact, network::connectivity_probability), tracker-tracker link
 /// probabilities computed once per horizon step in prepare(). S1 = the tracker with
 /// the largest nearest-neighbour distance at the last step (paper-notes §7).
+/// `every_step_terms` (the authors' code, the `paper` preset's greedy search): their
+/// costFunction3_0 / costFunction3_5 add the distance term to every step's value, with
+/// S1 and S2 of that step's predicted positions; greedy_step_term then gives that term
+/// at every tau (terminal() is unchanged: the text's Mayer term at the last step).
 class MultiHopObjective final : public Objective {
  public:
-  explicit MultiHopObjective(MultiHopTerminal terminal, double epsilon_per_m = kDefaultEpsilonPerM)
-      : kind_(terminal), eps_(epsilon_per_m) {}
+  explicit MultiHopObjective(MultiHopTerminal terminal, double epsilon_per_m = kDefaultEpsilonPerM, bool every_step_terms = false)
+      : kind_(terminal), eps_(epsilon_per_m), every_step_(every_step_terms) {}
   std::string_view name() const override {
     return kind_ == MultiHopTerminal::kNearestPoint ? "nearest-point" : "midpoint";
   }
@@ -133,12 +140,20 @@ class MultiHopObjective final : public Objective {
   double stage(int tau, const Vec2& relay_m) const override;
   double terminal(const Vec2& relay_m) const override;
   double terminal_bound(const Vec2& relay_m, double reach_m) const override;
+  double greedy_step_term(int tau, int horizon, const Vec2& relay_m) const override {
+    return every_step_ ? distance_term(static_cast<std::size_t>(tau - 1), relay_m) : Objective::greedy_step_term(tau, horizon, relay_m);
+  }
   /// Index of the S1 tracker at the last step (after prepare()).
-  [[nodiscard]] std::size_t s1() const { return s1_; }
+  [[nodiscard]] std::size_t s1() const { return s1_[pred_->centers_m.size() - 1]; }
+  /// At horizon step tau (1-based).
+  [[nodiscard]] std::size_t s1(int tau) const { return s1_[static_cast<std::size_t>(tau - 1)]; }
 
  private:
+  /// eq. 29 / eq. 33 on the predicted positions of step index t (0-based).
+  [[nodiscard]] double distance_term(std::size_t t, const Vec2& relay_m) const;
   MultiHopTerminal kind_;
   double eps_;
+  bool every_step_;
   double range_m_ = 0.0;
   const HorizonPrediction* pred_ = nullptr;
   std::vector<Eigen::MatrixXd> tracker_links_;  ///< per tau: (N+1)x(N+1), row/col 0 = relay
@@ -147,8 +162,40 @@ class MultiHopObjective final : public Objective {
   std::vector<char> binary_links_;
   std::vector<std::vector<std::uint32_t>> adjacency_;
   mutable Eigen::MatrixXd scratch_;             ///< stage()'s working matrix (no allocation per call)
-  std::size_t s1_ = 0;
-  Vec2 s2_mean_ = Vec2::Zero();
+  std::vector<std::size_t> s1_;  ///< per tau: S1
+  std::vector<Vec2> s2_mean_;    ///< per tau: the centroid of S2
+};
+
+/// The authors' hybrid (their main.m; the `paper` preset, with plan_greedy_speed): every
+/// candidate position is valued by single-hop's min_i rho_i - eps max_i d_i and, when
+/// that is negative (some rho_i = 0), by midpoint's value instead (its connectivity
+/// probability and its distance term at that step, as MultiHopObjective with
+/// every_step_terms). The switch is per step and per speed inside a heading sequence, so
+/// one sequence's sum mixes both (paper-notes §8; docs/results.md).
+class StepwiseHybridObjective final : public Objective {
+ public:
+  explicit StepwiseHybridObjective(double epsilon_per_m = kDefaultEpsilonPerM)
+      : single_(epsilon_per_m, SingleHopAggregation::kMin), midpoint_(MultiHopTerminal::kMidpoint, epsilon_per_m, true) {}
+  std::string_view name() const override { return "hybrid"; }
+  void prepare(const HorizonPrediction& prediction, double range_m) override {
+    single_.prepare(prediction, range_m);
+    midpoint_.prepare(prediction, range_m);
+  }
+  /// Whether single-hop values this candidate (its value is not negative).
+  [[nodiscard]] bool single_hop_at(int tau, const Vec2& relay_m) const {
+    return single_.stage(tau, relay_m) + single_.greedy_step_term(tau, 0, relay_m) >= 0.0;
+  }
+  double stage(int tau, const Vec2& relay_m) const override {
+    return single_hop_at(tau, relay_m) ? single_.stage(tau, relay_m) : midpoint_.stage(tau, relay_m);
+  }
+  double terminal(const Vec2& relay_m) const override { return midpoint_.terminal(relay_m); }
+  double greedy_step_term(int tau, int horizon, const Vec2& relay_m) const override {
+    return single_hop_at(tau, relay_m) ? single_.greedy_step_term(tau, horizon, relay_m) : midpoint_.greedy_step_term(tau, horizon, relay_m);
+  }
+
+ private:
+  SingleHopObjective single_;
+  MultiHopObjective midpoint_;
 };
 
 /// Ours ("bridge", docs/planner-bridge.md): the multi-hop stage of eq. 28 and, as the

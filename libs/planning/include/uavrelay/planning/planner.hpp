@@ -82,6 +82,9 @@ struct PlannerSettings {
 
 /// Hybrid (paper Sec. V-B, paper-notes §8): the single-hop plan when its optimum has a
 /// positive summed product of rho_i, else the midpoint plan; PlanResult::single_hop tells which.
+/// With settings.method == kGreedySpeed (the `paper` preset) it is the authors' code
+/// instead: plan_greedy_speed over StepwiseHybridObjective, which switches per candidate;
+/// single_hop then tells how the first step was valued.
 /// A stop rule applies to both searches (a stopped single-hop search decides on its best
 /// so far; the midpoint search then asks the rule again from its own first incumbent).
 [[nodiscard]] PlanResult plan_hybrid(const mobility::RelayState& start,

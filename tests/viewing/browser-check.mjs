@@ -1,8 +1,9 @@
 // The browser page of uavrelay-view in headless Chromium (Debian chromium, driven by
 // npm playwright-core): after a mission, the page must show its last step where the
 // trace has it, in its own state and in the pixels of its canvas, the whole mission's
-// timeline from step 0 although it joined after the last step, and the relay's trail
-// along the trace's path (its points, and its orange in the pixels); and a screenshot.
+// timeline from step 0 although it joined after the last step, the relay's trail
+// along the trace's path (its points, and its orange in the pixels), its plan (its
+// points, and its last waypoint's dot in the pixels, zoomed in); and a screenshot.
 //   node browser-check.mjs http://HOST:PORT/ TRACE.csv OUT.png
 import fs from "node:fs";
 import { chromium } from "playwright-core";
@@ -134,11 +135,36 @@ try {
   await page.click("#fit");
   const refit = await view();
   if (refit.user !== null || refit.follow !== "" || Math.abs(refit.k - fitted.k) > 1e-12) fail("fit did not return to the swarm's view");
+  // The plan by its pixels: following the relay, zoomed (wheel) until the plan's last
+  // waypoint is clear of the relay's marker and label, its dot's colour is there.
+  await page.selectOption("#follow", "relay");
+  const planGap = () => page.evaluate(() => {
+    const st = window.viewerState, p = st.plans.find((q) => q.id === "relay"), w = p.points[p.points.length - 1];
+    const a = st.toPixel(st.relay.x, st.relay.y), b = st.toPixel(w.x, w.y);
+    return { gap: Math.hypot(a[0] - b[0], a[1] - b[1]), at: b, relay: a, k: st.view.k };
+  });
+  let pg = await planGap();
+  for (let i = 0; i < 12 && pg.gap < 30; i++) {
+    await page.mouse.move(box.x + box.width / 2, box.y + box.height / 2);
+    await page.mouse.wheel(0, -600);
+    await page.waitForFunction((k) => window.viewerState.view.k > k, pg.k, { timeout: 10000 });
+    pg = await planGap();
+  }
+  if (pg.gap < 30) fail(`zooming in never put the plan's last waypoint clear of the relay (${pg.gap.toFixed(1)} px)`);
+  const [wx, wy] = pg.at, [rx, ry] = pg.relay;
+  if (wx > rx + 8 && wx < rx + 70 && wy > ry - 14 && wy < ry + 10) fail("the plan's last waypoint lies under the relay's label: nothing to check");
+  const dot = await page.evaluate(([x, y]) => {
+    const canvas = document.getElementById("map"), dpr = window.devicePixelRatio || 1;
+    return Array.from(canvas.getContext("2d").getImageData(Math.round(x * dpr), Math.round(y * dpr), 1, 1).data);
+  }, [wx, wy]);
+  if (!(dot[0] > 235 && dot[1] > 195 && dot[1] < 235 && dot[2] > 125 && dot[2] < 180)) fail(`no plan colour at the plan's last waypoint: rgb(${dot.slice(0, 3)})`);
+  await page.click("#fit");
   await page.screenshot({ path: png });
   console.log(`browser-check: step ${s.step} drawn as the trace has it (relay and ${Object.keys(s.trackers).length} trackers, ` +
     `${blue} checked by pixel; "${s.status}"; ${s.timeline} steps in the timeline, all of them the trace's; ` +
     `the relay's trail of ${trail.n} points on the trace's path, its pixel checked at step ${trailChecked}; ` +
-    `its plan of ${plan.points.length - 1} waypoints; zoom, pan, follow and fit checked); screenshot ${png}`);
+    `its plan of ${plan.points.length - 1} waypoints, its last one's dot checked by pixel ${pg.gap.toFixed(0)} px from the relay; ` +
+    `zoom, pan, follow and fit checked); screenshot ${png}`);
 } finally {
   await browser.close();
 }

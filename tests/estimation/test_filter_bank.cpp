@@ -165,3 +165,51 @@ TEST_CASE("stamps beyond the plausible span are refused, a gap beyond max_gap_s 
     REQUIRE(b3.filter(3)->estimate().P.allFinite());
   }
 }
+
+TEST_CASE("a stale track is reacquired: after an outage in which the tracker turned, its first genuine sample restarts the filter",
+          "[estimation][filter_bank][gate]") {
+  // A tracker at 35 m/s heading 45 degrees, sampled every 2 s to t = 100 s, then silent
+  // for `gap` seconds in which it turned 15 degrees (as the published trackers do every
+  // 128 s): the prediction across the gap misses the turn by ~9 m/s.
+  const double v = 35.0, h0 = M_PI / 4, h1 = h0 + M_PI / 12;
+  const auto heading = [&](double h) { return Vec3(v * std::cos(h), v * std::sin(h), 0.0); };
+  const auto fly = [&](FilterBank& bank, double gap) {
+    for (double t = 0.0; t <= 100.0; t += 2.0) REQUIRE(accepted(bank.ingest({1, t, heading(h0) * t, heading(h0), Vec3::Zero()})));
+    const Vec3 turned_at = heading(h0) * 100.0;
+    std::vector<SampleVerdict> out;
+    for (int k = 0; k < 5; ++k) {
+      const double t = 100.0 + gap + 2.0 * k;
+      out.push_back(bank.ingest({1, t, turned_at + heading(h1) * (t - 100.0), heading(h1), Vec3::Zero()}));
+    }
+    return out;
+  };
+  using V = SampleVerdict;
+  {  // 20 s unseen (more than stale_after_s = 10): the first sample back restarts it
+    FilterBank bank(FilterBankSettings{});
+    REQUIRE(fly(bank, 20.0) == std::vector<V>{V::kReacquired, V::kFused, V::kFused, V::kFused, V::kFused});
+    REQUIRE(bank.counters(1).count(V::kRejectedInnovation) == 0);
+    REQUIRE((bank.filter(1)->estimate().velocity_mps() - heading(h1)).norm() < 0.5);  // the new heading
+  }
+  {  // 4 s (not stale): the gate applies: refused at 104, 106, 108 s; at 110 s (10 s
+     // since the last fused sample, not more) the third refusal's restart comes first
+    FilterBank bank(FilterBankSettings{});
+    REQUIRE(fly(bank, 4.0) == std::vector<V>{V::kRejectedInnovation, V::kRejectedInnovation, V::kRejectedInnovation, V::kReinitialized, V::kFused});
+  }
+  {  // 8 s: refused at 108 and 110 s, then 12 s since the last fused one: stale, reacquired
+    FilterBank bank(FilterBankSettings{});
+    REQUIRE(fly(bank, 8.0) == std::vector<V>{V::kRejectedInnovation, V::kRejectedInnovation, V::kReacquired, V::kFused, V::kFused});
+  }
+  {  // stale_after_s = 0: no track is ever stale, three refusals then the restart as before
+    FilterBankSettings s;
+    s.stale_after_s = 0.0;
+    FilterBank bank(s);
+    REQUIRE(fly(bank, 20.0) == std::vector<V>{V::kRejectedInnovation, V::kRejectedInnovation, V::kRejectedInnovation, V::kReinitialized, V::kFused});
+  }
+  {  // a forged jump on a fresh track is still refused, and counted as such
+    FilterBank bank(FilterBankSettings{});
+    for (double t = 0.0; t <= 100.0; t += 2.0) REQUIRE(accepted(bank.ingest({1, t, heading(h0) * t, heading(h0), Vec3::Zero()})));
+    REQUIRE(bank.ingest({1, 102.0, heading(h0) * 102.0 + Vec3(3000.0, 0.0, 0.0), heading(h0), Vec3::Zero()}) == V::kRejectedInnovation);
+    REQUIRE(to_string(V::kReacquired) == "reacquired");
+    REQUIRE(accepted(V::kReacquired));
+  }
+}

@@ -18,12 +18,14 @@ std::string_view to_string(SampleVerdict v) {
     case SampleVerdict::kReinitialized: return "reinitialized";
     case SampleVerdict::kRejectedFutureStamp: return "rejected_future_stamp";
     case SampleVerdict::kRejectedFutureStep: return "rejected_future_step";
+    case SampleVerdict::kReacquired: return "reacquired";
   }
   return "unknown";
 }
 
 long SampleCounters::accepted_count() const {
-  return count(SampleVerdict::kInitialized) + count(SampleVerdict::kFused) + count(SampleVerdict::kReinitialized);
+  return count(SampleVerdict::kInitialized) + count(SampleVerdict::kFused) + count(SampleVerdict::kReinitialized) +
+         count(SampleVerdict::kReacquired);
 }
 
 long SampleCounters::rejected() const {
@@ -77,13 +79,15 @@ SampleVerdict FilterBank::ingest(const TelemetrySample& s) {
     State z;
     z << s.position_m, s.velocity_mps;
     if (settings_.innovation_gate_nis > 0.0 && next.innovation_nis(z) > settings_.innovation_gate_nis) {
-      v = ++e.gated_in_a_row > settings_.innovation_reset_after ? SampleVerdict::kReinitialized
-                                                                 : SampleVerdict::kRejectedInnovation;
+      const bool stale = settings_.stale_after_s > 0.0 && s.stamp_s - e.last_stamp_s > settings_.stale_after_s;
+      v = stale ? SampleVerdict::kReacquired
+                : (++e.gated_in_a_row > settings_.innovation_reset_after ? SampleVerdict::kReinitialized
+                                                                          : SampleVerdict::kRejectedInnovation);
     }
     if (v == SampleVerdict::kFused) {
       next.update(s.position_m, s.velocity_mps);
       e.filter = next;
-    } else if (v == SampleVerdict::kReinitialized) {
+    } else if (v == SampleVerdict::kReinitialized || v == SampleVerdict::kReacquired) {
       e.filter.initialize(s.position_m, s.velocity_mps);
     }
     if (v != SampleVerdict::kRejectedInnovation) {

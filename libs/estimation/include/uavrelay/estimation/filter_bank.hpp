@@ -38,12 +38,14 @@ enum class SampleVerdict {
   kReinitialized,      ///< gated `innovation_reset_after` times in a row, or after a gap of more than max_gap_s: filter restarted from it
   kRejectedFutureStamp,///< (relay gate) stamped later than the mission time
   kRejectedFutureStep, ///< (relay gate) a step index beyond the current step
+  kReacquired,         ///< a stale track (nothing fused for more than stale_after_s) whose sample the gate would refuse: filter restarted from it
 };
-inline constexpr std::size_t kSampleVerdictCount = 11;
+inline constexpr std::size_t kSampleVerdictCount = 12;
 
 [[nodiscard]] std::string_view to_string(SampleVerdict v);
 [[nodiscard]] inline bool accepted(SampleVerdict v) {
-  return v == SampleVerdict::kInitialized || v == SampleVerdict::kFused || v == SampleVerdict::kReinitialized;
+  return v == SampleVerdict::kInitialized || v == SampleVerdict::kFused || v == SampleVerdict::kReinitialized ||
+         v == SampleVerdict::kReacquired;
 }
 
 /// Counts of verdicts, indexed by SampleVerdict.
@@ -76,6 +78,15 @@ struct FilterBankSettings {
   /// Recovery: after this many gated samples in a row, the filter restarts from the
   /// next one (a tracker whose position truly jumped is not locked out forever).
   int innovation_reset_after = 3;
+  /// A track is stale once nothing of it has been fused for more than this long (5
+  /// samples of the 2 s telemetry missed: an outage, not a lost packet). A stale
+  /// track's prediction has crossed manoeuvres nobody saw (the published trackers turn
+  /// 15 degrees every 128 s, and one turn unseen puts a genuine sample ~9 m/s off the
+  /// predicted velocity, far outside the gate), so its next plausible sample that the
+  /// gate would refuse restarts the filter at once (kReacquired) instead of being
+  /// refused innovation_reset_after times. A sample the gate passes is fused as ever.
+  /// 0: never stale (every gap is gated, as before 2026-12-25).
+  double stale_after_s = 10.0;
 };
 
 class FilterBank {

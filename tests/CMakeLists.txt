@@ -59,6 +59,27 @@ if(UAVRELAY_SANITIZE)
   set_tests_properties("sanitizers: a UBSan report (a signed overflow) fails the program" PROPERTIES WILL_FAIL TRUE TIMEOUT 60)
 endif()
 
+# ctest lists a Catch test by its name, and a ';' in it splits it into two names that
+# match nothing (both then fail): refused when configuring, naming the file.
+file(GLOB_RECURSE uavrelay_test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+foreach(f IN LISTS uavrelay_test_sources)
+  file(STRINGS ${f} bad REGEX "TEST_CASE\\(\"[^\"]*;")
+  if(bad)
+    message(FATAL_ERROR "${f}: a TEST_CASE name with ';' (ctest would split it): ${bad}")
+  endif()
+endforeach()
+
+# Results that regenerate (results/, scripts/reproduce-results): the docs' tables are
+# generated from the committed summaries, and a few grids are re-run here (about 5 s;
+# the whole set, about 6 min on 2 cores, is scripts/reproduce-results, not CI).
+add_test(NAME "results: the tables of docs/results.md and docs/planner-regain.md are what results/*/summary.csv gives"
+  COMMAND ${PROJECT_SOURCE_DIR}/scripts/reproduce-results --check-docs)
+add_test(NAME "results: the authors' scenario 15 and the radio grids give their committed summaries, every column but the planning times"
+  COMMAND ${PROJECT_SOURCE_DIR}/scripts/reproduce-results --build-dir ${PROJECT_BINARY_DIR}
+          --only authors15,radio-ideal,radio-disk,radio-fading --jobs 2)
+set_tests_properties("results: the authors' scenario 15 and the radio grids give their committed summaries, every column but the planning times"
+  PROPERTIES LABELS results TIMEOUT 900)
+
 # The one table of DDS domains (tests/dds-domains.txt) has no domain twice: configuring
 # checks it (cmake/TestDomains.cmake), and so does this entry on the table as it is now.
 add_test(NAME "domains: every DDS domain of the tests and benchmarks is used once"

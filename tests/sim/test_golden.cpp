@@ -35,8 +35,11 @@ Table parse(const std::string& text) {
 }
 
 // What uavrelay-experiment writes for one run of configs/experiments/paper.yaml cut
-// to `steps` steps (the same calls as tools/experiment, online preset).
-std::string engine_trace(const std::string& scenario, double range_km, sim::Algorithm algorithm, int horizon, int steps) {
+// to `steps` steps (the same calls as tools/experiment, online preset or, with
+// `paper_preset`, the paper preset: the authors' noise averaged over the file's
+// paper_estimate_runs filter runs, then their greedy search).
+std::string engine_trace(const std::string& scenario, double range_km, sim::Algorithm algorithm, int horizon, int steps,
+                         bool paper_preset = false) {
   const auto x = config::load_experiment(std::string(UAVRELAY_SOURCE_DIR) + "/configs/experiments/paper.yaml");
   REQUIRE(x.preset == config::Preset::kOnline);
   auto trajs = config::build_trajectories(x.scenario);
@@ -45,8 +48,18 @@ std::string engine_trace(const std::string& scenario, double range_km, sim::Algo
   REQUIRE(ordinal < trajs.size());
   auto& truth = trajs[ordinal];
   truth.states.resize(static_cast<std::size_t>(steps));
-  const auto settings = config::run_settings(x.scenario, algorithm, horizon, range_km * 1000.0, truth.step_s, x.seed, ordinal);
   std::ostringstream out;
+  if (paper_preset) {
+    sim::SensorSettings sensors = x.scenario.sensors;
+    sensors.noise = sim::kAuthorsSensorNoise;
+    estimation::KalmanModel filter = x.scenario.filter;
+    filter.noise = sim::kAuthorsFilterNoise;
+    const auto averaged = sim::averaged_estimates(truth, sensors, filter, x.paper_estimate_runs, sim::scenario_seed(x.seed, ordinal));
+    const auto relay = config::relay_settings(x.scenario, algorithm, horizon, range_km * 1000.0, truth.step_s);
+    sim::write_trace(out, sim::run_paper(truth, averaged, relay), truth.trackers());
+    return out.str();
+  }
+  const auto settings = config::run_settings(x.scenario, algorithm, horizon, range_km * 1000.0, truth.step_s, x.seed, ordinal);
   sim::write_trace(out, sim::run_online(truth, settings), truth.trackers());
   return out.str();
 }
@@ -72,12 +85,14 @@ TEST_CASE("golden traces: the engine reproduces the committed runs column by col
     double range_km;
     sim::Algorithm algorithm;
     int horizon;
+    bool paper_preset;
   };
-  for (const Golden g : {Golden{"1_100_hybrid_F4_300steps.csv", "1", 100.0, sim::Algorithm::kHybrid, 4},
-                         Golden{"6_100_bridge_F2_300steps.csv", "6", 100.0, sim::Algorithm::kBridge, 2}}) {
+  for (const Golden g : {Golden{"1_100_hybrid_F4_300steps.csv", "1", 100.0, sim::Algorithm::kHybrid, 4, false},
+                         Golden{"6_100_bridge_F2_300steps.csv", "6", 100.0, sim::Algorithm::kBridge, 2, false},
+                         Golden{"paper_1_100_hybrid_F4_300steps.csv", "1", 100.0, sim::Algorithm::kHybrid, 4, true}}) {
     INFO(g.file);
     const Table want = parse(test::slurp(dir / g.file));
-    const Table got = parse(engine_trace(g.scenario, g.range_km, g.algorithm, g.horizon, 300));
+    const Table got = parse(engine_trace(g.scenario, g.range_km, g.algorithm, g.horizon, 300, g.paper_preset));
     // The schema: the same columns, by name, in the same order (a new column is a new
     // schema version and a regeneration).
     REQUIRE(got.header == want.header);

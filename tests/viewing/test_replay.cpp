@@ -94,7 +94,7 @@ TEST_CASE("replay player: a seek lands on the first frame at or after the step (
   REQUIRE_THROWS_AS(Player({0.0}, {0}, 0.0, 0.0), std::invalid_argument);
 }
 
-TEST_CASE("replay commands: play, pause, seek, rate parsed; anything else refused with the reason", "[viewing][replay]") {
+TEST_CASE("replay commands: play, pause, seek and rate parsed, anything else refused with the reason", "[viewing][replay]") {
   const auto ok = [](const std::string& s) { return std::get<ReplayCommand>(viewing::parse_replay_command(s)); };
   const auto refused = [](const std::string& s) { return std::get<std::string>(viewing::parse_replay_command(s)); };
   REQUIRE(ok(R"({"command":"play"})").kind == Kind::kPlay);

@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <limits>
 #include <map>
 #include <mutex>
 #include <sstream>
@@ -95,7 +96,8 @@ class Progress {
 // --jobs, --shard, --no-plots or --mcap*, which change no number. The whole grid's
 // (the shard fields are the caller's).
 sim::Provenance provenance_of(const config::ExperimentConfig& x, const std::vector<mobility::Trajectory>& trajs,
-                              const std::vector<Job>& grid, int steps, double step_s, const std::string& radio_name) {
+                              const std::vector<Job>& grid, int steps, double step_s, const std::string& radio_name,
+                              bool scenario_seed_given) {
   sim::Provenance prov;
   prov.program = "uavrelay-experiment";
   prov.version = std::string(build_info::version());
@@ -106,6 +108,7 @@ sim::Provenance provenance_of(const config::ExperimentConfig& x, const std::vect
   if (x.scenario.relays > 1) {  // (one relay: the hash as before)
     h += fmt::format("relays {} coordination {}\n", x.scenario.relays, sim::to_string(x.scenario.coordination));
   }
+  if (scenario_seed_given) h += fmt::format("scenario seed {}\n", x.scenario.seed);  // (the file's own: the hash as before)
   for (const Job& j : grid) {
     h += fmt::format("{} {} {} {}\n", trajs[j.trajectory].name, format_number(j.range_m), sim::to_string(j.algorithm),
                      j.horizon);
@@ -188,6 +191,11 @@ int main(int argc, char** argv) {
   app.add_option("--coordination", coordination,
                  "sequential (each relay on the others' plans) or joint (the centralised reference, two relays; relay.coordination)")
       ->check(CLI::IsMember({"sequential", "joint"}));
+  long long scenario_seed = -1;
+  app.add_option("--scenario-seed", scenario_seed,
+                 "draw the generated scenarios with this seed instead of the scenario file's scenario.seed (another draw by "
+                 "the same rules; recorded in provenance.csv's hash)")
+      ->check(CLI::Range(0LL, std::numeric_limits<long long>::max()));
   app.add_option("--steps", steps, "truncate every run to its first N steps (quick looks)")->check(CLI::Range(1LL, config::limits::kMaxSteps));
   app.add_flag("--no-plots", no_plots, "skip the PNG figures");
   app.add_option("--shard", shard_text,
@@ -258,6 +266,7 @@ int main(int argc, char** argv) {
                             ") applies to the online preset; the paper preset has every estimate at every step");
     }
     if (relays > 0) x.scenario.relays = relays;
+    if (scenario_seed >= 0) x.scenario.seed = static_cast<std::uint64_t>(scenario_seed);
     if (!coordination.empty()) {
       x.scenario.coordination = coordination == "joint" ? sim::Coordination::kJoint : sim::Coordination::kSequential;
     }
@@ -317,7 +326,7 @@ int main(int argc, char** argv) {
     }
     const double step_s = trajs.empty() ? x.scenario.step_s : trajs.front().step_s;
     const std::string radio_name(radio::to_string(x.scenario.radio.kind));
-    sim::Provenance prov = provenance_of(x, trajs, grid, steps, step_s, radio_name);
+    sim::Provenance prov = provenance_of(x, trajs, grid, steps, step_s, radio_name, scenario_seed >= 0);
     // Trace names carry what makes a run different from the paper's: its radio, and K relays
     // ("_K2", "_K2-joint" for the centralised reference), so grids of both never collide.
     std::string trace_tag = radio_name;

@@ -69,10 +69,10 @@ foreach(f IN LISTS uavrelay_test_sources)
   endif()
 endforeach()
 
-# Results that regenerate (results/, scripts/reproduce-results): the docs' tables are
+# Results that regenerate (results/grids/, scripts/reproduce-results): the docs' tables are
 # generated from the committed summaries, and a few grids are re-run here (about 5 s;
 # the whole set, about 6 min on 2 cores, is scripts/reproduce-results, not CI).
-add_test(NAME "results: the tables of docs/results.md and docs/planner-regain.md are what results/*/summary.csv gives"
+add_test(NAME "results: the tables of docs/results.md and docs/planner-regain.md are what results/grids/*/summary.csv gives"
   COMMAND ${PROJECT_SOURCE_DIR}/scripts/reproduce-results --check-docs)
 add_test(NAME "results: the authors' scenario 15 and the radio grids give their committed summaries, every column but the planning times"
   COMMAND ${PROJECT_SOURCE_DIR}/scripts/reproduce-results --build-dir ${PROJECT_BINARY_DIR}

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""The committed results (results/<grid>/summary.csv) for scripts/reproduce-results:
+"""The committed results (results/grids/<grid>/summary.csv) for scripts/reproduce-results:
 
   results.py compare COMMITTED_DIR NEW_DIR NAME   exit 1 naming each run and column that differs
   results.py tables REPO                          print every generated table of the docs
@@ -57,7 +57,7 @@ def compare(committed, new, name):
         for key in sorted(set(old_rows) - seen):
             problems.append(f"run {'/'.join(key)}: committed, not run")
     if problems:
-        print(f"{name}: {len(problems)} difference(s) from results/{name}:", file=sys.stderr)
+        print(f"{name}: {len(problems)} difference(s) from results/grids/{name}:", file=sys.stderr)
         for p in problems[:20]:
             print(f"  {p}", file=sys.stderr)
         if len(problems) > 20:
@@ -69,7 +69,7 @@ def compare(committed, new, name):
 # --- tables -----------------------------------------------------------------------
 
 def grid(repo, name):
-    return read_rows(os.path.join(repo, "results", name, "summary.csv"))
+    return read_rows(os.path.join(repo, "results", "grids", name, "summary.csv"))
 
 
 def pick(rows, algorithm=None, horizon=None, range_m=None):

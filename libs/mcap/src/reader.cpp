@@ -158,7 +158,8 @@ Recording read(std::istream& in, const std::string& name) {
   std::size_t at = kMagic.size();
   bool header = false, data_end = false;
   Crc32 data_crc;
-  data_crc.update(span_of(s.substr(0, at)));
+  const auto bytes = span_of(s);  // the CRC reads the file in place, no copies
+  data_crc.update(bytes.first(at));
   while (at + 9 <= s.size()) {
     const auto op = static_cast<std::uint8_t>(s[at]);
     std::uint64_t length = 0;
@@ -182,7 +183,7 @@ Recording read(std::istream& in, const std::string& name) {
     } else {
       parser.record(op, c);
     }
-    data_crc.update(span_of(s.substr(at, 9 + static_cast<std::size_t>(length))));
+    data_crc.update(bytes.subspan(at, 9 + static_cast<std::size_t>(length)));
     at += 9 + static_cast<std::size_t>(length);
   }
   if (!header) throw ReadError(name + ": no whole Header record after the magic");

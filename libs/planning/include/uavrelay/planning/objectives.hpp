@@ -180,10 +180,18 @@ class StepwiseHybridObjective final : public Objective {
   void prepare(const HorizonPrediction& prediction, double range_m) override {
     single_.prepare(prediction, range_m);
     midpoint_.prepare(prediction, range_m);
+    last_tau_ = 0;  // a new prediction: nothing kept
   }
-  /// Whether single-hop values this candidate (its value is not negative).
+  /// Whether single-hop values this candidate (its value is not negative). The greedy
+  /// search asks stage() and greedy_step_term() of one candidate in turn: the answer for
+  /// the last candidate asked is kept, so single-hop's value is computed once per candidate.
   [[nodiscard]] bool single_hop_at(int tau, const Vec2& relay_m) const {
-    return single_.stage(tau, relay_m) + single_.greedy_step_term(tau, 0, relay_m) >= 0.0;
+    if (tau != last_tau_ || relay_m != last_relay_m_) {
+      last_tau_ = tau;
+      last_relay_m_ = relay_m;
+      last_single_ = single_.stage(tau, relay_m) + single_.greedy_step_term(tau, 0, relay_m) >= 0.0;
+    }
+    return last_single_;
   }
   double stage(int tau, const Vec2& relay_m) const override {
     return single_hop_at(tau, relay_m) ? single_.stage(tau, relay_m) : midpoint_.stage(tau, relay_m);
@@ -196,6 +204,9 @@ class StepwiseHybridObjective final : public Objective {
  private:
   SingleHopObjective single_;
   MultiHopObjective midpoint_;
+  mutable int last_tau_ = 0;  ///< 0: none (tau starts at 1)
+  mutable Vec2 last_relay_m_ = Vec2::Zero();
+  mutable bool last_single_ = false;
 };
 
 /// Ours ("bridge", docs/planner-bridge.md): the multi-hop stage of eq. 28 and, as the

@@ -5,11 +5,14 @@
 
 #include <Eigen/Core>
 
+#include <array>
+
 #include "uavrelay/core/rng.hpp"
 #include "uavrelay/estimation/kalman.hpp"
 #include "uavrelay/geometry/link_probability.hpp"
 #include "uavrelay/network/bounds.hpp"
 #include "uavrelay/network/connectivity.hpp"
+#include "uavrelay/network/relay_bounds.hpp"
 #include "uavrelay/radio/radio.hpp"
 
 using namespace uavrelay;
@@ -123,6 +126,40 @@ static void BM_MultiHopFeasible(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(network::multi_hop_feasible(pts, 1e5));
 }
 BENCHMARK(BM_MultiHopFeasible)->Arg(3)->Arg(8)->Arg(16);
+
+// The K = 3 bound's worst case (issue #35, item 6): N trackers that two relays cannot
+// connect, the upper bound's necessary conditions allow three, and three cannot, so
+// the exact search tries every candidate. Arg 1: 0 the exact search, 1 the upper bound
+// (its peer, on the same instance).
+static void BM_ThreeRelaysRefused(benchmark::State& state) {
+  const int n = static_cast<int>(state.range(0));
+  const double range_m = 1e5;
+  Rng rng(6);
+  std::vector<network::Vec2> pts;
+  bool found = false;
+  for (int attempt = 0; attempt < 100000 && !found; ++attempt) {
+    pts.clear();
+    for (int i = 0; i < n; ++i) pts.emplace_back(rng.uniform(0, 5e5), rng.uniform(0, 5e5));
+    std::array<network::Vec2, 3> w;
+    if (!network::relays_feasible(pts, range_m, 2) && network::relays_upper_bound(pts, range_m, 3) &&
+        !network::find_three_relay_points(pts, range_m, w)) {
+      found = true;
+    }
+  }
+  if (!found) state.SkipWithError("no instance of the worst case drawn");
+  std::array<network::Vec2, 3> w;
+  for (auto _ : state) {
+    if (state.range(1) == 0) {
+      benchmark::DoNotOptimize(network::find_three_relay_points(pts, range_m, w));
+    } else {
+      benchmark::DoNotOptimize(network::relays_upper_bound(pts, range_m, 3));
+    }
+  }
+  state.SetLabel(std::to_string(n) + (state.range(1) == 0 ? " trackers, exact" : " trackers, upper bound"));
+}
+BENCHMARK(BM_ThreeRelaysRefused)
+    ->Args({3, 0})->Args({3, 1})->Args({8, 0})->Args({8, 1})->Args({16, 0})->Args({16, 1})
+    ->Unit(benchmark::kMicrosecond);
 
 BENCHMARK_MAIN();
 

@@ -79,7 +79,7 @@ def main():
             ks = sorted({rk for rk, _ in c})
             h0 = min(h for _, h in c)
             ax1.plot(ks, [c[(k, h0)][1] for k in ks], "--", lw=2.5, alpha=0.35, color=colors.get(bound_key, "k"),
-                     label=f"bound K = {bound_key}" + (" (upper)" if bound_key not in ("1", "2") else ""))
+                     label=f"bound K = {bound_key}" + (" (upper)" if bound_key not in ("1", "2", "3") else ""))  # K = 3: exact to 16 trackers
     ax1.set_xlabel("range R [km]")
     ax1.set_ylabel("connected time [min] (mean over scenarios)")
     ax1.grid(alpha=0.3)

@@ -2,6 +2,7 @@
 // scenario set or of a recorded flight log, per communication range.
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <iostream>
 #include <string>
@@ -46,8 +47,8 @@ int main(int argc, char** argv) {
                  "filter bank limit, 150 m/s)")
       ->check(CLI::Range(1.0, config::limits::kMaxSpeedMps));
   app.add_option("--relays", relays,
-                 "also the bound for K relays, comma-separated K >= 2 (K = 2 exact, K >= 3 an upper bound that ignores "
-                 "relay-relay links; network/relay_bounds.hpp); slow beyond about 8 trackers")
+                 "also the bound for K relays, comma-separated K >= 2 (K = 2 exact; K = 3 exact up to 16 trackers; "
+                 "otherwise an upper bound, said under the table; network/relay_bounds.hpp)")
       ->delimiter(',')
       ->check(CLI::Range(2, 8));
   app.add_option("--format", format, "table (for people) or csv (for machines)")
@@ -142,6 +143,15 @@ int main(int argc, char** argv) {
       for (double k : with_relays) std::cout << fmt::format("  {:>10.1f} {:>6.1f}%", k / n, 100.0 * k / n / steps);
       std::cout << "\n";
     }
+    std::size_t trackers = 0;
+    for (const auto& t : trajs) trackers = std::max(trackers, t.trackers());
+    for (int k : relays) {
+      std::cout << fmt::format("\nK={}: {}", k,
+                               network::relays_bound_kind(trackers, k) == network::RelayBoundKind::kExact
+                                   ? "exact"
+                                   : "an upper bound (feasible may be optimistic, infeasible is certain)");
+    }
+    if (!relays.empty()) std::cout << "\n";
     return cli::kExitOk;
   });
 }

@@ -1,6 +1,7 @@
 #include "uavrelay/network/relay_bounds.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -39,6 +40,34 @@ struct Candidate {
   Mask covers;
 };
 
+// Where two linked relays need to be looked for (the header's K = 2 argument): the
+// arrangement's vertices, each vertex's foot on every circle, and arc points facing
+// each other on the line of two centres; each with its coverage.
+struct LinkedPairCandidates {
+  std::vector<Candidate> vertices, feet, arcs;
+};
+
+LinkedPairCandidates linked_pair_candidates(std::span<const Vec2> trackers, double range_m, const Coverage& cov) {
+  LinkedPairCandidates out;
+  const auto add = [&](std::vector<Candidate>& to, const Vec2& x) { to.push_back({x, cov.of(trackers, x)}); };
+  for (const Vec2& v : feasibility_candidates(trackers, range_m)) add(out.vertices, v);
+  for (const Candidate& v : out.vertices) {
+    for (const Vec2& c : trackers) {
+      const Vec2 d = v.at - c;
+      const double n = d.norm();
+      if (n > 0.0) add(out.feet, c + (range_m / n) * d);
+    }
+  }
+  for (std::size_t a = 0; a < trackers.size(); ++a) {
+    for (std::size_t b = 0; b < trackers.size(); ++b) {
+      const Vec2 d = trackers[b] - trackers[a];
+      const double n = d.norm();
+      if (a != b && n > 0.0) add(out.arcs, trackers[a] + (range_m / n) * d);
+    }
+  }
+  return out;
+}
+
 }  // namespace
 
 bool find_two_relay_points(std::span<const Vec2> trackers, double range_m, Vec2& p, Vec2& q) {
@@ -52,12 +81,6 @@ bool find_two_relay_points(std::span<const Vec2> trackers, double range_m, Vec2&
     return true;
   }
   const Mask all = cov.all();
-  const auto with_coverage = [&](const std::vector<Vec2>& points) {
-    std::vector<Candidate> out;
-    out.reserve(points.size());
-    for (const Vec2& x : points) out.push_back({x, cov.of(trackers, x)});
-    return out;
-  };
   const double reach2 = cov.reach_m * cov.reach_m;
   const auto try_pairs = [&](const std::vector<Candidate>& a, const std::vector<Candidate>& b, bool same) {
     for (std::size_t i = 0; i < a.size(); ++i) {
@@ -72,30 +95,169 @@ bool find_two_relay_points(std::span<const Vec2> trackers, double range_m, Vec2&
     }
     return false;
   };
-  // Vertices of the arrangement (centres and pairwise intersections).
-  const std::vector<Candidate> vertices = with_coverage(feasibility_candidates(trackers, range_m));
-  if (try_pairs(vertices, vertices, true)) return true;
-  // A vertex and its foot on every circle.
-  std::vector<Vec2> feet;
+  const LinkedPairCandidates c = linked_pair_candidates(trackers, range_m, cov);
+  return try_pairs(c.vertices, c.vertices, true) || try_pairs(c.vertices, c.feet, false) || try_pairs(c.arcs, c.arcs, true);
+}
+
+namespace {
+
+// The intersections of the circles (a, ra) and (b, rb); tangent within the tolerance
+// counts as one point (the foot of a tangency is where the search's witnesses sit).
+void circle_intersections(const Vec2& a, double ra, const Vec2& b, double rb, double slack_m, std::vector<Vec2>& out) {
+  const Vec2 delta = b - a;
+  const double d = delta.norm();
+  if (d == 0.0 || d > ra + rb + slack_m || d < std::abs(ra - rb) - slack_m) return;
+  const double along = std::clamp((d * d + ra * ra - rb * rb) / (2.0 * d), -ra, ra);
+  const double h = std::sqrt(std::max(0.0, ra * ra - along * along));
+  const Vec2 u = delta / d;
+  const Vec2 n(-u.y(), u.x());
+  out.push_back(a + along * u + h * n);
+  if (h > 0.0) out.push_back(a + along * u - h * n);
+}
+
+// Whether three relay nodes of the given component masks, no two of them linked
+// directly, connect every component: each component touched, and the relays' overlap
+// graph (two relays adjacent when they touch a common component) connected.
+bool unlinked_three(Mask a, Mask b, Mask c, Mask all) {
+  if ((a | b | c) != all) return false;
+  const int edges = ((a & b) != 0) + ((a & c) != 0) + ((b & c) != 0);
+  return edges >= 2;
+}
+
+}  // namespace
+
+bool find_three_relay_points(std::span<const Vec2> trackers, double range_m, std::array<Vec2, 3>& relays) {
+  Vec2 p, q;
+  if (find_two_relay_points(trackers, range_m, p, q)) {  // two are enough; the third sits on one
+    relays = {p, q, q};
+    return true;
+  }
+  const Coverage cov(trackers, range_m);
+  const Mask all = cov.all();
+  const double reach = cov.reach_m, reach2 = reach * reach;
+  const double slack = range_m * kFeasibilityRelTol * 4.0;
+  // The arrangement's vertices (centres, then pairwise intersections) with their
+  // masks; every placement's coverage is held by one of them.
+  const LinkedPairCandidates linked = linked_pair_candidates(trackers, range_m, cov);
+  const std::vector<Candidate>& vertices = linked.vertices;
+  // The maximal masks, one witness each.
+  std::vector<Candidate> maximal;
   for (const Candidate& v : vertices) {
-    for (const Vec2& c : trackers) {
-      const Vec2 d = v.at - c;
-      const double n = d.norm();
-      if (n > 0.0) feet.push_back(c + (range_m / n) * d);
+    const bool dominated = std::any_of(vertices.begin(), vertices.end(), [&](const Candidate& w) {
+      return (w.covers | v.covers) == w.covers && w.covers != v.covers;
+    });
+    const bool repeated = std::any_of(maximal.begin(), maximal.end(), [&](const Candidate& w) { return w.covers == v.covers; });
+    if (!dominated && !repeated) maximal.push_back(v);
+  }
+  // (1) No relay-relay link: each relay may as well sit on a maximal vertex.
+  for (std::size_t i = 0; i < maximal.size(); ++i) {
+    for (std::size_t j = i; j < maximal.size(); ++j) {
+      for (std::size_t k = j; k < maximal.size(); ++k) {
+        if (unlinked_three(maximal[i].covers, maximal[j].covers, maximal[k].covers, all)) {
+          relays = {maximal[i].at, maximal[j].at, maximal[k].at};
+          return true;
+        }
+      }
     }
   }
-  if (try_pairs(vertices, with_coverage(feet), false)) return true;
-  // Arc points facing each other on the line of two centres.
-  std::vector<Vec2> facing;
-  for (std::size_t a = 0; a < trackers.size(); ++a) {
-    for (std::size_t b = 0; b < trackers.size(); ++b) {
-      const Vec2 d = trackers[b] - trackers[a];
-      const double n = d.norm();
-      if (a != b && n > 0.0) facing.push_back(trackers[a] + (range_m / n) * d);
+  // (2) One linked pair and a lone relay: the pair acts as one node whose coverage is
+  // the union; the pairs that can be linked are the two-relay search's candidates
+  // (vertices, their feet on the circles, arc points facing each other).
+  const auto pair_and_lone = [&](const std::vector<Candidate>& as, const std::vector<Candidate>& bs) {
+    for (const Candidate& a : as) {
+      for (const Candidate& b : bs) {
+        if ((a.at - b.at).squaredNorm() > reach2) continue;
+        const Mask joint = a.covers | b.covers;
+        for (const Candidate& r : maximal) {
+          if ((joint | r.covers) == all && (joint & r.covers) != 0) {
+            relays = {a.at, b.at, r.at};
+            return true;
+          }
+        }
+      }
+    }
+    return false;
+  };
+  if (pair_and_lone(vertices, vertices) || pair_and_lone(vertices, linked.feet) || pair_and_lone(linked.arcs, linked.arcs)) {
+    return true;
+  }
+  // (3) All three linked, a chain p - q - r (a triangle is a chain too): q lies in
+  // F = I_B, within R of I_A and within R of I_C (I_S: the points within R of every
+  // tracker of S), a convex region bounded by arcs of the circles of radius R around
+  // the trackers, 2R around the trackers and R around the arrangement's vertices (the
+  // offsets of I_A's arcs and corners). F's leftmost point is where two of those
+  // circles cross or a circle's leftmost point, so those are q's candidates. At a
+  // candidate q, an end relay covering A exists iff I_A meets the disk (q, R), whose
+  // leftmost point (or its one point, when they touch) is a vertex, a crossing of the
+  // circle (q, R) with a tracker's circle, a circle's leftmost point, or a foot of q
+  // on a tracker's circle: those are the ends' candidates.
+  struct Circle {
+    Vec2 centre;
+    double radius_m;
+  };
+  std::vector<Circle> circles;
+  for (const Vec2& t : trackers) {
+    circles.push_back({t, range_m});
+    circles.push_back({t, 2.0 * range_m});
+  }
+  for (std::size_t i = trackers.size(); i < vertices.size(); ++i) circles.push_back({vertices[i].at, range_m});
+  std::vector<Vec2> middles;
+  for (std::size_t i = 0; i < circles.size(); ++i) {
+    middles.push_back(circles[i].centre - Vec2(circles[i].radius_m, 0.0));
+    for (std::size_t j = i + 1; j < circles.size(); ++j) {
+      circle_intersections(circles[i].centre, circles[i].radius_m, circles[j].centre, circles[j].radius_m, slack, middles);
     }
   }
-  const std::vector<Candidate> arcs = with_coverage(facing);
-  return try_pairs(arcs, arcs, true);
+  const double span2 = 9.0 * reach2;  // an end covers trackers within 2 R of q, its reach 3 R
+  std::vector<Vec2> ends;
+  std::vector<Mask> end_masks;
+  for (const Vec2& mid : middles) {
+    Mask reachable = 0;
+    for (std::size_t i = 0; i < trackers.size(); ++i) {
+      if ((trackers[i] - mid).squaredNorm() <= span2) reachable |= Mask{1} << cov.label[i];
+    }
+    if (reachable != all) continue;
+    const Mask middle = cov.of(trackers, mid);
+    ends.clear();
+    for (const Candidate& v : vertices) {
+      if ((v.at - mid).squaredNorm() <= reach2) ends.push_back(v.at);
+    }
+    ends.push_back(mid);
+    ends.push_back(mid - Vec2(range_m, 0.0));
+    for (const Vec2& t : trackers) {
+      circle_intersections(mid, range_m, t, range_m, slack, ends);
+      const Vec2 lm = t - Vec2(range_m, 0.0);
+      if ((lm - mid).squaredNorm() <= reach2) ends.push_back(lm);
+      const Vec2 d = mid - t;
+      const double n = d.norm();
+      if (n > range_m) ends.push_back(t + (range_m / n) * d);
+    }
+    end_masks.clear();
+    for (const Vec2& e : ends) {
+      const Mask m = cov.of(trackers, e);
+      if ((e - mid).squaredNorm() <= reach2 && m != 0) end_masks.push_back(m);
+    }
+    for (std::size_t i = 0; i < end_masks.size(); ++i) {
+      for (std::size_t j = i; j < end_masks.size(); ++j) {
+        if ((middle | end_masks[i] | end_masks[j]) != all) continue;
+        // Recover the two ends' points for the witness.
+        const auto point_of = [&](Mask m) {
+          for (const Vec2& e : ends) {
+            if ((e - mid).squaredNorm() <= reach2 && cov.of(trackers, e) == m) return e;
+          }
+          return mid;
+        };
+        relays = {point_of(end_masks[i]), mid, point_of(end_masks[j])};
+        return true;
+      }
+    }
+  }
+  return false;
+}
+
+RelayBoundKind relays_bound_kind(std::size_t trackers, int relays) {
+  if (relays <= 2 || (relays == 3 && trackers <= kExactThreeRelayMaxTrackers)) return RelayBoundKind::kExact;
+  return RelayBoundKind::kUpperBound;
 }
 
 bool relays_feasible(std::span<const Vec2> trackers, double range_m, int relays) {
@@ -104,6 +266,15 @@ bool relays_feasible(std::span<const Vec2> trackers, double range_m, int relays)
   Vec2 p, q;
   const bool two = find_two_relay_points(trackers, range_m, p, q);
   if (relays == 2 || two) return two;
+  if (!relays_upper_bound(trackers, range_m, relays)) return false;
+  if (relays_bound_kind(trackers.size(), relays) == RelayBoundKind::kUpperBound) return true;
+  std::array<Vec2, 3> witness;
+  return find_three_relay_points(trackers, range_m, witness);
+}
+
+bool relays_upper_bound(std::span<const Vec2> trackers, double range_m, int relays) {
+  if (relays < 1) throw std::invalid_argument("relays_upper_bound: at least one relay");
+  if (multi_hop_feasible(trackers, range_m)) return true;
   // K >= 3, two necessary conditions. (1) The widest gap G of the components' minimum
   // spanning tree (gap: the least tracker-tracker distance between two components)
   // must be bridged by a chain of relays alone: j relays span at most (j + 1) R, so

@@ -66,7 +66,8 @@ struct AnnouncedPlan {
 /// the disk graph of the live relays and the trackers (relay-relay links of the same
 /// range R); star connected = every tracker within R of a live relay and the live
 /// relays' own graph connected; graph feasible = network::relays_feasible with the
-/// live relays' count (exact for up to 2, an upper bound beyond); star feasible, for
+/// live relays' count (exact for up to 2, and for 3 with up to 16 trackers; an upper
+/// bound beyond: network::relays_bound_kind); star feasible, for
 /// more than one relay, the same bound (we have no separate single-hop bound for K
 /// relays: an upper bound again). One relay: score_step. No live relay: the trackers'
 /// own graph, never feasible star.

@@ -208,7 +208,7 @@ bool find_three_relay_points(std::span<const Vec2> trackers, double range_m, std
       circle_intersections(circles[i].centre, circles[i].radius_m, circles[j].centre, circles[j].radius_m, slack, middles);
     }
   }
-  const double span2 = 9.0 * reach2;  // an end covers trackers within 2 R of q, its reach 3 R
+  const double span2 = 4.0 * reach2;  // an end, within R of q, covers trackers within 2 R of q
   std::vector<Vec2> ends;
   std::vector<Mask> end_masks;
   for (const Vec2& mid : middles) {

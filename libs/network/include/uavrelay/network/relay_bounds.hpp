@@ -23,9 +23,9 @@
 // in a convex region bounded by arcs of radius R and 2R around the trackers and R
 // around the vertices, so q's candidates are those circles' crossings and leftmost
 // points, and at each the ends' candidates are found the same way around the disk
-// (q, R). O(N^4) middles times O(N^2) ends; a middle farther than 3 R from some
+// (q, R). O(N^4) middles times O(N^2) ends; a middle farther than 2 R from some
 // component is skipped first. A refusal (every candidate tried) costs about 40 us at
-// N = 8 and 1.5 ms at N = 16 (bench BM_ThreeRelaysRefused).
+// N = 8 and 0.9 ms at N = 16 (bench BM_ThreeRelaysRefused).
 // K >= 4, and K = 3 with more trackers: an upper bound, not exact: two necessary
 // conditions. The widest gap G of
 // the components' minimum spanning tree (gap: the least tracker-tracker distance
@@ -47,7 +47,7 @@ using Vec2 = Eigen::Vector2d;
 [[nodiscard]] bool find_two_relay_points(std::span<const Vec2> trackers, double range_m, Vec2& p, Vec2& q);
 
 /// The most trackers for which relays_feasible answers K = 3 exactly (the issue asked
-/// for 8; 16 costs 1.5 ms a refused step, and the cost grows as N^6).
+/// for 8; 16 costs 0.9 ms a refused step, and the cost grows as N^6).
 inline constexpr std::size_t kExactThreeRelayMaxTrackers = 16;
 
 /// Exact three-relay feasibility for any number of trackers (the cost is the caller's:

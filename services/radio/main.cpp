@@ -1,10 +1,12 @@
 // uavrelay-radio: the simulated radio of a lockstep mission (libs/radio). On every
 // clock tick k it decides, for each tracker, whether that tracker's telemetry of step k
 // reaches the relay, over how many hops and after how many steps, and publishes the
-// decision on rt/[<ns>/]sim/radio; the relay's telemetry gate drops what is not
-// delivered and holds what is delayed (libs/mission/gate.hpp). It decides from the
-// truth (the mission's trajectory, which the simulated trackers fly) and the relay's
-// state of step k - 1, exactly as the in-process run does (radio::step_deliveries), so
+// decision on rt/[<ns>/]sim/radio (several relays: one decision per relay on
+// rt/[<ns>/]sim/radio/relay<k>, the relays forwarding over relay-relay links); the
+// relay's telemetry gate drops what is not delivered and holds what is delayed
+// (libs/mission/gate.hpp). It decides from the truth (the mission's trajectory, which
+// the simulated trackers fly) and the relays' states of step k - 1, exactly as the
+// in-process run does (radio::step_deliveries_to_relays), so
 // a lockstep mission with a radio gives the in-process trace bit for bit. It never
 // sends positions, and the recorder stays an observer outside it. The decisions are
 // mission::RadioNode's; radio_ports.hpp is its Fast DDS side.

@@ -36,8 +36,10 @@ class DdsRecorderPorts final : public mission::RecorderPorts {
         follower.loop.attach(telemetry_.back());
       }
       if (m.run.radio.kind != radio::RadioKind::kIdeal) {  // the simulated radio's decisions too
-        radio_.emplace(p.reader<msg::RadioDeliveryPubSubType>(m.topics.radio(), transport::kRadioQos));
-        follower.loop.attach(*radio_);
+        for (const auto& relay : relays_) {  // (one topic per relay: rt/sim/radio, or rt/sim/radio/relay<k>)
+          radio_.push_back(p.reader<msg::RadioDeliveryPubSubType>(m.topics.radio(relay), transport::kRadioQos));
+          follower.loop.attach(radio_.back());
+        }
       }
     }
     // Secure missions: every tracker's truth and the relay's outputs (besides the ticks
@@ -98,7 +100,7 @@ class DdsRecorderPorts final : public mission::RecorderPorts {
   std::vector<RelayReaders> relay_in_;
   std::vector<transport::Reader<msg::SimTruthPubSubType>> truth_;
   std::vector<transport::Reader<msg::TrackerTelemetryPubSubType>> telemetry_;
-  std::optional<transport::Reader<msg::RadioDeliveryPubSubType>> radio_;
+  std::vector<transport::Reader<msg::RadioDeliveryPubSubType>> radio_;  ///< per relay, relays_' order
 };
 
 inline void DdsRecorderPorts::take(mission::RecorderInput& in) {
@@ -116,10 +118,10 @@ inline void DdsRecorderPorts::take(mission::RecorderInput& in) {
     telemetry_[i].take(got);
     for (const auto& g : got) mcap_->record<msg::TrackerTelemetryPubSubType>(m_.topics.telemetry(roster[i]), g, g.t_s());
   }
-  if (radio_) {
+  for (std::size_t k = 0; k < radio_.size(); ++k) {
     std::vector<msg::RadioDelivery> got;
-    radio_->take(got);
-    for (const auto& g : got) mcap_->record<msg::RadioDeliveryPubSubType>(m_.topics.radio(), g, g.t_s());
+    radio_[k].take(got);
+    for (const auto& g : got) mcap_->record<msg::RadioDeliveryPubSubType>(m_.topics.radio(relays_[k]), g, g.t_s());
   }
   for (std::size_t k = 0; k < relays_.size(); ++k) {
     const std::string& name = relays_[k];

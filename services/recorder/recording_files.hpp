@@ -133,10 +133,9 @@ class RecordingFiles {
   }
 
  private:
-  // Named as the experiment names it (several relays: "_K2"; they fly the ideal radio).
+  // Named as the experiment names it (sim::trace_tag: "_disk", "_K2", "_disk_K2").
   static std::filesystem::path trace_path(const Mission& m, const sim::SummaryRow& row) {
-    const int K = m.run.fleet.relays;
-    const std::string tag = K > 1 ? fmt::format("K{}", K) : std::string(radio::to_string(m.run.radio.kind));
+    const std::string tag = sim::trace_tag(radio::to_string(m.run.radio.kind), m.run.fleet.relays, m.run.fleet.coordination);
     return std::filesystem::path(m.config.out_dir) / "traces" / sim::trace_name(row, tag);
   }
   // Where this recording came from, as an experiment records it (docs/formats.md): the

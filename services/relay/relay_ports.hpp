@@ -58,7 +58,8 @@ class DdsRelayPorts final : public mission::RelayPorts {
       follower_.loop.attach(it->second);
     }
     if (m.run.radio.kind != radio::RadioKind::kIdeal) {  // a simulated radio decides which telemetry arrives, and when
-      decisions_.emplace(p.reader<msg::RadioDeliveryPubSubType>(m.topics.radio(), transport::kRadioQos));
+      decisions_.emplace(p.reader<msg::RadioDeliveryPubSubType>(m.topics.radio(sim::relay_namespace(o.relay_index, relay_count_)),
+                                                                transport::kRadioQos));
       follower_.loop.attach(*decisions_);
     }
     // Secure missions: the recorder must read these before the start, and the plan the

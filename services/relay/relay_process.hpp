@@ -68,7 +68,7 @@ inline mission::RelayStepperSettings relay_settings(const Mission& m, const Rela
   s.airframe_name = airframe;
   s.telemetry_topic = [&m](std::uint32_t id) { return m.topics.telemetry(id); };
   s.plan_topic = [&m, relay_count](std::size_t k) { return m.topics.relay_plan(sim::relay_namespace(static_cast<int>(k), relay_count)); };
-  s.radio_topic = m.topics.radio();
+  s.radio_topic = m.topics.radio(sim::relay_namespace(o.relay_index, relay_count));
   return s;
 }
 

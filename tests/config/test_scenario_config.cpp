@@ -398,8 +398,8 @@ TEST_CASE("relay.count and relay.coordination: several relays, refused where the
   REQUIRE_THAT(where("relay:\n  count: 0\n"), Contains("s.yaml:2:10: relay.count: must be within 1..4"));
   REQUIRE_THAT(where("relay:\n  count: 3\n  coordination: joint\n"), Contains("s.yaml:3:17: relay.coordination: joint plans exactly two relays"));
   REQUIRE_THAT(where("relay:\n  coordination: vote\n"), Contains("relay.coordination: must be sequential or joint"));
-  REQUIRE_THAT(where("network:\n  radio: {model: disk}\nrelay:\n  count: 2\n"),
-               Contains("s.yaml:4:10: relay.count: several relays fly the ideal radio only"));
+  // K relays fly a simulated radio too (each hears what the radio network brings it).
+  REQUIRE(parse_scenario("network:\n  radio: {model: disk}\nrelay:\n  count: 2\n", "s.yaml").relays == 2);
   REQUIRE_THAT(where_experiment("experiment:\n  preset: paper\nrelay:\n  count: 2\n"),
                Contains("experiment.preset: the paper preset flies one relay"));
   // Each relay plans on the trackers and the others: 18 trackers and 2 relays are 19 other nodes (allowed), 3 relays 20.
@@ -413,8 +413,7 @@ TEST_CASE("relay.count and relay.coordination: several relays, refused where the
   REQUIRE(parse_mission("mission:\n  algorithm: bridge\n  relays: 3\n", "m.yaml").scenario.relays == 3);
   REQUIRE(parse_mission("mission:\n  algorithm: bridge\n  relays: 1\nrelay:\n  count: 2\n", "m.yaml").scenario.relays == 1);
   REQUIRE_THAT(where_mission_file("mission:\n  relays: 5\n"), Contains("m.yaml:2:11: mission.relays: must be within 1..4"));
-  REQUIRE_THAT(where_mission_file("mission:\n  relays: 2\nnetwork:\n  radio: {model: disk}\n"),
-               Contains("m.yaml:2:11: mission.relays: several relays fly the ideal radio only"));
+  REQUIRE(parse_mission("mission:\n  relays: 2\nnetwork:\n  radio: {model: disk}\n", "m.yaml").scenario.relays == 2);
   REQUIRE_THAT(where_mission_file("mission:\n  algorithm: bridge\nrelay:\n  count: 2\n  coordination: joint\n"),
                Contains("m.yaml:5:17: relay.coordination: joint is the centralised reference, in process only"));
 }

@@ -39,7 +39,7 @@ struct Script {
   std::optional<std::int64_t> abort_at;         ///< an ABORT command comes once everyone flew this step
   std::optional<radio::RadioSettings> radio;    ///< a simulated radio (uavrelay-radio) decides what the relay hears
   std::optional<std::int64_t> radio_killed_at;  ///< the radio process dies as this step's tick arrives (not restarted)
-  int relays = 1;                                ///< K (several relays fly the ideal radio)
+  int relays = 1;                                ///< K
   std::map<std::size_t, std::set<std::uint32_t>> relay_deaf_to;  ///< relay k (0-based) never hears these trackers
   std::map<std::size_t, std::set<std::size_t>> plans_lost;       ///< relay k (0-based) never hears these relays' plans
   std::set<std::uint32_t> never_start;          ///< trackers whose process never starts
@@ -104,7 +104,11 @@ class Harness final : public ConductorPorts {
     for (std::size_t k = 0; k < relays_.size(); ++k) start_relay(k, std::nullopt);
     if (script_.radio) {
       radio_model_.emplace(rs_.radio);
-      radio_ = std::make_unique<RadioNode>(radio_io_, *radio_model_, truth_, timings_.radio_waits_for_relay_s, "relay/state");
+      decisions_.resize(relays_.size());
+      std::vector<std::string> topics;
+      for (const auto& name : sim::relay_names(script_.relays)) topics.push_back(name + "/state");
+      radio_ = std::make_unique<RadioNode>(radio_io_, *radio_model_, truth_, timings_.radio_waits_for_relay_s, topics,
+                                           rs_.fleet.dies_at_step);
     }
   }
 
@@ -274,10 +278,10 @@ class Harness final : public ConductorPorts {
   struct RadioIo final : RadioPorts {
     explicit RadioIo(Harness& harness) : h(harness) {}
     Harness& h;
-    std::vector<std::pair<std::int64_t, RadioRelayTrack::Vec2>> states;
+    std::vector<RadioRelayStateIn> states;
     double now_s() override { return h.t_s_; }
     bool stop_requested() override { return false; }
-    void take_relay_states(std::vector<std::pair<std::int64_t, RadioRelayTrack::Vec2>>& out) override {
+    void take_relay_states(std::vector<RadioRelayStateIn>& out) override {
       out.insert(out.end(), states.begin(), states.end());
       states.clear();
     }
@@ -290,7 +294,7 @@ class Harness final : public ConductorPorts {
         in.hops.push_back(x.hops);
         in.delay_steps.push_back(x.delay_steps);
       }
-      h.decisions_.push_back(std::move(in));
+      h.decisions_.at(d.relay).push_back(std::move(in));
       return true;
     }
     void say(Level, const std::string& line) override { h.out_.lines.push_back("[radio] " + line); }
@@ -339,7 +343,9 @@ class Harness final : public ConductorPorts {
       inbox.clear();
     }
     void take_decisions(std::vector<RadioDecisionIn>& out) override {  // (the radio's topic keeps its history: a restarted relay gets it all)
-      for (; decisions_taken < h.decisions_.size(); ++decisions_taken) out.push_back(h.decisions_[decisions_taken]);
+      if (h.decisions_.empty()) return;  // (no radio)
+      const auto& mine = h.decisions_.at(index);  // (its own radio topic)
+      for (; decisions_taken < mine.size(); ++decisions_taken) out.push_back(mine[decisions_taken]);
     }
     std::size_t decisions_taken = 0;
     void take_peer_plans(std::vector<PlanIn>& out) override {
@@ -355,7 +361,7 @@ class Harness final : public ConductorPorts {
     std::optional<mobility::RelayState> own_state(double) override { return std::nullopt; }
     void fly_to(const mobility::RelayState&) override {}
     void publish(const RelayStepOut& o) override {  // to the recorder, the radio and the other relays
-      if (index == 0) h.radio_io_.states.emplace_back(o.step, o.relay.state.position_m);
+      h.radio_io_.states.push_back({index, o.step, o.relay.state.position_m});
       PlanIn plan{index, o.step, {}};  // its waypoints (none planned: where it will be next), as uavrelay-relay announces them
       if (o.relay.plan) {
         for (const auto& w : o.relay.plan->waypoints) plan.positions_m.push_back(w.position_m);
@@ -535,7 +541,7 @@ class Harness final : public ConductorPorts {
   TickFollower recorder_ticks_{follower()};
   TickFollower radio_ticks_{follower()};
   std::vector<std::unique_ptr<RelayProcess>> relays_;  ///< [k]: relay k + 1 (nullptr: its process is dead)
-  std::vector<RadioDecisionIn> decisions_;
+  std::vector<std::vector<RadioDecisionIn>> decisions_;  ///< [relay]: each relay's radio topic
   RadioIo radio_io_{*this};
   std::optional<radio::Radio> radio_model_;
   std::unique_ptr<RadioNode> radio_;
@@ -556,6 +562,16 @@ class Harness final : public ConductorPorts {
 };
 
 // The mission of `steps` steps flown with `script`, and what the in-process engine records for it.
+// The disk radio with this loss, delay per hop and seed (its range is the run's: Flown).
+radio::RadioSettings disk_radio(double link_loss, int per_hop_delay_steps, std::uint64_t seed) {
+  radio::RadioSettings disk;
+  disk.kind = radio::RadioKind::kDisk;
+  disk.link_loss = link_loss;
+  disk.per_hop_delay_steps = per_hop_delay_steps;
+  disk.seed = seed;
+  return disk;
+}
+
 struct Flown {
   mobility::Trajectory truth;
   sim::RunSettings rs = test::hybrid_settings();
@@ -744,12 +760,7 @@ TEST_CASE("mission harness: a tracker dead longer than the clock's wait: marked 
 
 TEST_CASE("mission harness: with the disk radio (loss, two steps per hop) the mission records the in-process trace byte for byte", "[mission][harness]") {
   Script script;
-  radio::RadioSettings disk;
-  disk.kind = radio::RadioKind::kDisk;
-  disk.link_loss = 0.2;
-  disk.per_hop_delay_steps = 2;
-  disk.seed = 11;
-  script.radio = disk;
+  script.radio = disk_radio(0.2, 2, 11);
   const Flown f(40, script);
   CHECK(f.out.trace == f.expected);
   CHECK(f.out.view == f.expected);
@@ -792,6 +803,30 @@ TEST_CASE("mission harness: two relays exchanging plans record the in-process fl
   CHECK(f.out.view == f.expected);  // the live view's rows: the same function
   CHECK(f.out.statuses() == std::vector<int>{0, 0, 0});  // clock, relay 1, recorder
   CHECK(f.out.peers == std::vector<int>{0});
+}
+
+TEST_CASE("mission harness: two relays under the disk radio (loss, a step per hop) record the in-process fleet trace byte for byte", "[mission][harness][fleet][radio]") {
+  Script script;
+  script.relays = 2;
+  script.radio = disk_radio(0.3, 1, 5);
+  const Flown f(40, script);
+  CHECK(f.out.trace == f.expected);
+  CHECK(f.out.view == f.expected);
+  // Each relay heard what the radio brought it: some sample missed by each, and the two differ.
+  long unheard_1 = 0, unheard_2 = 0, differ = 0;
+  for (const auto& r : f.in_process) {
+    for (std::size_t i = 0; i < r.relay_heard[0].size(); ++i) {
+      unheard_1 += r.relay_heard[0][i] ? 0 : 1;
+      unheard_2 += r.relay_heard[1][i] ? 0 : 1;
+      differ += r.relay_heard[0][i] != r.relay_heard[1][i] ? 1 : 0;
+    }
+  }
+  CHECK(unheard_1 > 0);
+  CHECK(unheard_2 > 0);
+  CHECK(differ > 0);
+  CHECK(f.out.statuses() == std::vector<int>{0, 0, 0});  // clock, relay 1, recorder
+  CHECK(f.out.peers == std::vector<int>{0});
+  CHECK(f.out.radio == 0);
 }
 
 TEST_CASE("mission harness: two relays, relay 2 deaf to a tracker: every step incomplete naming both, relay 2 exits 3", "[mission][harness][fleet]") {

@@ -1,6 +1,7 @@
 #include <algorithm>
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <optional>
 #include <random>
 #include <utility>
 #include <vector>
@@ -88,6 +89,81 @@ TEST_CASE("disk radio: delivered exactly when the disk graph joins tracker and r
   // Both outcomes were exercised.
   REQUIRE(delivered > 1000);
   REQUIRE(lost > 1000);
+}
+
+TEST_CASE("several relays: each hears over the disk graph of trackers and live relays, forwarding included, and a dead relay does neither",
+          "[radio][relays]") {
+  std::mt19937_64 g(23);
+  const Radio radio(km_radio(RadioKind::kDisk));
+  for (int trial = 0; trial < 200; ++trial) {
+    const std::size_t n = 1 + static_cast<std::size_t>(trial % 9), k = 2 + static_cast<std::size_t>(trial % 3);
+    const auto trackers = random_points(g, n, 2500.0);
+    const auto relay_points = random_points(g, k, 2500.0);
+    std::vector<std::optional<Vec2>> relays(relay_points.begin(), relay_points.end());
+    const std::size_t dead = static_cast<std::size_t>(trial) % (k + 1);  // k: none dead
+    if (dead < k) relays[dead].reset();
+    const auto got = radio.deliver_to_relays(trial, relays, trackers);
+    REQUIRE(got.size() == k);
+    for (std::size_t r = 0; r < k; ++r) {
+      INFO("trial " << trial << ", relay " << r + 1 << (r == dead ? " (dead)" : ""));
+      if (!relays[r]) {
+        for (const auto& d : got[r]) REQUIRE_FALSE(d.delivered);
+        continue;
+      }
+      // Brute force: relay r as node 0, then the trackers, then the other live relays.
+      std::vector<Vec2> nodes{*relays[r]};
+      nodes.insert(nodes.end(), trackers.begin(), trackers.end());
+      for (std::size_t o = 0; o < k; ++o) {
+        if (o != r && relays[o]) nodes.push_back(*relays[o]);
+      }
+      const auto hops = hops_brute_force(nodes, 1000.0);
+      for (std::size_t i = 0; i < n; ++i) {
+        REQUIRE(got[r][i].delivered == (hops[i + 1] > 0));
+        REQUIRE(got[r][i].hops == std::max(hops[i + 1], 0));
+      }
+    }
+  }
+  // A chain: tracker - relay 2 - relay 1, 900 m links. Relay 1 hears over relay 2 (two
+  // hops); with relay 2 dead, not at all.
+  const std::vector<Vec2> one{Vec2(1800, 0)};
+  std::vector<std::optional<Vec2>> chain{Vec2(0, 0), Vec2(900, 0)};
+  REQUIRE(radio.deliver_to_relays(1, chain, one)[0][0].hops == 2);
+  chain[1].reset();
+  REQUIRE_FALSE(radio.deliver_to_relays(1, chain, one)[0][0].delivered);
+}
+
+TEST_CASE("several relays: relay 1 draws exactly as one relay when the others are out of reach, and the ideal radio and step 0 deliver to the live ones",
+          "[radio][relays]") {
+  std::mt19937_64 g(29);
+  RadioSettings s = km_radio(RadioKind::kDisk);
+  s.link_loss = 0.3;
+  s.per_hop_delay_steps = 2;
+  for (const RadioKind kind : {RadioKind::kDisk, RadioKind::kFading}) {
+    s.kind = kind;
+    const Radio radio(s);
+    for (int step = 1; step < 100; ++step) {
+      const auto trackers = random_points(g, 8, 1500.0);
+      const Vec2 relay(0, 0);
+      const std::vector<std::optional<Vec2>> with_far{relay, Vec2(1e6, 0), Vec2(0, 1e6)};
+      const auto alone = radio.deliver(step, relay, trackers);
+      const auto fleet = radio.deliver_to_relays(step, with_far, trackers);
+      for (std::size_t i = 0; i < trackers.size(); ++i) {
+        REQUIRE(fleet[0][i].delivered == alone[i].delivered);
+        REQUIRE(fleet[0][i].hops == alone[i].hops);
+        REQUIRE(fleet[0][i].delay_steps == alone[i].delay_steps);
+        REQUIRE_FALSE(fleet[1][i].delivered);  // 1000 km away: no link at all
+      }
+    }
+  }
+  const std::vector<Vec2> trackers{Vec2(0, 0), Vec2(5e5, 0)};
+  const std::vector<std::optional<Vec2>> relays{Vec2(0, 0), std::nullopt};
+  for (const auto& d : {step_deliveries_to_relays(Radio(s), 0, relays, trackers),
+                        step_deliveries_to_relays(Radio(km_radio(RadioKind::kIdeal)), 7, relays, trackers)}) {
+    REQUIRE(d[0][0].delivered);
+    REQUIRE(d[0][1].delivered);  // (500 km away: step 0 and the ideal radio deliver everything)
+    REQUIRE(d[0][1].delay_steps == 0);
+    REQUIRE_FALSE(d[1][0].delivered);  // the dead relay
+  }
 }
 
 TEST_CASE("disk radio with loss: a link survives with 1 - loss, a two-hop path with (1 - loss)^2 (Monte Carlo)",

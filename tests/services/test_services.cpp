@@ -676,6 +676,47 @@ TEST_CASE("lockstep with the disk radio: the radio process drops and delays tele
   REQUIRE_THAT(rt.log(), Contains("network.radio.model: 'disk' decides delivery step by step"));
 }
 
+// Two relays under the simulated radio (issue #35, item 3): the radio process follows
+// both relays' states and decides for both at once (relays forward over relay-relay
+// links), each relay reads its own decisions (rt/sim/radio/relay<k>), and the lockstep
+// trace is the in-process one byte for byte.
+TEST_CASE("two relays in lockstep under the disk radio: one decision topic per relay, the trace is the in-process one byte for byte",
+          "[services][lockstep][radio][fleet]") {
+  const auto dir = fresh_dir("relays-radio");
+  const auto scenario =
+      wandering_scenario(dir, 5, "  radio:\n    model: disk\n    link_loss: 0.1\n    per_hop_delay_steps: 1\n");
+  const auto m = (dir / "mission.yaml").string();
+  std::ofstream(m) << "mission:\n  scenario_file: " << scenario.string() << "\n  scenario: \"3\"\n  range_km: 5\n"
+                   << "  algorithm: bridge\n  horizon: 2\n  relays: 2\n  seed: 1\n  steps: 300\n  domain_id: " << domain::two_relays_radio
+                   << "\n  lease_s: 1.0\n  out: " << (dir / "out").string() << "\n";
+  Process launch({bin("uavrelay-launch"), m, "--no-plots", "--mcap"}, (dir / "launch.log").string());
+  REQUIRE(launch.wait(240) == 0);
+  INFO(launch.log());
+  REQUIRE_THAT(launch.log(), Contains("relay1   | info: complete at step 299"));
+  REQUIRE_THAT(launch.log(), Contains("relay2   | info: complete at step 299"));
+  const std::string mcap = slurp(dir / "out" / "mission.mcap");
+  REQUIRE(mcap.find("/sim/radio/relay1") != std::string::npos);
+  REQUIRE(mcap.find("/sim/radio/relay2") != std::string::npos);
+  const fs::path trace = dir / "out" / "traces" / "3_5_bridge_F2_disk_K2.csv";  // radio and K in the name, as experiments
+  REQUIRE(fs::exists(trace));
+  REQUIRE(slurp(trace) == in_process_trace(m));
+  // The radio did something to each relay, and not the same thing.
+  const auto header = rows_header(trace);
+  long unheard_1 = 0, unheard_2 = 0, differ = 0;
+  for (const auto& r : rows_of(trace)) {
+    for (int i = 1; i <= 3; ++i) {
+      const bool one = r[col(header, "tracker" + std::to_string(i) + "_heard")] == "1";
+      const bool two = r[col(header, "relay2_tracker" + std::to_string(i) + "_heard")] == "1";
+      unheard_1 += one ? 0 : 1;
+      unheard_2 += two ? 0 : 1;
+      differ += one != two ? 1 : 0;
+    }
+  }
+  CHECK(unheard_1 > 10);
+  CHECK(unheard_2 > 10);
+  CHECK(differ > 10);
+}
+
 // The radio decides step k from the relay's state of step k - 1. A relay frozen before
 // the first tick never publishes one: the radio cannot decide, and that is an abort
 // (status 4, named), not an internal failure (1). Deterministic: the mission waits for

@@ -199,7 +199,44 @@ TEST_CASE("the centralised reference plans both relays and is run for two relays
   REQUIRE(differs);
   s.fleet.relays = 3;
   REQUIRE_THROWS_AS(run_online(truth, s), std::invalid_argument);
-  RunSettings radio = fleet_settings(2, 1, 3000.0);
-  radio.radio.kind = radio::RadioKind::kDisk;
-  REQUIRE_THROWS_AS(run_online(truth, radio), std::invalid_argument);
+}
+
+TEST_CASE("relays under a lossy disk radio fuse exactly what it delivers to each, from the relays' positions of the step before",
+          "[sim][fleet][radio]") {
+  const auto truth = eight_trackers(60);
+  for (const bool relay2_dies : {false, true}) {
+    RunSettings s = fleet_settings(2, 1, 3000.0);
+    s.radio.kind = radio::RadioKind::kDisk;
+    s.radio.range_m = 2000.0;
+    s.radio.link_loss = 0.2;
+    if (relay2_dies) s.fleet.dies_at_step = {{2, 30}};
+    const RunResult run = run_online(truth, s);
+    REQUIRE(run.rows.size() == 60);
+    const radio::Radio link(s.radio);
+    long delivered = 0, cut = 0, forwarded = 0;
+    for (std::size_t k = 1; k < run.rows.size(); ++k) {
+      const TraceRow& before = run.rows[k - 1];
+      const TraceRow& row = run.rows[k];
+      std::vector<std::optional<Vec2>> relays;
+      for (std::size_t r = 0; r < 2; ++r) {
+        const bool alive = !(relay2_dies && r == 1 && k >= 30);
+        relays.push_back(alive ? std::optional<Vec2>(before.relays[r].position_m) : std::nullopt);
+      }
+      const auto d = radio::step_deliveries_to_relays(link, static_cast<std::int64_t>(k), relays, row.truth_m);
+      for (std::size_t r = 0; r < 2; ++r) {
+        for (std::size_t i = 0; i < truth.trackers(); ++i) {
+          INFO("relay2 dies: " << relay2_dies << ", step " << k << ", relay " << r + 1 << ", tracker " << i + 1);
+          REQUIRE(row.relay_heard[r][i] == d[r][i].delivered);
+          delivered += d[r][i].delivered ? 1 : 0;
+          cut += d[r][i].delivered ? 0 : 1;
+          // Relay 1 heard a tracker farther than R from it: forwarded by trackers or relay 2.
+          forwarded += r == 0 && d[r][i].delivered && (row.truth_m[i] - before.relays[0].position_m).norm() > 2000.0 ? 1 : 0;
+        }
+      }
+    }
+    // The radio mattered: some samples cut, some carried over more than one hop.
+    CHECK(cut > 0);
+    CHECK(delivered > cut);
+    CHECK(forwarded > 0);
+  }
 }

@@ -440,7 +440,17 @@ TEST_CASE("experiment: --relays K writes every relay's columns under a _K<k> nam
   const Run bad = run(relays_config + " --steps 5 --relays 3 --coordination joint --no-plots --out " + out_dir("relays-bad").string());
   REQUIRE(bad.code == 2);
   REQUIRE_THAT(bad.out, Contains("joint plans exactly two relays"));
-  REQUIRE(run(relays_config + " --steps 5 --relays 2 --radio disk --no-plots --out " + out_dir("relays-bad2").string()).code == 2);
+  // K relays under a simulated radio: named after both, and the relays did not hear everything.
+  const auto fading = out_dir("relays-fading");
+  REQUIRE(run(relays_config + " --scenarios 2 --ranges-km 50 --horizons 1 --steps 1000 --relays 2 --radio fading --no-plots --out " +
+              fading.string()).code == 0);
+  const auto fading_rows = read_csv(fading / "traces" / "2_50_bridge_F1_fading_K2.csv");
+  REQUIRE(fading_rows.size() == 1000);
+  long unheard = 0;
+  for (const auto& row : fading_rows) {
+    for (const auto& [column, value] : row) unheard += column.ends_with("_heard") && value == "0" ? 1 : 0;
+  }
+  REQUIRE(unheard > 0);
 }
 
 TEST_CASE("experiment: the figures find the _K<k> traces and the relays figure draws K against range", "[tools][experiment][figures][fleet]") {

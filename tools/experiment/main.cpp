@@ -185,8 +185,8 @@ int main(int argc, char** argv) {
                  "disk (a path of links within R), fading (log-distance, shadowing); parameters: network.radio")
       ->check(CLI::IsMember({"ideal", "disk", "fading"}));
   app.add_option("--relays", relays,
-                 "K relays, each planning for itself on the others' announced plans (relay.count; ideal radio, online "
-                 "preset; docs/architecture.md, \"Several relays\")")
+                 "K relays, each planning for itself on the others' announced plans (relay.count; online preset, any "
+                 "radio; docs/architecture.md, \"Several relays\")")
       ->check(CLI::Range(1, config::limits::kMaxRelays));
   app.add_option("--coordination", coordination,
                  "sequential (each relay on the others' plans) or joint (the centralised reference, two relays; relay.coordination)")
@@ -270,8 +270,8 @@ int main(int argc, char** argv) {
     if (!coordination.empty()) {
       x.scenario.coordination = coordination == "joint" ? sim::Coordination::kJoint : sim::Coordination::kSequential;
     }
-    if (x.scenario.relays > 1 && (x.preset == config::Preset::kPaper || x.scenario.radio.kind != radio::RadioKind::kIdeal)) {
-      throw cli::UsageError(fmt::format("{} relays fly the online preset with the ideal radio only", x.scenario.relays));
+    if (x.scenario.relays > 1 && x.preset == config::Preset::kPaper) {
+      throw cli::UsageError(fmt::format("{} relays fly the online preset only (the paper preset flies one relay)", x.scenario.relays));
     }
     if (x.scenario.coordination == sim::Coordination::kJoint && x.scenario.relays != 2) {
       throw cli::UsageError("--coordination joint plans exactly two relays (--relays 2)");
@@ -327,14 +327,8 @@ int main(int argc, char** argv) {
     const double step_s = trajs.empty() ? x.scenario.step_s : trajs.front().step_s;
     const std::string radio_name(radio::to_string(x.scenario.radio.kind));
     sim::Provenance prov = provenance_of(x, trajs, grid, steps, step_s, radio_name, scenario_seed >= 0);
-    // Trace names carry what makes a run different from the paper's: its radio, and K relays
-    // ("_K2", "_K2-joint" for the centralised reference), so grids of both never collide.
-    std::string trace_tag = radio_name;
-    if (x.scenario.relays > 1) {
-      const std::string k = fmt::format("K{}{}", x.scenario.relays,
-                                        x.scenario.coordination == sim::Coordination::kJoint ? "-joint" : "");
-      trace_tag = radio_name == "ideal" ? k : radio_name + "_" + k;
-    }
+    // Trace names carry what makes a run different from the paper's: its radio, and K relays.
+    const std::string trace_tag = sim::trace_tag(radio_name, x.scenario.relays, x.scenario.coordination);
     prov.shard_index = shard.index;
     prov.shard_count = shard.count;
     if (shard.count > 1) {

@@ -327,12 +327,9 @@ void read_scenario_section(MapReader& top, ScenarioConfig& c, std::vector<SpeedA
   s.done();
 }
 
-// K relays (relay.count, mission.relays) fly the ideal radio only, and the joint
-// reference plans exactly two; refused at the key that set K.
+// The joint reference plans exactly two relays; refused at the key that set K. (K
+// relays fly any radio: radio::Radio::deliver_to_relays.)
 void check_relays_fly(const Node& at, const ScenarioConfig& c) {
-  if (c.relays > 1 && c.radio.kind != radio::RadioKind::kIdeal) {
-    at.fail("several relays fly the ideal radio only (network.radio models the links to one relay)");
-  }
   if (c.coordination == sim::Coordination::kJoint && c.relays != 2) {
     at.fail("relay.coordination joint plans exactly two relays");
   }

@@ -23,46 +23,75 @@ std::optional<RadioRelayTrack::Basis> RadioRelayTrack::basis(std::int64_t step) 
 }
 
 RadioNode::RadioNode(RadioPorts& ports, const radio::Radio& model, const mobility::Trajectory& truth, double relay_wait_s,
-                     std::string relay_topic)
-    : ports_(ports), model_(model), truth_(truth), relay_wait_s_(relay_wait_s), relay_topic_(std::move(relay_topic)) {}
+                     std::vector<std::string> relay_topics, std::map<int, int> dies_at_step)
+    : ports_(ports), model_(model), truth_(truth), relay_wait_s_(relay_wait_s), relay_topics_(std::move(relay_topics)),
+      dies_at_step_(std::move(dies_at_step)), tracks_(relay_topics_.size()) {}
+
+bool RadioNode::alive(std::size_t relay, std::int64_t step) const {
+  const auto it = dies_at_step_.find(static_cast<int>(relay + 1));
+  return it == dies_at_step_.end() || step < it->second;
+}
+
+long RadioNode::stale_steps() const {
+  long n = 0;
+  for (const auto& t : tracks_) n += t.stale_steps();
+  return n;
+}
 
 std::size_t RadioNode::idle() {
-  std::vector<std::pair<std::int64_t, RadioRelayTrack::Vec2>> got;
+  std::vector<RadioRelayStateIn> got;
   ports_.take_relay_states(got);
-  for (const auto& [step, position_m] : got) track_.on_relay_state(step, position_m);
+  for (const auto& s : got) {
+    if (s.relay < tracks_.size()) tracks_[s.relay].on_relay_state(s.step, s.position_m);
+  }
   return 0;
 }
 
 RadioNode::StepEnd RadioNode::step(const Tick& tick) {
   step_ = tick.step;
-  // The relay's position of step k - 1 (RadioRelayTrack), waited for.
+  // Every live relay's position of step k - 1 (RadioRelayTrack), waited for.
+  const auto all_ready = [this] {
+    for (std::size_t r = 0; r < tracks_.size(); ++r) {
+      if (alive(r, step_) && !tracks_[r].ready(step_)) return false;
+    }
+    return true;
+  };
   const double deadline = ports_.now_s() + relay_wait_s_;
   idle();
-  while (!track_.ready(step_) && ports_.now_s() < deadline && !ports_.stop_requested()) {
+  while (!all_ready() && ports_.now_s() < deadline && !ports_.stop_requested()) {
     ports_.wait(0.02);
     idle();
   }
   if (ports_.stop_requested()) return StepEnd::kSignalled;
-  const auto basis = track_.basis(step_);
-  if (!basis) {
-    ports_.say(RadioPorts::Level::kError,
-               fmt::format("step {}: no relay state heard at all within {:g} s ({}): aborting", step_, relay_wait_s_, relay_topic_));
-    return StepEnd::kNoRelayState;
+  std::vector<std::optional<radio::Vec2>> relays_before(tracks_.size());
+  for (std::size_t r = 0; r < tracks_.size(); ++r) {
+    if (!alive(r, step_)) continue;
+    const auto basis = tracks_[r].basis(step_);
+    if (!basis) {
+      ports_.say(RadioPorts::Level::kError, fmt::format("step {}: no relay state heard at all within {:g} s ({}): aborting", step_,
+                                                        relay_wait_s_, relay_topics_[r]));
+      return StepEnd::kNoRelayState;
+    }
+    if (basis->stale && log_nth(tracks_[r].stale_steps())) {
+      ports_.say(RadioPorts::Level::kWarning,
+                 fmt::format("step {}: no relay state of step {} within {:g} s ({}): deciding from its state of step {} (#{})", step_,
+                             step_ - 1, relay_wait_s_, relay_topics_[r], basis->from_step, tracks_[r].stale_steps()));
+    }
+    relays_before[r] = basis->relay_m;
   }
-  if (basis->stale && log_nth(track_.stale_steps())) {
-    ports_.say(RadioPorts::Level::kWarning, fmt::format("step {}: no relay state of step {} within {:g} s: deciding from its state of step {} (#{})",
-                                                        step_, step_ - 1, relay_wait_s_, basis->from_step, track_.stale_steps()));
-  }
-  RadioDecisionOut out{step_, tick.t_s, truth_.ids,
-                       radio::step_deliveries(model_, step_, basis->relay_m, truth_.positions_at(static_cast<std::size_t>(step_)))};
-  for (const auto& d : out.deliveries) {
-    undelivered_ += d.delivered ? 0 : 1;
-    delivered_ += d.delivered ? 1 : 0;
-    delayed_ += d.delivered && d.delay_steps > 0 ? 1 : 0;
-  }
-  if (!ports_.publish(out)) {
-    ports_.say(RadioPorts::Level::kError, fmt::format("step {}: decision write refused by the middleware", step_));
-    return StepEnd::kRefused;
+  auto deliveries = radio::step_deliveries_to_relays(model_, step_, relays_before, truth_.positions_at(static_cast<std::size_t>(step_)));
+  for (std::size_t r = 0; r < tracks_.size(); ++r) {
+    if (!relays_before[r]) continue;  // (dead: no decision)
+    RadioDecisionOut out{r, step_, tick.t_s, truth_.ids, std::move(deliveries[r])};
+    for (const auto& d : out.deliveries) {
+      undelivered_ += d.delivered ? 0 : 1;
+      delivered_ += d.delivered ? 1 : 0;
+      delayed_ += d.delivered && d.delay_steps > 0 ? 1 : 0;
+    }
+    if (!ports_.publish(out)) {
+      ports_.say(RadioPorts::Level::kError, fmt::format("step {}: decision write refused by the middleware", step_));
+      return StepEnd::kRefused;
+    }
   }
   return StepEnd::kDone;
 }
@@ -70,14 +99,14 @@ RadioNode::StepEnd RadioNode::step(const Tick& tick) {
 int RadioNode::fold(int status) const {
   // Decisions from an older relay state are not the run's radio: the mission is complete
   // only if none was (status 3 says how many, as the relay's own incomplete steps do).
-  if (status == code(ExitStatus::kComplete) && track_.stale_steps() > 0) return code(ExitStatus::kIncomplete);
+  if (status == code(ExitStatus::kComplete) && stale_steps() > 0) return code(ExitStatus::kIncomplete);
   return status;
 }
 
 std::string RadioNode::summary(int status) const {
   return fmt::format("{} at step {}: {} samples delivered ({} delayed), {} not delivered{}", describe_exit(status), step_, delivered_,
                      delayed_, undelivered_,
-                     track_.stale_steps() > 0 ? fmt::format("; {} steps decided from an older relay state", track_.stale_steps()) : "");
+                     stale_steps() > 0 ? fmt::format("; {} steps decided from an older relay state", stale_steps()) : "");
 }
 
 }  // namespace uavrelay::mission

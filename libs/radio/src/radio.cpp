@@ -109,22 +109,39 @@ double Radio::squared_link_probability(double distance2_m2) const {
 double Radio::link_probability(double distance_m) const { return squared_link_probability(distance_m * distance_m); }
 
 std::vector<Delivery> Radio::deliver(std::int64_t step, const Vec2& relay_m, std::span<const Vec2> trackers_m) const {
-  const std::size_t trackers = trackers_m.size();
-  std::vector<Delivery> out(trackers);
+  const std::optional<Vec2> relay[1] = {relay_m};
+  return std::move(deliver_to_relays(step, relay, trackers_m).front());
+}
+
+std::vector<std::vector<Delivery>> Radio::deliver_to_relays(std::int64_t step, std::span<const std::optional<Vec2>> relays_m,
+                                                           std::span<const Vec2> trackers_m) const {
+  const std::size_t trackers = trackers_m.size(), relays = relays_m.size();
+  std::vector<std::vector<Delivery>> out(relays, std::vector<Delivery>(trackers, Delivery{false, 0, 0}));
   if (settings_.kind == RadioKind::kIdeal) {
-    for (auto& d : out) d.delay_steps = settings_.per_hop_delay_steps;
+    for (std::size_t r = 0; r < relays; ++r) {
+      if (relays_m[r]) out[r].assign(trackers, Delivery{true, 1, settings_.per_hop_delay_steps});
+    }
     return out;
   }
-  const std::size_t n = trackers + 1;
-  const auto at = [&](std::size_t i) -> const Vec2& { return i == 0 ? relay_m : trackers_m[i - 1]; };
+  // Nodes: relay 1 = 0, trackers 1..N, relays 2..K = N + 1 ...; a dead relay is a node
+  // without links.
+  const std::size_t n = trackers + std::max<std::size_t>(relays, 1);
+  const auto node_of_relay = [&](std::size_t r) { return r == 0 ? std::size_t{0} : trackers + r; };
+  std::vector<const Vec2*> at(n, nullptr);
+  for (std::size_t i = 0; i < trackers; ++i) at[i + 1] = &trackers_m[i];
+  for (std::size_t r = 0; r < relays; ++r) {
+    if (relays_m[r]) at[node_of_relay(r)] = &*relays_m[r];
+  }
   // This step's links. Each link's draw is a hash of (seed, step, i, j): independent of
   // every other link and of the geometry, costs nothing when the link is certain, and
   // needs no generator state (seeding a Mersenne Twister per step cost 2.5 us).
   const std::uint64_t step_key = derive_seed(settings_.seed, static_cast<std::uint64_t>(step));
   std::vector<std::uint8_t> link(n * n, 0);
   for (std::size_t i = 0; i < n; ++i) {
+    if (at[i] == nullptr) continue;
     for (std::size_t j = i + 1; j < n; ++j) {
-      const double p = squared_link_probability((at(i) - at(j)).squaredNorm());
+      if (at[j] == nullptr) continue;
+      const double p = squared_link_probability((*at[i] - *at[j]).squaredNorm());
       std::uint8_t up = p >= 1.0 ? 1 : 0;
       if (p > 0.0 && p < 1.0) {
         const std::uint64_t h = derive_seed(step_key, (static_cast<std::uint64_t>(i) << 32U) | j);
@@ -134,23 +151,29 @@ std::vector<Delivery> Radio::deliver(std::int64_t step, const Vec2& relay_m, std
       link[j * n + i] = up;
     }
   }
-  // Hops from the relay (breadth-first): the shortest path of surviving links.
-  std::vector<int> hops(n, -1);
-  std::vector<std::size_t> queue{0};
+  // Hops from each live relay (breadth-first): the shortest path of surviving links.
+  std::vector<int> hops(n);
+  std::vector<std::size_t> queue;
   queue.reserve(n);
-  hops[0] = 0;
-  for (std::size_t head = 0; head < queue.size(); ++head) {
-    const std::size_t a = queue[head];
-    for (std::size_t b = 1; b < n; ++b) {
-      if (hops[b] < 0 && link[a * n + b] != 0) {
-        hops[b] = hops[a] + 1;
-        queue.push_back(b);
+  for (std::size_t r = 0; r < relays; ++r) {
+    if (!relays_m[r]) continue;
+    const std::size_t source = node_of_relay(r);
+    std::fill(hops.begin(), hops.end(), -1);
+    queue.assign(1, source);
+    hops[source] = 0;
+    for (std::size_t head = 0; head < queue.size(); ++head) {
+      const std::size_t a = queue[head];
+      for (std::size_t b = 0; b < n; ++b) {
+        if (hops[b] < 0 && link[a * n + b] != 0) {
+          hops[b] = hops[a] + 1;
+          queue.push_back(b);
+        }
       }
     }
-  }
-  for (std::size_t i = 0; i < trackers; ++i) {
-    const int h = hops[i + 1];
-    out[i] = h > 0 ? Delivery{true, h, h * settings_.per_hop_delay_steps} : Delivery{false, 0, 0};
+    for (std::size_t i = 0; i < trackers; ++i) {
+      const int h = hops[i + 1];
+      out[r][i] = h > 0 ? Delivery{true, h, h * settings_.per_hop_delay_steps} : Delivery{false, 0, 0};
+    }
   }
   return out;
 }
@@ -159,6 +182,19 @@ std::vector<Delivery> step_deliveries(const Radio& radio, std::int64_t step, con
                                       std::span<const Vec2> trackers_m) {
   if (radio.settings().kind == RadioKind::kIdeal || step <= 0) return std::vector<Delivery>(trackers_m.size());
   return radio.deliver(step, relay_before_m, trackers_m);
+}
+
+std::vector<std::vector<Delivery>> step_deliveries_to_relays(const Radio& radio, std::int64_t step,
+                                                             std::span<const std::optional<Vec2>> relays_before_m,
+                                                             std::span<const Vec2> trackers_m) {
+  if (radio.settings().kind == RadioKind::kIdeal || step <= 0) {
+    std::vector<std::vector<Delivery>> out(relays_before_m.size(), std::vector<Delivery>(trackers_m.size()));
+    for (std::size_t r = 0; r < relays_before_m.size(); ++r) {
+      if (!relays_before_m[r]) out[r].assign(trackers_m.size(), Delivery{false, 0, 0});
+    }
+    return out;
+  }
+  return radio.deliver_to_relays(step, relays_before_m, trackers_m);
 }
 
 }  // namespace uavrelay::radio

@@ -86,6 +86,12 @@ std::string trace_name(const SummaryRow& r, std::string_view radio) {
   return fmt::format("{}_{:g}_{}_F{}.csv", r.scenario, r.range_m / 1000.0, r.algorithm, r.horizon);
 }
 
+std::string trace_tag(std::string_view radio, int relays, Coordination coordination) {
+  if (relays <= 1) return std::string(radio);
+  const std::string k = fmt::format("K{}{}", relays, coordination == Coordination::kJoint ? "-joint" : "");
+  return radio == "ideal" ? k : fmt::format("{}_{}", radio, k);
+}
+
 std::string trace_header(std::size_t trackers, std::size_t relays) {
   std::string line = "step,t_s,relay_x_m,relay_y_m,relay_heading_rad,relay_speed_mps";
   if (relays > 1) {

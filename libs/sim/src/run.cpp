@@ -40,14 +40,24 @@ std::vector<std::optional<EstimatePart>> estimate_parts(const mobility::Trajecto
   return out;
 }
 
-// Several relays (sim/fleet.hpp), ideal radio: each relay its own node, fed every sample.
+// Samples in flight to one relay: arrival step -> (tracker index, sample), in the order sent.
+using InFlight = std::map<std::size_t, std::vector<std::pair<std::size_t, estimation::TelemetrySample>>>;
+
+// Fuses the samples due at step k in tracker order; heard[i] when one of tracker i's was accepted.
+void fuse_due(InFlight& in_flight, std::size_t k, RelayNode& relay, std::vector<bool>& heard) {
+  if (auto due = in_flight.find(k); due != in_flight.end()) {
+    std::stable_sort(due->second.begin(), due->second.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+    for (const auto& [i, sample] : due->second) heard[i] = estimation::accepted(relay.ingest(sample)) || heard[i];
+    in_flight.erase(due);
+  }
+}
+
+// Several relays (sim/fleet.hpp): each relay its own node, fed what the radio delivers
+// to it (radio::step_deliveries_to_relays: the ideal radio, every sample at once).
 RunResult run_fleet(const mobility::Trajectory& truth, const RunSettings& settings, const WallClock& clock,
                     const std::atomic<bool>* stop) {
   const FleetSettings& fleet = settings.fleet;
   if (fleet.relays < 1) throw std::invalid_argument("run_online: at least one relay");
-  if (settings.radio.kind != radio::RadioKind::kIdeal) {
-    throw std::invalid_argument("run_online: several relays fly the ideal radio only (the radio models one relay)");
-  }
   if (fleet.coordination == Coordination::kJoint && fleet.relays != 2) {
     throw std::invalid_argument("run_online: joint coordination plans exactly two relays");
   }
@@ -60,6 +70,9 @@ RunResult run_fleet(const mobility::Trajectory& truth, const RunSettings& settin
   for (mobility::UavId id : truth.ids) trackers.emplace_back(id, settings.sensors, settings.seed);
   std::vector<AnnouncedPlan> board(K);
   RowAssembler rows(K, rs.range_m, true);  // (a dead relay's airframe loiters where it was)
+  const radio::Radio link(settings.radio);
+  std::vector<InFlight> in_flight(K);
+  std::vector<std::optional<Vec2>> relay_before(K);  // where each live relay was after the last step
   RunResult out;
   out.rows.reserve(truth.steps());
   for (std::size_t k = 0; k < truth.steps(); ++k) {
@@ -72,11 +85,19 @@ RunResult run_fleet(const mobility::Trajectory& truth, const RunSettings& settin
     }
     std::vector<std::vector<bool>> heard(K, std::vector<bool>(trackers.size()));  // [relay][tracker]
     std::vector<Vec2> truth_k = truth_at(truth, k);
+    for (std::size_t r = 0; r < K; ++r) {
+      if (!board[r].alive) relay_before[r].reset();  // (a dead relay neither hears nor forwards)
+      if (k == 0 && board[r].alive) relay_before[r] = Vec2::Zero();  // (not read at step 0: every sample arrives)
+    }
+    const auto d = radio::step_deliveries_to_relays(link, step, relay_before, truth_k);
     for (std::size_t i = 0; i < trackers.size(); ++i) {
       const auto sample = trackers[i].sense(truth.states[k][i], t);
       for (std::size_t r = 0; r < K; ++r) {
-        if (board[r].alive) heard[r][i] = estimation::accepted(relays[r].ingest(sample));
+        if (board[r].alive && d[r][i].delivered) in_flight[r][k + static_cast<std::size_t>(d[r][i].delay_steps)].emplace_back(i, sample);
       }
+    }
+    for (std::size_t r = 0; r < K; ++r) {
+      if (board[r].alive) fuse_due(in_flight[r], k, relays[r], heard[r]);
     }
     const double t0 = clock ? clock() : 0.0;
     std::vector<RelayStep> steps(K);
@@ -94,6 +115,7 @@ RunResult run_fleet(const mobility::Trajectory& truth, const RunSettings& settin
     std::vector<RelayPart> parts(K);
     for (std::size_t r = 0; r < K; ++r) {
       if (!board[r].alive) continue;  // (it ingested nothing: not heard, no age)
+      relay_before[r] = steps[r].state.position_m;
       parts[r].state = steps[r].state;
       parts[r].estimates = estimate_parts(truth, steps[r], relays[r].bank(), heard[r], t, rs.uncertainty_k_s);
     }
@@ -116,8 +138,7 @@ RunResult run_online(const mobility::Trajectory& truth, const RunSettings& setti
   for (mobility::UavId id : truth.ids) trackers.emplace_back(id, settings.sensors, settings.seed);
   const radio::Radio link(settings.radio);
   RowAssembler rows(1, rs.range_m, false);
-  // Samples in flight: arrival step -> (tracker index, sample), in the order sent.
-  std::map<std::size_t, std::vector<std::pair<std::size_t, estimation::TelemetrySample>>> in_flight;
+  InFlight in_flight;
   RunResult out;
   out.rows.reserve(truth.steps());
   for (std::size_t k = 0; k < truth.steps(); ++k) {
@@ -131,12 +152,7 @@ RunResult run_online(const mobility::Trajectory& truth, const RunSettings& setti
       const auto sample = trackers[i].sense(truth.states[k][i], t);
       if (d[i].delivered) in_flight[k + static_cast<std::size_t>(d[i].delay_steps)].emplace_back(i, sample);
     }
-    if (auto due = in_flight.find(k); due != in_flight.end()) {
-      std::stable_sort(due->second.begin(), due->second.end(),
-                       [](const auto& a, const auto& b) { return a.first < b.first; });
-      for (const auto& [i, sample] : due->second) heard[i] = estimation::accepted(relay.ingest(sample)) || heard[i];
-      in_flight.erase(due);
-    }
+    fuse_due(in_flight, k, relay, heard);
     const double t0 = clock ? clock() : 0.0;
     const RelayStep s = relay.step(t);
     if (clock) out.plan_ms.push_back(1000.0 * (clock() - t0));

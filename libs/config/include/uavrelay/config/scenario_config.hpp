@@ -77,7 +77,8 @@ struct ScenarioConfig {
   double uncertainty_k_s = 10.0;      ///< r_i = k |v_i| (paper-notes §2)
   double bridge_lookahead_s = 600.0;  ///< the bridge planner's anticipation (docs/planner-bridge.md)
   /// relay.count and relay.coordination: K relays (sim/fleet.hpp; issue 14; a mission's
-  /// mission.relays overrides the count). K > 1 flies the ideal radio only. A mission
+  /// mission.relays overrides the count), under any radio (relays forward over relay-relay
+  /// links: radio::Radio::deliver_to_relays). A mission
   /// refuses the joint reference at its key (in process only; joint_mission_error).
   int relays = 1;
   sim::Coordination coordination = sim::Coordination::kSequential;

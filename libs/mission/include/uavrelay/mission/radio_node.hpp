@@ -5,6 +5,13 @@
 // has not come within the radio's wait (mission/timings.hpp) is replaced by the newest one
 // known, counted (such a decision is not the run's radio: the mission is incomplete); no
 // relay state at all is the end of the mission (aborted).
+//
+// Several relays (issue #35, item 3): the radio follows every relay's state, decides
+// step k for all of them at once (radio::step_deliveries_to_relays: relays forward over
+// relay-relay links) and publishes one decision per live relay. A relay that dies by
+// the mission's plan (relay.dies_at_step) is dead from that step on: not waited for,
+// neither hearing nor forwarding, no decision. One that dies unplanned is decided from
+// its newest state, counted stale, as one relay is.
 #include <cstdint>
 #include <map>
 #include <optional>
@@ -42,8 +49,17 @@ class RadioRelayTrack {
   long stale_steps_ = 0;
 };
 
-/// One step's decision as the radio publishes it (RadioDelivery).
+/// One relay's state as the radio reads it: `relay` 0-based (relay 1 is 0).
+struct RadioRelayStateIn {
+  std::size_t relay = 0;
+  std::int64_t step = 0;
+  RadioRelayTrack::Vec2 position_m = RadioRelayTrack::Vec2::Zero();
+};
+
+/// One step's decision for one relay as the radio publishes it (RadioDelivery, on
+/// that relay's radio topic).
 struct RadioDecisionOut {
+  std::size_t relay = 0;  ///< 0-based
   std::int64_t step = 0;
   double t_s = 0.0;
   std::vector<std::uint32_t> uav_ids;       ///< roster order
@@ -56,8 +72,8 @@ class RadioPorts {
   virtual ~RadioPorts() = default;
   [[nodiscard]] virtual double now_s() = 0;  ///< monotonic wall seconds
   [[nodiscard]] virtual bool stop_requested() = 0;
-  /// Takes waiting ticks and relay states (step, horizontal position) without blocking.
-  virtual void take_relay_states(std::vector<std::pair<std::int64_t, RadioRelayTrack::Vec2>>& out) = 0;
+  /// Takes waiting ticks and relay states without blocking.
+  virtual void take_relay_states(std::vector<RadioRelayStateIn>& out) = 0;
   /// Sleeps until a relay state may have arrived, at most `max_s`.
   virtual void wait(double max_s) = 0;
   /// false: the middleware refused it.
@@ -66,13 +82,16 @@ class RadioPorts {
   virtual void say(Level level, const std::string& line) = 0;
 };
 
-/// The radio's loop (uavrelay-radio): per tick k, the relay's state of step k - 1
+/// The radio's loop (uavrelay-radio): per tick k, the live relays' states of step k - 1
 /// waited for (up to `relay_wait_s`), then the deliveries of step k decided from the
-/// mission's truth as the in-process run decides them (radio::step_deliveries).
+/// mission's truth as the in-process run decides them (radio::step_deliveries_to_relays).
 class RadioNode {
  public:
-  /// `relay_topic`: where the relay's state comes from (for the log).
-  RadioNode(RadioPorts& ports, const radio::Radio& model, const mobility::Trajectory& truth, double relay_wait_s, std::string relay_topic);
+  /// `relay_topics`: where each relay's state comes from (relay 1 first; for the log),
+  /// so their count is K. `dies_at_step`: relay (1-based) -> the first step it is dead
+  /// (sim::FleetSettings::dies_at_step).
+  RadioNode(RadioPorts& ports, const radio::Radio& model, const mobility::Trajectory& truth, double relay_wait_s,
+            std::vector<std::string> relay_topics, std::map<int, int> dies_at_step = {});
   /// Between steps: takes the relay states that came. Returns 0 (nothing else awaited).
   std::size_t idle();
   enum class StepEnd {
@@ -87,15 +106,18 @@ class RadioNode {
   [[nodiscard]] int fold(int status) const;
   /// The closing line ("complete at step …: n samples delivered …").
   [[nodiscard]] std::string summary(int status) const;
-  [[nodiscard]] const RadioRelayTrack& track() const { return track_; }
+  /// Steps decided from an older state of some relay (each relay's counted).
+  [[nodiscard]] long stale_steps() const;
 
  private:
+  [[nodiscard]] bool alive(std::size_t relay, std::int64_t step) const;
   RadioPorts& ports_;
   const radio::Radio& model_;
   const mobility::Trajectory& truth_;
   double relay_wait_s_;
-  std::string relay_topic_;
-  RadioRelayTrack track_;
+  std::vector<std::string> relay_topics_;
+  std::map<int, int> dies_at_step_;
+  std::vector<RadioRelayTrack> tracks_;
   long undelivered_ = 0, delivered_ = 0, delayed_ = 0;
   std::int64_t step_ = -1;
 };

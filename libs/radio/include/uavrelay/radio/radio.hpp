@@ -27,6 +27,13 @@
 // In every model trackers forward: a sample arrives when a path of links joins its
 // tracker to the relay, after hops x per_hop_delay_steps steps (hops on the shortest
 // such path).
+//
+// Several relays (issue #35, item 3): the relays are nodes of the same graph and
+// forward too, over relay-relay links drawn like any other link. Relay 1 is node 0,
+// the trackers 1..N, relays 2..K nodes N + 1 .. N + K - 1, so one relay draws exactly
+// as before. A relay hears a sample when a path joins the tracker to it (through
+// trackers and live relays), after that path's hops; a dead relay neither hears nor
+// forwards.
 #include <Eigen/Core>
 #include <cstdint>
 #include <optional>
@@ -73,6 +80,13 @@ class Radio {
   [[nodiscard]] std::vector<Delivery> deliver(std::int64_t step, const Vec2& relay_m,
                                               std::span<const Vec2> trackers_m) const;
 
+  /// The deliveries of step `step` to each of K relays ([relay][tracker]): `relays_m`
+  /// relay 1 first, std::nullopt for a dead relay (its row: nothing delivered).
+  /// deliver() is this with one relay.
+  [[nodiscard]] std::vector<std::vector<Delivery>> deliver_to_relays(std::int64_t step,
+                                                                     std::span<const std::optional<Vec2>> relays_m,
+                                                                     std::span<const Vec2> trackers_m) const;
+
   [[nodiscard]] const RadioSettings& settings() const { return settings_; }
   /// The probability deliver() draws a link of `distance_m` with: fading reads it
   /// from a table of PDR over (d / R)^2, indexed by the bits of the double (no log,
@@ -109,5 +123,13 @@ class Radio {
 /// the trackers where they are at `step`.
 [[nodiscard]] std::vector<Delivery> step_deliveries(const Radio& radio, std::int64_t step, const Vec2& relay_before_m,
                                                     std::span<const Vec2> trackers_m);
+
+/// The same rule for K relays ([relay][tracker]): `relays_before_m` where each relay
+/// was at step `step - 1` (any position at step 0: not read), std::nullopt for one dead
+/// at `step` (it hears nothing). The ideal radio and step 0: every live relay hears
+/// every sample at once.
+[[nodiscard]] std::vector<std::vector<Delivery>> step_deliveries_to_relays(const Radio& radio, std::int64_t step,
+                                                                           std::span<const std::optional<Vec2>> relays_before_m,
+                                                                           std::span<const Vec2> trackers_m);
 
 }  // namespace uavrelay::radio

@@ -56,6 +56,10 @@ inline constexpr const char* kOutagesHeader = "scenario,range_m,algorithm,horizo
 /// Trace file name: <scenario>_<range_km>_<algorithm>_F<horizon>.csv, with _<radio>
 /// before .csv when the radio model is not ideal (runs of two radios never collide).
 [[nodiscard]] std::string trace_name(const SummaryRow& r, std::string_view radio = "ideal");
+/// What trace_name's `radio` tag is for a run: the radio's name, and with K relays
+/// "K2" ("K2-joint" for the centralised reference) after it ("disk_K2"; ideal: "K2"),
+/// so grids of both never collide. The experiment and the recorder name alike.
+[[nodiscard]] std::string trace_tag(std::string_view radio, int relays, Coordination coordination);
 void write_trace_header(std::ostream& out, std::size_t trackers, std::size_t relays = 1);
 void write_trace_row(std::ostream& out, const TraceRow& row);
 void write_trace(std::ostream& out, const RunResult& run, std::size_t trackers);

@@ -80,9 +80,10 @@ struct RunSettings {
 /// after step k - 1 (step 0: all arrive, the relay starts among the trackers), and one
 /// that arrives after d steps is fused at step k + d, in tracker order. Every tracker
 /// senses every step, heard or not, so its noise draws do not depend on the radio.
-/// Several relays (settings.fleet): every relay hears every sample (ideal radio only:
-/// std::invalid_argument otherwise), steps by the rules of sim/fleet.hpp, and the row's
-/// estimates, heard and ages are those of the first live relay.
+/// Several relays (settings.fleet): each relay hears what the radio delivers to it
+/// (radio::step_deliveries_to_relays: the relays forward over relay-relay links; a dead
+/// relay hears nothing), steps by the rules of sim/fleet.hpp, and the row's estimates,
+/// heard and ages are those of the first live relay.
 [[nodiscard]] RunResult run_online(const mobility::Trajectory& truth, const RunSettings& settings,
                                    const WallClock& clock = {},
                                    const std::atomic<bool>* stop = nullptr);

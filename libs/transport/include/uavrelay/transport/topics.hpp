@@ -28,8 +28,12 @@ class Topics {
   [[nodiscard]] std::string relay_estimates(const std::string& relay = "relay") const { return name(relay + "/estimates"); }
   [[nodiscard]] std::string clock() const { return name("sim/clock"); }
   [[nodiscard]] std::string step_done() const { return name("sim/step_done"); }
-  /// Simulation only: the simulated radio's delivery decisions (uavrelay-radio).
-  [[nodiscard]] std::string radio() const { return name("sim/radio"); }
+  /// Simulation only: the simulated radio's delivery decisions (uavrelay-radio) for the
+  /// relay of namespace `relay`: rt/sim/radio for one relay, rt/sim/radio/relay<k> for
+  /// relay k of several.
+  [[nodiscard]] std::string radio(const std::string& relay = "relay") const {
+    return relay == "relay" ? name("sim/radio") : name("sim/radio/" + relay);
+  }
   /// Commands to the whole mission (start, stop, abort) and every process's health.
   [[nodiscard]] std::string command() const { return name("mission/command"); }
   [[nodiscard]] std::string health() const { return name("mission/health"); }

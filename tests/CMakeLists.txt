@@ -42,7 +42,7 @@ uavrelay_test(mobility SOURCES mobility/test_relay.cpp mobility/test_scenario.cp
   DEPS uavrelay::mobility)
 uavrelay_test(config SOURCES config/test_scenario_config.cpp DEPS uavrelay::config)
 uavrelay_test(tools SOURCES tools/test_cli.cpp tools/test_experiment.cpp tools/test_bad_input.cpp DEPS uavrelay::config uavrelay::network)
-add_dependencies(test_tools uavrelay-bounds uavrelay-estimator uavrelay-experiment uavrelay-experiment-merge uavrelay-launch uavrelay-clock)
+add_dependencies(test_tools uavrelay-bounds uavrelay-handover uavrelay-estimator uavrelay-experiment uavrelay-experiment-merge uavrelay-launch uavrelay-clock)
 uavrelay_test(planning SOURCES planning/test_planner.cpp planning/test_algorithms.cpp planning/test_joint.cpp DEPS uavrelay::planning)
 uavrelay_test(mission SOURCES mission/test_relay_stepper.cpp mission/test_mission_harness.cpp mission/test_viewer_node.cpp mission/test_launch_plan.cpp mission/test_timings.cpp mission/test_roles.cpp mission/test_supervisor.cpp mission/test_conductor.cpp mission/test_radio_node.cpp mission/test_airframe_file.cpp mission/test_protocol.cpp mission/test_startup_watch.cpp mission/test_history.cpp mission/test_step_timing.cpp DEPS uavrelay::mission uavrelay::config fmt::fmt)
 uavrelay_test(mcap SOURCES mcap/test_mcap.cpp DEPS uavrelay::mcap uavrelay::core)

@@ -9,6 +9,8 @@ endforeach()
 
 uavrelay_executable(uavrelay-bounds SOURCES bounds/main.cpp
   DEPS uavrelay::cli uavrelay::config uavrelay::network fmt::fmt)
+uavrelay_executable(uavrelay-handover SOURCES handover/main.cpp
+  DEPS uavrelay::cli uavrelay::config uavrelay::sim fmt::fmt)
 uavrelay_executable(uavrelay-estimator SOURCES estimator/main.cpp
   DEPS uavrelay::cli uavrelay::config uavrelay::sim fmt::fmt)
 
@@ -19,5 +21,5 @@ uavrelay_executable(uavrelay-experiment SOURCES experiment/main.cpp
 uavrelay_executable(uavrelay-experiment-merge SOURCES experiment_merge/main.cpp
   DEPS uavrelay::cli uavrelay::sim fmt::fmt)
 
-install(TARGETS uavrelay-bounds uavrelay-estimator uavrelay-experiment uavrelay-experiment-merge RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT runtime)
+install(TARGETS uavrelay-bounds uavrelay-handover uavrelay-estimator uavrelay-experiment uavrelay-experiment-merge RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT runtime)
 install(FILES ${UAVRELAY_PLOT_SCRIPTS} DESTINATION ${CMAKE_INSTALL_DATADIR}/uavrelay/plot COMPONENT runtime)

@@ -25,6 +25,7 @@ struct RelayOptions {
   Px4Options px4;
   double setpoint_hz = 10.0;
   std::vector<std::uint32_t> deaf_to_relay;  ///< testing: plans of these relays dropped as they arrive
+  std::int64_t die_at_step = -1;             ///< testing: SIGKILL to itself as this step's tick arrives (a software death)
   std::string out_dir;          ///< overrides the mission's out
   double plan_budget_ms = -1.0;  ///< < 0: the default (mode's)
 };

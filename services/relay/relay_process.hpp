@@ -5,6 +5,7 @@
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
+#include <csignal>
 #include <filesystem>
 #include <fstream>
 
@@ -16,6 +17,10 @@ namespace uavrelay::services {
 
 inline void add_relay_options(CLI::App& app, RelayOptions& o) {
   app.add_option("--deaf-to-relay", o.deaf_to_relay, "testing: drop this relay's plans as they arrive (a relay that cannot hear it)")
+      ->group("");
+  app.add_option("--die-at-step", o.die_at_step,
+                 "testing: the process kills itself (SIGKILL) as this step's tick arrives, before it fuses or plans anything "
+                 "of it (relay.dies_at_step's death, over DDS)")
       ->group("");
   app.add_option("--relay-index", o.relay_index,
                  "which of the mission's relay.count relays this is (1..K): namespace relay<k> and priority k when K > 1")
@@ -77,7 +82,7 @@ inline mission::RelayStepperSettings relay_settings(const Mission& m, const Rela
 class DdsRelay {
  public:
   DdsRelay(const Mission& m, const RelayOptions& o, const std::string& self)
-      : m_(m), self_(self), airframe_(std::filesystem::path(m.config.out_dir) / (self + "_airframe.state")),  // the simulated airframe's record
+      : m_(m), self_(self), die_at_step_(o.die_at_step), airframe_(std::filesystem::path(m.config.out_dir) / (self + "_airframe.state")),  // the simulated airframe's record
         airframe_file_((std::filesystem::create_directories(m.config.out_dir), airframe_.string())),
         p_(join_mission(m, self)), ports_(*p_, m, o, self, airframe_file_), settings_(relay_settings(m, o, airframe_.string())),
         stepper_(ports_, settings_, airframe_file_.record(), {0, m.config.scenario_id, m.config.seed}) {
@@ -92,6 +97,7 @@ class DdsRelay {
     Follower& follower = ports_.follower();
     if (settings_.plan_budget_ms > 0.0) spdlog::info("planning deadline {:g} ms per step", settings_.plan_budget_ms);
     int status = follower.follow(true, true, [this] { return stepper_.idle(); }, [this](const mission::Tick& tick) -> std::optional<int> {
+      if (tick.step == die_at_step_) ::raise(SIGKILL);  // (testing: a death that flushes nothing)
       switch (stepper_.step(tick)) {
         case End::kDone: return std::nullopt;
         case End::kRadioSilent: return cli::kExitAborted;
@@ -125,6 +131,7 @@ class DdsRelay {
  private:
   const Mission& m_;
   std::string self_;
+  std::int64_t die_at_step_;
   std::filesystem::path airframe_;
   mission::AirframeFile airframe_file_;
   std::unique_ptr<transport::Participant> p_;

@@ -676,6 +676,58 @@ TEST_CASE("lockstep with the disk radio: the radio process drops and delays tele
   REQUIRE_THAT(rt.log(), Contains("network.radio.model: 'disk' decides delivery step by step"));
 }
 
+// A survivor that reconnects (issue #35, item 5): relay 1's process kills itself as
+// step 300's tick arrives (SIGKILL, no restart). Relay 2 plans without it at once, so
+// from step 300 on it flies what one relay flies from its state, filters and samples in
+// flight (sim::run_alone_from, the reference); the connected steps after the death
+// must be within 5 % of the reference's, and its flight is the in-process run with
+// relay 1 dead at 300 (every column but the completeness marks).
+TEST_CASE("two relays in lockstep, relay 1 dies at step 300: the survivor reconnects the network, within 5 % of one relay from its state",
+          "[services][lockstep][fleet][handover]") {
+  const auto dir = fresh_dir("relays-handover");
+  const std::string m = relays_mission(dir, domain::relay_handover, 800, 2, 4, 20);
+  Process launch({bin("uavrelay-launch"), m, "--no-plots", "--no-restart", "--child-args", "relay1=--die-at-step 300"},
+                 (dir / "launch.log").string());
+  REQUIRE(launch.wait(240) == 3);  // completed, with incomplete steps (relay 1's state is missing from 300 on)
+  INFO(launch.log());
+  REQUIRE_THAT(launch.log(), Contains("relay2   | info:"));
+  const fs::path trace = dir / "out" / "traces" / "4_20_bridge_F2_K2.csv";
+  REQUIRE(count_lines(trace) == 801);
+  // The in-process run with relay 1 dead at 300, and the reference.
+  const auto mc = config::load_mission(m);
+  auto trajs = config::build_trajectories(mc.scenario);
+  std::size_t ordinal = 0;
+  while (trajs[ordinal].name != mc.scenario_id) ++ordinal;
+  auto settings = config::run_settings(mc, trajs[ordinal].step_s, ordinal);
+  settings.fleet.dies_at_step = {{1, 300}};
+  const auto engine = sim::run_online(trajs[ordinal], settings);
+  const auto reference = sim::run_alone_from(trajs[ordinal], settings, 1, 300);
+  const auto header = rows_header(trace);
+  const auto rows = rows_of(trace);
+  const std::size_t missing = col(header, "missing"), complete = col(header, "complete");
+  long survivor_connected = 0, reference_connected = 0, engine_connected = 0;
+  for (std::size_t k = 0; k < rows.size(); ++k) {
+    INFO("step " << k);
+    REQUIRE(rows[k][col(header, "relay_alive")] == (k < 300 ? "1" : "0"));
+    std::ostringstream line;
+    sim::TraceRow expected = engine.rows[k];
+    sim::write_trace_row(line, expected);
+    auto fields = split_csv(line.str().substr(0, line.str().find_last_not_of('\n') + 1));
+    auto got = rows[k];
+    got[missing] = fields[missing] = got[complete] = fields[complete] = "";  // (the recorder marks relay 1's state missing; the engine knows it is dead)
+    REQUIRE(got == fields);
+    if (k >= 300) {
+      survivor_connected += rows[k][col(header, "graph_connected")] == "1" ? 1 : 0;
+      engine_connected += engine.rows[k].score.graph_connected ? 1 : 0;
+      reference_connected += reference.rows[k - 300].score.graph_connected ? 1 : 0;
+    }
+  }
+  INFO("connected after the death: survivor " << survivor_connected << ", reference " << reference_connected);
+  REQUIRE(reference_connected > 50);  // the network comes back after the death
+  REQUIRE(std::abs(survivor_connected - reference_connected) <= reference_connected / 20);
+  REQUIRE(engine_connected == survivor_connected);
+}
+
 // Two relays under the simulated radio (issue #35, item 3): the radio process follows
 // both relays' states and decides for both at once (relays forward over relay-relay
 // links), each relay reads its own decisions (rt/sim/radio/relay<k>), and the lockstep

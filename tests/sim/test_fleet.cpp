@@ -169,6 +169,42 @@ TEST_CASE("a relay whose software dies loiters and is no node, and the survivor 
   REQUIRE((rd.rows.back().relays[1].position_m - r2.rows.back().relays[1].position_m).norm() > 1000.0);
 }
 
+TEST_CASE("the survivor re-plans for the new fleet at once: from the death on it flies as one relay from its own state and filters", "[sim][fleet][handover]") {
+  // run_alone_from takes relay 2 out of the fleet at the step of the death and flies it
+  // with the one-relay loop: an independent path. With the ideal radio and with a
+  // lossless disk radio (same links either way) the survivor's flight is that, bit for bit.
+  const auto truth = eight_trackers(700);
+  for (const bool disk : {false, true}) {
+    for (const int death : {100, 350, 600}) {
+      RunSettings s = fleet_settings(2, 2, 3000.0);
+      if (disk) {
+        s.radio.kind = radio::RadioKind::kDisk;
+        s.radio.range_m = 3000.0;
+      }
+      s.fleet.dies_at_step[1] = death;
+      const RunResult fleet = run_online(truth, s);
+      const RunResult alone = run_alone_from(truth, s, 1, static_cast<std::size_t>(death));
+      REQUIRE(alone.rows.size() == truth.steps() - static_cast<std::size_t>(death));
+      for (std::size_t j = 0; j < alone.rows.size(); ++j) {
+        const TraceRow& a = alone.rows[j];
+        const TraceRow& f = fleet.rows[static_cast<std::size_t>(death) + j];
+        INFO("disk " << disk << ", death " << death << ", step " << a.step);
+        REQUIRE(a.step == f.step);
+        REQUIRE(a.relay.position_m == f.relays[1].position_m);
+        REQUIRE(a.relay.heading_rad == f.relays[1].heading_rad);
+        REQUIRE(a.score.graph_connected == f.score.graph_connected);
+        REQUIRE(a.heard == f.relay_heard[1]);
+      }
+    }
+  }
+  RunSettings one = fleet_settings(1, 1, 3000.0);
+  REQUIRE_THROWS_AS(run_alone_from(truth, one, 0, 10), std::invalid_argument);
+  RunSettings two = fleet_settings(2, 1, 3000.0);
+  two.fleet.dies_at_step[2] = 5;
+  REQUIRE_THROWS_AS(run_alone_from(truth, two, 1, 10), std::invalid_argument);  // the survivor is dead by then
+  REQUIRE_THROWS_AS(run_alone_from(truth, two, 0, 0), std::invalid_argument);
+}
+
 TEST_CASE("the centralised reference plans both relays and is run for two relays only", "[sim][fleet]") {
   const auto truth = eight_trackers(200);
   RunSettings s = fleet_settings(2, 1, 3000.0);

@@ -13,6 +13,7 @@
 #include "uavrelay/config/scenario_config.hpp"
 #include "uavrelay/network/bounds.hpp"
 #include "uavrelay/network/relay_bounds.hpp"
+#include "uavrelay/sim/run.hpp"
 
 using Catch::Contains;
 
@@ -67,6 +68,53 @@ TEST_CASE("uavrelay-bounds --relays adds the K-relay bound per row, as the libra
   REQUIRE(run("uavrelay-bounds --relays 1").code == 2);  // K = 1 is the multi-hop column already
 }
 
+TEST_CASE("uavrelay-handover: the survivor against its reference, both relays and one relay, as the library flies them", "[tools][handover][fleet]") {
+  const std::string args = "uavrelay-handover --format csv --ranges-km 30 --deaths 150,300 --steps 600";
+  const std::string scenario_file = std::string(UAVRELAY_SOURCE_DIR) + "/configs/scenarios/eight-trackers.yaml";
+  for (const std::string radio : {"ideal", "fading"}) {
+    const Run r = run(args + " --radio " + radio + " " + scenario_file);
+    INFO(radio << "\n" << r.out);
+    REQUIRE(r.code == 0);
+    std::istringstream in(r.out);
+    std::string line;
+    std::getline(in, line);
+    REQUIRE(line == "scenario,range_m,death_step,steps_after,survivor_connected_steps,reference_connected_steps,"
+                    "both_connected_steps,lone_connected_steps");
+    // Scenario 3, death at 150: recomputed here.
+    auto cfg = uavrelay::config::load_scenario(scenario_file);
+    cfg.steps = 600;
+    cfg.relays = 2;
+    cfg.radio.kind = *uavrelay::radio::parse_radio_kind(radio);
+    const auto trajs = uavrelay::config::build_trajectories(cfg);
+    auto s = uavrelay::config::run_settings(cfg, uavrelay::sim::Algorithm::kBridge, 2, 30000.0, trajs[2].step_s, 1, 2);
+    s.fleet.dies_at_step[1] = 150;
+    const auto count = [](const uavrelay::sim::RunResult& run, std::size_t from) {
+      long n = 0;
+      for (std::size_t k = from; k < run.rows.size(); ++k) n += run.rows[k].score.graph_connected ? 1 : 0;
+      return n;
+    };
+    const long survivor = count(uavrelay::sim::run_online(trajs[2], s), 150);
+    const long reference = count(uavrelay::sim::run_alone_from(trajs[2], s, 1, 150), 0);
+    std::vector<std::vector<std::string>> rows;
+    while (std::getline(in, line)) rows.push_back(uavrelay::test::split_csv(line));
+    REQUIRE(rows.size() == 10);  // 5 scenarios x 2 deaths
+    const auto& row = rows[4];
+    REQUIRE(row[0] == "3");
+    REQUIRE(row[2] == "150");
+    REQUIRE(row[3] == "450");
+    REQUIRE(std::stol(row[4]) == survivor);
+    REQUIRE(std::stol(row[5]) == reference);
+    // The ideal radio: the survivor is its reference on every row (it re-plans for the
+    // new fleet at once). Fading draws relay 2's links under another node number alone.
+    if (radio == "ideal") {
+      for (const auto& x : rows) REQUIRE(x[4] == x[5]);
+    } else {
+      REQUIRE(survivor != reference);
+    }
+  }
+  REQUIRE(run("uavrelay-handover --deaths 6000").code == 2);  // after the end of the scenarios
+}
+
 TEST_CASE("uavrelay-bounds reads a flight log: one step per row per tracker", "[tools][bounds]") {
   const Run r = run("uavrelay-bounds --format csv --ranges-km 1 --trajectory " +
                     std::string(UAVRELAY_SOURCE_DIR) + "/configs/flight-logs/example.csv");
@@ -77,6 +125,7 @@ TEST_CASE("uavrelay-bounds reads a flight log: one step per row per tracker", "[
 TEST_CASE("tools exit 2 on usage and config errors, 0 on --help", "[tools]") {
   REQUIRE(run("uavrelay-bounds --help").code == 0);
   REQUIRE(run("uavrelay-estimator --help").code == 0);
+  REQUIRE(run("uavrelay-handover --help").code == 0);
   REQUIRE(run("uavrelay-bounds --ranges-km -5").code == 2);
   REQUIRE(run("uavrelay-bounds --no-such-flag").code == 2);
   const Run bad = run("uavrelay-bounds " + temp_file("bad.yaml", "network:\n  ranges_km: [10, -1]\n"));

@@ -52,10 +52,50 @@ void fuse_due(InFlight& in_flight, std::size_t k, RelayNode& relay, std::vector<
   }
 }
 
+// One relay from step `from` on, the one-relay loop: its samples as the radio delivers
+// them (in flight: `in_flight`), then its step. `relay_before_m`: where it was after
+// step from - 1 (not read at step 0). Rows from `from` on.
+RunResult fly_alone(const mobility::Trajectory& truth, const RunSettings& settings, RelayNode& relay, std::vector<TrackerNode>& trackers,
+                    InFlight& in_flight, std::size_t from, const Vec2& relay_before_m, const WallClock& clock,
+                    const std::atomic<bool>* stop) {
+  const RelaySettings& rs = relay.settings();
+  const radio::Radio link(settings.radio);
+  RowAssembler rows(1, rs.range_m, false);
+  RunResult out;
+  out.rows.reserve(truth.steps() - from);
+  for (std::size_t k = from; k < truth.steps(); ++k) {
+    if (stop_here(stop, out)) break;
+    const double t = static_cast<double>(k) * truth.step_s;
+    std::vector<bool> heard(trackers.size());
+    std::vector<Vec2> truth_k = truth_at(truth, k);
+    const auto d = radio::step_deliveries(link, static_cast<std::int64_t>(k), k > from ? out.rows.back().relay.position_m : relay_before_m,
+                                          truth_k);
+    for (std::size_t i = 0; i < trackers.size(); ++i) {
+      const auto sample = trackers[i].sense(truth.states[k][i], t);
+      if (d[i].delivered) in_flight[k + static_cast<std::size_t>(d[i].delay_steps)].emplace_back(i, sample);
+    }
+    fuse_due(in_flight, k, relay, heard);
+    const double t0 = clock ? clock() : 0.0;
+    const RelayStep s = relay.step(t);
+    if (clock) out.plan_ms.push_back(1000.0 * (clock() - t0));
+    std::vector<RelayPart> parts(1);
+    parts[0].state = s.state;
+    parts[0].estimates = estimate_parts(truth, s, relay.bank(), heard, t, rs.uncertainty_k_s);
+    out.rows.push_back(rows.row(static_cast<int>(k), t, std::move(truth_k), parts));
+  }
+  return out;
+}
+
+// Where the fleet hands over to one relay alone (run_alone_from).
+struct AloneFrom {
+  std::size_t relay;
+  std::size_t step;
+};
+
 // Several relays (sim/fleet.hpp): each relay its own node, fed what the radio delivers
 // to it (radio::step_deliveries_to_relays: the ideal radio, every sample at once).
 RunResult run_fleet(const mobility::Trajectory& truth, const RunSettings& settings, const WallClock& clock,
-                    const std::atomic<bool>* stop) {
+                    const std::atomic<bool>* stop, std::optional<AloneFrom> alone) {
   const FleetSettings& fleet = settings.fleet;
   if (fleet.relays < 1) throw std::invalid_argument("run_online: at least one relay");
   if (fleet.coordination == Coordination::kJoint && fleet.relays != 2) {
@@ -77,6 +117,9 @@ RunResult run_fleet(const mobility::Trajectory& truth, const RunSettings& settin
   out.rows.reserve(truth.steps());
   for (std::size_t k = 0; k < truth.steps(); ++k) {
     if (stop_here(stop, out)) break;
+    if (alone && k == alone->step) {
+      return fly_alone(truth, settings, relays[alone->relay], trackers, in_flight[alone->relay], k, *relay_before[alone->relay], clock, stop);
+    }
     const double t = static_cast<double>(k) * truth.step_s;
     const auto step = static_cast<std::int64_t>(k);
     for (std::size_t r = 0; r < K; ++r) {
@@ -130,38 +173,28 @@ RunResult run_fleet(const mobility::Trajectory& truth, const RunSettings& settin
 RunResult run_online(const mobility::Trajectory& truth, const RunSettings& settings,
                      const WallClock& clock, const std::atomic<bool>* stop) {
   if (truth.steps() == 0 || truth.trackers() == 0) throw std::invalid_argument("run_online: empty trajectory");
-  if (settings.fleet.relays != 1 || !settings.fleet.dies_at_step.empty()) return run_fleet(truth, settings, clock, stop);
+  if (settings.fleet.relays != 1 || !settings.fleet.dies_at_step.empty()) return run_fleet(truth, settings, clock, stop, std::nullopt);
   RelaySettings rs = settings.relay;
   rs.step_s = truth.step_s;
   RelayNode relay(rs, truth.ids);
   std::vector<TrackerNode> trackers;
   for (mobility::UavId id : truth.ids) trackers.emplace_back(id, settings.sensors, settings.seed);
-  const radio::Radio link(settings.radio);
-  RowAssembler rows(1, rs.range_m, false);
   InFlight in_flight;
-  RunResult out;
-  out.rows.reserve(truth.steps());
-  for (std::size_t k = 0; k < truth.steps(); ++k) {
-    if (stop_here(stop, out)) break;
-    const double t = static_cast<double>(k) * truth.step_s;
-    std::vector<bool> heard(trackers.size());
-    std::vector<Vec2> truth_k = truth_at(truth, k);
-    const auto d = radio::step_deliveries(link, static_cast<std::int64_t>(k),
-                                          k > 0 ? out.rows.back().relay.position_m : Vec2::Zero(), truth_k);
-    for (std::size_t i = 0; i < trackers.size(); ++i) {
-      const auto sample = trackers[i].sense(truth.states[k][i], t);
-      if (d[i].delivered) in_flight[k + static_cast<std::size_t>(d[i].delay_steps)].emplace_back(i, sample);
-    }
-    fuse_due(in_flight, k, relay, heard);
-    const double t0 = clock ? clock() : 0.0;
-    const RelayStep s = relay.step(t);
-    if (clock) out.plan_ms.push_back(1000.0 * (clock() - t0));
-    std::vector<RelayPart> parts(1);
-    parts[0].state = s.state;
-    parts[0].estimates = estimate_parts(truth, s, relay.bank(), heard, t, rs.uncertainty_k_s);
-    out.rows.push_back(rows.row(static_cast<int>(k), t, std::move(truth_k), parts));
+  return fly_alone(truth, settings, relay, trackers, in_flight, 0, Vec2::Zero(), clock, stop);
+}
+
+RunResult run_alone_from(const mobility::Trajectory& truth, const RunSettings& settings, std::size_t survivor, std::size_t from_step,
+                         const WallClock& clock, const std::atomic<bool>* stop) {
+  if (truth.steps() == 0 || truth.trackers() == 0) throw std::invalid_argument("run_alone_from: empty trajectory");
+  if (settings.fleet.relays < 2 || survivor >= static_cast<std::size_t>(settings.fleet.relays)) {
+    throw std::invalid_argument("run_alone_from: a survivor among two relays or more");
   }
-  return out;
+  if (from_step < 1 || from_step >= truth.steps()) throw std::invalid_argument("run_alone_from: a step within the run, after the first");
+  const auto dies = settings.fleet.dies_at_step.find(static_cast<int>(survivor + 1));
+  if (dies != settings.fleet.dies_at_step.end() && static_cast<std::size_t>(dies->second) <= from_step) {
+    throw std::invalid_argument("run_alone_from: the survivor must be alive at from_step");
+  }
+  return run_fleet(truth, settings, clock, stop, AloneFrom{survivor, from_step});
 }
 
 double sample_age_s(const estimation::FilterBank& bank, mobility::UavId id, double t_s) {

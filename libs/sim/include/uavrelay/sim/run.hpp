@@ -88,6 +88,17 @@ struct RunSettings {
                                    const WallClock& clock = {},
                                    const std::atomic<bool>* stop = nullptr);
 
+/// The handover reference (issue #35, item 5): the fleet of `settings` flown as
+/// run_online flies it until `from_step`, where relay `survivor` (0-based) goes on
+/// alone: its own filters, state and samples in flight, the trackers' sensors where
+/// they were, flown by run_online's one-relay loop. Its rows from `from_step` on, in
+/// one relay's form. With relay 1 dying at D (dies_at_step), the fleet's survivor from
+/// D on is what a lone relay would do from the survivor's state, if the survivor
+/// re-plans for the new fleet at once. Throws std::invalid_argument for fewer than two
+/// relays, a survivor not in the fleet or dead by then, or from_step outside 1..steps-1.
+[[nodiscard]] RunResult run_alone_from(const mobility::Trajectory& truth, const RunSettings& settings, std::size_t survivor,
+                                       std::size_t from_step, const WallClock& clock = {}, const std::atomic<bool>* stop = nullptr);
+
 /// The authors' information model: the mean over `runs` Monte Carlo filter runs of
 /// the estimated positions and velocities, per step and tracker ([step][tracker]).
 struct AveragedEstimates {

@@ -36,6 +36,7 @@ class DdsRadioPorts final : public mission::RadioPorts {
     }
   }
   void wait(double max_s) override { follower.wait(max_s, 1); }
+  bool relay_writer_alive(std::size_t relay) override { return relay_states.at(relay).alive_writers() > 0; }
   bool publish(const mission::RadioDecisionOut& d) override {
     msg::RadioDelivery out;
     stamp_step(out, d.t_s, d.step);

@@ -20,7 +20,7 @@ inline void add_relay_options(CLI::App& app, RelayOptions& o) {
       ->group("");
   app.add_option("--die-at-step", o.die_at_step,
                  "testing: the process kills itself (SIGKILL) as this step's tick arrives, before it fuses or plans anything "
-                 "of it (relay.dies_at_step's death, over DDS)")
+                 "of it (over DDS, the death sim::FleetSettings::dies_at_step injects in process)")
       ->group("");
   app.add_option("--relay-index", o.relay_index,
                  "which of the mission's relay.count relays this is (1..K): namespace relay<k> and priority k when K > 1")

@@ -769,6 +769,37 @@ TEST_CASE("two relays in lockstep under the disk radio: one decision topic per r
   CHECK(differ > 10);
 }
 
+// Relay 1 of two dies under the radio (unplanned, as a mission knows no death in
+// advance): the radio decides from its last state, counted, but stops waiting for it
+// once its state writer is gone, so the mission flies on at its pace (not the radio's
+// 3 s wait at every later step) and ends with status 3.
+TEST_CASE("two relays under the disk radio, relay 1 dies: the radio stops waiting for it, the survivor flies on, status 3",
+          "[services][lockstep][radio][fleet]") {
+  const auto dir = fresh_dir("relays-radio-death");
+  const auto scenario = wandering_scenario(dir, 5, "  radio:\n    model: disk\n");
+  const auto m = (dir / "mission.yaml").string();
+  std::ofstream(m) << "mission:\n  scenario_file: " << scenario.string() << "\n  scenario: \"3\"\n  range_km: 5\n"
+                   << "  algorithm: bridge\n  horizon: 2\n  relays: 2\n  seed: 1\n  steps: 400\n  domain_id: " << domain::relay_radio_handover
+                   << "\n  lease_s: 1.0\n  out: " << (dir / "out").string() << "\n";
+  Process launch({bin("uavrelay-launch"), m, "--no-plots", "--no-restart", "--child-args", "relay1=--die-at-step 100"},
+                 (dir / "launch.log").string());
+  REQUIRE(launch.wait(240) == 3);
+  INFO(launch.log());
+  REQUIRE_THAT(launch.log(), Contains("relay2   | info: completed with incomplete steps at step 399"));
+  // The radio decided from relay 1's last state after the death (not the run's radio:
+  // it says how many steps), and waited its wait only until the writer was gone.
+  const std::string log = launch.log();
+  const auto at = log.find("steps decided from an older relay state");
+  REQUIRE(at != std::string::npos);
+  const auto line_start = log.rfind('\n', at) + 1;
+  const std::string line = log.substr(line_start, at - line_start);
+  INFO(line);
+  const auto n = std::stol(line.substr(line.rfind(' ', line.size() - 2) + 1));
+  CHECK(n == 299);  // steps 101..399: relay 1's state of 99 was its last (step 100 is decided from it)
+  const fs::path trace = dir / "out" / "traces" / "3_5_bridge_F2_disk_K2.csv";
+  REQUIRE(count_lines(trace) == 401);
+}
+
 // The radio decides step k from the relay's state of step k - 1. A relay frozen before
 // the first tick never publishes one: the radio cannot decide, and that is an abort
 // (status 4, named), not an internal failure (1). Deterministic: the mission waits for

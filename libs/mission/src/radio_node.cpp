@@ -49,10 +49,12 @@ std::size_t RadioNode::idle() {
 
 RadioNode::StepEnd RadioNode::step(const Tick& tick) {
   step_ = tick.step;
+  // A relay heard from once whose state writer is gone will not send k - 1's state.
+  const auto gone = [this](std::size_t r) { return !tracks_[r].empty() && !ports_.relay_writer_alive(r); };
   // Every live relay's position of step k - 1 (RadioRelayTrack), waited for.
-  const auto all_ready = [this] {
+  const auto all_ready = [&] {
     for (std::size_t r = 0; r < tracks_.size(); ++r) {
-      if (alive(r, step_) && !tracks_[r].ready(step_)) return false;
+      if (alive(r, step_) && !tracks_[r].ready(step_) && !gone(r)) return false;
     }
     return true;
   };
@@ -64,8 +66,10 @@ RadioNode::StepEnd RadioNode::step(const Tick& tick) {
   }
   if (ports_.stop_requested()) return StepEnd::kSignalled;
   std::vector<std::optional<radio::Vec2>> relays_before(tracks_.size());
+  std::vector<bool> decide(tracks_.size(), false);
   for (std::size_t r = 0; r < tracks_.size(); ++r) {
     if (!alive(r, step_)) continue;
+    decide[r] = true;
     const auto basis = tracks_[r].basis(step_);
     if (!basis) {
       ports_.say(RadioPorts::Level::kError, fmt::format("step {}: no relay state heard at all within {:g} s ({}): aborting", step_,
@@ -77,11 +81,13 @@ RadioNode::StepEnd RadioNode::step(const Tick& tick) {
                  fmt::format("step {}: no relay state of step {} within {:g} s ({}): deciding from its state of step {} (#{})", step_,
                              step_ - 1, relay_wait_s_, relay_topics_[r], basis->from_step, tracks_[r].stale_steps()));
     }
-    relays_before[r] = basis->relay_m;
+    // Several relays: one whose writer is gone is no node (its software, which forwards,
+    // is dead); its decision says nothing delivered. One relay keeps its newest state.
+    if (!(basis->stale && tracks_.size() > 1 && gone(r))) relays_before[r] = basis->relay_m;
   }
   auto deliveries = radio::step_deliveries_to_relays(model_, step_, relays_before, truth_.positions_at(static_cast<std::size_t>(step_)));
   for (std::size_t r = 0; r < tracks_.size(); ++r) {
-    if (!relays_before[r]) continue;  // (dead: no decision)
+    if (!decide[r]) continue;  // (dead by the mission's plan: no decision)
     RadioDecisionOut out{r, step_, tick.t_s, truth_.ids, std::move(deliveries[r])};
     for (const auto& d : out.deliveries) {
       undelivered_ += d.delivered ? 0 : 1;

@@ -11,7 +11,10 @@
 // relay-relay links) and publishes one decision per live relay. A relay that dies by
 // the mission's plan (relay.dies_at_step) is dead from that step on: not waited for,
 // neither hearing nor forwarding, no decision. One that dies unplanned is decided from
-// its newest state, counted stale, as one relay is.
+// its newest state, counted stale, as one relay is; once its state writer is gone the
+// radio stops waiting for it (else every later step would wait the radio's wait) and,
+// among several relays, it is no node (its software forwarded; nothing is delivered
+// to it).
 #include <cstdint>
 #include <map>
 #include <optional>
@@ -43,6 +46,8 @@ class RadioRelayTrack {
   /// known (stale, counted), else nothing (no relay state at all: abort).
   [[nodiscard]] std::optional<Basis> basis(std::int64_t step);
   [[nodiscard]] long stale_steps() const { return stale_steps_; }
+  /// No state of this relay has come yet.
+  [[nodiscard]] bool empty() const { return relay_at_.empty(); }
 
  private:
   std::map<std::int64_t, Vec2> relay_at_;  // the last 64 states by step
@@ -76,6 +81,10 @@ class RadioPorts {
   virtual void take_relay_states(std::vector<RadioRelayStateIn>& out) = 0;
   /// Sleeps until a relay state may have arrived, at most `max_s`.
   virtual void wait(double max_s) = 0;
+  /// False once relay `relay`'s state writer is gone (its liveliness lost): its state
+  /// of k - 1 will not come, so the radio does not wait for it (it decides from the
+  /// newest known, counted, as after the wait). Default: alive.
+  [[nodiscard]] virtual bool relay_writer_alive(std::size_t /*relay*/) { return true; }
   /// false: the middleware refused it.
   [[nodiscard]] virtual bool publish(const RadioDecisionOut& decision) = 0;
   using Level = LogLevel;

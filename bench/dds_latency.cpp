@@ -81,9 +81,11 @@ int main(int argc, char** argv) {
   app.add_option("--rate-hz", rate_hz, "publish rate")->capture_default_str()->check(cli::in_range(1.0, 100000.0, "Hz"));
   app.add_option("--qos", qos, "QoS profiles XML")->capture_default_str()->check(CLI::ExistingFile);
   std::string mode = "waitset";
-  app.add_option("--mode", mode, "how the reader wakes: waitset (DDS WaitSet), loop (the services' WaitLoop), listener")
+  app.add_option("--mode", mode,
+                 "how the reader wakes: waitset (DDS WaitSet), loop (the services' WaitLoop), listener, poll (take() in a "
+                 "busy loop: never sleeps, costs a core)")
       ->capture_default_str()
-      ->check(CLI::IsMember({"waitset", "loop", "listener"}));
+      ->check(CLI::IsMember({"waitset", "loop", "listener", "poll"}));
   return cli::run_cli(app, argc, argv, [&]() -> int {
     const bool listener = mode == "listener";
 
@@ -122,6 +124,14 @@ int main(int argc, char** argv) {
         std::this_thread::sleep_for(std::chrono::milliseconds(50));
       (void)r.raw()->set_listener(nullptr);
       us = l.result();
+    } else if (mode == "poll") {
+      std::vector<uavrelay_msgs::msg::TrackerTelemetry> got;
+      while (us.size() < want && std::chrono::steady_clock::now() < give_up) {
+        got.clear();
+        r.take(got);
+        const std::int64_t now = mono_ns();
+        for (const auto& g : got) us.push_back(latency_us(g, now));
+      }
     } else if (mode == "loop") {
       transport::WaitLoop loop;
       loop.attach(r);

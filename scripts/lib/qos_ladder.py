@@ -28,6 +28,8 @@ LEVERS = [
     ("ours+shm", "the project's profile with the built-in transports (SHM and UDP)"),
     ("ours+data-sharing", "the project's profile with data sharing AUTO (UDP only)"),
     ("ours+no-positive-acks", "the project's profile with positive ACKs disabled (keep 1 s)"),
+    ("ours+async-publish", "the project's profile with ASYNCHRONOUS publishing (Fast DDS's default, and the project's, is "
+                           "SYNCHRONOUS: the writer's thread sends)"),
 ]
 
 
@@ -58,6 +60,8 @@ def xml(enabled, lever=None):
             q.append("<data_sharing><kind>OFF</kind></data_sharing>")
         if writer and on("no-piggyback"):
             q.append("<disable_heartbeat_piggyback>true</disable_heartbeat_piggyback>")
+        if writer and lever == "ours+async-publish":
+            q.append("<publishMode><kind>ASYNCHRONOUS</kind></publishMode>")
         if lever == "ours+no-positive-acks":
             q.append("<disablePositiveAcks><enabled>true</enabled><duration><sec>1</sec><nanosec>0</nanosec></duration></disablePositiveAcks>")
         times = []

@@ -196,7 +196,39 @@ def regain_table(repo):
     return out
 
 
+def relays_table(repo, fleet, joint_horizons):
+    """docs/results.md, "K relays flying": per K and F, mean connected minutes over the scenarios
+    (relative connectivity against that K's bound: mean and range over the scenarios), then
+    the joint reference's rows and each K's bound (mean feasible minutes)."""
+    grids = {k: grid(repo, f"relays-{fleet}-{k}") for k in ("K1", "K2", "K3", "joint")}
+    rngs = ranges(grids["K1"])
+    out = ["| relays | F | " + " | ".join(f"{int(R / 1000)} km" for R in rngs) + " |", "|---|---:|" + "---:|" * len(rngs)]
+
+    def cell(rows):
+        conn = [int(r["graph_connected_steps"]) for r in rows]
+        rel = [int(r["graph_connected_steps"]) / int(r["graph_feasible_steps"]) if int(r["graph_feasible_steps"]) > 0 else 1.0
+               for r in rows]
+        mean = sum(conn) / len(conn) * STEP_MIN
+        return f"{mean:.1f} ({round(100 * sum(rel) / len(rel))} %, {round(100 * min(rel))}–{round(100 * max(rel))})"
+
+    for k, label in (("K1", "1"), ("K2", "2"), ("K3", "3")):
+        for h in (1, 2):
+            out.append(f"| {label} | {h} | " + " | ".join(cell(pick(grids[k], "bridge", h, R)) for R in rngs) + " |")
+    for h in joint_horizons:
+        out.append(f"| 2, joint | {h} | " + " | ".join(cell(pick(grids["joint"], "bridge", h, R)) for R in rngs) + " |")
+    for k, label in (("K1", "1"), ("K2", "2"), ("K3", "3")):
+        feas = []
+        for R in rngs:
+            rows = pick(grids[k], "bridge", 1, R)
+            feas.append(f"{sum(int(r['graph_feasible_steps']) for r in rows) / len(rows) * STEP_MIN:.1f}")
+        out.append(f"| bound K = {label} | | " + " | ".join(feas) + " |")
+    return out
+
+
 TABLES = {
+    "relays-published": lambda repo: relays_table(repo, "published", (1, 2)),
+    "relays-eight": lambda repo: relays_table(repo, "eight", (1,)),
+    "relays-sixteen": lambda repo: relays_table(repo, "sixteen", (1,)),
     "online-summary": lambda repo: summary_table(grid(repo, "online"), True),
     "online-per-range": lambda repo: per_range_table(grid(repo, "online")),
     "paper-summary": lambda repo: summary_table(grid(repo, "paper"), False),

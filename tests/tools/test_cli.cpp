@@ -7,6 +7,7 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include "run_tool.hpp"
 #include "temp_file.hpp"
@@ -112,6 +113,25 @@ TEST_CASE("uavrelay-handover: the survivor against its reference, both relays an
       REQUIRE(survivor != reference);
     }
   }
+  // The table's last line sums every row of the CSV.
+  const Run csv = run(args + " " + scenario_file), table = run("uavrelay-handover --ranges-km 30 --deaths 150,300 --steps 600 " + scenario_file);
+  REQUIRE(table.code == 0);
+  long sums[5] = {0, 0, 0, 0, 0};
+  std::istringstream rows_in(csv.out);
+  std::string row_line;
+  std::getline(rows_in, row_line);
+  while (std::getline(rows_in, row_line)) {
+    const auto f = uavrelay::test::split_csv(row_line);
+    for (int c = 0; c < 5; ++c) sums[c] += std::stol(f[static_cast<std::size_t>(3 + c)]);
+  }
+  const std::string last = table.out.substr(table.out.rfind("all"));
+  std::istringstream last_in(last);
+  std::string word, ratio;
+  long after = 0, survivor = 0, reference = 0, both = 0, lone = 0;
+  last_in >> word >> after >> survivor >> reference >> ratio >> both >> lone;
+  INFO(table.out);
+  REQUIRE(word == "all");
+  REQUIRE(std::vector<long>{after, survivor, reference, both, lone} == std::vector<long>{sums[0], sums[1], sums[2], sums[3], sums[4]});
   REQUIRE(run("uavrelay-handover --deaths 6000").code == 2);  // after the end of the scenarios
 }
 

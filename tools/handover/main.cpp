@@ -130,7 +130,8 @@ int main(int argc, char** argv) {
     std::cout << fmt::format("{:>9}  {:>8}  {:>9} {:>10} {:>7}  {:>9}  {:>9}\n", "range_km", "after", "survivor", "reference",
                              "ratio", "both", "lone");
     Row total_row;
-    for (double km : ranges_km) {
+    for (std::size_t n = 0; n < ranges_km.size(); ++n) {
+      const double km = ranges_km[n];
       Row sum;
       for (const Row& r : rows) {
         if (r.range_m != km * 1000.0) continue;
@@ -148,7 +149,7 @@ int main(int argc, char** argv) {
       const auto ratio = [](long a, long b) { return b > 0 ? fmt::format("{:.3f}", static_cast<double>(a) / static_cast<double>(b)) : std::string("-"); };
       std::cout << fmt::format("{:>9g}  {:>8}  {:>9} {:>10} {:>7}  {:>9}  {:>9}\n", km, sum.after, sum.survivor, sum.reference,
                                ratio(sum.survivor, sum.reference), sum.both, sum.lone);
-      if (&km == &ranges_km.back()) {
+      if (n + 1 == ranges_km.size()) {
         std::cout << fmt::format("{:>9}  {:>8}  {:>9} {:>10} {:>7}  {:>9}  {:>9}\n", "all", total_row.after, total_row.survivor,
                                  total_row.reference, ratio(total_row.survivor, total_row.reference), total_row.both, total_row.lone);
       }

@@ -113,6 +113,16 @@ fs::path wandering_scenario(const fs::path& dir, int range_km, const std::string
                       << "network:\n  ranges_km: [" << range_km << "]\n" << network_extra;
   return path;
 }
+// A lockstep mission over wandering_scenario's scenario 3 at 5 km, F = 2, seed 1, with
+// `extra` (indented mission keys); written to dir/mission.yaml, whose path it returns.
+std::string wandering_mission(const fs::path& dir, const fs::path& scenario, const std::string& algorithm, int steps, int domain,
+                              const std::string& extra = "") {
+  const auto m = (dir / "mission.yaml").string();
+  std::ofstream(m) << "mission:\n  scenario_file: " << scenario.string() << "\n  scenario: \"3\"\n  range_km: 5\n"
+                   << "  algorithm: " << algorithm << "\n  horizon: 2\n" << extra << "  seed: 1\n  steps: " << steps
+                   << "\n  domain_id: " << domain << "\n  lease_s: 1.0\n  out: " << (dir / "out").string() << "\n";
+  return m;
+}
 using uavrelay::test::slurp;
 using uavrelay::test::split_csv;
 
@@ -636,10 +646,7 @@ TEST_CASE("lockstep with the disk radio: the radio process drops and delays tele
   const auto dir = fresh_dir("radio");
   const auto scenario =
       wandering_scenario(dir, 5, "  radio:\n    model: disk\n    link_loss: 0.05\n    per_hop_delay_steps: 1\n");
-  const auto m = (dir / "mission.yaml").string();
-  std::ofstream(m) << "mission:\n  scenario_file: " << scenario.string() << "\n  scenario: \"3\"\n  range_km: 5\n"
-                   << "  algorithm: regain\n  horizon: 2\n  seed: 1\n  steps: 300\n  domain_id: " << domain::lockstep_radio << "\n  lease_s: 1.0\n"
-                   << "  out: " << (dir / "out").string() << "\n";
+  const auto m = wandering_mission(dir, scenario, "regain", 300, domain::lockstep_radio);
   Process launch({bin("uavrelay-launch"), m, "--no-plots", "--mcap"}, (dir / "launch.log").string());
   REQUIRE(launch.wait(240) == 0);
   INFO(launch.log());
@@ -737,10 +744,7 @@ TEST_CASE("two relays in lockstep under the disk radio: one decision topic per r
   const auto dir = fresh_dir("relays-radio");
   const auto scenario =
       wandering_scenario(dir, 5, "  radio:\n    model: disk\n    link_loss: 0.1\n    per_hop_delay_steps: 1\n");
-  const auto m = (dir / "mission.yaml").string();
-  std::ofstream(m) << "mission:\n  scenario_file: " << scenario.string() << "\n  scenario: \"3\"\n  range_km: 5\n"
-                   << "  algorithm: bridge\n  horizon: 2\n  relays: 2\n  seed: 1\n  steps: 300\n  domain_id: " << domain::two_relays_radio
-                   << "\n  lease_s: 1.0\n  out: " << (dir / "out").string() << "\n";
+  const auto m = wandering_mission(dir, scenario, "bridge", 300, domain::two_relays_radio, "  relays: 2\n");
   Process launch({bin("uavrelay-launch"), m, "--no-plots", "--mcap"}, (dir / "launch.log").string());
   REQUIRE(launch.wait(240) == 0);
   INFO(launch.log());
@@ -777,10 +781,7 @@ TEST_CASE("two relays under the disk radio, relay 1 dies: the radio stops waitin
           "[services][lockstep][radio][fleet]") {
   const auto dir = fresh_dir("relays-radio-death");
   const auto scenario = wandering_scenario(dir, 5, "  radio:\n    model: disk\n");
-  const auto m = (dir / "mission.yaml").string();
-  std::ofstream(m) << "mission:\n  scenario_file: " << scenario.string() << "\n  scenario: \"3\"\n  range_km: 5\n"
-                   << "  algorithm: bridge\n  horizon: 2\n  relays: 2\n  seed: 1\n  steps: 400\n  domain_id: " << domain::relay_radio_handover
-                   << "\n  lease_s: 1.0\n  out: " << (dir / "out").string() << "\n";
+  const auto m = wandering_mission(dir, scenario, "bridge", 400, domain::relay_radio_handover, "  relays: 2\n");
   Process launch({bin("uavrelay-launch"), m, "--no-plots", "--no-restart", "--child-args", "relay1=--die-at-step 100"},
                  (dir / "launch.log").string());
   REQUIRE(launch.wait(240) == 3);

@@ -210,7 +210,7 @@ bool find_three_relay_points(std::span<const Vec2> trackers, double range_m, std
   }
   const double span2 = 4.0 * reach2;  // an end, within R of q, covers trackers within 2 R of q
   std::vector<Vec2> ends;
-  std::vector<Mask> end_masks;
+  std::vector<Candidate> end_candidates;  // the ends within R of the middle, with their coverage
   for (const Vec2& mid : middles) {
     Mask reachable = 0;
     for (std::size_t i = 0; i < trackers.size(); ++i) {
@@ -232,22 +232,15 @@ bool find_three_relay_points(std::span<const Vec2> trackers, double range_m, std
       const double n = d.norm();
       if (n > range_m) ends.push_back(t + (range_m / n) * d);
     }
-    end_masks.clear();
+    end_candidates.clear();
     for (const Vec2& e : ends) {
       const Mask m = cov.of(trackers, e);
-      if ((e - mid).squaredNorm() <= reach2 && m != 0) end_masks.push_back(m);
+      if ((e - mid).squaredNorm() <= reach2 && m != 0) end_candidates.push_back({e, m});
     }
-    for (std::size_t i = 0; i < end_masks.size(); ++i) {
-      for (std::size_t j = i; j < end_masks.size(); ++j) {
-        if ((middle | end_masks[i] | end_masks[j]) != all) continue;
-        // Recover the two ends' points for the witness.
-        const auto point_of = [&](Mask m) {
-          for (const Vec2& e : ends) {
-            if ((e - mid).squaredNorm() <= reach2 && cov.of(trackers, e) == m) return e;
-          }
-          return mid;
-        };
-        relays = {point_of(end_masks[i]), mid, point_of(end_masks[j])};
+    for (std::size_t i = 0; i < end_candidates.size(); ++i) {
+      for (std::size_t j = i; j < end_candidates.size(); ++j) {
+        if ((middle | end_candidates[i].covers | end_candidates[j].covers) != all) continue;
+        relays = {end_candidates[i].at, mid, end_candidates[j].at};
         return true;
       }
     }

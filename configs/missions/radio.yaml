@@ -10,7 +10,7 @@ mission:
   algorithm: regain
   horizon: 4
   seed: 1
-  time: lockstep          # a simulated radio flies in lockstep only
+  time: lockstep          # or realtime (or --time-scale 10): outages live in the view
   domain_id: 43
   lease_s: 2.0
   out: results/mission-radio

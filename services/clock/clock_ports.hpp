@@ -32,10 +32,7 @@ inline void add_clock_options(CLI::App& app, ClockOptions& o) {
 
 /// The options over the mission (a usage error, status 2, for a pacing real time ignores).
 inline void apply_clock_options(Mission& m, const ClockOptions& o) {
-  if (o.realtime) {
-    m.config.time = config::TimeMode::kRealTime;
-    config::check_radio_time(m.config);
-  }
+  if (o.realtime) m.config.time = config::TimeMode::kRealTime;
   if (!m.lockstep() && o.max_rate > 0.0) {
     throw cli::UsageError("--max-steps-per-s: means nothing in real time (the mission's time_scale paces the clock)");
   }

@@ -62,7 +62,6 @@ Mission load_mission(const MissionOptions& o, const std::string& argv0) {
   if (o.time_scale > 0.0) {
     m.config.time = config::TimeMode::kRealTime;
     m.config.time_scale = o.time_scale;
-    config::check_radio_time(m.config);
   }
   apply_discovery_options(o, m.config.discovery);
   if (const auto why = config::security_discovery_conflict(m.config)) throw cli::UsageError("--discovery-server: " + *why);

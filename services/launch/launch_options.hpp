@@ -89,10 +89,7 @@ inline Launch prepare(LaunchOptions o, const char* argv0) {
   Launch l;
   config::MissionConfig& m = l.config;
   m = config::load_mission(o.mission_file);
-  if (o.time_scale > 0.0) {
-    m.time = config::TimeMode::kRealTime;
-    config::check_radio_time(m);  // a simulated radio flies in lockstep only
-  }
+  if (o.time_scale > 0.0) m.time = config::TimeMode::kRealTime;
   if (auto why = config::override_discovery(o.discovery_servers, o.peers, m.discovery)) throw cli::UsageError(*why);
   if (auto why = config::security_discovery_conflict(m)) throw cli::UsageError("--discovery-server: " + *why);
   if (o.start_server && m.discovery.mode != config::DiscoveryMode::kServer) {

@@ -1,4 +1,4 @@
-// uavrelay-radio: the simulated radio of a lockstep mission (libs/radio). On every
+// uavrelay-radio: the simulated radio of a mission (libs/radio). On every
 // clock tick k it decides, for each tracker, whether that tracker's telemetry of step k
 // reaches the relay, over how many hops and after how many steps, and publishes the
 // decision on rt/[<ns>/]sim/radio (several relays: one decision per relay on
@@ -7,7 +7,9 @@
 // (libs/mission/gate.hpp). It decides from the truth (the mission's trajectory, which
 // the simulated trackers fly) and the relays' states of step k - 1, exactly as the
 // in-process run does (radio::step_deliveries_to_relays), so
-// a lockstep mission with a radio gives the in-process trace bit for bit. It never
+// a lockstep mission with a radio gives the in-process trace bit for bit. In real time
+// it decides each step as the tick arrives, from the relays' newest states (its wall
+// clock: mission::RadioNode). It never
 // sends positions, and the recorder stays an observer outside it. The decisions are
 // mission::RadioNode's; radio_ports.hpp is its Fast DDS side.
 #include "radio_ports.hpp"
@@ -16,7 +18,7 @@ using namespace uavrelay;
 using namespace uavrelay::services;
 
 int main(int argc, char** argv) {
-  CLI::App app{"The simulated radio of a lockstep mission: which telemetry reaches the relay (rt/[<ns>/]sim/radio).",
+  CLI::App app{"The simulated radio of a mission (lockstep or real time): which telemetry reaches the relay (rt/[<ns>/]sim/radio).",
                "uavrelay-radio"};
   MissionOptions mission;
   add_mission_options(app, mission, argv[0]);

@@ -52,13 +52,12 @@ class DdsRadioPorts final : public mission::RadioPorts {
   void say(Level level, const std::string& line) override { log_at(level, line); }
 };
 
-/// A mission the radio flies in: a simulated radio, lockstep (usage errors, status 2).
+/// A mission the radio flies in: a simulated radio (a usage error, status 2, otherwise).
 inline void require_radio_mission(const Mission& m) {
   if (m.run.radio.kind == radio::RadioKind::kIdeal) {
     throw cli::UsageError("the mission's radio is ideal (network.radio.model): every sample arrives, there is nothing to "
                           "decide; uavrelay-launch starts this process only for disk and fading");
   }
-  if (!m.lockstep()) throw cli::UsageError("the simulated radio runs in lockstep missions only");  // (the loader refuses first)
 }
 
 /// The radio process: its participant, the relays' state readers and decision writers,
@@ -71,7 +70,8 @@ class DdsRadio {
         follower_(*p_, m, "radio", Role::kRadio), ports_(follower_, relay_states_, decisions_, std::string(radio::to_string(m.run.radio.kind))),
         // A relay silent this long at one step is deciding from its newest known state (the
         // clock goes on without a lost relay; so does the radio, and says so).
-        node_(ports_, model_, m.trajectory, m.timings().radio_waits_for_relay_s, state_topics(m, relays_), m.run.fleet.dies_at_step) {
+        node_(ports_, model_, m.trajectory, m.timings().radio_waits_for_relay_s, state_topics(m, relays_), m.run.fleet.dies_at_step,
+              !m.lockstep()) {
     for (auto& r : relay_states_) {
       follower_.loop.attach(r);
       follower_.startup.need(r, 1);

@@ -52,6 +52,7 @@ inline mission::RecorderSettings recorder_settings(const Mission& m, bool plans_
   rs.collector.relays = sim::relay_names(m.run.fleet.relays);
   rs.collector.wait_s = m.timings().recorder_waits_for_relay_s;
   rs.collector.telemetry_must_arrive = m.lockstep();  // the README's rule, by mode
+  rs.late_columns = !m.lockstep();                     // real time: what came after its step, per step and tracker
   rs.truth = &m.trajectory;
   rs.uncertainty_k_s = m.run.relay.uncertainty_k_s;
   rs.range_m = m.config.range_m;
@@ -69,7 +70,7 @@ class RecordingFiles {
         trace_path_(trace_path(m, row_)), trace((std::filesystem::create_directories(trace_path_.parent_path()), trace_path_.string())),
         compression_(compression) {
     write_provenance();
-    trace.write_line(sim::trace_header(m.trajectory.ids.size(), static_cast<std::size_t>(m.run.fleet.relays)));
+    trace.write_line(sim::trace_header(m.trajectory.ids.size(), static_cast<std::size_t>(m.run.fleet.relays), !m.lockstep()));
     if (mcap_path.empty()) return;
     std::filesystem::path mp(mcap_path);
     if (mp.is_relative()) mp = std::filesystem::path(m.config.out_dir) / mp;

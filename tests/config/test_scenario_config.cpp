@@ -373,18 +373,13 @@ TEST_CASE("network.radio: the model and its parameters, each run's R and seed, r
                Contains("network.radio.per_hop_delay_steps: must be within 0..1000"));
   REQUIRE_THAT(error_of(parse_scenario, "network:\n  radio:\n    range_km: 5\n", "s.yaml"),
                Contains("network.radio.range_km"));  // unknown key: R is network.ranges_km
-  // A mission flies a simulated radio in lockstep (uavrelay-radio) and refuses it in
-  // real time, at the model's key; the ideal radio flies either way.
+  // A mission flies a simulated radio (uavrelay-radio) in lockstep and in real time
+  // (issue #35, item 4).
   REQUIRE(parse_mission("mission:\n  steps: 5\nnetwork:\n  radio:\n    model: disk\n", "m.yaml").scenario.radio.kind ==
           RadioKind::kDisk);
-  const std::string realtime = "mission:\n  steps: 5\n  time: realtime\nnetwork:\n  radio:\n    model: disk\n";
-  REQUIRE_THAT(error_of(parse_mission, realtime, "m.yaml"),
-               Contains("m.yaml:6:12: network.radio.model: 'disk' decides delivery step by step from the simulation's truth: "
-                        "missions fly it in lockstep only"));
-  auto lockstep = parse_mission("mission:\n  steps: 5\nnetwork:\n  radio:\n    model: fading\n", "m.yaml");
-  lockstep.time = TimeMode::kRealTime;  // what --time-scale does
-  REQUIRE_THROWS_WITH(check_radio_time(lockstep), Contains("'fading' decides delivery"));
-  REQUIRE_NOTHROW(parse_mission("mission:\n  steps: 5\n  time: realtime\nnetwork:\n  radio:\n    model: ideal\n", "m.yaml"));
+  const auto realtime = parse_mission("mission:\n  steps: 5\n  time: realtime\nnetwork:\n  radio:\n    model: fading\n", "m.yaml");
+  REQUIRE(realtime.time == TimeMode::kRealTime);
+  REQUIRE(realtime.scenario.radio.kind == RadioKind::kFading);
 }
 
 TEST_CASE("relay.count and relay.coordination: several relays, refused where they do not fly", "[config][errors][fleet]") {

@@ -346,3 +346,58 @@ TEST_CASE("relay stepper: an autopilot's fix is where the step is planned from, 
   r.stepper->say_totals();
   CHECK(r.ports.said("1 steps planned without a fresh fix from the autopilot"));
 }
+
+// The simulated radio in real time (issue #35, item 4): a sample the radio cut is never
+// heard; one delivered but not here when its step is fused is missed there (the trace's
+// tracker<i>_late), fused late at the next step, and heard at neither; a delayed one is
+// heard at its arrival step. Misses are events: the mission stays complete.
+TEST_CASE("relay stepper: in real time under the radio a delivered sample that came after its step is fused late, a cut one never",
+          "[mission][relay_stepper][radio]") {
+  Rig r(5, [](RelayStepperSettings& s) {
+    s.radio = true;
+    s.lockstep = false;
+  });
+  const auto n = r.truth.ids.size();
+  const auto a = r.truth.ids[0], b = r.truth.ids[1];
+  const auto decision = [&](std::int64_t k) {
+    return RadioDecisionIn{k, r.truth.ids, std::vector<bool>(n, true), std::vector<std::int32_t>(n, 1), std::vector<std::int32_t>(n, 0)};
+  };
+  const auto fused = [&](std::uint32_t id) {
+    for (const auto& e : r.ports.published.back().estimates) {
+      if (e.uav_id == id) return e;
+    }
+    FAIL("no estimate of tracker " << id);
+    return EstimateOut{};
+  };
+  r.ports.decisions = {decision(0)};
+  REQUIRE(r.step(0) == RelayStepper::StepEnd::kDone);
+  CHECK(fused(a).heard);
+  // Step 1: delivered, but a's sample is still on the network when the wait ends.
+  r.ports.decisions = {decision(1)};
+  const auto a_late = r.sensors.at(r.truth, 1).front();
+  REQUIRE(r.step(1, {a}) == RelayStepper::StepEnd::kDone);
+  CHECK(r.ports.published.back().missed_uav_ids == std::vector<std::uint32_t>{a});
+  CHECK_FALSE(fused(a).heard);
+  CHECK(fused(a).samples_fused == 1);
+  // Step 2: a's step-1 sample comes now; the radio cut a's step-2 sample and delays b's.
+  auto d2 = decision(2);
+  d2.delivered[0] = false;
+  d2.hops[0] = 0;
+  d2.delay_steps[1] = 1;
+  r.ports.decisions = {d2};
+  auto samples = r.sensors.at(r.truth, 2);
+  samples.push_back(a_late);
+  REQUIRE(fly(*r.stepper, r.ports, 2, r.truth.step_s, samples) == RelayStepper::StepEnd::kDone);
+  CHECK_FALSE(fused(a).heard);            // cut at step 2: the late one does not count as heard
+  CHECK(fused(a).samples_fused == 2);     // ... but it was fused (late)
+  CHECK_FALSE(fused(b).heard);            // on its way one step more
+  CHECK(r.ports.published.back().missed_uav_ids.empty());  // a cut or delayed sample is not missed
+  // Step 3: b's step-2 sample arrives and is heard; a's step-3 sample too.
+  r.ports.decisions = {decision(3)};
+  REQUIRE(r.step(3) == RelayStepper::StepEnd::kDone);
+  CHECK(fused(a).heard);
+  CHECK(fused(b).heard);
+  CHECK(fused(b).samples_fused == 4);
+  CHECK(r.stepper->fold_misses(0) == 0);  // real time: events
+  CHECK(r.stepper->summary(0).find("not delivered by the radio 1") != std::string::npos);
+}

@@ -42,6 +42,9 @@
 #include "uavrelay_msgs/msg/ClockTickPubSubTypes.h"
 #include "uavrelay_msgs/msg/RelayPlanPubSubTypes.h"
 #include "uavrelay_msgs/msg/RelayStatePubSubTypes.h"
+#include "uavrelay_msgs/msg/RadioDeliveryPubSubTypes.h"
+#include "common/cdr.hpp"
+#include "uavrelay/mcap/reader.hpp"
 #include "uavrelay_msgs/msg/SimTruthPubSubTypes.h"
 #include "uavrelay_msgs/msg/TrackerEstimatePubSubTypes.h"
 
@@ -677,10 +680,108 @@ TEST_CASE("lockstep with the disk radio: the radio process drops and delays tele
   REQUIRE_THAT(prov, Contains("program,uavrelay-recorder\n"));
   REQUIRE_THAT(prov, Contains("radio,disk\n"));
   REQUIRE_THAT(prov, Contains("seed,1\n"));
-  // A simulated radio in real time is refused before anything starts.
-  Process rt({bin("uavrelay-launch"), m, "--no-plots", "--time-scale", "10"}, (dir / "rt.log").string());
-  REQUIRE(rt.wait(60) == 2);
-  REQUIRE_THAT(rt.log(), Contains("network.radio.model: 'disk' decides delivery step by step"));
+}
+
+// The simulated radio in real time (issue #35, item 4): the radio decides each step as
+// its tick arrives and the relay's gate drops what it cut. Checked cell by cell against
+// the radio's own decisions (recorded in the MCAP): a step and tracker the radio cut is
+// never heard and never late; one heard or late was delivered; a delivered sample is
+// heard at its step or marked late (it came over the network after its step was
+// fused), but for samples the filters refused. Tracker 2 is frozen (SIGSTOP) until the
+// clock goes on without it, so the steps it skipped were delivered and never came:
+// each of them is late, exactly. Event-driven: no wall-clock bound decides the outcome.
+TEST_CASE("real time with the disk radio: cut steps are never heard, delivered samples that came after their step are marked late",
+          "[services][realtime][radio]") {
+  const auto dir = fresh_dir("radio-realtime");
+  const auto scenario = wandering_scenario(dir, 5, "  radio:\n    model: disk\n    link_loss: 0.05\n");
+  const auto m = wandering_mission(dir, scenario, "regain", 400, domain::realtime_radio, "  time: realtime\n  time_scale: 20\n");
+  Swarm s{m, dir, {}, {}};
+  s.start("recorder", {bin("uavrelay-recorder"), "--config", m, "--mcap", "mission.mcap"});
+  s.relay();
+  for (int i = 1; i <= 3; ++i) s.tracker(i);
+  s.start("radio", {bin("uavrelay-radio"), "--config", m});
+  Process& clock = s.clock();
+  const fs::path trace = dir / "out" / "traces" / "3_5_regain_F2_disk.csv";
+  REQUIRE(eventually([&] { return count_lines(trace) > 60; }, 60));
+  s.by_name["tracker2"]->signal(SIGSTOP);
+  const bool declared = eventually([&] { return clock.log().find("tracker2 silent for") != std::string::npos; }, 60);
+  s.by_name["tracker2"]->signal(SIGCONT);
+  REQUIRE(declared);
+  REQUIRE(clock.wait(240) == 3);  // it went on without tracker 2
+  INFO(s.by_name["radio"]->log());
+  REQUIRE(s.by_name["radio"]->wait(60) == 0);
+  REQUIRE_THAT(s.by_name["radio"]->log(), Contains("complete at step 399: "));
+  INFO(s.by_name["relay"]->log());
+  REQUIRE(s.by_name["relay"]->wait(60) == 0);  // real time: misses are events
+  REQUIRE(s.by_name["recorder"]->wait(60) == 3);  // rows without tracker 2's truth
+  REQUIRE(s.by_name["tracker2"]->wait(60) == 3);
+  for (int i : {1, 3}) REQUIRE(s.by_name["tracker" + std::to_string(i)]->wait(60) == 0);
+
+  // The radio's decisions, step by step, from the recording.
+  const auto rec = mcap::read_file(dir / "out" / "mission.mcap");
+  const auto* channel = rec.channel("/sim/radio");
+  REQUIRE(channel != nullptr);
+  std::map<long, std::vector<bool>> delivered;
+  for (const auto& msg : rec.messages) {
+    if (msg.channel != channel->id) continue;
+    const auto d = services::from_cdr<uavrelay_msgs::msg::RadioDeliveryPubSubType>(msg.data);
+    REQUIRE(d.delivered().size() == 3);
+    for (const auto delay : d.delay_steps()) REQUIRE(delay == 0);  // (no per-hop delay: a sample is due at its own step)
+    delivered[static_cast<long>(d.step())] = d.delivered();
+  }
+  REQUIRE(delivered.size() == 400);  // every step decided
+  REQUIRE(delivered.begin()->first == 0);
+  REQUIRE(delivered.rbegin()->first == 399);
+
+  const auto header = rows_header(trace);
+  const auto rows = rows_of(trace);
+  REQUIRE(rows.size() == 400);
+  long cut = 0, heard_cells = 0, late_cells = 0, refused_cells = 0;
+  std::vector<std::vector<int>> late(3);
+  for (const auto& r : rows) {
+    const long k = std::stol(r[0]);
+    for (int i = 1; i <= 3; ++i) {
+      const bool heard = r[col(header, "tracker" + std::to_string(i) + "_heard")] == "1";
+      const bool is_late = r[col(header, "tracker" + std::to_string(i) + "_late")] == "1";
+      late[static_cast<std::size_t>(i - 1)].push_back(is_late ? 1 : 0);
+      INFO("step " << k << ", tracker " << i);
+      if (!delivered.at(k)[static_cast<std::size_t>(i - 1)]) {
+        ++cut;
+        REQUIRE_FALSE(heard);
+        REQUIRE_FALSE(is_late);
+        continue;
+      }
+      REQUIRE_FALSE((heard && is_late));
+      heard_cells += heard ? 1 : 0;
+      late_cells += is_late ? 1 : 0;
+      refused_cells += !heard && !is_late ? 1 : 0;
+    }
+  }
+  CHECK(cut > 30);          // the radio did cut links
+  CHECK(heard_cells > 500);
+  // A delivered sample neither heard nor late was here in time and refused by the filters.
+  std::istringstream verdicts(slurp(dir / "out" / "relay_samples.csv"));
+  long rejected = 0;
+  for (std::string line; std::getline(verdicts, line);) {
+    const auto f = split_csv(line);
+    if (f.size() == 3 && f[1].rfind("rejected", 0) == 0) rejected += std::stol(f[2]);
+  }
+  CHECK(refused_cells <= rejected);
+  // The freeze: every step tracker 2 skipped that the radio delivered is late.
+  const std::string tlog = s.by_name["tracker2"]->log();
+  long skipped_delivered = 0;
+  for (auto rj = tlog.find("rejoined at step "); rj != std::string::npos; rj = tlog.find("rejoined at step ", rj + 1)) {
+    long to = 0, n = 0;
+    REQUIRE(std::sscanf(tlog.c_str() + rj, "rejoined at step %ld (%ld steps", &to, &n) == 2);
+    for (long k = to - n; k < to; ++k) {
+      INFO("skipped step " << k);
+      if (!delivered.at(k)[1]) continue;
+      ++skipped_delivered;
+      REQUIRE(late[1][static_cast<std::size_t>(k)] == 1);
+    }
+  }
+  REQUIRE(skipped_delivered > 5);
+  CHECK(late_cells >= skipped_delivered);
 }
 
 // A survivor that reconnects (issue #35, item 5): relay 1's process kills itself as

@@ -68,6 +68,11 @@ TEST_CASE("viewer scene: a SceneUpdate with the relay, each tracker and the link
   CHECK(e[1]["spheres"].size() == 2);  // truth and estimate
   CHECK(e[1]["spheres"][0]["pose"]["position"]["x"] == 900.0);
   CHECK(e[2]["spheres"].size() == 1);  // no estimate yet
+  // Tracker 1 heard this step, tracker 2 not: its outage shows (pale, labelled).
+  CHECK(e[1]["texts"][0]["text"] == "tracker1");
+  CHECK(e[1]["spheres"][0]["color"]["b"] == 1.0);
+  CHECK(e[2]["texts"][0]["text"] == "tracker2 (not heard)");
+  CHECK(e[2]["spheres"][0]["color"]["a"] == 0.6);
   CHECK(e[3]["spheres"][1]["size"]["x"] == 1000.0);  // the estimate's uncertainty disk, diameter 2 r
   const auto& links = e[4];
   CHECK(links["id"] == "links");

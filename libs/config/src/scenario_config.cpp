@@ -127,11 +127,6 @@ void read_radio(const Node& n, ScenarioConfig& c) {
     const auto kind = radio::parse_radio_kind(name);
     if (!kind) v.fail("must be one of ideal, disk, fading; got '" + name + "'");
     r.kind = *kind;
-    if (r.kind != radio::RadioKind::kIdeal) {
-      c.radio_needs_lockstep = std::make_shared<const ConfigError>(
-          v.error("'" + name + "' decides delivery step by step from the simulation's truth: missions fly it in lockstep "
-                  "only (mission.time: lockstep, no --time-scale); in real time the network itself loses links"));
-    }
   }
   if (auto v = m.at("link_loss"); v.defined()) {
     r.link_loss = positive(v, true);
@@ -780,7 +775,6 @@ MissionConfig parse_mission(const std::string& yaml, const std::string& file) {
   }
   s.done();
   top.done();
-  check_radio_time(m);
   // Before any work: what the services cannot fly.
   if (m.scenario.joint_mission_error) throw *m.scenario.joint_mission_error;
   return m;
@@ -790,10 +784,6 @@ std::optional<std::string> security_discovery_conflict(const MissionConfig& m) {
   if (m.security_dir.empty() || m.discovery.mode != DiscoveryMode::kServer) return std::nullopt;
   return "server discovery cannot carry a secure mission (security: is set): Fast DDS 2.9's fast-discovery-server has no "
          "identity, and secure participants refuse to exchange endpoints through it; use multicast or peers discovery";
-}
-
-void check_radio_time(const MissionConfig& m) {
-  if (m.time == TimeMode::kRealTime && m.scenario.radio_needs_lockstep) throw *m.scenario.radio_needs_lockstep;
 }
 
 MissionConfig load_mission(const std::string& path) { return parse_mission(detail::read_file(path), path); }

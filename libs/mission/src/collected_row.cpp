@@ -5,12 +5,20 @@
 namespace uavrelay::mission {
 
 sim::TraceRow collected_row(const CollectedStep& c, sim::RowAssembler& assembler, const mobility::Trajectory& truth,
-                            double uncertainty_k_s) {
+                            double uncertainty_k_s, bool late_columns) {
   const std::size_t relays = c.relay.size(), n = c.truth.size();
   std::vector<sim::RelayPart> parts(relays);
   for (std::size_t k = 0; k < relays; ++k) {
     if (c.relay[k]) parts[k].state = c.relay[k]->state;
     parts[k].estimates.resize(n);
+    if (late_columns) {
+      parts[k].late.assign(n, false);
+      if (c.relay[k]) {
+        for (const auto id : c.relay[k]->missed) {
+          for (std::size_t i = 0; i < n; ++i) parts[k].late[i] = parts[k].late[i] || truth.ids.at(i) == id;
+        }
+      }
+    }
     for (std::size_t i = 0; i < n; ++i) {
       if (const auto& e = c.estimates[k][i]) {
         parts[k].estimates[i] = sim::EstimatePart{e->position_m, uncertainty_k_s * e->velocity_mps.norm(), e->heard, e->sample_age_s};

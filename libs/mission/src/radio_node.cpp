@@ -23,9 +23,9 @@ std::optional<RadioRelayTrack::Basis> RadioRelayTrack::basis(std::int64_t step) 
 }
 
 RadioNode::RadioNode(RadioPorts& ports, const radio::Radio& model, const mobility::Trajectory& truth, double relay_wait_s,
-                     std::vector<std::string> relay_topics, std::map<int, int> dies_at_step)
+                     std::vector<std::string> relay_topics, std::map<int, int> dies_at_step, bool realtime)
     : ports_(ports), model_(model), truth_(truth), relay_wait_s_(relay_wait_s), relay_topics_(std::move(relay_topics)),
-      dies_at_step_(std::move(dies_at_step)), tracks_(relay_topics_.size()) {}
+      dies_at_step_(std::move(dies_at_step)), realtime_(realtime), tracks_(relay_topics_.size()) {}
 
 bool RadioNode::alive(std::size_t relay, std::int64_t step) const {
   const auto it = dies_at_step_.find(static_cast<int>(relay + 1));
@@ -51,10 +51,12 @@ RadioNode::StepEnd RadioNode::step(const Tick& tick) {
   step_ = tick.step;
   // A relay heard from once whose state writer is gone will not send k - 1's state.
   const auto gone = [this](std::size_t r) { return !tracks_[r].empty() && !ports_.relay_writer_alive(r); };
-  // Every live relay's position of step k - 1 (RadioRelayTrack), waited for.
+  // Every live relay's position of step k - 1 (RadioRelayTrack), waited for; in real
+  // time any state at all (the decision is the tick's, from the newest).
   const auto all_ready = [&] {
     for (std::size_t r = 0; r < tracks_.size(); ++r) {
-      if (alive(r, step_) && !tracks_[r].ready(step_) && !gone(r)) return false;
+      const bool known = realtime_ ? (step_ <= 0 || !tracks_[r].empty()) : tracks_[r].ready(step_);
+      if (alive(r, step_) && !known && !gone(r)) return false;
     }
     return true;
   };
@@ -77,9 +79,15 @@ RadioNode::StepEnd RadioNode::step(const Tick& tick) {
       return StepEnd::kNoRelayState;
     }
     if (basis->stale && log_nth(tracks_[r].stale_steps())) {
-      ports_.say(RadioPorts::Level::kWarning,
-                 fmt::format("step {}: no relay state of step {} within {:g} s ({}): deciding from its state of step {} (#{})", step_,
-                             step_ - 1, relay_wait_s_, relay_topics_[r], basis->from_step, tracks_[r].stale_steps()));
+      if (realtime_) {
+        ports_.say(RadioPorts::Level::kInfo, fmt::format("step {}: {}'s state of step {} not here at the tick: deciding from its state of "
+                                                         "step {} (real time: an event, #{})",
+                                                         step_, relay_topics_[r], step_ - 1, basis->from_step, tracks_[r].stale_steps()));
+      } else {
+        ports_.say(RadioPorts::Level::kWarning,
+                   fmt::format("step {}: no relay state of step {} within {:g} s ({}): deciding from its state of step {} (#{})", step_,
+                               step_ - 1, relay_wait_s_, relay_topics_[r], basis->from_step, tracks_[r].stale_steps()));
+      }
     }
     // Several relays: one whose writer is gone is no node (its software, which forwards,
     // is dead); its decision says nothing delivered. One relay keeps its newest state.
@@ -105,14 +113,17 @@ RadioNode::StepEnd RadioNode::step(const Tick& tick) {
 int RadioNode::fold(int status) const {
   // Decisions from an older relay state are not the run's radio: the mission is complete
   // only if none was (status 3 says how many, as the relay's own incomplete steps do).
-  if (status == code(ExitStatus::kComplete) && stale_steps() > 0) return code(ExitStatus::kIncomplete);
+  // In real time deciding from the newest state is the radio's rule, not a loss.
+  if (!realtime_ && status == code(ExitStatus::kComplete) && stale_steps() > 0) return code(ExitStatus::kIncomplete);
   return status;
 }
 
 std::string RadioNode::summary(int status) const {
   return fmt::format("{} at step {}: {} samples delivered ({} delayed), {} not delivered{}", describe_exit(status), step_, delivered_,
                      delayed_, undelivered_,
-                     stale_steps() > 0 ? fmt::format("; {} steps decided from an older relay state", stale_steps()) : "");
+                     stale_steps() > 0 ? fmt::format("; {} steps decided from an older relay state{}", stale_steps(),
+                                                     realtime_ ? " (real time: its state of the step before was not here at the tick)" : "")
+                                       : "");
 }
 
 }  // namespace uavrelay::mission

@@ -22,7 +22,7 @@ RecorderNode::RecorderNode(RecorderPorts& ports, RecorderSettings settings)
 void RecorderNode::write(const CollectedStep& c) {
   // The row from what each relay sent (sim/trace_row.hpp, as the in-process run), with
   // the mission's truth where a tracker's truth topic was silent (marked missing).
-  sim::TraceRow r = collected_row(c, assembler_, *settings_.truth, settings_.uncertainty_k_s);
+  sim::TraceRow r = collected_row(c, assembler_, *settings_.truth, settings_.uncertainty_k_s, settings_.late_columns);
   if (!c.complete() && (++incomplete_logged_ <= 5 || incomplete_logged_ % 100 == 0)) {
     ports_.say(RecorderPorts::Level::kWarning,
                fmt::format("step {}: recorded incomplete (missing {}; holding the last relay state, the mission's truth)", c.step,

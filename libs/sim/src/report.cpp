@@ -92,7 +92,7 @@ std::string trace_tag(std::string_view radio, int relays, Coordination coordinat
   return radio == "ideal" ? k : fmt::format("{}_{}", radio, k);
 }
 
-std::string trace_header(std::size_t trackers, std::size_t relays) {
+std::string trace_header(std::size_t trackers, std::size_t relays, bool late) {
   std::string line = "step,t_s,relay_x_m,relay_y_m,relay_heading_rad,relay_speed_mps";
   if (relays > 1) {
     line += ",relay_alive";
@@ -110,12 +110,20 @@ std::string trace_header(std::size_t trackers, std::size_t relays) {
       for (std::size_t i = 1; i <= trackers; ++i) line += fmt::format(",relay{0}_tracker{1}_heard,relay{0}_tracker{1}_age_s", k, i);
     }
   }
+  if (late) {  // (v4, real time) telemetry due at the step that came after the relay fused it
+    for (std::size_t i = 1; i <= trackers; ++i) line += fmt::format(",tracker{}_late", i);
+    if (relays > 1) {
+      for (std::size_t k = 1; k <= relays; ++k) {
+        for (std::size_t i = 1; i <= trackers; ++i) line += fmt::format(",relay{}_tracker{}_late", k, i);
+      }
+    }
+  }
   line += ",complete,missing";
   return line;
 }
 
-void write_trace_header(std::ostream& out, std::size_t trackers, std::size_t relays) {
-  out << trace_header(trackers, relays) << "\n";
+void write_trace_header(std::ostream& out, std::size_t trackers, std::size_t relays, bool late) {
+  out << trace_header(trackers, relays, late) << "\n";
 }
 
 void write_trace_row(std::ostream& out, const TraceRow& r) {
@@ -148,6 +156,12 @@ void write_trace_row(std::ostream& out, const TraceRow& r) {
                                                                                    : std::numeric_limits<double>::quiet_NaN();
         line += fmt::format(",{:d},{:g}", heard ? 1 : 0, age);
       }
+    }
+  }
+  if (!r.late.empty()) {
+    for (std::size_t i = 0; i < r.truth_m.size(); ++i) line += fmt::format(",{:d}", i < r.late.size() && r.late[i] ? 1 : 0);
+    for (const auto& per : r.relay_late) {
+      for (std::size_t i = 0; i < r.truth_m.size(); ++i) line += fmt::format(",{:d}", i < per.size() && per[i] ? 1 : 0);
     }
   }
   std::string missing;

@@ -1,5 +1,6 @@
 #include "uavrelay/sim/trace_row.hpp"
 
+#include <algorithm>
 #include <limits>
 #include <stdexcept>
 
@@ -58,6 +59,18 @@ TraceRow RowAssembler::row(int step, double t_s, std::vector<Vec2> truth_m, cons
           r.relay_age_s[k][i] = e->sample_age_s;
         }
       }
+    }
+  }
+  const bool late_columns = std::any_of(relays.begin(), relays.end(), [](const RelayPart& p) { return !p.late.empty(); });
+  if (late_columns) {
+    const auto late_of = [&](std::size_t k) {
+      std::vector<bool> v(N, false);
+      for (std::size_t i = 0; i < N && i < relays[k].late.size(); ++i) v[i] = relays[k].late[i];
+      return v;
+    };
+    r.late = lead < K ? late_of(lead) : std::vector<bool>(N, false);
+    if (fleet_) {
+      for (std::size_t k = 0; k < K; ++k) r.relay_late.push_back(relays[k].state ? late_of(k) : std::vector<bool>(N, false));
     }
   }
   r.truth_m = std::move(truth_m);

@@ -137,11 +137,13 @@ std::string scene_update_json(const StepView& v) {
   for (const auto& t : v.trackers) {
     const std::string name = "tracker" + std::to_string(t.id);
     json e = entity(name, v.t_s);
-    e["spheres"].push_back(sphere(t.truth_m, size_m, {0.2, 0.5, 1.0, 1.0}));
+    // An outage shows: a tracker the relay did not hear this step (out of reach, or the
+    // simulated radio cut it) is drawn pale and labelled so.
+    e["spheres"].push_back(sphere(t.truth_m, size_m, t.heard ? Rgba{0.2, 0.5, 1.0, 1.0} : Rgba{0.55, 0.6, 0.7, 0.6}));
     if (t.estimate_m) {
       e["spheres"].push_back(sphere(*t.estimate_m, std::max(size_m, 2.0 * t.radius_m), {0.7, 0.7, 0.7, 0.35}));
     }
-    e["texts"].push_back(text(t.truth_m, name, {1, 1, 1, 1}));
+    e["texts"].push_back(text(t.truth_m, t.heard ? name : name + " (not heard)", {1, 1, 1, 1}));
     e["lines"].push_back(line(kLineLoop, circle(t.truth_m, v.range_m), 1.0, {0.2, 0.5, 1.0, 0.25}));
     e["metadata"].push_back({{"key", "heard"}, {"value", t.heard ? "true" : "false"}});
     if (!t.truth_known) e["metadata"].push_back({{"key", "truth"}, {"value", "missing"}});

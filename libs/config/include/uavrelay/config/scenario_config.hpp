@@ -65,11 +65,6 @@ struct ScenarioConfig {
   /// network.radio: which telemetry reaches the relay (in process; range_m and seed
   /// are each run's: run_settings sets them). Default ideal: the paper's grid.
   radio::RadioSettings radio;
-  /// Where a radio other than ideal was chosen, as the error a real-time mission
-  /// reports: the simulated radio (uavrelay-radio) decides delivery step by step from
-  /// the simulation's truth, so DDS missions fly it in lockstep only (in real time the
-  /// network itself loses links: docs/architecture.md, "The simulated radio").
-  std::shared_ptr<const ConfigError> radio_needs_lockstep;
   sim::SensorSettings sensors;        ///< true sensor noise
   estimation::KalmanModel filter;     ///< what the relay's filters assume
   mobility::ControlSet controls;      ///< relay control set (default: the paper's 9)
@@ -210,9 +205,6 @@ struct MissionConfig {
 /// Loads a mission file: a `mission:` section with either `mission.scenario_file` or
 /// inline scenario sections. Throws ConfigError.
 [[nodiscard]] MissionConfig load_mission(const std::string& path);
-/// Throws the radio's ConfigError when a mission with a simulated radio (not ideal)
-/// is to run in real time (the services call it again after --time-scale/--realtime).
-void check_radio_time(const MissionConfig& m);
 /// What is wrong with a mission's security and discovery together, or nullopt: DDS
 /// Security through a Fast DDS Discovery Server does not work with Fast DDS 2.9's
 /// fast-discovery-server, which has no identity (secure participants refuse to

@@ -10,9 +10,10 @@
 namespace uavrelay::mission {
 
 /// `truth`: the mission's trajectory (used where a truth sample did not come);
-/// `uncertainty_k_s`: the relays' k (radius k |v| of each estimate).
+/// `uncertainty_k_s`: the relays' k (radius k |v| of each estimate); `late_columns`
+/// (real time): each relay's missed telemetry as the row's late columns.
 [[nodiscard]] sim::TraceRow collected_row(const CollectedStep& c, sim::RowAssembler& assembler, const mobility::Trajectory& truth,
-                                          double uncertainty_k_s);
+                                          double uncertainty_k_s, bool late_columns = false);
 
 /// The recorder's exit status: its tick source's `end_status` (0 finished), made 3 when
 /// a row was recorded incomplete or the recording lacks data (a relay's last plan). A

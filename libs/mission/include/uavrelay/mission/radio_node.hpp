@@ -15,6 +15,14 @@
 // radio stops waiting for it (else every later step would wait the radio's wait) and,
 // among several relays, it is no node (its software forwarded; nothing is delivered
 // to it).
+//
+// In real time (issue #35, item 4) the radio decides each step as its tick arrives, on
+// the wall clock: from each relay's newest state (k - 1's when it came in time, else an
+// older one: counted and said, an event as every real-time lateness is, not an
+// incomplete mission); it waits only while a live relay has sent no state at all (up to
+// the same wait, then the mission is aborted as in lockstep). The relay's gate drops
+// what is not delivered and fuses a delivered sample that came over the network after
+// its step late (the trace's tracker<i>_late column).
 #include <cstdint>
 #include <map>
 #include <optional>
@@ -98,9 +106,10 @@ class RadioNode {
  public:
   /// `relay_topics`: where each relay's state comes from (relay 1 first; for the log),
   /// so their count is K. `dies_at_step`: relay (1-based) -> the first step it is dead
-  /// (sim::FleetSettings::dies_at_step).
+  /// (sim::FleetSettings::dies_at_step). `realtime`: decide at each tick from the newest
+  /// relay states (above).
   RadioNode(RadioPorts& ports, const radio::Radio& model, const mobility::Trajectory& truth, double relay_wait_s,
-            std::vector<std::string> relay_topics, std::map<int, int> dies_at_step = {});
+            std::vector<std::string> relay_topics, std::map<int, int> dies_at_step = {}, bool realtime = false);
   /// Between steps: takes the relay states that came. Returns 0 (nothing else awaited).
   std::size_t idle();
   enum class StepEnd {
@@ -110,8 +119,8 @@ class RadioNode {
     kRefused,         ///< the middleware refused the decision (status 1)
   };
   StepEnd step(const Tick& tick);
-  /// The status after the last step: `status` made 3 when a step was decided from an
-  /// older relay state (not the run's radio).
+  /// The status after the last step: in lockstep `status` made 3 when a step was
+  /// decided from an older relay state (not the run's radio); in real time unchanged.
   [[nodiscard]] int fold(int status) const;
   /// The closing line ("complete at step …: n samples delivered …").
   [[nodiscard]] std::string summary(int status) const;
@@ -126,6 +135,7 @@ class RadioNode {
   double relay_wait_s_;
   std::vector<std::string> relay_topics_;
   std::map<int, int> dies_at_step_;
+  bool realtime_ = false;
   std::vector<RadioRelayTrack> tracks_;
   long undelivered_ = 0, delivered_ = 0, delayed_ = 0;
   std::int64_t step_ = -1;

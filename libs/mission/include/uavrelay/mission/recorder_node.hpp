@@ -61,6 +61,7 @@ struct RecorderSettings {
   double range_m = 100000.0;
   bool plans_recorded = false;                  ///< the plans are recorded (MCAP): the last ones are waited for
   double last_plan_wait_s = 2.0;
+  bool late_columns = false;                    ///< real time: the trace's tracker<i>_late columns (collected_row)
 };
 
 class RecorderNode {

@@ -51,8 +51,11 @@ inline constexpr const char* kOutagesHeader = "scenario,range_m,algorithm,horizo
 [[nodiscard]] std::optional<SummaryRow> parse_summary_line(const std::string& line);
 /// The header line of the trace of `trackers` trackers. With several relays, after
 /// relay 1's columns: relay_alive, then relay<k>_x_m, _y_m, _heading_rad, _speed_mps,
-/// _alive for k = 2..K (one relay: no such column, the trace as before).
-[[nodiscard]] std::string trace_header(std::size_t trackers, std::size_t relays = 1);
+/// _alive for k = 2..K (one relay: no such column, the trace as before). `late`
+/// (real-time recordings): tracker<i>_late (and relay<k>_tracker<i>_late with several
+/// relays) before complete,missing; write_trace_row writes them when TraceRow::late is
+/// not empty.
+[[nodiscard]] std::string trace_header(std::size_t trackers, std::size_t relays = 1, bool late = false);
 /// Trace file name: <scenario>_<range_km>_<algorithm>_F<horizon>.csv, with _<radio>
 /// before .csv when the radio model is not ideal (runs of two radios never collide).
 [[nodiscard]] std::string trace_name(const SummaryRow& r, std::string_view radio = "ideal");
@@ -60,7 +63,7 @@ inline constexpr const char* kOutagesHeader = "scenario,range_m,algorithm,horizo
 /// "K2" ("K2-joint" for the centralised reference) after it ("disk_K2"; ideal: "K2"),
 /// so grids of both never collide. The experiment and the recorder name alike.
 [[nodiscard]] std::string trace_tag(std::string_view radio, int relays, Coordination coordination);
-void write_trace_header(std::ostream& out, std::size_t trackers, std::size_t relays = 1);
+void write_trace_header(std::ostream& out, std::size_t trackers, std::size_t relays = 1, bool late = false);
 void write_trace_row(std::ostream& out, const TraceRow& row);
 void write_trace(std::ostream& out, const RunResult& run, std::size_t trackers);
 

@@ -36,6 +36,12 @@ struct TraceRow {
   /// its estimates. A dead relay: not heard, age NaN.
   std::vector<std::vector<bool>> relay_heard;
   std::vector<std::vector<double>> relay_age_s;
+  /// Real-time recordings only (empty otherwise: no such columns): roster order, the
+  /// first live relay's telemetry due at this step that had not arrived when it fused
+  /// the step (with a simulated radio: delivered, but over the network after its step;
+  /// fused late if it comes). Several relays: `relay_late` [relay][tracker] too.
+  std::vector<bool> late;
+  std::vector<std::vector<bool>> relay_late;
   /// Several relays: how many of them planned this step without a peer's plan they
   /// needed (late or silent, its writer alive: PlanExchange::missed). In process
   /// always 0; over DDS in real time an event, in lockstep also in `missing`.

@@ -25,6 +25,10 @@ struct EstimatePart {
 struct RelayPart {
   std::optional<mobility::RelayState> state;        ///< this step's state; nothing: dead, or it did not come
   std::vector<std::optional<EstimatePart>> estimates;  ///< roster order; nothing: none for this tracker
+  /// Roster order: telemetry due at this step that had not reached the relay when it
+  /// fused the step (its state's missed_uav_ids; real time: fused late if it comes).
+  /// Empty: the row has no late columns (in process, lockstep).
+  std::vector<bool> late;
 };
 
 /// Builds rows step by step, keeping each relay's last state (a relay without a state
@@ -41,7 +45,7 @@ class RowAssembler {
   /// The row of `step`: `truth_m` the trackers' true positions (roster order), `relays`
   /// relay 1 first. Estimates, heard and ages are the first live relay's (one relay:
   /// its own, whatever came); with several relays every relay's heard and ages too.
-  /// Scored by score_fleet over the live relays, or score_step with one.
+  /// Late columns (TraceRow::late) when any part has them. Scored by score_fleet over the live relays, or score_step with one.
   [[nodiscard]] TraceRow row(int step, double t_s, std::vector<Vec2> truth_m, const std::vector<RelayPart>& relays);
 
  private:

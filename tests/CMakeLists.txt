@@ -106,6 +106,16 @@ if(NOT UAVRELAY_SANITIZE)
   add_test(NAME "services: ${scale_64}" COMMAND test_services "${scale_64}" -w NoTests)
   set_tests_properties("services: ${scale_64}" PROPERTIES LABELS "scale" RUN_SERIAL TRUE TIMEOUT 900 COST 9999
     SKIP_REGULAR_EXPRESSION "${UAVRELAY_SKIP_REGEX}")
+  # Many hosts (issue #34, item 3): 64 trackers over four network namespaces, 68 processes.
+  set(many_hosts "many hosts: 64 trackers over four network namespaces without multicast fly every step complete through the discovery server")
+  add_test(NAME "services: ${many_hosts}" COMMAND test_services "${many_hosts}" -w NoTests)
+  set_tests_properties("services: ${many_hosts}" PROPERTIES LABELS "scale;heavy" RUN_SERIAL TRUE TIMEOUT 1200 COST 9998
+    SKIP_REGULAR_EXPRESSION "${UAVRELAY_SKIP_REGEX}")
+  # Two 64-tracker missions on one host and domain: the second refused (about 140 processes).
+  set(port_mapping "port mapping: a second 64-tracker mission on the host and domain is refused with the cause and the first flies on")
+  add_test(NAME "services: ${port_mapping}" COMMAND test_services "${port_mapping}" -w NoTests)
+  set_tests_properties("services: ${port_mapping}" PROPERTIES LABELS "scale;heavy" RUN_SERIAL TRUE TIMEOUT 900 COST 9997
+    SKIP_REGULAR_EXPRESSION "${UAVRELAY_SKIP_REGEX}")
 endif()
 # The real-time link-cut test (hidden from the discovered tests, [.linkcut]) runs alone:
 # in real time its closed loop needs the CPU on time, and beside the others at twice the

@@ -141,6 +141,8 @@ std::unique_ptr<transport::Participant> join_mission(const Mission& m, const std
         m.config.domain_id, pname, m.qos_file, me, discovery_settings(d), sec, m.udp_receive_buffer_bytes});
   } catch (const transport::ProfilesError& e) {
     throw cli::UsageError(e.what());  // a configuration error: status 2
+  } catch (const transport::PortsExhaustedError& e) {
+    throw cli::UsageError(e.what());  // too many participants on this host and domain: status 2
   }
   for (const auto& w : p->warnings()) spdlog::warn("{}", w);
   // Discovery on a LAN answers a new participant within milliseconds; wait a little

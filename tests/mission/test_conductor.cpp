@@ -94,7 +94,7 @@ TEST_CASE("clock conductor: lockstep ticks every step once all reported, the las
     REQUIRE(ports.ticks[k].last == (k == 19));
     REQUIRE(ports.ticks[k].run_id == 0x1234);
   }
-  REQUIRE_THAT(ports.log, Contains("4 participants ready; 20 steps of 2 s, lockstep"));
+  REQUIRE_THAT(ports.log, Contains("4 participants ready after 0.0 s; 20 steps of 2 s, lockstep"));
 }
 
 TEST_CASE("clock conductor: STOP makes the current step the last, a silent UAV is lost and flown without, a silent recorder aborts",
@@ -139,6 +139,9 @@ TEST_CASE("clock conductor: start-up waits for everyone (and START when asked), 
     REQUIRE(r.end == End::kAborted);
     REQUIRE(ports.ticks.empty());
     REQUIRE_THAT(ports.log, Contains("error: participants not ready after 60 s: tracker2; aborting"));
+    // Meanwhile, every 10 s, whom it waits for (a stalled start is never silent).
+    REQUIRE_THAT(ports.log, Contains("3 of 4 participants ready after 10 s; waiting for tracker2"));
+    REQUIRE_THAT(ports.log, Contains("3 of 4 participants ready after 50 s; waiting for tracker2"));
   }
   {
     ConductorSettings s = settings(5);

@@ -1,6 +1,9 @@
 // Integration tests over loopback DDS: one process per UAV, a unique domain per
 // test, every process started here killed and reaped by pid when the test ends.
+#include <arpa/inet.h>
 #include <fcntl.h>
+#include <netinet/in.h>
+#include <sys/socket.h>
 #include <sched.h>
 #include <sys/stat.h>
 #include <unistd.h>
@@ -2722,6 +2725,119 @@ std::string fly_swarm(const std::string& name, const std::string& scenario_file,
   return log;
 }
 }  // namespace
+
+// Many hosts (issue #34, item 3): 64 tracker processes spread over four network
+// namespaces on one switch (16 each; the discovery server, clock, recorder and relay
+// in host 1), multicast dropped by nft in every host, discovery through the Fast DDS
+// discovery server only. Every row complete, nobody declared silent, the in-process
+// trace; the time until every participant was ready (the clock's line) is printed for
+// docs/performance.md. Hidden ([.multihost64]): its own ctest entry, alone, release only.
+TEST_CASE("many hosts: 64 trackers over four network namespaces without multicast fly every step complete through the discovery server",
+          "[.multihost64]") {
+  if (!can_make_namespaces()) UAVRELAY_SKIP(kNeedsNamespaces);
+  Hub hub(static_cast<int>(getpid() % 200) + 20, 4);
+  INFO("setup failed at: " << hub.failed);
+  REQUIRE(hub.ok);
+  const auto dir = fresh_dir("multihost-64");
+  const auto m = (dir / "mission.yaml").string();
+  std::ofstream(m) << "mission:\n  scenario_file: " << UAVRELAY_SOURCE_DIR << "/configs/scenarios/sixty-four-trackers.yaml\n"
+                   << "  scenario: \"1\"\n  range_km: 100\n  algorithm: single-hop\n  horizon: 1\n  seed: 1\n  steps: 300\n"
+                   << "  time: lockstep\n  domain_id: " << domain::many_hosts_64 << "\n  lease_s: 2.0\n"
+                   << "  out: " << (dir / "out").string() << "\n";
+  const std::string server = hub.addresses[0] + ":11811";
+  std::vector<std::unique_ptr<Process>> procs;
+  const auto in = [&](std::size_t host, std::vector<std::string> argv, const std::string& log) {
+    argv.insert(argv.begin(), {"/sbin/ip", "netns", "exec", hub.hosts[host]});
+    procs.push_back(std::make_unique<Process>(argv, (dir / log).string()));
+    return procs.back().get();
+  };
+  const auto with = [&](std::vector<std::string> argv) {
+    argv.insert(argv.end(), {"--discovery-server", server});
+    return argv;
+  };
+  in(0, {"fast-discovery-server", "-i", "0", "-l", hub.addresses[0], "-p", "11811"}, "server.log");
+  Process* recorder = in(0, with({bin("uavrelay-recorder"), "--config", m}), "recorder.log");
+  Process* relay = in(0, with({bin("uavrelay-relay"), "--config", m}), "relay.log");
+  std::vector<Process*> trackers;
+  for (int id = 1; id <= 64; ++id) {
+    trackers.push_back(in(static_cast<std::size_t>((id - 1) % 4), with({bin("uavrelay-tracker"), "--id", std::to_string(id), "--config", m}),
+                          "tracker" + std::to_string(id) + ".log"));
+  }
+  Process* clock = in(0, with({bin("uavrelay-clock"), "--config", m, "--startup-timeout-s", "240"}), "clock.log");
+  const int clock_rc = clock->wait(900);
+  const std::string clog = clock->log();
+  INFO(clog.substr(clog.size() > 6000 ? clog.size() - 6000 : 0));
+  REQUIRE(clock_rc == 0);
+  REQUIRE(recorder->wait(60) == 0);
+  REQUIRE(relay->wait(60) == 0);
+  for (auto* t : trackers) REQUIRE(t->wait(60) == 0);
+  REQUIRE_THAT(clog, !Contains("going on without it"));
+  // Nothing crossed by multicast: every host's nft dropped announcements, and nobody
+  // found anybody but through the server.
+  for (std::size_t i = 0; i < hub.hosts.size(); ++i) REQUIRE(hub.dropped(i) > 0);
+  REQUIRE_THAT(slurp(dir / "relay.log"), Contains("discovery: server (" + server + "), no multicast"));
+  const auto ready = clog.find("66 participants ready after ");
+  REQUIRE(ready != std::string::npos);
+  std::cout << "many hosts, 64 trackers over 4 namespaces: " << clog.substr(ready, clog.find(';', ready) - ready) << "\n";
+  const fs::path trace = dir / "out" / "traces" / "1_100_single-hop_F1.csv";
+  REQUIRE(count_lines(trace) == 301);
+  REQUIRE(slurp(trace) == in_process_trace(m));
+  REQUIRE(summary_of(dir / "out").totals.incomplete_steps == 0);
+}
+
+// More participants on one host and domain than the RTPS port mapping leaves (issue #34,
+// item 3): mission A (64 trackers, namespace alpha, its own discovery server, waiting
+// for START) holds 67 of the domain's ports; mission B (64 more, namespace bravo) on the
+// same domain cannot get one for each of its processes. Without the check Fast DDS ran
+// the last ones deaf (hearing discovery, never answered) and B hung until its clock's
+// start-up limit; now the first of them refuses to start (status 2) naming the domain
+// and the cause, and B's launcher stops B. A is untouched and then flies. Deterministic:
+// B starts once A waits for START (67 + 67 participants > the ~100 that fit). Hidden
+// ([.portmap]): its own ctest entry, alone, release pass only (about 140 processes).
+TEST_CASE("port mapping: a second 64-tracker mission on the host and domain is refused with the cause and the first flies on",
+          "[.portmap]") {
+  const auto dir = fresh_dir("portmap");
+  const auto a = dir / "a", b = dir / "b";
+  fs::create_directories(a), fs::create_directories(b);
+  int port = 0;
+  {  // a free port for A's discovery server, so that uavrelay-ctl reaches A through it
+    const int sock = ::socket(AF_INET, SOCK_DGRAM, 0);
+    sockaddr_in addr{};
+    addr.sin_family = AF_INET;
+    addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+    socklen_t len = sizeof addr;
+    REQUIRE(::bind(sock, reinterpret_cast<sockaddr*>(&addr), sizeof addr) == 0);
+    REQUIRE(::getsockname(sock, reinterpret_cast<sockaddr*>(&addr), &len) == 0);
+    port = ntohs(addr.sin_port);
+    ::close(sock);
+  }
+  const auto mission = [&](const fs::path& d, const std::string& extra) {
+    const auto path = (d / "mission.yaml").string();
+    std::ofstream(path) << "mission:\n  scenario_file: " << UAVRELAY_SOURCE_DIR << "/configs/scenarios/sixty-four-trackers.yaml\n"
+                        << "  scenario: \"1\"\n  range_km: 100\n  algorithm: single-hop\n  horizon: 1\n  seed: 1\n  steps: 100\n"
+                        << "  time: lockstep\n  domain_id: " << domain::port_mapping_refused << "\n  lease_s: 2.0\n" << extra
+                        << "  out: " << (d / "out").string() << "\n";
+    return path;
+  };
+  const auto ma = mission(a, "  namespace: alpha\n  start: command\n  discovery: server\n  discovery_servers: [\"127.0.0.1:" +
+                                 std::to_string(port) + "\"]\n");
+  const auto mb = mission(b, "  namespace: bravo\n");
+  Process first({bin("uavrelay-launch"), ma, "--no-plots", "--start-discovery-server"}, (a / "launch.log").string());
+  REQUIRE(eventually([&] { return first.log().find("waiting for a START command") != std::string::npos; }, 300));
+  Process second({bin("uavrelay-launch"), mb, "--no-plots"}, (b / "launch.log").string());
+  const int second_rc = second.wait(300);
+  INFO(second.log().substr(second.log().size() > 6000 ? second.log().size() - 6000 : 0));
+  REQUIRE(second_rc == 2);
+  REQUIRE_THAT(second.log(), Contains("got no RTPS unicast port on DDS domain " + std::to_string(domain::port_mapping_refused)));
+  REQUIRE_THAT(second.log(), Contains("fly the other mission on another domain_id"));
+  REQUIRE_THAT(second.log(), Contains("refused to start (exit 2"));
+  // A never noticed: START, and it flies every step complete.
+  REQUIRE(ctl(ma, {"start"}, a / "start.log") == 0);
+  const int first_rc = first.wait(300);
+  INFO(first.log().substr(first.log().size() > 6000 ? first.log().size() - 6000 : 0));
+  REQUIRE(first_rc == 0);
+  REQUIRE_THAT(first.log(), Contains("100 of 100 steps recorded (0 incomplete"));
+}
 
 // The largest swarm with multicast discovery: 32 tracker processes, the relay, the
 // recorder and the clock (35 participants) in lockstep with the default window of 3.

@@ -10,6 +10,10 @@ namespace uavrelay::mission {
 
 using Level = ConductorPorts::Level;
 
+namespace {
+constexpr double kSayWaitingEvery_s = 10.0;  ///< a slow start-up names whom it waits for this often
+}  // namespace
+
 ClockConductor::ClockConductor(ConductorPorts& ports, ConductorSettings settings)
     : ports_(ports), settings_(std::move(settings)), barrier_(settings_.barrier), timing_(settings_.barrier.window) {}
 
@@ -54,7 +58,8 @@ ConductorResult ClockConductor::run() {
   };
   const auto& s = settings_;
   // Start when everyone is ready (each announces step -1 until the first tick).
-  const double start_deadline = ports_.now_s() + s.startup_timeout_s;
+  const double started_s = ports_.now_s(), start_deadline = started_s + s.startup_timeout_s;
+  double next_said_s = started_s + kSayWaitingEvery_s;
   for (;;) {
     drain();
     const bool settled = ports_.startup_settled();
@@ -65,6 +70,12 @@ ConductorResult ClockConductor::run() {
     const std::string waiting = missing.empty() ? std::string("the clock's start probes (secure start)")
                                                 : fmt::format("{}", fmt::join(missing, ", "));
     ports_.health(ConductorHealth::kStarting, "waiting for " + waiting);
+    if (ports_.now_s() >= next_said_s) {  // a slow start says whom it waits for
+      ports_.say(Level::kInfo, fmt::format("{} of {} participants ready after {:.0f} s; waiting for {}",
+                                           s.barrier.participants.size() - missing.size(), s.barrier.participants.size(),
+                                           ports_.now_s() - started_s, waiting));
+      next_said_s += kSayWaitingEvery_s;
+    }
     if (ports_.now_s() > start_deadline) {
       ports_.say(Level::kError, fmt::format("participants not ready after {:.0f} s: {}; aborting", s.startup_timeout_s, waiting));
       return ended(ConductorResult::End::kAborted);
@@ -83,7 +94,8 @@ ConductorResult ClockConductor::run() {
   // No settling time: every topic a late match could lose data on is TRANSIENT_LOCAL
   // (ticks, telemetry, truth, relay state), and the relay reports ready only once its
   // VOLATILE writers (estimates, plan) matched the recorder.
-  ports_.say(Level::kInfo, fmt::format("{} participants ready; {} steps of {:g} s, {}", s.barrier.participants.size(), s.steps, s.step_s,
+  ports_.say(Level::kInfo, fmt::format("{} participants ready after {:.1f} s; {} steps of {:g} s, {}", s.barrier.participants.size(),
+                                       ports_.now_s() - started_s, s.steps, s.step_s,
                                 s.lockstep ? std::string("lockstep") : fmt::format("real time x{:g}", s.time_scale)));
   std::tie(out.run_id, out.start_utc_ns) = ports_.draw_run();
   const double t_start = ports_.now_s();

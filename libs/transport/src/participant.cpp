@@ -16,6 +16,7 @@
 #include <filesystem>
 #include <fstream>
 #include <mutex>
+#include <set>
 #include <sstream>
 
 namespace uavrelay::transport {
@@ -198,6 +199,49 @@ class Participant::Discovery : public dds::DomainParticipantListener {
   std::map<std::string, Reader> readers_;  ///< remote readers, by GUID
 };
 
+std::vector<int> own_udp_ports() {
+  namespace fs = std::filesystem;
+  std::set<unsigned long> inodes;
+  std::error_code ec;
+  for (const auto& fd : fs::directory_iterator("/proc/self/fd", ec)) {
+    const auto target = fs::read_symlink(fd.path(), ec).string();
+    if (target.rfind("socket:[", 0) == 0) inodes.insert(std::stoul(target.substr(8)));
+  }
+  std::vector<int> ports;
+  for (const char* table : {"/proc/self/net/udp", "/proc/self/net/udp6"}) {
+    std::ifstream in(table);
+    std::string line;
+    std::getline(in, line);  // the header
+    while (std::getline(in, line)) {
+      // sl local_address rem_address st tx_queue:rx_queue tr:tm->when retrnsmt uid timeout inode
+      std::istringstream f(line);
+      std::string sl, local, remote, st, queues, timer, retr, uid, timeout;
+      unsigned long inode = 0;
+      if (!(f >> sl >> local >> remote >> st >> queues >> timer >> retr >> uid >> timeout >> inode)) continue;
+      const auto colon = local.rfind(':');
+      if (colon == std::string::npos || inodes.count(inode) == 0) continue;
+      ports.push_back(static_cast<int>(std::stoul(local.substr(colon + 1), nullptr, 16)));
+    }
+  }
+  std::sort(ports.begin(), ports.end());
+  return ports;
+}
+
+namespace {
+
+/// Whether the participant's transports include UDP and its unicast metatraffic port
+/// comes from the RTPS port mapping (no locators set by hand).
+bool port_mapped_udp(const dds::DomainParticipantQos& q) {
+  if (!q.wire_protocol().builtin.metatrafficUnicastLocatorList.empty()) return false;
+  if (q.transport().use_builtin_transports) return true;  // (the builtin set includes UDPv4)
+  for (const auto& t : q.transport().user_transports) {
+    if (std::dynamic_pointer_cast<eprosima::fastdds::rtps::UDPTransportDescriptor>(t) != nullptr) return true;
+  }
+  return false;
+}
+
+}  // namespace
+
 Participant::Participant(const ParticipantSettings& s) {
   auto* factory = dds::DomainParticipantFactory::get_instance();
   // UAVRELAY_DDS_LOG=warning: Fast DDS's own warnings too (default: its errors only).
@@ -229,6 +273,24 @@ Participant::Participant(const ParticipantSettings& s) {
                          (s.security.enabled() ? " (DDS Security refused its identity, permissions or governance: "
                                                  "Fast DDS's SECURITY log lines above say which)"
                                                : ""));
+  }
+  // The RTPS port mapping (DDSI-RTPS 9.6.1.1, Fast DDS's defaults): the ports of domain d
+  // start at 7400 + 250 d, a participant's unicast ones at + 10 + 2 i. A participant
+  // that got none of them is deaf; refuse it here rather than let the mission hang.
+  if (port_mapped_udp(participant_->get_qos())) {
+    const int base = 7400 + 250 * s.domain_id, first = base + 10, last = base + 249;
+    const auto ports = own_udp_ports();
+    if (std::none_of(ports.begin(), ports.end(), [&](int p) { return p >= first && p <= last; })) {
+      participant_->set_listener(nullptr);
+      dds::DomainParticipantFactory::get_instance()->delete_participant(participant_);
+      participant_ = nullptr;
+      throw PortsExhaustedError(
+          "participant '" + s.name + "' got no RTPS unicast port on DDS domain " + std::to_string(s.domain_id) +
+          ": every port it tried of the domain's range on this host (" + std::to_string(first) + ".." + std::to_string(last) +
+          ", the RTPS port mapping) is taken, so it would hear discovery and never be answered. About 100 participants fit on "
+          "one host and domain (Fast DDS tries 100 ports): fly the other mission on another domain_id, or fewer processes on "
+          "this host");
+    }
   }
   std::ostringstream own;
   own << participant_->guid().guidPrefix;

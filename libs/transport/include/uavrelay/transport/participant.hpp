@@ -43,6 +43,19 @@ class ProfilesError : public TransportError {
   using TransportError::TransportError;
 };
 
+/// The participant got no RTPS unicast port: every port the RTPS port mapping gives
+/// participants of this domain on this host is taken (DDSI-RTPS 9.6.1.1; Fast DDS tries
+/// 100 of them), so Fast DDS would run it deaf: it hears multicast discovery and is never
+/// answered. A configuration error (too many participants on one host and domain).
+class PortsExhaustedError : public TransportError {
+ public:
+  using TransportError::TransportError;
+};
+
+/// The UDP ports (IPv4 and IPv6) sockets of this process are bound to, from
+/// /proc/self/net/udp{,6} and /proc/self/fd.
+[[nodiscard]] std::vector<int> own_udp_ports();
+
 /// How the participant finds the others. Multicast is RTPS simple discovery as the XML
 /// profile has it; the other two send no discovery multicast at all.
 struct DiscoverySettings {

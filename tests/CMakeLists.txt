@@ -94,28 +94,22 @@ add_test(NAME "autopilot: idl/px4_msgs has upstream px4_msgs v1.15.4's fields, t
 uavrelay_test(services SOURCES services/test_services.cpp
   DEPS uavrelay::config uavrelay::sim uavrelay::transport uavrelay::msgs uavrelay::service_common
   ENV "ASAN_OPTIONS=new_delete_type_mismatch=0")
-# The swarm-scale tests (hidden from the discovered tests): 35 and 67 processes, so alone
-# (RUN_SERIAL), and in the release pass only (under ASan 35 processes take ~20 GB).
+# The swarm-scale tests (hidden from the discovered tests): 35 to 140 processes, so alone
+# (RUN_SERIAL), and in the release pass only (under ASan 35 processes take ~20 GB). COST
+# orders them first, before the heavy tests start (a RUN_SERIAL test waits for every
+# running one).
+function(uavrelay_swarm_test case labels cost)
+  add_test(NAME "services: ${case}" COMMAND test_services "${case}" -w NoTests)
+  set_tests_properties("services: ${case}" PROPERTIES LABELS "${labels}" RUN_SERIAL TRUE TIMEOUT 900 COST ${cost}
+    SKIP_REGULAR_EXPRESSION "${UAVRELAY_SKIP_REGEX}")
+endfunction()
 if(NOT UAVRELAY_SANITIZE)
-  set(scale_test "swarm scale: 32 tracker processes in lockstep fly every step complete with nobody declared silent and the in-process trace")
-  add_test(NAME "services: ${scale_test}" COMMAND test_services "${scale_test}" -w NoTests)
-  # COST: first, before the heavy tests start (a RUN_SERIAL test waits for every running one).
-  set_tests_properties("services: ${scale_test}" PROPERTIES LABELS "scale" RUN_SERIAL TRUE TIMEOUT 900 COST 10000
-    SKIP_REGULAR_EXPRESSION "${UAVRELAY_SKIP_REGEX}")
-  set(scale_64 "swarm scale: 64 tracker processes in lockstep through the launch's discovery server fly every step complete and the in-process trace")
-  add_test(NAME "services: ${scale_64}" COMMAND test_services "${scale_64}" -w NoTests)
-  set_tests_properties("services: ${scale_64}" PROPERTIES LABELS "scale" RUN_SERIAL TRUE TIMEOUT 900 COST 9999
-    SKIP_REGULAR_EXPRESSION "${UAVRELAY_SKIP_REGEX}")
+  uavrelay_swarm_test("swarm scale: 32 tracker processes in lockstep fly every step complete with nobody declared silent and the in-process trace" scale 10000)
+  uavrelay_swarm_test("swarm scale: 64 tracker processes in lockstep through the launch's discovery server fly every step complete and the in-process trace" scale 9999)
   # Many hosts (issue #34, item 3): 64 trackers over four network namespaces, 68 processes.
-  set(many_hosts "many hosts: 64 trackers over four network namespaces without multicast fly every step complete through the discovery server")
-  add_test(NAME "services: ${many_hosts}" COMMAND test_services "${many_hosts}" -w NoTests)
-  set_tests_properties("services: ${many_hosts}" PROPERTIES LABELS "scale;heavy" RUN_SERIAL TRUE TIMEOUT 1200 COST 9998
-    SKIP_REGULAR_EXPRESSION "${UAVRELAY_SKIP_REGEX}")
+  uavrelay_swarm_test("many hosts: 64 trackers over four network namespaces without multicast fly every step complete through the discovery server" "scale;heavy" 9998)
   # Two 64-tracker missions on one host and domain: the second refused (about 140 processes).
-  set(port_mapping "port mapping: a second 64-tracker mission on the host and domain is refused with the cause and the first flies on")
-  add_test(NAME "services: ${port_mapping}" COMMAND test_services "${port_mapping}" -w NoTests)
-  set_tests_properties("services: ${port_mapping}" PROPERTIES LABELS "scale;heavy" RUN_SERIAL TRUE TIMEOUT 900 COST 9997
-    SKIP_REGULAR_EXPRESSION "${UAVRELAY_SKIP_REGEX}")
+  uavrelay_swarm_test("port mapping: a second 64-tracker mission on the host and domain is refused with the cause and the first flies on" "scale;heavy" 9997)
 endif()
 # The real-time link-cut test (hidden from the discovered tests, [.linkcut]) runs alone:
 # in real time its closed loop needs the CPU on time, and beside the others at twice the

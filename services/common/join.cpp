@@ -138,7 +138,8 @@ std::unique_ptr<transport::Participant> join_mission(const Mission& m, const std
   std::unique_ptr<transport::Participant> p;
   try {
     p = std::make_unique<transport::Participant>(transport::ParticipantSettings{
-        m.config.domain_id, pname, m.qos_file, me, discovery_settings(d), sec, m.udp_receive_buffer_bytes});
+        m.config.domain_id, pname, m.qos_file, me, discovery_settings(d), sec, m.udp_receive_buffer_bytes,
+        transport::link_settings(m.config.low_bandwidth)});
   } catch (const transport::ProfilesError& e) {
     throw cli::UsageError(e.what());  // a configuration error: status 2
   } catch (const transport::PortsExhaustedError& e) {

@@ -249,13 +249,18 @@ scenario:
   REQUIRE_THAT(where_mission("mission:\n  origin: {lat_deg: 1, lon_deg: 2, alt_m: 3, datum: wgs84}\n"),
                Contains("mission.origin.datum: unknown key"));
   const std::string root = UAVRELAY_SOURCE_DIR;
-  for (const char* f : {"paper", "eight-trackers", "sixteen-trackers", "radio", "eight-trackers-two-relays"}) {
+  for (const char* f : {"paper", "eight-trackers", "sixteen-trackers", "radio", "eight-trackers-two-relays", "low-bandwidth"}) {
     const auto mm = load_mission(root + "/configs/missions/" + f + ".yaml");
     const auto names = scenario_names(mm.scenario);
     REQUIRE(std::find(names.begin(), names.end(), mm.scenario_id) != names.end());
     REQUIRE(build_trajectories(mm.scenario).size() == names.size());
   }
   REQUIRE(load_mission(root + "/configs/missions/eight-trackers-two-relays.yaml").scenario.relays == 2);
+  // mission.link: the low-bandwidth mission says so; lan is the default; anything else is refused at the key.
+  REQUIRE(load_mission(root + "/configs/missions/low-bandwidth.yaml").low_bandwidth);
+  REQUIRE_FALSE(load_mission(root + "/configs/missions/sixteen-trackers.yaml").low_bandwidth);
+  REQUIRE_FALSE(parse_mission("mission:\n  steps: 5\n  link: lan\n", "m.yaml").low_bandwidth);
+  REQUIRE_THAT(where_mission("mission:\n  link: radio\n"), Contains("m.yaml:2:9: mission.link: must be lan or low_bandwidth; got 'radio'"));
 }
 
 TEST_CASE("a flight log bounds steps: fewer truncate, more are an error at the steps key, before any run",

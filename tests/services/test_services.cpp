@@ -2863,6 +2863,37 @@ TEST_CASE("swarm scale: 64 tracker processes in lockstep through the launch's di
   REQUIRE_THAT(log, Contains("66 participants ready"));
 }
 
+// mission.link: low_bandwidth (issue #34, item 2): the participant announces itself every
+// 5 s within a lease of 20 s, AUTOMATIC liveliness is asserted every 5 s within 10 s on
+// writers and readers (a profile's infinite lease stays infinite), reliable writers
+// heartbeat every 0.5 s; everything else is the profile's. The lan link changes nothing.
+TEST_CASE("link settings: the low-bandwidth link slows announcements, liveliness and heartbeats, and nothing else",
+          "[services][transport]") {
+  namespace um = uavrelay_msgs::msg;
+  const transport::Topics t;
+  transport::Participant lan({domain::link_settings, "link-lan", qos_file(), "", {}, {}, 0, transport::link_settings(false)});
+  transport::Participant low({domain::link_settings, "link-low", qos_file(), "", {}, {}, 0, transport::link_settings(true)});
+  REQUIRE(low.raw()->get_qos().wire_protocol().builtin.discovery_config.leaseDuration.seconds == 20);
+  REQUIRE(low.raw()->get_qos().wire_protocol().builtin.discovery_config.leaseDuration_announcementperiod.seconds == 5);
+  REQUIRE(lan.raw()->get_qos().wire_protocol().builtin.discovery_config.leaseDuration.seconds == 3);  // the profile's
+  auto w_lan = lan.writer<TelemetryPubSub>(t.telemetry(1), transport::kTelemetryQos);
+  auto w_low = low.writer<TelemetryPubSub>(t.telemetry(2), transport::kTelemetryQos);
+  const auto& ql = w_lan.raw()->get_qos();
+  const auto& qw = w_low.raw()->get_qos();
+  CHECK(ql.liveliness().lease_duration.seconds == 2);
+  CHECK(qw.liveliness().lease_duration.seconds == 10);
+  CHECK(qw.liveliness().announcement_period.seconds == 5);
+  CHECK(ql.reliable_writer_qos().times.heartbeatPeriod.nanosec == 50000000u);
+  CHECK(qw.reliable_writer_qos().times.heartbeatPeriod.seconds == 0);
+  CHECK(qw.reliable_writer_qos().times.heartbeatPeriod.nanosec == 500000000u);
+  CHECK(qw.history().depth == ql.history().depth);          // the rest is the profile's
+  CHECK(qw.durability().kind == ql.durability().kind);
+  auto r_low = low.reader<TelemetryPubSub>(t.telemetry(1), transport::kTelemetryQos);
+  CHECK(r_low.raw()->get_qos().liveliness().lease_duration.seconds == 10);
+  auto plan_low = low.writer<um::RelayPlanPubSubType>(t.relay_plan(), transport::kRelayOutputQos);
+  CHECK(plan_low.raw()->get_qos().liveliness().lease_duration == eprosima::fastrtps::c_TimeInfinite);  // none asked: none
+}
+
 TEST_CASE("UDP receive buffers: a fleet's request above net.core.rmem_max is said, one within it is not",
           "[services][transport]") {
   long long rmem_max = 0;

@@ -707,6 +707,11 @@ MissionConfig parse_mission(const std::string& yaml, const std::string& file) {
     m.lockstep_window = int_at_least(v, 1);
     if (m.lockstep_window > 3) v.fail("must be <= 3 (the clock topic keeps 4 ticks)");
   }
+  if (auto v = s.at("link"); v.defined()) {
+    const std::string l = v.as_string();
+    if (l != "lan" && l != "low_bandwidth") v.fail("must be lan or low_bandwidth; got '" + l + "'");
+    m.low_bandwidth = l == "low_bandwidth";
+  }
   if (auto v = s.at("qos_file"); v.defined()) {
     std::filesystem::path p(v.as_string());
     if (p.is_relative()) p = std::filesystem::path(file).parent_path() / p;

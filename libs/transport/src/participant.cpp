@@ -227,7 +227,25 @@ std::vector<int> own_udp_ports() {
   return ports;
 }
 
+LinkSettings link_settings(bool low) {
+  if (!low) return {};
+  return {5.0, 20.0, 10.0, 5.0, 0.5};
+}
+
 namespace {
+
+eprosima::fastrtps::Duration_t duration_of(double s) {
+  const auto whole = static_cast<std::int32_t>(s);
+  return {whole, static_cast<std::uint32_t>((s - whole) * 1e9)};
+}
+
+/// A profile's liveliness made the link's (AUTOMATIC, finite leases only: a profile that
+/// asks for none keeps none).
+void apply_link(dds::LivelinessQosPolicy& l, const LinkSettings& link, bool writer) {
+  if (l.kind != dds::AUTOMATIC_LIVELINESS_QOS || l.lease_duration == eprosima::fastrtps::c_TimeInfinite) return;
+  if (link.liveliness_lease_s > 0) l.lease_duration = duration_of(link.liveliness_lease_s);
+  if (writer && link.liveliness_announce_s > 0) l.announcement_period = duration_of(link.liveliness_announce_s);
+}
 
 /// Whether the participant's transports include UDP and its unicast metatraffic port
 /// comes from the RTPS port mapping (no locators set by hand).
@@ -261,6 +279,11 @@ Participant::Participant(const ParticipantSettings& s) {
   }
   qos.name(s.name);
   apply_discovery(s.discovery, qos);
+  link_ = s.link;
+  if (link_.participant_lease_s > 0) qos.wire_protocol().builtin.discovery_config.leaseDuration = duration_of(link_.participant_lease_s);
+  if (link_.participant_announce_s > 0) {
+    qos.wire_protocol().builtin.discovery_config.leaseDuration_announcementperiod = duration_of(link_.participant_announce_s);
+  }
   if (s.receive_buffer_bytes > 0) apply_receive_buffer(s.receive_buffer_bytes, qos, warnings_);
   apply_security(s.security, qos);
   if (!s.user_data.empty()) qos.user_data().data_vec(std::vector<eprosima::fastrtps::rtps::octet>(s.user_data.begin(), s.user_data.end()));
@@ -353,10 +376,16 @@ void deepen(Qos& qos, History history) {
 dds::DataWriter* Participant::create_writer(dds::Topic* topic, const std::string& profile, History history) {
   dds::DataWriter* w = nullptr;
   dds::DataWriterQos qos;
-  // The profile's own path unless the fleet needs a deeper history than it has.
-  if (history.min_depth > 0 && publisher_->get_datawriter_qos_from_profile(profile, qos) == ReturnCode_t::RETCODE_OK &&
-      qos.history().kind == dds::KEEP_LAST_HISTORY_QOS && qos.history().depth < history.min_depth) {
-    deepen(qos, history);
+  // The profile's own path unless the fleet needs a deeper history than it has, or the
+  // link changes it.
+  const bool deeper = history.min_depth > 0 && publisher_->get_datawriter_qos_from_profile(profile, qos) == ReturnCode_t::RETCODE_OK &&
+                      qos.history().kind == dds::KEEP_LAST_HISTORY_QOS && qos.history().depth < history.min_depth;
+  if (deeper || (link_.any() && publisher_->get_datawriter_qos_from_profile(profile, qos) == ReturnCode_t::RETCODE_OK)) {
+    if (deeper) deepen(qos, history);
+    apply_link(qos.liveliness(), link_, true);
+    if (link_.heartbeat_s > 0 && qos.reliability().kind == dds::RELIABLE_RELIABILITY_QOS) {
+      qos.reliable_writer_qos().times.heartbeatPeriod = duration_of(link_.heartbeat_s);
+    }
     w = publisher_->create_datawriter(topic, qos);
   } else {
     w = publisher_->create_datawriter_with_profile(topic, profile);
@@ -368,9 +397,11 @@ dds::DataWriter* Participant::create_writer(dds::Topic* topic, const std::string
 dds::DataReader* Participant::create_reader(dds::Topic* topic, const std::string& profile, History history) {
   dds::DataReader* r = nullptr;
   dds::DataReaderQos qos;
-  if (history.min_depth > 0 && subscriber_->get_datareader_qos_from_profile(profile, qos) == ReturnCode_t::RETCODE_OK &&
-      qos.history().kind == dds::KEEP_LAST_HISTORY_QOS && qos.history().depth < history.min_depth) {
-    deepen(qos, history);
+  const bool deeper = history.min_depth > 0 && subscriber_->get_datareader_qos_from_profile(profile, qos) == ReturnCode_t::RETCODE_OK &&
+                      qos.history().kind == dds::KEEP_LAST_HISTORY_QOS && qos.history().depth < history.min_depth;
+  if (deeper || (link_.any() && subscriber_->get_datareader_qos_from_profile(profile, qos) == ReturnCode_t::RETCODE_OK)) {
+    if (deeper) deepen(qos, history);
+    apply_link(qos.liveliness(), link_, false);
     r = subscriber_->create_datareader(topic, qos);
   } else {
     r = subscriber_->create_datareader_with_profile(topic, profile);

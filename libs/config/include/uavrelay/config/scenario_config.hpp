@@ -179,6 +179,9 @@ struct MissionConfig {
   /// next step while the relay plans; the trace is the same).
   int lockstep_window = 3;
   std::string qos_file;              ///< XML QoS profiles (empty: <share>/uavrelay/dds/uavrelay_qos.xml)
+  /// mission.link: lan (the profile as it is) or low_bandwidth (discovery, liveliness and
+  /// heartbeats slowed for narrow radio links: docs/deploy.md, "A low-bandwidth link").
+  bool low_bandwidth = false;
   std::string out_dir = "results/mission";
   /// mission.security: DDS Security with the identities in this directory (relative
   /// paths from the mission file's); empty: off. Layout: security::fleet_files.

@@ -91,6 +91,25 @@ struct SecuritySettings {
 /// are seen: services/common/service.cpp).
 inline constexpr int kMaxDomainId = 230;
 
+/// What a narrow link changes in the QoS profile (0: the profile's own value): the
+/// participant's announcements and lease, the AUTOMATIC liveliness of writers and readers,
+/// and reliable writers' heartbeat period. link_settings(true) is mission.link:
+/// low_bandwidth (docs/deploy.md, "A low-bandwidth link").
+struct LinkSettings {
+  double participant_announce_s = 0.0;
+  double participant_lease_s = 0.0;
+  double liveliness_lease_s = 0.0;
+  double liveliness_announce_s = 0.0;
+  double heartbeat_s = 0.0;
+  [[nodiscard]] bool any() const {
+    return participant_announce_s > 0 || participant_lease_s > 0 || liveliness_lease_s > 0 || liveliness_announce_s > 0 ||
+           heartbeat_s > 0;
+  }
+};
+/// The low-bandwidth link's settings (`low` false: none): announcements every 5 s with a
+/// lease of 20 s, writers' liveliness asserted every 5 s within 10 s, heartbeats every 0.5 s.
+[[nodiscard]] LinkSettings link_settings(bool low);
+
 struct ParticipantSettings {
   int domain_id = 0;           ///< 0..230
   std::string name;            ///< participant name (shows in discovery tools)
@@ -102,6 +121,7 @@ struct ParticipantSettings {
   /// fleets whose discovery bursts overflow the kernel's default (mission::udp_receive_buffer_bytes).
   /// The kernel caps it at net.core.rmem_max: warnings() then says so.
   int receive_buffer_bytes = 0;
+  LinkSettings link{};         ///< default: the profile as it is
 };
 
 /// Another participant seen in discovery.
@@ -290,6 +310,7 @@ class Participant {
   dds::Subscriber* subscriber_ = nullptr;
   std::map<std::string, dds::Topic*> topics_;
   std::vector<std::string> warnings_;
+  LinkSettings link_;
 };
 
 /// Waits for samples on the attached readers. A listener on each reader only counts

@@ -103,7 +103,7 @@ class RecordingFiles {
       }
     }
     const std::int64_t steps = static_cast<std::int64_t>(m_.trajectory.steps());
-    row_.totals = sim::summarize(node.run());
+    row_.totals = node.summary();
     const bool partial = row_.totals.steps < steps;
     row_.status = partial ? sim::RunStatus::kPartial
                           : (row_.totals.incomplete_steps > 0 ? sim::RunStatus::kIncomplete : sim::RunStatus::kComplete);

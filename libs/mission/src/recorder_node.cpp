@@ -29,7 +29,7 @@ void RecorderNode::write(const CollectedStep& c) {
                            fmt::join(c.missing, ", ")));
   }
   ports_.write_row(r);
-  run_.rows.push_back(std::move(r));
+  tally_.add(r);  // (the row itself is not kept: a long mission's memory stays flat)
 }
 
 void RecorderNode::take() {
@@ -40,7 +40,7 @@ void RecorderNode::take() {
   for (const auto& e : in.estimates) collector_.offer(e);
   for (const auto& p : in.plans) {
     last_plan_step_.at(p.relay) = std::max(last_plan_step_[p.relay], p.step);
-    run_.plan_ms.push_back(p.compute_ms);  // every relay's planning time
+    plan_ms_.push_back(p.compute_ms);  // every relay's planning time
   }
   for (const auto& ev : collector_.take_events()) {
     if (ev.kind == CollectorEvent::Kind::kLost) {
@@ -75,8 +75,8 @@ int RecorderNode::finish(int end_status) {
   }
   // The relay publishes a step's plan after its state: give the last one a while to
   // arrive, so the recording has it too.
-  if (st == ok && settings_.plans_recorded && !run_.rows.empty()) {
-    const std::int64_t want = run_.rows.back().step;
+  if (st == ok && settings_.plans_recorded && tally_.last_step()) {
+    const std::int64_t want = *tally_.last_step();
     const auto oldest = [&] { return *std::min_element(last_plan_step_.begin(), last_plan_step_.end()); };
     for (const double until = ports_.now_s() + settings_.last_plan_wait_s; oldest() < want && ports_.now_s() < until;) {
       ports_.wait(0.02, 1);
@@ -97,8 +97,7 @@ int RecorderNode::finish(int end_status) {
 }
 
 int RecorderNode::status(int status) const {
-  const auto incomplete = std::count_if(run_.rows.begin(), run_.rows.end(), [](const auto& r) { return !r.missing.empty(); });
-  return recording_status(status, static_cast<long>(incomplete), recording_incomplete_);
+  return recording_status(status, tally_.summary().incomplete_steps, recording_incomplete_);
 }
 
 }  // namespace uavrelay::mission

@@ -297,26 +297,39 @@ RunResult run_paper(const mobility::Trajectory& truth, const AveragedEstimates& 
   return out;
 }
 
-RunSummary summarize(const RunResult& run) {
-  RunSummary s;
-  for (const TraceRow& r : run.rows) {
-    ++s.steps;
-    s.star_connected_steps += r.score.star_connected ? 1 : 0;
-    s.graph_connected_steps += r.score.graph_connected ? 1 : 0;
-    s.star_feasible_steps += r.score.star_feasible ? 1 : 0;
-    s.graph_feasible_steps += r.score.graph_feasible ? 1 : 0;
-    s.incomplete_steps += r.missing.empty() ? 0 : 1;
-    s.plans_missed += r.plans_missed;
-  }
-  for (const Outage& o : find_outages(run)) {
-    ++s.outages;
-    if (o.regained) {
+void RunTally::add(const TraceRow& r) {
+  RunSummary& s = totals_;
+  ++s.steps;
+  s.star_connected_steps += r.score.star_connected ? 1 : 0;
+  s.graph_connected_steps += r.score.graph_connected ? 1 : 0;
+  s.star_feasible_steps += r.score.star_feasible ? 1 : 0;
+  s.graph_feasible_steps += r.score.graph_feasible ? 1 : 0;
+  s.incomplete_steps += r.missing.empty() ? 0 : 1;
+  s.plans_missed += r.plans_missed;
+  last_step_ = r.step;
+  // Outages: maximal runs of steps whose network is not connected.
+  if (r.score.graph_connected) {
+    if (in_outage_) {
+      outages_.back().regained = true;
       ++s.regained_outages;
-      s.reconnect_steps += o.steps;
+      s.reconnect_steps += outages_.back().steps;
     }
+    in_outage_ = false;
+    return;
   }
-  if (!run.plan_ms.empty()) {
-    std::vector<double> t = run.plan_ms;
+  if (!in_outage_) {
+    outages_.push_back(Outage{r.step, 0, false, 0});
+    ++s.outages;
+  }
+  in_outage_ = true;
+  ++outages_.back().steps;
+  outages_.back().feasible_steps += r.score.graph_feasible ? 1 : 0;
+}
+
+RunSummary RunTally::summary(const std::vector<double>& plan_ms) const {
+  RunSummary s = totals_;
+  if (!plan_ms.empty()) {
+    std::vector<double> t = plan_ms;
     const auto mid = t.begin() + static_cast<long>(t.size() / 2);
     std::nth_element(t.begin(), mid, t.end());
     s.plan_ms_median = *mid;
@@ -328,21 +341,16 @@ RunSummary summarize(const RunResult& run) {
   return s;
 }
 
+RunSummary summarize(const RunResult& run) {
+  RunTally tally;
+  for (const TraceRow& r : run.rows) tally.add(r);
+  return tally.summary(run.plan_ms);
+}
+
 std::vector<Outage> find_outages(const RunResult& run) {
-  std::vector<Outage> out;
-  bool in_outage = false;
-  for (const TraceRow& r : run.rows) {
-    if (r.score.graph_connected) {
-      if (in_outage) out.back().regained = true;
-      in_outage = false;
-      continue;
-    }
-    if (!in_outage) out.push_back(Outage{r.step, 0, false, 0});
-    in_outage = true;
-    ++out.back().steps;
-    out.back().feasible_steps += r.score.graph_feasible ? 1 : 0;
-  }
-  return out;
+  RunTally tally;
+  for (const TraceRow& r : run.rows) tally.add(r);
+  return tally.outages();
 }
 
 }  // namespace uavrelay::sim

@@ -80,7 +80,8 @@ class RecorderNode {
   /// 3 when a row is marked or the recording lacks data (a relay's last plan), else `status`.
   [[nodiscard]] int status(int status) const;
 
-  [[nodiscard]] const sim::RunResult& run() const { return run_; }
+  /// The recording's totals (summary.csv), from every row written (sim::RunTally).
+  [[nodiscard]] sim::RunSummary summary() const { return tally_.summary(plan_ms_); }
   [[nodiscard]] long late() const { return collector_.late(); }
 
  private:
@@ -91,7 +92,8 @@ class RecorderNode {
   RecorderSettings settings_;
   StepCollector collector_;
   sim::RowAssembler assembler_;
-  sim::RunResult run_;
+  sim::RunTally tally_;
+  std::vector<double> plan_ms_;  ///< every relay step's planning time (8 bytes a step: the median needs them all)
   std::vector<std::int64_t> last_plan_step_;
   std::int64_t last_step_ = -1;
   bool recording_incomplete_ = false;

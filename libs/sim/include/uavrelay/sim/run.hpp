@@ -5,6 +5,7 @@
 #include <atomic>
 #include <cstdint>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -152,5 +153,22 @@ struct Outage {
 };
 /// Every outage of `run`, in step order.
 [[nodiscard]] std::vector<Outage> find_outages(const RunResult& run);
+
+/// summarize() and find_outages() one row at a time, keeping no row (a recorder of a
+/// long mission keeps this, not its rows: memory does not grow with the steps).
+class RunTally {
+ public:
+  void add(const TraceRow& row);
+  /// The totals so far; `plan_ms`: each relay step's planning time (the median and max).
+  [[nodiscard]] RunSummary summary(const std::vector<double>& plan_ms = {}) const;
+  [[nodiscard]] const std::vector<Outage>& outages() const { return outages_; }
+  [[nodiscard]] std::optional<int> last_step() const { return last_step_; }
+
+ private:
+  RunSummary totals_;
+  std::vector<Outage> outages_;
+  bool in_outage_ = false;
+  std::optional<int> last_step_;
+};
 
 }  // namespace uavrelay::sim

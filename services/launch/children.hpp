@@ -77,7 +77,9 @@ enum class Scheduling { kAuto, kBatch, kNormal };
 
 inline void spawn(Child& c) {
   int fds[2];
-  if (pipe(fds) != 0) throw std::runtime_error(std::string("pipe: ") + std::strerror(errno));
+  // Close-on-exec: a later child must not inherit the read ends of its elders' pipes
+  // (each tracker held one more descriptor than the one before it; the soak saw it).
+  if (pipe2(fds, O_CLOEXEC) != 0) throw std::runtime_error(std::string("pipe: ") + std::strerror(errno));
   posix_spawn_file_actions_t fa;
   posix_spawn_file_actions_init(&fa);
   posix_spawn_file_actions_adddup2(&fa, fds[1], 1);

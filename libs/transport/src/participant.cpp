@@ -344,9 +344,12 @@ bool Participant::flush(std::chrono::milliseconds timeout) {
                                                                 deadline - std::chrono::steady_clock::now()));
     const auto s = std::chrono::duration_cast<std::chrono::seconds>(left);
     const auto ns = left - s;
-    all = all && w->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(static_cast<std::int32_t>(s.count()),
-                                                                            static_cast<std::uint32_t>(ns.count()))) ==
-                     ReturnCode_t::RETCODE_OK;
+    // Every writer is waited for (with what is left of the timeout): one reader that
+    // never acknowledges must not leave the other writers' last samples unflushed.
+    const bool acked = w->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(static_cast<std::int32_t>(s.count()),
+                                                                                  static_cast<std::uint32_t>(ns.count()))) ==
+                       ReturnCode_t::RETCODE_OK;
+    all = all && acked;
   }
   return all;
 }

@@ -361,12 +361,17 @@ dds::Topic* Participant::create_topic(const std::string& name, const std::string
 }
 
 namespace {
+/// A KEEP_LAST history shallower than the fleet needs.
+template <class Qos>
+bool needs_deepening(const Qos& qos, History history) {
+  return history.min_depth > 0 && qos.history().kind == dds::KEEP_LAST_HISTORY_QOS && qos.history().depth < history.min_depth;
+}
+
 // KEEP_LAST depth at least `min_depth`, and resource limits that allow it (a depth above
 // max_samples_per_instance is an inconsistent QoS in Fast DDS). KEEP_ALL is left alone.
 template <class Qos>
 void deepen(Qos& qos, History history) {
-  if (history.min_depth <= 0 || qos.history().kind != dds::KEEP_LAST_HISTORY_QOS) return;
-  if (qos.history().depth >= history.min_depth) return;
+  if (!needs_deepening(qos, history)) return;
   qos.history().depth = history.min_depth;
   auto& limits = qos.resource_limits();
   if (limits.max_samples_per_instance > 0 && limits.max_samples_per_instance < history.min_depth) {
@@ -377,14 +382,13 @@ void deepen(Qos& qos, History history) {
 }  // namespace
 
 dds::DataWriter* Participant::create_writer(dds::Topic* topic, const std::string& profile, History history) {
-  dds::DataWriter* w = nullptr;
-  dds::DataWriterQos qos;
   // The profile's own path unless the fleet needs a deeper history than it has, or the
-  // link changes it.
-  const bool deeper = history.min_depth > 0 && publisher_->get_datawriter_qos_from_profile(profile, qos) == ReturnCode_t::RETCODE_OK &&
-                      qos.history().kind == dds::KEEP_LAST_HISTORY_QOS && qos.history().depth < history.min_depth;
-  if (deeper || (link_.any() && publisher_->get_datawriter_qos_from_profile(profile, qos) == ReturnCode_t::RETCODE_OK)) {
-    if (deeper) deepen(qos, history);
+  // link changes it (the profile's QoS read once, then changed).
+  dds::DataWriterQos qos;
+  dds::DataWriter* w = nullptr;
+  if ((history.min_depth > 0 || link_.any()) && publisher_->get_datawriter_qos_from_profile(profile, qos) == ReturnCode_t::RETCODE_OK &&
+      (link_.any() || needs_deepening(qos, history))) {
+    deepen(qos, history);
     apply_link(qos.liveliness(), link_, true);
     if (link_.heartbeat_s > 0 && qos.reliability().kind == dds::RELIABLE_RELIABILITY_QOS) {
       qos.reliable_writer_qos().times.heartbeatPeriod = duration_of(link_.heartbeat_s);
@@ -398,12 +402,11 @@ dds::DataWriter* Participant::create_writer(dds::Topic* topic, const std::string
 }
 
 dds::DataReader* Participant::create_reader(dds::Topic* topic, const std::string& profile, History history) {
-  dds::DataReader* r = nullptr;
   dds::DataReaderQos qos;
-  const bool deeper = history.min_depth > 0 && subscriber_->get_datareader_qos_from_profile(profile, qos) == ReturnCode_t::RETCODE_OK &&
-                      qos.history().kind == dds::KEEP_LAST_HISTORY_QOS && qos.history().depth < history.min_depth;
-  if (deeper || (link_.any() && subscriber_->get_datareader_qos_from_profile(profile, qos) == ReturnCode_t::RETCODE_OK)) {
-    if (deeper) deepen(qos, history);
+  dds::DataReader* r = nullptr;
+  if ((history.min_depth > 0 || link_.any()) && subscriber_->get_datareader_qos_from_profile(profile, qos) == ReturnCode_t::RETCODE_OK &&
+      (link_.any() || needs_deepening(qos, history))) {
+    deepen(qos, history);
     apply_link(qos.liveliness(), link_, false);
     r = subscriber_->create_datareader(topic, qos);
   } else {

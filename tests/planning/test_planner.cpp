@@ -502,6 +502,27 @@ TEST_CASE("multi-hop every-step terms: each step's distance term with that step'
   CHECK(text.greedy_step_term(2, 2, q) == text.terminal(q));
 }
 
+// Their costFunction2: min rho_i - eps max_i d_i at every step, d_i to that step's
+// positions (scripts/authors-octave flew it against their code in Octave: the same
+// relay trajectory on scenario 15 at F = 1 and 4).
+TEST_CASE("single-hop every-step term: min aggregation takes each step's own farthest tracker, as the authors' costFunction2", "[planning][paper]") {
+  HorizonPrediction p;
+  p.centers_m = {{Vec2(0, 0), Vec2(900, 0)}, {Vec2(-3000, 0), Vec2(900, 0)}};
+  p.radii_m = {{50, 50}, {50, 50}};
+  const Vec2 q(1000, 400);
+  const double eps = 1e-12;
+  const auto d = [&](const Vec2& c) { return (q - c).norm(); };
+  SingleHopObjective authors(eps, SingleHopAggregation::kMin), text(eps, SingleHopAggregation::kProduct);
+  authors.prepare(p, 5000.0);
+  text.prepare(p, 5000.0);
+  CHECK(authors.greedy_step_term(1, 2, q) == Approx(-eps * d(Vec2(0, 0))));      // step 1: tracker 1 at the origin is farthest
+  CHECK(authors.greedy_step_term(2, 2, q) == Approx(-eps * d(Vec2(-3000, 0))));  // step 2: tracker 1 moved west
+  CHECK(authors.greedy_step_term(1, 2, q) != authors.greedy_step_term(2, 2, q));
+  CHECK(authors.greedy_step_term(2, 2, q) == authors.terminal(q));  // the last step's is the Mayer term
+  CHECK(text.greedy_step_term(1, 2, q) == 0.0);                     // the text: the Mayer term only
+  CHECK(text.greedy_step_term(2, 2, q) == text.terminal(q));
+}
+
 TEST_CASE("the authors' hybrid values each candidate by single-hop unless that is negative, then by midpoint", "[planning][paper]") {
   HorizonPrediction p;
   p.centers_m = {{Vec2(0, 0), Vec2(800, 0), Vec2(1600, 0)}};  // tracker links certain: 800 + 2 x 100 <= R

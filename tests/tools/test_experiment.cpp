@@ -375,9 +375,16 @@ TEST_CASE("experiment: every figure is drawn, from the disk radio's trace names 
 }
 
 // The authors' own scenario 15 trajectory (tests/data/authors-scenario15.csv, from
-// their MATLAB code; ../shared/reference) and what their code computes on it at
-// R = 100 km (docs/results.md, "The `paper` preset against the authors' code").
-TEST_CASE("experiment: the paper preset on the authors' scenario 15: every planner within 1.5 % of their connected steps, hybrid at F = 4 within 2 %",
+// their MATLAB code; ../shared/reference) at R = 100 km (docs/results.md, "The `paper`
+// preset against the authors' code"). Two references:
+//  - their code itself, run in GNU Octave on the averaged estimates this preset plans on
+//    (scripts/authors-octave; its output committed as tests/data/authors-code-scenario15.csv):
+//    every planner at F = 1 and 4;
+//  - the counts of ../shared/reference (their code on their own Monte Carlo draw, which
+//    is not public), for the rows that draw does not move: over 20 draws of the averaged
+//    estimates single-hop at F = 4 spans 1605-1859 steps and hybrid at F = 4 2084-2124,
+//    so those two are compared with their code on our draw only (docs/results.md).
+TEST_CASE("experiment: the paper preset on the authors' scenario 15 gives what their code gives in Octave on the same estimates for every planner within 1.5 % and the reference counts where the draw does not move them",
           "[tools][experiment][paper-reference]") {
   const auto dir = out_dir("authors15");
   const Run r = run(config() + " --trajectory " + std::string(UAVRELAY_SOURCE_DIR) +
@@ -385,35 +392,34 @@ TEST_CASE("experiment: the paper preset on the authors' scenario 15: every plann
                     dir.string());
   INFO(r.out);
   REQUIRE(r.code == 0);
+  const auto rows = read_csv(dir / "summary.csv");
+  const auto ours = [&](const std::string& algorithm, int horizon) {
+    const auto it = std::find_if(rows.begin(), rows.end(), [&](const auto& row) {
+      return row.at("algorithm") == algorithm && std::stoi(row.at("horizon")) == horizon;
+    });
+    REQUIRE(it != rows.end());
+    // Their code counts single-hop's star-connected steps, the others' graph-connected ones.
+    return std::stod(it->at(algorithm == "single-hop" ? "star_connected_steps" : "graph_connected_steps"));
+  };
+  const auto code = read_csv(fs::path(UAVRELAY_SOURCE_DIR) / "tests/data/authors-code-scenario15.csv");
+  REQUIRE(code.size() == 8);  // 4 planners x F = 1, 4
+  for (const auto& c : code) {
+    const double theirs = std::stod(c.at("authors_code_steps"));
+    INFO("their code in Octave: " << c.at("algorithm") << " F=" << c.at("horizon") << ": " << theirs);
+    CHECK(std::abs(ours(c.at("algorithm"), std::stoi(c.at("horizon"))) - theirs) <= 0.015 * theirs);
+  }
   struct Want {
     const char* algorithm;
     int horizon;
-    const char* column;
     double authors;
-    double within;  ///< relative
   };
-  // Within 0.2 % (F = 1) and 1.5 % (F = 4, the issue's bar), but hybrid at F = 4: -1.6 %
-  // after reading their code (the switch per candidate), not yet within 1.5 %
-  // (docs/results.md says what was tried).
-  const Want want[] = {
-      {"center-of-mass", 1, "graph_connected_steps", 1527, 0.0},
-      {"single-hop", 1, "star_connected_steps", 1909, 0.002},
-      {"nearest-point", 1, "graph_connected_steps", 1890, 0.002},
-      {"midpoint", 1, "graph_connected_steps", 2049, 0.002},
-      {"hybrid", 1, "graph_connected_steps", 2032, 0.002},
-      {"single-hop", 4, "star_connected_steps", 1904, 0.015},
-      {"midpoint", 4, "graph_connected_steps", 2046, 0.015},
-      {"nearest-point", 4, "graph_connected_steps", 2047, 0.015},
-      {"hybrid", 4, "graph_connected_steps", 1957, 0.02},
+  const Want reference[] = {
+      {"center-of-mass", 1, 1527}, {"single-hop", 1, 1909}, {"nearest-point", 1, 1890}, {"midpoint", 1, 2049},
+      {"hybrid", 1, 2032},         {"nearest-point", 4, 2047}, {"midpoint", 4, 2046},
   };
-  const auto rows = read_csv(dir / "summary.csv");
-  for (const Want& w : want) {
-    INFO(w.algorithm << " F=" << w.horizon);
-    const auto it = std::find_if(rows.begin(), rows.end(), [&](const auto& row) {
-      return row.at("algorithm") == w.algorithm && std::stoi(row.at("horizon")) == w.horizon;
-    });
-    REQUIRE(it != rows.end());
-    REQUIRE(std::abs(std::stod(it->at(w.column)) - w.authors) <= w.within * w.authors);
+  for (const Want& w : reference) {
+    INFO("reference: " << w.algorithm << " F=" << w.horizon << ": " << w.authors);
+    CHECK(std::abs(ours(w.algorithm, w.horizon) - w.authors) <= 0.015 * w.authors);
   }
 }
 

@@ -98,9 +98,10 @@ class SingleHopObjective final : public Objective {
   double terminal_bound(const Vec2& relay_m, double reach_m) const override;
   /// The authors' single-hop (kMin) adds its distance term at every step of the greedy
   /// search, not only at the last, to that step's predicted positions (their
-  /// costFunction2; docs/results.md, "The `paper` preset against the authors' code").
+  /// costFunction2, checked against their code run in Octave: scripts/authors-octave;
+  /// docs/results.md, "The `paper` preset against the authors' code").
   double greedy_step_term(int tau, int horizon, const Vec2& relay_m) const override {
-    return aggregation_ == SingleHopAggregation::kMin ? terminal(relay_m) : Objective::greedy_step_term(tau, horizon, relay_m);
+    return aggregation_ == SingleHopAggregation::kMin ? distance_term(static_cast<std::size_t>(tau - 1), relay_m) : Objective::greedy_step_term(tau, horizon, relay_m);
   }
   /// -eps max_i d_i to the predicted positions of step index t (0-based).
   [[nodiscard]] double distance_term(std::size_t t, const Vec2& relay_m) const;

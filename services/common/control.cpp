@@ -6,6 +6,7 @@
 #include <unistd.h>
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include <chrono>
 #include <thread>
@@ -109,8 +110,17 @@ void ControlChannel::run() {
 int finish(transport::Participant& p, ControlChannel& control, const Observers& observers, int status, const char* what) {
   observers.say_undeclared();
   control.close();
-  if (!p.flush(std::chrono::milliseconds(2000))) spdlog::warn("not every reader acknowledged the last {}", what);
-  if (status == cli::kExitOk || status == cli::kExitIncomplete) leave_by_lease(status);
+  if (const auto left = p.flush(std::chrono::milliseconds(2000)); !left.empty()) {
+    spdlog::warn("not every reader acknowledged the last {} within 2 s: {}", what, fmt::join(left, ", "));
+  }
+  if (status == cli::kExitOk || status == cli::kExitIncomplete) {
+    // Our readers acknowledge what they hold only when a writer's heartbeat asks: a
+    // process that left at once would leave every writer it reads (the clock's ticks,
+    // a tracker's truth, the step reports) waiting for it until that writer's flush
+    // deadline, 2 s at the end of every mission. Stay two heartbeat periods first.
+    std::this_thread::sleep_for(2 * p.heartbeat_period() + std::chrono::milliseconds(10));
+    leave_by_lease(status);
+  }
   return status;
 }
 

@@ -334,11 +334,11 @@ Participant::~Participant() {
 std::vector<Peer> Participant::peers() const { return discovery_->peers(); }
 std::vector<RemoteReader> Participant::readers_of(const std::string& topic) const { return discovery_->readers_of(topic); }
 
-bool Participant::flush(std::chrono::milliseconds timeout) {
+std::vector<std::string> Participant::flush(std::chrono::milliseconds timeout) {
   std::vector<dds::DataWriter*> writers;
   publisher_->get_datawriters(writers);
   const auto deadline = std::chrono::steady_clock::now() + timeout;
-  bool all = true;
+  std::vector<std::string> unacknowledged;
   for (dds::DataWriter* w : writers) {
     const auto left = std::max(std::chrono::nanoseconds(0), std::chrono::duration_cast<std::chrono::nanoseconds>(
                                                                 deadline - std::chrono::steady_clock::now()));
@@ -349,9 +349,24 @@ bool Participant::flush(std::chrono::milliseconds timeout) {
     const bool acked = w->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(static_cast<std::int32_t>(s.count()),
                                                                                   static_cast<std::uint32_t>(ns.count()))) ==
                        ReturnCode_t::RETCODE_OK;
-    all = all && acked;
+    if (!acked) unacknowledged.push_back(w->get_topic()->get_name());
   }
-  return all;
+  return unacknowledged;
+}
+
+std::chrono::milliseconds Participant::heartbeat_period() const {
+  std::vector<dds::DataWriter*> writers;
+  publisher_->get_datawriters(writers);
+  std::chrono::milliseconds longest{0};
+  for (const dds::DataWriter* w : writers) {
+    const dds::DataWriterQos q = w->get_qos();
+    // A writer that piggybacks its heartbeat on data is acknowledged as its samples arrive.
+    if (q.reliability().kind != dds::RELIABLE_RELIABILITY_QOS || !q.reliable_writer_qos().disable_heartbeat_piggyback) continue;
+    const auto& hb = q.reliable_writer_qos().times.heartbeatPeriod;
+    const auto ms = std::chrono::milliseconds(static_cast<std::int64_t>(hb.seconds) * 1000 + hb.nanosec / 1000000);
+    longest = std::max(longest, ms);
+  }
+  return longest;
 }
 
 dds::Topic* Participant::create_topic(const std::string& name, const std::string& type_name) {

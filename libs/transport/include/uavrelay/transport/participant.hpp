@@ -278,8 +278,15 @@ class Participant {
   }
   [[nodiscard]] dds::DomainParticipant* raw() const { return participant_; }
   /// Waits until every matched reliable reader acknowledged every writer's samples,
-  /// all within one deadline (before a clean exit). False when the deadline passed.
-  bool flush(std::chrono::milliseconds timeout);
+  /// all within one deadline (before a clean exit). Returns the topics whose writer
+  /// was not acknowledged by then (empty: everything was).
+  std::vector<std::string> flush(std::chrono::milliseconds timeout);
+  /// The longest heartbeat period of this participant's reliable writers that send no
+  /// heartbeat with their data (`disable_heartbeat_piggyback`, the project's data
+  /// profiles; the mission's profile and link give every process the same): how long a
+  /// remote writer of that kind may take to ask this participant's readers to
+  /// acknowledge what they hold. Zero without such writers.
+  [[nodiscard]] std::chrono::milliseconds heartbeat_period() const;
   /// Participants discovered so far (alive ones), from discovery.
   [[nodiscard]] std::vector<Peer> peers() const;
   /// The other participants' readers of `topic` seen in discovery (the topic's full

@@ -2892,6 +2892,10 @@ TEST_CASE("link settings: the low-bandwidth link slows announcements, liveliness
   CHECK(r_low.raw()->get_qos().liveliness().lease_duration.seconds == 10);
   auto plan_low = low.writer<um::RelayPlanPubSubType>(t.relay_plan(), transport::kRelayOutputQos);
   CHECK(plan_low.raw()->get_qos().liveliness().lease_duration == eprosima::fastrtps::c_TimeInfinite);  // none asked: none
+  // How long a service stays before it leaves (services::finish): two of these, the
+  // heartbeat of the writers that send none with their data.
+  CHECK(lan.heartbeat_period() == std::chrono::milliseconds(50));
+  CHECK(low.heartbeat_period() == std::chrono::milliseconds(500));
 }
 
 TEST_CASE("UDP receive buffers: a fleet's request above net.core.rmem_max is said, one within it is not",

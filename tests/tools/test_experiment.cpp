@@ -384,7 +384,7 @@ TEST_CASE("experiment: every figure is drawn, from the disk radio's trace names 
 //    is not public), for the rows that draw does not move: over 20 draws of the averaged
 //    estimates single-hop at F = 4 spans 1605-1859 steps and hybrid at F = 4 2084-2124,
 //    so those two are compared with their code on our draw only (docs/results.md).
-TEST_CASE("experiment: the paper preset on the authors' scenario 15 gives what their code gives in Octave on the same estimates for every planner within 1.5 % and the reference counts where the draw does not move them",
+TEST_CASE("experiment: the paper preset on the authors' scenario 15 gives the connected steps of their code run in Octave on the same estimates for every planner and the reference counts where the draw does not move them",
           "[tools][experiment][paper-reference]") {
   const auto dir = out_dir("authors15");
   const Run r = run(config() + " --trajectory " + std::string(UAVRELAY_SOURCE_DIR) +
@@ -406,20 +406,23 @@ TEST_CASE("experiment: the paper preset on the authors' scenario 15 gives what t
   for (const auto& c : code) {
     const double theirs = std::stod(c.at("authors_code_steps"));
     INFO("their code in Octave: " << c.at("algorithm") << " F=" << c.at("horizon") << ": " << theirs);
-    CHECK(std::abs(ours(c.at("algorithm"), std::stoi(c.at("horizon"))) - theirs) <= 0.015 * theirs);
+    CHECK(ours(c.at("algorithm"), std::stoi(c.at("horizon"))) == theirs);  // equal (the issue's bar: 1.5 %)
   }
   struct Want {
     const char* algorithm;
     int horizon;
     double authors;
+    double within;  ///< relative
   };
+  // Within 0.2 % at F = 1 (every draw is) and 1.5 % at F = 4 (the issue's bar).
   const Want reference[] = {
-      {"center-of-mass", 1, 1527}, {"single-hop", 1, 1909}, {"nearest-point", 1, 1890}, {"midpoint", 1, 2049},
-      {"hybrid", 1, 2032},         {"nearest-point", 4, 2047}, {"midpoint", 4, 2046},
+      {"center-of-mass", 1, 1527, 0.0}, {"single-hop", 1, 1909, 0.002},    {"nearest-point", 1, 1890, 0.002},
+      {"midpoint", 1, 2049, 0.002},     {"hybrid", 1, 2032, 0.002},        {"nearest-point", 4, 2047, 0.015},
+      {"midpoint", 4, 2046, 0.015},
   };
   for (const Want& w : reference) {
     INFO("reference: " << w.algorithm << " F=" << w.horizon << ": " << w.authors);
-    CHECK(std::abs(ours(w.algorithm, w.horizon) - w.authors) <= 0.015 * w.authors);
+    CHECK(std::abs(ours(w.algorithm, w.horizon) - w.authors) <= w.within * w.authors);
   }
 }
 
